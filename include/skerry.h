@@ -1,0 +1,220 @@
+/*
+ * skerry — a portable C99 trajectory planner for autonomous surface vessels.
+ *
+ * Public API. Units are SI; the local frame is NED in metres: x (north_m) north,
+ * y (east_m) east, heading psi from north, clockwise positive, in radians.
+ *
+ * Memory: the caller owns it. Fill a skerry_limits, ask skerry_memsize() how many
+ * bytes it needs, hand a buffer of that size to skerry_create(). The core never
+ * calls malloc; everything lives in that buffer (Ipopt's own heap, inside the
+ * Ipopt back end, is the one documented exception).
+ *
+ * Errors: every fallible function returns a skerry_status; 0 is success.
+ * skerry_status_str() gives a sentence. Map errors also fill a skerry_error that
+ * names the source, the line or feature and the reason.
+ */
+#ifndef SKERRY_H
+#define SKERRY_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SKERRY_VERSION_MAJOR 0
+#define SKERRY_VERSION_MINOR 1
+#define SKERRY_VERSION_PATCH 0
+#define SKERRY_VERSION_STRING "0.1.0"
+
+/* ---- status ----------------------------------------------------------- */
+typedef enum skerry_status {
+    SKERRY_OK = 0,
+    SKERRY_E_NOMEM,         /* the pool given to skerry_create() ran out */
+    SKERRY_E_CAPACITY,      /* a limit in skerry_limits was exceeded (info names which) */
+    SKERRY_E_ARG,           /* a NULL pointer, a bad setting or a non-finite number */
+    SKERRY_E_PARSE,         /* a map text could not be read (skerry_error says where) */
+    SKERRY_E_MAP,           /* a map is invalid (skerry_error says which ring and why) */
+    SKERRY_E_START,         /* start on land, outside the boundary or within clearance */
+    SKERRY_E_GOAL,          /* goal on land, outside the boundary or within clearance */
+    SKERRY_E_NOPATH,        /* no route from start to goal in the roadmap */
+    SKERRY_E_NOMAP,         /* plan called before a map was loaded */
+    SKERRY_E_BACKEND,       /* the NLP back end is missing or failed to set up */
+    SKERRY_E_INTERNAL,      /* an internal iteration cap or invariant failed */
+    /* outcomes of a plan that produced a usable (verified) trajectory, but not the
+       fully optimised one: */
+    SKERRY_W_WARMSTART_ONLY,/* step 3 failed or ran out of budget; the returned
+                               trajectory is the step-2 warm start, not dynamically
+                               optimised */
+    SKERRY_W_BUDGET,        /* the budget ran out in step 3; the returned trajectory is
+                               the best verified Ipopt iterate */
+    SKERRY_E_VERIFY,        /* no trajectory passed verification */
+    SKERRY_STATUS_COUNT
+} skerry_status;
+
+const char *skerry_status_str(skerry_status s);
+
+/* ---- errors with a location ------------------------------------------- */
+typedef struct skerry_error {
+    skerry_status status;
+    int line;          /* 1-based line of a text map, 0 if not applicable */
+    int feature;       /* 0-based GeoJSON feature index, -1 if not applicable */
+    int ring;          /* 0-based ring index in the map, -1 if not applicable */
+    int vertex;        /* 0-based vertex index in that ring, -1 if not applicable */
+    char source[96];   /* file or buffer name given by the caller */
+    char msg[224];     /* the reason, one sentence, including source and place */
+} skerry_error;
+
+void skerry_error_clear(skerry_error *e);
+
+/* ---- limits and memory ------------------------------------------------ */
+typedef struct skerry_limits {
+    int max_map_vertices;   /* all ring vertices of the map, boundary included */
+    int max_map_rings;      /* boundary + land shells + holes */
+    int max_generators;     /* Voronoi generators (sites) */
+    int max_nodes;          /* roadmap nodes (Voronoi vertices or grid cells) */
+    int max_path;           /* waypoints of a path */
+    int max_intervals;      /* shooting intervals of step 3 (0: steps 1-2 only) */
+} skerry_limits;
+
+void skerry_limits_default(skerry_limits *lim);
+/* Bytes skerry_create() needs for these limits; 0 if the limits are invalid. */
+size_t skerry_memsize(const skerry_limits *lim);
+
+/* ---- port layer (see skerry_port.h) ----------------------------------- */
+struct skerry_port;
+
+/* ---- planner ------------------------------------------------------------ */
+typedef struct skerry_planner skerry_planner;
+
+/* Lays a planner out in buf (size bytes, at least skerry_memsize(lim), any
+   alignment). port may be NULL (no clock: timings read 0; no log). */
+skerry_status skerry_create(const skerry_limits *lim, void *buf, size_t size,
+                            const struct skerry_port *port, skerry_planner **out);
+
+/* ---- maps --------------------------------------------------------------- */
+typedef struct skerry_point { double north_m, east_m; } skerry_point;
+
+typedef enum skerry_ring_kind {
+    SKERRY_RING_BOUNDARY = 0,  /* the outer water boundary; exactly one */
+    SKERRY_RING_LAND = 1,      /* a land polygon's outer ring */
+    SKERRY_RING_HOLE = 2       /* a hole (enclosed water) in the preceding LAND ring */
+} skerry_ring_kind;
+
+typedef struct skerry_ring {
+    skerry_ring_kind kind;
+    int first;            /* index of its first vertex in skerry_map_desc.pts */
+    int count;            /* vertices, the closing one not repeated */
+    int source_line;      /* for messages: text line, or 0 */
+    int source_feature;   /* for messages: GeoJSON feature index, or -1 */
+} skerry_ring;
+
+typedef struct skerry_map_desc {
+    const skerry_point *pts;
+    int npts;
+    const skerry_ring *rings;
+    int nrings;
+    int has_origin;            /* 1 if lat0/lon0 hold the WGS84 origin of the frame */
+    double lat0_deg, lon0_deg;
+    const char *source;        /* name used in error messages (file name) */
+} skerry_map_desc;
+
+/* What to do with duplicate consecutive vertices: they are always removed
+   (repaired) and counted in skerry_map_info.repaired_duplicates. Everything else
+   listed in README (too few vertices, non-finite or absurd coordinates,
+   self-intersection, zero-area rings, holes outside their shell, rings crossing
+   each other or the boundary) is rejected with SKERRY_E_MAP. */
+skerry_status skerry_set_map(skerry_planner *p, const skerry_map_desc *map,
+                             skerry_error *err);
+
+/* Parses the skerry map text format (docs/map-format.md) from memory. */
+skerry_status skerry_load_map_text(skerry_planner *p, const char *text, size_t len,
+                                   const char *source, skerry_error *err);
+
+typedef struct skerry_map_info {
+    int rings, land_polygons, holes, vertices;
+    int repaired_duplicates;
+    skerry_point bmin, bmax;   /* bounding box of the boundary */
+    int has_origin; double lat0_deg, lon0_deg;
+} skerry_map_info;
+skerry_status skerry_get_map_info(const skerry_planner *p, skerry_map_info *mi);
+
+/* Point classification against the loaded map: 1 in water (inside the boundary and
+   outside all land) and at least clearance_m from land and boundary, 0 otherwise. */
+int skerry_point_is_free(const skerry_planner *p, skerry_point q, double clearance_m);
+
+/* ---- settings ----------------------------------------------------------- */
+typedef enum skerry_roadmap_kind { SKERRY_ROADMAP_VORONOI = 0, SKERRY_ROADMAP_GRID = 1 }
+    skerry_roadmap_kind;
+
+typedef struct skerry_settings {
+    skerry_roadmap_kind roadmap;  /* default VORONOI */
+    double dd_m;                  /* generator spacing / grid cell (default 100 m) */
+    double clearance_m;           /* safety clearance from land (default 20 m) */
+    int steps;                    /* run steps 1..steps (1, 2 or 3; default 3) */
+    double u_nom_mps;             /* nominal speed for t_max = L/U (default 5 m/s) */
+    double t_max_s;               /* fixed final time; <= 0: L/u_nom (default 0) */
+    int intervals;                /* shooting intervals; <= 0: about 5 s each (default 0) */
+    double budget_s;              /* wall-clock budget of a plan call; <= 0: none (default 10) */
+    int project_warmstart;        /* Gauss-Newton projection before Ipopt (default 1) */
+    int lbfgs;                    /* 1: L-BFGS instead of the exact Hessian (default 0) */
+    double K_e;                   /* energy weight (default 1) */
+    double K_t_W;                 /* turn-rate weight, W (default 5000) */
+    double sigma_r_rad;           /* turn-rate scale (default 1.5 deg/s) */
+    int goal_heading_set;         /* 1 if goal.psi_rad is imposed */
+    int verbose;                  /* Ipopt print level when > 0 (default 0) */
+    int ipopt_max_iter;           /* default 300 */
+    const struct skerry_vessel *vessel;   /* NULL: the built-in Telemetron class */
+    const struct skerry_roadmap_builder *roadmap_builder; /* NULL: built-in by kind */
+    const struct skerry_nlp_backend *backend; /* NULL: the default back end (Ipopt
+                                                  on hosts, none on bare metal) */
+} skerry_settings;
+
+void skerry_settings_default(skerry_settings *s);
+
+/* ---- plan ---------------------------------------------------------------- */
+typedef struct skerry_pose {
+    double north_m, east_m, psi_rad;    /* position and heading */
+    double u_mps, v_mps, r_radps;       /* body velocities (0: at rest) */
+} skerry_pose;
+
+typedef struct skerry_sample {
+    double t_s, north_m, east_m, psi_rad, u_mps, v_mps, r_radps, X_N, N_Nm;
+} skerry_sample;
+
+typedef struct skerry_result {
+    /* all pointers point into the planner's pool; valid until the next plan call */
+    int n_roadmap_path;   const skerry_point *roadmap_path;  /* A* path, step 1 */
+    int n_refined_path;   const skerry_point *refined_path;  /* step 2 */
+    int n_warmstart;      const skerry_sample *warmstart;    /* step 2, shooting grid */
+    int n_trajectory;     const skerry_sample *trajectory;   /* step 3 (or fallback) */
+} skerry_result;
+
+typedef struct skerry_info {
+    skerry_status status;
+    const char *status_text;
+    /* step 1 */
+    int roadmap_kind; int roadmap_nodes; int roadmap_edges; int generators;
+    double roadmap_ms; double roadmap_length_m;
+    /* step 2 */
+    double refine_ms; double refined_length_m; double warmstart_cost;
+    /* step 3 */
+    double ocp_ms; double callback_ms; double project_ms; int project_iterations;
+    int iterations; int solver_status; const char *solver_status_text;
+    double objective; double energy_J;
+    double t_max_s; int intervals;
+    /* verification */
+    int verified; double min_clearance_m; double goal_error_m; double max_defect;
+    /* totals */
+    double total_ms; size_t memory_bytes; /* pool high-water of this call */
+    char capacity_limit[48];  /* which limit ran out, for SKERRY_E_CAPACITY */
+} skerry_info;
+
+skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
+                          const skerry_pose *goal, const skerry_settings *s,
+                          skerry_result *res, skerry_info *info);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,30 @@
+/* Plane geometry in the NED frame: x north, y east, metres. */
+#ifndef SK_GEOM_H
+#define SK_GEOM_H
+
+typedef struct sk_vec2 { double x, y; } sk_vec2;
+
+static inline sk_vec2 sk_v2(double x, double y) { sk_vec2 r; r.x = x; r.y = y; return r; }
+static inline sk_vec2 sk_v2_sub(sk_vec2 a, sk_vec2 b) { return sk_v2(a.x - b.x, a.y - b.y); }
+static inline sk_vec2 sk_v2_add(sk_vec2 a, sk_vec2 b) { return sk_v2(a.x + b.x, a.y + b.y); }
+static inline sk_vec2 sk_v2_scale(sk_vec2 a, double s) { return sk_v2(a.x * s, a.y * s); }
+static inline double sk_v2_dot(sk_vec2 a, sk_vec2 b) { return a.x * b.x + a.y * b.y; }
+static inline double sk_v2_cross(sk_vec2 a, sk_vec2 b) { return a.x * b.y - a.y * b.x; }
+double sk_v2_norm(sk_vec2 a);
+double sk_v2_dist(sk_vec2 a, sk_vec2 b);
+
+/* Squared distance from p to segment [a,b]. */
+double sk_seg_point_dist2(sk_vec2 a, sk_vec2 b, sk_vec2 p);
+/* Squared distance between segments [a,b] and [c,d] (0 if they intersect). */
+double sk_seg_seg_dist2(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d);
+/* 1 if closed segments [a,b] and [c,d] share a point (exact, via orient2d). */
+int sk_seg_intersect(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d);
+/* 1 if the open segments cross properly or overlap collinearly (exact). */
+int sk_seg_cross_proper(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d);
+/* Crossing-number point-in-ring test: 1 inside, 0 outside (points on the boundary
+   may go either way). */
+int sk_point_in_ring(const sk_vec2 *v, int n, sk_vec2 p);
+/* Signed area (positive for counter-clockwise in the x-y plane). */
+double sk_ring_area(const sk_vec2 *v, int n);
+
+#endif
