@@ -26,9 +26,12 @@ HOST_LIBS    := $(IPOPT_LIBS) $(CCD_LIBS) $(SS_LIBS) -lm
 HOST_SRC := $(wildcard src/nlp_ipopt.c src/project.c src/verify.c)
 CORE_SRC := $(filter-out $(HOST_SRC),$(wildcard src/*.c))
 LIB_SRC  := $(CORE_SRC) $(HOST_SRC)
-TOOL_MAINS := tools/plan_cli.c $(wildcard tools/bench*.c)
+TOOL_MAINS := tools/plan_cli.c $(wildcard tools/bench_*.c)
 TOOL_SRC := $(filter-out $(TOOL_MAINS),$(wildcard tools/*.c))
 TEST_SRC := $(wildcard tests/test_*.c)
+TEST_SUP := $(patsubst %.c,$(BUILD)/%.o,$(wildcard tests/support/*.c))
+BENCH_SRC := $(wildcard tools/bench_*.c)
+BENCHES  := $(patsubst tools/%.c,$(BUILD)/%,$(BENCH_SRC))
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 
 CPPFLAGS += -Iinclude -Isrc -Itools
@@ -88,11 +91,11 @@ $(CLI): $(BUILD)/tools/plan_cli.o $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
 plan_cli: $(CLI)
 	ln -sf $(CLI) plan_cli
 
-$(BUILD)/bench: $(BUILD)/tools/bench.o $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
+$(BUILD)/bench_%: $(BUILD)/tools/bench_%.o $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $^ $(TOOL_LIBS)
 
 tests: $(TESTS)
-$(BUILD)/tests/%: $(BUILD)/tests/%.o $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUP) $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $^ $(TEST_LIBS)
 
 # ---- tests ----------------------------------------------------------------
@@ -123,9 +126,12 @@ demo: deps all
 	@echo "demo: outputs in out/ (stavanger.svg, stavanger_plot.svg, .csv, _traj.geojson, .json)"
 
 # ---- bench ------------------------------------------------------------------
+# Each tools/bench_*.c is one benchmark program; make bench builds them optimised and
+# runs them in name order from the project root.
 bench: deps
-	$(MAKE) BUILD=build/bench OPT="-O3 -march=native -DNDEBUG" build/bench/bench
-	build/bench/bench
+	$(MAKE) BUILD=build/bench OPT="-O3 -march=native -DNDEBUG" benches
+	@for b in $(patsubst $(BUILD)/%,build/bench/%,$(BENCHES)); do echo "== $$b"; $$b || exit 1; done
+benches: $(BENCHES)
 
 # ---- install ------------------------------------------------------------------
 install: $(LIB)

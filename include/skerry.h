@@ -214,6 +214,15 @@ skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
                           const skerry_pose *goal, const skerry_settings *s,
                           skerry_result *res, skerry_info *info);
 
+/* The roadmap of the last plan call (for pictures): nodes and undirected edges as
+   node index pairs; pointers into the pool, valid until the next plan call. */
+skerry_status skerry_get_roadmap(const skerry_planner *p, const skerry_point **nodes,
+                                 int *n_nodes, const int **edges, int *n_edges);
+
+/* The loaded map's rings (for pictures and tools): vertex array and rings, in the
+   planner's normalised orientation. */
+skerry_status skerry_get_map(const skerry_planner *p, skerry_map_desc *out);
+
 #ifdef __cplusplus
 }
 #endif

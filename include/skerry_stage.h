@@ -1,0 +1,110 @@
+/*
+ * Stage interfaces: each pipeline stage sits behind a small struct of function
+ * pointers plus a context pointer, so an integrator can plug in their own. The
+ * planner wires the built-ins when a settings pointer is NULL.
+ */
+#ifndef SKERRY_STAGE_H
+#define SKERRY_STAGE_H
+#include "skerry.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- vessel model ------------------------------------------------------------
+ * 3-DOF model M nu_dot + C(nu) nu + D(nu) nu = tau, tau = [X, 0, N].
+ * The built-in model is data: a full 3x3 inertia (rigid body + added mass) and a
+ * damping made of a linear matrix plus matrices scaled by |u|, |v|, |r| and by
+ * u^2, v^2, r^2, which covers diagonal (Telemetron) and coupled (ferry) damping. */
+typedef struct skerry_vessel_params {
+    char name[32];
+    double M[9];          /* inertia, row-major, kg / kg m / kg m^2 */
+    double D_lin[9];      /* linear damping matrix */
+    double D_abs[3][9];   /* D_abs[k] scaled by |nu_k| (k = u, v, r) */
+    double D_sq[3][9];    /* D_sq[k] scaled by nu_k^2 */
+    double X_min_N, X_max_N, N_min_Nm, N_max_Nm;
+    double u_min_mps, u_max_mps, v_max_mps, r_max_radps;
+    double length_m, beam_m;  /* hull footprint rectangle about the body origin */
+    double eps_abs_mps;   /* smoothing of |.| inside damping: sqrt(a^2 + eps^2) */
+} skerry_vessel_params;
+
+/* Built-in profiles. */
+void skerry_vessel_telemetron(skerry_vessel_params *p);
+void skerry_vessel_ferry(skerry_vessel_params *p);  /* coupled, off-diagonal M */
+
+/* Parse a vessel text file (docs/vessel-format.md) from memory. */
+skerry_status skerry_vessel_parse(skerry_vessel_params *p, const char *text, size_t len,
+                                  const char *source, skerry_error *err);
+
+typedef struct skerry_vessel {
+    const skerry_vessel_params *params;
+} skerry_vessel;
+
+/* ---- roadmap builder ----------------------------------------------------------
+ * Builds a graph of water points with edge lengths; the planner runs A* on it. */
+typedef struct skerry_roadmap_out {
+    int nn; skerry_point *node;       /* written into arrays of capacity max_nodes */
+    int ne; int *edge;                /* 2*ne node indices, capacity 2*max_edges */
+    int start_node, goal_node;
+} skerry_roadmap_out;
+
+struct skerry_roadmap_builder {
+    /* Build a roadmap around start and goal with clearance; return a status. The
+       planner supplies point and segment queries against the loaded map. */
+    skerry_status (*build)(void *ctx, const skerry_planner *p, skerry_point start,
+                           skerry_point goal, double clearance_m,
+                           skerry_roadmap_out *out, int max_nodes, int max_edges);
+    void *ctx;
+};
+
+/* Segment query for plug-in builders: 1 if [a,b] keeps clearance_m from land. */
+int skerry_segment_is_free(const skerry_planner *p, skerry_point a, skerry_point b,
+                           double clearance_m);
+
+/* ---- NLP back end ---------------------------------------------------------------
+ * A generic sparse NLP: min f(w) s.t. g_l <= g(w) <= g_u, w_l <= w <= w_u, with the
+ * Jacobian and the Hessian of the Lagrangian in triplet form. The built-in is Ipopt. */
+typedef struct skerry_nlp_problem {
+    int n, m, nnz_jac, nnz_hess;
+    const double *w_l, *w_u, *g_l, *g_u;
+    double *w0;                   /* initial guess in, solution out */
+    void *ctx;
+    int (*f)(void *ctx, const double *w, double *f);
+    int (*grad_f)(void *ctx, const double *w, double *g);
+    int (*g)(void *ctx, const double *w, double *gv);
+    int (*jac_structure)(void *ctx, int *irow, int *jcol);
+    int (*jac_values)(void *ctx, const double *w, double *vals);
+    int (*hess_structure)(void *ctx, int *irow, int *jcol);   /* lower triangle */
+    int (*hess_values)(void *ctx, const double *w, double obj_factor,
+                       const double *lambda, double *vals);
+    /* called every iteration; return 0 to stop (budget) */
+    int (*iterate)(void *ctx, int iter, double obj, double inf_pr, double inf_du,
+                   const double *w_or_null);
+} skerry_nlp_problem;
+
+typedef struct skerry_nlp_options {
+    int max_iter; double tol; double budget_s; int print_level; int lbfgs;
+    int derivative_test;          /* 0 none, 1 first-order, 2 second-order */
+    const char *extra_options;    /* "name value" lines passed through to the back end */
+} skerry_nlp_options;
+
+typedef struct skerry_nlp_result {
+    int iterations; double objective; int raw_status;  /* back end's own code */
+    skerry_status status;         /* SKERRY_OK converged, SKERRY_W_BUDGET, ... */
+    const char *text;             /* the back end's words for raw_status */
+    double solver_ms;
+} skerry_nlp_result;
+
+struct skerry_nlp_backend {
+    skerry_status (*solve)(void *ctx, skerry_nlp_problem *prob,
+                           const skerry_nlp_options *opt, skerry_nlp_result *res);
+    void *ctx;
+};
+
+/* The built-in Ipopt back end (host builds only). */
+const struct skerry_nlp_backend *skerry_nlp_backend_ipopt(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
