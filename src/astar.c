@@ -1,0 +1,181 @@
+/* A* on a roadmap (CSR graph) with an indexed binary heap in the pool.
+ *
+ * Heuristic: Euclidean distance to the goal node, scaled by
+ * s = min(1, min over half-edges of w / |p_u - p_v|), so it is admissible and
+ * consistent for any non-negative weights (s = 1 when every edge weight is at
+ * least its straight length, which is how the built-in roadmaps build them).
+ * With a consistent heuristic a closed node is never improved, so each node is
+ * expanded at most once (closed set) and the search is bounded by nn pops.
+ *
+ * Tie-breaking is deterministic: smaller f first, then smaller h (nearer the
+ * goal), then smaller node index.
+ */
+#include <math.h>
+#include "roadmap.h"
+
+typedef struct astar_ws {
+    double *g, *f, *h;
+    int *parent;
+    int *heap;       /* node ids, heap order */
+    int *pos;        /* position of a node in heap, -1 if not in it */
+    unsigned char *closed;
+    int n;
+} astar_ws;
+
+/* 1 if node a should come before node b */
+static int before(const astar_ws *w, int a, int b)
+{
+    if (w->f[a] != w->f[b]) return w->f[a] < w->f[b];
+    if (w->h[a] != w->h[b]) return w->h[a] < w->h[b];
+    return a < b;
+}
+
+static void sift_up(astar_ws *w, int i)
+{
+    int node = w->heap[i];
+    while (i > 0) {                      /* at most log2(n) steps */
+        int p = (i - 1) / 2;
+        if (!before(w, node, w->heap[p])) break;
+        w->heap[i] = w->heap[p];
+        w->pos[w->heap[i]] = i;
+        i = p;
+    }
+    w->heap[i] = node;
+    w->pos[node] = i;
+}
+
+static void sift_down(astar_ws *w, int i)
+{
+    int node = w->heap[i];
+    for (;;) {                           /* at most log2(n) steps */
+        int c = 2 * i + 1, best;
+        if (c >= w->n) break;
+        best = c;
+        if (c + 1 < w->n && before(w, w->heap[c + 1], w->heap[c])) best = c + 1;
+        if (!before(w, w->heap[best], node)) break;
+        w->heap[i] = w->heap[best];
+        w->pos[w->heap[i]] = i;
+        i = best;
+    }
+    w->heap[i] = node;
+    w->pos[node] = i;
+}
+
+static int pop_min(astar_ws *w)
+{
+    int top = w->heap[0];
+    w->pos[top] = -1;
+    w->n--;
+    if (w->n > 0) {
+        w->heap[0] = w->heap[w->n];
+        w->pos[w->heap[0]] = 0;
+        sift_down(w, 0);
+    }
+    return top;
+}
+
+skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
+                       int **path, int *npath, double *length_m)
+{
+    astar_ws w;
+    size_t mark;
+    int nn, i, k, pops, *out;
+    double s = 1.0;
+    sk_vec2 goal;
+
+    if (!rm || !a || !path || !npath || !length_m) return SKERRY_E_ARG;
+    *path = NULL; *npath = 0; *length_m = 0.0;
+    nn = rm->nn;
+    if (nn <= 0 || from < 0 || from >= nn || to < 0 || to >= nn) return SKERRY_E_ARG;
+    if (!rm->node || !rm->adj_start || (rm->nhalf > 0 && (!rm->adj || !rm->w)))
+        return SKERRY_E_ARG;
+    if (rm->adj_start[0] != 0 || rm->adj_start[nn] != rm->nhalf) return SKERRY_E_ARG;
+
+    /* validate the graph and find the heuristic scale */
+    for (i = 0; i < nn; i++) {
+        int e;
+        if (rm->adj_start[i + 1] < rm->adj_start[i]) return SKERRY_E_ARG;
+        for (e = rm->adj_start[i]; e < rm->adj_start[i + 1]; e++) {
+            int j = rm->adj[e];
+            double we = rm->w[e], dx, dy, d2;
+            if (j < 0 || j >= nn || !(we >= 0.0) || !isfinite(we)) return SKERRY_E_ARG;
+            dx = rm->node[i].x - rm->node[j].x;
+            dy = rm->node[i].y - rm->node[j].y;
+            d2 = dx * dx + dy * dy;
+            if (we * we < d2) {
+                double r = we / sqrt(d2);
+                if (r < s) s = r;
+            }
+        }
+    }
+    /* guard against rounding: an edge exactly as long as its chord must not make the
+       heuristic overestimate by an ulp */
+    s *= 1.0 - 1e-12;
+
+    mark = sk_arena_mark(a);
+    w.parent = SK_NEW(a, int, nn);
+    w.heap = SK_NEW(a, int, nn);
+    w.pos = SK_NEW(a, int, nn);
+    w.g = SK_NEW(a, double, nn);
+    w.f = SK_NEW(a, double, nn);
+    w.h = SK_NEW(a, double, nn);
+    w.closed = SK_NEWZ(a, unsigned char, nn);
+    if (!w.parent || !w.heap || !w.pos || !w.g || !w.f || !w.h || !w.closed) {
+        sk_arena_reset(a, mark);
+        return SKERRY_E_NOMEM;
+    }
+    goal = rm->node[to];
+    for (i = 0; i < nn; i++) {
+        w.pos[i] = -1;
+        w.parent[i] = -1;
+        w.g[i] = HUGE_VAL;
+        w.h[i] = -1.0;        /* computed lazily */
+    }
+    w.n = 0;
+    w.g[from] = 0.0;
+    w.h[from] = s * hypot(rm->node[from].x - goal.x, rm->node[from].y - goal.y);
+    w.f[from] = w.h[from];
+    w.heap[0] = from; w.pos[from] = 0; w.n = 1;
+
+    pops = 0;
+    while (w.n > 0) {
+        int u = pop_min(&w), e;
+        if (++pops > nn) { sk_arena_reset(a, mark); return SKERRY_E_INTERNAL; }
+        w.closed[u] = 1;
+        if (u == to) break;
+        for (e = rm->adj_start[u]; e < rm->adj_start[u + 1]; e++) {
+            int v = rm->adj[e];
+            double gv = w.g[u] + rm->w[e];
+            if (w.closed[v] || !(gv < w.g[v])) continue;
+            if (w.h[v] < 0.0)
+                w.h[v] = s * hypot(rm->node[v].x - goal.x, rm->node[v].y - goal.y);
+            w.g[v] = gv;
+            w.f[v] = gv + w.h[v];
+            w.parent[v] = u;
+            if (w.pos[v] < 0) {
+                w.heap[w.n] = v;
+                w.pos[v] = w.n;
+                w.n++;
+            }
+            sift_up(&w, w.pos[v]);   /* decrease-key or insert */
+        }
+    }
+    if (!w.closed[to]) { sk_arena_reset(a, mark); return SKERRY_E_NOPATH; }
+
+    /* the chain goal -> start, written reversed into the (now unused) heap array */
+    k = 0;
+    for (i = to; i >= 0; i = w.parent[i]) {
+        if (k >= nn) { sk_arena_reset(a, mark); return SKERRY_E_INTERNAL; }
+        w.heap[k++] = i;
+    }
+    *length_m = w.g[to];
+    /* Release the scratch and allocate the path at the mark: the path (k ints) ends
+       before w.heap starts (parent[nn] lies in between), so copying is safe. */
+    sk_arena_reset(a, mark);
+    out = SK_NEW(a, int, k);
+    if (!out) { *length_m = 0.0; return SKERRY_E_NOMEM; }
+    for (i = 0; i < k; i++) out[i] = w.heap[k - 1 - i];
+    *path = out;
+    *npath = k;
+    return SKERRY_OK;
+}
