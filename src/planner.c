@@ -1,7 +1,9 @@
-/* The planner: creation in the caller's buffer, status strings, wiring of the steps. */
-#include "skerry.h"
-#include "skerry_port.h"
-#include "arena.h"
+/* The planner, part 1: status strings, limits and memory sizing, creation in the
+   caller's buffer, default settings. Map loading is in planner_map.c, the plan call
+   in planner_plan.c (split so that each links only what it uses). */
+#include "planner_int.h"
+#include <stdint.h>
+#include <string.h>
 
 static const char *const status_text[SKERRY_STATUS_COUNT] = {
     "success",
@@ -25,4 +27,152 @@ const char *skerry_status_str(skerry_status s)
 {
     if ((int)s < 0 || s >= SKERRY_STATUS_COUNT) return "unknown status";
     return status_text[s];
+}
+
+void skerry_error_clear(skerry_error *e)
+{
+    if (!e) return;
+    memset(e, 0, sizeof *e);
+    e->status = SKERRY_OK;
+    e->line = 0;
+    e->feature = -1;
+    e->ring = -1;
+    e->vertex = -1;
+}
+
+/* ---- limits and memory ---------------------------------------------------------
+
+   Memory formula (all sizes in bytes; the constants are per item of each limit and
+   cover every module's arrays plus their scratch; calibrated against measured
+   high-water marks, see README "Memory"):
+
+     memsize = sizeof(planner) + SK_ALIGN                    (struct + alignment slack)
+             + SK_MEM_FIXED                                  (small fixed allocations)
+             + V * SK_MEM_PER_VERTEX + R * SK_MEM_PER_RING   (map region)
+             + G * SK_MEM_PER_GENERATOR + N * SK_MEM_PER_NODE
+             + P * SK_MEM_PER_WAYPOINT + I * SK_MEM_PER_INTERVAL   (plan work)
+
+   with V = max_map_vertices, R = max_map_rings, G = max_generators, N = max_nodes,
+   P = max_path, I = max_intervals. */
+#define SK_MEM_FIXED          ((size_t)256 * 1024)
+#define SK_MEM_PER_VERTEX     ((size_t)192)
+#define SK_MEM_PER_RING       ((size_t)160)
+#define SK_MEM_PER_GENERATOR  ((size_t)160)
+#define SK_MEM_PER_NODE       ((size_t)288)
+#define SK_MEM_PER_WAYPOINT   ((size_t)320)
+#define SK_MEM_PER_INTERVAL   ((size_t)40 * 1024)
+
+/* Upper bound of any single limit: keeps every count*size product far from int and
+   size_t overflow inside the modules. */
+#define SK_LIMIT_MAX (1 << 24)
+
+void skerry_limits_default(skerry_limits *lim)
+{
+    if (!lim) return;
+    /* Fits the biggest bundled map (froya_skerries raw: 21.4k vertices, 3.8k
+       polygons) and a 50 m grid over Stavanger north (17.2 x 16.7 km: 115k cells). */
+    lim->max_map_vertices = 65536;
+    lim->max_map_rings = 8192;
+    lim->max_generators = 65536;
+    lim->max_nodes = 131072;
+    lim->max_path = 4096;
+    lim->max_intervals = 2048;
+}
+
+static int limits_valid(const skerry_limits *lim)
+{
+    if (!lim) return 0;
+    if (lim->max_map_vertices < 4 || lim->max_map_vertices > SK_LIMIT_MAX) return 0;
+    if (lim->max_map_rings < 1 || lim->max_map_rings > SK_LIMIT_MAX) return 0;
+    if (lim->max_generators < 3 || lim->max_generators > SK_LIMIT_MAX) return 0;
+    if (lim->max_nodes < 2 || lim->max_nodes > SK_LIMIT_MAX) return 0;
+    if (lim->max_path < 2 || lim->max_path > SK_LIMIT_MAX) return 0;
+    if (lim->max_intervals < 0 || lim->max_intervals > SK_LIMIT_MAX) return 0;
+    return 1;
+}
+
+/* a += n * per, 0 on overflow */
+static int add_mul(size_t *a, size_t n, size_t per)
+{
+    if (per != 0 && n > ((size_t)-1 - *a) / per) return 0;
+    *a += n * per;
+    return 1;
+}
+
+size_t skerry_memsize(const skerry_limits *lim)
+{
+    size_t s = sizeof(skerry_planner) + SK_ALIGN + SK_MEM_FIXED;
+    if (!limits_valid(lim)) return 0;
+    if (!add_mul(&s, (size_t)lim->max_map_vertices, SK_MEM_PER_VERTEX)) return 0;
+    if (!add_mul(&s, (size_t)lim->max_map_rings, SK_MEM_PER_RING)) return 0;
+    if (!add_mul(&s, (size_t)lim->max_generators, SK_MEM_PER_GENERATOR)) return 0;
+    if (!add_mul(&s, (size_t)lim->max_nodes, SK_MEM_PER_NODE)) return 0;
+    if (!add_mul(&s, (size_t)lim->max_path, SK_MEM_PER_WAYPOINT)) return 0;
+    if (!add_mul(&s, (size_t)lim->max_intervals, SK_MEM_PER_INTERVAL)) return 0;
+    return s;
+}
+
+skerry_status skerry_create(const skerry_limits *lim, void *buf, size_t size,
+                            const struct skerry_port *port, skerry_planner **out)
+{
+    size_t need, skip;
+    uintptr_t a, b;
+    skerry_planner *p;
+    if (out) *out = NULL;
+    if (!out || !buf) return SKERRY_E_ARG;
+    need = skerry_memsize(lim);
+    if (need == 0) return SKERRY_E_ARG;
+    if (size < need) return SKERRY_E_NOMEM;
+    a = (uintptr_t)buf;
+    b = (a + (SK_ALIGN - 1)) & ~(uintptr_t)(SK_ALIGN - 1);
+    skip = (size_t)(b - a);                 /* < SK_ALIGN, covered by memsize */
+    p = (skerry_planner *)(void *)((unsigned char *)buf + skip);
+    memset(p, 0, sizeof *p);
+    p->magic = SK_PLANNER_MAGIC;
+    p->lim = *lim;
+    if (port) { p->port = *port; p->has_port = 1; }
+    sk_arena_init(&p->arena, (unsigned char *)p + sizeof *p, size - skip - sizeof *p);
+    p->has_map = 0;
+    p->map_mark = 0;
+    p->rm_valid = 0;
+    *out = p;
+    return SKERRY_OK;
+}
+
+double sk_planner_now(const skerry_planner *p)
+{
+    if (!p || !p->has_port || !p->port.now_s) return 0.0;
+    return p->port.now_s(p->port.ctx);
+}
+
+void sk_planner_log(const skerry_planner *p, skerry_log_level level, const char *line)
+{
+    if (!p || !p->has_port || !p->port.log) return;
+    p->port.log(p->port.ctx, level, line);
+}
+
+/* ---- settings ----------------------------------------------------------------- */
+void skerry_settings_default(skerry_settings *s)
+{
+    if (!s) return;
+    memset(s, 0, sizeof *s);
+    s->roadmap = SKERRY_ROADMAP_VORONOI;
+    s->dd_m = 100.0;
+    s->clearance_m = 20.0;
+    s->steps = 3;
+    s->u_nom_mps = 5.0;
+    s->t_max_s = 0.0;
+    s->intervals = 0;
+    s->budget_s = 10.0;
+    s->project_warmstart = 1;
+    s->lbfgs = 0;
+    s->K_e = 1.0;
+    s->K_t_W = 5000.0;
+    s->sigma_r_rad = 1.5 * 3.14159265358979323846 / 180.0;
+    s->goal_heading_set = 0;
+    s->verbose = 0;
+    s->ipopt_max_iter = 300;
+    s->vessel = NULL;
+    s->roadmap_builder = NULL;
+    s->backend = NULL;
 }

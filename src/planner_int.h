@@ -1,0 +1,50 @@
+/* The planner object (private). Lives at the start of the caller's buffer; the rest
+   of the buffer is one arena:
+
+     [ struct skerry_planner | arena: map region | plan work ... ]
+                                      0 .. map_mark   map_mark .. cap
+
+   Loading a map resets the arena to 0 and builds the map, its edge index and the
+   public copies (skerry_get_map) in the map region; map_mark is the end of it. A
+   plan call resets the arena to map_mark at its start (the results of the previous
+   call die then) and leaves its results in place until the next call. A failed map
+   load leaves has_map = 0 and the arena empty: no half map. */
+#ifndef SK_PLANNER_INT_H
+#define SK_PLANNER_INT_H
+#include "skerry.h"
+#include "skerry_port.h"
+#include "skerry_stage.h"
+#include "arena.h"
+#include "map.h"
+#include "edge_index.h"
+
+#define SK_PLANNER_MAGIC 0x736b6572u   /* "sker" */
+
+struct skerry_planner {
+    unsigned magic;
+    skerry_limits lim;
+    skerry_port port;       /* copy of the port given to skerry_create */
+    int has_port;
+    sk_arena arena;         /* everything after this struct in the caller's buffer */
+    size_t map_mark;        /* end of the map region; plan work starts here */
+    size_t map_bytes;       /* map region size (= map_mark when has_map) */
+    /* the loaded map */
+    int has_map;
+    sk_map map;
+    sk_edge_index ix;
+    skerry_point *map_pts;  /* public copies for skerry_get_map */
+    skerry_ring *map_rings;
+    char map_source[96];
+    /* the roadmap of the last plan call (skerry_get_roadmap) */
+    int rm_valid;
+    int rm_nn, rm_ne;
+    skerry_point *rm_node;
+    int *rm_edge;
+};
+
+/* Time from the port clock, 0 without a clock. */
+double sk_planner_now(const skerry_planner *p);
+/* Log one line through the port (no-op without a log sink). */
+void sk_planner_log(const skerry_planner *p, skerry_log_level level, const char *line);
+
+#endif
