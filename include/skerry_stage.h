@@ -26,6 +26,8 @@ typedef struct skerry_vessel_params {
     double u_min_mps, u_max_mps, v_max_mps, r_max_radps;
     double length_m, beam_m;  /* hull footprint rectangle about the body origin */
     double eps_abs_mps;   /* smoothing of |.| inside damping: sqrt(a^2 + eps^2) */
+    double Minv[9];       /* inverse of M, row-major (derived: filled by the built-in
+                             profiles, the parser and sk_vessel_prepare()) */
 } skerry_vessel_params;
 
 /* Built-in profiles. */
