@@ -1,0 +1,113 @@
+/* Step 2b: the warm-start trajectory for the step-3 optimiser.
+ *
+ * Geometry: the refined polyline with a circle arc at every interior corner. The arc
+ * radius starts at radius_max_m (default: the cruise speed over the vessel's yaw-rate
+ * limit, R = U / r_max, the tightest turn the vessel can hold at that speed) and is
+ * shrunk to fit both legs (tangent length <= half of an interior leg, <= the whole of
+ * the first/last leg), then halved (up to 24 times, then the corner is left sharp,
+ * i.e. radius 0) until every chord of the arc keeps clearance_m + its sagitta from all
+ * map edges, so every point of the arc keeps clearance_m. The straight pieces are
+ * pieces of the (clear) polyline. Parametrised by arc length s in [0, L].
+ *
+ * Timing (boundary conditions of DESIGN.md: nu(0) given, nu(t_max) = 0):
+ *   ramps = 1 (default): surge speed u(t) ramps linearly from u0_mps to the cruise
+ *     speed U over t_acc, cruises, and ramps linearly to rest over t_dec, where
+ *     t_acc = |U0 - u0| / a_acc, t_dec = U0 / a_dec with U0 = L / t_max and
+ *     a_acc = accel_frac * X_max / m11, a_dec = accel_frac * |X_min| / m11 (both ramps
+ *     scaled down together if they would take more than half of t_max); U then
+ *     solves s(t_max) = L exactly: U = (L - u0 t_acc / 2) / (t_max - (t_acc + t_dec)/2).
+ *   ramps = 0: constant speed U = L / t_max from t = 0 to t_max (nu(0) and nu(t_max)
+ *     are not met: the NLP's bounds fix them).
+ * States along the path: heading psi = tangent direction (continuous, unwrapped, on
+ * the 2 pi branch nearest psi0_rad), r = kappa * u (kappa = +-1/R on arcs, 0 on legs;
+ * positive = clockwise seen from above = to starboard, NED), v and inputs (X, N) from
+ * the steady-state inverse sk_vessel_steady_inputs(u, r); inside a ramp the inertial
+ * term M [du/dt, 0, kappa du/dt] is added to (X, N) (the sway and Y components are
+ * left to the model). On steady pieces nu_dot(x, XN) = 0 up to the Newton tolerance.
+ * Cost: F = K_e (|X u| + |N r|) + K_t (1 - exp(-r^2 / (2 sigma_r^2))) at the nodes,
+ * accumulated by improved Euler (Heun, i.e. the trapezoid rule on node values):
+ * J_{k+1} = J_k + h/2 (F_k + F_{k+1}).
+ * Grid: N intervals, node k at t_k = k t_max / N (the step-3 shooting grid); use
+ * sk_warmstart_sample for any other time (e.g. RK4 substep points).
+ * Memory: all arrays in the arena. Nothing is printed. */
+#ifndef SK_WARMSTART_H
+#define SK_WARMSTART_H
+#include "edge_index.h"
+#include "skerry_stage.h"
+
+typedef struct sk_ws_params {
+    const skerry_vessel_params *vessel;  /* required (sk_vessel_prepare'd) */
+    double clearance_m;     /* clearance the arcs must keep (>= 0) */
+    double t_max_s;         /* > 0: fixed final time; <= 0: L / u_nom_mps */
+    double u_nom_mps;       /* nominal speed (default 5) */
+    int N;                  /* shooting intervals; <= 0: round(t_max / dt_nom_s), >= 1 */
+    double dt_nom_s;        /* default interval length for N <= 0 (5 s) */
+    double radius_max_m;    /* <= 0 (default): U / vessel r_max */
+    double K_e, K_t_W, sigma_r_rad;      /* cost weights (1, 5000 W, 1.5 deg/s) */
+    int ramps;              /* 1 (default) speed ramps at both ends; 0 constant speed */
+    double accel_frac;      /* fraction of the thrust limits for the ramps (0.5) */
+    double u0_mps;          /* start surge speed (default 0: at rest) */
+    int psi0_set;           /* 1: unwrap the heading on the branch nearest psi0_rad */
+    double psi0_rad;
+    double chord_sag_m;     /* sagitta bound of the arc chords checked (0.02 m) */
+} sk_ws_params;
+
+void sk_ws_params_default(sk_ws_params *p, const skerry_vessel_params *vessel,
+                          double clearance_m);
+
+/* One geometric piece: a line (kappa = 0) or a circle arc. */
+typedef struct sk_ws_piece {
+    double s0_m;        /* arc length at the piece start */
+    double len_m;       /* length (may be 0 at a sharp corner) */
+    double kappa;       /* signed curvature, 1/m (0: line) */
+    sk_vec2 p0;         /* start point */
+    double psi0_rad;    /* heading at the start (unwrapped) */
+} sk_ws_piece;
+
+typedef struct sk_warmstart {
+    /* geometry */
+    int npieces; sk_ws_piece *piece;
+    double L_m;             /* total length */
+    int n_arcs;             /* corners with an arc */
+    int n_shrunk;           /* arcs whose radius was reduced for clearance */
+    int n_sharp;            /* corners left sharp (radius 0: heading jumps there) */
+    double radius_max_m;    /* radius used before shrinking */
+    /* timing */
+    double t_max_s, U_mps, u0_mps, t_acc_s, t_dec_s;
+    int ramps;
+    /* the grid */
+    int N;                  /* intervals; nodes 0..N */
+    double *t;              /* N+1 node times, s */
+    double *x;              /* (N+1)*6: [north_m, east_m, psi_rad, u_mps, v_mps, r_radps] */
+    double *XN;             /* (N+1)*2: [X_N, N_Nm] at the nodes; the NLP's piecewise-
+                               constant input of interval k is row k (k < N) */
+    double *J;              /* N+1: accumulated cost (Heun), J[0] = 0 */
+    double cost;            /* J[N] */
+    int input_violations;   /* nodes whose inputs exceed the vessel limits (not clamped) */
+    int steady_failures;    /* nodes where the steady-state inverse did not converge */
+    /* copies for sk_warmstart_sample */
+    const skerry_vessel_params *vessel;
+    double K_e, K_t_W, sigma_r_rad;
+} sk_warmstart;
+
+/* Builds the warm start from the refined path path[0..n-1] (n >= 2, clear with
+   clearance_m, e.g. from sk_refine). Returns SKERRY_OK, SKERRY_E_ARG (NULL, n < 2,
+   non-finite values, zero-length path, bad parameters, a vessel without yaw-rate
+   limit when radius_max_m <= 0), or SKERRY_E_NOMEM. */
+skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
+                                 const sk_ws_params *prm, sk_arena *a, sk_warmstart *out);
+
+/* Point, heading and curvature at arc length s (clamped to [0, L]). */
+void sk_warmstart_at_s(const sk_warmstart *ws, double s_m, sk_vec2 *p, double *psi_rad,
+                       double *kappa);
+/* Arc length travelled at time t (clamped to [0, t_max]) and the surge speed and its
+   rate there. */
+double sk_warmstart_s_of_t(const sk_warmstart *ws, double t_s, double *u_mps,
+                           double *udot_mps2);
+/* State and inputs at any time t in [0, t_max] (clamped), as on the grid. Returns 0,
+   or -1 when the steady-state inverse failed there (values still filled). */
+int sk_warmstart_sample(const sk_warmstart *ws, double t_s, double x[6], double XN[2]);
+/* The running cost F at a state and inputs, with the warm start's weights. */
+double sk_warmstart_F(const sk_warmstart *ws, const double x[6], const double XN[2]);
+
+#endif
