@@ -1,0 +1,451 @@
+/* Predicates: orient2d and incircle signs against an exact big-integer oracle on
+   near-degenerate inputs (points on lines and circles perturbed by single ulps, the
+   "classroom" grid near a line, mixed magnitudes that make the coordinate differences
+   inexact, huge offsets), plus closed-form cases. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <string.h>
+#include <math.h>
+#include <cmocka.h>
+#include "predicates.h"
+
+/* ---- exact oracle: sign-magnitude big integers ---------------------------------- */
+#define NL 96 /* 32-bit limbs: 3072 bits */
+typedef struct big { int neg; uint32_t d[NL]; } big;
+
+static int big_is_zero(const big *a)
+{
+    int i;
+    for (i = 0; i < NL; i++) if (a->d[i]) return 0;
+    return 1;
+}
+
+static int mag_cmp(const big *a, const big *b)
+{
+    int i;
+    for (i = NL - 1; i >= 0; i--)
+        if (a->d[i] != b->d[i]) return a->d[i] > b->d[i] ? 1 : -1;
+    return 0;
+}
+
+static void mag_add(const big *a, const big *b, big *r)
+{
+    uint64_t c = 0;
+    int i;
+    for (i = 0; i < NL; i++) {
+        c += (uint64_t)a->d[i] + b->d[i];
+        r->d[i] = (uint32_t)c;
+        c >>= 32;
+    }
+    assert_true(c == 0);
+}
+
+static void mag_sub(const big *a, const big *b, big *r) /* |a| >= |b| */
+{
+    int64_t c = 0;
+    int i;
+    for (i = 0; i < NL; i++) {
+        c += (int64_t)a->d[i] - (int64_t)b->d[i];
+        r->d[i] = (uint32_t)(c & 0xffffffff);
+        c = c < 0 ? -1 : 0;
+    }
+}
+
+static big big_add(big a, big b)
+{
+    big r;
+    memset(&r, 0, sizeof r);
+    if (a.neg == b.neg) { mag_add(&a, &b, &r); r.neg = a.neg; }
+    else if (mag_cmp(&a, &b) >= 0) { mag_sub(&a, &b, &r); r.neg = a.neg; }
+    else { mag_sub(&b, &a, &r); r.neg = b.neg; }
+    if (big_is_zero(&r)) r.neg = 0;
+    return r;
+}
+
+static big big_neg(big a) { if (!big_is_zero(&a)) a.neg = !a.neg; return a; }
+static big big_sub(big a, big b) { return big_add(a, big_neg(b)); }
+
+static big big_mul(big a, big b)
+{
+    big r;
+    int i, j;
+    memset(&r, 0, sizeof r);
+    for (i = 0; i < NL; i++) {
+        uint64_t c = 0;
+        if (!a.d[i]) continue;
+        for (j = 0; i + j < NL; j++) {
+            c += (uint64_t)a.d[i] * b.d[j] + r.d[i + j];
+            r.d[i + j] = (uint32_t)c;
+            c >>= 32;
+        }
+        assert_true(c == 0);
+    }
+    r.neg = big_is_zero(&r) ? 0 : (a.neg != b.neg);
+    return r;
+}
+
+static int big_sign(const big *a) { return big_is_zero(a) ? 0 : (a->neg ? -1 : 1); }
+
+/* x = m * 2^e with m an integer of <= 53 bits */
+static int dbl_exp(double x)
+{
+    int k;
+    if (x == 0.0) return 100000;
+    (void)frexp(x, &k);
+    return k - 53;
+}
+
+/* x as an integer multiple of 2^base (base <= the exponent of x) */
+static big big_from(double x, int base)
+{
+    big r;
+    uint64_t m;
+    int k, sh, i;
+    memset(&r, 0, sizeof r);
+    if (x == 0.0) return r;
+    m = (uint64_t)ldexp(frexp(fabs(x), &k), 53);
+    sh = (k - 53) - base;
+    assert_true(sh >= 0 && sh + 53 < NL * 32 / 4 - 16); /* products of 4 must fit */
+    for (i = 0; i < 53; i++)
+        if ((m >> i) & 1u) r.d[(sh + i) / 32] |= (uint32_t)1 << ((sh + i) % 32);
+    r.neg = x < 0.0;
+    return r;
+}
+
+static int min_base(const double *v, int n)
+{
+    int i, b = 100000;
+    for (i = 0; i < n; i++) { int e = dbl_exp(v[i]); if (e < b) b = e; }
+    return b == 100000 ? 0 : b;
+}
+
+static int oracle_orient(const double a[2], const double b[2], const double c[2])
+{
+    double v[6];
+    int base;
+    big ax, ay, bx, by, cx, cy, det;
+    v[0] = a[0]; v[1] = a[1]; v[2] = b[0]; v[3] = b[1]; v[4] = c[0]; v[5] = c[1];
+    base = min_base(v, 6);
+    ax = big_from(a[0], base); ay = big_from(a[1], base);
+    bx = big_from(b[0], base); by = big_from(b[1], base);
+    cx = big_from(c[0], base); cy = big_from(c[1], base);
+    det = big_sub(big_mul(big_sub(ax, cx), big_sub(by, cy)),
+                  big_mul(big_sub(ay, cy), big_sub(bx, cx)));
+    return big_sign(&det);
+}
+
+static int oracle_incircle(const double a[2], const double b[2], const double c[2],
+                           const double d[2])
+{
+    double v[8];
+    int base;
+    big adx, ady, bdx, bdy, cdx, cdy, al, bl, cl, det, dx, dy;
+    v[0] = a[0]; v[1] = a[1]; v[2] = b[0]; v[3] = b[1];
+    v[4] = c[0]; v[5] = c[1]; v[6] = d[0]; v[7] = d[1];
+    base = min_base(v, 8);
+    dx = big_from(d[0], base); dy = big_from(d[1], base);
+    adx = big_sub(big_from(a[0], base), dx); ady = big_sub(big_from(a[1], base), dy);
+    bdx = big_sub(big_from(b[0], base), dx); bdy = big_sub(big_from(b[1], base), dy);
+    cdx = big_sub(big_from(c[0], base), dx); cdy = big_sub(big_from(c[1], base), dy);
+    al = big_add(big_mul(adx, adx), big_mul(ady, ady));
+    bl = big_add(big_mul(bdx, bdx), big_mul(bdy, bdy));
+    cl = big_add(big_mul(cdx, cdx), big_mul(cdy, cdy));
+    det = big_add(big_add(big_mul(al, big_sub(big_mul(bdx, cdy), big_mul(cdx, bdy))),
+                          big_mul(bl, big_sub(big_mul(cdx, ady), big_mul(adx, cdy)))),
+                  big_mul(cl, big_sub(big_mul(adx, bdy), big_mul(bdx, ady))));
+    return big_sign(&det);
+}
+
+static int sgn(double x) { return x > 0.0 ? 1 : (x < 0.0 ? -1 : 0); }
+
+/* own LCG (deterministic) */
+static uint64_t rng_state;
+static double urand(void)
+{
+    rng_state = rng_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
+}
+static int irand(int n) { return (int)(urand() * n); }
+
+static double ulps(double x, int k)
+{
+    int i;
+    for (i = 0; i < k; i++) x = nextafter(x, HUGE_VAL);
+    for (i = 0; i > k; i--) x = nextafter(x, -HUGE_VAL);
+    return x;
+}
+
+/* checks one orient2d triple in all 6 orders against the oracle; returns its sign */
+static int check_orient(const double a[2], const double b[2], const double c[2])
+{
+    int s = oracle_orient(a, b, c);
+    assert_int_equal(sgn(sk_orient2d(a, b, c)), s);
+    assert_int_equal(sgn(sk_orient2d(b, c, a)), s);
+    assert_int_equal(sgn(sk_orient2d(c, a, b)), s);
+    assert_int_equal(sgn(sk_orient2d(b, a, c)), -s);
+    assert_int_equal(sgn(sk_orient2d(a, c, b)), -s);
+    assert_int_equal(sgn(sk_orient2d(c, b, a)), -s);
+    return s;
+}
+
+static int check_incircle(const double a[2], const double b[2], const double c[2],
+                          const double d[2])
+{
+    int s = oracle_incircle(a, b, c, d);
+    assert_int_equal(sgn(sk_incircle(a, b, c, d)), s);
+    assert_int_equal(sgn(sk_incircle(b, c, a, d)), s);
+    assert_int_equal(sgn(sk_incircle(b, a, c, d)), -s);
+    return s;
+}
+
+/* ---- tests ------------------------------------------------------------------------ */
+
+static void orient_closed_form_cases(void **state)
+{
+    double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0, 1}, d[2] = {2, 0}, e[2] = {-3, 0};
+    double big1[2] = {1e60, 1e60}, big2[2] = {-1e60, -1e60}, mid[2] = {0, 0};
+    (void)state;
+    assert_true(sk_orient2d(a, b, c) > 0);
+    assert_true(sk_orient2d(a, c, b) < 0);
+    assert_true(sk_orient2d(a, b, d) == 0);
+    assert_true(sk_orient2d(e, a, d) == 0);
+    assert_true(sk_orient2d(a, a, c) == 0);
+    assert_true(sk_orient2d(big1, big2, mid) == 0);
+    /* the value in the fast path is the determinant itself */
+    assert_true(sk_orient2d(a, b, c) == 1.0);
+}
+
+/* Kettner et al.'s classroom example: p = (0.5 + i u, 0.5 + j u), q = (12, 12),
+   r = (24, 24) with u = 2^-53; naive evaluation gets many of these wrong. */
+static void orient_classroom_grid_matches_oracle(void **state)
+{
+    double q[2] = {12, 12}, r[2] = {24, 24}, p[2];
+    int i, j, pos = 0, neg = 0, zero = 0;
+    (void)state;
+    for (i = 0; i < 64; i++)
+        for (j = 0; j < 64; j++) {
+            int s;
+            p[0] = 0.5 + i * ldexp(1.0, -53);
+            p[1] = 0.5 + j * ldexp(1.0, -53);
+            s = check_orient(p, q, r);
+            pos += s > 0; neg += s < 0; zero += s == 0;
+        }
+    /* the grid straddles the line: all three outcomes occur */
+    assert_true(pos > 0 && neg > 0 && zero > 0);
+}
+
+/* points on y = x (exactly collinear), then perturbed by a few ulps; random
+   magnitudes from 1e-40 to 1e40 so the differences are often inexact */
+static void orient_perturbed_diagonal_matches_oracle(void **state)
+{
+    int it, zero = 0, nonzero = 0;
+    (void)state;
+    rng_state = 12345;
+    for (it = 0; it < 4000; it++) {
+        double a[2], b[2], c[2], s1, s2, s3;
+        s1 = ldexp(urand() + 0.5, irand(120) - 60) * (irand(2) ? 1 : -1);
+        s2 = ldexp(urand() + 0.5, irand(120) - 60) * (irand(2) ? 1 : -1);
+        s3 = ldexp(urand() + 0.5, irand(120) - 60) * (irand(2) ? 1 : -1);
+        a[0] = a[1] = s1; b[0] = b[1] = s2; c[0] = c[1] = s3;
+        if (it % 4 == 0) { /* exactly collinear */ }
+        else if (it % 4 == 1) c[0] = ulps(c[0], irand(5) - 2);
+        else if (it % 4 == 2) { c[1] = ulps(c[1], irand(3) - 1); a[0] = ulps(a[0], irand(3) - 1); }
+        else { b[1] = ulps(b[1], 1); b[0] = ulps(b[0], -1); }
+        if (check_orient(a, b, c) == 0) zero++; else nonzero++;
+    }
+    assert_true(zero > 100 && nonzero > 1000);
+}
+
+/* a line through two random points, c near the line at a huge offset (1e7) and
+   tiny perturbations; also integer-grid collinear points with known answers */
+static void orient_offset_lines_match_oracle(void **state)
+{
+    int it;
+    (void)state;
+    rng_state = 777;
+    for (it = 0; it < 3000; it++) {
+        double a[2], b[2], c[2], t = urand();
+        double off = it % 2 ? 1e7 : -3.3e9;
+        a[0] = off + urand(); a[1] = off + urand();
+        b[0] = off + urand() * 100; b[1] = off + urand() * 100;
+        c[0] = a[0] + t * (b[0] - a[0]);
+        c[1] = a[1] + t * (b[1] - a[1]);     /* rounded: nearly on the line */
+        c[0] = ulps(c[0], irand(3) - 1);
+        (void)check_orient(a, b, c);
+    }
+    for (it = 0; it < 2000; it++) {
+        /* integer points a + k (dx, dy): exactly collinear; +1 on one coordinate:
+           sign = sign of the 2x2 integer determinant (closed form) */
+        long long ax = irand(1 << 20) - (1 << 19), ay = irand(1 << 20) - (1 << 19);
+        long long dx = irand(2001) - 1000, dy = irand(2001) - 1000;
+        long long k1 = irand(1000) + 1, k2 = -(irand(1000) + 1), e = irand(3) - 1;
+        double a[2], b[2], c[2];
+        long long bx = ax + k1 * dx, by = ay + k1 * dy, cx = ax + k2 * dx, cy = ay + k2 * dy + e;
+        long long det = (ax - cx) * (by - cy) - (ay - cy) * (bx - cx);
+        a[0] = (double)ax + 1e7; a[1] = (double)ay - 1e7;
+        b[0] = (double)bx + 1e7; b[1] = (double)by - 1e7;
+        c[0] = (double)cx + 1e7; c[1] = (double)cy - 1e7;
+        assert_int_equal(sgn(sk_orient2d(a, b, c)), det > 0 ? 1 : (det < 0 ? -1 : 0));
+        assert_int_equal(check_orient(a, b, c), det > 0 ? 1 : (det < 0 ? -1 : 0));
+    }
+}
+
+/* differences that are not representable (1 - 2^-80) force the exact stages;
+   closed form: orient = 2 (cx - cy) */
+static void orient_inexact_differences_match_oracle(void **state)
+{
+    double a[2] = {1, 1}, b[2] = {-1, -1}, c[2];
+    int i, j;
+    (void)state;
+    for (i = -3; i <= 3; i++)
+        for (j = -3; j <= 3; j++) {
+            c[0] = ldexp(1.0, -80) + i * ldexp(1.0, -120);
+            c[1] = ldexp(1.0, -80) + j * ldexp(1.0, -120);
+            assert_int_equal(check_orient(a, b, c), i == j ? 0 : (i > j ? 1 : -1));
+        }
+}
+
+static void incircle_closed_form_cases(void **state)
+{
+    double a[2] = {1, 0}, b[2] = {0, 1}, c[2] = {-1, 0};
+    double on[2] = {0, -1}, in[2] = {0, 0}, out[2] = {2, 2};
+    double p[2] = {0.6, 0.8};
+    (void)state;
+    assert_true(sk_incircle(a, b, c, in) > 0);
+    assert_true(sk_incircle(a, b, c, out) < 0);
+    assert_true(sk_incircle(a, b, c, on) == 0);
+    assert_true(sk_incircle(c, b, a, in) < 0);       /* clockwise: sign flips */
+    /* 0.6 and 0.8 are not exact doubles: the point is off the circle by rounding;
+       the oracle decides */
+    assert_int_equal(sgn(sk_incircle(a, b, c, p)), oracle_incircle(a, b, c, p));
+}
+
+/* integer points on x^2 + y^2 = (5k)^2 shifted by a large offset: exactly cocircular;
+   a one-ulp nudge of the fourth point decides inside/outside */
+static void incircle_cocircular_lattice_points_match_oracle(void **state)
+{
+    static const int pyth[12][2] = {{3, 4}, {4, 3}, {5, 0}, {0, 5}, {-3, 4}, {-4, 3},
+                                    {-5, 0}, {0, -5}, {3, -4}, {-4, -3}, {4, -3}, {-3, -4}};
+    int it, zero = 0, nonzero = 0;
+    (void)state;
+    rng_state = 99;
+    for (it = 0; it < 3000; it++) {
+        double k = (double)(irand(1000) + 1);
+        double ox = it % 3 == 0 ? 1e7 : (it % 3 == 1 ? -2.5e8 : 0.0);
+        double oy = it % 3 == 0 ? -1e7 : (it % 3 == 1 ? 3.0e6 : 0.0);
+        double p[4][2];
+        int i, s;
+        for (i = 0; i < 4; i++) {
+            int m = irand(12);
+            p[i][0] = ox + k * pyth[m][0];
+            p[i][1] = oy + k * pyth[m][1];
+        }
+        if (sk_orient2d(p[0], p[1], p[2]) == 0) continue;
+        if (it % 2) { int q = irand(2); if (p[3][q] != 0.0) p[3][q] = ulps(p[3][q], irand(2) ? 1 : -1); }
+        s = check_incircle(p[0], p[1], p[2], p[3]);
+        if (s == 0) zero++; else nonzero++;
+    }
+    assert_true(zero > 200 && nonzero > 200);
+}
+
+/* points of a circle in floating point (cos, sin) with random centre and radius and
+   mixed magnitudes: rounded, so nearly cocircular and with inexact differences */
+static void incircle_near_cocircular_random_match_oracle(void **state)
+{
+    int it;
+    (void)state;
+    rng_state = 4242;
+    for (it = 0; it < 3000; it++) {
+        double cx = (urand() - 0.5) * (it % 2 ? 1e-3 : 1e7), cy = (urand() - 0.5) * 10;
+        double r = ldexp(urand() + 0.5, irand(40) - 20);
+        double p[4][2];
+        int i;
+        for (i = 0; i < 4; i++) {
+            double th = urand() * 6.283185307179586;
+            p[i][0] = cx + r * cos(th);
+            p[i][1] = cy + r * sin(th);
+        }
+        if (it % 5 == 0) p[3][0] = ulps(p[3][0], irand(5) - 2);
+        if (sk_orient2d(p[0], p[1], p[2]) < 0) {
+            double t0 = p[0][0], t1 = p[0][1];
+            p[0][0] = p[1][0]; p[0][1] = p[1][1]; p[1][0] = t0; p[1][1] = t1;
+        }
+        (void)check_incircle(p[0], p[1], p[2], p[3]);
+    }
+}
+
+/* (1,0), (0,1), (-1,0) and d = (2^-80 * i, -1 + 2^-60 * j): differences like
+   1 - 2^-80 are inexact, |det| is tiny: the exact stage decides */
+static void incircle_inexact_differences_match_oracle(void **state)
+{
+    double a[2] = {1, 0}, b[2] = {0, 1}, c[2] = {-1, 0}, d[2];
+    int i, j, zero = 0, pos = 0, neg = 0;
+    (void)state;
+    for (i = -4; i <= 4; i++)
+        for (j = -4; j <= 4; j++) {
+            int s;
+            d[0] = i * ldexp(1.0, -80);
+            d[1] = -1.0 + j * ldexp(1.0, -53);
+            s = check_incircle(a, b, c, d);
+            zero += s == 0; pos += s > 0; neg += s < 0;
+        }
+    assert_true(zero >= 1 && pos > 0 && neg > 0);
+    /* every point of the row j = 0 except i = 0 is just outside */
+    d[1] = -1.0;
+    d[0] = ldexp(1.0, -80);
+    assert_true(sk_incircle(a, b, c, d) < 0);
+    d[0] = 0.0;
+    assert_true(sk_incircle(a, b, c, d) == 0);
+}
+
+static void coordinate_domain_check(void **state)
+{
+    (void)state;
+    assert_true(sk_pred_coord_ok(0.0));
+    assert_true(sk_pred_coord_ok(-1e60));
+    assert_true(sk_pred_coord_ok(1e-60));
+    assert_true(sk_pred_coord_ok(123.5));
+    assert_false(sk_pred_coord_ok(1e61));
+    assert_false(sk_pred_coord_ok(1e-61));
+    assert_false(sk_pred_coord_ok(HUGE_VAL));
+    assert_false(sk_pred_coord_ok(nan("")));
+}
+
+/* the extremes of the domain: collinear/cocircular up to 1e60 and down to 1e-60 */
+static void predicates_exact_at_domain_extremes(void **state)
+{
+    int it;
+    (void)state;
+    rng_state = 31337;
+    for (it = 0; it < 1000; it++) {
+        double sc = it % 2 ? 1e59 : 1e-59, p[4][2];
+        int i;
+        for (i = 0; i < 4; i++) {
+            p[i][0] = sc * (irand(20) - 10);
+            p[i][1] = sc * (irand(20) - 10);
+        }
+        if (it % 3 == 0 && p[3][0] != 0.0) p[3][0] = ulps(p[3][0], 1);
+        (void)check_orient(p[0], p[1], p[2]);
+        if (sk_orient2d(p[0], p[1], p[2]) > 0) (void)check_incircle(p[0], p[1], p[2], p[3]);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(orient_closed_form_cases),
+        cmocka_unit_test(orient_classroom_grid_matches_oracle),
+        cmocka_unit_test(orient_perturbed_diagonal_matches_oracle),
+        cmocka_unit_test(orient_offset_lines_match_oracle),
+        cmocka_unit_test(orient_inexact_differences_match_oracle),
+        cmocka_unit_test(incircle_closed_form_cases),
+        cmocka_unit_test(incircle_cocircular_lattice_points_match_oracle),
+        cmocka_unit_test(incircle_near_cocircular_random_match_oracle),
+        cmocka_unit_test(incircle_inexact_differences_match_oracle),
+        cmocka_unit_test(coordinate_domain_check),
+        cmocka_unit_test(predicates_exact_at_domain_extremes),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
