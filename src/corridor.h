@@ -1,10 +1,39 @@
 /* Per-point halfspace corridors: for each constrained point k (shooting nodes and
    RK4 substep points, numbered by the NLP), halfspaces a . p <= b in the north-east
    plane, already shrunk by the clearance, valid inside a trust region around the
-   warm-start point. */
+   warm-start point.
+
+   Construction (src/corridor.c), per point p (the IRIS / "safe flight corridor"
+   separating-line idea, done greedily):
+     1. candidates: every map edge (land, holes, boundary) whose distance to the trust
+        box B = {x : |x - p|_inf <= trust_m} is below clearance_m (edges farther away
+        cannot come within the clearance of any point of B);
+     2. repeat: q = the point of the remaining candidates nearest to p; add the
+        halfspace a = (q - p)/|q - p|, b = a.q - clearance_m (the edge lies in
+        a.x >= a.q because q is its nearest point to p, so every point with a.x <= b is
+        at least clearance_m from it); drop every candidate lying entirely in
+        a.x >= a.q; until none remains or max_hs_per_pt halfspaces were added;
+     3. if candidates remain after max_hs_per_pt halfspaces, the trust box is shrunk
+        to radius (d_min - clearance_m)/sqrt(2), d_min the distance from p to the
+        nearest remaining candidate, so those are out of reach of the box;
+     4. the trust box is part of the corridor as up to 4 halfspaces (one per side):
+        a side is left out when it is redundant, i.e. not active at any vertex of the
+        polygon B n {land halfspaces} (which then equals the corridor without it).
+   So a point has at most max_hs_per_pt + 4 halfspaces, and every point of its corridor
+   keeps at least clearance_m from every map edge. Together with the point being in
+   water (checked by the caller on the warm start) the corridor is in water.
+
+   Warm-start points closer than clearance_m to an edge (or on land) cannot satisfy
+   step 2's halfspace; b is then raised to a.p so that p stays feasible, and the point
+   is flagged in `flag` (SK_CORRIDOR_SHIFTED, SK_CORRIDOR_LAND); such a corridor only
+   guarantees a.x <= a.p, not the clearance. */
 #ifndef SK_CORRIDOR_H
 #define SK_CORRIDOR_H
 #include "edge_index.h"
+
+#define SK_CORRIDOR_SHIFTED 1   /* a halfspace was relaxed to contain the point */
+#define SK_CORRIDOR_LAND 2      /* the point is not in water (sk_map_in_water) */
+#define SK_CORRIDOR_SHRUNK 4    /* the trust box was shrunk (step 3) */
 
 typedef struct sk_corridor {
     int npts;            /* constrained points */
@@ -12,11 +41,22 @@ typedef struct sk_corridor {
     double *a;           /* 2 per halfspace (north, east components, unit normal) */
     double *b;           /* 1 per halfspace */
     int nhs;
+    /* appended: diagnostics of the construction */
+    unsigned char *flag; /* npts: SK_CORRIDOR_* bits per point */
+    int n_shifted;       /* points with SK_CORRIDOR_SHIFTED or SK_CORRIDOR_LAND */
+    int n_shrunk;        /* points with SK_CORRIDOR_SHRUNK */
+    double *trust;       /* npts: trust-box half side actually used, m */
 } sk_corridor;
 
 /* Builds corridors around the guess points pts[0..npts-1] (the warm start at each
-   constrained point) with at most max_hs_per_pt halfspaces each. */
+   constrained point) with at most max_hs_per_pt land halfspaces (plus at most 4 trust
+   box sides) each. Returns SKERRY_E_ARG for NULL pointers, npts < 1, non-finite points,
+   clearance_m < 0, trust_m <= 0 or max_hs_per_pt < 1; SKERRY_E_NOMEM when the arena
+   runs out; SKERRY_OK otherwise (check n_shifted). Arrays live in the arena. */
 skerry_status sk_corridor_build(sk_corridor *c, sk_edge_index *ix, const sk_vec2 *pts,
                                 int npts, double clearance_m, double trust_m,
                                 int max_hs_per_pt, sk_arena *a);
+
+/* Max over the halfspaces of point k of a.p - b (<= 0: p satisfies the corridor). */
+double sk_corridor_violation(const sk_corridor *c, int k, sk_vec2 p);
 #endif

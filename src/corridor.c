@@ -1,0 +1,261 @@
+/* Per-point halfspace corridors (construction and guarantees in corridor.h). */
+#include <math.h>
+#include <string.h>
+#include "corridor.h"
+
+/* Edges count as "fully beyond" a separating line when their nearest vertex is at
+   most this far on the near side of the line through q (round-off of a.q). */
+#define SK_CORRIDOR_EPS_M 1e-9
+/* A trust-box side is active when a vertex of the clipped polygon is this close. */
+#define SK_CORRIDOR_ACTIVE_M 1e-7
+/* Sutherland-Hodgman polygon capacity: 4 box corners + 1 per land halfspace. */
+#define SK_CORRIDOR_MAX_HS 64
+
+typedef struct cor_poly { int n; sk_vec2 v[SK_CORRIDOR_MAX_HS + 8]; } cor_poly;
+
+/* Clip polygon in by a.x <= b into out. */
+static void clip_poly(const cor_poly *in, sk_vec2 a, double b, cor_poly *out)
+{
+    int i;
+    out->n = 0;
+    for (i = 0; i < in->n; i++) {
+        sk_vec2 P = in->v[i], Q = in->v[(i + 1) % in->n];
+        double sp = sk_v2_dot(a, P) - b, sq = sk_v2_dot(a, Q) - b;
+        if (sp <= 0.0) out->v[out->n++] = P;
+        if ((sp < 0.0 && sq > 0.0) || (sp > 0.0 && sq < 0.0)) {
+            double t = sp / (sp - sq);
+            out->v[out->n++] = sk_v2_add(P, sk_v2_scale(sk_v2_sub(Q, P), t));
+        }
+    }
+}
+
+/* Squared distance from point q to the axis-aligned box [lo, hi]. */
+static double point_box_dist2(sk_vec2 q, sk_vec2 lo, sk_vec2 hi)
+{
+    double dx = q.x < lo.x ? lo.x - q.x : (q.x > hi.x ? q.x - hi.x : 0.0);
+    double dy = q.y < lo.y ? lo.y - q.y : (q.y > hi.y ? q.y - hi.y : 0.0);
+    return dx * dx + dy * dy;
+}
+
+/* 1 if segment [e0,e1] meets the box (Liang-Barsky). */
+static int seg_meets_box(sk_vec2 e0, sk_vec2 e1, sk_vec2 lo, sk_vec2 hi)
+{
+    double t0 = 0.0, t1 = 1.0;
+    double d[2], o[2], l[2], h[2];
+    int k;
+    d[0] = e1.x - e0.x; d[1] = e1.y - e0.y;
+    o[0] = e0.x; o[1] = e0.y; l[0] = lo.x; l[1] = lo.y; h[0] = hi.x; h[1] = hi.y;
+    for (k = 0; k < 2; k++) {
+        if (d[k] == 0.0) {
+            if (o[k] < l[k] || o[k] > h[k]) return 0;
+        } else {
+            double ta = (l[k] - o[k]) / d[k], tb = (h[k] - o[k]) / d[k];
+            if (ta > tb) { double t = ta; ta = tb; tb = t; }
+            if (ta > t0) t0 = ta;
+            if (tb < t1) t1 = tb;
+            if (t0 > t1) return 0;
+        }
+    }
+    return 1;
+}
+
+/* Squared distance between segment [e0,e1] and the box [lo, hi]. */
+static double seg_box_dist2(sk_vec2 e0, sk_vec2 e1, sk_vec2 lo, sk_vec2 hi)
+{
+    double d, m;
+    if (seg_meets_box(e0, e1, lo, hi)) return 0.0;
+    /* disjoint convex sets: the minimum is at a vertex of one of them */
+    m = point_box_dist2(e0, lo, hi);
+    d = point_box_dist2(e1, lo, hi); if (d < m) m = d;
+    d = sk_seg_point_dist2(e0, e1, lo); if (d < m) m = d;
+    d = sk_seg_point_dist2(e0, e1, hi); if (d < m) m = d;
+    d = sk_seg_point_dist2(e0, e1, sk_v2(lo.x, hi.y)); if (d < m) m = d;
+    d = sk_seg_point_dist2(e0, e1, sk_v2(hi.x, lo.y)); if (d < m) m = d;
+    return m;
+}
+
+/* Nearest point of segment [e0,e1] to p. */
+static sk_vec2 seg_nearest(sk_vec2 e0, sk_vec2 e1, sk_vec2 p)
+{
+    sk_vec2 d = sk_v2_sub(e1, e0);
+    double L2 = sk_v2_dot(d, d), t;
+    if (L2 <= 0.0) return e0;
+    t = sk_v2_dot(sk_v2_sub(p, e0), d) / L2;
+    if (t < 0.0) t = 0.0;
+    if (t > 1.0) t = 1.0;
+    return sk_v2_add(e0, sk_v2_scale(d, t));
+}
+
+static int clamp_cell(double v, double origin, double cell, int n)
+{
+    double f = floor((v - origin) / cell);
+    if (!(f >= 0.0)) return 0;            /* also catches NaN */
+    if (f > (double)(n - 1)) return n - 1;
+    return (int)f;
+}
+
+double sk_corridor_violation(const sk_corridor *c, int k, sk_vec2 p)
+{
+    double worst = -1e300;
+    int h;
+    for (h = c->hs_start[k]; h < c->hs_start[k + 1]; h++) {
+        double v = c->a[2 * h] * p.x + c->a[2 * h + 1] * p.y - c->b[h];
+        if (v > worst) worst = v;
+    }
+    return worst;
+}
+
+skerry_status sk_corridor_build(sk_corridor *c, sk_edge_index *ix, const sk_vec2 *pts,
+                                int npts, double clearance_m, double trust_m,
+                                int max_hs_per_pt, sk_arena *a)
+{
+    const sk_map *m;
+    int *mark, *cand, k, cap_per;
+    long cap;
+    if (!c || !ix || !pts || !a || !ix->map) return SKERRY_E_ARG;
+    memset(c, 0, sizeof *c);
+    if (npts < 1 || !(clearance_m >= 0.0) || !isfinite(clearance_m) || !(trust_m > 0.0) ||
+        !isfinite(trust_m) || max_hs_per_pt < 1 || max_hs_per_pt > SK_CORRIDOR_MAX_HS)
+        return SKERRY_E_ARG;
+    for (k = 0; k < npts; k++)
+        if (!isfinite(pts[k].x) || !isfinite(pts[k].y)) return SKERRY_E_ARG;
+    m = ix->map;
+    cap_per = max_hs_per_pt + 4;
+    cap = (long)npts * cap_per;
+    c->npts = npts;
+    c->hs_start = SK_NEW(a, int, npts + 1);
+    c->a = SK_NEW(a, double, 2 * cap);
+    c->b = SK_NEW(a, double, cap);
+    c->flag = SK_NEWZ(a, unsigned char, npts);
+    c->trust = SK_NEW(a, double, npts);
+    mark = SK_NEW(a, int, ix->ne > 0 ? ix->ne : 1);
+    cand = SK_NEW(a, int, ix->ne > 0 ? ix->ne : 1);
+    if (!c->hs_start || !c->a || !c->b || !c->flag || !c->trust || !mark || !cand)
+        return SKERRY_E_NOMEM;
+    for (k = 0; k < ix->ne; k++) mark[k] = -1;
+
+    c->nhs = 0;
+    for (k = 0; k < npts; k++) {
+        sk_vec2 p = pts[k], lo, hi, slo, shi;
+        double T = trust_m, reach = trust_m + clearance_m;
+        int ncand = 0, nland = 0, i, cx0, cx1, cy0, cy1, cx, cy, h0 = c->nhs;
+        cor_poly P0, P1, *cur = &P0, *nxt = &P1;
+
+        c->hs_start[k] = c->nhs;
+        if (!sk_edge_index_point_in_water(ix, p)) c->flag[k] |= SK_CORRIDOR_LAND;
+        lo = sk_v2(p.x - T, p.y - T);
+        hi = sk_v2(p.x + T, p.y + T);
+        /* 1. candidates from the bucket grid cells overlapping the reach box */
+        if (ix->ne > 0 && ix->gx > 0 && ix->gy > 0 && ix->cell > 0.0) {
+            slo = sk_v2(p.x - reach, p.y - reach);
+            shi = sk_v2(p.x + reach, p.y + reach);
+            cx0 = clamp_cell(slo.x, ix->origin.x, ix->cell, ix->gx);
+            cx1 = clamp_cell(shi.x, ix->origin.x, ix->cell, ix->gx);
+            cy0 = clamp_cell(slo.y, ix->origin.y, ix->cell, ix->gy);
+            cy1 = clamp_cell(shi.y, ix->origin.y, ix->cell, ix->gy);
+            for (cy = cy0; cy <= cy1; cy++) {
+                for (cx = cx0; cx <= cx1; cx++) {
+                    int cell = cy * ix->gx + cx, s;
+                    for (s = ix->cell_start[cell]; s < ix->cell_start[cell + 1]; s++) {
+                        int e = ix->cell_edges[s];
+                        sk_vec2 e0, e1;
+                        if (mark[e] == k) continue;
+                        mark[e] = k;
+                        e0 = m->v[ix->edge_a[e]];
+                        e1 = m->v[ix->edge_b[e]];
+                        {
+                            double d2 = seg_box_dist2(e0, e1, lo, hi);
+                            if (d2 < clearance_m * clearance_m || d2 == 0.0) cand[ncand++] = e;
+                        }
+                    }
+                }
+            }
+        }
+        /* 2. greedy separating lines, nearest candidate first */
+        while (ncand > 0 && nland < max_hs_per_pt) {
+            int best = 0, keep = 0;
+            double bd2 = 1e300, d, aq, b;
+            sk_vec2 q = p, av;
+            for (i = 0; i < ncand; i++) {
+                sk_vec2 e0 = m->v[ix->edge_a[cand[i]]], e1 = m->v[ix->edge_b[cand[i]]];
+                sk_vec2 qi = seg_nearest(e0, e1, p);
+                double d2 = sk_v2_dot(sk_v2_sub(qi, p), sk_v2_sub(qi, p));
+                if (d2 < bd2) { bd2 = d2; best = i; q = qi; }
+            }
+            d = sqrt(bd2);
+            if (d > 0.0) {
+                av = sk_v2_scale(sk_v2_sub(q, p), 1.0 / d);
+            } else {
+                /* p on the edge: take the edge normal (either side; p is flagged) */
+                sk_vec2 e0 = m->v[ix->edge_a[cand[best]]], e1 = m->v[ix->edge_b[cand[best]]];
+                sk_vec2 t = sk_v2_sub(e1, e0);
+                double L = sk_v2_norm(t);
+                av = L > 0.0 ? sk_v2(-t.y / L, t.x / L) : sk_v2(1.0, 0.0);
+            }
+            aq = sk_v2_dot(av, q);
+            b = aq - clearance_m;
+            if (b < sk_v2_dot(av, p)) { b = sk_v2_dot(av, p); c->flag[k] |= SK_CORRIDOR_SHIFTED; }
+            c->a[2 * c->nhs] = av.x;
+            c->a[2 * c->nhs + 1] = av.y;
+            c->b[c->nhs] = b;
+            c->nhs++;
+            nland++;
+            /* drop candidates lying entirely beyond the line through q */
+            for (i = 0; i < ncand; i++) {
+                sk_vec2 e0 = m->v[ix->edge_a[cand[i]]], e1 = m->v[ix->edge_b[cand[i]]];
+                double s0 = sk_v2_dot(av, e0), s1 = sk_v2_dot(av, e1);
+                double smin = s0 < s1 ? s0 : s1;
+                if (i == best || smin >= aq - SK_CORRIDOR_EPS_M) continue;
+                cand[keep++] = cand[i];
+            }
+            ncand = keep;
+        }
+        /* 3. leftovers: shrink the trust box out of their reach */
+        if (ncand > 0) {
+            double dmin = 1e300, Tn;
+            for (i = 0; i < ncand; i++) {
+                sk_vec2 e0 = m->v[ix->edge_a[cand[i]]], e1 = m->v[ix->edge_b[cand[i]]];
+                double d2 = sk_seg_point_dist2(e0, e1, p);
+                if (d2 < dmin) dmin = d2;
+            }
+            Tn = (sqrt(dmin) - clearance_m) / sqrt(2.0);
+            /* a little inside, against round-off of the box corners */
+            Tn -= SK_CORRIDOR_EPS_M * 10.0;
+            if (Tn < 0.0) { Tn = 0.0; c->flag[k] |= SK_CORRIDOR_SHIFTED; }
+            if (Tn < T) T = Tn;
+            c->flag[k] |= SK_CORRIDOR_SHRUNK;
+            c->n_shrunk++;
+            lo = sk_v2(p.x - T, p.y - T);
+            hi = sk_v2(p.x + T, p.y + T);
+        }
+        c->trust[k] = T;
+        /* 4. trust box sides that are active on B n {land halfspaces} */
+        cur->n = 4;
+        cur->v[0] = lo; cur->v[1] = sk_v2(hi.x, lo.y); cur->v[2] = hi; cur->v[3] = sk_v2(lo.x, hi.y);
+        for (i = h0; i < c->nhs; i++) {
+            cor_poly *t;
+            clip_poly(cur, sk_v2(c->a[2 * i], c->a[2 * i + 1]), c->b[i], nxt);
+            t = cur; cur = nxt; nxt = t;
+        }
+        {
+            static const double sx[4] = { 1.0, -1.0, 0.0, 0.0 };
+            static const double sy[4] = { 0.0, 0.0, 1.0, -1.0 };
+            int s;
+            for (s = 0; s < 4; s++) {
+                sk_vec2 av = sk_v2(sx[s], sy[s]);
+                double b = sk_v2_dot(av, p) + T;
+                int active = cur->n == 0;  /* empty by round-off: keep everything */
+                for (i = 0; i < cur->n && !active; i++)
+                    if (sk_v2_dot(av, cur->v[i]) >= b - SK_CORRIDOR_ACTIVE_M) active = 1;
+                if (!active) continue;
+                c->a[2 * c->nhs] = av.x;
+                c->a[2 * c->nhs + 1] = av.y;
+                c->b[c->nhs] = b;
+                c->nhs++;
+            }
+        }
+        if (c->flag[k] & (SK_CORRIDOR_SHIFTED | SK_CORRIDOR_LAND)) c->n_shifted++;
+    }
+    c->hs_start[npts] = c->nhs;
+    return SKERRY_OK;
+}

@@ -1,0 +1,96 @@
+/* Verification of a step-3 result (host build only: uses libccd).
+ *
+ * sk_verify_run simulates the optimal inputs (piecewise constant on N equal intervals of
+ * t_max/N) from the start state with a fine classic RK4 of sk_vessel_rhs (each interval
+ * split into M = ceil((t_max/N)/dt_fine) equal steps, so the shooting nodes fall on the
+ * fine grid), then checks along the simulated trajectory:
+ *   - clearance of the hull footprint (length_m x beam_m rectangle about the body
+ *     origin, rotated by psi) to the true map edges (land, holes, boundary):
+ *       * analytic rectangle-segment distance at every fine sample (reported as
+ *         min_clearance_m; 0 when the footprint touches an edge; minus the centre's
+ *         distance to the coast when the centre is on land or outside the boundary;
+ *         edges farther than clearance_m + SK_VERIFY_SEARCH_M are not searched, so
+ *         the reported value is capped there);
+ *       * between consecutive samples, libccd GJK intersection tests of the swept
+ *         footprint (convex hull of the two rectangles, 8 points) against each nearby
+ *         edge inflated by (clearance_m - clear_tol_m) into a capsule, approximated by
+ *         a circumscribed 16-gon (so "no intersection" proves the swept hull keeps
+ *         that distance from the edge). Shapes are extruded to thin prisms in z so the
+ *         3D GJK never sees a zero-volume Minkowski difference. EPA / MPR are not
+ *         used (EPA mis-measures zero-width shapes; MPR needs centre callbacks);
+ *   - the goal position error at t_max and the final speed |nu(t_max)|;
+ *   - state bounds (u, |v|, |r| with a relative tolerance bound_tol) along the samples
+ *     and input bounds of the given inputs;
+ *   - the max defect between the simulated states at the nodes and the NLP's node
+ *     states (any component; reported only, not part of the verdict).
+ * verified = 1 iff min_clearance_m >= clearance_m - clear_tol_m and no swept GJK test
+ * hit and goal_error_m <= goal_tol_m and bounds are ok and the start is in water.
+ *
+ * The |.| inside the damping is the model's smooth one (eps_abs_mps): the difference
+ * to the exact model is far below the tolerances. */
+#ifndef SK_VERIFY_H
+#define SK_VERIFY_H
+#include "skerry_stage.h"
+#include "edge_index.h"
+
+#define SK_VERIFY_SEARCH_M 50.0   /* extra search radius beyond the clearance, m */
+#define SK_VERIFY_MAX_STEPS 10000000L  /* cap on fine steps of one simulation */
+
+typedef struct sk_verify_options {
+    double dt_fine_s;      /* fine RK4 step, s (default 0.05) */
+    double clear_tol_m;    /* clearance tolerance, m (default 0.5) */
+    double goal_tol_m;     /* goal position tolerance, m (default 5) */
+    double bound_tol;      /* relative state/input bound tolerance (default 1e-3) */
+    double max_path_step_m;/* sk_verify_samples: interpolation spacing, m (default 1) */
+} sk_verify_options;
+
+void sk_verify_options_default(sk_verify_options *o);
+
+typedef struct sk_verify_report {
+    int verified;             /* 1: every check below passed */
+    double min_clearance_m;   /* min footprint-to-edge distance over the samples */
+    double t_min_clearance_s; /* time of it */
+    int clearance_ok;         /* min_clearance_m >= clearance_m - clear_tol_m */
+    int swept_hits;           /* swept GJK tests that found an intersection */
+    long gjk_calls;           /* GJK tests run */
+    int in_water;             /* 1 if the footprint centre stayed in water throughout */
+    double goal_error_m;      /* |position(t_max) - goal| (sk_verify_run) */
+    double final_speed_mps;   /* sqrt(u^2 + v^2) at t_max (at the last sample) */
+    double max_defect;        /* max |x_sim(t_k) - node_states[k]| (0 without nodes) */
+    int bounds_ok;
+    double max_bound_violation; /* max over states and inputs of the excess, own units */
+    int n_samples;            /* fine samples checked */
+} sk_verify_report;
+
+/* Number of fine samples sk_verify_run produces (N*M + 1), or -1 for bad arguments. */
+long sk_verify_sample_count(int N, double t_max_s, double dt_fine_s);
+
+/* Simulates and verifies (see above). inputs: 2N values [X_0, N_0, X_1, ...];
+   node_states: 6(N+1) values or NULL; goal[2] = north, east. out_samples: NULL, or
+   room for sk_verify_sample_count() samples (t, states, and the interval's inputs).
+   opt may be NULL (defaults). Returns SKERRY_OK when the checks ran (the verdict is in
+   rep->verified), SKERRY_E_ARG for bad arguments or a non-finite simulation,
+   SKERRY_E_CAPACITY when more than SK_VERIFY_MAX_STEPS steps would be needed,
+   SKERRY_E_NOMEM. Arena scratch is released before returning. */
+skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
+                            const double x0[6], const double *inputs, int N,
+                            double t_max_s, const double *node_states,
+                            const double goal[2], double clearance_m,
+                            const sk_verify_options *opt, sk_arena *a,
+                            sk_verify_report *rep, skerry_sample *out_samples);
+
+/* Verifies a trajectory given as samples (e.g. the step-2 warm start): poses are
+   interpolated linearly (heading too) at spacing <= max_path_step_m between samples and
+   the footprint clearance (analytic + swept GJK) and centre-in-water are checked as
+   above; bounds of the sampled states are checked; goal_error_m and final_speed_mps
+   come from the last sample (goal may be NULL: then 0 and not checked). */
+skerry_status sk_verify_samples(const skerry_vessel_params *p, sk_edge_index *ix,
+                                const skerry_sample *s, int n, const double goal[2],
+                                double clearance_m, const sk_verify_options *opt,
+                                sk_arena *a, sk_verify_report *rep);
+
+/* Analytic distance between the footprint at pose (north, east, psi) and segment
+   [e0, e1] (0 if they intersect). Exposed for tests. */
+double sk_verify_footprint_seg_dist(const skerry_vessel_params *p, double north_m,
+                                    double east_m, double psi_rad, sk_vec2 e0, sk_vec2 e1);
+#endif
