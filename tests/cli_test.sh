@@ -1,0 +1,208 @@
+#!/usr/bin/env bash
+# plan_cli tests: every bad-input path gives one clear stderr line, the documented exit
+# code and leaves no output file behind; good runs write complete outputs whose JSON has
+# the contract fields. Run from the project root:  bash tests/cli_test.sh build/plan_cli
+set -u
+CLI=${1:-build/plan_cli}
+case "$CLI" in /*) ;; *) CLI="$PWD/$CLI" ;; esac
+MAP=maps/stavanger_north_osm_clean.geojson
+T=$(mktemp -d "${TMPDIR:-/tmp}/cli_test.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok   $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+
+if [ ! -x "$CLI" ]; then
+  echo "cli_test: $CLI is not an executable"
+  echo "0 passed, 1 failed"
+  exit 1
+fi
+
+# The paper scenario (maps/scenarios.json) and a point deep on land.
+START=3960,-4615,129
+GOAL=660,1440
+LAND=-2843,1703
+
+# run NAME -- args: runs plan_cli, sets $rc, $out, $err
+run() {
+  "$CLI" "$@" >"$T/stdout" 2>"$T/stderr"
+  rc=$?
+  out=$(cat "$T/stdout")
+  err=$(cat "$T/stderr")
+}
+
+# leftovers: any output file (or .tmp) in $T/o/
+leftovers() { ls -A "$T/o" 2>/dev/null | tr '\n' ' '; }
+
+# expect_fail NAME CODE REGEX args...: exit CODE, exactly one stderr line starting
+# "plan_cli: " and matching REGEX, no crash, no file in $T/o. Outputs requested into $T/o.
+expect_fail() {
+  local name=$1 want=$2 re=$3
+  shift 3
+  rm -rf "$T/o"
+  mkdir -p "$T/o"
+  run "$@" --svg "$T/o/m.svg" --csv "$T/o/t.csv"
+  local lines
+  lines=$(printf '%s\n' "$err" | grep -c .)
+  if [ "$rc" -ne "$want" ]; then
+    bad "$name" "exit $rc, wanted $want; stderr: $(printf '%s' "$err" | head -c 300)"
+  elif [ "$lines" -ne 1 ]; then
+    bad "$name" "stderr has $lines lines, wanted 1: $(printf '%s' "$err" | head -c 300)"
+  elif ! printf '%s' "$err" | grep -q '^plan_cli: '; then
+    bad "$name" "stderr does not start with 'plan_cli: ': $err"
+  elif ! printf '%s' "$err" | grep -Eq -- "$re"; then
+    bad "$name" "stderr '$err' does not match /$re/"
+  elif [ -n "$(leftovers)" ]; then
+    bad "$name" "left files behind: $(leftovers)"
+  else
+    ok "$name (exit $rc: $err)"
+  fi
+}
+
+# ---- help and version --------------------------------------------------------------
+run --help
+if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -q 'usage: plan_cli' &&
+   printf '%s' "$out" | grep -q 'exit codes' && printf '%s' "$out" | grep -q 'example'; then
+  ok "--help exits 0 with usage, exit codes and an example"
+else
+  bad "--help" "exit $rc"
+fi
+for opt in --map --start --goal --start-ll --goal-ll --scenario --roadmap --dd --clearance \
+           --tmax --intervals --vessel --budget --steps --quiet --version --csv --geojson \
+           --svg --plot --json; do
+  if ! printf '%s' "$out" | grep -q -- "$opt"; then bad "--help lists $opt" "missing"; fi
+done
+run --version
+if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -Eq '^plan_cli \(skerry\) [0-9]+\.[0-9]+\.[0-9]+$'; then
+  ok "--version exits 0: $out"
+else
+  bad "--version" "exit $rc, '$out'"
+fi
+
+# ---- usage errors (exit 2) -------------------------------------------------------------
+expect_fail "bad number" 2 "^plan_cli: --dd: 'abc' is not a number$" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --dd abc
+expect_fail "number with trailing junk" 2 "--clearance: '20m' is not a number" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --clearance 20m
+expect_fail "non-finite number" 2 "--tmax: 'nan' is not a finite number" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --tmax nan
+expect_fail "overflowing number" 2 "--budget: '1e999' is not a finite number" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --budget 1e999
+expect_fail "negative spacing" 2 "--dd: -5 is out of range" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --dd -5
+expect_fail "bad number in a tuple" 2 "--start: 'x' is not a number" \
+  --map "$MAP" --start 3960,x --goal "$GOAL"
+expect_fail "tuple with one field" 2 "--goal: '660' must be N,E" \
+  --map "$MAP" --start "$START" --goal 660
+expect_fail "tuple with four fields" 2 "--goal: '1,2,3,4' must be N,E" \
+  --map "$MAP" --start "$START" --goal 1,2,3,4
+expect_fail "latitude out of range" 2 "--start-ll: .* is not a latitude,longitude" \
+  --map "$MAP" --start-ll 95,5.6 --goal "$GOAL"
+expect_fail "steps out of range" 2 "--steps: 4 is out of range" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --steps 4
+expect_fail "non-integer intervals" 2 "--intervals: '2.5' is not an integer" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --intervals 2.5
+expect_fail "unknown roadmap" 2 "--roadmap: 'hex' is not voronoi or grid" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --roadmap hex
+expect_fail "unknown option" 2 "unknown option '--frobnicate'" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --frobnicate 3
+expect_fail "stray argument" 2 "unexpected argument 'extra'" \
+  --map "$MAP" --start "$START" --goal "$GOAL" extra
+expect_fail "missing value" 2 "--dd needs a value" --map "$MAP" --start "$START" --goal "$GOAL" --dd
+expect_fail "no map" 2 "--map FILE is required" --start "$START" --goal "$GOAL"
+expect_fail "no goal" 2 "--goal is required" --map "$MAP" --start "$START"
+expect_fail "csv with step 1 only" 2 "--csv needs --steps 2 or 3" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --steps 1
+
+# ---- input file errors (exit 3) -----------------------------------------------------------
+expect_fail "missing map file" 3 "no-such-map.geojson: cannot open" \
+  --map "$T/no-such-map.geojson" --start 0,0 --goal 1,1
+expect_fail "missing text map file" 3 "no-such-map.txt: cannot open" \
+  --map "$T/no-such-map.txt" --start 0,0 --goal 1,1
+mkdir -p "$T/dir.geojson"
+expect_fail "map is a directory" 3 "dir.geojson" --map "$T/dir.geojson" --start 0,0 --goal 1,1
+printf '{"type":"FeatureCollection","features":[{"type":"Feature","geometry":' >"$T/trunc.geojson"
+expect_fail "truncated GeoJSON" 3 "trunc.geojson" --map "$T/trunc.geojson" --start 0,0 --goal 1,1
+printf '' >"$T/empty.geojson"
+expect_fail "empty GeoJSON" 3 "empty.geojson" --map "$T/empty.geojson" --start 0,0 --goal 1,1
+printf '{"type":"FeatureCollection","features":[{"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[5.6,59.0],[5.61,59.0],["x",59.01],[5.6,59.0]]]}}]}\n' >"$T/badcoord.geojson"
+expect_fail "GeoJSON with a non-numeric coordinate" 3 "badcoord.geojson" \
+  --map "$T/badcoord.geojson" --start 0,0 --goal 1,1
+printf 'this is not\na skerry map\n' >"$T/garbage.map"
+expect_fail "map text error names file and line" 3 "garbage.map.*line 1" \
+  --map "$T/garbage.map" --start 0,0 --goal 1,1
+expect_fail "unknown scenario" 3 "no-such-scenario" \
+  --map "$MAP" --scenario no-such-scenario
+expect_fail "missing vessel file" 3 "no-such-vessel.txt: cannot open" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --vessel "$T/no-such-vessel.txt"
+
+# ---- start / goal (exit 4) ------------------------------------------------------------------
+expect_fail "start on land" 4 "start .* is on land" --map "$MAP" --start "$LAND" --goal "$GOAL"
+expect_fail "goal on land" 4 "goal .* is on land" --map "$MAP" --start "$START" --goal "$LAND"
+expect_fail "start outside the map" 4 "start .* outside the map" \
+  --map "$MAP" --start 90000,0 --goal "$GOAL"
+
+# ---- output errors (exit 6) -------------------------------------------------------------------
+rm -rf "$T/o"; mkdir -p "$T/o"
+run --map "$MAP" --start "$START" --goal "$GOAL" --steps 1 --quiet --svg "$T/o/m.svg" \
+  --json "$T/no-such-dir/s.json"
+if [ "$rc" -eq 6 ] && [ "$(printf '%s\n' "$err" | grep -c .)" -eq 1 ] && [ -z "$(leftovers)" ]; then
+  ok "unwritable output: exit 6, nothing left behind ($err)"
+else
+  bad "unwritable output" "exit $rc, stderr '$err', left: $(leftovers)"
+fi
+
+# ---- good runs ----------------------------------------------------------------------------------
+check_json() {  # NAME FILE FIELDS...
+  local name=$1 f=$2 miss=""
+  shift 2
+  for k in "$@"; do grep -q "\"$k\":" "$f" || miss="$miss $k"; done
+  if [ -z "$miss" ]; then ok "$name: JSON has $*"; else bad "$name" "JSON lacks$miss"; fi
+}
+TOP="status status_text total_ms energy_J objective t_max_s intervals verified min_clearance_m goal_error_m memory_bytes"
+
+rm -rf "$T/o"; mkdir -p "$T/o"
+run --map "$MAP" --start "$START" --goal "$GOAL" --steps 2 --quiet --json "$T/o/s2.json" \
+  --svg "$T/o/s2.svg" --geojson "$T/o/s2.geojson" --csv "$T/o/s2.csv" --plot "$T/o/s2p.svg"
+if [ "$rc" -eq 0 ] && [ -z "$err" ]; then
+  ok "--steps 2 --quiet: exit 0, silent"
+  check_json "--steps 2" "$T/o/s2.json" $TOP kind nodes time_ms length_m refine
+  grep -q '"status": "ok"' "$T/o/s2.json" && ok "--steps 2: status ok" || bad "--steps 2" "status not ok"
+  grep -q '"refine": {' "$T/o/s2.json" && ok "--steps 2: refine object" || bad "--steps 2" "no refine object"
+  grep -q 'OpenStreetMap contributors' "$T/o/s2.svg" && grep -q '</svg>' "$T/o/s2.svg" &&
+    ok "--steps 2: SVG complete with the OSM credit" || bad "--steps 2" "SVG incomplete or no credit"
+  grep -q '</svg>' "$T/o/s2p.svg" && ok "--steps 2: plot SVG complete" || bad "--steps 2" "plot incomplete"
+  [ "$(head -1 "$T/o/s2.csv")" = "t,north,east,heading,u,v,r,X,N" ] && [ "$(wc -l <"$T/o/s2.csv")" -gt 10 ] &&
+    ok "--steps 2: CSV header and rows" || bad "--steps 2" "CSV header/rows wrong"
+  grep -q '"name":"warm_start"' "$T/o/s2.geojson" && grep -q '"name":"roadmap_path"' "$T/o/s2.geojson" &&
+    grep -q '"type":"LineString"' "$T/o/s2.geojson" && ok "--steps 2: GeoJSON LineStrings" ||
+    bad "--steps 2" "GeoJSON lacks warm_start/roadmap_path LineStrings"
+  # lon/lat near Stavanger: the first coordinate pair
+  if grep -Eq '\[5\.[5-8][0-9]*,59\.0[0-9]*\]' "$T/o/s2.geojson"; then ok "--steps 2: GeoJSON in lon/lat"
+  else bad "--steps 2" "GeoJSON coordinates not lon/lat near Stavanger"; fi
+  ls "$T/o" | grep -q '\.tmp$' && bad "--steps 2" "a .tmp file was left" || ok "--steps 2: no .tmp left"
+else
+  bad "--steps 2 run" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+
+run --map "$MAP" --start "$START" --goal "$GOAL" --steps 1 --json -
+if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -q '"roadmap": {' && printf '%s' "$err" | grep -q 'step 1'; then
+  ok "--steps 1 --json -: JSON on stdout, progress on stderr"
+else
+  bad "--steps 1 --json -" "exit $rc"
+fi
+
+rm -rf "$T/o"; mkdir -p "$T/o"
+run --map "$MAP" --scenario paper --json "$T/o/s3.json" --svg "$T/o/s3.svg"
+if [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; then
+  ok "--scenario paper (steps 3): exit $rc"
+  check_json "--steps 3" "$T/o/s3.json" $TOP kind nodes time_ms length_m iterations solver_status callback_ms
+  grep -q '"verified": true' "$T/o/s3.json" && ok "--steps 3: verified" || bad "--steps 3" "not verified"
+  printf '%s' "$err" | grep -q 'step 3' && ok "--steps 3: progress names step 3" || bad "--steps 3" "no step 3 progress"
+else
+  bad "--scenario paper (steps 3)" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

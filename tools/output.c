@@ -1,0 +1,417 @@
+/* plan_cli outputs: atomic files, CSV, GeoJSON in lon/lat, JSON summary. */
+#define _POSIX_C_SOURCE 200809L
+#include "output.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* ---- atomic output files ---------------------------------------------------- */
+int out_open(out_file *o, const char *path, char *err, size_t errcap)
+{
+    memset(o, 0, sizeof *o);
+    if (strcmp(path, "-") == 0) {
+        o->f = stdout;
+        o->is_stdout = 1;
+        snprintf(o->path, sizeof o->path, "%s", "(stdout)");
+        return 0;
+    }
+    if (strlen(path) >= sizeof o->path) {
+        snprintf(err, errcap, "%.60s...: output path too long", path);
+        return -1;
+    }
+    snprintf(o->path, sizeof o->path, "%s", path);
+    snprintf(o->tmp, sizeof o->tmp, "%s.tmp", path);
+    o->f = fopen(o->tmp, "wb");
+    if (!o->f) {
+        snprintf(err, errcap, "%s: cannot create: %s", o->tmp, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+int out_commit(out_file *o, char *err, size_t errcap)
+{
+    int bad;
+    if (!o->f) {
+        snprintf(err, errcap, "%s: not open", o->path);
+        return -1;
+    }
+    if (o->is_stdout) {
+        bad = fflush(stdout) != 0 || ferror(stdout);
+        o->f = NULL;
+        if (bad) {
+            snprintf(err, errcap, "stdout: write error");
+            return -1;
+        }
+        return 0;
+    }
+    bad = ferror(o->f);
+    if (fclose(o->f) != 0) bad = 1;
+    o->f = NULL;
+    if (bad) {
+        snprintf(err, errcap, "%s: write error (disk full?)", o->tmp);
+        remove(o->tmp);
+        return -1;
+    }
+    if (rename(o->tmp, o->path) != 0) {
+        snprintf(err, errcap, "%s: cannot rename to %s: %s", o->tmp, o->path,
+                 strerror(errno));
+        remove(o->tmp);
+        return -1;
+    }
+    return 0;
+}
+
+void out_abort(out_file *o)
+{
+    if (!o->f) return;
+    if (o->is_stdout) {
+        fflush(stdout);
+    } else {
+        fclose(o->f);
+        remove(o->tmp);
+    }
+    o->f = NULL;
+}
+
+/* ---- CSV ---------------------------------------------------------------------- */
+int out_write_csv(FILE *f, const skerry_sample *s, int n)
+{
+    int i;
+    fprintf(f, "t,north,east,heading,u,v,r,X,N\n");
+    for (i = 0; i < n; i++) {
+        const skerry_sample *q = &s[i];
+        fprintf(f, "%.6f,%.4f,%.4f,%.8f,%.6f,%.6f,%.8f,%.3f,%.3f\n", q->t_s, q->north_m,
+                q->east_m, q->psi_rad, q->u_mps, q->v_mps, q->r_radps, q->X_N, q->N_Nm);
+    }
+    return ferror(f) ? -1 : 0;
+}
+
+/* ---- JSON writer ------------------------------------------------------------- */
+void jw_init(json_w *w, FILE *f)
+{
+    memset(w, 0, sizeof *w);
+    w->f = f;
+}
+
+void jw_string(FILE *f, const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    fputc('"', f);
+    for (; *p; p++) {
+        unsigned c = *p;
+        switch (c) {
+        case '"': fputs("\\\"", f); break;
+        case '\\': fputs("\\\\", f); break;
+        case '\n': fputs("\\n", f); break;
+        case '\r': fputs("\\r", f); break;
+        case '\t': fputs("\\t", f); break;
+        case '\b': fputs("\\b", f); break;
+        case '\f': fputs("\\f", f); break;
+        default:
+            if (c < 0x20 || c == 0x7f) fprintf(f, "\\u%04x", c);
+            else fputc((int)c, f);  /* UTF-8 bytes pass through */
+        }
+    }
+    fputc('"', f);
+}
+
+static void jw_indent(json_w *w)
+{
+    int i;
+    fputc('\n', w->f);
+    for (i = 0; i < w->depth; i++) fputs("  ", w->f);
+}
+
+/* Separator, indentation and key for the next member. */
+static void jw_member(json_w *w, const char *key)
+{
+    if (w->depth > 0) {
+        if (w->count[w->depth - 1]++ > 0) fputc(',', w->f);
+        jw_indent(w);
+        if (key && !w->is_array[w->depth - 1]) {
+            jw_string(w->f, key);
+            fputs(": ", w->f);
+        }
+    }
+}
+
+static void jw_open(json_w *w, const char *key, int array)
+{
+    jw_member(w, key);
+    fputc(array ? '[' : '{', w->f);
+    if (w->depth >= JW_MAX_DEPTH) {
+        w->error = 1;
+        return;
+    }
+    w->is_array[w->depth] = array;
+    w->count[w->depth] = 0;
+    w->depth++;
+}
+
+void jw_obj(json_w *w, const char *key) { jw_open(w, key, 0); }
+void jw_arr(json_w *w, const char *key) { jw_open(w, key, 1); }
+
+void jw_end(json_w *w)
+{
+    int arr, had;
+    if (w->depth <= 0) {
+        w->error = 1;
+        return;
+    }
+    w->depth--;
+    arr = w->is_array[w->depth];
+    had = w->count[w->depth] > 0;
+    if (had) jw_indent(w);
+    fputc(arr ? ']' : '}', w->f);
+    if (w->depth == 0) fputc('\n', w->f);
+}
+
+void jw_num(json_w *w, const char *key, double v)
+{
+    jw_member(w, key);
+    if (!isfinite(v)) {
+        fputs("null", w->f);
+    } else if (v == floor(v) && fabs(v) < 1e15) {
+        fprintf(w->f, "%.0f", v);
+    } else {
+        fprintf(w->f, "%.10g", v);
+    }
+}
+
+void jw_int(json_w *w, const char *key, long v)
+{
+    jw_member(w, key);
+    fprintf(w->f, "%ld", v);
+}
+
+void jw_str(json_w *w, const char *key, const char *v)
+{
+    jw_member(w, key);
+    if (v) jw_string(w->f, v);
+    else fputs("null", w->f);
+}
+
+void jw_bool(json_w *w, const char *key, int v)
+{
+    jw_member(w, key);
+    fputs(v ? "true" : "false", w->f);
+}
+
+void jw_null(json_w *w, const char *key)
+{
+    jw_member(w, key);
+    fputs("null", w->f);
+}
+
+/* ---- GeoJSON -------------------------------------------------------------------- */
+static void geo_coord(FILE *f, const out_geo_input *in, double n, double e)
+{
+    double lat = 0.0, lon = 0.0;
+    in->inv(in->inv_ctx, n, e, &lat, &lon);
+    fprintf(f, "[%.8f,%.8f]", lon, lat);
+}
+
+static void geo_begin(FILE *f, int *nfeat, const char *name, const char *desc)
+{
+    fputs(*nfeat ? ",\n" : "\n", f);
+    (*nfeat)++;
+    fputs("{\"type\":\"Feature\",\"properties\":{\"name\":", f);
+    jw_string(f, name);
+    fputs(",\"description\":", f);
+    jw_string(f, desc);
+}
+
+static void geo_points(FILE *f, int *nfeat, const out_geo_input *in, const char *name,
+                       const char *desc, const skerry_point *p, int n)
+{
+    int i;
+    if (n < 2 || !p) return;
+    geo_begin(f, nfeat, name, desc);
+    fprintf(f, ",\"points\":%d},\"geometry\":{\"type\":\"LineString\",\"coordinates\":[", n);
+    for (i = 0; i < n; i++) {
+        if (i) fputc(',', f);
+        geo_coord(f, in, p[i].north_m, p[i].east_m);
+    }
+    fputs("]}}", f);
+}
+
+static void geo_samples(FILE *f, int *nfeat, const out_geo_input *in, const char *name,
+                        const char *desc, const skerry_sample *s, int n, int with_status)
+{
+    int i;
+    if (n < 2 || !s) return;
+    geo_begin(f, nfeat, name, desc);
+    fprintf(f, ",\"points\":%d,\"duration_s\":%.3f", n, s[n - 1].t_s - s[0].t_s);
+    if (with_status) {
+        fputs(",\"status\":", f);
+        jw_string(f, in->status ? in->status : "unknown");
+        if (isfinite(in->energy_J)) fprintf(f, ",\"energy_J\":%.6g", in->energy_J);
+    }
+    fputs("},\"geometry\":{\"type\":\"LineString\",\"coordinates\":[", f);
+    for (i = 0; i < n; i++) {
+        if (i) fputc(',', f);
+        geo_coord(f, in, s[i].north_m, s[i].east_m);
+    }
+    fputs("]}}", f);
+}
+
+static void geo_pose(FILE *f, int *nfeat, const out_geo_input *in, const char *name,
+                     const char *desc, const skerry_pose *p)
+{
+    geo_begin(f, nfeat, name, desc);
+    fprintf(f, ",\"north_m\":%.3f,\"east_m\":%.3f},"
+               "\"geometry\":{\"type\":\"Point\",\"coordinates\":",
+            p->north_m, p->east_m);
+    geo_coord(f, in, p->north_m, p->east_m);
+    fputs("}}", f);
+}
+
+int out_write_geojson(FILE *f, const out_geo_input *in)
+{
+    const skerry_result *r = in->res;
+    int nfeat = 0;
+    fputs("{\"type\":\"FeatureCollection\",\"features\":[", f);
+    geo_samples(f, &nfeat, in, "trajectory", "optimised trajectory (step 3, or the "
+                "fallback named by status)", r->trajectory, r->n_trajectory, 1);
+    geo_samples(f, &nfeat, in, "warm_start", "warm-start trajectory (step 2)",
+                r->warmstart, r->n_warmstart, 0);
+    geo_points(f, &nfeat, in, "refined_path", "refined path (step 2)", r->refined_path,
+               r->n_refined_path);
+    geo_points(f, &nfeat, in, "roadmap_path", "roadmap A* path (step 1)", r->roadmap_path,
+               r->n_roadmap_path);
+    geo_pose(f, &nfeat, in, "start", "start", &in->start);
+    geo_pose(f, &nfeat, in, "goal", "goal", &in->goal);
+    fputs("\n]}\n", f);
+    return ferror(f) ? -1 : 0;
+}
+
+/* ---- summary ------------------------------------------------------------------------ */
+const char *out_status_token(skerry_status s)
+{
+    static const char *const tok[SKERRY_STATUS_COUNT] = {
+        "ok", "nomem", "capacity", "bad_argument", "map_parse", "map_invalid",
+        "start_invalid", "goal_invalid", "no_path", "no_map", "backend", "internal",
+        "warmstart_only", "budget", "verify_failed"
+    };
+    if ((int)s < 0 || s >= SKERRY_STATUS_COUNT) return "unknown";
+    return tok[s];
+}
+
+static void jw_pose(json_w *w, const char *key, const skerry_pose *p, int heading)
+{
+    jw_obj(w, key);
+    jw_num(w, "north_m", p->north_m);
+    jw_num(w, "east_m", p->east_m);
+    if (heading) jw_num(w, "heading_deg", p->psi_rad * 180.0 / 3.14159265358979323846);
+    else jw_null(w, "heading_deg");
+    jw_end(w);
+}
+
+int out_write_summary(FILE *f, const out_summary *s)
+{
+    const skerry_info *in = s->info;
+    const skerry_settings *st = s->settings;
+    int steps = st->steps;
+    int ran3 = steps >= 3;
+    json_w w;
+    jw_init(&w, f);
+    jw_obj(&w, NULL);
+    jw_str(&w, "status", s->status);
+    jw_str(&w, "status_text", s->status_text);
+    jw_int(&w, "status_code", (long)in->status);
+    jw_int(&w, "exit_code", s->exit_code);
+    jw_str(&w, "skerry_version", SKERRY_VERSION_STRING);
+    jw_str(&w, "map_file", s->map_file);
+    jw_str(&w, "map_name", s->map_name);
+    jw_str(&w, "scenario", s->scenario);
+    if (s->map) {
+        jw_obj(&w, "map");
+        jw_int(&w, "rings", s->map->rings);
+        jw_int(&w, "land_polygons", s->map->land_polygons);
+        jw_int(&w, "holes", s->map->holes);
+        jw_int(&w, "vertices", s->map->vertices);
+        jw_int(&w, "repaired_duplicates", s->map->repaired_duplicates);
+        jw_end(&w);
+    } else {
+        jw_null(&w, "map");
+    }
+    jw_pose(&w, "start", &s->start, 1);
+    jw_pose(&w, "goal", &s->goal, s->goal_heading_set);
+    jw_obj(&w, "settings");
+    jw_str(&w, "roadmap", st->roadmap == SKERRY_ROADMAP_GRID ? "grid" : "voronoi");
+    jw_num(&w, "dd_m", st->dd_m);
+    jw_num(&w, "clearance_m", st->clearance_m);
+    jw_int(&w, "steps", st->steps);
+    jw_num(&w, "t_max_s", st->t_max_s > 0 ? st->t_max_s : NAN);
+    jw_int(&w, "intervals", st->intervals);
+    jw_num(&w, "budget_s", st->budget_s);
+    jw_num(&w, "u_nom_mps", st->u_nom_mps);
+    jw_str(&w, "vessel", s->vessel_name);
+    jw_end(&w);
+
+    jw_obj(&w, "roadmap");
+    jw_str(&w, "kind", in->roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi");
+    jw_int(&w, "nodes", in->roadmap_nodes);
+    jw_int(&w, "edges", in->roadmap_edges);
+    jw_int(&w, "generators", in->generators);
+    jw_num(&w, "time_ms", in->roadmap_ms);
+    jw_num(&w, "length_m", s->n_roadmap_path >= 2 ? in->roadmap_length_m : NAN);
+    jw_int(&w, "path_points", s->n_roadmap_path);
+    jw_end(&w);
+
+    if (steps >= 2) {
+        jw_obj(&w, "refine");
+        jw_num(&w, "time_ms", in->refine_ms);
+        jw_num(&w, "length_m", s->n_refined_path >= 2 ? in->refined_length_m : NAN);
+        jw_int(&w, "path_points", s->n_refined_path);
+        jw_num(&w, "warmstart_cost", s->n_warmstart > 0 ? in->warmstart_cost : NAN);
+        jw_int(&w, "warmstart_points", s->n_warmstart);
+        jw_end(&w);
+    } else {
+        jw_null(&w, "refine");
+    }
+
+    if (ran3) {
+        jw_obj(&w, "ocp");
+        jw_num(&w, "time_ms", in->ocp_ms);
+        jw_int(&w, "iterations", in->iterations);
+        jw_int(&w, "solver_status", in->solver_status);
+        jw_str(&w, "solver_status_text", in->solver_status_text);
+        jw_num(&w, "callback_ms", in->callback_ms);
+        jw_num(&w, "project_ms", in->project_ms);
+        jw_int(&w, "project_iterations", in->project_iterations);
+        jw_num(&w, "max_defect", in->max_defect);
+        jw_end(&w);
+    } else {
+        jw_null(&w, "ocp");
+    }
+
+    jw_num(&w, "total_ms", in->total_ms);
+    jw_num(&w, "energy_J", s->n_trajectory > 0 ? in->energy_J : NAN);
+    jw_num(&w, "objective", ran3 ? in->objective : NAN);
+    jw_num(&w, "t_max_s", in->t_max_s > 0 ? in->t_max_s : NAN);
+    jw_int(&w, "intervals", in->intervals);
+    jw_bool(&w, "verified", in->verified);
+    jw_num(&w, "min_clearance_m", in->verified || s->n_trajectory > 0 ? in->min_clearance_m
+                                                                       : NAN);
+    jw_num(&w, "goal_error_m", in->verified || s->n_trajectory > 0 ? in->goal_error_m : NAN);
+    jw_num(&w, "memory_bytes", (double)in->memory_bytes);
+    jw_num(&w, "pool_bytes", s->limits_pool_bytes);
+    if (in->capacity_limit[0]) jw_str(&w, "capacity_limit", in->capacity_limit);
+    if (s->limits) {
+        jw_obj(&w, "limits");
+        jw_int(&w, "max_map_vertices", s->limits->max_map_vertices);
+        jw_int(&w, "max_map_rings", s->limits->max_map_rings);
+        jw_int(&w, "max_generators", s->limits->max_generators);
+        jw_int(&w, "max_nodes", s->limits->max_nodes);
+        jw_int(&w, "max_path", s->limits->max_path);
+        jw_int(&w, "max_intervals", s->limits->max_intervals);
+        jw_end(&w);
+    }
+    jw_int(&w, "trajectory_points", s->n_trajectory);
+    jw_end(&w);
+    return (ferror(f) || w.error) ? -1 : 0;
+}

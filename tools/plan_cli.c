@@ -1,0 +1,1090 @@
+/*
+ * plan_cli: plan a trajectory on a map file and write pictures, tables and a JSON
+ * summary. See `plan_cli --help` and README "## plan_cli".
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "skerry.h"
+#include "skerry_port.h"
+#include "skerry_stage.h"
+#include "output.h"
+#include "svg.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define CLI_PI 3.14159265358979323846
+
+/* Exit codes (documented in --help and README). */
+enum {
+    EXIT_OK = 0,
+    EXIT_PLAN = 1,      /* planning failed: no path, verification failed, internal */
+    EXIT_USAGE = 2,     /* bad option, bad number, missing argument */
+    EXIT_INPUT = 3,     /* map / scenarios / vessel file missing, unreadable, malformed */
+    EXIT_ENDS = 4,      /* start or goal on land, outside the map or within clearance */
+    EXIT_PARTIAL = 5,   /* usable verified trajectory, not the optimised one */
+    EXIT_OUTPUT = 6     /* an output file could not be written */
+};
+
+static const char *const usage_text =
+"usage: plan_cli --map FILE (--start N,E[,HDG] | --start-ll LAT,LON[,HDG] | --scenario NAME)\n"
+"                (--goal N,E[,HDG] | --goal-ll LAT,LON[,HDG] | --scenario NAME) [options]\n"
+"\n"
+"Plans an energy-optimal trajectory for a surface vessel through a coastal map\n"
+"(skerry: Voronoi roadmap + A*, path refinement and warm start, multiple-shooting\n"
+"optimal control with Ipopt).\n"
+"\n"
+"input:\n"
+"  --map FILE            map: GeoJSON land polygons in WGS84 (*.geojson, *.json) or a\n"
+"                        skerry text map (any other name)\n"
+"  --start N,E[,HDG]     start in the map's local NED frame, metres north and east of\n"
+"                        the origin, heading HDG in degrees from north (clockwise;\n"
+"                        default 0); the vessel starts at rest\n"
+"  --goal N,E[,HDG]      goal position; HDG imposes a final heading (default: free)\n"
+"  --start-ll LAT,LON[,HDG]  start in WGS84 degrees (needs a map with an origin)\n"
+"  --goal-ll LAT,LON[,HDG]   goal in WGS84 degrees\n"
+"  --scenario NAME       start, goal and clearance from the scenarios file (an explicit\n"
+"                        --start/--goal/--clearance overrides it)\n"
+"  --scenarios FILE      scenarios file (default: scenarios.json next to the map)\n"
+"  --vessel FILE         vessel parameter file (default: built-in Telemetron class)\n"
+"\n"
+"planning:\n"
+"  --roadmap voronoi|grid  step-1 roadmap (default voronoi)\n"
+"  --dd METRES           generator spacing / grid cell size (default 100)\n"
+"  --clearance METRES    safety clearance from land (default 20, or the scenario's)\n"
+"  --tmax S              fixed final time (default: refined length / 5 m/s)\n"
+"  --intervals N         shooting intervals (default: about 5 s each)\n"
+"  --budget S            wall-clock budget of the plan, 0 = none (default 10)\n"
+"  --steps 1|2|3         run steps 1..N (default 3)\n"
+"\n"
+"outputs (each written to FILE.tmp and renamed when complete):\n"
+"  --csv FILE            trajectory samples: t,north,east,heading,u,v,r,X,N in s, m, m,\n"
+"                        rad (continuous), m/s, m/s, rad/s, N, N m (step 3; with\n"
+"                        --steps 2 the warm start)\n"
+"  --geojson FILE        trajectory, warm start, refined path, A* path (LineStrings) and\n"
+"                        start/goal (Points) in lon/lat (needs a map with an origin)\n"
+"  --svg FILE            picture of the map, roadmap, paths and trajectory\n"
+"  --svg-view route|map  zoom the picture to the route (default) or show the whole map\n"
+"  --plot FILE           time series of heading, u, v, r, X, N (warm start dashed)\n"
+"  --json FILE|-         JSON summary (\"-\": stdout)\n"
+"\n"
+"other:\n"
+"  --quiet               no progress on stderr (errors are still printed)\n"
+"  --help                this text\n"
+"  --version             version\n"
+"\n"
+"exit codes:\n"
+"  0  ok: optimised, verified trajectory (or steps 1-2 done)\n"
+"  1  planning failed (no route, no trajectory passed verification, internal error)\n"
+"  2  usage: unknown option, bad or missing value\n"
+"  3  input file error: map, scenarios or vessel file missing, unreadable or invalid\n"
+"  4  start or goal on land, outside the map or within the clearance of land\n"
+"  5  usable but not optimal: verified warm start only, or budget ran out in step 3\n"
+"  6  an output file could not be written\n"
+"With exit 1 or 4 after planning ran, only --json is written (it describes the\n"
+"failure); with 2, 3 and 6 nothing is left behind.\n"
+"\n"
+"example:\n"
+"  plan_cli --map maps/stavanger_north_osm_clean.geojson --scenario paper \\\n"
+"           --svg out/stavanger.svg --plot out/plot.svg --json -\n"
+"  plan_cli --map maps/stavanger_north_osm_clean.geojson --start 3960,-4615,129 \\\n"
+"           --goal 660,1440 --roadmap grid --dd 50 --csv out/traj.csv\n";
+
+/* ---- map files ------------------------------------------------------------------
+ * A loaded map: its description in the local NED frame (arrays owned here), the
+ * name for captions, whether the file credits OpenStreetMap. GeoJSON loading and
+ * the projection are the map module's (tools/geojson.h); skerry text maps are
+ * parsed by the core (skerry_load_map_text) in a small first planner and copied. */
+typedef struct cli_map {
+    skerry_map_desc desc;
+    skerry_point *pts;
+    skerry_ring *rings;
+    char name[128];
+    char source[256];
+    int osm_credit;
+    double load_ms;
+} cli_map;
+
+static void cli_map_free(cli_map *m)
+{
+    free(m->pts);
+    free(m->rings);
+    m->pts = NULL;
+    m->rings = NULL;
+}
+
+static double cli_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int copy_desc(cli_map *m, const skerry_map_desc *d, char *err, size_t cap)
+{
+    m->pts = malloc(sizeof *m->pts * (size_t)(d->npts > 0 ? d->npts : 1));
+    m->rings = malloc(sizeof *m->rings * (size_t)(d->nrings > 0 ? d->nrings : 1));
+    if (!m->pts || !m->rings) {
+        snprintf(err, cap, "%s: out of memory", m->source);
+        cli_map_free(m);
+        return -1;
+    }
+    memcpy(m->pts, d->pts, sizeof *m->pts * (size_t)d->npts);
+    memcpy(m->rings, d->rings, sizeof *m->rings * (size_t)d->nrings);
+    m->desc = *d;
+    m->desc.pts = m->pts;
+    m->desc.rings = m->rings;
+    m->desc.source = m->source;
+    return 0;
+}
+
+static char *read_all(const char *path, size_t *len, char *err, size_t errcap);
+
+/* A skerry text map: parse it in a first planner sized by the line count. */
+static int load_text_map(cli_map *m, const char *path, char *err, size_t cap)
+{
+    size_t len = 0, i, lines = 1;
+    char *txt = read_all(path, &len, err, cap);
+    skerry_limits lim;
+    skerry_planner *p = NULL;
+    skerry_error e;
+    skerry_map_desc d;
+    skerry_status s;
+    void *buf;
+    size_t sz;
+    int rc = -1;
+    if (!txt) return -1;
+    for (i = 0; i < len; i++) lines += txt[i] == '\n';
+    if (lines > 15000000) {
+        snprintf(err, cap, "%s: too many lines for a map", path);
+        free(txt);
+        return -1;
+    }
+    memset(&lim, 0, sizeof lim);
+    lim.max_map_vertices = (int)lines + 16;
+    lim.max_map_rings = (int)lines + 4;
+    lim.max_generators = 3;
+    lim.max_nodes = 2;
+    lim.max_path = 2;
+    lim.max_intervals = 0;
+    sz = skerry_memsize(&lim);
+    buf = sz ? malloc(sz) : NULL;
+    if (!buf) {
+        snprintf(err, cap, "%s: cannot allocate memory to parse it", path);
+        free(txt);
+        return -1;
+    }
+    skerry_error_clear(&e);
+    s = skerry_create(&lim, buf, sz, NULL, &p);
+    if (s == SKERRY_OK) s = skerry_load_map_text(p, txt, len, m->source, &e);
+    if (s == SKERRY_OK) s = skerry_get_map(p, &d);
+    if (s == SKERRY_OK) {
+        rc = copy_desc(m, &d, err, cap);
+    } else {
+        snprintf(err, cap, "%s", e.msg[0] ? e.msg : skerry_status_str(s));
+        if (!e.msg[0] || !strstr(e.msg, path)) /* make sure the file is named */
+            snprintf(err, cap, "%s: %s", path, e.msg[0] ? e.msg : skerry_status_str(s));
+    }
+    free(buf);
+    free(txt);
+    return rc;
+}
+
+/* GeoJSON maps and scenarios come from the map module (tools/geojson.h,
+   tools/scenarios.h). Until they land these report that plainly. */
+static int load_geojson_map(cli_map *m, const char *path, char *err, size_t cap)
+{
+    (void)m;
+    snprintf(err, cap, "%s: GeoJSON maps are not supported in this build yet "
+             "(tools/geojson.h missing)", path);
+    return -1;
+}
+
+static void cli_map_forward(const cli_map *m, double lat, double lon, double *n, double *e)
+{
+    /* TEMPORARY until tools/geojson.h: the maps/README.md equirectangular frame */
+    const double R = 6371008.8, d2r = CLI_PI / 180.0;
+    *n = R * (lat - m->desc.lat0_deg) * d2r;
+    *e = R * cos(m->desc.lat0_deg * d2r) * (lon - m->desc.lon0_deg) * d2r;
+}
+
+static void cli_map_inverse(const cli_map *m, double n, double e, double *lat, double *lon)
+{
+    const double R = 6371008.8, d2r = CLI_PI / 180.0;
+    *lat = m->desc.lat0_deg + n / (R * d2r);
+    *lon = m->desc.lon0_deg + e / (R * cos(m->desc.lat0_deg * d2r) * d2r);
+}
+
+typedef struct cli_scenario {
+    double start[2], start_heading_deg;
+    double goal[2], goal_heading_deg;
+    int goal_heading_set;
+    double clearance_m;   /* < 0: not given */
+} cli_scenario;
+
+static int cli_scenario_find(cli_scenario *sc, const char *map_path, const char *file,
+                             const char *name, char *err, size_t cap)
+{
+    (void)sc; (void)map_path; (void)file;
+    snprintf(err, cap, "--scenario %s: scenarios are not supported in this build yet "
+             "(tools/scenarios.h missing)", name);
+    return -1;
+}
+
+/* Loads the map file; names it, looks for the OpenStreetMap credit. */
+static int cli_map_load(cli_map *m, const char *path, int geojson, char *err, size_t cap)
+{
+    double t0 = cli_now_s();
+    const char *b = strrchr(path, '/');
+    char *dot;
+    int rc;
+    memset(m, 0, sizeof *m);
+    snprintf(m->source, sizeof m->source, "%s", path);
+    snprintf(m->name, sizeof m->name, "%s", b ? b + 1 : path);
+    dot = strrchr(m->name, '.');
+    if (dot && dot != m->name) *dot = '\0';
+    rc = geojson ? load_geojson_map(m, path, err, cap) : load_text_map(m, path, err, cap);
+    if (rc != 0) return rc;
+    {   /* credit OSM when the file says its data comes from OpenStreetMap */
+        FILE *f = fopen(path, "rb");
+        if (f) {
+            static char head[1 << 16];
+            size_t n = fread(head, 1, sizeof head - 1, f);
+            head[n] = '\0';
+            m->osm_credit = strstr(head, "OpenStreetMap") != NULL;
+            fclose(f);
+        }
+    }
+    m->load_ms = 1e3 * (cli_now_s() - t0);
+    return 0;
+}
+
+/* ---- options ------------------------------------------------------------------- */
+typedef struct cli_opts {
+    const char *map, *scenario, *scenarios, *vessel;
+    const char *csv, *geojson, *svg, *plot, *json;
+    int has_start, has_goal, start_ll, goal_ll;
+    double start[3], goal[3];
+    int start_nf, goal_nf;          /* fields given: 2 or 3 */
+    int roadmap;                    /* -1 unset */
+    double dd, clearance, tmax, budget;
+    int has_dd, has_clearance, has_tmax, has_budget;
+    int intervals, steps;
+    int quiet;
+    int view_route;
+} cli_opts;
+
+static void fail_line(const char *fmt, ...)
+{
+    va_list ap;
+    fputs("plan_cli: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+static int quiet_flag;
+static void progress(const char *fmt, ...)
+{
+    va_list ap;
+    if (quiet_flag) return;
+    fputs("plan_cli: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+/* Strict number: the whole string, finite. 0 ok, -1 (message printed) otherwise. */
+static int parse_num(const char *opt, const char *s, double *out)
+{
+    char *end = NULL;
+    double v;
+    const char *p = s;
+    while (*p == ' ') p++;
+    errno = 0;
+    v = strtod(p, &end);
+    if (end == p || *p == '\0') {
+        fail_line("%s: '%s' is not a number", opt, s);
+        return -1;
+    }
+    while (*end == ' ') end++;
+    if (*end != '\0') {
+        fail_line("%s: '%s' is not a number", opt, s);
+        return -1;
+    }
+    if (!isfinite(v) || errno == ERANGE) {
+        fail_line("%s: '%s' is not a finite number", opt, s);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int parse_range(const char *opt, const char *s, double lo, int lo_open, double hi,
+                       double *out)
+{
+    double v;
+    if (parse_num(opt, s, &v)) return -1;
+    if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
+        fail_line("%s: %s is out of range (must be %s %g and <= %g)", opt, s,
+                  lo_open ? ">" : ">=", lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int parse_int(const char *opt, const char *s, long lo, long hi, int *out)
+{
+    char *end = NULL;
+    long v;
+    errno = 0;
+    v = strtol(s, &end, 10);
+    if (end == s || *end != '\0' || errno == ERANGE) {
+        fail_line("%s: '%s' is not an integer", opt, s);
+        return -1;
+    }
+    if (v < lo || v > hi) {
+        fail_line("%s: %s is out of range (must be %ld..%ld)", opt, s, lo, hi);
+        return -1;
+    }
+    *out = (int)v;
+    return 0;
+}
+
+/* "A,B[,C]" into v; nf fields (2 or 3). */
+static int parse_tuple(const char *opt, const char *s, const char *form, double *v, int *nf)
+{
+    char buf[256];
+    char *parts[4];
+    int n = 0, i;
+    char *p;
+    if (strlen(s) >= sizeof buf) {
+        fail_line("%s: value too long", opt);
+        return -1;
+    }
+    strcpy(buf, s);
+    p = buf;
+    parts[n++] = p;
+    for (; *p; p++) {
+        if (*p == ',') {
+            *p = '\0';
+            if (n == 4) break;
+            parts[n++] = p + 1;
+        }
+    }
+    if (n < 2 || n > 3) {
+        fail_line("%s: '%s' must be %s", opt, s, form);
+        return -1;
+    }
+    for (i = 0; i < n; i++)
+        if (parse_num(opt, parts[i], &v[i])) return -1;
+    *nf = n;
+    return 0;
+}
+
+static int has_ext(const char *path, const char *ext)
+{
+    size_t n = strlen(path), m = strlen(ext), i;
+    if (n < m) return 0;
+    for (i = 0; i < m; i++)
+        if (tolower((unsigned char)path[n - m + i]) != tolower((unsigned char)ext[i]))
+            return 0;
+    return 1;
+}
+
+/* Returns 0 to go on, 1 to exit 0 (help/version), -1 on a usage error. */
+static int parse_args(int argc, char **argv, cli_opts *o)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    o->roadmap = -1;
+    o->steps = 3;
+    o->view_route = 1;
+    for (i = 1; i < argc; i++) {
+        char name[64];
+        const char *a = argv[i], *val = NULL, *eq;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            fputs(usage_text, stdout);
+            return 1;
+        }
+        if (strcmp(a, "--version") == 0) {
+            printf("plan_cli (skerry) %s\n", SKERRY_VERSION_STRING);
+            return 1;
+        }
+        if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
+            o->quiet = 1;
+            continue;
+        }
+        if (strncmp(a, "--", 2) != 0) {
+            fail_line("unexpected argument '%s' (options start with --; see --help)", a);
+            return -1;
+        }
+        eq = strchr(a, '=');
+        if (eq) {
+            size_t len = (size_t)(eq - a);
+            if (len >= sizeof name) len = sizeof name - 1;
+            memcpy(name, a, len);
+            name[len] = '\0';
+            val = eq + 1;
+        } else {
+            snprintf(name, sizeof name, "%s", a);
+        }
+#define IS(s) (strcmp(name, s) == 0)
+        if (!(IS("--map") || IS("--start") || IS("--goal") || IS("--start-ll") ||
+              IS("--goal-ll") || IS("--scenario") || IS("--scenarios") || IS("--roadmap") ||
+              IS("--dd") || IS("--clearance") || IS("--tmax") || IS("--intervals") ||
+              IS("--vessel") || IS("--budget") || IS("--steps") || IS("--csv") ||
+              IS("--geojson") || IS("--svg") || IS("--plot") || IS("--json") ||
+              IS("--svg-view"))) {
+            fail_line("unknown option '%s' (see --help)", name);
+            return -1;
+        }
+        if (!val) {
+            if (i + 1 >= argc) {
+                fail_line("%s needs a value (see --help)", name);
+                return -1;
+            }
+            val = argv[++i];
+        }
+        if (*val == '\0') {
+            fail_line("%s: empty value", name);
+            return -1;
+        }
+        if (IS("--map")) o->map = val;
+        else if (IS("--scenario")) o->scenario = val;
+        else if (IS("--scenarios")) o->scenarios = val;
+        else if (IS("--vessel")) o->vessel = val;
+        else if (IS("--csv")) o->csv = val;
+        else if (IS("--geojson")) o->geojson = val;
+        else if (IS("--svg")) o->svg = val;
+        else if (IS("--plot")) o->plot = val;
+        else if (IS("--json")) o->json = val;
+        else if (IS("--start") || IS("--start-ll")) {
+            int ll = IS("--start-ll");
+            if (parse_tuple(name, val, ll ? "LAT,LON[,HEADING_DEG]" : "N,E[,HEADING_DEG]",
+                            o->start, &o->start_nf)) return -1;
+            if (o->has_start) {
+                fail_line("%s: the start is given twice", name);
+                return -1;
+            }
+            o->has_start = 1;
+            o->start_ll = ll;
+        } else if (IS("--goal") || IS("--goal-ll")) {
+            int ll = IS("--goal-ll");
+            if (parse_tuple(name, val, ll ? "LAT,LON[,HEADING_DEG]" : "N,E[,HEADING_DEG]",
+                            o->goal, &o->goal_nf)) return -1;
+            if (o->has_goal) {
+                fail_line("%s: the goal is given twice", name);
+                return -1;
+            }
+            o->has_goal = 1;
+            o->goal_ll = ll;
+        } else if (IS("--roadmap")) {
+            if (strcmp(val, "voronoi") == 0) o->roadmap = SKERRY_ROADMAP_VORONOI;
+            else if (strcmp(val, "grid") == 0) o->roadmap = SKERRY_ROADMAP_GRID;
+            else {
+                fail_line("--roadmap: '%s' is not voronoi or grid", val);
+                return -1;
+            }
+        } else if (IS("--svg-view")) {
+            if (strcmp(val, "route") == 0) o->view_route = 1;
+            else if (strcmp(val, "map") == 0) o->view_route = 0;
+            else {
+                fail_line("--svg-view: '%s' is not route or map", val);
+                return -1;
+            }
+        } else if (IS("--dd")) {
+            if (parse_range(name, val, 0.0, 1, 1e5, &o->dd)) return -1;
+            o->has_dd = 1;
+        } else if (IS("--clearance")) {
+            if (parse_range(name, val, 0.0, 0, 1e4, &o->clearance)) return -1;
+            o->has_clearance = 1;
+        } else if (IS("--tmax")) {
+            if (parse_range(name, val, 0.0, 1, 1e6, &o->tmax)) return -1;
+            o->has_tmax = 1;
+        } else if (IS("--budget")) {
+            if (parse_range(name, val, 0.0, 0, 1e6, &o->budget)) return -1;
+            o->has_budget = 1;
+        } else if (IS("--intervals")) {
+            if (parse_int(name, val, 1, 1000000, &o->intervals)) return -1;
+        } else if (IS("--steps")) {
+            if (parse_int(name, val, 1, 3, &o->steps)) return -1;
+        }
+#undef IS
+    }
+    if (!o->map) {
+        fail_line("--map FILE is required (see --help)");
+        return -1;
+    }
+    if (!o->scenario && (!o->has_start || !o->has_goal)) {
+        fail_line("%s is required (or --scenario NAME; see --help)",
+                  o->has_start ? "--goal" : "--start");
+        return -1;
+    }
+    if (o->start_nf == 3 && !o->start_ll && !isfinite(o->start[2])) return -1;
+    if ((o->csv || o->plot) && o->steps < 2) {
+        fail_line("%s needs --steps 2 or 3 (step 1 makes no trajectory)",
+                  o->csv ? "--csv" : "--plot");
+        return -1;
+    }
+    if (o->start_ll && (fabs(o->start[0]) > 90 || fabs(o->start[1]) > 180)) {
+        fail_line("--start-ll: %g,%g is not a latitude,longitude", o->start[0], o->start[1]);
+        return -1;
+    }
+    if (o->goal_ll && (fabs(o->goal[0]) > 90 || fabs(o->goal[1]) > 180)) {
+        fail_line("--goal-ll: %g,%g is not a latitude,longitude", o->goal[0], o->goal[1]);
+        return -1;
+    }
+    {   /* two outputs to the same file would clobber each other */
+        const char *outs[5];
+        int k, j;
+        outs[0] = o->csv; outs[1] = o->geojson; outs[2] = o->svg; outs[3] = o->plot;
+        outs[4] = o->json;
+        for (k = 0; k < 5; k++)
+            for (j = k + 1; j < 5; j++)
+                if (outs[k] && outs[j] && strcmp(outs[k], outs[j]) == 0 &&
+                    strcmp(outs[k], "-") != 0) {
+                    fail_line("two outputs write to the same file '%s'", outs[k]);
+                    return -1;
+                }
+        for (k = 0; k < 4; k++)
+            if (outs[k] && strcmp(outs[k], "-") == 0) {
+                fail_line("only --json can write to stdout ('-')");
+                return -1;
+            }
+    }
+    return 0;
+}
+
+/* ---- the port: clock from the POSIX port, log lines as progress ---------------- */
+
+static void cli_port_log(void *ctx, skerry_log_level level, const char *line)
+{
+    (void)ctx;
+    if (quiet_flag || level > SKERRY_LOG_INFO) return;
+    fprintf(stderr, "plan_cli: %s%s\n",
+            level == SKERRY_LOG_ERROR ? "error: " : level == SKERRY_LOG_WARN ? "warning: " : "  ",
+            line);
+}
+
+/* ---- limits sized from the map -------------------------------------------------- */
+static double ring_perimeter(const skerry_map_desc *m, int ri)
+{
+    const skerry_ring *r = &m->rings[ri];
+    double L = 0.0;
+    int i;
+    for (i = 0; i < r->count; i++) {
+        const skerry_point *a = &m->pts[r->first + i];
+        const skerry_point *b = &m->pts[r->first + (i + 1) % r->count];
+        L += hypot(b->north_m - a->north_m, b->east_m - a->east_m);
+    }
+    return L;
+}
+
+static int clamp_limit(double v)
+{
+    if (!(v < 16000000.0)) return 16000000;
+    if (v < 16.0) return 16;
+    return (int)v;
+}
+
+static void size_limits(skerry_limits *lim, const skerry_map_desc *m,
+                        const skerry_settings *st, double straight_m)
+{
+    double gen = 0.0, bmin_n = 1e300, bmax_n = -1e300, bmin_e = 1e300, bmax_e = -1e300;
+    double nodes, intervals;
+    int i;
+    for (i = 0; i < m->nrings; i++)
+        gen += ceil(ring_perimeter(m, i) / st->dd_m) + 1.0 + m->rings[i].count;
+    for (i = 0; i < m->npts; i++) {
+        if (m->pts[i].north_m < bmin_n) bmin_n = m->pts[i].north_m;
+        if (m->pts[i].north_m > bmax_n) bmax_n = m->pts[i].north_m;
+        if (m->pts[i].east_m < bmin_e) bmin_e = m->pts[i].east_m;
+        if (m->pts[i].east_m > bmax_e) bmax_e = m->pts[i].east_m;
+    }
+    lim->max_map_vertices = clamp_limit(m->npts + 16.0);
+    lim->max_map_rings = clamp_limit(m->nrings + 4.0);
+    lim->max_generators = clamp_limit(1.25 * gen + 64.0);
+    if (st->roadmap == SKERRY_ROADMAP_GRID)
+        nodes = ((bmax_n - bmin_n) / st->dd_m + 2.0) * ((bmax_e - bmin_e) / st->dd_m + 2.0)
+                + 64.0;
+    else
+        nodes = 2.5 * gen + 64.0;
+    lim->max_nodes = clamp_limit(nodes);
+    lim->max_path = clamp_limit(nodes < 4096 ? nodes : 4096);
+    if (st->steps < 3) {
+        intervals = 0.0;
+    } else if (st->intervals > 0) {
+        intervals = st->intervals + 1.0;
+    } else {
+        double T = st->t_max_s > 0 ? st->t_max_s : 2.5 * straight_m / st->u_nom_mps;
+        intervals = T / 5.0 * 1.25 + 32.0;
+    }
+    lim->max_intervals = intervals > 0 ? clamp_limit(intervals) : 0;
+}
+
+/* ---- whole-file read -------------------------------------------------------------- */
+static char *read_all(const char *path, size_t *len, char *err, size_t errcap)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf = NULL;
+    size_t cap = 0, n = 0;
+    if (!f) {
+        snprintf(err, errcap, "%s: cannot open: %s", path, strerror(errno));
+        return NULL;
+    }
+    for (;;) {
+        size_t got;
+        if (n + 65536 + 1 > cap) {
+            char *nb;
+            size_t ncap = cap ? 2 * cap : 262144;
+            if (ncap > ((size_t)1 << 31)) {
+                snprintf(err, errcap, "%s: file larger than 2 GiB", path);
+                free(buf);
+                fclose(f);
+                return NULL;
+            }
+            nb = realloc(buf, ncap);
+            if (!nb) {
+                snprintf(err, errcap, "%s: out of memory reading it", path);
+                free(buf);
+                fclose(f);
+                return NULL;
+            }
+            buf = nb;
+            cap = ncap;
+        }
+        got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (got == 0) break;
+    }
+    if (ferror(f)) {
+        snprintf(err, errcap, "%s: read error: %s", path, strerror(errno));
+        free(buf);
+        fclose(f);
+        return NULL;
+    }
+    fclose(f);
+    buf[n] = '\0';
+    *len = n;
+    return buf;
+}
+
+/* ---- main ------------------------------------------------------------------------ */
+typedef struct out_job {
+    const char *opt;
+    out_file f;
+    int open, committed;
+} out_job;
+
+static int exit_for_status(skerry_status s)
+{
+    switch (s) {
+    case SKERRY_OK: return EXIT_OK;
+    case SKERRY_W_WARMSTART_ONLY: case SKERRY_W_BUDGET: return EXIT_PARTIAL;
+    case SKERRY_E_START: case SKERRY_E_GOAL: return EXIT_ENDS;
+    case SKERRY_E_PARSE: case SKERRY_E_MAP: return EXIT_INPUT;
+    case SKERRY_E_ARG: return EXIT_USAGE;
+    default: return EXIT_PLAN;
+    }
+}
+
+static const char *base_name(const char *p)
+{
+    const char *s = strrchr(p, '/');
+    return s ? s + 1 : p;
+}
+
+static void inv_proj(void *ctx, double n, double e, double *lat, double *lon)
+{
+    cli_map_inverse((const cli_map *)ctx, n, e, lat, lon);
+}
+
+/* Explain a start/goal that is not free (into buf, one line). */
+static void explain_end(const skerry_planner *p, const char *what, const skerry_pose *q,
+                        double clearance, char *buf, size_t cap)
+{
+    skerry_point pt;
+    pt.north_m = q->north_m;
+    pt.east_m = q->east_m;
+    if (!skerry_point_is_free(p, pt, 0.0))
+        snprintf(buf, cap, "%s (%.1f N, %.1f E) is on land or outside the map boundary",
+                 what, q->north_m, q->east_m);
+    else
+        snprintf(buf, cap, "%s (%.1f N, %.1f E) is within the %g m clearance of land or "
+                 "of the map boundary", what, q->north_m, q->east_m, clearance);
+}
+
+int main(int argc, char **argv)
+{
+    cli_opts o;
+    cli_map map;
+    cli_scenario scen;
+    skerry_settings st;
+    skerry_limits lim;
+    skerry_port port;
+    skerry_vessel_params vp;
+    skerry_vessel vessel;
+    skerry_pose start, goal;
+    skerry_result res;
+    skerry_info info;
+    skerry_map_info mi;
+    skerry_planner *pl = NULL;
+    void *pool = NULL;
+    size_t pool_size = 0;
+    char err[512], ends_msg[256] = "";
+    int rc, code, attempt, has_scen = 0, have_mi = 0;
+    skerry_status s;
+    double straight;
+    const char *vessel_name = "telemetron (built-in)";
+    char vessel_label[64];
+    out_job jobs[5];
+    int njobs = 0, k;
+
+    rc = parse_args(argc, argv, &o);
+    if (rc > 0) return EXIT_OK;
+    if (rc < 0) return EXIT_USAGE;
+    quiet_flag = o.quiet;
+
+    memset(&map, 0, sizeof map);
+    memset(&res, 0, sizeof res);
+    memset(&info, 0, sizeof info);
+    memset(&start, 0, sizeof start);
+    memset(&goal, 0, sizeof goal);
+    skerry_settings_default(&st);
+
+    /* map */
+    if (cli_map_load(&map, o.map, has_ext(o.map, ".geojson") || has_ext(o.map, ".json"),
+                     err, sizeof err) != 0) {
+        fail_line("%s", err);
+        return EXIT_INPUT;
+    }
+    progress("map %s: %d rings, %d vertices%s (%.0f ms)", base_name(o.map), map.desc.nrings,
+             map.desc.npts, map.desc.has_origin ? "" : ", no WGS84 origin", map.load_ms);
+    if ((o.start_ll || o.goal_ll || o.geojson) && !map.desc.has_origin) {
+        fail_line("%s needs a map with a WGS84 origin; %s has none",
+                  o.geojson ? "--geojson" : o.start_ll ? "--start-ll" : "--goal-ll", o.map);
+        cli_map_free(&map);
+        return EXIT_USAGE;
+    }
+
+    /* scenario */
+    if (o.scenario) {
+        if (cli_scenario_find(&scen, o.map, o.scenarios, o.scenario, err, sizeof err) != 0) {
+            fail_line("%s", err);
+            cli_map_free(&map);
+            return EXIT_INPUT;
+        }
+        has_scen = 1;
+        start.north_m = scen.start[0];
+        start.east_m = scen.start[1];
+        start.psi_rad = scen.start_heading_deg * CLI_PI / 180.0;
+        goal.north_m = scen.goal[0];
+        goal.east_m = scen.goal[1];
+        if (scen.goal_heading_set) {
+            goal.psi_rad = scen.goal_heading_deg * CLI_PI / 180.0;
+            st.goal_heading_set = 1;
+        }
+        if (scen.clearance_m >= 0) st.clearance_m = scen.clearance_m;
+    }
+    if (o.has_start) {
+        double n = o.start[0], e = o.start[1];
+        if (o.start_ll) cli_map_forward(&map, o.start[0], o.start[1], &n, &e);
+        start.north_m = n;
+        start.east_m = e;
+        start.psi_rad = o.start_nf == 3 ? o.start[2] * CLI_PI / 180.0 : 0.0;
+    }
+    if (o.has_goal) {
+        double n = o.goal[0], e = o.goal[1];
+        if (o.goal_ll) cli_map_forward(&map, o.goal[0], o.goal[1], &n, &e);
+        goal.north_m = n;
+        goal.east_m = e;
+        st.goal_heading_set = o.goal_nf == 3;
+        goal.psi_rad = o.goal_nf == 3 ? o.goal[2] * CLI_PI / 180.0 : 0.0;
+    }
+
+    /* settings */
+    if (o.roadmap >= 0) st.roadmap = (skerry_roadmap_kind)o.roadmap;
+    if (o.has_dd) st.dd_m = o.dd;
+    if (o.has_clearance) st.clearance_m = o.clearance;
+    if (o.has_tmax) st.t_max_s = o.tmax;
+    if (o.has_budget) st.budget_s = o.budget;
+    if (o.intervals > 0) st.intervals = o.intervals;
+    st.steps = o.steps;
+    if (o.vessel) {
+        size_t len = 0;
+        skerry_error verr;
+        char *txt = read_all(o.vessel, &len, err, sizeof err);
+        if (!txt) {
+            fail_line("--vessel: %s", err);
+            cli_map_free(&map);
+            return EXIT_INPUT;
+        }
+        skerry_error_clear(&verr);
+        s = skerry_vessel_parse(&vp, txt, len, o.vessel, &verr);
+        free(txt);
+        if (s != SKERRY_OK) {
+            fail_line("%s", verr.msg[0] ? verr.msg : skerry_status_str(s));
+            cli_map_free(&map);
+            return EXIT_INPUT;
+        }
+        vessel.params = &vp;
+        st.vessel = &vessel;
+        snprintf(vessel_label, sizeof vessel_label, "%s (%s)", vp.name, base_name(o.vessel));
+        vessel_name = vessel_label;
+    }
+
+    /* planner: limits from the map, pool from the heap (tools may malloc) */
+    skerry_port_posix(&port, SKERRY_LOG_INFO);
+    port.log = cli_port_log;
+    straight = hypot(goal.north_m - start.north_m, goal.east_m - start.east_m);
+    size_limits(&lim, &map.desc, &st, straight);
+    for (attempt = 0;; attempt++) {
+        skerry_error merr;
+        free(pool);
+        pool = NULL;
+        pool_size = skerry_memsize(&lim);
+        if (pool_size == 0) {
+            fail_line("internal: limits rejected by skerry_memsize");
+            cli_map_free(&map);
+            return EXIT_PLAN;
+        }
+        pool = malloc(pool_size);
+        if (!pool) {
+            fail_line("cannot allocate a %.0f MB planner pool", pool_size / 1048576.0);
+            cli_map_free(&map);
+            return EXIT_PLAN;
+        }
+        s = skerry_create(&lim, pool, pool_size, &port, &pl);
+        if (s != SKERRY_OK) {
+            fail_line("skerry_create: %s", skerry_status_str(s));
+            break;
+        }
+        skerry_error_clear(&merr);
+        s = skerry_set_map(pl, &map.desc, &merr);
+        if (s != SKERRY_OK) {
+            fail_line("%s", merr.msg[0] ? merr.msg : skerry_status_str(s));
+            free(pool);
+            cli_map_free(&map);
+            return EXIT_INPUT;
+        }
+        have_mi = skerry_get_map_info(pl, &mi) == SKERRY_OK;
+        if (attempt == 0 && have_mi)
+            progress("map checked: %d land polygons, %d holes, %d vertices, %d duplicate "
+                     "vertices repaired", mi.land_polygons, mi.holes, mi.vertices,
+                     mi.repaired_duplicates);
+        if (attempt == 0) {
+            skerry_point a, b;
+            a.north_m = start.north_m; a.east_m = start.east_m;
+            b.north_m = goal.north_m; b.east_m = goal.east_m;
+            if (!skerry_point_is_free(pl, a, st.clearance_m))
+                explain_end(pl, "start", &start, st.clearance_m, ends_msg, sizeof ends_msg);
+            else if (!skerry_point_is_free(pl, b, st.clearance_m))
+                explain_end(pl, "goal", &goal, st.clearance_m, ends_msg, sizeof ends_msg);
+            progress("planning: %s roadmap, dd %g m, clearance %g m, steps 1-%d, pool %.1f MB",
+                     st.roadmap == SKERRY_ROADMAP_GRID ? "grid" : "voronoi", st.dd_m,
+                     st.clearance_m, st.steps, pool_size / 1048576.0);
+        }
+        memset(&res, 0, sizeof res);
+        memset(&info, 0, sizeof info);
+        s = skerry_plan(pl, &start, &goal, &st, &res, &info);
+        if (s == SKERRY_E_CAPACITY && attempt < 4) {
+            const char *c = info.capacity_limit;
+            int grown = 1;
+            if (strstr(c, "interval")) lim.max_intervals = clamp_limit(lim.max_intervals * 2.0);
+            else if (strstr(c, "generator")) lim.max_generators = clamp_limit(lim.max_generators * 2.0);
+            else if (strstr(c, "node")) lim.max_nodes = clamp_limit(lim.max_nodes * 2.0);
+            else if (strstr(c, "path")) lim.max_path = clamp_limit(lim.max_path * 4.0);
+            else grown = 0;
+            if (grown) {
+                progress("limit %s too small, retrying with a larger pool", c);
+                continue;
+            }
+        }
+        break;
+    }
+    if (!pl) {
+        free(pool);
+        cli_map_free(&map);
+        return EXIT_PLAN;
+    }
+
+    /* progress summary per step */
+    progress("step 1: %s roadmap, %d generators, %d nodes, %d edges; A* path %.0f m, "
+             "%d points; %.1f ms", info.roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
+             info.generators, info.roadmap_nodes, info.roadmap_edges, info.roadmap_length_m,
+             res.n_roadmap_path, info.roadmap_ms);
+    if (st.steps >= 2 && res.n_refined_path > 0)
+        progress("step 2: refined path %.0f m, %d points; warm start %d samples, cost %.4g; "
+                 "%.1f ms", info.refined_length_m, res.n_refined_path, res.n_warmstart,
+                 info.warmstart_cost, info.refine_ms);
+    if (st.steps >= 3 && (info.iterations > 0 || info.ocp_ms > 0))
+        progress("step 3: %d intervals, t_max %.1f s; %d Ipopt iterations (%s), objective "
+                 "%.6g; %.1f ms (callbacks %.1f ms, projection %.1f ms)", info.intervals,
+                 info.t_max_s, info.iterations,
+                 info.solver_status_text ? info.solver_status_text : "?", info.objective,
+                 info.ocp_ms, info.callback_ms, info.project_ms);
+    if (res.n_trajectory > 0)
+        progress("verification: %s, min clearance %.2f m, goal error %.3f m, energy %.4g J",
+                 info.verified ? "passed" : "FAILED", info.min_clearance_m, info.goal_error_m,
+                 info.energy_J);
+    progress("total %.1f ms, pool high-water %.1f MB of %.1f MB", info.total_ms,
+             info.memory_bytes / 1048576.0, pool_size / 1048576.0);
+
+    code = exit_for_status(s);
+    if (code == EXIT_ENDS) {
+        fail_line("%s", ends_msg[0] ? ends_msg : skerry_status_str(s));
+    } else if (code != EXIT_OK && code != EXIT_PARTIAL) {
+        if (info.capacity_limit[0])
+            fail_line("planning failed: %s (limit %s)", skerry_status_str(s),
+                      info.capacity_limit);
+        else
+            fail_line("planning failed: %s", skerry_status_str(s));
+    } else if (code == EXIT_PARTIAL) {
+        progress("note: %s", skerry_status_str(s));
+    }
+
+    /* outputs: all written to .tmp, renamed only when every one is complete */
+    {
+        int ok_plan = code == EXIT_OK || code == EXIT_PARTIAL;
+        int werr = 0;
+        const skerry_point *rn = NULL;
+        const int *re = NULL;
+        int rnn = 0, rne = 0;
+        skerry_map_desc md;
+        char title[256], sub[320];
+        const char *tok = out_status_token(s);
+        memset(jobs, 0, sizeof jobs);
+        if (skerry_get_roadmap(pl, &rn, &rnn, &re, &rne) != SKERRY_OK) {
+            rn = NULL; re = NULL; rnn = rne = 0;
+        }
+        if (skerry_get_map(pl, &md) != SKERRY_OK) md = map.desc;
+        snprintf(title, sizeof title, "skerry %s%s%s — %s", map.name,
+                 has_scen ? ", scenario " : "", has_scen ? o.scenario : "", tok);
+        if (res.n_trajectory > 0)
+            snprintf(sub, sizeof sub, "%s roadmap dd %g m (%d nodes), clearance %g m; "
+                     "refined %.0f m; t_max %.0f s; energy %.3g J; min clearance %.1f m; "
+                     "%d Ipopt iterations", st.roadmap == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
+                     st.dd_m, info.roadmap_nodes, st.clearance_m, info.refined_length_m,
+                     info.t_max_s, info.energy_J, info.min_clearance_m, info.iterations);
+        else
+            snprintf(sub, sizeof sub, "%s roadmap dd %g m (%d nodes), clearance %g m; "
+                     "A* path %.0f m", st.roadmap == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
+                     st.dd_m, info.roadmap_nodes, st.clearance_m, info.roadmap_length_m);
+
+        for (k = 0; k < 5 && !werr; k++) {
+            const char *path = NULL, *opt = NULL;
+            out_job *j = &jobs[njobs];
+            int wr = 0;
+            switch (k) {
+            case 0: path = o.csv; opt = "--csv"; break;
+            case 1: path = o.geojson; opt = "--geojson"; break;
+            case 2: path = o.svg; opt = "--svg"; break;
+            case 3: path = o.plot; opt = "--plot"; break;
+            default: path = o.json; opt = "--json"; break;
+            }
+            if (!path) continue;
+            if (k < 4 && !ok_plan) continue;
+            j->opt = opt;
+            if (out_open(&j->f, path, err, sizeof err) != 0) {
+                fail_line("%s: %s", opt, err);
+                werr = 1;
+                break;
+            }
+            j->open = 1;
+            njobs++;
+            if (k == 0) {
+                const skerry_sample *smp = res.n_trajectory > 0 ? res.trajectory : res.warmstart;
+                int n = res.n_trajectory > 0 ? res.n_trajectory : res.n_warmstart;
+                wr = out_write_csv(j->f.f, smp, n);
+            } else if (k == 1) {
+                out_geo_input gi;
+                gi.res = &res;
+                gi.start = start;
+                gi.goal = goal;
+                gi.status = tok;
+                gi.energy_J = res.n_trajectory > 0 ? info.energy_J : NAN;
+                gi.t_max_s = info.t_max_s;
+                gi.inv = inv_proj;
+                gi.inv_ctx = &map;
+                wr = out_write_geojson(j->f.f, &gi);
+            } else if (k == 2) {
+                svg_scene sc;
+                memset(&sc, 0, sizeof sc);
+                sc.map = &md;
+                sc.rm_nodes = rn; sc.rm_n = rnn; sc.rm_edges = re; sc.rm_ne = rne;
+                sc.res = &res;
+                sc.start = start; sc.goal = goal;
+                sc.has_start = sc.has_goal = 1;
+                sc.goal_heading_set = st.goal_heading_set;
+                sc.clearance_m = st.clearance_m;
+                sc.view_route = o.view_route;
+                sc.title = title;
+                sc.subtitle = sub;
+                sc.credit = map.osm_credit ? "\xc2\xa9 OpenStreetMap contributors" : NULL;
+                wr = svg_write_map(j->f.f, &sc);
+            } else if (k == 3) {
+                wr = svg_write_plot(j->f.f, &res, title, sub);
+            } else {
+                out_summary sm;
+                memset(&sm, 0, sizeof sm);
+                sm.info = &info;
+                sm.settings = &st;
+                sm.status = tok;
+                sm.status_text = info.status_text ? info.status_text : skerry_status_str(s);
+                sm.exit_code = code;
+                sm.map_file = o.map;
+                sm.map_name = map.name;
+                sm.scenario = has_scen ? o.scenario : NULL;
+                sm.map = have_mi ? &mi : NULL;
+                sm.start = start;
+                sm.goal = goal;
+                sm.goal_heading_set = st.goal_heading_set;
+                sm.vessel_name = vessel_name;
+                sm.limits_pool_bytes = (double)pool_size;
+                sm.limits = &lim;
+                sm.n_trajectory = res.n_trajectory;
+                sm.n_warmstart = res.n_warmstart;
+                sm.n_roadmap_path = res.n_roadmap_path;
+                sm.n_refined_path = res.n_refined_path;
+                wr = out_write_summary(j->f.f, &sm);
+            }
+            if (wr != 0) {
+                fail_line("%s: could not write %s", opt, j->f.path);
+                werr = 1;
+            }
+        }
+        for (k = 0; k < njobs; k++) {
+            if (!jobs[k].open) continue;
+            if (werr) {
+                out_abort(&jobs[k].f);
+            } else if (out_commit(&jobs[k].f, err, sizeof err) != 0) {
+                fail_line("%s: %s", jobs[k].opt, err);
+                werr = 1;
+            } else {
+                jobs[k].committed = 1;
+            }
+            jobs[k].open = 0;
+        }
+        if (werr) {
+            /* remove the outputs already renamed: all or nothing */
+            for (k = 0; k < njobs; k++)
+                if (jobs[k].committed && !jobs[k].f.is_stdout) remove(jobs[k].f.path);
+            code = EXIT_OUTPUT;
+        } else {
+            for (k = 0; k < njobs; k++)
+                if (!jobs[k].f.is_stdout) progress("wrote %s", jobs[k].f.path);
+        }
+    }
+    free(pool);
+    cli_map_free(&map);
+    return code;
+}

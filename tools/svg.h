@@ -1,0 +1,36 @@
+/*
+ * SVG pictures written by our own code: the map with roadmap, paths and trajectory
+ * (north up), and the time series of states and inputs (like the seed's Figure 5).
+ */
+#ifndef SKERRY_TOOLS_SVG_H
+#define SKERRY_TOOLS_SVG_H
+
+#include <stdio.h>
+#include "skerry.h"
+
+typedef struct svg_scene {
+    const skerry_map_desc *map;          /* rings in the local NED frame (required) */
+    const skerry_point *rm_nodes; int rm_n;   /* roadmap (may be empty) */
+    const int *rm_edges; int rm_ne;           /* rm_ne node index pairs */
+    const skerry_result *res;            /* paths and trajectories (may be NULL) */
+    skerry_pose start, goal;
+    int has_start, has_goal, goal_heading_set;
+    double clearance_m;
+    int view_route;      /* 1: zoom to the route (paths + start/goal), 0: whole map */
+    const char *title;   /* first line of the caption (may be NULL) */
+    const char *subtitle;/* second line (may be NULL) */
+    const char *credit;  /* e.g. "© OpenStreetMap contributors" (NULL: none) */
+    double width_px;     /* drawing width (default 1000 when <= 0) */
+} svg_scene;
+
+/* Returns 0, or -1 on a write error or an empty map. */
+int svg_write_map(FILE *f, const svg_scene *s);
+
+/* Six panels: heading (deg), surge u (m/s), sway v (m/s), yaw rate r (deg/s),
+   surge force X (N), yaw moment N (N m); the warm start dashed, the trajectory
+   solid. Either series may be empty. Returns 0, or -1 on a write error or when
+   both series are empty. */
+int svg_write_plot(FILE *f, const skerry_result *res, const char *title,
+                   const char *subtitle);
+
+#endif
