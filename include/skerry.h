@@ -150,7 +150,10 @@ typedef enum skerry_roadmap_kind { SKERRY_ROADMAP_VORONOI = 0, SKERRY_ROADMAP_GR
 typedef struct skerry_settings {
     skerry_roadmap_kind roadmap;  /* default VORONOI */
     double dd_m;                  /* generator spacing / grid cell (default 100 m) */
-    double clearance_m;           /* safety clearance from land (default 20 m) */
+    double clearance_m;           /* safety clearance between the hull footprint and land
+                                     (default 20 m); the reference point keeps
+                                     clearance_m + half the hull diagonal, also for the
+                                     start/goal checks */
     int steps;                    /* run steps 1..steps (1, 2 or 3; default 3) */
     double u_nom_mps;             /* nominal speed for t_max = L/U (default 5 m/s) */
     double t_max_s;               /* fixed final time; <= 0: L/u_nom (default 0) */
@@ -187,27 +190,38 @@ typedef struct skerry_result {
     int n_roadmap_path;   const skerry_point *roadmap_path;  /* A* path, step 1 */
     int n_refined_path;   const skerry_point *refined_path;  /* step 2 */
     int n_warmstart;      const skerry_sample *warmstart;    /* step 2, shooting grid */
-    int n_trajectory;     const skerry_sample *trajectory;   /* step 3 (or fallback) */
+    int n_trajectory;     const skerry_sample *trajectory;   /* step 3: the solution at
+                             every RK4 substep (N*S + 1 samples); SKERRY_W_WARMSTART_ONLY:
+                             the warm start; none for errors and SKERRY_E_VERIFY */
 } skerry_result;
 
 typedef struct skerry_info {
     skerry_status status;
     const char *status_text;
     /* step 1 */
-    int roadmap_kind; int roadmap_nodes; int roadmap_edges; int generators;
+    int roadmap_kind;   /* skerry_roadmap_kind, or 2 for a plug-in builder */
+    int roadmap_nodes; int roadmap_edges; int generators;
     double roadmap_ms; double roadmap_length_m;
     /* step 2 */
     double refine_ms; double refined_length_m; double warmstart_cost;
     /* step 3 */
     double ocp_ms; double callback_ms; double project_ms; int project_iterations;
     int iterations; int solver_status; const char *solver_status_text;
-    double objective; double energy_J;
+    double objective;   /* J = integral of K_e F_e + K_t F_t (smoothed abs), of the
+                           returned trajectory */
+    double energy_J;    /* integral of |X u| + |N r| dt, exact abs, J */
     double t_max_s; int intervals;
     /* verification */
-    int verified; double min_clearance_m; double goal_error_m; double max_defect;
+    int verified;       /* 1: the returned trajectory passed the verification */
+    double min_clearance_m; /* hull footprint to land, m (-1: not measured) */
+    double goal_error_m;    /* simulated end position to goal, m (-1: not measured) */
+    double max_defect;      /* max NLP dynamics defect of the returned point */
     /* totals */
-    double total_ms; size_t memory_bytes; /* pool high-water of this call */
-    char capacity_limit[48];  /* which limit ran out, for SKERRY_E_CAPACITY */
+    double total_ms;
+    size_t memory_bytes;  /* high-water of the caller's buffer during this call:
+                             planner struct + map region + plan work */
+    char capacity_limit[48];  /* which limit ran out, for SKERRY_E_CAPACITY (for
+                                 SKERRY_E_NOMEM: "pool (skerry_memsize)") */
 } skerry_info;
 
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
@@ -215,7 +229,8 @@ skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
                           skerry_result *res, skerry_info *info);
 
 /* The roadmap of the last plan call (for pictures): nodes and undirected edges as
-   node index pairs; pointers into the pool, valid until the next plan call. */
+   node index pairs; pointers into the pool, valid until the next plan call. Before
+   any plan call (or after a failed one that built none): SKERRY_OK, 0 nodes. */
 skerry_status skerry_get_roadmap(const skerry_planner *p, const skerry_point **nodes,
                                  int *n_nodes, const int **edges, int *n_edges);
 

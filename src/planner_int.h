@@ -19,6 +19,10 @@
 #include "edge_index.h"
 
 #define SK_PLANNER_MAGIC 0x736b6572u   /* "sker" */
+/* info.roadmap_kind of a plug-in roadmap builder (the built-ins use skerry_roadmap_kind) */
+#define SK_ROADMAP_KIND_PLUGIN 2
+/* edge capacity offered to a plug-in builder: this many undirected edges per node */
+#define SK_MAX_EDGES_PER_NODE 4
 
 struct skerry_planner {
     unsigned magic;
