@@ -1,5 +1,18 @@
 /* Spatial index over all map edges (land rings, holes and the boundary): a uniform
-   bucket grid, so a query costs about the number of nearby edges. */
+   bucket grid, so a query costs about the number of nearby edges.
+
+   Layout: gx x gy square cells of side `cell` from `origin`; cell (i, j) covers
+   x in [origin.x + i*cell, origin.x + (i+1)*cell), y likewise, index c = j*gx + i.
+   Every edge is listed (CSR) in every cell it touches (conservatively: a hair more).
+   Each cell also stores a reference point that lies on no edge and the winding
+   numbers of that point (boundary, land), so point-in-water costs only the edges of
+   the query point's cell: the winding changes from the reference point to the query
+   point by the signed crossings of the segment between them (exact orient2d, with a
+   half-open rule for vertices on the segment's line).
+
+   All memory comes from the arena given to sk_edge_index_build; the index keeps a
+   pointer to the map, which must outlive it. Queries write only the stamp scratch,
+   so one index must not be queried from two threads at once. */
 #ifndef SK_EDGE_INDEX_H
 #define SK_EDGE_INDEX_H
 #include "map.h"
@@ -16,9 +29,23 @@ typedef struct sk_edge_index {
     int *cell_edges;
     /* query scratch: stamp per edge to avoid testing an edge twice */
     unsigned *stamp; unsigned cur;
+    /* --- appended: per-cell reference points for point-in-water ------------- */
+    sk_vec2 *cell_ref;         /* reference point of each cell (on no edge) */
+    int *cell_wl;              /* land winding number at the reference point (number
+                                  of land polygons containing it) */
+    signed char *cell_wb;      /* boundary winding number at the reference point */
+    unsigned char *cell_refok; /* 0: no reference point found in this cell (queries
+                                  then walk to the previous cell of the row that has one) */
+    double eps;                /* registration slack, m (about 1e-9 of the map size) */
 } sk_edge_index;
 
+/* Builds the index over every edge of m (the boundary included). Works on any map
+   whose coordinates are finite (validity is not required: sk_map_build itself uses
+   it to find self-intersections). Returns SKERRY_E_NOMEM when the arena runs out,
+   SKERRY_E_ARG on NULL arguments or an empty map. */
 skerry_status sk_edge_index_build(sk_edge_index *ix, const sk_map *m, sk_arena *a);
+/* Arena bytes sk_edge_index_build will take for m (exact, including alignment). */
+size_t sk_edge_index_bytes(const sk_map *m);
 /* Distance from p to the nearest edge, searched out to max_r (returns max_r if none
    is nearer). */
 double sk_edge_index_point_dist(sk_edge_index *ix, sk_vec2 p, double max_r);
@@ -28,5 +55,20 @@ double sk_edge_index_point_dist(sk_edge_index *ix, sk_vec2 p, double max_r);
 int sk_edge_index_segment_clear(sk_edge_index *ix, sk_vec2 a, sk_vec2 b, double clearance_m);
 /* 1 if p is in water and at least clearance_m from every edge. */
 int sk_edge_index_point_free(sk_edge_index *ix, sk_vec2 p, double clearance_m);
+
+/* --- appended ------------------------------------------------------------------ */
+/* Fast sk_map_in_water: 1 if p is inside the boundary and outside all land (holes
+   are water); 0 otherwise, and 0 for points exactly on an edge (or non-finite).
+   Cost: the edges of p's cell. */
+int sk_edge_index_point_in_water(sk_edge_index *ix, sk_vec2 p);
+/* Winding numbers of p: *wb about the boundary ring, *wl summed over land rings and
+   holes (= number of land polygons containing p for a valid map). Returns 1, or 0
+   if p lies exactly on an edge considered (boundary edges only when boundary_only)
+   or is not finite (then *wb, *wl are 0). */
+int sk_edge_index_winding(sk_edge_index *ix, sk_vec2 p, int boundary_only, int *wb, int *wl);
+/* Calls fn(ctx, e1, e2) once for every pair of distinct edges e1 < e2 listed in a
+   common cell (every pair of edges that touch is among them); stops at the first
+   nonzero return of fn and returns it, else 0. Uses the stamp scratch. */
+int sk_edge_index_pairs(sk_edge_index *ix, int (*fn)(void *ctx, int e1, int e2), void *ctx);
 
 #endif

@@ -1,0 +1,555 @@
+/* Spatial index over all map edges: a uniform bucket grid with CSR cell lists and a
+   reference point per cell for fast, exact point-in-water queries. See edge_index.h
+   for the layout. */
+#include "edge_index.h"
+#include "predicates.h"
+#include <math.h>
+#include <string.h>
+
+/* cells per edge aimed at when sizing the grid, and the hard cap on cells */
+#define IX_CELLS_PER_EDGE 1.0
+#define IX_MAX_CELLS_PER_EDGE 2
+#define IX_MAX_SIDE 4096
+#define IX_REF_TRIES 8
+
+static int orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c)
+{
+    double pa[2], pb[2], pc[2], o;
+    pa[0] = a.x; pa[1] = a.y;
+    pb[0] = b.x; pb[1] = b.y;
+    pc[0] = c.x; pc[1] = c.y;
+    o = sk_orient2d(pa, pb, pc);
+    return (o > 0) - (o < 0);
+}
+
+static int finite2(sk_vec2 p) { return isfinite(p.x) && isfinite(p.y); }
+
+/* exact: p lies on the closed segment [a,b] */
+static int on_segment(sk_vec2 a, sk_vec2 b, sk_vec2 p)
+{
+    if (p.x < (a.x < b.x ? a.x : b.x) || p.x > (a.x > b.x ? a.x : b.x)) return 0;
+    if (p.y < (a.y < b.y ? a.y : b.y) || p.y > (a.y > b.y ? a.y : b.y)) return 0;
+    return orient_sign(a, b, p) == 0;
+}
+
+/* ---- cell iteration over an inflated segment --------------------------------
+   Visits every cell that contains a point within (Chebyshev) distance r of [a,b],
+   column by column: in column i the segment is clipped to the slab
+   [x_i - r, x_{i+1} + r] and the rows of its y-range +- r are visited. Each cell is
+   visited at most once per iteration. */
+typedef struct cell_it {
+    const sk_edge_index *ix;
+    sk_vec2 a, b;
+    double r;
+    int i, i1, j, j1;
+} cell_it;
+
+/* index of coordinate t (already relative to the grid origin) in [0, g-1] */
+static int cell_of(double t, double cell, int g)
+{
+    double f = t / cell;
+    if (!(f >= 0.0)) return 0;          /* also NaN */
+    if (f >= (double)g) return g - 1;
+    return (int)f;
+}
+
+static void ci_column(cell_it *it)
+{
+    const sk_edge_index *ix = it->ix;
+    double xl = ix->origin.x + (double)it->i * ix->cell - it->r;
+    double xh = ix->origin.x + (double)(it->i + 1) * ix->cell + it->r;
+    double ylo, yhi, dx = it->b.x - it->a.x, dy = it->b.y - it->a.y;
+    double gyh = (double)ix->gy * ix->cell;
+    if (dx != 0.0) {
+        double t0 = (xl - it->a.x) / dx, t1 = (xh - it->a.x) / dx, y0, y1;
+        if (t0 > t1) { double s = t0; t0 = t1; t1 = s; }
+        if (t0 < 0.0) t0 = 0.0;
+        if (t1 > 1.0) t1 = 1.0;
+        if (t0 > t1) t0 = t1;
+        y0 = it->a.y + t0 * dy;
+        y1 = it->a.y + t1 * dy;
+        ylo = (y0 < y1 ? y0 : y1) - it->r;
+        yhi = (y0 < y1 ? y1 : y0) + it->r;
+    } else {
+        ylo = (it->a.y < it->b.y ? it->a.y : it->b.y) - it->r;
+        yhi = (it->a.y < it->b.y ? it->b.y : it->a.y) + it->r;
+    }
+    ylo -= ix->origin.y;
+    yhi -= ix->origin.y;
+    if (yhi < 0.0 || ylo > gyh) { it->j = 1; it->j1 = 0; return; }
+    it->j = cell_of(ylo, ix->cell, ix->gy);
+    it->j1 = cell_of(yhi, ix->cell, ix->gy);
+}
+
+static int ci_begin(cell_it *it, const sk_edge_index *ix, sk_vec2 a, sk_vec2 b, double r)
+{
+    double lo, hi, gxw = (double)ix->gx * ix->cell, gyh = (double)ix->gy * ix->cell;
+    it->ix = ix;
+    it->a = a;
+    it->b = b;
+    it->r = r;
+    it->i = 1; it->i1 = 0; it->j = 1; it->j1 = 0;
+    if (!finite2(a) || !finite2(b) || !isfinite(r) || ix->gx <= 0) return 0;
+    lo = (a.x < b.x ? a.x : b.x) - r - ix->origin.x;
+    hi = (a.x < b.x ? b.x : a.x) + r - ix->origin.x;
+    if (hi < 0.0 || lo > gxw) return 0;
+    lo = (a.y < b.y ? a.y : b.y) - r - ix->origin.y;
+    hi = (a.y < b.y ? b.y : a.y) + r - ix->origin.y;
+    if (hi < 0.0 || lo > gyh) return 0;
+    it->i = cell_of((a.x < b.x ? a.x : b.x) - r - ix->origin.x, ix->cell, ix->gx);
+    it->i1 = cell_of((a.x < b.x ? b.x : a.x) + r - ix->origin.x, ix->cell, ix->gx);
+    ci_column(it);
+    return 1;
+}
+
+static int ci_next(cell_it *it, int *cell)
+{
+    while (it->i <= it->i1) {
+        if (it->j <= it->j1) {
+            *cell = it->j * it->ix->gx + it->i;
+            it->j++;
+            return 1;
+        }
+        it->i++;
+        if (it->i > it->i1) break;
+        ci_column(it);
+    }
+    return 0;
+}
+
+/* new stamp generation (resets the stamps when the counter wraps) */
+static unsigned next_stamp(sk_edge_index *ix)
+{
+    ix->cur++;
+    if (ix->cur == 0) {
+        memset(ix->stamp, 0, sizeof(unsigned) * (size_t)(ix->ne > 0 ? ix->ne : 1));
+        ix->cur = 1;
+    }
+    return ix->cur;
+}
+
+/* ---- grid sizing -------------------------------------------------------------- */
+typedef struct ix_geom {
+    int ne, gx, gy;
+    double cell, eps;
+    sk_vec2 origin;
+} ix_geom;
+
+static int plan_grid(const sk_map *m, ix_geom *g)
+{
+    int i, k, ne = 0;
+    double minx = 0, miny = 0, maxx = 0, maxy = 0, w, h, s, amax = 0.0, target, cell;
+    if (!m || m->nv <= 0 || !m->v || m->nring <= 0 || !m->ring) return 0;
+    for (k = 0; k < m->nring; k++) {
+        if (m->ring[k].n < 0 || m->ring[k].first < 0 || m->ring[k].first > m->nv ||
+            m->ring[k].n > m->nv - m->ring[k].first) return 0;
+        ne += m->ring[k].n;
+    }
+    for (i = 0; i < m->nv; i++) {
+        sk_vec2 p = m->v[i];
+        if (!finite2(p)) return 0;
+        if (i == 0 || p.x < minx) minx = p.x;
+        if (i == 0 || p.x > maxx) maxx = p.x;
+        if (i == 0 || p.y < miny) miny = p.y;
+        if (i == 0 || p.y > maxy) maxy = p.y;
+        if (fabs(p.x) > amax) amax = fabs(p.x);
+        if (fabs(p.y) > amax) amax = fabs(p.y);
+    }
+    w = maxx - minx;
+    h = maxy - miny;
+    s = w > h ? w : h;
+    if (!(s > 0.0)) s = 1.0;
+    g->eps = 1e-9 * s + 1e-13 * amax;
+    /* pad so every vertex lies strictly inside the grid */
+    minx -= 1e-6 * s + 4.0 * g->eps;
+    miny -= 1e-6 * s + 4.0 * g->eps;
+    w += 2.0 * (1e-6 * s + 4.0 * g->eps);
+    h += 2.0 * (1e-6 * s + 4.0 * g->eps);
+    target = IX_CELLS_PER_EDGE * (double)(ne > 0 ? ne : 1);
+    cell = sqrt(w * h / target);
+    if (!(cell > 0.0) || cell < (w > h ? w : h) / IX_MAX_SIDE)
+        cell = (w > h ? w : h) / IX_MAX_SIDE;
+    g->gx = g->gy = 1;
+    for (i = 0; i < 200; i++) {          /* grows the cell until the cap holds */
+        double fx = ceil(w / cell), fy = ceil(h / cell);
+        if (fx < 1) fx = 1;
+        if (fy < 1) fy = 1;
+        if (fx <= IX_MAX_SIDE && fy <= IX_MAX_SIDE &&
+            fx * fy <= (double)IX_MAX_CELLS_PER_EDGE * ne + 16.0) {
+            g->gx = (int)fx;
+            g->gy = (int)fy;
+            break;
+        }
+        cell *= 1.1;
+    }
+    if (i == 200) return 0;
+    g->cell = cell;
+    g->ne = ne;
+    g->origin = sk_v2(minx, miny);
+    return 1;
+}
+
+static size_t al(size_t n) { return (n + (SK_ALIGN - 1)) & ~(size_t)(SK_ALIGN - 1); }
+
+/* counts the cell entries of all edges (needs ix->gx.. set, ix->map, edge arrays
+   may be absent: uses the rings directly) */
+static long count_entries(const sk_edge_index *ix, int *count)
+{
+    const sk_map *m = ix->map;
+    long total = 0;
+    int k, e;
+    for (k = 0; k < m->nring; k++) {
+        const sk_ring *r = &m->ring[k];
+        for (e = 0; e < r->n; e++) {
+            sk_vec2 a = m->v[r->first + e], b = m->v[r->first + (e + 1 < r->n ? e + 1 : 0)];
+            cell_it it;
+            int c;
+            if (!ci_begin(&it, ix, a, b, ix->eps)) continue;
+            while (ci_next(&it, &c)) {
+                if (count) count[c]++;
+                total++;
+            }
+        }
+    }
+    return total;
+}
+
+size_t sk_edge_index_bytes(const sk_map *m)
+{
+    ix_geom g;
+    sk_edge_index tmp;
+    size_t cells, b = 0;
+    long entries;
+    if (!plan_grid(m, &g)) return 0;
+    memset(&tmp, 0, sizeof tmp);
+    tmp.map = m; tmp.gx = g.gx; tmp.gy = g.gy; tmp.cell = g.cell; tmp.origin = g.origin;
+    tmp.eps = g.eps; tmp.ne = g.ne;
+    entries = count_entries(&tmp, NULL);
+    cells = (size_t)g.gx * (size_t)g.gy;
+    b += 4 * al(sizeof(int) * (size_t)(g.ne > 0 ? g.ne : 1));      /* a, b, ring, stamp */
+    b += al(sizeof(int) * (cells + 1));                               /* cell_start */
+    b += al(sizeof(int) * (size_t)(entries > 0 ? entries : 1));       /* cell_edges */
+    b += al(sizeof(int) * cells);                                     /* fill cursor (scratch, kept) */
+    b += al(sizeof(sk_vec2) * cells) + al(sizeof(int) * cells) + 2 * al(cells);
+    return b;
+}
+
+/* signed crossings of the segment r->p with the edges listed in cells i0..i1 of row
+   j (each edge once). r must lie on no edge. Returns 0 if p lies on one of the
+   considered edges, else 1 with the winding changes in *db (boundary) and *dl. */
+static int cross_count(sk_edge_index *ix, sk_vec2 r, sk_vec2 p, int j, int i0, int i1,
+                       int boundary_only, int *db, int *dl)
+{
+    const sk_map *m = ix->map;
+    unsigned st = next_stamp(ix);
+    double sminx = r.x < p.x ? r.x : p.x, smaxx = r.x < p.x ? p.x : r.x;
+    double sminy = r.y < p.y ? r.y : p.y, smaxy = r.y < p.y ? p.y : r.y;
+    int i, k;
+    *db = 0;
+    *dl = 0;
+    for (i = i0; i <= i1; i++) {
+        int c = j * ix->gx + i;
+        for (k = ix->cell_start[c]; k < ix->cell_start[c + 1]; k++) {
+            int e = ix->cell_edges[k], su, sw, orr, op, isb;
+            sk_vec2 u, w;
+            if (ix->stamp[e] == st) continue;
+            ix->stamp[e] = st;
+            isb = m->ring[ix->edge_ring[e]].kind == SKERRY_RING_BOUNDARY;
+            if (boundary_only && !isb) continue;
+            u = m->v[ix->edge_a[e]];
+            w = m->v[ix->edge_b[e]];
+            if ((u.x < w.x ? w.x : u.x) < sminx || (u.x < w.x ? u.x : w.x) > smaxx ||
+                (u.y < w.y ? w.y : u.y) < sminy || (u.y < w.y ? u.y : w.y) > smaxy)
+                continue;
+            op = orient_sign(u, w, p);
+            if (op == 0 && on_segment(u, w, p)) return 0;
+            su = orient_sign(r, p, u) > 0;
+            sw = orient_sign(r, p, w) > 0;
+            if (su == sw) continue;
+            orr = orient_sign(u, w, r);
+            if (orr * op >= 0) continue;
+            if (isb) *db += su ? 1 : -1;
+            else *dl += su ? 1 : -1;
+        }
+    }
+    return 1;
+}
+
+/* a point of cell (i, j) on none of its edges, or 0 */
+static int find_ref(const sk_edge_index *ix, int i, int j, sk_vec2 *out)
+{
+    static const double fr[IX_REF_TRIES][2] = {
+        {0.5, 0.5}, {0.3183098861, 0.6180339887}, {0.7071067812, 0.2718281828},
+        {0.1414213562, 0.8660254038}, {0.8414709848, 0.4142135624},
+        {0.2236067977, 0.1732050808}, {0.5772156649, 0.7853981634},
+        {0.6931471806, 0.1234567891}};
+    const sk_map *m = ix->map;
+    int t, k, c = j * ix->gx + i;
+    for (t = 0; t < IX_REF_TRIES; t++) {
+        sk_vec2 q = sk_v2(ix->origin.x + ((double)i + fr[t][0]) * ix->cell,
+                          ix->origin.y + ((double)j + fr[t][1]) * ix->cell);
+        int bad = 0;
+        for (k = ix->cell_start[c]; k < ix->cell_start[c + 1] && !bad; k++) {
+            int e = ix->cell_edges[k];
+            if (on_segment(m->v[ix->edge_a[e]], m->v[ix->edge_b[e]], q)) bad = 1;
+        }
+        if (!bad) { *out = q; return 1; }
+    }
+    return 0;
+}
+
+/* the start point of row j: left of the grid, where every winding number is 0 */
+static sk_vec2 row_start(const sk_edge_index *ix, int j)
+{
+    return sk_v2(ix->origin.x - ix->cell, ix->origin.y + ((double)j + 0.5) * ix->cell);
+}
+
+skerry_status sk_edge_index_build(sk_edge_index *ix, const sk_map *m, sk_arena *a)
+{
+    ix_geom g;
+    size_t cells;
+    int *fill, k, e, i, j, c;
+    long entries;
+    if (!ix || !m || !a) return SKERRY_E_ARG;
+    memset(ix, 0, sizeof *ix);
+    if (!plan_grid(m, &g)) return SKERRY_E_ARG;
+    ix->map = m;
+    ix->ne = g.ne;
+    ix->gx = g.gx;
+    ix->gy = g.gy;
+    ix->cell = g.cell;
+    ix->origin = g.origin;
+    ix->eps = g.eps;
+    cells = (size_t)g.gx * (size_t)g.gy;
+    ix->edge_a = SK_NEW(a, int, g.ne > 0 ? g.ne : 1);
+    ix->edge_b = SK_NEW(a, int, g.ne > 0 ? g.ne : 1);
+    ix->edge_ring = SK_NEW(a, int, g.ne > 0 ? g.ne : 1);
+    ix->stamp = SK_NEWZ(a, unsigned, g.ne > 0 ? g.ne : 1);
+    ix->cell_start = SK_NEWZ(a, int, cells + 1);
+    if (!ix->edge_a || !ix->edge_b || !ix->edge_ring || !ix->stamp || !ix->cell_start)
+        return SKERRY_E_NOMEM;
+    for (k = 0, e = 0; k < m->nring; k++) {
+        const sk_ring *r = &m->ring[k];
+        for (i = 0; i < r->n; i++, e++) {
+            ix->edge_a[e] = r->first + i;
+            ix->edge_b[e] = r->first + (i + 1 < r->n ? i + 1 : 0);
+            ix->edge_ring[e] = k;
+        }
+    }
+    /* CSR: count, prefix sums, fill */
+    entries = count_entries(ix, ix->cell_start + 1);
+    if (entries > 0x7fffffffL - 1) return SKERRY_E_NOMEM;
+    for (c = 0; c < (int)cells; c++) ix->cell_start[c + 1] += ix->cell_start[c];
+    ix->cell_edges = SK_NEW(a, int, entries > 0 ? entries : 1);
+    fill = SK_NEW(a, int, cells);
+    if (!ix->cell_edges || !fill) return SKERRY_E_NOMEM;
+    memcpy(fill, ix->cell_start, sizeof(int) * cells);
+    for (e = 0; e < ix->ne; e++) {
+        cell_it it;
+        if (!ci_begin(&it, ix, m->v[ix->edge_a[e]], m->v[ix->edge_b[e]], ix->eps)) continue;
+        while (ci_next(&it, &c)) ix->cell_edges[fill[c]++] = e;
+    }
+    /* reference points, propagated along each row from the left of the grid */
+    ix->cell_ref = SK_NEW(a, sk_vec2, cells);
+    ix->cell_wl = SK_NEW(a, int, cells);
+    ix->cell_wb = SK_NEW(a, signed char, cells);
+    ix->cell_refok = SK_NEWZ(a, unsigned char, cells);
+    if (!ix->cell_ref || !ix->cell_wl || !ix->cell_wb || !ix->cell_refok)
+        return SKERRY_E_NOMEM;
+    for (j = 0; j < ix->gy; j++) {
+        sk_vec2 prev = row_start(ix, j);
+        int prev_i = 0, wb = 0, wl = 0;
+        for (i = 0; i < ix->gx; i++) {
+            sk_vec2 q;
+            int db, dl;
+            c = j * ix->gx + i;
+            ix->cell_wb[c] = 0;
+            ix->cell_wl[c] = 0;
+            ix->cell_ref[c] = sk_v2(0, 0);
+            if (!find_ref(ix, i, j, &q)) continue;
+            if (!cross_count(ix, prev, q, j, prev_i, i, 0, &db, &dl)) continue; /* cannot happen */
+            wb += db;
+            wl += dl;
+            ix->cell_ref[c] = q;
+            ix->cell_wb[c] = (signed char)(wb > 100 ? 100 : wb < -100 ? -100 : wb);
+            ix->cell_wl[c] = wl;
+            ix->cell_refok[c] = 1;
+            prev = q;
+            prev_i = i;
+        }
+    }
+    return SKERRY_OK;
+}
+
+int sk_edge_index_winding(sk_edge_index *ix, sk_vec2 p, int boundary_only, int *wb, int *wl)
+{
+    int i, j, c, i0, db, dl, b0 = 0, l0 = 0;
+    sk_vec2 r;
+    double gxw, gyh;
+    *wb = 0;
+    *wl = 0;
+    if (!ix || !ix->map || !finite2(p)) return 0;
+    gxw = (double)ix->gx * ix->cell;
+    gyh = (double)ix->gy * ix->cell;
+    if (p.x - ix->origin.x < 0.0 || p.x - ix->origin.x > gxw ||
+        p.y - ix->origin.y < 0.0 || p.y - ix->origin.y > gyh)
+        return 1;                      /* outside the grid: outside every ring */
+    i = cell_of(p.x - ix->origin.x, ix->cell, ix->gx);
+    j = cell_of(p.y - ix->origin.y, ix->cell, ix->gy);
+    /* nearest cell of the row at or left of i with a reference point */
+    for (i0 = i; i0 >= 0; i0--) if (ix->cell_refok[j * ix->gx + i0]) break;
+    if (i0 >= 0) {
+        c = j * ix->gx + i0;
+        r = ix->cell_ref[c];
+        b0 = ix->cell_wb[c];
+        l0 = ix->cell_wl[c];
+    } else {
+        r = row_start(ix, j);
+        i0 = 0;
+    }
+    if (!cross_count(ix, r, p, j, i0, i, boundary_only, &db, &dl)) return 0;
+    *wb = b0 + db;
+    *wl = boundary_only ? 0 : l0 + dl;
+    return 1;
+}
+
+int sk_edge_index_point_in_water(sk_edge_index *ix, sk_vec2 p)
+{
+    int wb, wl;
+    if (!sk_edge_index_winding(ix, p, 0, &wb, &wl)) return 0;
+    return wb != 0 && wl == 0;
+}
+
+/* squared distance between two segments that do not intersect (caller checked) */
+static double seg_seg_d2_nx(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
+{
+    double m = sk_seg_point_dist2(a, b, c), t;
+    t = sk_seg_point_dist2(a, b, d); if (t < m) m = t;
+    t = sk_seg_point_dist2(c, d, a); if (t < m) m = t;
+    t = sk_seg_point_dist2(c, d, b); if (t < m) m = t;
+    return m;
+}
+
+int sk_edge_index_segment_clear(sk_edge_index *ix, sk_vec2 a, sk_vec2 b, double clearance_m)
+{
+    const sk_map *m;
+    cell_it it;
+    unsigned st;
+    int c, k;
+    double cl = clearance_m > 0.0 ? clearance_m : 0.0, cl2 = cl * cl;
+    double sminx, smaxx, sminy, smaxy;
+    if (!ix || !ix->map || !finite2(a) || !finite2(b) || !isfinite(cl)) return 0;
+    m = ix->map;
+    sminx = (a.x < b.x ? a.x : b.x) - cl; smaxx = (a.x < b.x ? b.x : a.x) + cl;
+    sminy = (a.y < b.y ? a.y : b.y) - cl; smaxy = (a.y < b.y ? b.y : a.y) + cl;
+    if (!ci_begin(&it, ix, a, b, cl + ix->eps)) return 1;
+    st = next_stamp(ix);
+    while (ci_next(&it, &c)) {
+        for (k = ix->cell_start[c]; k < ix->cell_start[c + 1]; k++) {
+            int e = ix->cell_edges[k];
+            sk_vec2 u, w;
+            if (ix->stamp[e] == st) continue;
+            ix->stamp[e] = st;
+            u = m->v[ix->edge_a[e]];
+            w = m->v[ix->edge_b[e]];
+            if ((u.x < w.x ? w.x : u.x) < sminx || (u.x < w.x ? u.x : w.x) > smaxx ||
+                (u.y < w.y ? w.y : u.y) < sminy || (u.y < w.y ? u.y : w.y) > smaxy)
+                continue;
+            if (sk_seg_intersect(a, b, u, w)) return 0;
+            if (cl > 0.0 && seg_seg_d2_nx(a, b, u, w) < cl2) return 0;
+        }
+    }
+    return 1;
+}
+
+int sk_edge_index_point_free(sk_edge_index *ix, sk_vec2 p, double clearance_m)
+{
+    const sk_map *m;
+    cell_it it;
+    unsigned st;
+    int c, k;
+    double cl = clearance_m > 0.0 ? clearance_m : 0.0, cl2 = cl * cl;
+    if (!ix || !ix->map || !isfinite(cl)) return 0;
+    if (!sk_edge_index_point_in_water(ix, p)) return 0;
+    if (cl == 0.0) return 1;
+    m = ix->map;
+    if (!ci_begin(&it, ix, p, p, cl + ix->eps)) return 1;
+    st = next_stamp(ix);
+    while (ci_next(&it, &c)) {
+        for (k = ix->cell_start[c]; k < ix->cell_start[c + 1]; k++) {
+            int e = ix->cell_edges[k];
+            if (ix->stamp[e] == st) continue;
+            ix->stamp[e] = st;
+            if (sk_seg_point_dist2(m->v[ix->edge_a[e]], m->v[ix->edge_b[e]], p) < cl2)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+double sk_edge_index_point_dist(sk_edge_index *ix, sk_vec2 p, double max_r)
+{
+    const sk_map *m;
+    double best2, fi, fj;
+    int ci, cj, k, kmax, i, j, kk;
+    unsigned st;
+    if (!ix || !ix->map || !finite2(p)) return 0.0;
+    if (!(max_r > 0.0)) return max_r > 0.0 ? max_r : 0.0;
+    m = ix->map;
+    best2 = max_r * max_r;
+    fi = floor((p.x - ix->origin.x) / ix->cell);
+    fj = floor((p.y - ix->origin.y) / ix->cell);
+    ci = fi < -1.0 ? -1 : fi > (double)ix->gx ? ix->gx : (int)fi;
+    cj = fj < -1.0 ? -1 : fj > (double)ix->gy ? ix->gy : (int)fj;
+    kmax = ix->gx + ix->gy + 2;
+    st = next_stamp(ix);
+    for (k = 0; k <= kmax; k++) {
+        double lb = (double)(k - 1) * ix->cell;
+        if (k >= 1 && lb * lb >= best2) break;
+        for (j = cj - k; j <= cj + k; j++) {
+            int step;
+            if (j < 0 || j >= ix->gy) continue;
+            step = (j == cj - k || j == cj + k || k == 0) ? 1 : 2 * k;
+            for (i = ci - k; i <= ci + k; i += step) {
+                int c;
+                if (i < 0 || i >= ix->gx) continue;
+                c = j * ix->gx + i;
+                for (kk = ix->cell_start[c]; kk < ix->cell_start[c + 1]; kk++) {
+                    int e = ix->cell_edges[kk];
+                    double d2;
+                    if (ix->stamp[e] == st) continue;
+                    ix->stamp[e] = st;
+                    d2 = sk_seg_point_dist2(m->v[ix->edge_a[e]], m->v[ix->edge_b[e]], p);
+                    if (d2 < best2) best2 = d2;
+                }
+            }
+        }
+        if (ci - k <= 0 && ci + k >= ix->gx - 1 && cj - k <= 0 && cj + k >= ix->gy - 1)
+            break;                      /* every cell visited */
+    }
+    return best2 < max_r * max_r ? sqrt(best2) : max_r;
+}
+
+int sk_edge_index_pairs(sk_edge_index *ix, int (*fn)(void *ctx, int e1, int e2), void *ctx)
+{
+    const sk_map *m;
+    int e1, c, k, rc;
+    if (!ix || !ix->map || !fn) return 0;
+    m = ix->map;
+    for (e1 = 0; e1 < ix->ne; e1++) {
+        cell_it it;
+        unsigned st;
+        if (!ci_begin(&it, ix, m->v[ix->edge_a[e1]], m->v[ix->edge_b[e1]], ix->eps)) continue;
+        st = next_stamp(ix);
+        while (ci_next(&it, &c)) {
+            for (k = ix->cell_start[c]; k < ix->cell_start[c + 1]; k++) {
+                int e2 = ix->cell_edges[k];
+                if (e2 <= e1 || ix->stamp[e2] == st) continue;
+                ix->stamp[e2] = st;
+                rc = fn(ctx, e1, e2);
+                if (rc) return rc;
+            }
+        }
+    }
+    return 0;
+}

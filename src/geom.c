@@ -1,0 +1,132 @@
+/* Plane geometry in the NED frame (x north, y east, metres). Every topological
+   decision (do two segments touch, which side of a line) goes through the exact
+   orient2d predicate; distances are ordinary floating point. */
+#include "geom.h"
+#include "predicates.h"
+#include <math.h>
+
+double sk_v2_norm(sk_vec2 a) { return sqrt(a.x * a.x + a.y * a.y); }
+
+double sk_v2_dist(sk_vec2 a, sk_vec2 b) { return sk_v2_norm(sk_v2_sub(a, b)); }
+
+/* sign of the exact orientation of (a, b, c): +1 ccw, -1 cw, 0 collinear */
+static int orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c)
+{
+    double pa[2], pb[2], pc[2], o;
+    pa[0] = a.x; pa[1] = a.y;
+    pb[0] = b.x; pb[1] = b.y;
+    pc[0] = c.x; pc[1] = c.y;
+    o = sk_orient2d(pa, pb, pc);
+    return (o > 0) - (o < 0);
+}
+
+double sk_seg_point_dist2(sk_vec2 a, sk_vec2 b, sk_vec2 p)
+{
+    sk_vec2 d = sk_v2_sub(b, a), w = sk_v2_sub(p, a);
+    double l2 = sk_v2_dot(d, d), t, ex, ey;
+    if (!(l2 > 0.0)) return sk_v2_dot(w, w);
+    t = sk_v2_dot(w, d) / l2;
+    if (t <= 0.0) return sk_v2_dot(w, w);
+    if (t >= 1.0) { w = sk_v2_sub(p, b); return sk_v2_dot(w, w); }
+    ex = w.x - t * d.x;
+    ey = w.y - t * d.y;
+    return ex * ex + ey * ey;
+}
+
+/* c collinear with [a,b]: 1 if c lies within the closed bounding box of [a,b] */
+static int on_collinear_seg(sk_vec2 a, sk_vec2 b, sk_vec2 c)
+{
+    return (c.x >= (a.x < b.x ? a.x : b.x)) && (c.x <= (a.x > b.x ? a.x : b.x)) &&
+           (c.y >= (a.y < b.y ? a.y : b.y)) && (c.y <= (a.y > b.y ? a.y : b.y));
+}
+
+int sk_seg_intersect(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
+{
+    int o1, o2, o3, o4;
+    /* quick reject on bounding boxes (exact comparisons) */
+    if ((a.x < b.x ? a.x : b.x) > (c.x > d.x ? c.x : d.x)) return 0;
+    if ((c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x)) return 0;
+    if ((a.y < b.y ? a.y : b.y) > (c.y > d.y ? c.y : d.y)) return 0;
+    if ((c.y < d.y ? c.y : d.y) > (a.y > b.y ? a.y : b.y)) return 0;
+    o1 = orient_sign(a, b, c);
+    o2 = orient_sign(a, b, d);
+    if (o1 != 0 && o1 == o2) return 0;
+    o3 = orient_sign(c, d, a);
+    o4 = orient_sign(c, d, b);
+    if (o3 != 0 && o3 == o4) return 0;
+    if (o1 != 0 || o2 != 0 || o3 != 0 || o4 != 0) return 1;
+    /* all four collinear: the boxes overlap (checked above) so do the segments,
+       unless a segment is a single point off the other: handled by the box test
+       along the common line */
+    return on_collinear_seg(a, b, c) || on_collinear_seg(a, b, d) ||
+           on_collinear_seg(c, d, a) || on_collinear_seg(c, d, b);
+}
+
+int sk_seg_cross_proper(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
+{
+    int o1 = orient_sign(a, b, c), o2 = orient_sign(a, b, d);
+    int o3, o4;
+    if (o1 * o2 < 0) {
+        o3 = orient_sign(c, d, a);
+        o4 = orient_sign(c, d, b);
+        return o3 * o4 < 0;
+    }
+    if (o1 != 0 || o2 != 0) return 0;
+    /* collinear (or degenerate): overlap of positive length along the line */
+    {
+        double lo1, hi1, lo2, hi2, lo, hi;
+        int usex = (a.x != b.x) || (c.x != d.x);
+        if (usex) {
+            lo1 = a.x < b.x ? a.x : b.x; hi1 = a.x < b.x ? b.x : a.x;
+            lo2 = c.x < d.x ? c.x : d.x; hi2 = c.x < d.x ? d.x : c.x;
+        } else {
+            lo1 = a.y < b.y ? a.y : b.y; hi1 = a.y < b.y ? b.y : a.y;
+            lo2 = c.y < d.y ? c.y : d.y; hi2 = c.y < d.y ? d.y : c.y;
+        }
+        lo = lo1 > lo2 ? lo1 : lo2;
+        hi = hi1 < hi2 ? hi1 : hi2;
+        return hi > lo;
+    }
+}
+
+double sk_seg_seg_dist2(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
+{
+    double m, t;
+    if (sk_seg_intersect(a, b, c, d)) return 0.0;
+    m = sk_seg_point_dist2(a, b, c);
+    t = sk_seg_point_dist2(a, b, d); if (t < m) m = t;
+    t = sk_seg_point_dist2(c, d, a); if (t < m) m = t;
+    t = sk_seg_point_dist2(c, d, b); if (t < m) m = t;
+    return m;
+}
+
+int sk_point_in_ring(const sk_vec2 *v, int n, sk_vec2 p)
+{
+    int i, j, inside = 0, s;
+    if (n < 3) return 0;
+    for (i = 0, j = n - 1; i < n; j = i++) {
+        sk_vec2 a = v[j], b = v[i];
+        /* half-open rule on x: the edge straddles the line x = p.x */
+        if ((a.x <= p.x) != (b.x <= p.x)) {
+            /* crossing on the +y ray: p lies to the right of an edge pointing +x,
+               to the left of an edge pointing -x */
+            s = orient_sign(a, b, p);
+            if (b.x > a.x ? s < 0 : s > 0) inside = !inside;
+        }
+    }
+    return inside;
+}
+
+double sk_ring_area(const sk_vec2 *v, int n)
+{
+    /* shoelace about the first vertex (smaller cancellation far from the origin) */
+    double s = 0.0;
+    int i;
+    if (n < 3) return 0.0;
+    for (i = 1; i + 1 < n; i++) {
+        double ax = v[i].x - v[0].x, ay = v[i].y - v[0].y;
+        double bx = v[i + 1].x - v[0].x, by = v[i + 1].y - v[0].y;
+        s += ax * by - ay * bx;
+    }
+    return 0.5 * s;
+}
