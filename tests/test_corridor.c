@@ -1,0 +1,456 @@
+/* Halfspace corridors: every point of each corridor polygon keeps the clearance from
+   every map edge (exact convex-polygon-to-segment distance by brute force over all
+   edges, plus dense sampling), the guess point is inside, the corridor stays in the
+   trust box, lean counts, flags for points near land, the shrink fallback, argument
+   errors and the arena fault loop. Synthetic archipelagos and the real Stavanger map. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+#include <stdio.h>
+#include <cmocka.h>
+#include "corridor.h"
+
+#define POOL_BYTES (64u << 20)
+static unsigned char *pool;
+
+/* ---- deterministic random numbers ----------------------------------------------- */
+static unsigned lcg(unsigned *s) { *s = *s * 1664525u + 1013904223u; return *s >> 8; }
+static double urand(unsigned *s) { return (double)lcg(s) / 16777216.0; }
+
+/* ---- synthetic archipelago: square boundary, star-shaped islands in a grid ------- */
+#define SYN_W 3000.0
+#define SYN_G 6
+#define SYN_MAXV 4 + SYN_G * SYN_G * 12
+typedef struct syn_map {
+    skerry_point pts[SYN_MAXV];
+    skerry_ring rings[1 + SYN_G * SYN_G];
+    skerry_map_desc desc;
+} syn_map;
+
+static void syn_make(syn_map *s, unsigned seed)
+{
+    int np = 0, nr = 0, gi, gj, k;
+    unsigned r = seed;
+    double cell = SYN_W / SYN_G;
+    s->pts[np].north_m = 0; s->pts[np].east_m = 0; np++;
+    s->pts[np].north_m = SYN_W; s->pts[np].east_m = 0; np++;
+    s->pts[np].north_m = SYN_W; s->pts[np].east_m = SYN_W; np++;
+    s->pts[np].north_m = 0; s->pts[np].east_m = SYN_W; np++;
+    memset(s->rings, 0, sizeof s->rings);
+    s->rings[nr].kind = SKERRY_RING_BOUNDARY; s->rings[nr].first = 0; s->rings[nr].count = 4;
+    s->rings[nr].source_feature = -1; nr++;
+    for (gi = 0; gi < SYN_G; gi++)
+        for (gj = 0; gj < SYN_G; gj++) {
+            int nv = 5 + (int)(lcg(&r) % 8);
+            double cx = (gi + 0.5) * cell + (urand(&r) - 0.5) * 0.1 * cell;
+            double cy = (gj + 0.5) * cell + (urand(&r) - 0.5) * 0.1 * cell;
+            if (urand(&r) < 0.2) continue;   /* open water here */
+            s->rings[nr].kind = SKERRY_RING_LAND; s->rings[nr].first = np;
+            s->rings[nr].count = nv; s->rings[nr].source_feature = nr; nr++;
+            for (k = 0; k < nv; k++) {
+                double ang = 2.0 * 3.14159265358979 * (k + 0.3 * urand(&r)) / nv;
+                double rad = cell * (0.12 + 0.28 * urand(&r));
+                s->pts[np].north_m = cx + rad * cos(ang);
+                s->pts[np].east_m = cy + rad * sin(ang);
+                np++;
+            }
+        }
+    memset(&s->desc, 0, sizeof s->desc);
+    s->desc.pts = s->pts; s->desc.npts = np; s->desc.rings = s->rings; s->desc.nrings = nr;
+    s->desc.source = "synthetic";
+}
+
+/* ---- brute-force geometry (independent of src/) ------------------------------------ */
+static double bf_seg_pt2(sk_vec2 a, sk_vec2 b, sk_vec2 p)
+{
+    double dx = b.x - a.x, dy = b.y - a.y, L2 = dx * dx + dy * dy, t = 0.0, ex, ey;
+    if (L2 > 0.0) t = ((p.x - a.x) * dx + (p.y - a.y) * dy) / L2;
+    if (t < 0.0) t = 0.0;
+    if (t > 1.0) t = 1.0;
+    ex = a.x + t * dx - p.x; ey = a.y + t * dy - p.y;
+    return ex * ex + ey * ey;
+}
+
+static double cross3(sk_vec2 o, sk_vec2 a, sk_vec2 b)
+{ return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+
+static int bf_seg_cross(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
+{
+    double d1 = cross3(a, b, c), d2 = cross3(a, b, d), d3 = cross3(c, d, a), d4 = cross3(c, d, b);
+    return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0;
+}
+
+typedef struct poly { int n; sk_vec2 v[128]; } poly;
+
+static int poly_contains(const poly *P, sk_vec2 q)
+{
+    int i, pos = 0, neg = 0;
+    for (i = 0; i < P->n; i++) {
+        double c = cross3(P->v[i], P->v[(i + 1) % P->n], q);
+        if (c > 0) pos++;
+        if (c < 0) neg++;
+    }
+    return !(pos && neg);
+}
+
+/* exact distance between convex polygon P and segment [a,b] */
+static double bf_poly_seg_dist(const poly *P, sk_vec2 a, sk_vec2 b)
+{
+    double m = 1e300;
+    int i;
+    if (P->n == 0) return 1e300;
+    if (poly_contains(P, a) || poly_contains(P, b)) return 0.0;
+    for (i = 0; i < P->n; i++) {
+        sk_vec2 u = P->v[i], w = P->v[(i + 1) % P->n];
+        double d;
+        if (bf_seg_cross(u, w, a, b)) return 0.0;
+        d = bf_seg_pt2(a, b, u); if (d < m) m = d;
+        d = bf_seg_pt2(u, w, a); if (d < m) m = d;
+        d = bf_seg_pt2(u, w, b); if (d < m) m = d;
+    }
+    return sqrt(m);
+}
+
+static double bf_point_clearance(const sk_map *m, sk_vec2 q)
+{
+    double best = 1e300;
+    int r, i;
+    for (r = 0; r < m->nring; r++)
+        for (i = 0; i < m->ring[r].n; i++) {
+            sk_vec2 a = m->v[m->ring[r].first + i];
+            sk_vec2 b = m->v[m->ring[r].first + (i + 1) % m->ring[r].n];
+            double d = bf_seg_pt2(a, b, q);
+            if (d < best) best = d;
+        }
+    return sqrt(best);
+}
+
+static int bf_in_water(const sk_map *m, sk_vec2 q)
+{
+    int r, i, inside_b = 0, land = 0;
+    for (r = 0; r < m->nring; r++) {
+        int c = 0;
+        for (i = 0; i < m->ring[r].n; i++) {
+            sk_vec2 a = m->v[m->ring[r].first + i];
+            sk_vec2 b = m->v[m->ring[r].first + (i + 1) % m->ring[r].n];
+            if ((a.y > q.y) != (b.y > q.y) &&
+                q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y)) c = !c;
+        }
+        if (r == 0) inside_b = c; else if (c) land = !land;
+    }
+    return inside_b && !land;
+}
+
+/* the corridor polygon of point k: a 1e5 m square clipped by every halfspace */
+static void corridor_poly(const sk_corridor *c, int k, sk_vec2 p, poly *out)
+{
+    poly A, B, *cur = &A, *nxt = &B;
+    int h, i;
+    double R = 1e5;
+    cur->n = 4;
+    cur->v[0] = sk_v2(p.x - R, p.y - R); cur->v[1] = sk_v2(p.x + R, p.y - R);
+    cur->v[2] = sk_v2(p.x + R, p.y + R); cur->v[3] = sk_v2(p.x - R, p.y + R);
+    for (h = c->hs_start[k]; h < c->hs_start[k + 1]; h++) {
+        double ax = c->a[2 * h], ay = c->a[2 * h + 1], b = c->b[h];
+        poly *t;
+        nxt->n = 0;
+        for (i = 0; i < cur->n; i++) {
+            sk_vec2 P = cur->v[i], Q = cur->v[(i + 1) % cur->n];
+            double sp = ax * P.x + ay * P.y - b, sq = ax * Q.x + ay * Q.y - b;
+            if (sp <= 0) nxt->v[nxt->n++] = P;
+            if ((sp < 0 && sq > 0) || (sp > 0 && sq < 0)) {
+                double t0 = sp / (sp - sq);
+                nxt->v[nxt->n++] = sk_v2(P.x + t0 * (Q.x - P.x), P.y + t0 * (Q.y - P.y));
+            }
+        }
+        t = cur; cur = nxt; nxt = t;
+    }
+    *out = *cur;
+}
+
+typedef struct check_stats { int points, checked, flagged, shrunk; long hs; double min_margin; } check_stats;
+
+/* All checks of one built corridor set against map m. samples: dense sampling of the
+   polygon for the first `sampled` points. */
+static void check_corridors(const sk_map *m, const sk_corridor *c, const sk_vec2 *pts,
+                            int npts, double clear, double trust, int maxhs, int sampled,
+                            check_stats *st)
+{
+    int k, r, i;
+    for (k = 0; k < npts; k++) {
+        poly P;
+        double vmax = 0.0;
+        int nh = c->hs_start[k + 1] - c->hs_start[k];
+        st->points++;
+        st->hs += nh;
+        assert_true(nh >= 1 && nh <= maxhs + 4);
+        /* p inside */
+        assert_true(sk_corridor_violation(c, k, pts[k]) <= 1e-9);
+        for (i = c->hs_start[k]; i < c->hs_start[k + 1]; i++)
+            assert_true(fabs(c->a[2 * i] * c->a[2 * i] + c->a[2 * i + 1] * c->a[2 * i + 1] - 1.0) < 1e-12);
+        if (c->flag[k] & SK_CORRIDOR_SHRUNK) st->shrunk++;
+        if (c->flag[k] & (SK_CORRIDOR_SHIFTED | SK_CORRIDOR_LAND)) { st->flagged++; continue; }
+        corridor_poly(c, k, pts[k], &P);
+        assert_true(P.n >= 3);
+        /* inside the trust box, and in water */
+        for (i = 0; i < P.n; i++) {
+            double dx = fabs(P.v[i].x - pts[k].x), dy = fabs(P.v[i].y - pts[k].y);
+            if (dx > vmax) vmax = dx;
+            if (dy > vmax) vmax = dy;
+            /* (a vertex may touch an edge when the clearance is 0) */
+            if (bf_point_clearance(m, P.v[i]) > 1e-6) assert_true(bf_in_water(m, P.v[i]));
+        }
+        assert_true(vmax <= trust + 1e-6);
+        /* exact: every map edge at least the clearance from the polygon */
+        for (r = 0; r < m->nring; r++)
+            for (i = 0; i < m->ring[r].n; i++) {
+                sk_vec2 a = m->v[m->ring[r].first + i];
+                sk_vec2 b = m->v[m->ring[r].first + (i + 1) % m->ring[r].n];
+                double d = bf_poly_seg_dist(&P, a, b);
+                if (d - clear < st->min_margin) st->min_margin = d - clear;
+                assert_true(d >= clear - 1e-6);
+            }
+        /* dense sampling of the polygon (a 25 x 25 grid over its bounding box) */
+        if (k < sampled) {
+            double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+            int gi, gj;
+            for (i = 0; i < P.n; i++) {
+                if (P.v[i].x < x0) x0 = P.v[i].x;
+                if (P.v[i].x > x1) x1 = P.v[i].x;
+                if (P.v[i].y < y0) y0 = P.v[i].y;
+                if (P.v[i].y > y1) y1 = P.v[i].y;
+            }
+            for (gi = 0; gi <= 24; gi++)
+                for (gj = 0; gj <= 24; gj++) {
+                    sk_vec2 q = sk_v2(x0 + (x1 - x0) * gi / 24.0, y0 + (y1 - y0) * gj / 24.0);
+                    if (sk_corridor_violation(c, k, q) > 0.0) continue;
+                    assert_true(bf_point_clearance(m, q) >= clear - 1e-6);
+                    assert_true(bf_in_water(m, q));
+                }
+        }
+        st->checked++;
+    }
+}
+
+/* random water points at least `minclear` from land (brute force) */
+static int random_water_points(const sk_map *m, unsigned *s, sk_vec2 lo, sk_vec2 hi,
+                               double minclear, sk_vec2 *pts, int n)
+{
+    int k = 0, tries = 0;
+    while (k < n && tries < 100000) {
+        sk_vec2 q = sk_v2(lo.x + (hi.x - lo.x) * urand(s), lo.y + (hi.y - lo.y) * urand(s));
+        tries++;
+        if (!bf_in_water(m, q) || bf_point_clearance(m, q) < minclear) continue;
+        pts[k++] = q;
+    }
+    return k;
+}
+
+static void synthetic_corridors_keep_clearance(void **state)
+{
+    static const double clears[3] = { 20.0, 5.0, 0.0 };
+    static const double trusts[3] = { 300.0, 150.0, 40.0 };
+    static const int maxhs[3] = { 6, 4, 8 };
+    static syn_map sm;
+    sk_vec2 pts[200];
+    check_stats st;
+    int seed, cfg;
+    (void)state;
+    memset(&st, 0, sizeof st);
+    st.min_margin = 1e300;
+    for (seed = 1; seed <= 4; seed++) {
+        for (cfg = 0; cfg < 3; cfg++) {
+            sk_arena a;
+            sk_map m;
+            sk_edge_index ix;
+            sk_corridor c;
+            skerry_error err;
+            unsigned s = (unsigned)seed * 101u + (unsigned)cfg;
+            int n;
+            syn_make(&sm, (unsigned)seed * 7u);
+            sk_arena_init(&a, pool, POOL_BYTES);
+            assert_int_equal(sk_map_build(&m, &a, &sm.desc, &err), SKERRY_OK);
+            assert_int_equal(sk_edge_index_build(&ix, &m, &a), SKERRY_OK);
+            n = random_water_points(&m, &s, sk_v2(0, 0), sk_v2(SYN_W, SYN_W),
+                                    clears[cfg] + 0.01, pts, 200);
+            assert_int_equal(n, 200);
+            assert_int_equal(sk_corridor_build(&c, &ix, pts, n, clears[cfg], trusts[cfg],
+                                               maxhs[cfg], &a), SKERRY_OK);
+            assert_int_equal(c.npts, n);
+            assert_int_equal(c.hs_start[n], c.nhs);
+            check_corridors(&m, &c, pts, n, clears[cfg], trusts[cfg], maxhs[cfg], 10, &st);
+        }
+    }
+    print_message("synthetic: %d points, %d checked exactly, %d flagged, %d shrunk, "
+                  "%.2f halfspaces/point, min margin %.3g m\n", st.points, st.checked,
+                  st.flagged, st.shrunk, (double)st.hs / st.points, st.min_margin);
+    assert_int_equal(st.flagged, 0);
+    assert_true(st.checked == st.points);
+}
+
+static void points_near_land_are_flagged_and_stay_feasible(void **state)
+{
+    static syn_map sm;
+    sk_arena a;
+    sk_map m;
+    sk_edge_index ix;
+    sk_corridor c;
+    skerry_error err;
+    sk_vec2 pts[3];
+    int k;
+    (void)state;
+    syn_make(&sm, 7u);
+    sk_arena_init(&a, pool, POOL_BYTES);
+    assert_int_equal(sk_map_build(&m, &a, &sm.desc, &err), SKERRY_OK);
+    assert_int_equal(sk_edge_index_build(&ix, &m, &a), SKERRY_OK);
+    /* first island vertex: 5 m off it (towards the island centre's opposite),
+       exactly on it, and 3 m inside the boundary */
+    {
+        sk_vec2 v = m.v[m.ring[1].first], w = m.v[m.ring[1].first + 1];
+        sk_vec2 mid = sk_v2(0.5 * (v.x + w.x), 0.5 * (v.y + w.y));
+        pts[0] = mid;                                  /* on an edge */
+        pts[1] = sk_v2(3.0, 1500.0);                   /* 3 m from the boundary */
+        pts[2] = sk_v2(1500.0, 1500.0);
+    }
+    assert_int_equal(sk_corridor_build(&c, &ix, pts, 3, 20.0, 200.0, 6, &a), SKERRY_OK);
+    for (k = 0; k < 3; k++) assert_true(sk_corridor_violation(&c, k, pts[k]) <= 1e-9);
+    assert_true(c.flag[0] & SK_CORRIDOR_SHIFTED);
+    assert_true(c.flag[1] & SK_CORRIDOR_SHIFTED);
+    assert_true(c.n_shifted >= 2);
+    /* a point on land is flagged as such */
+    {
+        sk_vec2 v = m.v[m.ring[1].first];
+        sk_vec2 q;
+        double cx = 0, cy = 0;
+        int i;
+        for (i = 0; i < m.ring[1].n; i++) { cx += m.v[m.ring[1].first + i].x; cy += m.v[m.ring[1].first + i].y; }
+        cx /= m.ring[1].n; cy /= m.ring[1].n;
+        q = sk_v2(0.5 * (cx + v.x), 0.5 * (cy + v.y));
+        if (!bf_in_water(&m, q)) {
+            assert_int_equal(sk_corridor_build(&c, &ix, &q, 1, 20.0, 200.0, 6, &a), SKERRY_OK);
+            assert_true(c.flag[0] & SK_CORRIDOR_LAND);
+            assert_true(sk_corridor_violation(&c, 0, q) <= 1e-9);
+        }
+    }
+}
+
+static void halfspace_cap_shrinks_the_trust_box_safely(void **state)
+{
+    static syn_map sm;
+    sk_vec2 pts[100];
+    check_stats st;
+    sk_arena a;
+    sk_map m;
+    sk_edge_index ix;
+    sk_corridor c;
+    skerry_error err;
+    unsigned s = 5;
+    int n;
+    (void)state;
+    memset(&st, 0, sizeof st);
+    st.min_margin = 1e300;
+    syn_make(&sm, 3u);
+    sk_arena_init(&a, pool, POOL_BYTES);
+    assert_int_equal(sk_map_build(&m, &a, &sm.desc, &err), SKERRY_OK);
+    assert_int_equal(sk_edge_index_build(&ix, &m, &a), SKERRY_OK);
+    n = random_water_points(&m, &s, sk_v2(0, 0), sk_v2(SYN_W, SYN_W), 20.5, pts, 100);
+    /* one land halfspace only, big trust box: most points need the fallback */
+    assert_int_equal(sk_corridor_build(&c, &ix, pts, n, 20.0, 600.0, 1, &a), SKERRY_OK);
+    check_corridors(&m, &c, pts, n, 20.0, 600.0, 1, 5, &st);
+    assert_true(st.shrunk > 10);
+    assert_true(c.n_shrunk == st.shrunk);
+    assert_int_equal(st.flagged, 0);
+}
+
+static void bad_arguments_and_every_allocation_failure(void **state)
+{
+    static syn_map sm;
+    sk_vec2 pts[20];
+    sk_arena a;
+    sk_map m;
+    sk_edge_index ix;
+    sk_corridor c;
+    skerry_error err;
+    unsigned s = 9;
+    size_t base;
+    long fail;
+    int n, done = 0;
+    (void)state;
+    syn_make(&sm, 11u);
+    sk_arena_init(&a, pool, POOL_BYTES);
+    assert_int_equal(sk_map_build(&m, &a, &sm.desc, &err), SKERRY_OK);
+    assert_int_equal(sk_edge_index_build(&ix, &m, &a), SKERRY_OK);
+    n = random_water_points(&m, &s, sk_v2(0, 0), sk_v2(SYN_W, SYN_W), 21.0, pts, 20);
+    assert_int_equal(sk_corridor_build(&c, &ix, pts, 0, 20, 300, 6, &a), SKERRY_E_ARG);
+    assert_int_equal(sk_corridor_build(&c, &ix, pts, n, -1, 300, 6, &a), SKERRY_E_ARG);
+    assert_int_equal(sk_corridor_build(&c, &ix, pts, n, 20, 0, 6, &a), SKERRY_E_ARG);
+    assert_int_equal(sk_corridor_build(&c, &ix, pts, n, 20, 300, 0, &a), SKERRY_E_ARG);
+    assert_int_equal(sk_corridor_build(NULL, &ix, pts, n, 20, 300, 6, &a), SKERRY_E_ARG);
+    pts[3].x = NAN;
+    assert_int_equal(sk_corridor_build(&c, &ix, pts, n, 20, 300, 6, &a), SKERRY_E_ARG);
+    pts[3].x = 1500.0; pts[3].y = 1500.0;
+    base = sk_arena_mark(&a);
+    for (fail = 1; fail < 100 && !done; fail++) {
+        skerry_status st;
+        sk_arena_reset(&a, base);
+        a.fail_at = a.allocs + fail;
+        a.failed = 0;
+        st = sk_corridor_build(&c, &ix, pts, n, 20, 300, 6, &a);
+        if (st == SKERRY_OK) done = 1; else assert_int_equal(st, SKERRY_E_NOMEM);
+    }
+    assert_true(done);
+}
+
+/* ---- the real map -------------------------------------------------------------- */
+#if defined(HAVE_TEST_MAPS)
+#include "maps.h"
+
+static void stavanger_corridors_keep_clearance(void **state)
+{
+    sk_arena a;
+    sk_map *m = NULL;
+    sk_edge_index ix;
+    sk_corridor c;
+    check_stats st;
+    sk_vec2 pts[300];
+    unsigned s = 2024;
+    int n;
+    (void)state;
+    memset(&st, 0, sizeof st);
+    st.min_margin = 1e300;
+    sk_arena_init(&a, pool, POOL_BYTES);
+    m = test_load_map(&a, "../maps/stavanger_north_osm_clean.geojson");
+    assert_non_null(m);
+    assert_int_equal(sk_edge_index_build(&ix, m, &a), SKERRY_OK);
+    n = random_water_points(m, &s, m->bmin, m->bmax, 20.5, pts, 300);
+    assert_int_equal(n, 300);
+    assert_int_equal(sk_corridor_build(&c, &ix, pts, n, 20.0, 300.0, 6, &a), SKERRY_OK);
+    check_corridors(m, &c, pts, n, 20.0, 300.0, 6, 20, &st);
+    print_message("stavanger: %d points, %.2f halfspaces/point, %d shrunk, min margin %.3g m\n",
+                  st.points, (double)st.hs / st.points, st.shrunk, st.min_margin);
+    assert_int_equal(st.flagged, 0);
+}
+#endif
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(synthetic_corridors_keep_clearance),
+        cmocka_unit_test(points_near_land_are_flagged_and_stay_feasible),
+        cmocka_unit_test(halfspace_cap_shrinks_the_trust_box_safely),
+        cmocka_unit_test(bad_arguments_and_every_allocation_failure),
+#if defined(HAVE_TEST_MAPS)
+        cmocka_unit_test(stavanger_corridors_keep_clearance),
+#endif
+    };
+    int rc;
+    pool = malloc(POOL_BYTES);
+    if (!pool) return 1;
+    rc = cmocka_run_group_tests(tests, NULL, NULL);
+    free(pool);
+    return rc;
+}
