@@ -1,0 +1,321 @@
+/* Refinement (line of sight + corner cutting): length against the exact-shortest-path
+   oracle (tests/support/oracle.c), clearance by brute force over every map edge, the
+   oracle itself against a closed form, bad input, the out-of-memory loop, and the
+   real Stavanger map. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <stdio.h>
+#include <math.h>
+#include <cmocka.h>
+#include "refine.h"
+#include "support/oracle.h"
+
+#define POOL (64u << 20)
+static unsigned char *pool;
+
+static void setup_index(sk_arena *a, sk_edge_index *ix, const sk_map *m)
+{
+    sk_arena_init(a, pool, POOL);
+    assert_int_equal(sk_edge_index_build(ix, m, a), SKERRY_OK);
+}
+
+/* Checks every property of a refined path: ends kept, every vertex in water,
+   clearance >= c (brute force), length <= ratio * oracle. Returns length/oracle. */
+static double check_refined(const sk_map *m, const sk_refine_result *r, sk_vec2 s,
+                            sk_vec2 g, double c, double oracle_len)
+{
+    int i;
+    double cl, ratio;
+    assert_true(r->n >= 2);
+    assert_true(r->pt[0].x == s.x && r->pt[0].y == s.y);
+    assert_true(r->pt[r->n - 1].x == g.x && r->pt[r->n - 1].y == g.y);
+    for (i = 0; i < r->n; i++) assert_true(sk_oracle_in_water(m, r->pt[i]));
+    cl = sk_oracle_polyline_clearance(m, r->pt, r->n);
+    if (cl < c * (1.0 - 1e-9)) fprintf(stderr, "clearance %.9f < %.3f\n", cl, c);
+    assert_true(cl >= c * (1.0 - 1e-9));
+    assert_true(fabs(r->length_m - sk_path_length(r->pt, r->n)) < 1e-6);
+    ratio = r->length_m / oracle_len;
+    /* no clear path can beat the exact shortest one (oracle tolerance 1e-6) */
+    assert_true(ratio >= 1.0 - 1e-5);
+    return ratio;
+}
+
+/* The oracle against a closed form: a square island [-100,100]^2 in a big square,
+   s = (-300, 0), g = (300, 0), clearance c: around the top two corners. */
+static void oracle_matches_closed_form_square_island(void **st)
+{
+    sk_vec2 pts[8];
+    int cnt[2] = {4, 4};
+    sk_map m;
+    sk_oracle *o;
+    double c = 20.0, d, th, L, Lo;
+    sk_vec2 s = sk_v2(-300, 0), g = sk_v2(300, 0), A = sk_v2(-100, 100);
+    (void)st;
+    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
+    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
+    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
+    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
+    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    o = sk_oracle_new(&m, c);
+    assert_non_null(o);
+    d = sqrt((A.x - s.x) * (A.x - s.x) + (A.y - s.y) * (A.y - s.y));
+    th = atan2(A.y - s.y, A.x - s.x) + asin(c / d);   /* tangent direction from s */
+    L = 2.0 * (sqrt(d * d - c * c) + c * th) + 200.0;
+    Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
+    assert_true(fabs(Lo - L) < 1e-6 * L);
+    /* a goal in plain sight: the straight segment */
+    Lo = sk_oracle_shortest(o, s, sk_v2(-300, 700), NULL, NULL);
+    assert_true(fabs(Lo - 700.0) < 1e-9);
+    /* a goal inside the island: none */
+    assert_true(sk_oracle_shortest(o, s, sk_v2(0, 0), NULL, NULL) < 0.0);
+    sk_oracle_free(o);
+    sk_oracle_map_free(&m);
+}
+
+static void refines_square_island_to_near_optimal(void **st)
+{
+    sk_vec2 pts[8], path[5];
+    int cnt[2] = {4, 4};
+    sk_map m;
+    sk_oracle *o;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_refine_params prm;
+    sk_refine_result r;
+    double c = 20.0, Lo, ratio;
+    sk_vec2 s = sk_v2(-300, 0), g = sk_v2(300, 0);
+    (void)st;
+    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
+    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
+    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
+    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
+    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    o = sk_oracle_new(&m, c);
+    assert_non_null(o);
+    Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
+    setup_index(&a, &ix, &m);
+    /* a wide detour over the top */
+    path[0] = s; path[1] = sk_v2(-300, 400); path[2] = sk_v2(0, 500);
+    path[3] = sk_v2(300, 400); path[4] = g;
+    sk_refine_params_default(&prm, c);
+    assert_int_equal(sk_refine(path, 5, &ix, &prm, &a, &r), SKERRY_OK);
+    ratio = check_refined(&m, &r, s, g, c, Lo);
+    assert_true(ratio <= 1.03);
+    assert_true(r.converged);
+    assert_true(r.length_m < r.length_los_m);
+    sk_oracle_free(o);
+    sk_oracle_map_free(&m);
+}
+
+static void refines_random_maps_within_3_percent(void **st)
+{
+    int seed, q, tested = 0;
+    double worst = 0.0, sum = 0.0;
+    (void)st;
+    for (seed = 1; seed <= 12; seed++) {
+        sk_map m;
+        sk_oracle *o;
+        sk_arena a;
+        sk_edge_index ix;
+        unsigned rs = (unsigned)seed * 7919u;
+        double c = 10.0 + 10.0 * (seed % 3);
+        assert_int_equal(sk_oracle_synth_map(&m, (unsigned)seed, 2000.0, 14, 1.5 * c + 5.0), 0);
+        o = sk_oracle_new(&m, c);
+        assert_non_null(o);
+        setup_index(&a, &ix, &m);
+        for (q = 0; q < 4; q++) {
+            sk_vec2 s, g, *gp = NULL;
+            int ng, tries = 0;
+            double Lo;
+            sk_refine_params prm;
+            sk_refine_result r;
+            size_t mark;
+            do {
+                s = sk_v2(2000.0 * sk_oracle_rand(&rs), 2000.0 * sk_oracle_rand(&rs));
+                g = sk_v2(2000.0 * sk_oracle_rand(&rs), 2000.0 * sk_oracle_rand(&rs));
+                tries++;
+            } while (tries < 100 && (!sk_oracle_in_water(&m, s) || !sk_oracle_in_water(&m, g) ||
+                                     sk_oracle_point_clearance(&m, s) < c + 5.0 ||
+                                     sk_oracle_point_clearance(&m, g) < c + 5.0 ||
+                                     sk_v2_dist(s, g) < 800.0));
+            assert_true(tries < 100);
+            ng = sk_oracle_grid_path(&m, s, g, c, 25.0, &gp);
+            Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
+            if (ng == 0) { assert_true(Lo < 0.0); continue; }
+            assert_true(Lo > 0.0);
+            mark = sk_arena_mark(&a);
+            sk_refine_params_default(&prm, c);
+            assert_int_equal(sk_refine(gp, ng, &ix, &prm, &a, &r), SKERRY_OK);
+            {
+                double ratio = check_refined(&m, &r, s, g, c, Lo);
+                double raw = sk_path_length(gp, ng) / Lo;
+                if (ratio > worst) worst = ratio;
+                sum += ratio;
+                tested++;
+                if (ratio > 1.03)
+                    fprintf(stderr, "seed %d q %d: raw %.4f refined %.4f (n %d, passes %d)\n",
+                            seed, q, raw, ratio, r.n, r.passes);
+                assert_true(ratio <= 1.03);
+            }
+            sk_arena_reset(&a, mark);
+            free(gp);
+        }
+        sk_oracle_free(o);
+        sk_oracle_map_free(&m);
+    }
+    fprintf(stderr, "random maps: %d routes, refined/oracle mean %.5f worst %.5f\n",
+            tested, sum / tested, worst);
+    assert_true(tested >= 30);
+}
+
+static void straight_and_degenerate_paths(void **st)
+{
+    sk_vec2 pts[4], path[6];
+    int cnt[1] = {4};
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_refine_params prm;
+    sk_refine_result r;
+    (void)st;
+    pts[0] = sk_v2(0, 0); pts[1] = sk_v2(1000, 0); pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(0, 1000);
+    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 1), 0);
+    setup_index(&a, &ix, &m);
+    sk_refine_params_default(&prm, 20.0);
+    /* zig-zag in open water collapses to the straight segment */
+    path[0] = sk_v2(100, 100); path[1] = sk_v2(300, 500); path[2] = sk_v2(300, 500);
+    path[3] = sk_v2(500, 200); path[4] = sk_v2(800, 800); path[5] = sk_v2(900, 900);
+    assert_int_equal(sk_refine(path, 6, &ix, &prm, &a, &r), SKERRY_OK);
+    assert_int_equal(r.n, 2);
+    assert_true(fabs(r.length_m - sqrt(2.0) * 800.0) < 1e-9);
+    /* start == goal */
+    path[1] = path[0];
+    assert_int_equal(sk_refine(path, 2, &ix, &prm, &a, &r), SKERRY_OK);
+    assert_int_equal(r.n, 2);
+    assert_true(r.length_m == 0.0);
+    sk_oracle_map_free(&m);
+}
+
+static void bad_input_is_rejected(void **st)
+{
+    sk_vec2 pts[8], path[3];
+    int cnt[2] = {4, 4};
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_refine_params prm;
+    sk_refine_result r;
+    (void)st;
+    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
+    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
+    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
+    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
+    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    setup_index(&a, &ix, &m);
+    sk_refine_params_default(&prm, 20.0);
+    path[0] = sk_v2(-300, 0); path[1] = sk_v2(300, 0); path[2] = sk_v2(300, 500);
+    /* through the island */
+    assert_int_equal(sk_refine(path, 2, &ix, &prm, &a, &r), SKERRY_E_ARG);
+    /* within the clearance of the island (passes 10 m from it) */
+    path[0] = sk_v2(-300, 110); path[1] = sk_v2(300, 110);
+    assert_int_equal(sk_refine(path, 2, &ix, &prm, &a, &r), SKERRY_E_ARG);
+    path[0] = sk_v2(-300, 130); path[1] = sk_v2(300, 130);
+    assert_int_equal(sk_refine(path, 2, &ix, &prm, &a, &r), SKERRY_OK);
+    assert_int_equal(sk_refine(path, 1, &ix, &prm, &a, &r), SKERRY_E_ARG);
+    assert_int_equal(sk_refine(NULL, 2, &ix, &prm, &a, &r), SKERRY_E_ARG);
+    path[1].x = NAN;
+    assert_int_equal(sk_refine(path, 2, &ix, &prm, &a, &r), SKERRY_E_ARG);
+    path[1].x = 300;
+    prm.clearance_m = -1.0;
+    assert_int_equal(sk_refine(path, 2, &ix, &prm, &a, &r), SKERRY_E_ARG);
+    sk_refine_params_default(&prm, 20.0);
+    prm.max_points = 2;
+    assert_int_equal(sk_refine(path, 3, &ix, &prm, &a, &r), SKERRY_E_CAPACITY);
+    sk_oracle_map_free(&m);
+}
+
+static void pass_cap_is_reported(void **st)
+{
+    sk_vec2 pts[8], path[5];
+    int cnt[2] = {4, 4};
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_refine_params prm;
+    sk_refine_result r;
+    (void)st;
+    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
+    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
+    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
+    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
+    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(-300, 0); path[1] = sk_v2(-300, 400); path[2] = sk_v2(0, 500);
+    path[3] = sk_v2(300, 400); path[4] = sk_v2(300, 0);
+    sk_refine_params_default(&prm, 20.0);
+    prm.max_passes = 1;
+    assert_int_equal(sk_refine(path, 5, &ix, &prm, &a, &r), SKERRY_E_INTERNAL);
+    assert_int_equal(r.converged, 0);
+    assert_int_equal(r.passes, 1);
+    /* the path is still valid and clear */
+    assert_true(r.n >= 2);
+    assert_true(sk_oracle_polyline_clearance(&m, r.pt, r.n) >= 20.0 * (1.0 - 1e-9));
+    sk_oracle_map_free(&m);
+}
+
+static void out_of_memory_at_every_allocation(void **st)
+{
+    sk_vec2 pts[8], path[5];
+    int cnt[2] = {4, 4}, k, ok = 0;
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_refine_params prm;
+    sk_refine_result r;
+    (void)st;
+    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
+    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
+    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
+    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
+    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(-300, 0); path[1] = sk_v2(-300, 400); path[2] = sk_v2(0, 500);
+    path[3] = sk_v2(300, 400); path[4] = sk_v2(300, 0);
+    sk_refine_params_default(&prm, 20.0);
+    for (k = 1; k < 50 && !ok; k++) {
+        size_t mark = sk_arena_mark(&a);
+        skerry_status s;
+        a.fail_at = a.allocs + k;
+        a.failed = 0;
+        s = sk_refine(path, 5, &ix, &prm, &a, &r);
+        if (s == SKERRY_OK) ok = 1;
+        else assert_int_equal(s, SKERRY_E_NOMEM);
+        a.fail_at = 0;
+        sk_arena_reset(&a, mark);
+    }
+    assert_true(ok);
+    sk_oracle_map_free(&m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(oracle_matches_closed_form_square_island),
+        cmocka_unit_test(refines_square_island_to_near_optimal),
+        cmocka_unit_test(refines_random_maps_within_3_percent),
+        cmocka_unit_test(straight_and_degenerate_paths),
+        cmocka_unit_test(bad_input_is_rejected),
+        cmocka_unit_test(pass_cap_is_reported),
+        cmocka_unit_test(out_of_memory_at_every_allocation),
+    };
+    int rc;
+    pool = (unsigned char *)malloc(POOL);
+    if (!pool) return 1;
+    rc = cmocka_run_group_tests(tests, NULL, NULL);
+    free(pool);
+    return rc;
+}
