@@ -1,0 +1,296 @@
+/* The Ipopt back end: the only file that includes Ipopt (its C interface,
+ * IpStdCInterface.h). Host builds only; Ipopt's own heap use is the documented
+ * exception to the no-malloc rule of the core.
+ *
+ * - Options: print_level (default 0) plus "sb yes" (no banner), max_iter, tol,
+ *   hessian_approximation limited-memory (lbfgs), derivative_test first-order /
+ *   second-order, and free "name value" lines (extra_options).
+ * - Wall-clock budget: checked in the intermediate callback (CLOCK_MONOTONIC); when
+ *   exceeded the callback returns false, Ipopt stops with User_Requested_Stop, and the
+ *   result says SKERRY_W_BUDGET. prob->w0 then holds Ipopt's current iterate.
+ * - Current iterate during the solve: Ipopt 3.11's intermediate callback does not pass
+ *   x. We copy x in every evaluation callback that is called with new_x = true; when
+ *   the intermediate callback runs, the last such x is the accepted iterate (the line
+ *   search stops at the first accepted trial point and the derivatives at it are then
+ *   evaluated with new_x = false). That copy is what prob->iterate receives.
+ * - Ipopt's ApplicationReturnStatus is mapped to skerry_status in sk_ipopt_status()
+ *   only.
+ * Compiles against Ipopt 3.11 (Bool = int, Number, Index; header in coin/) and 3.14
+ * (bool, ipnumber, ipindex; header in coin-or/): pkg-config's --cflags points into the
+ * right folder, and IpoptConfig.h gives the version. */
+#define _POSIX_C_SOURCE 199309L
+#include "skerry_stage.h"
+#include "IpoptConfig.h"
+#include "IpStdCInterface.h"
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#if defined(IPOPT_VERSION_MAJOR) && defined(IPOPT_VERSION_MINOR) \
+    && (IPOPT_VERSION_MAJOR > 3 || (IPOPT_VERSION_MAJOR == 3 && IPOPT_VERSION_MINOR >= 14))
+#include <stdbool.h>
+typedef bool sk_ipbool;
+typedef ipnumber sk_ipnum;
+typedef ipindex sk_ipidx;
+#define SK_IP_TRUE true
+#define SK_IP_FALSE false
+#else
+typedef Bool sk_ipbool;
+typedef Number sk_ipnum;
+typedef Index sk_ipidx;
+#define SK_IP_TRUE TRUE
+#define SK_IP_FALSE FALSE
+#endif
+
+/* our problem is in double and int */
+typedef char sk_ip_check_num[sizeof(sk_ipnum) == sizeof(double) ? 1 : -1];
+typedef char sk_ip_check_idx[sizeof(sk_ipidx) == sizeof(int) ? 1 : -1];
+
+typedef struct ipctx {
+    skerry_nlp_problem *prob;
+    double t0, budget_s;
+    int budget_hit, user_stop, iter;
+    double *last_x;
+    int have_x;
+} ipctx;
+
+static double mono_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void seen_x(ipctx *c, const sk_ipnum *x, sk_ipbool new_x)
+{
+    if (new_x && c->last_x) {
+        memcpy(c->last_x, x, sizeof(double) * (size_t)c->prob->n);
+        c->have_x = 1;
+    }
+}
+
+static sk_ipbool ip_f(sk_ipidx n, sk_ipnum *x, sk_ipbool new_x, sk_ipnum *obj, UserDataPtr ud)
+{
+    ipctx *c = ud;
+    (void)n;
+    seen_x(c, x, new_x);
+    return c->prob->f(c->prob->ctx, x, obj) == 0 ? SK_IP_TRUE : SK_IP_FALSE;
+}
+
+static sk_ipbool ip_grad(sk_ipidx n, sk_ipnum *x, sk_ipbool new_x, sk_ipnum *g, UserDataPtr ud)
+{
+    ipctx *c = ud;
+    (void)n;
+    seen_x(c, x, new_x);
+    return c->prob->grad_f(c->prob->ctx, x, g) == 0 ? SK_IP_TRUE : SK_IP_FALSE;
+}
+
+static sk_ipbool ip_g(sk_ipidx n, sk_ipnum *x, sk_ipbool new_x, sk_ipidx m, sk_ipnum *g,
+                      UserDataPtr ud)
+{
+    ipctx *c = ud;
+    (void)n; (void)m;
+    seen_x(c, x, new_x);
+    return c->prob->g(c->prob->ctx, x, g) == 0 ? SK_IP_TRUE : SK_IP_FALSE;
+}
+
+static sk_ipbool ip_jac(sk_ipidx n, sk_ipnum *x, sk_ipbool new_x, sk_ipidx m, sk_ipidx nele,
+                        sk_ipidx *ir, sk_ipidx *jc, sk_ipnum *v, UserDataPtr ud)
+{
+    ipctx *c = ud;
+    (void)n; (void)m; (void)nele;
+    if (!v) return c->prob->jac_structure(c->prob->ctx, ir, jc) == 0 ? SK_IP_TRUE : SK_IP_FALSE;
+    seen_x(c, x, new_x);
+    return c->prob->jac_values(c->prob->ctx, x, v) == 0 ? SK_IP_TRUE : SK_IP_FALSE;
+}
+
+static sk_ipbool ip_h(sk_ipidx n, sk_ipnum *x, sk_ipbool new_x, sk_ipnum obj_factor,
+                      sk_ipidx m, sk_ipnum *lambda, sk_ipbool new_lambda, sk_ipidx nele,
+                      sk_ipidx *ir, sk_ipidx *jc, sk_ipnum *v, UserDataPtr ud)
+{
+    ipctx *c = ud;
+    (void)n; (void)m; (void)nele; (void)new_lambda;
+    if (!c->prob->hess_values) return SK_IP_FALSE;
+    if (!v) return c->prob->hess_structure(c->prob->ctx, ir, jc) == 0 ? SK_IP_TRUE : SK_IP_FALSE;
+    seen_x(c, x, new_x);
+    return c->prob->hess_values(c->prob->ctx, x, obj_factor, lambda, v) == 0 ? SK_IP_TRUE
+                                                                             : SK_IP_FALSE;
+}
+
+/* One intermediate-callback context per solve: Ipopt's C interface passes user_data
+   to the intermediate callback as well. */
+static sk_ipbool ip_iter(sk_ipidx alg_mod, sk_ipidx iter, sk_ipnum obj, sk_ipnum inf_pr,
+                         sk_ipnum inf_du, sk_ipnum mu, sk_ipnum d_norm, sk_ipnum reg,
+                         sk_ipnum alpha_du, sk_ipnum alpha_pr, sk_ipidx ls, UserDataPtr ud)
+{
+    ipctx *c = ud;
+    (void)alg_mod; (void)mu; (void)d_norm; (void)reg; (void)alpha_du; (void)alpha_pr; (void)ls;
+    c->iter = iter;
+    if (c->prob->iterate
+        && !c->prob->iterate(c->prob->ctx, iter, obj, inf_pr, inf_du,
+                             c->have_x ? c->last_x : NULL)) {
+        c->user_stop = 1;
+        return SK_IP_FALSE;
+    }
+    if (c->budget_s > 0.0 && mono_s() - c->t0 > c->budget_s) {
+        c->budget_hit = 1;
+        return SK_IP_FALSE;
+    }
+    return SK_IP_TRUE;
+}
+
+/* The one place where Ipopt's return code becomes ours. */
+static skerry_status sk_ipopt_status(int raw, int budget_hit, int user_stop, const char **text)
+{
+    switch (raw) {
+    case 0: *text = "Ipopt: optimal solution found"; return SKERRY_OK;
+    case 1: *text = "Ipopt: solved to acceptable level"; return SKERRY_OK;
+    case 2: *text = "Ipopt: converged to a point of local infeasibility"; return SKERRY_E_BACKEND;
+    case 3: *text = "Ipopt: search direction becomes too small"; return SKERRY_E_BACKEND;
+    case 4: *text = "Ipopt: iterates diverging"; return SKERRY_E_BACKEND;
+    case 5:
+        *text = budget_hit ? "Ipopt: stopped by the wall-clock budget"
+              : user_stop ? "Ipopt: stopped by the iterate callback"
+                          : "Ipopt: stopped at user request";
+        return SKERRY_W_BUDGET;
+    case 6: *text = "Ipopt: feasible point found"; return SKERRY_OK;
+    case -1: *text = "Ipopt: maximum number of iterations exceeded"; return SKERRY_W_BUDGET;
+    case -2: *text = "Ipopt: restoration phase failed"; return SKERRY_E_BACKEND;
+    case -3: *text = "Ipopt: error in step computation"; return SKERRY_E_BACKEND;
+    case -4: *text = "Ipopt: maximum CPU time exceeded"; return SKERRY_W_BUDGET;
+    case -10: *text = "Ipopt: not enough degrees of freedom"; return SKERRY_E_ARG;
+    case -11: *text = "Ipopt: invalid problem definition"; return SKERRY_E_ARG;
+    case -12: *text = "Ipopt: invalid option"; return SKERRY_E_ARG;
+    case -13: *text = "Ipopt: invalid number in a callback (NaN or Inf)"; return SKERRY_E_BACKEND;
+    case -100: *text = "Ipopt: unrecoverable exception"; return SKERRY_E_BACKEND;
+    case -101: *text = "Ipopt: non-Ipopt exception thrown"; return SKERRY_E_BACKEND;
+    case -102: *text = "Ipopt: insufficient memory"; return SKERRY_E_NOMEM;
+    case -199: *text = "Ipopt: internal error"; return SKERRY_E_BACKEND;
+    default: *text = "Ipopt: unknown return status"; return SKERRY_E_BACKEND;
+    }
+}
+
+/* "name value" lines; '#' starts a comment. Integer-looking values are tried as
+   integer options first, then as numbers; numeric ones as numbers; else strings.
+   Returns 0, or -1 if Ipopt rejected an option. */
+static int add_extra(IpoptProblem ip, const char *s)
+{
+    char name[96], val[160];
+    int lines = 0;
+    while (s && *s && lines < 1000) {
+        const char *e = s;
+        size_t nl = 0, vl = 0;
+        lines++;
+        while (*e && *e != '\n') e++;
+        while (s < e && (*s == ' ' || *s == '\t')) s++;
+        while (s < e && *s != ' ' && *s != '\t' && *s != '#' && nl + 1 < sizeof name) name[nl++] = *s++;
+        name[nl] = '\0';
+        while (s < e && (*s == ' ' || *s == '\t')) s++;
+        while (s < e && *s != ' ' && *s != '\t' && *s != '\r' && *s != '#' && vl + 1 < sizeof val)
+            val[vl++] = *s++;
+        val[vl] = '\0';
+        if (nl > 0 && name[0] != '#') {
+            char *end;
+            long iv;
+            double dv;
+            int ok;
+            if (vl == 0) return -1;
+            iv = strtol(val, &end, 10);
+            if (*end == '\0') {
+                ok = AddIpoptIntOption(ip, name, (int)iv)
+                  || AddIpoptNumOption(ip, name, (double)iv);
+            } else {
+                dv = strtod(val, &end);
+                ok = *end == '\0' ? AddIpoptNumOption(ip, name, dv) : AddIpoptStrOption(ip, name, val);
+            }
+            if (!ok) return -1;
+        }
+        s = *e ? e + 1 : e;
+    }
+    return 0;
+}
+
+static skerry_status ipopt_solve(void *bctx, skerry_nlp_problem *prob,
+                                 const skerry_nlp_options *opt, skerry_nlp_result *res)
+{
+    IpoptProblem ip;
+    ipctx c;
+    int raw;
+    double obj = 0.0, t0;
+    const char *text = "";
+    skerry_status st;
+    (void)bctx;
+    if (!res) return SKERRY_E_ARG;
+    memset(res, 0, sizeof *res);
+    res->text = "";
+    if (!prob || !opt || prob->n < 1 || prob->m < 0 || !prob->w_l || !prob->w_u || !prob->w0
+        || (prob->m > 0 && (!prob->g_l || !prob->g_u || !prob->g || !prob->jac_structure
+                            || !prob->jac_values))
+        || !prob->f || !prob->grad_f || (!opt->lbfgs && (!prob->hess_structure || !prob->hess_values))) {
+        res->status = SKERRY_E_ARG;
+        res->text = "Ipopt back end: incomplete problem or options";
+        return SKERRY_E_ARG;
+    }
+    ip = CreateIpoptProblem(prob->n, (sk_ipnum *)prob->w_l, (sk_ipnum *)prob->w_u, prob->m,
+                            (sk_ipnum *)prob->g_l, (sk_ipnum *)prob->g_u, prob->nnz_jac,
+                            opt->lbfgs ? 0 : prob->nnz_hess, 0, ip_f, ip_g, ip_grad, ip_jac, ip_h);
+    if (!ip) {
+        res->status = SKERRY_E_BACKEND;
+        res->text = "Ipopt back end: CreateIpoptProblem failed";
+        return SKERRY_E_BACKEND;
+    }
+    memset(&c, 0, sizeof c);
+    c.prob = prob;
+    c.budget_s = opt->budget_s;
+    c.iter = 0;
+    c.last_x = malloc(sizeof(double) * (size_t)prob->n);
+    if (!c.last_x) {
+        FreeIpoptProblem(ip);
+        res->status = SKERRY_E_NOMEM;
+        res->text = "Ipopt back end: out of heap memory";
+        return SKERRY_E_NOMEM;
+    }
+    {
+        int ok = 1;
+        ok &= AddIpoptIntOption(ip, "print_level", opt->print_level > 0 ? opt->print_level : 0) != 0;
+        ok &= AddIpoptStrOption(ip, "sb", "yes") != 0;
+        if (opt->max_iter > 0) ok &= AddIpoptIntOption(ip, "max_iter", opt->max_iter) != 0;
+        if (opt->tol > 0.0) ok &= AddIpoptNumOption(ip, "tol", opt->tol) != 0;
+        if (opt->lbfgs)
+            ok &= AddIpoptStrOption(ip, "hessian_approximation", "limited-memory") != 0;
+        if (opt->derivative_test == 1)
+            ok &= AddIpoptStrOption(ip, "derivative_test", "first-order") != 0;
+        else if (opt->derivative_test >= 2)
+            ok &= AddIpoptStrOption(ip, "derivative_test", "second-order") != 0;
+        if (ok && opt->extra_options && add_extra(ip, opt->extra_options) != 0) ok = 0;
+        if (!ok) {
+            free(c.last_x);
+            FreeIpoptProblem(ip);
+            res->status = SKERRY_E_ARG;
+            res->raw_status = -12;
+            res->text = "Ipopt back end: an option was rejected";
+            return SKERRY_E_ARG;
+        }
+    }
+    SetIntermediateCallback(ip, ip_iter);
+    t0 = mono_s();
+    c.t0 = t0;
+    raw = (int)IpoptSolve(ip, prob->w0, NULL, &obj, NULL, NULL, NULL, &c);
+    res->solver_ms = 1e3 * (mono_s() - t0);
+    FreeIpoptProblem(ip);
+    free(c.last_x);
+    st = sk_ipopt_status(raw, c.budget_hit, c.user_stop, &text);
+    res->raw_status = raw;
+    res->status = st;
+    res->text = text;
+    res->iterations = c.iter;
+    res->objective = obj;
+    return st;
+}
+
+static const struct skerry_nlp_backend ipopt_backend = { ipopt_solve, NULL };
+
+const struct skerry_nlp_backend *skerry_nlp_backend_ipopt(void)
+{
+    return &ipopt_backend;
+}
