@@ -12,6 +12,8 @@
 #include "skerry_port.h"
 #include "skerry_stage.h"
 #include "planner_int.h"
+#include "map.h"
+#include "support/oracle.h"
 
 /* small limits for synthetic maps */
 static void small_limits(skerry_limits *lim)
@@ -336,6 +338,401 @@ static void set_map_from_memory_and_point_queries_match_brute_force(void **state
     tp_close(&t);
 }
 
+/* ---- plan: input errors ------------------------------------------------------------ */
+static double hull_r(void) { return 0.5 * sqrt(8.45 * 8.45 + 2.71 * 2.71); }
+
+static void plan_rejects_bad_input_with_the_right_status(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0), q;
+    (void)state;
+    small_limits(&lim);
+    tp_open(&t, &lim, island_map);
+    skerry_settings_default(&s);
+    s.steps = 2;
+    q = a; q.north_m = NAN;
+    assert_int_equal(skerry_plan(t.p, &q, &g, &s, &res, &info), SKERRY_E_ARG);
+    assert_int_equal(info.status, SKERRY_E_ARG);
+    assert_string_equal(info.status_text, skerry_status_str(SKERRY_E_ARG));
+    q = g; q.east_m = INFINITY;
+    assert_int_equal(skerry_plan(t.p, &a, &q, &s, &res, &info), SKERRY_E_ARG);
+    q = a; q.u_mps = NAN;
+    assert_int_equal(skerry_plan(t.p, &q, &g, &s, &res, &info), SKERRY_E_ARG);
+    assert_int_equal(skerry_plan(NULL, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    assert_int_equal(info.status, SKERRY_E_ARG);
+    assert_int_equal(skerry_plan(t.p, NULL, &g, &s, &res, &info), SKERRY_E_ARG);
+    /* start on the island, goal outside the boundary, goal within the clearance */
+    q = pose(1000, 1000, 0);
+    assert_int_equal(skerry_plan(t.p, &q, &g, &s, &res, &info), SKERRY_E_START);
+    assert_int_equal(res.n_roadmap_path, 0);
+    q = pose(2500, 1000, 0);
+    assert_int_equal(skerry_plan(t.p, &a, &q, &s, &res, &info), SKERRY_E_GOAL);
+    q = pose(1210, 1000, 0);         /* 10 m north of the island */
+    assert_int_equal(skerry_plan(t.p, &a, &q, &s, &res, &info), SKERRY_E_GOAL);
+    q = pose(1200 + s.clearance_m + 0.5 * hull_r(), 1000, 0);  /* hull would be within */
+    assert_int_equal(skerry_plan(t.p, &a, &q, &s, &res, &info), SKERRY_E_GOAL);
+    q = pose(1200 + s.clearance_m + hull_r() + 0.5, 1000, 0);  /* just clear */
+    assert_int_equal(skerry_plan(t.p, &a, &q, &s, &res, &info), SKERRY_OK);
+    q = pose(10, 1000, 0);           /* too close to the boundary */
+    assert_int_equal(skerry_plan(t.p, &q, &g, &s, &res, &info), SKERRY_E_START);
+    /* settings out of range */
+    s.dd_m = -1;            assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    s.dd_m = NAN;           assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    s.dd_m = 100;  s.steps = 4;  assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    s.steps = 0;            assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    s.steps = 2; s.clearance_m = -1;  assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    s.clearance_m = 20; s.u_nom_mps = 0;  assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    s.u_nom_mps = 5; s.sigma_r_rad = 0;   assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    s.sigma_r_rad = 0.02; s.roadmap = (skerry_roadmap_kind)7;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    s.roadmap = SKERRY_ROADMAP_VORONOI;
+    /* more intervals than the limit: a capacity error naming it */
+    s.intervals = lim.max_intervals + 1;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_CAPACITY);
+    assert_string_equal(info.capacity_limit, "max_intervals");
+    s.intervals = 0;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_int_equal(info.capacity_limit[0], 0);
+    tp_close(&t);
+}
+
+static void unreachable_goal_gives_nopath(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 0), g = pose(1600, 1600, 0);  /* in the enclosed lake */
+    (void)state;
+    small_limits(&lim);
+    tp_open(&t, &lim, lake_map);
+    skerry_settings_default(&s);
+    s.steps = 2;
+    assert_int_equal(skerry_point_is_free(t.p, (skerry_point){ 1600, 1600 }, 100.0), 1);
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_NOPATH);
+    assert_int_equal(info.status, SKERRY_E_NOPATH);
+    assert_true(info.roadmap_nodes > 0);
+    s.roadmap = SKERRY_ROADMAP_GRID;
+    s.dd_m = 50;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_NOPATH);
+    tp_close(&t);
+}
+
+/* ---- plan: steps 1 and 2 against the exact shortest path ------------------------------ */
+static void check_clear_path(tplanner *t, const skerry_point *pp, int n, double c,
+                             skerry_point a, skerry_point g)
+{
+    sk_vec2 *v = malloc(sizeof *v * (size_t)n);
+    int i;
+    assert_non_null(v);
+    assert_true(n >= 2);
+    assert_true(pp[0].north_m == a.north_m && pp[0].east_m == a.east_m);
+    assert_true(pp[n - 1].north_m == g.north_m && pp[n - 1].east_m == g.east_m);
+    for (i = 0; i < n; i++) {
+        v[i].x = pp[i].north_m; v[i].y = pp[i].east_m;
+        assert_int_equal(sk_oracle_in_water(&t->p->map, v[i]), 1);
+    }
+    assert_true(sk_oracle_polyline_clearance(&t->p->map, v, n) >= c - 1e-6);
+    free(v);
+}
+
+static double plen(const skerry_point *pp, int n)
+{
+    double L = 0;
+    int i;
+    for (i = 1; i < n; i++) L += hypot(pp[i].north_m - pp[i - 1].north_m, pp[i].east_m - pp[i - 1].east_m);
+    return L;
+}
+
+static void steps_1_and_2_find_the_shortest_route(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 0), g = pose(1800, 1800, 0);
+    skerry_point pa = { 200, 200 }, pg = { 1800, 1800 };
+    sk_oracle *o;
+    double c, opt;
+    const skerry_point *nodes;
+    const int *edges;
+    int nn, ne, i, kind;
+    (void)state;
+    small_limits(&lim);
+    tp_open(&t, &lim, island_map);
+    skerry_settings_default(&s);
+    c = s.clearance_m + hull_r();
+    o = sk_oracle_new(&t.p->map, c);
+    assert_non_null(o);
+    opt = sk_oracle_shortest(o, sk_v2(200, 200), sk_v2(1800, 1800), NULL, NULL);
+    assert_true(opt > 2262.7);   /* more than the straight line */
+    for (kind = 0; kind < 2; kind++) {
+        s.roadmap = kind ? SKERRY_ROADMAP_GRID : SKERRY_ROADMAP_VORONOI;
+        s.dd_m = kind ? 25 : 100;
+        s.steps = 1;
+        assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+        assert_int_equal(info.roadmap_kind, s.roadmap);
+        check_clear_path(&t, res.roadmap_path, res.n_roadmap_path, c, pa, pg);
+        assert_true(fabs(plen(res.roadmap_path, res.n_roadmap_path) - info.roadmap_length_m) < 1e-6);
+        assert_true(info.roadmap_length_m >= opt - 1e-6);
+        assert_int_equal(res.n_refined_path, 0);
+        assert_int_equal(res.n_trajectory, 0);
+        assert_int_equal(skerry_get_roadmap(t.p, &nodes, &nn, &edges, &ne), SKERRY_OK);
+        assert_int_equal(nn, info.roadmap_nodes);
+        assert_int_equal(ne, info.roadmap_edges);
+        for (i = 0; i < 2 * ne; i++) assert_true(edges[i] >= 0 && edges[i] < nn);
+        s.steps = 2;
+        assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+        check_clear_path(&t, res.refined_path, res.n_refined_path, c, pa, pg);
+        assert_true(fabs(plen(res.refined_path, res.n_refined_path) - info.refined_length_m) < 1e-6);
+        assert_true(info.refined_length_m >= opt - 1e-6);
+        assert_true(info.refined_length_m <= opt * 1.005);
+        assert_true(info.refined_length_m <= info.roadmap_length_m + 1e-9);
+        /* warm start: t_max = L/u_nom with L the arc path (<= the polyline), about
+           5 s per interval, from the start to the goal */
+        assert_true(info.t_max_s * s.u_nom_mps <= info.refined_length_m + 1e-6);
+        assert_true(info.t_max_s * s.u_nom_mps >= 0.97 * info.refined_length_m);
+        assert_true(abs(info.intervals - (int)floor(info.t_max_s / 5.0 + 0.5)) <= 1);
+        assert_int_equal(res.n_warmstart, info.intervals + 1);
+        assert_true(res.warmstart[0].t_s == 0.0);
+        assert_true(fabs(res.warmstart[res.n_warmstart - 1].t_s - info.t_max_s) < 1e-9);
+        assert_true(hypot(res.warmstart[0].north_m - 200, res.warmstart[0].east_m - 200) < 1e-6);
+        assert_true(hypot(res.warmstart[res.n_warmstart - 1].north_m - 1800,
+                          res.warmstart[res.n_warmstart - 1].east_m - 1800) < 1e-6);
+        for (i = 1; i < res.n_warmstart; i++) assert_true(res.warmstart[i].t_s > res.warmstart[i - 1].t_s);
+        assert_true(info.warmstart_cost > 0.0);
+        assert_true(info.memory_bytes > sizeof(skerry_planner));
+        assert_true(info.memory_bytes <= skerry_memsize(&lim));
+    }
+    sk_oracle_free(o);
+    tp_close(&t);
+}
+
+/* ---- plug-in roadmap builder ------------------------------------------------------------ */
+typedef struct lattice_ctx { double step; int corrupt; } lattice_ctx;
+
+/* A lattice of free points every `step` metres, 8-connected where the segment is
+   free; start and goal joined to every free lattice point they see within 2 steps. */
+static skerry_status lattice_build(void *ctx, const skerry_planner *p, skerry_point start,
+                                   skerry_point goal, double clearance_m,
+                                   skerry_roadmap_out *out, int max_nodes, int max_edges)
+{
+    lattice_ctx *lc = (lattice_ctx *)ctx;
+    skerry_map_info mi;
+    int nx, ny, i, j, di, dj, *id;
+    skerry_get_map_info(p, &mi);
+    nx = (int)((mi.bmax.north_m - mi.bmin.north_m) / lc->step) + 1;
+    ny = (int)((mi.bmax.east_m - mi.bmin.east_m) / lc->step) + 1;
+    id = malloc(sizeof *id * (size_t)nx * (size_t)ny);
+    if (!id) return SKERRY_E_NOMEM;
+    out->nn = 0; out->ne = 0;
+    for (i = 0; i < nx; i++)
+        for (j = 0; j < ny; j++) {
+            skerry_point q = { mi.bmin.north_m + i * lc->step, mi.bmin.east_m + j * lc->step };
+            id[i * ny + j] = -1;
+            if (skerry_point_is_free(p, q, clearance_m)) {
+                if (out->nn >= max_nodes) { free(id); return SKERRY_E_CAPACITY; }
+                id[i * ny + j] = out->nn;
+                out->node[out->nn++] = q;
+            }
+        }
+    for (i = 0; i < nx; i++)
+        for (j = 0; j < ny; j++) {
+            int u = id[i * ny + j];
+            if (u < 0) continue;
+            for (di = 0; di <= 1; di++)
+                for (dj = -1; dj <= 1; dj++) {
+                    int v;
+                    if ((di == 0 && dj <= 0) || i + di >= nx || j + dj < 0 || j + dj >= ny) continue;
+                    v = id[(i + di) * ny + j + dj];
+                    if (v < 0 || !skerry_segment_is_free(p, out->node[u], out->node[v], clearance_m)) continue;
+                    if (out->ne >= max_edges) { free(id); return SKERRY_E_CAPACITY; }
+                    out->edge[2 * out->ne] = u; out->edge[2 * out->ne + 1] = v; out->ne++;
+                }
+        }
+    free(id);
+    if (out->nn + 2 > max_nodes) return SKERRY_E_CAPACITY;
+    out->start_node = out->nn; out->node[out->nn++] = start;
+    out->goal_node = out->nn; out->node[out->nn++] = goal;
+    for (j = 0; j < 2; j++) {
+        int e = j ? out->goal_node : out->start_node;
+        for (i = 0; i < out->nn - 2; i++) {
+            if (hypot(out->node[i].north_m - out->node[e].north_m,
+                      out->node[i].east_m - out->node[e].east_m) > 2.0 * lc->step) continue;
+            if (!skerry_segment_is_free(p, out->node[e], out->node[i], clearance_m)) continue;
+            if (out->ne >= max_edges) return SKERRY_E_CAPACITY;
+            out->edge[2 * out->ne] = e; out->edge[2 * out->ne + 1] = i; out->ne++;
+        }
+    }
+    if (lc->corrupt) out->edge[0] = out->nn + 5;
+    return SKERRY_OK;
+}
+
+static void plugin_roadmap_builder_is_used(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 0), g = pose(1800, 1800, 0);
+    skerry_point pa = { 200, 200 }, pg = { 1800, 1800 };
+    lattice_ctx lc = { 50.0, 0 };
+    struct skerry_roadmap_builder b;
+    sk_oracle *o;
+    double c, opt;
+    (void)state;
+    small_limits(&lim);
+    tp_open(&t, &lim, island_map);
+    skerry_settings_default(&s);
+    b.build = lattice_build; b.ctx = &lc;
+    s.roadmap_builder = &b;
+    s.steps = 2;
+    c = s.clearance_m + hull_r();
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_int_equal(info.roadmap_kind, 2);
+    /* lattice: 41 x 41 points minus the ones near land */
+    assert_true(info.roadmap_nodes > 1000 && info.roadmap_nodes < 41 * 41 + 2);
+    check_clear_path(&t, res.roadmap_path, res.n_roadmap_path, c, pa, pg);
+    check_clear_path(&t, res.refined_path, res.n_refined_path, c, pa, pg);
+    o = sk_oracle_new(&t.p->map, c);
+    assert_non_null(o);
+    opt = sk_oracle_shortest(o, sk_v2(200, 200), sk_v2(1800, 1800), NULL, NULL);
+    assert_true(info.refined_length_m >= opt - 1e-6 && info.refined_length_m <= 1.005 * opt);
+    sk_oracle_free(o);
+    /* a builder that writes an edge to a node that does not exist */
+    lc.corrupt = 1;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    /* a builder that needs more nodes than the limit */
+    lc.corrupt = 0; lc.step = 10.0;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_CAPACITY);
+    assert_string_equal(info.capacity_limit, "max_nodes");
+    tp_close(&t);
+}
+
+/* ---- independence and faults ----------------------------------------------------------- */
+static int same_result(const skerry_result *x, const skerry_result *y)
+{
+    if (x->n_roadmap_path != y->n_roadmap_path || x->n_refined_path != y->n_refined_path ||
+        x->n_warmstart != y->n_warmstart || x->n_trajectory != y->n_trajectory) return 0;
+    if (memcmp(x->roadmap_path, y->roadmap_path, sizeof *x->roadmap_path * (size_t)x->n_roadmap_path)) return 0;
+    if (memcmp(x->refined_path, y->refined_path, sizeof *x->refined_path * (size_t)x->n_refined_path)) return 0;
+    if (memcmp(x->warmstart, y->warmstart, sizeof *x->warmstart * (size_t)x->n_warmstart)) return 0;
+    if (x->n_trajectory && memcmp(x->trajectory, y->trajectory, sizeof *x->trajectory * (size_t)x->n_trajectory)) return 0;
+    return 1;
+}
+
+static skerry_result copy_result(const skerry_result *r)
+{
+    skerry_result c = *r;
+    skerry_point *a = malloc(sizeof *a * (size_t)(r->n_roadmap_path + 1));
+    skerry_point *b = malloc(sizeof *b * (size_t)(r->n_refined_path + 1));
+    skerry_sample *w = malloc(sizeof *w * (size_t)(r->n_warmstart + 1));
+    skerry_sample *t = malloc(sizeof *t * (size_t)(r->n_trajectory + 1));
+    assert_true(a && b && w && t);
+    memcpy(a, r->roadmap_path, sizeof *a * (size_t)r->n_roadmap_path);
+    memcpy(b, r->refined_path, sizeof *b * (size_t)r->n_refined_path);
+    memcpy(w, r->warmstart, sizeof *w * (size_t)r->n_warmstart);
+    if (r->n_trajectory) memcpy(t, r->trajectory, sizeof *t * (size_t)r->n_trajectory);
+    c.roadmap_path = a; c.refined_path = b; c.warmstart = w; c.trajectory = t;
+    return c;
+}
+
+static void free_result(skerry_result *r)
+{
+    free((void *)r->roadmap_path); free((void *)r->refined_path);
+    free((void *)r->warmstart); free((void *)r->trajectory);
+}
+
+static void two_planners_do_not_interfere(int steps)
+{
+    skerry_limits lim;
+    tplanner t1, t2;
+    skerry_settings s;
+    skerry_result r1, r2, alone1, alone2;
+    skerry_info i1, i2;
+    skerry_pose a1 = pose(200, 200, 30), g1 = pose(1800, 1800, 0);
+    skerry_pose a2 = pose(1800, 200, 300), g2 = pose(200, 1800, 0);
+    int round;
+    small_limits(&lim);
+    skerry_settings_default(&s);
+    s.steps = steps;
+    /* alone */
+    tp_open(&t1, &lim, island_map);
+    assert_true(skerry_plan(t1.p, &a1, &g1, &s, &r1, &i1) == SKERRY_OK);
+    alone1 = copy_result(&r1);
+    tp_close(&t1);
+    tp_open(&t2, &lim, lake_map);
+    assert_true(skerry_plan(t2.p, &a2, &g2, &s, &r2, &i2) == SKERRY_OK);
+    alone2 = copy_result(&r2);
+    tp_close(&t2);
+    /* interleaved, twice */
+    tp_open(&t1, &lim, island_map);
+    tp_open(&t2, &lim, lake_map);
+    for (round = 0; round < 2; round++) {
+        assert_true(skerry_plan(t1.p, &a1, &g1, &s, &r1, &i1) == SKERRY_OK);
+        assert_true(skerry_plan(t2.p, &a2, &g2, &s, &r2, &i2) == SKERRY_OK);
+        assert_true(same_result(&r1, &alone1));
+        assert_true(same_result(&r2, &alone2));
+    }
+    assert_false(same_result(&r1, &r2));
+    tp_close(&t1);
+    tp_close(&t2);
+    free_result(&alone1);
+    free_result(&alone2);
+}
+
+static void two_planners_do_not_interfere_steps2(void **state)
+{
+    (void)state;
+    two_planners_do_not_interfere(2);
+}
+
+/* Fails the k-th pool allocation of the plan call for k = 1, 2, ... until the call
+   succeeds: every failure must be SKERRY_E_NOMEM, never a crash or another status. */
+static void oom_loop(int steps, const char *map, int stride)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 30), g = pose(1800, 1800, 0);
+    skerry_status st;
+    long k, nomem = 0;
+    small_limits(&lim);
+    tp_open(&t, &lim, map);
+    skerry_settings_default(&s);
+    s.steps = steps;
+    for (k = 1; k < 1000000; k += stride) {
+        t.p->arena.fail_at = k;
+        st = skerry_plan(t.p, &a, &g, &s, &res, &info);
+        if (st == SKERRY_OK) break;
+        if (st != SKERRY_E_NOMEM) print_error("allocation %ld: status %d\n", k, (int)st);
+        assert_int_equal(st, SKERRY_E_NOMEM);
+        assert_int_equal(info.status, SKERRY_E_NOMEM);
+        assert_int_equal(res.n_trajectory, 0);
+        nomem++;
+    }
+    assert_int_equal(st, SKERRY_OK);
+    assert_true(nomem > 5);
+    t.p->arena.fail_at = 0;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    tp_close(&t);
+}
+
+static void oom_loop_steps2(void **state)
+{
+    (void)state;
+    oom_loop(2, island_map, 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -349,6 +746,12 @@ int main(void)
         cmocka_unit_test(failed_load_leaves_no_map),
         cmocka_unit_test(too_big_map_names_the_limit),
         cmocka_unit_test(set_map_from_memory_and_point_queries_match_brute_force),
+        cmocka_unit_test(plan_rejects_bad_input_with_the_right_status),
+        cmocka_unit_test(unreachable_goal_gives_nopath),
+        cmocka_unit_test(steps_1_and_2_find_the_shortest_route),
+        cmocka_unit_test(plugin_roadmap_builder_is_used),
+        cmocka_unit_test(two_planners_do_not_interfere_steps2),
+        cmocka_unit_test(oom_loop_steps2),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
