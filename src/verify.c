@@ -8,21 +8,7 @@
 
 #define VF_PRISM_HALF_Z 0.5     /* thin prism extrusion for the 3D GJK, m */
 #define VF_GJK_MAX_ITER 100
-#define VF_NGON 16
-
-/* unit vectors of a regular 16-gon (k * 22.5 deg) */
-static const double ngon_c[VF_NGON] = {
-    1.0, 0.92387953251128674, 0.70710678118654752, 0.38268343236508977,
-    0.0, -0.38268343236508977, -0.70710678118654752, -0.92387953251128674,
-    -1.0, -0.92387953251128674, -0.70710678118654752, -0.38268343236508977,
-    0.0, 0.38268343236508977, 0.70710678118654752, 0.92387953251128674 };
-static const double ngon_s[VF_NGON] = {
-    0.0, 0.38268343236508977, 0.70710678118654752, 0.92387953251128674,
-    1.0, 0.92387953251128674, 0.70710678118654752, 0.38268343236508977,
-    0.0, -0.38268343236508977, -0.70710678118654752, -0.92387953251128674,
-    -1.0, -0.92387953251128674, -0.70710678118654752, -0.38268343236508977 };
-/* circumradius factor of the 16-gon: 1 / cos(pi/16) */
-#define VF_NGON_OUT 1.0195911582083184
+#define VF_NGON 32              /* vertices of the polygon inscribed in the clearance disc */
 
 void sk_verify_options_default(sk_verify_options *o)
 {
@@ -102,7 +88,7 @@ double sk_verify_footprint_seg_dist(const skerry_vessel_params *p, double north_
 
 /* ---- libccd shapes -------------------------------------------------------------- */
 typedef struct vf_hull { int n; sk_vec2 v[8]; } vf_hull;
-typedef struct vf_capsule { sk_vec2 a, b; double r; } vf_capsule;
+typedef struct vf_capsule { sk_vec2 a, b; double r; const double *nc, *ns; } vf_capsule;
 
 static void support_z(const ccd_vec3_t *dir, ccd_vec3_t *out)
 {
@@ -132,11 +118,11 @@ static void support_capsule(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *
     int k, best = 0;
     double bd = -1e300;
     for (k = 0; k < VF_NGON; k++) {
-        double d = dir->v[0] * ngon_c[k] + dir->v[1] * ngon_s[k];
+        double d = dir->v[0] * c->nc[k] + dir->v[1] * c->ns[k];
         if (d > bd) { bd = d; best = k; }
     }
-    out->v[0] = e.x + c->r * VF_NGON_OUT * ngon_c[best];
-    out->v[1] = e.y + c->r * VF_NGON_OUT * ngon_s[best];
+    out->v[0] = e.x + c->r * c->nc[best];
+    out->v[1] = e.y + c->r * c->ns[best];
     support_z(dir, out);
 }
 
@@ -148,6 +134,7 @@ typedef struct vf_check {
     int *mark; int stamp; int *list;
     int have_prev; vf_pose prev;
     double halfdiag;
+    double nc[VF_NGON], ns[VF_NGON];  /* unit vectors of the 32-gon */
     sk_verify_report *rep;
     ccd_t ccd;
 } vf_check;
@@ -230,9 +217,9 @@ static void check_pose(vf_check *k, const vf_pose *q)
         sk_vec2 e0 = m->v[k->ix->edge_a[e]], e1 = m->v[k->ix->edge_b[e]];
         double d = sk_verify_footprint_seg_dist(k->p, q->n, q->e, q->psi, e0, e1);
         if (d < dmin) dmin = d;
-        if (k->have_prev && d < r_in * VF_NGON_OUT + motion + 1e-6) {
+        if (k->have_prev && d < r_in + motion + 1e-6) {
             vf_capsule cap;
-            cap.a = e0; cap.b = e1; cap.r = r_in;
+            cap.a = e0; cap.b = e1; cap.r = r_in; cap.nc = k->nc; cap.ns = k->ns;
             k->rep->gjk_calls++;
             if (ccdGJKIntersect(&hull, &cap, &k->ccd)) k->rep->swept_hits++;
         }
@@ -268,6 +255,13 @@ static skerry_status check_init(vf_check *k, const skerry_vessel_params *p, sk_e
     k->mark = SK_NEWZ(a, int, ix->ne > 0 ? ix->ne : 1);
     k->list = SK_NEW(a, int, ix->ne > 0 ? ix->ne : 1);
     if (!k->mark || !k->list) return SKERRY_E_NOMEM;
+    {
+        int j;
+        for (j = 0; j < VF_NGON; j++) {
+            k->nc[j] = cos(6.283185307179586 * j / VF_NGON);
+            k->ns[j] = sin(6.283185307179586 * j / VF_NGON);
+        }
+    }
     CCD_INIT(&k->ccd);
     k->ccd.support1 = support_hull;
     k->ccd.support2 = support_capsule;

@@ -13,11 +13,12 @@
  *         the reported value is capped there);
  *       * between consecutive samples, libccd GJK intersection tests of the swept
  *         footprint (convex hull of the two rectangles, 8 points) against each nearby
- *         edge inflated by (clearance_m - clear_tol_m) into a capsule, approximated by
- *         a circumscribed 16-gon (so "no intersection" proves the swept hull keeps
- *         that distance from the edge). Shapes are extruded to thin prisms in z so the
- *         3D GJK never sees a zero-volume Minkowski difference. EPA / MPR are not
- *         used (EPA mis-measures zero-width shapes; MPR needs centre callbacks);
+ *         edge inflated by r = clearance_m - clear_tol_m into a capsule, approximated
+ *         by the segment swept by the 32-gon inscribed in the radius-r disc: a hit
+ *         proves the swept hull comes closer than r to the edge, no hit proves it
+ *         keeps at least r cos(pi/32) = 0.995 r between the samples. Shapes are
+ *         extruded to thin prisms in z so the 3D GJK never sees a zero-volume
+ *         Minkowski difference. EPA / MPR are not used (EPA mis-measures zero-width shapes; MPR needs centre callbacks);
  *   - the goal position error at t_max and the final speed |nu(t_max)|;
  *   - state bounds (u, |v|, |r| with a relative tolerance bound_tol) along the samples
  *     and input bounds of the given inputs;
