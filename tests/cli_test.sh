@@ -42,7 +42,7 @@ expect_fail() {
   shift 3
   rm -rf "$T/o"
   mkdir -p "$T/o"
-  run "$@" --svg "$T/o/m.svg" --csv "$T/o/t.csv"
+  run --quiet "$@" --svg "$T/o/m.svg" --csv "$T/o/t.csv"
   local lines
   lines=$(printf '%s\n' "$err" | grep -c .)
   if [ "$rc" -ne "$want" ]; then
@@ -142,6 +142,16 @@ expect_fail "start on land" 4 "start .* is on land" --map "$MAP" --start "$LAND"
 expect_fail "goal on land" 4 "goal .* is on land" --map "$MAP" --start "$START" --goal "$LAND"
 expect_fail "start outside the map" 4 "start .* outside the map" \
   --map "$MAP" --start 90000,0 --goal "$GOAL"
+
+# without --quiet the progress lines come first and the error is the last line
+rm -rf "$T/o"; mkdir -p "$T/o"
+run --map "$MAP" --start "$LAND" --goal "$GOAL" --svg "$T/o/m.svg"
+if [ "$rc" -eq 4 ] && printf '%s\n' "$err" | tail -1 | grep -q '^plan_cli: start .* is on land' &&
+   [ -z "$(leftovers)" ]; then
+  ok "start on land without --quiet: the last stderr line is the error"
+else
+  bad "start on land without --quiet" "exit $rc, stderr: $(printf '%s' "$err" | tail -c 300)"
+fi
 
 # ---- output errors (exit 6) -------------------------------------------------------------------
 rm -rf "$T/o"; mkdir -p "$T/o"

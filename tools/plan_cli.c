@@ -8,6 +8,8 @@
 #include "skerry_stage.h"
 #include "output.h"
 #include "svg.h"
+#include "geojson.h"
+#include "scenarios.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -195,29 +197,34 @@ static int load_text_map(cli_map *m, const char *path, char *err, size_t cap)
     return rc;
 }
 
-/* GeoJSON maps and scenarios come from the map module (tools/geojson.h,
-   tools/scenarios.h). Until they land these report that plainly. */
+/* A GeoJSON map through the map module (tools/geojson.h). */
 static int load_geojson_map(cli_map *m, const char *path, char *err, size_t cap)
 {
-    (void)m;
-    snprintf(err, cap, "%s: GeoJSON maps are not supported in this build yet "
-             "(tools/geojson.h missing)", path);
-    return -1;
+    geojson_map g;
+    skerry_error e;
+    skerry_status s;
+    int rc;
+    skerry_error_clear(&e);
+    s = geojson_load_file(path, NULL, &g, &e);
+    if (s != SKERRY_OK) {
+        if (e.msg[0] && strstr(e.msg, path)) snprintf(err, cap, "%s", e.msg);
+        else snprintf(err, cap, "%s: %s", path, e.msg[0] ? e.msg : skerry_status_str(s));
+        return -1;
+    }
+    rc = copy_desc(m, &g.desc, err, cap);
+    m->osm_credit = g.osm_credit;
+    geojson_free(&g);
+    return rc;
 }
 
 static void cli_map_forward(const cli_map *m, double lat, double lon, double *n, double *e)
 {
-    /* TEMPORARY until tools/geojson.h: the maps/README.md equirectangular frame */
-    const double R = 6371008.8, d2r = CLI_PI / 180.0;
-    *n = R * (lat - m->desc.lat0_deg) * d2r;
-    *e = R * cos(m->desc.lat0_deg * d2r) * (lon - m->desc.lon0_deg) * d2r;
+    geojson_project(m->desc.lat0_deg, m->desc.lon0_deg, lat, lon, n, e);
 }
 
 static void cli_map_inverse(const cli_map *m, double n, double e, double *lat, double *lon)
 {
-    const double R = 6371008.8, d2r = CLI_PI / 180.0;
-    *lat = m->desc.lat0_deg + n / (R * d2r);
-    *lon = m->desc.lon0_deg + e / (R * cos(m->desc.lat0_deg * d2r) * d2r);
+    geojson_unproject(m->desc.lat0_deg, m->desc.lon0_deg, n, e, lat, lon);
 }
 
 typedef struct cli_scenario {
@@ -225,15 +232,66 @@ typedef struct cli_scenario {
     double goal[2], goal_heading_deg;
     int goal_heading_set;
     double clearance_m;   /* < 0: not given */
+    int reprojected;      /* 1: the file's origin differed from the map's */
 } cli_scenario;
 
-static int cli_scenario_find(cli_scenario *sc, const char *map_path, const char *file,
-                             const char *name, char *err, size_t cap)
+/* Scenario `name` for the map file, from `file` or scenarios.json next to the map
+   (tools/scenarios.h). Coordinates are moved to the map's frame when the scenario
+   file states another origin. */
+static int cli_scenario_find(cli_scenario *sc, const cli_map *m, const char *map_path,
+                             const char *file, const char *name, char *err, size_t cap)
 {
-    (void)sc; (void)map_path; (void)file;
-    snprintf(err, cap, "--scenario %s: scenarios are not supported in this build yet "
-             "(tools/scenarios.h missing)", name);
-    return -1;
+    char path[1200];
+    scen_t t;
+    memset(sc, 0, sizeof *sc);
+    if (file) {
+        snprintf(path, sizeof path, "%s", file);
+    } else {
+        const char *slash = strrchr(map_path, '/');
+        if (slash) snprintf(path, sizeof path, "%.*s/scenarios.json",
+                            (int)(slash - map_path), map_path);
+        else snprintf(path, sizeof path, "scenarios.json");
+    }
+    if (scen_find(path, map_path, name, &t, err, cap) != 0) {
+        char names[8][64];
+        int count = 0, i, n;
+        size_t len = strlen(err);
+        char tmp[64];
+        if (scen_list(path, map_path, names, 8, &count, tmp, sizeof tmp) == 0 && count > 0 &&
+            len + 24 < cap) {
+            n = count < 8 ? count : 8;
+            while (len > 0 && err[len - 1] == '.') err[--len] = '\0';
+            snprintf(err + len, cap - len, " (it has:");
+            for (i = 0; i < n; i++) {
+                len = strlen(err);
+                snprintf(err + len, cap - len, " %s", names[i]);
+            }
+            len = strlen(err);
+            snprintf(err + len, cap - len, "%s)", count > n ? " ..." : "");
+        }
+        return -1;
+    }
+    sc->start[0] = t.start_north_m;
+    sc->start[1] = t.start_east_m;
+    sc->start_heading_deg = t.start_heading_deg;
+    sc->goal[0] = t.goal_north_m;
+    sc->goal[1] = t.goal_east_m;
+    sc->goal_heading_set = t.goal_heading_set;
+    sc->goal_heading_deg = t.goal_heading_deg;
+    sc->clearance_m = t.clearance_m;
+    if (t.has_origin && m->desc.has_origin &&
+        (fabs(t.lat0_deg - m->desc.lat0_deg) > 1e-9 ||
+         fabs(t.lon0_deg - m->desc.lon0_deg) > 1e-9)) {
+        double lat, lon;
+        geojson_unproject(t.lat0_deg, t.lon0_deg, sc->start[0], sc->start[1], &lat, &lon);
+        geojson_project(m->desc.lat0_deg, m->desc.lon0_deg, lat, lon, &sc->start[0],
+                        &sc->start[1]);
+        geojson_unproject(t.lat0_deg, t.lon0_deg, sc->goal[0], sc->goal[1], &lat, &lon);
+        geojson_project(m->desc.lat0_deg, m->desc.lon0_deg, lat, lon, &sc->goal[0],
+                        &sc->goal[1]);
+        sc->reprojected = 1;
+    }
+    return 0;
 }
 
 /* Loads the map file; names it, looks for the OpenStreetMap credit. */
@@ -250,7 +308,7 @@ static int cli_map_load(cli_map *m, const char *path, int geojson, char *err, si
     if (dot && dot != m->name) *dot = '\0';
     rc = geojson ? load_geojson_map(m, path, err, cap) : load_text_map(m, path, err, cap);
     if (rc != 0) return rc;
-    {   /* credit OSM when the file says its data comes from OpenStreetMap */
+    if (!geojson) {   /* credit OSM when the file says its data comes from it */
         FILE *f = fopen(path, "rb");
         if (f) {
             static char head[1 << 16];
@@ -448,7 +506,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             return -1;
         }
         if (!val) {
-            if (i + 1 >= argc) {
+            if (i + 1 >= argc || strncmp(argv[i + 1], "--", 2) == 0) {
                 fail_line("%s needs a value (see --help)", name);
                 return -1;
             }
@@ -589,6 +647,19 @@ static double ring_perimeter(const skerry_map_desc *m, int ri)
     return L;
 }
 
+static double map_diagonal(const skerry_map_desc *m)
+{
+    double b[4] = { 1e300, -1e300, 1e300, -1e300 };
+    int i;
+    for (i = 0; i < m->npts; i++) {
+        if (m->pts[i].north_m < b[0]) b[0] = m->pts[i].north_m;
+        if (m->pts[i].north_m > b[1]) b[1] = m->pts[i].north_m;
+        if (m->pts[i].east_m < b[2]) b[2] = m->pts[i].east_m;
+        if (m->pts[i].east_m > b[3]) b[3] = m->pts[i].east_m;
+    }
+    return m->npts > 0 ? hypot(b[1] - b[0], b[3] - b[2]) : 0.0;
+}
+
 static int clamp_limit(double v)
 {
     if (!(v < 16000000.0)) return 16000000;
@@ -625,7 +696,7 @@ static void size_limits(skerry_limits *lim, const skerry_map_desc *m,
     } else if (st->intervals > 0) {
         intervals = st->intervals + 1.0;
     } else {
-        double T = st->t_max_s > 0 ? st->t_max_s : 2.5 * straight_m / st->u_nom_mps;
+        double T = st->t_max_s > 0 ? st->t_max_s : 1.6 * straight_m / st->u_nom_mps;
         intervals = T / 5.0 * 1.25 + 32.0;
     }
     lim->max_intervals = intervals > 0 ? clamp_limit(intervals) : 0;
@@ -719,8 +790,9 @@ static void explain_end(const skerry_planner *p, const char *what, const skerry_
         snprintf(buf, cap, "%s (%.1f N, %.1f E) is on land or outside the map boundary",
                  what, q->north_m, q->east_m);
     else
-        snprintf(buf, cap, "%s (%.1f N, %.1f E) is within the %g m clearance of land or "
-                 "of the map boundary", what, q->north_m, q->east_m, clearance);
+        snprintf(buf, cap, "%s (%.1f N, %.1f E) is within the %g m clearance (plus the "
+                 "hull's half-size) of land or of the map boundary", what, q->north_m,
+                 q->east_m, clearance);
 }
 
 int main(int argc, char **argv)
@@ -778,7 +850,7 @@ int main(int argc, char **argv)
 
     /* scenario */
     if (o.scenario) {
-        if (cli_scenario_find(&scen, o.map, o.scenarios, o.scenario, err, sizeof err) != 0) {
+        if (cli_scenario_find(&scen, &map, o.map, o.scenarios, o.scenario, err, sizeof err) != 0) {
             fail_line("%s", err);
             cli_map_free(&map);
             return EXIT_INPUT;
@@ -794,6 +866,10 @@ int main(int argc, char **argv)
             st.goal_heading_set = 1;
         }
         if (scen.clearance_m >= 0) st.clearance_m = scen.clearance_m;
+        progress("scenario %s: start %.1f N %.1f E heading %g deg, goal %.1f N %.1f E%s",
+                 o.scenario, scen.start[0], scen.start[1], scen.start_heading_deg,
+                 scen.goal[0], scen.goal[1],
+                 scen.reprojected ? " (moved from the scenario file's origin)" : "");
     }
     if (o.has_start) {
         double n = o.start[0], e = o.start[1];
@@ -846,6 +922,11 @@ int main(int argc, char **argv)
     skerry_port_posix(&port, SKERRY_LOG_INFO);
     port.log = cli_port_log;
     straight = hypot(goal.north_m - start.north_m, goal.east_m - start.east_m);
+    {   /* no route is longer than a few map diagonals: keep the first pool modest (the
+           planner names a limit that is too small and plan_cli retries bigger) */
+        double diag = map_diagonal(&map.desc);
+        if (straight > diag) straight = diag;
+    }
     size_limits(&lim, &map.desc, &st, straight);
     for (attempt = 0;; attempt++) {
         skerry_error merr;
@@ -882,13 +963,6 @@ int main(int argc, char **argv)
                      "vertices repaired", mi.land_polygons, mi.holes, mi.vertices,
                      mi.repaired_duplicates);
         if (attempt == 0) {
-            skerry_point a, b;
-            a.north_m = start.north_m; a.east_m = start.east_m;
-            b.north_m = goal.north_m; b.east_m = goal.east_m;
-            if (!skerry_point_is_free(pl, a, st.clearance_m))
-                explain_end(pl, "start", &start, st.clearance_m, ends_msg, sizeof ends_msg);
-            else if (!skerry_point_is_free(pl, b, st.clearance_m))
-                explain_end(pl, "goal", &goal, st.clearance_m, ends_msg, sizeof ends_msg);
             progress("planning: %s roadmap, dd %g m, clearance %g m, steps 1-%d, pool %.1f MB",
                      st.roadmap == SKERRY_ROADMAP_GRID ? "grid" : "voronoi", st.dd_m,
                      st.clearance_m, st.steps, pool_size / 1048576.0);
@@ -917,11 +991,13 @@ int main(int argc, char **argv)
         return EXIT_PLAN;
     }
 
-    /* progress summary per step */
-    progress("step 1: %s roadmap, %d generators, %d nodes, %d edges; A* path %.0f m, "
-             "%d points; %.1f ms", info.roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
-             info.generators, info.roadmap_nodes, info.roadmap_edges, info.roadmap_length_m,
-             res.n_roadmap_path, info.roadmap_ms);
+    /* progress summary per step (for the steps that ran) */
+    if (info.roadmap_nodes > 0)
+        progress("step 1: %s roadmap, %d generators, %d nodes, %d edges; A* path %.0f m, "
+                 "%d points; %.1f ms",
+                 info.roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
+                 info.generators, info.roadmap_nodes, info.roadmap_edges,
+                 info.roadmap_length_m, res.n_roadmap_path, info.roadmap_ms);
     if (st.steps >= 2 && res.n_refined_path > 0)
         progress("step 2: refined path %.0f m, %d points; warm start %d samples, cost %.4g; "
                  "%.1f ms", info.refined_length_m, res.n_refined_path, res.n_warmstart,
@@ -940,6 +1016,8 @@ int main(int argc, char **argv)
              info.memory_bytes / 1048576.0, pool_size / 1048576.0);
 
     code = exit_for_status(s);
+    if (s == SKERRY_E_START) explain_end(pl, "start", &start, st.clearance_m, ends_msg, sizeof ends_msg);
+    if (s == SKERRY_E_GOAL) explain_end(pl, "goal", &goal, st.clearance_m, ends_msg, sizeof ends_msg);
     if (code == EXIT_ENDS) {
         fail_line("%s", ends_msg[0] ? ends_msg : skerry_status_str(s));
     } else if (code != EXIT_OK && code != EXIT_PARTIAL) {
@@ -967,18 +1045,25 @@ int main(int argc, char **argv)
             rn = NULL; re = NULL; rnn = rne = 0;
         }
         if (skerry_get_map(pl, &md) != SKERRY_OK) md = map.desc;
-        snprintf(title, sizeof title, "skerry %s%s%s — %s", map.name,
+        snprintf(title, sizeof title, "skerry: %s%s%s: %s", map.name,
                  has_scen ? ", scenario " : "", has_scen ? o.scenario : "", tok);
-        if (res.n_trajectory > 0)
-            snprintf(sub, sizeof sub, "%s roadmap dd %g m (%d nodes), clearance %g m; "
-                     "refined %.0f m; t_max %.0f s; energy %.3g J; min clearance %.1f m; "
-                     "%d Ipopt iterations", st.roadmap == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
-                     st.dd_m, info.roadmap_nodes, st.clearance_m, info.refined_length_m,
-                     info.t_max_s, info.energy_J, info.min_clearance_m, info.iterations);
-        else
-            snprintf(sub, sizeof sub, "%s roadmap dd %g m (%d nodes), clearance %g m; "
-                     "A* path %.0f m", st.roadmap == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
-                     st.dd_m, info.roadmap_nodes, st.clearance_m, info.roadmap_length_m);
+        {   /* caption: what each step produced */
+            size_t L;
+            snprintf(sub, sizeof sub, "%s dd %g m: %d nodes; clearance %g m; A* %.0f m",
+                     st.roadmap == SKERRY_ROADMAP_GRID ? "grid" : "Voronoi", st.dd_m,
+                     info.roadmap_nodes, st.clearance_m, info.roadmap_length_m);
+            L = strlen(sub);
+            if (res.n_refined_path > 0 && L < sizeof sub)
+                snprintf(sub + L, sizeof sub - L, ", refined %.0f m", info.refined_length_m);
+            L = strlen(sub);
+            if (info.t_max_s > 0 && L < sizeof sub)
+                snprintf(sub + L, sizeof sub - L, "; t_max %.0f s", info.t_max_s);
+            L = strlen(sub);
+            if (res.n_trajectory > 0 && L < sizeof sub)
+                snprintf(sub + L, sizeof sub - L, "; energy %.3g J, %d iterations, "
+                         "min clearance %.1f m", info.energy_J, info.iterations,
+                         info.min_clearance_m);
+        }
 
         for (k = 0; k < 5 && !werr; k++) {
             const char *path = NULL, *opt = NULL;

@@ -119,9 +119,9 @@ static void polyline_samples(FILE *f, const view *v, const skerry_sample *p, int
 /* Styles, shared by the drawing and the legend. */
 #define ST_ROADMAP "fill=\"none\" stroke=\"#7a8794\" stroke-width=\"0.5\" stroke-opacity=\"0.7\""
 #define ST_ASTAR   "fill=\"none\" stroke=\"#e67e22\" stroke-width=\"2\" stroke-linejoin=\"round\""
-#define ST_REFINED "fill=\"none\" stroke=\"#27ae60\" stroke-width=\"2\" stroke-linejoin=\"round\""
-#define ST_WARM    "fill=\"none\" stroke=\"#2c5aa0\" stroke-width=\"2\" stroke-dasharray=\"7,5\""
-#define ST_TRAJ    "fill=\"none\" stroke=\"#c0392b\" stroke-width=\"2.5\" stroke-linejoin=\"round\""
+#define ST_REFINED "fill=\"none\" stroke=\"#1e8449\" stroke-width=\"1.2\" stroke-linejoin=\"round\""
+#define ST_WARM    "fill=\"none\" stroke=\"#1f4e9c\" stroke-width=\"1.8\" stroke-dasharray=\"7,5\""
+#define ST_TRAJ    "fill=\"none\" stroke=\"#e74c3c\" stroke-width=\"4\" stroke-opacity=\"0.8\" stroke-linejoin=\"round\""
 #define COL_LAND   "#d9cfb4"
 #define COL_SHORE  "#8c7d5a"
 #define COL_WATER  "#dcecf7"
@@ -146,7 +146,7 @@ static void start_marker(FILE *f, const view *v, const skerry_pose *p)
     double x = vx(v, p->east_m), y = vy(v, p->north_m);
     double dx = sin(p->psi_rad), dy = -cos(p->psi_rad);  /* heading from north, cw */
     fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#145a32\" "
-               "stroke-width=\"2.5\"/>\n", x, y, x + 18 * dx, y + 18 * dy);
+               "stroke-width=\"2.5\"/>\n", x, y, x + 24 * dx, y + 24 * dy);
     fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"6\" fill=\"#1e8449\" stroke=\"white\" "
                "stroke-width=\"1.5\"/>\n", x, y);
 }
@@ -271,10 +271,12 @@ int svg_write_map(FILE *f, const svg_scene *sc)
         fputs("\"/>\n", f);
     }
     if (res) {
+        /* the wide trajectory first, the thinner paths on top of it, so that all of
+           them stay visible where they coincide */
         polyline_pts(f, &v, res->roadmap_path, res->n_roadmap_path, ST_ASTAR);
+        polyline_samples(f, &v, res->trajectory, res->n_trajectory, ST_TRAJ);
         polyline_pts(f, &v, res->refined_path, res->n_refined_path, ST_REFINED);
         polyline_samples(f, &v, res->warmstart, res->n_warmstart, ST_WARM);
-        polyline_samples(f, &v, res->trajectory, res->n_trajectory, ST_TRAJ);
     }
     if (sc->has_start) start_marker(f, &v, &sc->start);
     if (sc->has_goal) goal_marker(f, &v, &sc->goal);
@@ -525,8 +527,9 @@ int svg_write_plot(FILE *f, const skerry_result *res, const char *title, const c
         fprintf(f, "<svg x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
                    "viewBox=\"%.1f %.1f %.1f %.1f\" overflow=\"hidden\">\n",
                 p.x0, p.y0, p.w, p.h, p.x0, p.y0, p.w, p.h);
-        series(f, &p, ws, nw, k, stairs, ST_WARM);
+        /* the dashed warm start on top, so it stays visible where the two agree */
         series(f, &p, tr, nt, k, stairs, ST_TRAJ);
+        series(f, &p, ws, nw, k, stairs, ST_WARM);
         fputs("</svg>\n", f);
     }
     fputs("</svg>\n", f);
