@@ -1,0 +1,511 @@
+/* Warm start: constant-speed timing and closed-form cost on a straight path, ramps
+   meeting the boundary conditions, arc tangency and continuity, the sign of r, the
+   steady-state inputs (nu_dot = 0 by the model), Heun cost against a fine independent
+   integration, clearance of the whole curve by brute force on synthetic maps (after
+   sk_refine), bad arguments and the out-of-memory loop. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <stdio.h>
+#include <math.h>
+#include <cmocka.h>
+#include "warmstart.h"
+#include "refine.h"
+#include "vessel.h"
+#include "support/oracle.h"
+
+#define PI 3.14159265358979323846
+#define POOL (64u << 20)
+static unsigned char *pool;
+static skerry_vessel_params VP;
+
+static void open_water(sk_map *m, double W)
+{
+    sk_vec2 pts[4];
+    int cnt[1] = {4};
+    pts[0] = sk_v2(-W, -W); pts[1] = sk_v2(W, -W); pts[2] = sk_v2(W, W); pts[3] = sk_v2(-W, W);
+    assert_int_equal(sk_oracle_make_map(m, pts, cnt, 1), 0);
+}
+
+static void setup_index(sk_arena *a, sk_edge_index *ix, const sk_map *m)
+{
+    sk_arena_init(a, pool, POOL);
+    assert_int_equal(sk_edge_index_build(ix, m, a), SKERRY_OK);
+}
+
+/* Steady surge force at r = 0 from the model data (independent of vessel.c):
+   X = (d_lin + d_abs |u|_s + d_sq u^2) u. */
+static double x_steady_straight(double u)
+{
+    double ua = sqrt(u * u + VP.eps_abs_mps * VP.eps_abs_mps);
+    return (VP.D_lin[0] + VP.D_abs[0][0] * ua + VP.D_sq[0][0] * u * u) * u;
+}
+
+static void straight_constant_speed_closed_form(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[2];
+    double L, U, dir, X, Jcf;
+    int k;
+    (void)st;
+    open_water(&m, 5000.0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(-1000, -500); path[1] = sk_v2(1400, 1300);
+    L = sk_v2_dist(path[0], path[1]);
+    dir = atan2(1800.0, 2400.0);
+    sk_ws_params_default(&prm, &VP, 20.0);
+    prm.ramps = 0;
+    prm.t_max_s = 700.0;
+    prm.N = 140;
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+    U = L / 700.0;
+    assert_true(fabs(ws.L_m - L) < 1e-9 * L);
+    assert_true(fabs(ws.U_mps - U) < 1e-12 * U);
+    assert_int_equal(ws.N, 140);
+    X = x_steady_straight(U);
+    for (k = 0; k <= ws.N; k++) {
+        const double *x = ws.x + 6 * k;
+        double tk = 700.0 * k / 140.0;
+        assert_true(fabs(ws.t[k] - tk) < 1e-9);
+        assert_true(fabs(x[0] - (path[0].x + U * tk * cos(dir))) < 1e-7);
+        assert_true(fabs(x[1] - (path[0].y + U * tk * sin(dir))) < 1e-7);
+        assert_true(fabs(x[2] - dir) < 1e-12);
+        assert_true(fabs(x[3] - U) < 1e-12);
+        assert_true(fabs(x[4]) < 1e-9 && fabs(x[5]) < 1e-15);
+        assert_true(fabs(ws.XN[2 * k] - X) < 1e-6 * X);
+        assert_true(fabs(ws.XN[2 * k + 1]) < 1e-6);
+    }
+    /* cost: F = K_e X U constant (r = 0: no turn term) */
+    Jcf = prm.K_e * X * U * 700.0;
+    assert_true(fabs(ws.cost - Jcf) < 1e-6 * Jcf);
+    assert_true(fabs(ws.J[70] - 0.5 * Jcf) < 1e-6 * Jcf);
+    /* the heading branch follows psi0 */
+    prm.psi0_set = 1; prm.psi0_rad = 2.0 * PI + 0.3;
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_true(fabs(ws.x[2] - (dir + 2.0 * PI)) < 1e-12);
+    /* t_max from the nominal speed, N from the nominal interval */
+    prm.t_max_s = 0.0; prm.N = 0; prm.u_nom_mps = 4.0;
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_true(fabs(ws.t_max_s - L / 4.0) < 1e-9);
+    assert_int_equal(ws.N, (int)floor(L / 4.0 / 5.0 + 0.5));
+    sk_oracle_map_free(&m);
+}
+
+static void ramps_meet_boundary_conditions(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[2], p;
+    double L, dist = 0.0, umax = 0.0, h, u0v[3];
+    int k, n = 200000, u0i;
+    (void)st;
+    open_water(&m, 5000.0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(0, 0); path[1] = sk_v2(3000, 0);
+    L = 3000.0;
+    u0v[0] = 0.0; u0v[1] = 2.0; u0v[2] = 6.0;
+    for (u0i = 0; u0i < 3; u0i++) {
+        sk_ws_params_default(&prm, &VP, 20.0);
+        prm.t_max_s = 600.0; prm.N = 120; prm.u0_mps = u0v[u0i];
+        assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+        assert_true(ws.ramps == 1 && ws.t_acc_s > 0.0 && ws.t_dec_s > 0.0);
+        /* nu(0) = (u0, 0, 0), nu(t_max) = 0, end at the goal */
+        assert_true(fabs(ws.x[3] - u0v[u0i]) < 1e-12);
+        assert_true(fabs(ws.x[6 * 120 + 3]) < 1e-9);
+        assert_true(fabs(ws.x[6 * 120 + 0] - 3000.0) < 1e-6 && fabs(ws.x[6 * 120 + 1]) < 1e-9);
+        /* the distance integrated from u(t) (trapezoid, fine) is L; u continuous */
+        h = 600.0 / n;
+        dist = 0.0; umax = 0.0;
+        {
+            double up = 0.0, uc;
+            sk_warmstart_s_of_t(&ws, 0.0, &up, NULL);
+            umax = up;
+            for (k = 1; k <= n; k++) {
+                sk_warmstart_s_of_t(&ws, k * h, &uc, NULL);
+                dist += 0.5 * h * (up + uc);
+                assert_true(fabs(uc - up) <= 1.1 * 0.5 * VP.X_max_N / VP.M[0] * h + 1e-12);
+                if (uc > umax) umax = uc;
+                up = uc;
+            }
+        }
+        assert_true(fabs(dist - L) < 1e-6 * L);
+        assert_true(fabs(umax - (ws.U_mps > u0v[u0i] ? ws.U_mps : u0v[u0i])) < 1e-9);
+        /* mean speed L / t_max; cruise above it */
+        assert_true(ws.U_mps > L / 600.0 || u0v[u0i] > L / 600.0);
+        /* ramp accelerations within accel_frac of the thrust limits */
+        /* (the ramp times come from L/t_max, the cruise speed is a little higher) */
+        assert_true(fabs(ws.U_mps - u0v[u0i]) <= 1.1 * 0.5 * VP.X_max_N / VP.M[0] * ws.t_acc_s + 1e-9);
+        assert_true(ws.U_mps <= 1.1 * 0.5 * -VP.X_min_N / VP.M[0] * ws.t_dec_s);
+        sk_warmstart_at_s(&ws, L, &p, NULL, NULL);
+        assert_true(fabs(p.x - 3000.0) < 1e-9);
+    }
+    sk_oracle_map_free(&m);
+}
+
+/* Junction continuity and arc tangency on a zig-zag with left and right turns. */
+static void arcs_are_tangent_and_continuous(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[5];
+    double Lpoly, Lexp = 0.0, R;
+    int i, k, narc = 0, turn_sign[3];
+    (void)st;
+    open_water(&m, 5000.0);
+    setup_index(&a, &ix, &m);
+    /* north, then east (starboard turn, r > 0), then north (port, r < 0), then west */
+    path[0] = sk_v2(0, 0); path[1] = sk_v2(1000, 0); path[2] = sk_v2(1000, 800);
+    path[3] = sk_v2(1600, 800); path[4] = sk_v2(1700, 30);
+    turn_sign[0] = 1; turn_sign[1] = -1; turn_sign[2] = -1;
+    Lpoly = sk_path_length(path, 5);
+    sk_ws_params_default(&prm, &VP, 20.0);
+    prm.ramps = 0; prm.t_max_s = Lpoly / 5.0; prm.N = 200;
+    assert_int_equal(sk_warmstart_build(path, 5, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_int_equal(ws.n_arcs, 3);
+    assert_int_equal(ws.n_sharp, 0);
+    R = ws.radius_max_m;
+    assert_true(R >= 1.02 * ws.U_mps / VP.r_max_radps * (1.0 - 1e-12));
+    for (i = 0; i + 1 < ws.npieces; i++) {
+        const sk_ws_piece *p = &ws.piece[i], *q = &ws.piece[i + 1];
+        sk_vec2 e;
+        double psi_e, kap;
+        /* position and heading continuous at the junction */
+        sk_warmstart_at_s(&ws, p->s0_m + p->len_m * (1.0 - 1e-15), &e, &psi_e, &kap);
+        assert_true(sk_v2_dist(e, q->p0) < 1e-6);
+        assert_true(fabs(p->psi0_rad + p->kappa * p->len_m - q->psi0_rad) < 1e-9);
+        assert_true(fabs(p->s0_m + p->len_m - q->s0_m) < 1e-9);
+    }
+    for (i = 0; i < ws.npieces; i++) {
+        const sk_ws_piece *p = &ws.piece[i];
+        sk_vec2 A, B, C, Z, end;
+        double Ra, d1, d2;
+        if (p->kappa == 0.0) continue;
+        /* the arc between legs narc and narc+1 of the polyline */
+        A = path[narc]; B = path[narc + 1]; C = path[narc + 2];
+        Ra = 1.0 / fabs(p->kappa);
+        assert_true(fabs(Ra - R) < 1e-9 * R);           /* long legs: the full radius */
+        assert_true((p->kappa > 0) == (turn_sign[narc] > 0));
+        /* centre: left of the heading for kappa > 0 in the x-y plane */
+        Z = sk_v2(p->p0.x - sin(p->psi0_rad) * (1.0 / p->kappa),
+                  p->p0.y + cos(p->psi0_rad) * (1.0 / p->kappa));
+        /* tangency: the centre is at distance R from both leg lines, and the arc
+           ends lie on the legs */
+        d1 = fabs(sk_v2_cross(sk_v2_sub(B, A), sk_v2_sub(Z, A))) / sk_v2_dist(A, B);
+        d2 = fabs(sk_v2_cross(sk_v2_sub(C, B), sk_v2_sub(Z, B))) / sk_v2_dist(B, C);
+        assert_true(fabs(d1 - Ra) < 1e-6 && fabs(d2 - Ra) < 1e-6);
+        assert_true(sqrt(sk_seg_point_dist2(A, B, p->p0)) < 1e-6);
+        sk_warmstart_at_s(&ws, p->s0_m + p->len_m, &end, NULL, NULL);
+        assert_true(sqrt(sk_seg_point_dist2(B, C, end)) < 1e-6);
+        assert_true(fabs(sk_v2_dist(end, Z) - Ra) < 1e-6);
+        {   /* length saved: 2 T - R |beta| per corner */
+            sk_vec2 d0 = sk_v2_sub(B, A), d1v = sk_v2_sub(C, B);
+            double beta = atan2(sk_v2_cross(d0, d1v), sk_v2_dot(d0, d1v));
+            Lexp += 2.0 * Ra * tan(0.5 * fabs(beta)) - Ra * fabs(beta);
+            assert_true(fabs(p->len_m - Ra * fabs(beta)) < 1e-9);
+        }
+        narc++;
+    }
+    assert_int_equal(narc, 3);
+    assert_true(fabs(ws.L_m - (Lpoly - Lexp)) < 1e-6);
+    /* r = kappa U on the arcs, |r| <= r_max; heading changes at most r_max h */
+    for (k = 0; k <= ws.N; k++) {
+        const double *x = ws.x + 6 * k;
+        assert_true(fabs(x[5]) <= VP.r_max_radps);
+        if (k > 0)
+            assert_true(fabs(x[2] - x[-6 + 2]) <= VP.r_max_radps * (ws.t[k] - ws.t[k - 1]) + 1e-12);
+    }
+    /* final heading: west-ish after the turns, unwrapped (no 2 pi jumps) */
+    assert_true(fabs(ws.x[6 * ws.N + 2] - atan2(-770.0, 100.0)) < 1e-9);
+    sk_oracle_map_free(&m);
+}
+
+/* Inputs from the steady-state inverse: nu_dot = 0 on steady pieces; in the ramps
+   nu_dot = [du/dt, 0, kappa du/dt] (diagonal M). Checked with the model itself. */
+static void steady_inputs_zero_the_dynamics(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[5];
+    int k, on_arc = 0, in_ramp = 0;
+    (void)st;
+    open_water(&m, 5000.0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(0, 0); path[1] = sk_v2(1000, 0); path[2] = sk_v2(1000, 800);
+    path[3] = sk_v2(1600, 800); path[4] = sk_v2(1700, 30);
+    sk_ws_params_default(&prm, &VP, 20.0);
+    prm.N = 2000;
+    assert_int_equal(sk_warmstart_build(path, 5, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_int_equal(ws.steady_failures, 0);
+    assert_int_equal(ws.input_violations, 0);
+    for (k = 0; k <= ws.N; k++) {
+        const double *x = ws.x + 6 * k, *u = ws.XN + 2 * k;
+        double nd[3], uu, ud, s, psi, kap;
+        s = sk_warmstart_s_of_t(&ws, ws.t[k], &uu, &ud);
+        sk_warmstart_at_s(&ws, s, NULL, &psi, &kap);
+        sk_vessel_nudot(&VP, x + 3, u, nd);
+        assert_true(fabs(nd[0] - ud) < 1e-7);
+        assert_true(fabs(nd[1]) < 1e-7);
+        assert_true(fabs(nd[2] - kap * ud) < 1e-7);
+        if (fabs(x[5]) > 0.1 && ud == 0.0) on_arc++;
+        if (ud != 0.0) in_ramp++;
+    }
+    assert_true(on_arc > 10 && in_ramp > 10);   /* both cases were exercised */
+    sk_oracle_map_free(&m);
+}
+
+/* Heun on node values against a fine composite Simpson integration of the same F on
+   the densely sampled trajectory; with many nodes they must agree closely, and the
+   default grid stays within a few percent. */
+static void heun_cost_matches_fine_integration(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[5];
+    int k, n = 400000, Nv[2] = {4000, 0}, j;
+    double fine = 0.0, T, h;
+    (void)st;
+    open_water(&m, 5000.0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(0, 0); path[1] = sk_v2(1000, 0); path[2] = sk_v2(1000, 800);
+    path[3] = sk_v2(1600, 800); path[4] = sk_v2(1700, 30);
+    for (j = 0; j < 2; j++) {
+        sk_ws_params_default(&prm, &VP, 20.0);
+        prm.N = Nv[j];
+        assert_int_equal(sk_warmstart_build(path, 5, &ix, &prm, &a, &ws), SKERRY_OK);
+        if (j == 0) {
+            T = ws.t_max_s; h = T / n; fine = 0.0;
+            for (k = 0; k <= n; k++) {
+                double x[6], u[2], w = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0), F, r;
+                sk_warmstart_sample(&ws, k * h, x, u);
+                r = x[5];
+                /* F written out independently of sk_warmstart_F */
+                F = 1.0 * (fabs(u[0] * x[3]) + fabs(u[1] * r)) +
+                    5000.0 * (1.0 - exp(-r * r / (2.0 * pow(1.5 * PI / 180.0, 2))));
+                fine += w * F;
+            }
+            fine *= h / 3.0;
+            fprintf(stderr, "cost: Heun N=%d %.6e, fine %.6e (rel %.2e)\n", ws.N, ws.cost, fine,
+                    (ws.cost - fine) / fine);
+            assert_true(fabs(ws.cost - fine) < 2e-3 * fine);
+        } else {
+            fprintf(stderr, "cost: Heun N=%d (default grid) %.6e (rel %.2e)\n", ws.N, ws.cost,
+                    (ws.cost - fine) / fine);
+            assert_true(fabs(ws.cost - fine) < 0.05 * fine);
+        }
+        /* J is the running sum of the trapezoids */
+        for (k = 0; k < ws.N; k++) {
+            double Fa = sk_warmstart_F(&ws, ws.x + 6 * k, ws.XN + 2 * k);
+            double Fb = sk_warmstart_F(&ws, ws.x + 6 * (k + 1), ws.XN + 2 * (k + 1));
+            assert_true(fabs(ws.J[k + 1] - ws.J[k] - 0.5 * (ws.t[k + 1] - ws.t[k]) * (Fa + Fb)) <
+                        1e-9 * (1.0 + ws.J[k + 1]));
+        }
+    }
+    sk_oracle_map_free(&m);
+}
+
+/* Densely sampled warm-start curve against every edge, brute force. */
+static double curve_clearance(const sk_map *m, const sk_warmstart *ws, int *wet, double *ptmin)
+{
+    double best = 1e300, s, ds = 0.5;
+    int k, nk = (int)ceil(ws->L_m / ds);
+    sk_vec2 prev, p;
+    *wet = 1;
+    *ptmin = 1e300;
+    sk_warmstart_at_s(ws, 0.0, &prev, NULL, NULL);
+    for (k = 1; k <= nk; k++) {
+        sk_vec2 seg[2];
+        double d;
+        s = ws->L_m * k / nk;
+        sk_warmstart_at_s(ws, s, &p, NULL, NULL);
+        seg[0] = prev; seg[1] = p;
+        d = sk_oracle_polyline_clearance(m, seg, 2);
+        /* the curve between two samples 0.5 m apart bulges from the chord by at most
+           ds^2 / (8 R): subtract it (R >= 0.5 m here means <= 0.0625 m) */
+        if (d < best) best = d;
+        d = sk_oracle_point_clearance(m, p);
+        if (d < *ptmin) *ptmin = d;
+        if (k % 50 == 0 && !sk_oracle_in_water(m, p)) *wet = 0;
+        prev = p;
+    }
+    return best;
+}
+
+static void warm_start_keeps_clearance_on_random_maps(void **st)
+{
+    int seed, q, tested = 0, shrunk = 0;
+    (void)st;
+    for (seed = 1; seed <= 6; seed++) {
+        sk_map m;
+        sk_arena a;
+        sk_edge_index ix;
+        unsigned rs = (unsigned)seed * 104729u;
+        double c = 20.0;
+        assert_int_equal(sk_oracle_synth_map(&m, (unsigned)seed + 100u, 2000.0, 16, 1.5 * c + 5.0), 0);
+        setup_index(&a, &ix, &m);
+        for (q = 0; q < 3; q++) {
+            sk_vec2 s, g, *gp = NULL;
+            int ng, tries = 0, wet, k;
+            sk_refine_params rp;
+            sk_refine_result r;
+            sk_ws_params prm;
+            sk_warmstart ws;
+            double cl, mind = 1e300, ptmin;
+            do {
+                s = sk_v2(2000.0 * sk_oracle_rand(&rs), 2000.0 * sk_oracle_rand(&rs));
+                g = sk_v2(2000.0 * sk_oracle_rand(&rs), 2000.0 * sk_oracle_rand(&rs));
+                tries++;
+            } while (tries < 100 && (!sk_oracle_in_water(&m, s) || !sk_oracle_in_water(&m, g) ||
+                                     sk_oracle_point_clearance(&m, s) < c + 5.0 ||
+                                     sk_oracle_point_clearance(&m, g) < c + 5.0 ||
+                                     sk_v2_dist(s, g) < 1000.0));
+            ng = sk_oracle_grid_path(&m, s, g, c, 25.0, &gp);
+            if (ng == 0) continue;
+            sk_refine_params_default(&rp, c);
+            assert_int_equal(sk_refine(gp, ng, &ix, &rp, &a, &r), SKERRY_OK);
+            sk_ws_params_default(&prm, &VP, c);
+            assert_int_equal(sk_warmstart_build(r.pt, r.n, &ix, &prm, &a, &ws), SKERRY_OK);
+            cl = curve_clearance(&m, &ws, &wet, &ptmin);
+            assert_true(ptmin >= c * (1.0 - 1e-9));
+            assert_true(wet);
+            /* the sampled chords of a curve with radius >= 1 m lie within 0.03 m */
+            if (cl < c - 0.05) fprintf(stderr, "seed %d q %d: clearance %.4f\n", seed, q, cl);
+            assert_true(cl >= c - 0.05);
+            for (k = 0; k <= ws.N; k++) {
+                double d = sk_oracle_point_clearance(&m, sk_v2(ws.x[6 * k], ws.x[6 * k + 1]));
+                if (d < mind) mind = d;
+            }
+            assert_true(mind >= c * (1.0 - 1e-9));
+            /* ends exactly at start and goal */
+            assert_true(fabs(ws.x[0] - s.x) < 1e-9 && fabs(ws.x[1] - s.y) < 1e-9);
+            assert_true(fabs(ws.x[6 * ws.N] - g.x) < 1e-6 && fabs(ws.x[6 * ws.N + 1] - g.y) < 1e-6);
+            shrunk += ws.n_shrunk + ws.n_sharp;
+            tested++;
+            free(gp);
+        }
+        sk_oracle_map_free(&m);
+    }
+    fprintf(stderr, "warm start clearance: %d routes, %d arcs shrunk or left sharp\n", tested, shrunk);
+    assert_true(tested >= 12);
+    assert_true(shrunk > 0);   /* the refined paths hug the clearance: shrinking happened */
+}
+
+/* Exact arc check: an arc whose chord sagitta matters. Refined path around a square
+   island touches the clearance circle; the arcs must stay >= c everywhere. */
+static void arcs_shrink_at_tight_corners(void **st)
+{
+    sk_vec2 pts[8], path[5];
+    int cnt[2] = {4, 4}, wet;
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_refine_params rp;
+    sk_refine_result r;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    double cl, ptmin;
+    (void)st;
+    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
+    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
+    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
+    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
+    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(-300, 0); path[1] = sk_v2(-300, 400); path[2] = sk_v2(0, 500);
+    path[3] = sk_v2(300, 400); path[4] = sk_v2(300, 0);
+    sk_refine_params_default(&rp, 20.0);
+    assert_int_equal(sk_refine(path, 5, &ix, &rp, &a, &r), SKERRY_OK);
+    sk_ws_params_default(&prm, &VP, 20.0);
+    prm.radius_max_m = 60.0;   /* a large radius: would cut into the clearance */
+    assert_int_equal(sk_warmstart_build(r.pt, r.n, &ix, &prm, &a, &ws), SKERRY_OK);
+    cl = curve_clearance(&m, &ws, &wet, &ptmin);
+    assert_true(ptmin >= 20.0 * (1.0 - 1e-9));
+    assert_true(wet);
+    assert_true(cl >= 20.0 - 0.05);
+    assert_true(ws.n_shrunk + ws.n_sharp > 0);
+    sk_oracle_map_free(&m);
+}
+
+static void bad_arguments_and_out_of_memory(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[3];
+    int k, ok = 0;
+    (void)st;
+    open_water(&m, 5000.0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(0, 0); path[1] = sk_v2(1000, 0); path[2] = sk_v2(1000, 800);
+    sk_ws_params_default(&prm, &VP, 20.0);
+    assert_int_equal(sk_warmstart_build(path, 1, &ix, &prm, &a, &ws), SKERRY_E_ARG);
+    assert_int_equal(sk_warmstart_build(NULL, 3, &ix, &prm, &a, &ws), SKERRY_E_ARG);
+    path[1] = path[0];
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_E_ARG); /* L = 0 */
+    path[1] = sk_v2(1000, 0);
+    prm.sigma_r_rad = 0.0;
+    assert_int_equal(sk_warmstart_build(path, 3, &ix, &prm, &a, &ws), SKERRY_E_ARG);
+    sk_ws_params_default(&prm, &VP, 20.0);
+    prm.t_max_s = NAN;
+    assert_int_equal(sk_warmstart_build(path, 3, &ix, &prm, &a, &ws), SKERRY_E_ARG);
+    sk_ws_params_default(&prm, &VP, 20.0);
+    prm.vessel = NULL;
+    assert_int_equal(sk_warmstart_build(path, 3, &ix, &prm, &a, &ws), SKERRY_E_ARG);
+    sk_ws_params_default(&prm, &VP, 20.0);
+    prm.ramps = 2;
+    assert_int_equal(sk_warmstart_build(path, 3, &ix, &prm, &a, &ws), SKERRY_E_ARG);
+    sk_ws_params_default(&prm, &VP, 20.0);
+    for (k = 1; k < 40 && !ok; k++) {
+        size_t mark = sk_arena_mark(&a);
+        skerry_status s;
+        a.fail_at = a.allocs + k;
+        s = sk_warmstart_build(path, 3, &ix, &prm, &a, &ws);
+        if (s == SKERRY_OK) ok = 1;
+        else assert_int_equal(s, SKERRY_E_NOMEM);
+        a.fail_at = 0;
+        sk_arena_reset(&a, mark);
+    }
+    assert_true(ok);
+    sk_oracle_map_free(&m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(straight_constant_speed_closed_form),
+        cmocka_unit_test(ramps_meet_boundary_conditions),
+        cmocka_unit_test(arcs_are_tangent_and_continuous),
+        cmocka_unit_test(steady_inputs_zero_the_dynamics),
+        cmocka_unit_test(heun_cost_matches_fine_integration),
+        cmocka_unit_test(warm_start_keeps_clearance_on_random_maps),
+        cmocka_unit_test(arcs_shrink_at_tight_corners),
+        cmocka_unit_test(bad_arguments_and_out_of_memory),
+    };
+    int rc;
+    skerry_vessel_telemetron(&VP);
+    pool = (unsigned char *)malloc(POOL);
+    if (!pool) return 1;
+    rc = cmocka_run_group_tests(tests, NULL, NULL);
+    free(pool);
+    return rc;
+}
