@@ -237,17 +237,26 @@ static void check_corridors(const sk_map *m, const sk_corridor *c, const sk_vec2
 }
 
 /* random water points at least `minclear` from land (brute force) */
-static int random_water_points(const sk_map *m, unsigned *s, sk_vec2 lo, sk_vec2 hi,
-                               double minclear, sk_vec2 *pts, int n)
+static int random_water_points_band(const sk_map *m, unsigned *s, sk_vec2 lo, sk_vec2 hi,
+                                    double minclear, double maxclear, sk_vec2 *pts, int n)
 {
     int k = 0, tries = 0;
-    while (k < n && tries < 100000) {
+    while (k < n && tries < 200000) {
+        double d;
         sk_vec2 q = sk_v2(lo.x + (hi.x - lo.x) * urand(s), lo.y + (hi.y - lo.y) * urand(s));
         tries++;
-        if (!bf_in_water(m, q) || bf_point_clearance(m, q) < minclear) continue;
+        if (!bf_in_water(m, q)) continue;
+        d = bf_point_clearance(m, q);
+        if (d < minclear || d > maxclear) continue;
         pts[k++] = q;
     }
     return k;
+}
+
+static int random_water_points(const sk_map *m, unsigned *s, sk_vec2 lo, sk_vec2 hi,
+                               double minclear, sk_vec2 *pts, int n)
+{
+    return random_water_points_band(m, s, lo, hi, minclear, 1e300, pts, n);
 }
 
 static void synthetic_corridors_keep_clearance(void **state)
@@ -406,35 +415,43 @@ static void bad_arguments_and_every_allocation_failure(void **state)
 }
 
 /* ---- the real map -------------------------------------------------------------- */
-#if defined(HAVE_TEST_MAPS)
-#include "maps.h"
+#include "support/maps.h"
 
 static void stavanger_corridors_keep_clearance(void **state)
 {
-    sk_arena a;
-    sk_map *m = NULL;
-    sk_edge_index ix;
+    static const char *const files[2] = { "../maps/stavanger_north_osm_clean.geojson",
+                                          "../maps/stavanger_north_osm.geojson" };
+    static sup_map sm;
+    skerry_error err;
+    sk_map *m;
     sk_corridor c;
     check_stats st;
     sk_vec2 pts[300];
     unsigned s = 2024;
-    int n;
+    int n, f, band;
     (void)state;
-    memset(&st, 0, sizeof st);
-    st.min_margin = 1e300;
-    sk_arena_init(&a, pool, POOL_BYTES);
-    m = test_load_map(&a, "../maps/stavanger_north_osm_clean.geojson");
-    assert_non_null(m);
-    assert_int_equal(sk_edge_index_build(&ix, m, &a), SKERRY_OK);
-    n = random_water_points(m, &s, m->bmin, m->bmax, 20.5, pts, 300);
-    assert_int_equal(n, 300);
-    assert_int_equal(sk_corridor_build(&c, &ix, pts, n, 20.0, 300.0, 6, &a), SKERRY_OK);
-    check_corridors(m, &c, pts, n, 20.0, 300.0, 6, 20, &st);
-    print_message("stavanger: %d points, %.2f halfspaces/point, %d shrunk, min margin %.3g m\n",
-                  st.points, (double)st.hs / st.points, st.shrunk, st.min_margin);
-    assert_int_equal(st.flagged, 0);
+    for (f = 0; f < 2; f++) {
+        assert_int_equal(sup_map_load(&sm, files[f], &err), 0);
+        m = &sm.map;
+        for (band = 0; band < 2; band++) {
+            memset(&st, 0, sizeof st);
+            st.min_margin = 1e300;
+            /* band 0: anywhere in water; band 1: near the coast (20.5 .. 80 m off) */
+            n = random_water_points_band(m, &s, m->bmin, m->bmax, 20.5, band ? 80.0 : 1e300,
+                                         pts, 300);
+            assert_int_equal(n, 300);
+            assert_int_equal(sk_corridor_build(&c, &sm.ix, pts, n, 20.0, 300.0, 6, &sm.arena),
+                             SKERRY_OK);
+            check_corridors(m, &c, pts, n, 20.0, 300.0, 6, 20, &st);
+            print_message("%s %s: %d points, %.2f halfspaces/point, %d shrunk, min margin %.3g m\n",
+                          files[f] + 8, band ? "near coast" : "anywhere", st.points,
+                          (double)st.hs / st.points, st.shrunk, st.min_margin);
+            assert_int_equal(st.flagged, 0);
+            assert_true(st.min_margin < 1.0);   /* the corridors do reach the clearance */
+        }
+        sup_map_free(&sm);
+    }
 }
-#endif
 
 int main(void)
 {
@@ -443,9 +460,7 @@ int main(void)
         cmocka_unit_test(points_near_land_are_flagged_and_stay_feasible),
         cmocka_unit_test(halfspace_cap_shrinks_the_trust_box_safely),
         cmocka_unit_test(bad_arguments_and_every_allocation_failure),
-#if defined(HAVE_TEST_MAPS)
         cmocka_unit_test(stavanger_corridors_keep_clearance),
-#endif
     };
     int rc;
     pool = malloc(POOL_BYTES);
