@@ -346,6 +346,112 @@ static void every_allocation_failure_is_reported(void **state)
     assert_int_equal(sk_project_run(&pb, NULL, w, &a, &rep), SKERRY_E_NOMEM);
 }
 
+
+/* ---- the vessel dynamics of the multiple-shooting NLP (src/nlp.h) ----------------- */
+#include "nlp.h"
+#include "vessel.h"
+
+typedef struct dyn_ctx { sk_nlp *nlp; int nnz; int *ir, *jc; } dyn_ctx;
+static int dyn_c(void *ctx, const double *w, double *c)
+{
+    dyn_ctx *d = ctx;
+    return sk_nlp_eval_dynamics(d->nlp, w, c, NULL);
+}
+static int dyn_j(void *ctx, const double *w, int *r, int *c, double *v)
+{
+    dyn_ctx *d = ctx;
+    memcpy(r, d->ir, sizeof(int) * (size_t)d->nnz);
+    memcpy(c, d->jc, sizeof(int) * (size_t)d->nnz);
+    return sk_nlp_eval_dynamics(d->nlp, w, NULL, v);
+}
+
+/* own RK4 of sk_vessel_rhs: the defect of interval k, independent of nlp.c */
+static double own_defect(const skerry_vessel_params *p, const double *w, int N, int S,
+                         double t_max)
+{
+    double worst = 0.0, h = t_max / N / S;
+    int k, s, i;
+    for (k = 0; k < N; k++) {
+        double x[6], k1[6], k2[6], k3[6], k4[6], t[6];
+        const double *XN = w + SK_NLP_UI(k);
+        memcpy(x, w + SK_NLP_XI(k), sizeof x);
+        for (s = 0; s < S; s++) {
+            sk_vessel_rhs(p, x, XN, k1);
+            for (i = 0; i < 6; i++) t[i] = x[i] + 0.5 * h * k1[i];
+            sk_vessel_rhs(p, t, XN, k2);
+            for (i = 0; i < 6; i++) t[i] = x[i] + 0.5 * h * k2[i];
+            sk_vessel_rhs(p, t, XN, k3);
+            for (i = 0; i < 6; i++) t[i] = x[i] + h * k3[i];
+            sk_vessel_rhs(p, t, XN, k4);
+            for (i = 0; i < 6; i++) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+        }
+        for (i = 0; i < 6; i++) {
+            double d = fabs(x[i] - w[SK_NLP_XI(k + 1) + i]);
+            if (d > worst) worst = d;
+        }
+    }
+    return worst;
+}
+
+static void vessel_dynamics_projection_reaches_feasibility(void **state)
+{
+    static skerry_vessel_params vp;
+    static double w[8 * 60 + 6];
+    sk_nlp_setup st;
+    sk_nlp *nlp;
+    skerry_nlp_problem pr;
+    sk_project_problem pb;
+    sk_project_report rep;
+    sk_arena a;
+    dyn_ctx d;
+    double *wt;
+    unsigned s = 17;
+    int j, weighted;
+    (void)state;
+    skerry_vessel_telemetron(&vp);
+    for (weighted = 0; weighted < 2; weighted++) {
+        sk_arena_init(&a, pool, sizeof pool);
+        sk_nlp_setup_default(&st);
+        st.vessel = &vp;
+        st.goal_north_m = 500.0; st.goal_east_m = 120.0;
+        st.t_max_s = 150.0; st.N = 60;
+        assert_int_equal(sk_nlp_build(&st, &a, &nlp, &pr), SKERRY_OK);
+        assert_int_equal(pr.n, 8 * 60 + 6);
+        memcpy(w, pr.w0, sizeof(double) * (size_t)pr.n);   /* straight-line guess */
+        for (j = 0; j < pr.n; j++) {                        /* perturbed */
+            int c = j % 8;
+            double amp = c < 2 ? 3.0 : c == 2 ? 0.05 : c < 6 ? 0.1 : 200.0;
+            if (pr.w_l[j] == pr.w_u[j]) continue;
+            w[j] += amp * (2.0 * urand(&s) - 1.0);
+        }
+        d.nlp = nlp;
+        d.nnz = sk_nlp_dyn_nnz(nlp);
+        d.ir = SK_NEW(&a, int, d.nnz);
+        d.jc = SK_NEW(&a, int, d.nnz);
+        wt = SK_NEW(&a, double, pr.n);
+        assert_non_null(d.ir); assert_non_null(d.jc); assert_non_null(wt);
+        sk_nlp_dyn_structure(nlp, d.ir, d.jc);
+        /* weighted: inputs are cheap to change (1e-3 per N), states cost 1 per unit */
+        for (j = 0; j < pr.n; j++) wt[j] = (weighted && j % 8 >= 6) ? 1e-3 : 1.0;
+        memset(&pb, 0, sizeof pb);
+        pb.n = pr.n; pb.m = sk_nlp_dyn_m(nlp); pb.nnz_jac = d.nnz; pb.ctx = &d;
+        pb.c = dyn_c; pb.jac = dyn_j; pb.w_l = pr.w_l; pb.w_u = pr.w_u;
+        pb.weight = weighted ? wt : NULL;
+        assert_true(own_defect(&vp, w, 60, sk_nlp_substeps(nlp), 150.0) > 0.1);
+        assert_int_equal(sk_project_run(&pb, NULL, w, &a, &rep), SKERRY_OK);
+        print_message("vessel (%s): %d iterations, ||c|| %.3g -> %.3g, nnz(L) %d\n",
+                      weighted ? "weighted" : "unweighted", rep.iterations,
+                      rep.c_inf_initial, rep.c_inf, rep.nnz_L);
+        assert_true(rep.iterations <= (weighted ? 6 : 15));
+        assert_true(rep.c_inf < 1e-8);
+        assert_true(own_defect(&vp, w, 60, sk_nlp_substeps(nlp), 150.0) < 1e-8);
+        for (j = 0; j < pr.n; j++) assert_true(w[j] >= pr.w_l[j] && w[j] <= pr.w_u[j]);
+        /* boundary conditions hold exactly (fixed variables never move) */
+        assert_true(w[SK_NLP_XI(60)] == 500.0 && w[SK_NLP_XI(60) + 1] == 120.0);
+        assert_true(w[0] == 0.0 && w[3] == 0.0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -356,6 +462,7 @@ int main(void)
         cmocka_unit_test(bad_jacobians_are_rejected),
         cmocka_unit_test(nonlinear_chain_converges_quadratically),
         cmocka_unit_test(every_allocation_failure_is_reported),
+        cmocka_unit_test(vessel_dynamics_projection_reaches_feasibility),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
