@@ -471,10 +471,16 @@ skerry_status sk_plan_step3(sk_plan_ctx *c)
     info->solver_status = nres.raw_status;
     info->solver_status_text = nres.text ? nres.text : "";
     info->callback_ms = sk_nlp_callback_s(nlp) * 1e3;
-    if (st == SKERRY_E_NOMEM || st == SKERRY_E_BACKEND || st == SKERRY_E_ARG) {
-        info->ocp_ms = ms_since(p, t0);
-        return st;
-    }
+    info->ocp_ms = ms_since(p, t0);
+    /* Outcomes of the back end: out of memory (its heap) stops the call; a back end
+       that rejected the problem or could not set up (SKERRY_E_ARG, or
+       SKERRY_E_BACKEND before any iteration with raw_status 0) is SKERRY_E_BACKEND;
+       every other outcome (converged, budget or iteration cap, solver failure) goes
+       through the verification and the fallback rules below. */
+    if (st == SKERRY_E_NOMEM) return st;
+    if (st == SKERRY_E_ARG ||
+        (st == SKERRY_E_BACKEND && nres.iterations == 0 && nres.raw_status == 0))
+        return SKERRY_E_BACKEND;
 
     /* verification of the solver's point */
     memset(&rep, 0, sizeof rep);

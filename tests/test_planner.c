@@ -14,6 +14,7 @@
 #include "planner_int.h"
 #include "map.h"
 #include "support/oracle.h"
+#include "geojson.h"
 
 /* small limits for synthetic maps */
 static void small_limits(skerry_limits *lim)
@@ -733,6 +734,257 @@ static void oom_loop_steps2(void **state)
     oom_loop(2, island_map, 1);
 }
 
+/* ---- step 3 ------------------------------------------------------------------------------ */
+/* Independent model of DESIGN.md's Telemetron table (not src/vessel.c): eta' = R(psi) nu,
+   M nu' + C(nu) nu + D(nu) nu = [X, 0, N], integrated by RK4. */
+static void tele_rhs(const double x[6], const double XN[2], double f[6])
+{
+    const double m11 = 3980, m22 = 3980, m33 = 19703;
+    double u = x[3], v = x[4], r = x[5];
+    double d11 = 50 + 135 * sqrt(u * u + 1e-4), d22 = 200 + 2000 * sqrt(v * v + 1e-4);
+    double d33 = 1281 + 3224 * r * r;
+    f[0] = u * cos(x[2]) - v * sin(x[2]);
+    f[1] = u * sin(x[2]) + v * cos(x[2]);
+    f[2] = r;
+    f[3] = (XN[0] + m22 * v * r - d11 * u) / m11;
+    f[4] = (-m11 * u * r - d22 * v) / m22;
+    f[5] = (XN[1] - (m22 - m11) * u * v - d33 * r) / m33;
+}
+
+static void tele_rk4(double x[6], const double XN[2], double h)
+{
+    double k1[6], k2[6], k3[6], k4[6], y[6];
+    int i;
+    tele_rhs(x, XN, k1);
+    for (i = 0; i < 6; i++) y[i] = x[i] + 0.5 * h * k1[i];
+    tele_rhs(y, XN, k2);
+    for (i = 0; i < 6; i++) y[i] = x[i] + 0.5 * h * k2[i];
+    tele_rhs(y, XN, k3);
+    for (i = 0; i < 6; i++) y[i] = x[i] + h * k3[i];
+    tele_rhs(y, XN, k4);
+    for (i = 0; i < 6; i++) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+}
+
+/* Checks a step-3 trajectory against the independent model and brute-force clearance:
+   simulating its inputs from the start reaches the goal, every sample keeps the
+   clearance (disc bound of the hull), the energy matches the trapezoid of |Xu|+|Nr|. */
+static void check_trajectory(tplanner *t, const skerry_result *res, const skerry_info *info,
+                             const skerry_pose *a, const skerry_pose *g, double clearance)
+{
+    const skerry_sample *tr = res->trajectory;
+    int n = res->n_trajectory, i, j;
+    double x[6], E = 0, worst = 1e300;
+    assert_true(n > 10);
+    assert_true(tr[0].t_s == 0.0);
+    assert_true(fabs(tr[n - 1].t_s - info->t_max_s) < 1e-9);
+    assert_true(fabs(tr[0].north_m - a->north_m) < 1e-9 && fabs(tr[0].east_m - a->east_m) < 1e-9);
+    assert_true(hypot(tr[n - 1].north_m - g->north_m, tr[n - 1].east_m - g->east_m) < 0.1);
+    x[0] = a->north_m; x[1] = a->east_m; x[2] = tr[0].psi_rad;
+    x[3] = a->u_mps; x[4] = a->v_mps; x[5] = a->r_radps;
+    for (i = 0; i + 1 < n; i++) {
+        double h = tr[i + 1].t_s - tr[i].t_s, XN[2];
+        double p0 = fabs(tr[i].X_N * tr[i].u_mps) + fabs(tr[i].N_Nm * tr[i].r_radps);
+        double p1 = fabs(tr[i].X_N * tr[i + 1].u_mps) + fabs(tr[i].N_Nm * tr[i + 1].r_radps);
+        sk_vec2 q = sk_v2(tr[i].north_m, tr[i].east_m);
+        double d = sk_oracle_point_clearance(&t->p->map, q) - hull_r();
+        assert_true(h > 0.0);
+        assert_int_equal(sk_oracle_in_water(&t->p->map, q), 1);
+        if (d < worst) worst = d;
+        E += 0.5 * h * (p0 + p1);
+        XN[0] = tr[i].X_N; XN[1] = tr[i].N_Nm;
+        assert_true(XN[0] >= -6550 - 1e-6 && XN[0] <= 13100 + 1e-6);
+        assert_true(fabs(XN[1]) <= 2580 + 1e-6);
+        for (j = 0; j < 20; j++) tele_rk4(x, XN, h / 20);
+    }
+    /* the independent simulation ends at the goal, at rest */
+    assert_true(hypot(x[0] - g->north_m, x[1] - g->east_m) < 2.0);
+    assert_true(fabs(x[3]) < 0.05 && fabs(x[4]) < 0.05);
+    assert_true(worst >= clearance - 0.5);
+    assert_true(info->min_clearance_m >= clearance - 0.5);
+    /* energy: trapezoid on the substep samples vs the planner's number */
+    assert_true(fabs(E - info->energy_J) <= 0.02 * info->energy_J);
+}
+
+static void full_plan_on_a_synthetic_map_is_verified(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    (void)state;
+    small_limits(&lim);
+    tp_open(&t, &lim, island_map);
+    skerry_settings_default(&s);
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_int_equal(info.verified, 1);
+    assert_true(info.iterations > 0);
+    assert_int_equal(info.solver_status, 0);
+    assert_true(info.energy_J > 1e6 && info.energy_J < 1e8);
+    assert_true(info.max_defect < 1e-6);
+    assert_true(info.goal_error_m < 1.0);
+    assert_true(info.ocp_ms >= 0 && info.total_ms >= info.ocp_ms);
+    check_trajectory(&t, &res, &info, &a, &g, s.clearance_m);
+    /* the optimised trajectory costs no more than the warm start it came from */
+    assert_true(info.objective <= info.warmstart_cost * 1.02);
+    /* a fixed final time and interval count are obeyed */
+    s.t_max_s = 600; s.intervals = 100;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_true(info.t_max_s == 600 && info.intervals == 100);
+    check_trajectory(&t, &res, &info, &a, &g, s.clearance_m);
+    tp_close(&t);
+}
+
+/* fake back ends for the fallback rules */
+typedef struct fake_be { int mode; } fake_be;
+enum { FAKE_SETUP_FAIL, FAKE_SOLVER_FAIL, FAKE_OK_UNTOUCHED, FAKE_BUDGET_GOOD, FAKE_BUDGET_BAD };
+
+static skerry_status fake_solve(void *ctx, skerry_nlp_problem *prob, const skerry_nlp_options *opt,
+                                skerry_nlp_result *res)
+{
+    fake_be *f = (fake_be *)ctx;
+    const struct skerry_nlp_backend *ip = skerry_nlp_backend_ipopt();
+    skerry_status st;
+    int k;
+    memset(res, 0, sizeof *res);
+    res->text = "fake";
+    switch (f->mode) {
+    case FAKE_SETUP_FAIL:
+        res->status = SKERRY_E_BACKEND;
+        return SKERRY_E_BACKEND;
+    case FAKE_SOLVER_FAIL:
+        res->status = SKERRY_E_BACKEND; res->raw_status = -2; res->iterations = 7;
+        return SKERRY_E_BACKEND;
+    case FAKE_OK_UNTOUCHED:     /* claims success without solving: w0 is the guess */
+        res->status = SKERRY_OK; res->iterations = 1;
+        return SKERRY_OK;
+    default:
+        st = ip->solve(ip->ctx, prob, opt, res);
+        if (st != SKERRY_OK) return st;
+        if (f->mode == FAKE_BUDGET_BAD)     /* move the middle nodes onto the island */
+            for (k = prob->n / 16; k < prob->n / 8; k++)
+                if (k % 8 == 0) { prob->w0[k] = 1000.0; prob->w0[k + 1] = 1000.0; }
+        res->status = SKERRY_W_BUDGET; res->raw_status = -1;
+        return SKERRY_W_BUDGET;
+    }
+}
+
+static void fallback_rules_follow_the_verification(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    fake_be fb;
+    struct skerry_nlp_backend be;
+    (void)state;
+    small_limits(&lim);
+    tp_open(&t, &lim, island_map);
+    skerry_settings_default(&s);
+    be.solve = fake_solve; be.ctx = &fb;
+    s.backend = &be;
+    fb.mode = FAKE_SETUP_FAIL;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_BACKEND);
+    assert_int_equal(res.n_trajectory, 0);
+    assert_true(res.n_warmstart > 0);   /* steps 1-2 results stay for inspection */
+    /* solver failure: the warm start, which keeps the clearance, flagged as such */
+    fb.mode = FAKE_SOLVER_FAIL;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    assert_int_equal(info.verified, 0);
+    assert_true(res.n_trajectory > res.n_warmstart);
+    assert_true(info.min_clearance_m >= s.clearance_m - 0.5);
+    assert_int_equal(info.iterations, 7);
+    /* success claimed on an undynamic point: never reported OK */
+    fb.mode = FAKE_OK_UNTOUCHED;
+    s.project_warmstart = 0;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    s.project_warmstart = 1;
+    /* budget stop with a good iterate: that iterate, verified */
+    fb.mode = FAKE_BUDGET_GOOD;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_BUDGET);
+    assert_int_equal(info.verified, 1);
+    check_trajectory(&t, &res, &info, &a, &g, s.clearance_m);
+    /* budget stop with an iterate that crosses land: the warm start */
+    fb.mode = FAKE_BUDGET_BAD;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    assert_int_equal(info.verified, 0);
+    /* the real back end with a budget too small to converge */
+    s.backend = NULL;
+    s.budget_s = 1e-6;
+    {
+        skerry_status st = skerry_plan(t.p, &a, &g, &s, &res, &info);
+        assert_true(st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY);
+        if (st == SKERRY_W_BUDGET) assert_int_equal(info.verified, 1);
+        assert_true(res.n_trajectory > 0);
+    }
+    tp_close(&t);
+}
+
+static void two_planners_do_not_interfere_steps3(void **state)
+{
+    (void)state;
+    two_planners_do_not_interfere(3);
+}
+
+static void oom_loop_steps3(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(700, 900, 90), g = pose(900, 1300, 0);   /* round one corner */
+    skerry_status st;
+    long k, nomem = 0;
+    (void)state;
+    small_limits(&lim);
+    tp_open(&t, &lim, island_map);
+    skerry_settings_default(&s);
+    for (k = 1; k < 100000; k++) {
+        t.p->arena.fail_at = k;
+        st = skerry_plan(t.p, &a, &g, &s, &res, &info);
+        if (st == SKERRY_OK) break;
+        if (st != SKERRY_E_NOMEM) print_error("allocation %ld: status %d\n", k, (int)st);
+        assert_int_equal(st, SKERRY_E_NOMEM);
+        assert_int_equal(res.n_trajectory, 0);
+        nomem++;
+    }
+    assert_int_equal(st, SKERRY_OK);
+    assert_true(nomem > 50);
+    assert_int_equal(info.verified, 1);
+    tp_close(&t);
+}
+
+/* ---- the headline scenario (maps/scenarios.json "paper") ------------------------------ */
+static void stavanger_headline_scenario_is_optimised_and_verified(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_error err;
+    geojson_map gm;
+    skerry_pose a = pose(3960, -4615, 129), g = pose(660, 1440, 0);
+    (void)state;
+    skerry_limits_default(&lim);
+    tp_open(&t, &lim, NULL);
+    assert_int_equal(geojson_load_file("../maps/stavanger_north_osm_clean.geojson", NULL, &gm, &err), SKERRY_OK);
+    assert_int_equal(skerry_set_map(t.p, &gm.desc, &err), SKERRY_OK);
+    geojson_free(&gm);
+    skerry_settings_default(&s);
+    s.budget_s = 60;     /* sanitizer builds are slow; the speed target lives in make bench */
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_int_equal(info.verified, 1);
+    assert_true(info.energy_J >= 1e7 && info.energy_J <= 1e8);
+    check_trajectory(&t, &res, &info, &a, &g, 20.0);
+    assert_true(info.memory_bytes <= skerry_memsize(&lim));
+    tp_close(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -752,6 +1004,11 @@ int main(void)
         cmocka_unit_test(plugin_roadmap_builder_is_used),
         cmocka_unit_test(two_planners_do_not_interfere_steps2),
         cmocka_unit_test(oom_loop_steps2),
+        cmocka_unit_test(full_plan_on_a_synthetic_map_is_verified),
+        cmocka_unit_test(fallback_rules_follow_the_verification),
+        cmocka_unit_test(two_planners_do_not_interfere_steps3),
+        cmocka_unit_test(oom_loop_steps3),
+        cmocka_unit_test(stavanger_headline_scenario_is_optimised_and_verified),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
