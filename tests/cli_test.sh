@@ -132,6 +132,30 @@ expect_fail "GeoJSON with a non-numeric coordinate" 3 "badcoord.geojson" \
 printf 'this is not\na skerry map\n' >"$T/garbage.map"
 expect_fail "map text error names file and line" 3 "garbage.map.*line 1" \
   --map "$T/garbage.map" --start 0,0 --goal 1,1
+cat >"$T/square.map" <<'EOF'
+skerry-map 1
+boundary 4
+-1000 -1000
+-1000 1000
+1000 1000
+1000 -1000
+land 4
+-200 -200
+200 -200
+200 200
+-200 200
+EOF
+sed 's/^200 200$/200 2x0/' "$T/square.map" >"$T/badnum.map"
+expect_fail "map text: bad number names line 10" 3 "badnum.map: line 10: .*2x0" \
+  --map "$T/badnum.map" --start -800,-800 --goal 800,800
+head -9 "$T/square.map" >"$T/short.map"
+expect_fail "map text: too few vertices" 3 "short.map.*line 7.*declares 4" \
+  --map "$T/short.map" --start -800,-800 --goal 800,800
+printf 'skerry-map 1\nboundary 4\n0 0\n0 100\n100 100\n100 0\nland 4\n10 10\n90 90\n10 90\n90 10\n' >"$T/bowtie.map"
+expect_fail "map text: self-intersecting land ring" 3 "bowtie.map" \
+  --map "$T/bowtie.map" --start 5,5 --goal 95,95
+expect_fail "--geojson on a map without origin" 2 "--geojson needs a map with a WGS84 origin" \
+  --map "$T/square.map" --start -800,-800 --goal 800,800 --geojson "$T/o/x.geojson"
 expect_fail "unknown scenario" 3 "no-such-scenario" \
   --map "$MAP" --scenario no-such-scenario
 expect_fail "missing vessel file" 3 "no-such-vessel.txt: cannot open" \
@@ -142,6 +166,20 @@ expect_fail "start on land" 4 "start .* is on land" --map "$MAP" --start "$LAND"
 expect_fail "goal on land" 4 "goal .* is on land" --map "$MAP" --start "$START" --goal "$LAND"
 expect_fail "start outside the map" 4 "start .* outside the map" \
   --map "$MAP" --start 90000,0 --goal "$GOAL"
+
+# goal unreachable (exit 1): an island with an enclosed lake, the goal in the lake
+cat >"$T/lake.geojson" <<'EOF'
+{"type":"FeatureCollection","bbox":[9.99,59.995,10.03,60.015],"features":[{"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[10.0,60.0],[10.02,60.0],[10.02,60.01],[10.0,60.01],[10.0,60.0]],[[10.005,60.0025],[10.005,60.0075],[10.015,60.0075],[10.015,60.0025],[10.005,60.0025]]]}}]}
+EOF
+expect_fail "goal unreachable" 1 "planning failed: no route from start" \
+  --map "$T/lake.geojson" --start 0,-834 --goal 0,0
+rm -rf "$T/o"; mkdir -p "$T/o"
+run --map "$T/lake.geojson" --start 0,-834 --goal 0,0 --quiet --json "$T/o/l.json" --svg "$T/o/l.svg"
+if [ "$rc" -eq 1 ] && grep -q '"status": "no_path"' "$T/o/l.json" 2>/dev/null && [ ! -e "$T/o/l.svg" ]; then
+  ok "goal unreachable: --json written with status no_path, no SVG"
+else
+  bad "goal unreachable with --json" "exit $rc, files: $(leftovers)"
+fi
 
 # without --quiet the progress lines come first and the error is the last line
 rm -rf "$T/o"; mkdir -p "$T/o"
@@ -212,6 +250,16 @@ if [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; then
   printf '%s' "$err" | grep -q 'step 3' && ok "--steps 3: progress names step 3" || bad "--steps 3" "no step 3 progress"
 else
   bad "--scenario paper (steps 3)" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+
+rm -rf "$T/o"; mkdir -p "$T/o"
+run --map "$T/square.map" --start -800,-800,45 --goal 800,800 --quiet --json "$T/o/sq.json" \
+  --svg "$T/o/sq.svg" --csv "$T/o/sq.csv"
+if { [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; } && grep -q '"verified": true' "$T/o/sq.json" &&
+   ! grep -q 'OpenStreetMap' "$T/o/sq.svg"; then
+  ok "text map, steps 3: exit $rc, verified, no OSM credit on a non-OSM map"
+else
+  bad "text map, steps 3" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
 fi
 
 echo "$pass passed, $fail failed"

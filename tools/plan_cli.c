@@ -633,6 +633,87 @@ static void cli_port_log(void *ctx, skerry_log_level level, const char *line)
             line);
 }
 
+/* ---- Ipopt progress: a pass-through NLP back end ------------------------------------
+ * Wraps the built-in back end (a plug-in, see skerry_stage.h): every callback goes to
+ * the planner's own, and the per-iteration callback also prints the iteration, the
+ * objective and the infeasibilities, at most every 0.5 s (so short solves stay quiet). */
+typedef struct cli_backend {
+    const struct skerry_nlp_backend *inner;
+    skerry_nlp_problem *orig;
+    double t0, last;
+    int printed;
+} cli_backend;
+
+static int wb_f(void *c, const double *w, double *f)
+{
+    skerry_nlp_problem *o = ((cli_backend *)c)->orig;
+    return o->f(o->ctx, w, f);
+}
+static int wb_grad_f(void *c, const double *w, double *g)
+{
+    skerry_nlp_problem *o = ((cli_backend *)c)->orig;
+    return o->grad_f(o->ctx, w, g);
+}
+static int wb_g(void *c, const double *w, double *gv)
+{
+    skerry_nlp_problem *o = ((cli_backend *)c)->orig;
+    return o->g(o->ctx, w, gv);
+}
+static int wb_jac_structure(void *c, int *irow, int *jcol)
+{
+    skerry_nlp_problem *o = ((cli_backend *)c)->orig;
+    return o->jac_structure(o->ctx, irow, jcol);
+}
+static int wb_jac_values(void *c, const double *w, double *vals)
+{
+    skerry_nlp_problem *o = ((cli_backend *)c)->orig;
+    return o->jac_values(o->ctx, w, vals);
+}
+static int wb_hess_structure(void *c, int *irow, int *jcol)
+{
+    skerry_nlp_problem *o = ((cli_backend *)c)->orig;
+    return o->hess_structure(o->ctx, irow, jcol);
+}
+static int wb_hess_values(void *c, const double *w, double obj_factor, const double *lambda,
+                          double *vals)
+{
+    skerry_nlp_problem *o = ((cli_backend *)c)->orig;
+    return o->hess_values(o->ctx, w, obj_factor, lambda, vals);
+}
+static int wb_iterate(void *c, int iter, double obj, double inf_pr, double inf_du,
+                      const double *w)
+{
+    cli_backend *b = (cli_backend *)c;
+    skerry_nlp_problem *o = b->orig;
+    double now = cli_now_s();
+    if (now - b->last >= 0.5) {
+        progress("step 3: Ipopt iteration %3d: NLP objective %.6e, infeasibility %.2e (primal) "
+                 "%.2e (dual), %.1f s", iter, obj, inf_pr, inf_du, now - b->t0);
+        b->last = now;
+        b->printed++;
+    }
+    return o->iterate ? o->iterate(o->ctx, iter, obj, inf_pr, inf_du, w) : 1;
+}
+
+static skerry_status wb_solve(void *ctx, skerry_nlp_problem *prob,
+                              const skerry_nlp_options *opt, skerry_nlp_result *res)
+{
+    cli_backend *b = (cli_backend *)ctx;
+    skerry_nlp_problem q = *prob;   /* same arrays (w0 in/out), our callbacks */
+    b->orig = prob;
+    b->t0 = b->last = cli_now_s();
+    q.ctx = b;
+    q.f = prob->f ? wb_f : NULL;
+    q.grad_f = prob->grad_f ? wb_grad_f : NULL;
+    q.g = prob->g ? wb_g : NULL;
+    q.jac_structure = prob->jac_structure ? wb_jac_structure : NULL;
+    q.jac_values = prob->jac_values ? wb_jac_values : NULL;
+    q.hess_structure = prob->hess_structure ? wb_hess_structure : NULL;
+    q.hess_values = prob->hess_values ? wb_hess_values : NULL;
+    q.iterate = wb_iterate;
+    return b->inner->solve(b->inner->ctx, &q, opt, res);
+}
+
 /* ---- limits sized from the map -------------------------------------------------- */
 static double ring_perimeter(const skerry_map_desc *m, int ri)
 {
@@ -820,6 +901,8 @@ int main(int argc, char **argv)
     char vessel_label[64];
     out_job jobs[5];
     int njobs = 0, k;
+    cli_backend progress_be;
+    struct skerry_nlp_backend progress_backend;
 
     rc = parse_args(argc, argv, &o);
     if (rc > 0) return EXIT_OK;
@@ -918,6 +1001,14 @@ int main(int argc, char **argv)
         vessel_name = vessel_label;
     }
 
+    /* Ipopt progress on stderr unless --quiet */
+    if (!o.quiet && st.steps >= 3 && skerry_nlp_backend_ipopt()) {
+        progress_be.inner = skerry_nlp_backend_ipopt();
+        progress_backend.solve = wb_solve;
+        progress_backend.ctx = &progress_be;
+        st.backend = &progress_backend;
+    }
+
     /* planner: limits from the map, pool from the heap (tools may malloc) */
     skerry_port_posix(&port, SKERRY_LOG_INFO);
     port.log = cli_port_log;
@@ -992,12 +1083,16 @@ int main(int argc, char **argv)
     }
 
     /* progress summary per step (for the steps that ran) */
-    if (info.roadmap_nodes > 0)
+    if (info.roadmap_nodes > 0 && res.n_roadmap_path > 0)
         progress("step 1: %s roadmap, %d generators, %d nodes, %d edges; A* path %.0f m, "
                  "%d points; %.1f ms",
                  info.roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
                  info.generators, info.roadmap_nodes, info.roadmap_edges,
                  info.roadmap_length_m, res.n_roadmap_path, info.roadmap_ms);
+    else if (info.roadmap_nodes > 0)
+        progress("step 1: %s roadmap, %d generators, %d nodes, %d edges; no A* path; %.1f ms",
+                 info.roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
+                 info.generators, info.roadmap_nodes, info.roadmap_edges, info.roadmap_ms);
     if (st.steps >= 2 && res.n_refined_path > 0)
         progress("step 2: refined path %.0f m, %d points; warm start %d samples, cost %.4g; "
                  "%.1f ms", info.refined_length_m, res.n_refined_path, res.n_warmstart,
@@ -1012,7 +1107,7 @@ int main(int argc, char **argv)
         progress("verification: %s, min clearance %.2f m, goal error %.3f m, energy %.4g J",
                  info.verified ? "passed" : "FAILED", info.min_clearance_m, info.goal_error_m,
                  info.energy_J);
-    progress("total %.1f ms, pool high-water %.1f MB of %.1f MB", info.total_ms,
+    progress("total %.1f ms, pool high-water %.2f MB of %.2f MB", info.total_ms,
              info.memory_bytes / 1048576.0, pool_size / 1048576.0);
 
     code = exit_for_status(s);
@@ -1024,6 +1119,13 @@ int main(int argc, char **argv)
         if (info.capacity_limit[0])
             fail_line("planning failed: %s (limit %s)", skerry_status_str(s),
                       info.capacity_limit);
+        else if (s == SKERRY_E_NOPATH)
+            fail_line("planning failed: no route from start (%.1f N, %.1f E) to goal (%.1f N, "
+                      "%.1f E) in the %s roadmap (dd %g m, clearance %g m): the goal may lie "
+                      "in enclosed water or behind passages narrower than the clearance allows",
+                      start.north_m, start.east_m, goal.north_m, goal.east_m,
+                      st.roadmap == SKERRY_ROADMAP_GRID ? "grid" : "voronoi", st.dd_m,
+                      st.clearance_m);
         else
             fail_line("planning failed: %s", skerry_status_str(s));
     } else if (code == EXIT_PARTIAL) {
