@@ -12,7 +12,10 @@
 #include <math.h>
 #include <cmocka.h>
 #include "refine.h"
+#include "roadmap.h"
+#include "scenarios.h"
 #include "support/oracle.h"
+#include "support/maps.h"
 
 #define POOL (64u << 20)
 static unsigned char *pool;
@@ -301,6 +304,79 @@ static void out_of_memory_at_every_allocation(void **st)
     sk_oracle_map_free(&m);
 }
 
+/* ---- the real map ----------------------------------------------------------- */
+#define STAV_MAP "../maps/stavanger_north_osm_clean.geojson"
+#define STAV_SCEN "../maps/scenarios.json"
+
+/* Voronoi roadmap (dd = 100 m) + A* path of a scenario; malloc'ed. */
+static int stavanger_route(sup_map *sm, const char *name, double *c, sk_vec2 *s, sk_vec2 *g,
+                           sk_vec2 **path)
+{
+    scen_t sc;
+    char err[256];
+    sk_roadmap rm;
+    sk_roadmap_params rp;
+    int *idx = NULL, np = 0, j;
+    double len;
+    size_t mark = sk_arena_mark(&sm->arena);
+    assert_int_equal(scen_find(STAV_SCEN, STAV_MAP, name, &sc, err, sizeof err), 0);
+    /* the scenario frame is the map's frame */
+    assert_true(fabs(sc.lat0_deg - sm->gj.desc.lat0_deg) < 1e-12);
+    assert_true(fabs(sc.lon0_deg - sm->gj.desc.lon0_deg) < 1e-12);
+    *c = sc.clearance_m;
+    *s = sk_v2(sc.start_north_m, sc.start_east_m);
+    *g = sk_v2(sc.goal_north_m, sc.goal_east_m);
+    memset(&rp, 0, sizeof rp);
+    rp.dd_m = 100.0; rp.clearance_m = *c; rp.start = *s; rp.goal = *g;
+    rp.max_nodes = 200000; rp.max_generators = 200000;
+    assert_int_equal(sk_roadmap_voronoi(&rm, &sm->ix, &rp, &sm->arena), SKERRY_OK);
+    assert_int_equal(sk_astar(&rm, rm.start_node, rm.goal_node, &sm->arena, &idx, &np, &len),
+                     SKERRY_OK);
+    *path = (sk_vec2 *)malloc(sizeof(sk_vec2) * (size_t)np);
+    assert_non_null(*path);
+    for (j = 0; j < np; j++) (*path)[j] = rm.node[idx[j]];
+    sk_arena_reset(&sm->arena, mark);
+    return np;
+}
+
+static void stavanger_routes_within_3_percent_of_exact(void **st)
+{
+    static const char *names[] = {"paper", "rand00", "rand03", "rand04", "rand10", "rand19"};
+    sup_map sm;
+    skerry_error err;
+    sk_oracle *o = NULL;
+    double c = 20.0;
+    int i;
+    (void)st;
+    assert_int_equal(sup_map_load(&sm, STAV_MAP, &err), 0);
+    for (i = 0; i < (int)(sizeof names / sizeof names[0]); i++) {
+        sk_vec2 s, g, *path;
+        int np = stavanger_route(&sm, names[i], &c, &s, &g, &path);
+        size_t mark = sk_arena_mark(&sm.arena);
+        sk_refine_params prm;
+        sk_refine_result r;
+        double Lo, ratio;
+        if (!o) { o = sk_oracle_new(&sm.map, c); assert_non_null(o); }
+        Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
+        assert_true(Lo > 0.0);
+        sk_refine_params_default(&prm, c);
+        assert_int_equal(sk_refine(path, np, &sm.ix, &prm, &sm.arena, &r), SKERRY_OK);
+        ratio = check_refined(&sm.map, &r, s, g, c, Lo);
+        fprintf(stderr, "stavanger %-6s: A* %.4f, LOS %.4f, refined %.5f x exact (%.1f m), %d pts\n",
+                names[i], sk_path_length(path, np) / Lo, r.length_los_m / Lo, ratio, Lo, r.n);
+        assert_true(ratio <= 1.03);
+        if (i == 0) {
+            /* the headline scenario: the exact route takes the narrow passage, the
+               refinement keeps it (the detour is about 16 % longer) */
+            assert_true(ratio <= 1.01);
+        }
+        sk_arena_reset(&sm.arena, mark);
+        free(path);
+    }
+    sk_oracle_free(o);
+    sup_map_free(&sm);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -311,6 +387,7 @@ int main(void)
         cmocka_unit_test(bad_input_is_rejected),
         cmocka_unit_test(pass_cap_is_reported),
         cmocka_unit_test(out_of_memory_at_every_allocation),
+        cmocka_unit_test(stavanger_routes_within_3_percent_of_exact),
     };
     int rc;
     pool = (unsigned char *)malloc(POOL);

@@ -15,7 +15,10 @@
 #include "warmstart.h"
 #include "refine.h"
 #include "vessel.h"
+#include "roadmap.h"
+#include "scenarios.h"
 #include "support/oracle.h"
+#include "support/maps.h"
 
 #define PI 3.14159265358979323846
 #define POOL (64u << 20)
@@ -489,6 +492,66 @@ static void bad_arguments_and_out_of_memory(void **st)
     sk_oracle_map_free(&m);
 }
 
+/* The real map: the headline scenario from the Voronoi A* path through refinement to
+   the warm start; the whole curve keeps the clearance by brute force and stays wet. */
+static void stavanger_paper_warm_start_keeps_clearance(void **st)
+{
+    sup_map sm;
+    skerry_error err;
+    scen_t sc;
+    char msg[256];
+    sk_roadmap rm;
+    sk_roadmap_params rp;
+    sk_refine_params rfp;
+    sk_refine_result r;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    int *idx = NULL, np = 0, j, wet, k;
+    double len, c, cl, ptmin, mind = 1e300;
+    sk_vec2 *path;
+    (void)st;
+    assert_int_equal(sup_map_load(&sm, "../maps/stavanger_north_osm_clean.geojson", &err), 0);
+    assert_int_equal(scen_find("../maps/scenarios.json", "stavanger_north", "paper", &sc, msg,
+                               sizeof msg), 0);
+    c = sc.clearance_m;
+    memset(&rp, 0, sizeof rp);
+    rp.dd_m = 100.0; rp.clearance_m = c;
+    rp.start = sk_v2(sc.start_north_m, sc.start_east_m);
+    rp.goal = sk_v2(sc.goal_north_m, sc.goal_east_m);
+    rp.max_nodes = 200000; rp.max_generators = 200000;
+    assert_int_equal(sk_roadmap_voronoi(&rm, &sm.ix, &rp, &sm.arena), SKERRY_OK);
+    assert_int_equal(sk_astar(&rm, rm.start_node, rm.goal_node, &sm.arena, &idx, &np, &len),
+                     SKERRY_OK);
+    path = SK_NEW(&sm.arena, sk_vec2, np);
+    assert_non_null(path);
+    for (j = 0; j < np; j++) path[j] = rm.node[idx[j]];
+    sk_refine_params_default(&rfp, c);
+    assert_int_equal(sk_refine(path, np, &sm.ix, &rfp, &sm.arena, &r), SKERRY_OK);
+    sk_ws_params_default(&prm, &VP, c);
+    prm.psi0_set = 1; prm.psi0_rad = sc.start_heading_deg * PI / 180.0;
+    assert_int_equal(sk_warmstart_build(r.pt, r.n, &sm.ix, &prm, &sm.arena, &ws), SKERRY_OK);
+    cl = curve_clearance(&sm.map, &ws, &wet, &ptmin);
+    fprintf(stderr, "stavanger paper: L %.1f m, t_max %.1f s, N %d, %d arcs (%d shrunk, %d sharp), "
+            "clearance %.4f m (chords %.4f), cost %.4e\n", ws.L_m, ws.t_max_s, ws.N, ws.n_arcs,
+            ws.n_shrunk, ws.n_sharp, ptmin, cl, ws.cost);
+    assert_true(wet);
+    assert_true(ptmin >= c * (1.0 - 1e-9));
+    assert_true(cl >= c - 0.05);
+    for (k = 0; k <= ws.N; k++) {
+        double d = sk_oracle_point_clearance(&sm.map, sk_v2(ws.x[6 * k], ws.x[6 * k + 1]));
+        if (d < mind) mind = d;
+        assert_true(sk_oracle_in_water(&sm.map, sk_v2(ws.x[6 * k], ws.x[6 * k + 1])));
+    }
+    assert_true(mind >= c * (1.0 - 1e-9));
+    assert_int_equal(ws.steady_failures, 0);
+    assert_int_equal(ws.input_violations, 0);
+    /* the heading starts on the branch of the start heading */
+    assert_true(fabs(ws.x[2] - prm.psi0_rad) <= PI);
+    /* the seed's scale: a warm-start cost of the order of 1e7 J for ~7 km at 5 m/s */
+    assert_true(ws.cost > 1e6 && ws.cost < 1e8);
+    sup_map_free(&sm);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -500,6 +563,7 @@ int main(void)
         cmocka_unit_test(warm_start_keeps_clearance_on_random_maps),
         cmocka_unit_test(arcs_shrink_at_tight_corners),
         cmocka_unit_test(bad_arguments_and_out_of_memory),
+        cmocka_unit_test(stavanger_paper_warm_start_keeps_clearance),
     };
     int rc;
     skerry_vessel_telemetron(&VP);
