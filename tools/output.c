@@ -1,11 +1,13 @@
 /* plan_cli outputs: atomic files, CSV, GeoJSON in lon/lat, JSON summary. */
-#define _POSIX_C_SOURCE 200809L
+#define _XOPEN_SOURCE 700  /* realpath, lstat */
 #include "output.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 /* ---- atomic output files ---------------------------------------------------- */
 int out_open(out_file *o, const char *path, char *err, size_t errcap)
@@ -22,7 +24,33 @@ int out_open(out_file *o, const char *path, char *err, size_t errcap)
         return -1;
     }
     snprintf(o->path, sizeof o->path, "%s", path);
-    snprintf(o->tmp, sizeof o->tmp, "%s.tmp", path);
+    {
+        struct stat sb;
+        if (lstat(path, &sb) == 0 && S_ISLNK(sb.st_mode)) {
+            /* a symlink: replace its target, not the link */
+            char *real = realpath(path, NULL);
+            if (real && strlen(real) < sizeof o->path) snprintf(o->path, sizeof o->path, "%s", real);
+            free(real);
+        }
+        if (stat(o->path, &sb) == 0) {
+            if (S_ISDIR(sb.st_mode)) {
+                snprintf(err, errcap, "%s: is a directory", path);
+                return -1;
+            }
+            if (!S_ISREG(sb.st_mode)) {
+                /* a device or a pipe (/dev/null, /dev/stdout, a FIFO): write to it
+                   directly; renaming over it would replace the device */
+                o->f = fopen(o->path, "wb");
+                if (!o->f) {
+                    snprintf(err, errcap, "%s: cannot open: %s", path, strerror(errno));
+                    return -1;
+                }
+                o->is_direct = 1;
+                return 0;
+            }
+        }
+    }
+    snprintf(o->tmp, sizeof o->tmp, "%s.tmp", o->path);
     o->f = fopen(o->tmp, "wb");
     if (!o->f) {
         snprintf(err, errcap, "%s: cannot create: %s", o->tmp, strerror(errno));
@@ -50,6 +78,13 @@ int out_commit(out_file *o, char *err, size_t errcap)
     bad = ferror(o->f);
     if (fclose(o->f) != 0) bad = 1;
     o->f = NULL;
+    if (o->is_direct) {
+        if (bad) {
+            snprintf(err, errcap, "%s: write error", o->path);
+            return -1;
+        }
+        return 0;
+    }
     if (bad) {
         snprintf(err, errcap, "%s: write error (disk full?)", o->tmp);
         remove(o->tmp);
@@ -69,6 +104,8 @@ void out_abort(out_file *o)
     if (!o->f) return;
     if (o->is_stdout) {
         fflush(stdout);
+    } else if (o->is_direct) {
+        fclose(o->f);
     } else {
         fclose(o->f);
         remove(o->tmp);

@@ -12,11 +12,13 @@
 /* ---- atomic output files -----------------------------------------------
  * out_open() opens PATH.tmp (or stdout when path is "-"); out_commit() checks for
  * write errors, closes and renames PATH.tmp to PATH; out_abort() closes and removes
- * PATH.tmp. So a file at PATH is always complete. Both return 0 on success, -1 with
- * a one-line reason in err. */
+ * PATH.tmp. So a file at PATH is always complete. A symlink is followed (its target
+ * is replaced); an existing device or pipe (/dev/null, a FIFO) is written in place.
+ * Both return 0 on success, -1 with a one-line reason in err. */
 typedef struct out_file {
     FILE *f;
     int is_stdout;
+    int is_direct;     /* an existing device or pipe: written in place, not renamed */
     char path[1024];
     char tmp[1040];
 } out_file;

@@ -1264,7 +1264,7 @@ int main(int argc, char **argv)
         if (werr) {
             /* remove the outputs already renamed: all or nothing */
             for (k = 0; k < njobs; k++)
-                if (jobs[k].committed && !jobs[k].f.is_stdout) remove(jobs[k].f.path);
+                if (jobs[k].committed && !jobs[k].f.is_stdout && !jobs[k].f.is_direct) remove(jobs[k].f.path);
             code = EXIT_OUTPUT;
         } else {
             for (k = 0; k < njobs; k++)
