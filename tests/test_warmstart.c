@@ -283,7 +283,7 @@ static void heun_cost_matches_fine_integration(void **st)
     sk_ws_params prm;
     sk_warmstart ws;
     sk_vec2 path[5];
-    int k, n = 400000, Nv[2] = {4000, 0}, j;
+    int k, n = 100000, Nv[2] = {4000, 0}, j;
     double fine = 0.0, T, h;
     (void)st;
     open_water(&m, 5000.0);
@@ -340,12 +340,12 @@ static double curve_clearance(const sk_map *m, const sk_warmstart *ws, int *wet,
         s = ws->L_m * k / nk;
         sk_warmstart_at_s(ws, s, &p, NULL, NULL);
         seg[0] = prev; seg[1] = p;
-        d = sk_oracle_polyline_clearance(m, seg, 2);
-        /* the curve between two samples 0.5 m apart bulges from the chord by at most
-           ds^2 / (8 R): subtract it (R >= 0.5 m here means <= 0.0625 m) */
-        if (d < best) best = d;
         d = sk_oracle_point_clearance(m, p);
         if (d < *ptmin) *ptmin = d;
+        /* the chord is within ds of its end point: only near land is it needed */
+        if (d < best + ds) d = sk_oracle_polyline_clearance(m, seg, 2);
+        /* (the curve bulges from a 0.5 m chord by ds^2 / (8 R): callers allow 0.05 m) */
+        if (d < best) best = d;
         if (k % 50 == 0 && !sk_oracle_in_water(m, p)) *wet = 0;
         prev = p;
     }

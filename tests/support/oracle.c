@@ -12,7 +12,7 @@
 
 typedef struct or_circ {
     sk_vec2 v;          /* vertex */
-    sk_vec2 n1;         /* first water normal (wedge start) */
+    sk_vec2 n1, n2;     /* water normals at the wedge start and end */
     double wedge;       /* wedge angle, rad, in (0, pi) */
     int sgn;            /* +1: wedge runs counter-clockwise from n1 in the x-y plane */
     int nsamp;          /* samples 0..nsamp at angle j*wedge/nsamp */
@@ -225,7 +225,10 @@ static int add_edge(sk_oracle *o, int a, int b, double w, int arc)
 static double wedge_angle(const or_circ *ci, sk_vec2 T)
 {
     sk_vec2 u = sub2(T, ci->v);
-    double ang = atan2(ci->sgn * cross2(ci->n1, u), dot2(ci->n1, u));
+    double ang, tol = OR_ANG_TOL * len2(u);
+    /* cheap rejection first: the wedge is < pi, so two half-plane tests decide */
+    if (ci->sgn * cross2(ci->n1, u) < -tol || ci->sgn * cross2(u, ci->n2) < -tol) return -1.0;
+    ang = atan2(ci->sgn * cross2(ci->n1, u), dot2(ci->n1, u));
     if (ang < -OR_ANG_TOL || ang > ci->wedge + OR_ANG_TOL) return -1.0;
     if (ang < 0.0) ang = 0.0;
     if (ang > ci->wedge) ang = ci->wedge;
@@ -373,7 +376,7 @@ static int build_circles(sk_oracle *o)
             n1.x = s * e1.y / l1; n1.y = -s * e1.x / l1;
             n2.x = s * e2.y / l2; n2.y = -s * e2.x / l2;
             ci = &o->circ[o->nc];
-            ci->v = V; ci->n1 = n1; ci->sgn = s;
+            ci->v = V; ci->n1 = n1; ci->n2 = n2; ci->sgn = s;
             ci->wedge = atan2(s * cross2(n1, n2), dot2(n1, n2));
             if (!(ci->wedge > 0.0)) continue;
             ci->nsamp = (int)ceil(ci->wedge / OR_ARC_STEP);
