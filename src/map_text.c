@@ -266,7 +266,7 @@ static skerry_status mt_pass(mt_state *st, skerry_map_desc *d, skerry_point *pts
     }
     if (!have_header) {
         st->line = st->line > 0 ? st->line : 1;
-        return mt_fail(st, "missing header: the text is empty (expected 'skerry-map 1')", no_tok(), NULL);
+        return mt_fail(st, "missing header: the text ends before a 'skerry-map 1' line", no_tok(), NULL);
     }
     if (expect > 0) {
         char buf[140];
