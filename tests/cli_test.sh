@@ -201,6 +201,28 @@ else
   bad "unwritable output" "exit $rc, stderr '$err', left: $(leftovers)"
 fi
 
+# outputs to a pipe and through a symlink: written in place / to the target, the pipe
+# and the link stay what they are
+rm -rf "$T/o"; mkdir -p "$T/o"
+mkfifo "$T/o/fifo"
+( timeout 30 cat "$T/o/fifo" >"$T/fifo.out" ) &
+reader=$!
+run --map "$MAP" --start "$START" --goal "$GOAL" --steps 1 --quiet --json "$T/o/fifo"
+wait "$reader"
+if [ "$rc" -eq 0 ] && [ -p "$T/o/fifo" ] && grep -q '"roadmap": {' "$T/fifo.out"; then
+  ok "--json to a FIFO: written through the pipe, the FIFO is kept"
+else
+  bad "--json to a FIFO" "exit $rc; fifo kept: $([ -p "$T/o/fifo" ] && echo yes || echo no)"
+fi
+echo old >"$T/target.json"
+ln -s "$T/target.json" "$T/o/link.json"
+run --map "$MAP" --start "$START" --goal "$GOAL" --steps 1 --quiet --json "$T/o/link.json"
+if [ "$rc" -eq 0 ] && [ -L "$T/o/link.json" ] && grep -q '"roadmap": {' "$T/target.json"; then
+  ok "--json through a symlink: the target is replaced, the link kept"
+else
+  bad "--json through a symlink" "exit $rc"
+fi
+
 # ---- good runs ----------------------------------------------------------------------------------
 check_json() {  # NAME FILE FIELDS...
   local name=$1 f=$2 miss=""
