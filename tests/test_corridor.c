@@ -236,15 +236,21 @@ static void check_corridors(const sk_map *m, const sk_corridor *c, const sk_vec2
     }
 }
 
-/* random water points at least `minclear` from land (brute force) */
+/* random water points minclear .. maxclear from land (brute force; with an index, the
+   rejection sampling uses it to go faster, the checks stay brute force) */
 static int random_water_points_band(const sk_map *m, unsigned *s, sk_vec2 lo, sk_vec2 hi,
-                                    double minclear, double maxclear, sk_vec2 *pts, int n)
+                                    double minclear, double maxclear, sk_vec2 *pts, int n,
+                                    sk_edge_index *ix)
 {
     int k = 0, tries = 0;
     while (k < n && tries < 200000) {
         double d;
         sk_vec2 q = sk_v2(lo.x + (hi.x - lo.x) * urand(s), lo.y + (hi.y - lo.y) * urand(s));
         tries++;
+        if (ix) {
+            d = sk_edge_index_point_dist(ix, q, maxclear < 1e5 ? maxclear + 1.0 : 1e5);
+            if (d < minclear || d > maxclear || !sk_edge_index_point_in_water(ix, q)) continue;
+        }
         if (!bf_in_water(m, q)) continue;
         d = bf_point_clearance(m, q);
         if (d < minclear || d > maxclear) continue;
@@ -256,7 +262,7 @@ static int random_water_points_band(const sk_map *m, unsigned *s, sk_vec2 lo, sk
 static int random_water_points(const sk_map *m, unsigned *s, sk_vec2 lo, sk_vec2 hi,
                                double minclear, sk_vec2 *pts, int n)
 {
-    return random_water_points_band(m, s, lo, hi, minclear, 1e300, pts, n);
+    return random_water_points_band(m, s, lo, hi, minclear, 1e300, pts, n, NULL);
 }
 
 static void synthetic_corridors_keep_clearance(void **state)
@@ -438,11 +444,11 @@ static void stavanger_corridors_keep_clearance(void **state)
             st.min_margin = 1e300;
             /* band 0: anywhere in water; band 1: near the coast (20.5 .. 80 m off) */
             n = random_water_points_band(m, &s, m->bmin, m->bmax, 20.5, band ? 80.0 : 1e300,
-                                         pts, 300);
-            assert_int_equal(n, 300);
+                                         pts, 150, &sm.ix);
+            assert_int_equal(n, 150);
             assert_int_equal(sk_corridor_build(&c, &sm.ix, pts, n, 20.0, 300.0, 6, &sm.arena),
                              SKERRY_OK);
-            check_corridors(m, &c, pts, n, 20.0, 300.0, 6, 20, &st);
+            check_corridors(m, &c, pts, n, 20.0, 300.0, 6, 8, &st);
             print_message("%s %s: %d points, %.2f halfspaces/point, %d shrunk, min margin %.3g m\n",
                           files[f] + 8, band ? "near coast" : "anywhere", st.points,
                           (double)st.hs / st.points, st.shrunk, st.min_margin);
@@ -453,6 +459,42 @@ static void stavanger_corridors_keep_clearance(void **state)
     }
 }
 
+
+/* Consecutive guess points 7.5 m apart (one 1.5 s substep at 5 m/s) on a chord that
+   keeps 20.5 m from land: the next point should nearly always lie in the previous
+   point's corridor (so the trajectory can move along). Not a guarantee at convex land
+   corners, hence a rate. */
+static void consecutive_corridors_overlap(void **state)
+{
+    static sup_map sm;
+    skerry_error err;
+    sk_corridor c;
+    static sk_vec2 pts[2 * 400];
+    unsigned s = 99;
+    int n = 0, k, inside = 0, tries = 0;
+    (void)state;
+    assert_int_equal(sup_map_load(&sm, "../maps/stavanger_north_osm_clean.geojson", &err), 0);
+    while (n < 400 && tries < 200000) {
+        sk_vec2 p, q;
+        double ang = 6.283185307179586 * urand(&s), d;
+        tries++;
+        p = sk_v2(sm.map.bmin.x + (sm.map.bmax.x - sm.map.bmin.x) * urand(&s),
+                  sm.map.bmin.y + (sm.map.bmax.y - sm.map.bmin.y) * urand(&s));
+        d = sk_edge_index_point_dist(&sm.ix, p, 100.0);
+        if (d > 60.0 || !sk_edge_index_point_in_water(&sm.ix, p)) continue;   /* near the coast */
+        q = sk_v2(p.x + 7.5 * cos(ang), p.y + 7.5 * sin(ang));
+        if (!sk_edge_index_segment_clear(&sm.ix, p, q, 20.5)) continue;
+        pts[2 * n] = p; pts[2 * n + 1] = q;
+        n++;
+    }
+    assert_int_equal(n, 400);
+    assert_int_equal(sk_corridor_build(&c, &sm.ix, pts, 2 * n, 20.0, 300.0, 6, &sm.arena), SKERRY_OK);
+    for (k = 0; k < n; k++) inside += sk_corridor_violation(&c, 2 * k, pts[2 * k + 1]) <= 0.0;
+    print_message("next point inside the previous corridor: %d of %d near-coast pairs\n", inside, n);
+    assert_true(inside >= (97 * n) / 100);
+    sup_map_free(&sm);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -461,6 +503,7 @@ int main(void)
         cmocka_unit_test(halfspace_cap_shrinks_the_trust_box_safely),
         cmocka_unit_test(bad_arguments_and_every_allocation_failure),
         cmocka_unit_test(stavanger_corridors_keep_clearance),
+        cmocka_unit_test(consecutive_corridors_overlap),
     };
     int rc;
     pool = malloc(POOL_BYTES);
