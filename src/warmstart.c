@@ -205,6 +205,7 @@ int sk_warmstart_sample(const sk_warmstart *ws, double t, double x[6], double XN
     s = sk_warmstart_s_of_t(ws, t, &u, &ud);
     sk_warmstart_at_s(ws, s, &p, &psi, &kap);
     r = kap * u;
+    XN[0] = XN[1] = 0.0;
     rc = sk_vessel_steady_inputs(ws->vessel, u, r, &v, XN);
     if (ud != 0.0) {
         double rd = kap * ud;
