@@ -1031,7 +1031,7 @@ int main(int argc, char **argv)
         }
         pool = malloc(pool_size);
         if (!pool) {
-            fail_line("cannot allocate a %.0f MB planner pool", pool_size / 1048576.0);
+            fail_line("cannot allocate a %.0f MB planner pool for this map (dd %g m); a larger --dd needs less", pool_size / 1048576.0, st.dd_m);
             cli_map_free(&map);
             return EXIT_PLAN;
         }
@@ -1126,6 +1126,10 @@ int main(int argc, char **argv)
                       start.north_m, start.east_m, goal.north_m, goal.east_m,
                       st.roadmap == SKERRY_ROADMAP_GRID ? "grid" : "voronoi", st.dd_m,
                       st.clearance_m);
+        else if (s == SKERRY_E_VERIFY && info.solver_status_text && info.solver_status_text[0])
+            fail_line("planning failed: %s (step 3 ended with \"%s\" after %d iterations; "
+                      "t_max %.0f s, %d intervals)", skerry_status_str(s),
+                      info.solver_status_text, info.iterations, info.t_max_s, info.intervals);
         else
             fail_line("planning failed: %s", skerry_status_str(s));
     } else if (code == EXIT_PARTIAL) {
