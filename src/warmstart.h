@@ -24,6 +24,9 @@
  * the steady-state inverse sk_vessel_steady_inputs(u, r); inside a ramp the inertial
  * term M [du/dt, 0, kappa du/dt] is added to (X, N) (the sway and Y components are
  * left to the model). On steady pieces nu_dot(x, XN) = 0 up to the Newton tolerance.
+ * Note: psi is kept on the tangent although the steady sway v makes the course differ
+ * from the heading on arcs (Telemetron at 5 m/s and r_max: |v| about 1.5 m/s, some 17
+ * degrees): positions follow the path exactly, eta_dot = R(psi) nu holds only on legs.
  * Cost: F = K_e (|X u| + |N r|) + K_t (1 - exp(-r^2 / (2 sigma_r^2))) at the nodes,
  * accumulated by improved Euler (Heun, i.e. the trapezoid rule on node values):
  * J_{k+1} = J_k + h/2 (F_k + F_{k+1}).
