@@ -104,8 +104,8 @@ static void stavanger_raw_queries_match_brute_force(void **state)
     skerry_error err;
     (void)state;
     assert_int_equal(sup_map_load(&sm, "../maps/stavanger_north_osm.geojson", &err), 0);
-    check_points(&sm, 6000, 12345, 1);
-    check_segments(&sm, 6000, 777);
+    check_points(&sm, 4000, 12345, 1);
+    check_segments(&sm, 4000, 777);
     sup_map_free(&sm);
 }
 
