@@ -8,7 +8,7 @@
  *   A  plain floating point with a forward error bound (almost every call ends here);
  *   B  exact determinant of the rounded coordinate differences, as an expansion;
  *      exact when the differences were exact, otherwise checked against a bound;
- *   C  (orient2d only) first-order correction with the difference tails;
+ *   C  first-order correction with the roundoff tails of the differences;
  *   D  the exact determinant from the raw coordinates (expansion arithmetic).
  *
  * Preconditions for exactness (see predicates.h): IEEE-754 binary64 with round to
@@ -42,6 +42,7 @@
 #define CCW_ERRBOUND_C ((9.0 + 64.0 * EPS) * EPS * EPS)
 #define ICC_ERRBOUND_A ((10.0 + 96.0 * EPS) * EPS)
 #define ICC_ERRBOUND_B ((4.0 + 48.0 * EPS) * EPS)
+#define ICC_ERRBOUND_C ((44.0 + 576.0 * EPS) * EPS * EPS)
 
 /* ---- error-free transformations ----------------------------------------------- */
 
@@ -385,6 +386,7 @@ static double incircle_adapt(const double a[2], const double b[2], const double 
     double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
     double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
     double ra[32], rb[32], rc[32], ab[64], fin[96], det, errbound;
+    double adxt, bdxt, cdxt, adyt, bdyt, cdyt, ta, tb, tc;
     int na, nb, nc, nab, nfin;
     na = incircle_row_b(adx, ady, bdx, bdy, cdx, cdy, ra);
     nb = incircle_row_b(bdx, bdy, cdx, cdy, adx, ady, rb);
@@ -394,10 +396,28 @@ static double incircle_adapt(const double a[2], const double b[2], const double 
     det = estimate(nfin, fin);
     errbound = ICC_ERRBOUND_B * permanent;
     if (det >= errbound || -det >= errbound) return det;
-    if (diff_tail(a[0], d[0], adx) == 0.0 && diff_tail(b[0], d[0], bdx) == 0.0 &&
-        diff_tail(c[0], d[0], cdx) == 0.0 && diff_tail(a[1], d[1], ady) == 0.0 &&
-        diff_tail(b[1], d[1], bdy) == 0.0 && diff_tail(c[1], d[1], cdy) == 0.0)
+
+    adxt = diff_tail(a[0], d[0], adx);
+    bdxt = diff_tail(b[0], d[0], bdx);
+    cdxt = diff_tail(c[0], d[0], cdx);
+    adyt = diff_tail(a[1], d[1], ady);
+    bdyt = diff_tail(b[1], d[1], bdy);
+    cdyt = diff_tail(c[1], d[1], cdy);
+    if (adxt == 0.0 && bdxt == 0.0 && cdxt == 0.0 && adyt == 0.0 && bdyt == 0.0 &&
+        cdyt == 0.0)
         return fin[nfin - 1];     /* exact: the largest component carries the sign */
+
+    /* stage C: add the first-order terms in the tails, d(lift * minor) per row */
+    errbound = ICC_ERRBOUND_C * permanent + RESULT_ERRBOUND * ABS(det);
+    ta = (adx * adx + ady * ady) * ((bdx * cdyt + cdy * bdxt) - (bdy * cdxt + cdx * bdyt)) +
+         2.0 * (adx * adxt + ady * adyt) * (bdx * cdy - bdy * cdx);
+    tb = (bdx * bdx + bdy * bdy) * ((cdx * adyt + ady * cdxt) - (cdy * adxt + adx * cdyt)) +
+         2.0 * (bdx * bdxt + bdy * bdyt) * (cdx * ady - cdy * adx);
+    tc = (cdx * cdx + cdy * cdy) * ((adx * bdyt + bdy * adxt) - (ady * bdxt + bdx * adyt)) +
+         2.0 * (cdx * cdxt + cdy * cdyt) * (adx * bdy - ady * bdx);
+    det += ta + tb + tc;
+    if (det >= errbound || -det >= errbound) return det;
+
     return incircle_exact(a, b, c, d);
 }
 

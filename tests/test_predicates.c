@@ -400,6 +400,29 @@ static void incircle_inexact_differences_match_oracle(void **state)
     assert_true(sk_incircle(a, b, c, d) == 0);
 }
 
+/* the corners of any axis-parallel rectangle are cocircular; with corners of very
+   different magnitudes (1 - 2^-70 is not a double) the differences are inexact, and
+   the first-order stage cannot decide: the exact stage must */
+static void incircle_rectangles_with_inexact_differences(void **state)
+{
+    int it, zero = 0, pos = 0, neg = 0;
+    (void)state;
+    rng_state = 2024;
+    for (it = 0; it < 3000; it++) {
+        double x1 = ldexp(urand() + 0.5, -(irand(40) + 40)), y1 = ldexp(urand() + 0.5, -(irand(40) + 40));
+        double x2 = urand() + 1.0, y2 = urand() + 2.0;
+        double a[2], b[2], c[2], d[2];
+        int s;
+        a[0] = x1; a[1] = y1; b[0] = x2; b[1] = y1; c[0] = x2; c[1] = y2; d[0] = x1; d[1] = y2;
+        if (it % 3 == 1) d[0] = ulps(d[0], irand(2) ? 1 : -1);
+        if (it % 3 == 2) d[1] = ulps(d[1], irand(2) ? 1 : -1);
+        s = check_incircle(a, b, c, d);
+        if (it % 3 == 0) assert_int_equal(s, 0);
+        zero += s == 0; pos += s > 0; neg += s < 0;
+    }
+    assert_true(zero >= 1000 && pos > 100 && neg > 100);
+}
+
 static void coordinate_domain_check(void **state)
 {
     (void)state;
@@ -444,6 +467,7 @@ int main(void)
         cmocka_unit_test(incircle_cocircular_lattice_points_match_oracle),
         cmocka_unit_test(incircle_near_cocircular_random_match_oracle),
         cmocka_unit_test(incircle_inexact_differences_match_oracle),
+        cmocka_unit_test(incircle_rectangles_with_inexact_differences),
         cmocka_unit_test(coordinate_domain_check),
         cmocka_unit_test(predicates_exact_at_domain_extremes),
     };
