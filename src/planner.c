@@ -42,9 +42,8 @@ void skerry_error_clear(skerry_error *e)
 
 /* ---- limits and memory ---------------------------------------------------------
 
-   Memory formula (all sizes in bytes; the constants are per item of each limit and
-   cover every module's arrays plus their scratch; calibrated against measured
-   high-water marks, see README "Memory"):
+   Memory formula (all sizes in bytes; each constant is a per-item allowance of one
+   limit that covers every module's arrays plus their scratch):
 
      memsize = sizeof(planner) + SK_ALIGN                    (struct + alignment slack)
              + SK_MEM_FIXED                                  (small fixed allocations)
@@ -53,14 +52,22 @@ void skerry_error_clear(skerry_error *e)
              + P * SK_MEM_PER_WAYPOINT + I * SK_MEM_PER_INTERVAL   (plan work)
 
    with V = max_map_vertices, R = max_map_rings, G = max_generators, N = max_nodes,
-   P = max_path, I = max_intervals. */
+   P = max_path, I = max_intervals. Calibration (measured high-water marks, see
+   README "Memory"): the map region takes 92-99 B per vertex, rings included (plus 16
+   B per vertex and 24 B per ring for the parsed text); the Voronoi roadmap about
+   130 B per generator plus 130 B per node (Delaunay peaks at about 150 B per
+   point); the 8-connected grid about 140 B per cell, i.e. 237 B per water node on
+   Stavanger at 50 m; step 3 about 7.5 KB per 5 s interval (4 RK4 substep points).
+   The planner enforces what the formula assumes: a grid has at most max_nodes
+   cells, and step 3 at most 4 * max_intervals constrained substep points
+   (SK_SUBSTEPS_PER_INTERVAL_BUDGET): beyond them SKERRY_E_CAPACITY names the limit. */
 #define SK_MEM_FIXED          ((size_t)256 * 1024)
-#define SK_MEM_PER_VERTEX     ((size_t)192)
+#define SK_MEM_PER_VERTEX     ((size_t)160)
 #define SK_MEM_PER_RING       ((size_t)160)
-#define SK_MEM_PER_GENERATOR  ((size_t)160)
+#define SK_MEM_PER_GENERATOR  ((size_t)224)
 #define SK_MEM_PER_NODE       ((size_t)288)
 #define SK_MEM_PER_WAYPOINT   ((size_t)320)
-#define SK_MEM_PER_INTERVAL   ((size_t)40 * 1024)
+#define SK_MEM_PER_INTERVAL   ((size_t)12 * 1024)
 
 /* Upper bound of any single limit: keeps every count*size product far from int and
    size_t overflow inside the modules. */

@@ -23,6 +23,9 @@
 #define SK_ROADMAP_KIND_PLUGIN 2
 /* edge capacity offered to a plug-in builder: this many undirected edges per node */
 #define SK_MAX_EDGES_PER_NODE 4
+/* step 3 may use at most this many RK4 substep points per allowed interval
+   (N * S <= 4 * max_intervals): the memory formula budgets for it */
+#define SK_SUBSTEPS_PER_INTERVAL_BUDGET 4
 
 struct skerry_planner {
     unsigned magic;

@@ -9,6 +9,7 @@
 #include "planner_int.h"
 #include "planner_steps.h"
 #include "roadmap.h"
+#include <math.h>
 #include <string.h>
 
 static int finite(double x) { return (x - x) == 0.0; }
@@ -175,7 +176,14 @@ static skerry_status step1(sk_plan_ctx *c)
         st = plugin_roadmap(p, s, c->start, c->goal, &rm);
         if (st == SKERRY_E_CAPACITY) sk_plan_set_limit(info, "max_nodes");
     } else if (s->roadmap == SKERRY_ROADMAP_GRID) {
+        /* the grid's memory grows with its cells, water or not: at most max_nodes */
+        double nx = ceil((p->map.bmax.x - p->map.bmin.x) / s->dd_m);
+        double ny = ceil((p->map.bmax.y - p->map.bmin.y) / s->dd_m);
         info->roadmap_kind = SKERRY_ROADMAP_GRID;
+        if (nx * ny > (double)p->lim.max_nodes) {
+            sk_plan_set_limit(info, "max_nodes");
+            return SKERRY_E_CAPACITY;
+        }
         st = sk_roadmap_grid(&rm, &p->ix, &prm, &p->arena);
     } else {
         info->roadmap_kind = SKERRY_ROADMAP_VORONOI;

@@ -364,6 +364,10 @@ skerry_status sk_plan_step3(sk_plan_ctx *c)
 
     /* corridors at every node and RK4 substep point of the warm start */
     S = sk_nlp_default_substeps(ws->t_max_s, N);
+    if ((long)N * S > (long)SK_SUBSTEPS_PER_INTERVAL_BUDGET * p->lim.max_intervals) {
+        sk_plan_set_limit(info, "max_intervals");
+        return SKERRY_E_CAPACITY;
+    }
     npts = N * S + 1;
     h = ws->t_max_s / ((double)N * (double)S);
     pts = SK_NEW(&p->arena, sk_vec2, npts);

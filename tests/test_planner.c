@@ -974,7 +974,6 @@ static void stavanger_headline_scenario_is_optimised_and_verified(void **state)
     tp_open(&t, &lim, NULL);
     assert_int_equal(geojson_load_file("../maps/stavanger_north_osm_clean.geojson", NULL, &gm, &err), SKERRY_OK);
     assert_int_equal(skerry_set_map(t.p, &gm.desc, &err), SKERRY_OK);
-    geojson_free(&gm);
     skerry_settings_default(&s);
     s.budget_s = 60;     /* sanitizer builds are slow; the speed target lives in make bench */
     assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
@@ -982,6 +981,30 @@ static void stavanger_headline_scenario_is_optimised_and_verified(void **state)
     assert_true(info.energy_J >= 1e7 && info.energy_J <= 1e8);
     check_trajectory(&t, &res, &info, &a, &g, 20.0);
     assert_true(info.memory_bytes <= skerry_memsize(&lim));
+    {
+        /* the memory formula suffices: limits cut down to what this plan needs
+           (paths with 2x room for the refinement's working path) give a buffer in
+           which the same plan succeeds with the same result */
+        skerry_limits tight;
+        skerry_result r2;
+        skerry_info i2;
+        tplanner t2;
+        int np = res.n_roadmap_path > res.n_refined_path ? res.n_roadmap_path : res.n_refined_path;
+        tight.max_map_vertices = gm.desc.npts;
+        tight.max_map_rings = gm.desc.nrings;
+        tight.max_generators = info.generators;
+        tight.max_nodes = info.roadmap_nodes;
+        tight.max_path = 2 * np;
+        tight.max_intervals = info.intervals;
+        tp_open(&t2, &tight, NULL);
+        assert_int_equal(skerry_set_map(t2.p, &gm.desc, &err), SKERRY_OK);
+        assert_int_equal(skerry_plan(t2.p, &a, &g, &s, &r2, &i2), SKERRY_OK);
+        assert_true(i2.energy_J == info.energy_J);
+        assert_true(same_result(&res, &r2));
+        assert_true(i2.memory_bytes <= skerry_memsize(&tight));
+        tp_close(&t2);
+    }
+    geojson_free(&gm);
     tp_close(&t);
 }
 
