@@ -352,7 +352,10 @@ int out_write_summary(FILE *f, const out_summary *s)
     const skerry_info *in = s->info;
     const skerry_settings *st = s->settings;
     int steps = st->steps;
-    int ran3 = steps >= 3;
+    /* a step's object is null when the step did not run (not asked for, or an earlier
+       step failed) */
+    int ran2 = steps >= 2 && s->n_roadmap_path > 0;
+    int ran3 = steps >= 3 && s->n_warmstart > 0;
     json_w w;
     jw_init(&w, f);
     jw_obj(&w, NULL);
@@ -399,7 +402,7 @@ int out_write_summary(FILE *f, const out_summary *s)
     jw_int(&w, "path_points", s->n_roadmap_path);
     jw_end(&w);
 
-    if (steps >= 2) {
+    if (ran2) {
         jw_obj(&w, "refine");
         jw_num(&w, "time_ms", in->refine_ms);
         jw_num(&w, "length_m", s->n_refined_path >= 2 ? in->refined_length_m : NAN);

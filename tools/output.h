@@ -90,8 +90,9 @@ typedef struct out_summary {
     int n_trajectory, n_warmstart, n_roadmap_path, n_refined_path;
 } out_summary;
 
-/* Writes the summary object documented in README ("## plan_cli"). With steps < 2
-   "refine" is null, with steps < 3 "ocp" is null. Returns 0, or -1 on a write error. */
+/* Writes the summary object documented in README ("## plan_cli"). "refine" and "ocp"
+   are null when their step did not run (not asked for, or an earlier step failed).
+   Returns 0, or -1 on a write error. */
 int out_write_summary(FILE *f, const out_summary *s);
 
 /* The short token for a status ("ok", "no_path", "warmstart_only", ...). */

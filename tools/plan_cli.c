@@ -609,7 +609,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
         for (k = 0; k < 5; k++)
             for (j = k + 1; j < 5; j++)
                 if (outs[k] && outs[j] && strcmp(outs[k], outs[j]) == 0 &&
-                    strcmp(outs[k], "-") != 0) {
+                    strcmp(outs[k], "-") != 0 && strcmp(outs[k], "/dev/null") != 0) {
                     fail_line("two outputs write to the same file '%s'", outs[k]);
                     return -1;
                 }
@@ -1097,12 +1097,15 @@ int main(int argc, char **argv)
         progress("step 2: refined path %.0f m, %d points; warm start %d samples, cost %.4g; "
                  "%.1f ms", info.refined_length_m, res.n_refined_path, res.n_warmstart,
                  info.warmstart_cost, info.refine_ms);
-    if (st.steps >= 3 && (info.iterations > 0 || info.ocp_ms > 0))
-        progress("step 3: %d intervals, t_max %.1f s; %d Ipopt iterations (%s), objective "
-                 "%.6g; %.1f ms (callbacks %.1f ms, projection %.1f ms)", info.intervals,
-                 info.t_max_s, info.iterations,
-                 info.solver_status_text ? info.solver_status_text : "?", info.objective,
-                 info.ocp_ms, info.callback_ms, info.project_ms);
+    if (st.steps >= 3 && (info.iterations > 0 || info.ocp_ms > 0)) {
+        char objtxt[48] = "";
+        if (s == SKERRY_OK || s == SKERRY_W_BUDGET)
+            snprintf(objtxt, sizeof objtxt, ", objective %.6g", info.objective);
+        progress("step 3: %d intervals, t_max %.1f s; %d Ipopt iterations (%s)%s; %.1f ms "
+                 "(callbacks %.1f ms, projection %.1f ms)", info.intervals, info.t_max_s,
+                 info.iterations, info.solver_status_text ? info.solver_status_text : "?",
+                 objtxt, info.ocp_ms, info.callback_ms, info.project_ms);
+    }
     if (res.n_trajectory > 0)
         progress("verification: %s, min clearance %.2f m, goal error %.3f m, energy %.4g J",
                  info.verified ? "passed" : "FAILED", info.min_clearance_m, info.goal_error_m,
