@@ -413,9 +413,11 @@ skerry_status geojson_load_file(const char *path, const geojson_options *opt,
         if (n == 0) break;
     }
     if (ferror(f)) {
+        int en = errno;
         free(buf);
         fclose(f);
-        gj_fail(&c, 0, -1, "read error", NULL, 0);
+        gj_fail(&c, 0, -1, "cannot read the file (%s)", strerror(en), 0);
+        if (err) err->status = SKERRY_E_ARG;
         return SKERRY_E_ARG;
     }
     fclose(f);
