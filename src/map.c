@@ -472,7 +472,7 @@ skerry_status sk_map_build(sk_map *m, sk_arena *a, const skerry_map_desc *d,
             sk_sb_str(&sb, " refers to vertices outside the vertex array");
             return fail_plain(d, err, SKERRY_E_ARG, k, buf);
         }
-        if ((int)r->kind < 0 || (int)r->kind > 2) {
+        if ((unsigned)r->kind > 2u) {
             sk_sb_init(&sb, buf, sizeof buf);
             sk_sb_str(&sb, "ring ");
             sk_sb_int(&sb, k);
