@@ -1149,6 +1149,9 @@ int main(int argc, char **argv)
         skerry_map_desc md;
         char title[256], sub[320];
         const char *tok = out_status_token(s);
+        const char *traj_label = s == SKERRY_W_WARMSTART_ONLY ? "trajectory (warm start only)"
+                                 : s == SKERRY_W_BUDGET ? "trajectory (step 3, not converged)"
+                                 : "trajectory (step 3)";
         memset(jobs, 0, sizeof jobs);
         if (skerry_get_roadmap(pl, &rn, &rnn, &re, &rne) != SKERRY_OK) {
             rn = NULL; re = NULL; rnn = rne = 0;
@@ -1224,9 +1227,10 @@ int main(int argc, char **argv)
                 sc.title = title;
                 sc.subtitle = sub;
                 sc.credit = map.osm_credit ? "\xc2\xa9 OpenStreetMap contributors" : NULL;
+                sc.traj_label = traj_label;
                 wr = svg_write_map(j->f.f, &sc);
             } else if (k == 3) {
-                wr = svg_write_plot(j->f.f, &res, title, sub);
+                wr = svg_write_plot(j->f.f, &res, title, sub, traj_label);
             } else {
                 out_summary sm;
                 memset(&sm, 0, sizeof sm);

@@ -351,7 +351,8 @@ int svg_write_map(FILE *f, const svg_scene *sc)
             LEGEND_NEXT();
         }
         if (res && res->n_trajectory >= 2) {
-            legend_line(f, LEGEND_X(), ly, ST_TRAJ, "trajectory (step 3)");
+            legend_line(f, LEGEND_X(), ly, ST_TRAJ,
+                        sc->traj_label ? sc->traj_label : "trajectory (step 3)");
             LEGEND_NEXT();
         }
         if (sc->has_start) {
@@ -411,7 +412,8 @@ static void series(FILE *f, const panel *p, const skerry_sample *s, int n, int k
     fputs("\"/>\n", f);
 }
 
-int svg_write_plot(FILE *f, const skerry_result *res, const char *title, const char *subtitle)
+int svg_write_plot(FILE *f, const skerry_result *res, const char *title, const char *subtitle,
+                   const char *traj_label)
 {
     static const char *const names[6] = {
         "heading \xcf\x88 (deg)", "surge u (m/s)", "sway v (m/s)", "yaw rate r (deg/s)",
@@ -455,7 +457,8 @@ int svg_write_plot(FILE *f, const skerry_result *res, const char *title, const c
     {
         double lx = totw - 470, ly = 62;
         if (nw > 0) legend_line(f, lx, ly, ST_WARM, "warm start (step 2)");
-        if (nt > 0) legend_line(f, lx + 230, ly, ST_TRAJ, "trajectory (step 3)");
+        if (nt > 0)
+            legend_line(f, lx + 230, ly, ST_TRAJ, traj_label ? traj_label : "trajectory (step 3)");
     }
 
     for (k = 0; k < 6; k++) {

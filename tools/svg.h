@@ -21,6 +21,7 @@ typedef struct svg_scene {
     const char *subtitle;/* second line (may be NULL) */
     const char *credit;  /* e.g. "© OpenStreetMap contributors" (NULL: none) */
     double width_px;     /* drawing width (default 1000 when <= 0) */
+    const char *traj_label; /* legend of the trajectory (NULL: "trajectory (step 3)") */
 } svg_scene;
 
 /* Returns 0, or -1 on a write error or an empty map. */
@@ -28,9 +29,9 @@ int svg_write_map(FILE *f, const svg_scene *s);
 
 /* Six panels: heading (deg), surge u (m/s), sway v (m/s), yaw rate r (deg/s),
    surge force X (N), yaw moment N (N m); the warm start dashed, the trajectory
-   solid. Either series may be empty. Returns 0, or -1 on a write error or when
+   solid (legend traj_label, NULL: "trajectory (step 3)"). Either series may be empty. Returns 0, or -1 on a write error or when
    both series are empty. */
 int svg_write_plot(FILE *f, const skerry_result *res, const char *title,
-                   const char *subtitle);
+                   const char *subtitle, const char *traj_label);
 
 #endif
