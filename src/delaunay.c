@@ -99,6 +99,71 @@ static void radix_sort(uint64_t *keys, uint64_t *tmp, int n, unsigned *count)
     }
 }
 
+/* Crowded cells: a group of more than CROWD points with the same round and Hilbert
+   cell (a cluster much smaller than the bounding box) is re-keyed by the Hilbert
+   index within the group's own bounding box and re-sorted, up to REFINE_LEVELS
+   times; brk[i] = 1 where a group starts. Only the order changes, so this is about
+   speed (walk lengths), never about correctness. */
+#define CROWD 32
+#define REFINE_LEVELS 6
+#define KEY_CELL(k) (((k) >> 31) & 0x0fffffffu)
+
+static void sort_small(uint64_t *keys, int n)    /* stable insertion sort, n small */
+{
+    int i, j;
+    for (i = 1; i < n; i++) {
+        uint64_t k = keys[i];
+        for (j = i; j > 0 && (keys[j - 1] >> 31) > (k >> 31); j--) keys[j] = keys[j - 1];
+        keys[j] = k;
+    }
+}
+
+static void refine_group(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigned char *brk,
+                         const sk_vec2 *pts, int s, int e)
+{
+    double xmin, xmax, ymin, ymax, ext, scale;
+    int i;
+    const sk_vec2 *p = &pts[keys[s] & 0x7fffffffu];
+    xmin = xmax = p->x;
+    ymin = ymax = p->y;
+    for (i = s + 1; i < e; i++) {
+        p = &pts[keys[i] & 0x7fffffffu];
+        if (p->x < xmin) xmin = p->x;
+        if (p->x > xmax) xmax = p->x;
+        if (p->y < ymin) ymin = p->y;
+        if (p->y > ymax) ymax = p->y;
+    }
+    ext = xmax - xmin > ymax - ymin ? xmax - xmin : ymax - ymin;
+    if (!(ext > 0.0)) return;                        /* all equal: nothing to refine */
+    scale = ((double)(1u << HILBERT_BITS) - 1.0) / ext;
+    for (i = s; i < e; i++) {
+        uint64_t k = keys[i];
+        p = &pts[k & 0x7fffffffu];
+        k &= ~((uint64_t)0x0fffffffu << 31);
+        keys[i] = k | ((uint64_t)hilbert_index((uint32_t)((p->x - xmin) * scale),
+                                               (uint32_t)((p->y - ymin) * scale)) << 31);
+    }
+    if (e - s <= 64) sort_small(keys + s, e - s);
+    else radix_sort(keys + s, tmp, e - s, count);
+    for (i = s + 1; i < e; i++) brk[i] = KEY_CELL(keys[i]) != KEY_CELL(keys[i - 1]);
+}
+
+static void refine_order(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigned char *brk,
+                         const sk_vec2 *pts, int n)
+{
+    int level, i, j, any;
+    brk[0] = 1;
+    for (i = 1; i < n; i++) brk[i] = (keys[i] >> 31) != (keys[i - 1] >> 31);
+    for (level = 0; level < REFINE_LEVELS; level++) {
+        any = 0;
+        for (i = 0; i < n; i = j) {
+            for (j = i + 1; j < n && !brk[j]; j++) {}
+            if (j - i > CROWD) { refine_group(keys, tmp, count, brk, pts, i, j); any = 1; }
+        }
+        if (!any) break;
+    }
+}
+
 /* ---- point location --------------------------------------------------------------- */
 
 enum { LOC_INSIDE = 0, LOC_EDGE = 1, LOC_VERTEX = 2 };
@@ -321,7 +386,8 @@ size_t sk_delaunay_memsize(int n)
     scratch = rounded(2 * (size_t)n * sizeof(double)) + 2 * rounded((size_t)n * sizeof(int)) +
               2 * rounded(3 * s.slots * sizeof(int)) + rounded(((size_t)n + 16) * sizeof(int));
     /* sort keys + temp + counts, later reused by the slot renumbering */
-    sort = 2 * rounded((size_t)n * sizeof(uint64_t)) + rounded(2048 * sizeof(unsigned));
+    sort = 2 * rounded((size_t)n * sizeof(uint64_t)) + rounded(2048 * sizeof(unsigned)) +
+           rounded((size_t)n);
     if (sort < rounded(s.slots * sizeof(int))) sort = rounded(s.slots * sizeof(int));
     return out + scratch + sort + 4 * SK_ALIGN;
 }
@@ -352,6 +418,7 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     double *xy;
     uint64_t *keys, *tmp;
     unsigned *count;
+    unsigned char *brk;
     double xmin, xmax, ymin, ymax, scale, ext;
     int i, r1, r2, rounds, m, t;
     skerry_status st;
@@ -391,7 +458,8 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     keys = SK_NEW(a, uint64_t, n);
     tmp = SK_NEW(a, uint64_t, n);
     count = SK_NEW(a, unsigned, 2048);
-    if (!keys || !tmp || !count) return fail(dt, a, mark0, SKERRY_E_NOMEM);
+    brk = SK_NEW(a, unsigned char, n);
+    if (!keys || !tmp || !count || !brk) return fail(dt, a, mark0, SKERRY_E_NOMEM);
     xmin = xmax = pts[0].x;
     ymin = ymax = pts[0].y;
     for (i = 1; i < n; i++) {
@@ -411,6 +479,7 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
                   ((uint64_t)hilbert_index(qx, qy) << 31) | (uint64_t)i;
     }
     radix_sort(keys, tmp, n, count);
+    refine_order(keys, tmp, count, brk, pts, n);
     for (i = 0; i < n; i++) {
         int k = (int)(keys[i] & 0x7fffffffu);
         orig[i] = k;

@@ -391,6 +391,10 @@ static void clustered_and_large_inputs(void **state)
     build_and_check(v, n, 0);
     for (i = 0; i < n; i++) v[i] = sk_v2(urand(), urand());
     build_and_check(v, n, 0);
+    /* a tight cluster and a few far outliers: the spatial sort refines crowded cells */
+    for (i = 0; i < n; i++)
+        v[i] = i % 5000 == 0 ? sk_v2(1e6 * urand(), 1e6 * urand()) : sk_v2(1e-3 * urand(), 1e-3 * urand());
+    build_and_check(v, n, 0);
     free(v);
 }
 
