@@ -1097,7 +1097,7 @@ int main(int argc, char **argv)
         progress("step 2: refined path %.0f m, %d points; warm start %d samples, cost %.4g; "
                  "%.1f ms", info.refined_length_m, res.n_refined_path, res.n_warmstart,
                  info.warmstart_cost, info.refine_ms);
-    if (st.steps >= 3 && (info.iterations > 0 || info.ocp_ms > 0)) {
+    if (st.steps >= 3 && res.n_warmstart > 0) {
         char objtxt[48] = "";
         if (s == SKERRY_OK || s == SKERRY_W_BUDGET)
             snprintf(objtxt, sizeof objtxt, ", objective %.6g", info.objective);
@@ -1108,8 +1108,10 @@ int main(int argc, char **argv)
     }
     if (res.n_trajectory > 0)
         progress("verification: %s, min clearance %.2f m, goal error %.3f m, energy %.4g J",
-                 info.verified ? "passed" : "FAILED", info.min_clearance_m, info.goal_error_m,
-                 info.energy_J);
+                 info.verified ? "passed"
+                 : s == SKERRY_W_WARMSTART_ONLY ? "returning the warm start (keeps the "
+                                                  "clearance, not dynamically feasible)"
+                 : "FAILED", info.min_clearance_m, info.goal_error_m, info.energy_J);
     progress("total %.1f ms, pool high-water %.2f MB of %.2f MB", info.total_ms,
              info.memory_bytes / 1048576.0, pool_size / 1048576.0);
 
