@@ -55,18 +55,16 @@ void sk_sb_fixed(sk_strbuf *sb, double v, int decimals)
 {
     static const double p10[10] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
     double av, scaled, ip;
+    int exp10 = -1;
     if (decimals < 0) decimals = 0;
     if (decimals > 9) decimals = 9;
     if (v != v) { sk_sb_str(sb, "nan"); return; }
     if (v < 0) { sb_put(sb, '-'); av = -v; } else av = v;
     if (av > 1.7e308) { sk_sb_str(sb, "inf"); return; }
-    if (av >= 1e15) {
-        int e = 0;
-        while (av >= 10.0 && e < 400) { av /= 10.0; e++; }
-        sk_sb_fixed(sb, av, 3);
-        sk_sb_str(sb, "e+");
-        sk_sb_int(sb, e);
-        return;
+    if (av >= 1e15) {                 /* large: mantissa with 3 decimals, then e+N */
+        exp10 = 0;
+        while (av >= 10.0 && exp10 < 400) { av /= 10.0; exp10++; }
+        decimals = 3;
     }
     scaled = floor(av * p10[decimals] + 0.5);
     ip = floor(scaled / p10[decimals]);
@@ -74,6 +72,10 @@ void sk_sb_fixed(sk_strbuf *sb, double v, int decimals)
     if (decimals > 0) {
         sb_put(sb, '.');
         sb_ull(sb, (unsigned long long)(scaled - ip * p10[decimals]), decimals);
+    }
+    if (exp10 >= 0) {
+        sk_sb_str(sb, "e+");
+        sk_sb_int(sb, exp10);
     }
 }
 

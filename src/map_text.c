@@ -3,6 +3,7 @@
    and reports the 1-based line of every error. Two passes: the first checks and
    counts, the second fills the arrays. */
 #include "map.h"
+#include "numparse.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -85,7 +86,7 @@ static int mt_line(mt_state *st, mt_tok *tk)
 static skerry_status mt_number(mt_state *st, mt_tok t, double *out, double maxabs,
                                const char *what)
 {
-    char buf[MT_MAX_TOKEN + 1], *end;
+    int rc;
     size_t i;
     int alpha = 0, bad = 0;
     double v;
@@ -112,11 +113,9 @@ static skerry_status mt_number(mt_state *st, mt_tok t, double *out, double maxab
         }
     }
     if (alpha || bad || t.n == 0) return mt_fail(st, "bad number", t, NULL);
-    memcpy(buf, t.s, t.n);
-    buf[t.n] = '\0';
-    v = strtod(buf, &end);
-    if (end != buf + t.n || end == buf) return mt_fail(st, "bad number", t, NULL);
-    if (!isfinite(v)) return mt_fail(st, "non-finite number (overflow)", t, NULL);
+    rc = sk_parse_double(t.s, t.n, &v);
+    if (rc == -2) return mt_fail(st, "non-finite number (overflow)", t, NULL);
+    if (rc != 0) return mt_fail(st, "bad number", t, NULL);
     if (fabs(v) > maxabs) return mt_fail(st, what, t, NULL);
     *out = v;
     return SKERRY_OK;

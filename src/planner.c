@@ -25,7 +25,7 @@ static const char *const status_text[SKERRY_STATUS_COUNT] = {
 
 const char *skerry_status_str(skerry_status s)
 {
-    if ((int)s < 0 || s >= SKERRY_STATUS_COUNT) return "unknown status";
+    if ((unsigned)s >= (unsigned)SKERRY_STATUS_COUNT) return "unknown status";
     return status_text[s];
 }
 

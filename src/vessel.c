@@ -1,6 +1,7 @@
 /* 3-DOF vessel model as data, its derivatives, built-in profiles and the vessel file
  * parser. See vessel.h for the model equations. */
 #include "vessel.h"
+#include "numparse.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -432,11 +433,9 @@ static int parse_numbers(const char *s, const char *e, double *out, int cap,
                          const char **bad, size_t *badlen)
 {
     int n = 0;
-    char tok[64];
     while (s < e) {
         const char *t0;
         size_t tl;
-        char *endp;
         double val;
         while (s < e && is_space(*s)) s++;
         if (s >= e) break;
@@ -444,11 +443,8 @@ static int parse_numbers(const char *s, const char *e, double *out, int cap,
         while (s < e && !is_space(*s)) s++;
         tl = (size_t)(s - t0);
         *bad = t0; *badlen = tl;
-        if (tl >= sizeof tok) return -1;
-        memcpy(tok, t0, tl);
-        tok[tl] = '\0';
-        val = strtod(tok, &endp);
-        if (endp != tok + tl || !isfinite(val)) return -1;
+        if (tl >= 64) return -1;
+        if (sk_parse_double(t0, tl, &val) != 0) return -1;
         if (n >= cap) return -2;
         out[n++] = val;
     }
