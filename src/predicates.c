@@ -34,6 +34,12 @@
 #define EPS (1.1102230246251565404e-16)
 #define SPLITTER (134217729.0)
 #define ABS(x) ((x) >= 0.0 ? (x) : -(x))
+/* keep the big stack frames of the slow stages apart (and out of the fast path) */
+#if defined(__GNUC__)
+#define NOINLINE __attribute__((noinline))
+#else
+#define NOINLINE
+#endif
 
 /* error bound constants of the paper (section 4.3 and 4.4) */
 #define RESULT_ERRBOUND ((3.0 + 8.0 * EPS) * EPS)
@@ -256,8 +262,8 @@ static double orient2d_exact(const double a[2], const double b[2], const double 
     return acc[n - 1];
 }
 
-static double orient2d_adapt(const double a[2], const double b[2], const double c[2],
-                             double detsum)
+static NOINLINE double orient2d_adapt(const double a[2], const double b[2], const double c[2],
+                                      double detsum)
 {
     double adx = a[0] - c[0], bdx = b[0] - c[0], ady = a[1] - c[1], bdy = b[1] - c[1];
     double dl, dlt, dr, drt, B[4], det, errbound;
@@ -316,7 +322,7 @@ double sk_orient2d(const double a[2], const double b[2], const double c[2])
    expansion of <= 8 components, accumulated in place (grow-expansion) and compressed
    after every product. 1152 components bound the accumulator in the worst case. */
 #define INCIRCLE_ACC 1160
-static double incircle_exact(const double a[2], const double b[2], const double c[2],
+static NOINLINE double incircle_exact(const double a[2], const double b[2], const double c[2],
                              const double d[2])
 {
     double acc[INCIRCLE_ACC];
@@ -380,8 +386,8 @@ static int incircle_row_b(double pdx, double pdy, double sdx, double sdy, double
     return expansion_sum(nx, xx16, ny, yy16, out);
 }
 
-static double incircle_adapt(const double a[2], const double b[2], const double c[2],
-                             const double d[2], double permanent)
+static NOINLINE double incircle_adapt(const double a[2], const double b[2], const double c[2],
+                             const double d[2], double permanent, int *decided)
 {
     double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
     double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
@@ -418,7 +424,8 @@ static double incircle_adapt(const double a[2], const double b[2], const double 
     det += ta + tb + tc;
     if (det >= errbound || -det >= errbound) return det;
 
-    return incircle_exact(a, b, c, d);
+    *decided = 0;            /* the exact stage runs in the caller, with this frame gone */
+    return det;
 }
 
 double sk_incircle(const double a[2], const double b[2], const double c[2], const double d[2])
@@ -438,7 +445,12 @@ double sk_incircle(const double a[2], const double b[2], const double c[2], cons
                        (ABS(adxbdy) + ABS(bdxady)) * clift;
     double errbound = ICC_ERRBOUND_A * permanent;
     if (det > errbound || -det > errbound) return det;
-    return incircle_adapt(a, b, c, d, permanent);
+    {
+        int decided = 1;
+        det = incircle_adapt(a, b, c, d, permanent, &decided);
+        if (decided) return det;
+    }
+    return incircle_exact(a, b, c, d);
 }
 
 int sk_pred_coord_ok(double x)
