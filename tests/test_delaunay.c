@@ -327,6 +327,19 @@ static void collinear_runs_with_apex_and_hull(void **state)
     for (i = 2; i < 30; i++) { v[n++] = sk_v2((double)i, 0); v[n++] = sk_v2(0, (double)i); }
     for (i = 1; i < 30; i++) v[n++] = sk_v2((double)i, (double)(30 - i));
     build_and_check(v, n, 1);
+    /* generators along random segments at a big offset (p + f (q - p), rounded: nearly
+       collinear runs with inexact differences, as the Voronoi roadmap makes them) */
+    n = 0;
+    for (i = 0; i < 8; i++) {
+        sk_vec2 p = sk_v2(6.5e6 + 1e3 * urand(), 3.1e5 + 1e3 * urand());
+        sk_vec2 q = sk_v2(6.5e6 + 1e3 * urand(), 3.1e5 + 1e3 * urand());
+        int s;
+        for (s = 0; s < 40; s++) {
+            double fr = (double)s / 40.0;
+            v[n++] = sk_v2(p.x + fr * (q.x - p.x), p.y + fr * (q.y - p.y));
+        }
+    }
+    build_and_check(v, n, 1);
 }
 
 static void duplicates_are_merged(void **state)
