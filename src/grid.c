@@ -38,9 +38,15 @@ void sk_uf_union(int *parent, int x, int y)
     else if (ry < rx) parent[rx] = ry;
 }
 
+static double dist2d(sk_vec2 a, sk_vec2 b)
+{
+    double dx = b.x - a.x, dy = b.y - a.y;
+    return sqrt(dx * dx + dy * dy);   /* map coordinates are far from overflow */
+}
+
 double sk_segment_dist_lb(sk_vec2 a, sk_vec2 b, double da, double db)
 {
-    return 0.5 * (da + db - hypot(b.x - a.x, b.y - a.y));
+    return 0.5 * (da + db - dist2d(a, b));
 }
 
 static int finite2(sk_vec2 p) { return isfinite(p.x) && isfinite(p.y); }
@@ -268,7 +274,7 @@ skerry_status sk_roadmap_assemble(sk_roadmap *rm, sk_edge_index *ix,
                 if (adj[q] == v) { dup = 1; break; }
             if (dup) continue;
             adj[nh] = v;
-            w[nh] = hypot(node[v].x - node[i].x, node[v].y - node[i].y);
+            w[nh] = dist2d(node[i], node[v]);
             nh++;
         }
     }
@@ -397,7 +403,7 @@ skerry_status sk_roadmap_grid(sk_roadmap *rm, sk_edge_index *ix,
         if (comp[r] == 0) {
             sk_vec2 p = sk_v2(m->bmin.x + ((c % nx) + 0.5) * dd,
                               m->bmin.y + ((c / nx) + 0.5) * dd);
-            comp[r] = sk_map_in_water(m, p) ? 1 : 2;
+            comp[r] = sk_edge_index_point_in_water(ix, p) ? 1 : 2;
         }
         if (comp[r] == 1) cellnode[c] = nn++;
     }

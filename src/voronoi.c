@@ -14,9 +14,10 @@
  * (the upper bound because the generators lie on map edges). A vertex whose lower
  * bound already exceeds the clearance is kept without a query, one whose R is below
  * the clearance is dropped, and only those in between query the edge index.
- * An edge is kept when its segment keeps the clearance: accepted at once when the
- * lower bound (da + db - L)/2 from its end points allows it, otherwise by
- * sk_edge_index_segment_clear.
+ * An edge is kept when its segment keeps the clearance: accepted at once when a
+ * lower bound allows it (every point of a Voronoi edge has an empty disc through its
+ * two generators, so the same chord argument applies along the edge; see edge_lb),
+ * otherwise by sk_edge_index_segment_clear.
  *
  * Water or land is decided once per connected component: vertices joined by a clear
  * segment lie on the same side of every map edge, so one sk_map_in_water call per
@@ -30,6 +31,32 @@
 #include "roadmap.h"
 #include "delaunay.h"
 
+static double dist2d(sk_vec2 a, sk_vec2 b)
+{
+    double dx = b.x - a.x, dy = b.y - a.y;
+    return sqrt(dx * dx + dy * dy);   /* map coordinates are far from overflow */
+}
+
+/* Lower bound on the distance from the dual edge of triangle t's edge j (the
+   Voronoi edge between its circumcentre and its neighbour's) to the map edges.
+   Every point p of a Voronoi edge between generators ga, gb has an empty disc of
+   radius |p - ga| around it, so (as for the vertices) its distance to the map is at
+   least sqrt(rho^2 - dmax^2/4), rho = min over the edge of |p - ga|; the endpoint
+   bound (da + db - L)/2 also holds. The larger of the two is returned. */
+static double edge_lb(const sk_delaunay *dt, int t, int j, const sk_vec2 *cc,
+                      const double *dlb, double dmax, double eps)
+{
+    int u = dt->adj[3 * t + j];
+    sk_vec2 ga = dt->pts[dt->tri[3 * t + (j + 1) % 3]];
+    double lb = sk_segment_dist_lb(cc[t], cc[u], dlb[t], dlb[u]);
+    double rho2 = sk_seg_point_dist2(cc[t], cc[u], ga), q = rho2 - 0.25 * dmax * dmax;
+    if (q > 0.0) {
+        double lv = sqrt(q) - eps;
+        if (lv > lb) lb = lv;
+    }
+    return lb;
+}
+
 skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
                                  const sk_roadmap_params *prm, sk_arena *a)
 {
@@ -37,7 +64,7 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
     skerry_status st;
     const sk_map *m;
     sk_delaunay dt;
-    double dd, cl, dmax = 0.0, tol, eps, maxr;
+    double dd, cl, dmax = 0.0, tol, eps;
     long ngen_l = 0;
     int ngen, r, t, ntri, nn, ne, k;
     sk_vec2 *gen, *cc, *nodes;
@@ -55,7 +82,6 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
     cl = prm->clearance_m;
     tol = 1e-9 * ((m->bmax.x - m->bmin.x) + (m->bmax.y - m->bmin.y) + dd);
     eps = tol;
-    maxr = cl + dd;
 
     /* count the generators first: the capacity check comes before any work */
     for (r = 0; r < m->nring; r++) {
@@ -63,7 +89,7 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
         int i;
         for (i = 0; i < rg->n; i++) {
             sk_vec2 p = m->v[rg->first + i], q = m->v[rg->first + (i + 1) % rg->n];
-            double len = hypot(q.x - p.x, q.y - p.y), pieces = ceil(len / dd);
+            double len = dist2d(p, q), pieces = ceil(len / dd);
             if (!(pieces >= 1.0)) pieces = 1.0;
             if (pieces > (double)prm->max_generators) pieces = (double)prm->max_generators + 1.0;
             ngen_l += (long)pieces;
@@ -85,7 +111,7 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
         int i;
         for (i = 0; i < rg->n; i++) {
             sk_vec2 p = m->v[rg->first + i], q = m->v[rg->first + (i + 1) % rg->n];
-            double len = hypot(q.x - p.x, q.y - p.y);
+            double len = dist2d(p, q);
             int pieces = (int)ceil(len / dd), s;
             if (pieces < 1) pieces = 1;
             if (len / pieces > dmax) dmax = len / pieces;
@@ -115,7 +141,7 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
     /* vertices: circumcentres with clearance */
     for (t = 0; t < ntri; t++) {
         sk_vec2 c = sk_delaunay_circumcentre(&dt, t), g0 = dt.pts[dt.tri[3 * t]];
-        double R = hypot(c.x - g0.x, c.y - g0.y), lb = 0.0;
+        double R = dist2d(c, g0), lb = 0.0;
         cc[t] = c;
         ufm[t] = ufc[t] = t;
         keep[t] = 0;
@@ -127,8 +153,10 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
         if (lb > cl && (cl > 0.0 || lb > 0.0)) {
             keep[t] = 1;
             dlb[t] = lb;
-        } else {
-            double d = sk_edge_index_point_dist(ix, c, maxr);
+        } else if (sk_edge_index_point_in_water(ix, c)) {   /* cheap: one cell */
+            /* the exact distance is at most R (g0 lies on a map edge), so searching
+               out to R finds it */
+            double d = sk_edge_index_point_dist(ix, c, R + eps);
             if (d >= cl && (cl > 0.0 || d > 0.0)) { keep[t] = 1; dlb[t] = d; }
         }
     }
@@ -145,11 +173,11 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
             int u = dt.adj[3 * t + j];
             double L;
             if (u <= t || !keep[u]) continue;
-            L = hypot(cc[u].x - cc[t].x, cc[u].y - cc[t].y);
+            L = dist2d(cc[t], cc[u]);
             if (L <= tol) {
                 sk_uf_union(ufm, t, u);
                 sk_uf_union(ufc, t, u);
-            } else if (sk_segment_dist_lb(cc[t], cc[u], dlb[t], dlb[u]) > cl + eps ||
+            } else if (edge_lb(&dt, t, j, cc, dlb, dmax, eps) > cl + eps ||
                        sk_edge_index_segment_clear(ix, cc[t], cc[u], cl)) {
                 if (ne >= (3 * ntri) / 2 + 1) { st = SKERRY_E_INTERNAL; goto fail; }
                 eu[ne] = t; ev[ne] = u; ne++;
@@ -168,7 +196,7 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
         nodeof[t] = -1;
         if (!keep[t]) continue;
         rc = sk_uf_find(ufc, t);
-        if (comp[rc] == 0) comp[rc] = sk_map_in_water(m, cc[rc]) ? 1 : 2;
+        if (comp[rc] == 0) comp[rc] = sk_edge_index_point_in_water(ix, cc[rc]) ? 1 : 2;
         if (comp[rc] != 1) continue;
         if (sk_uf_find(ufm, t) == t) nodeof[t] = nn++;   /* roots come first (smallest index) */
     }
