@@ -10,8 +10,8 @@
  * bound (da + db - L) / 2 on its distance to the map edges exceeds the clearance;
  * only near the coast is sk_edge_index_segment_clear called. Water/land is decided
  * once per connected component of candidate centres: centres joined by a clear
- * segment lie on the same side of every edge, so one sk_map_in_water call per
- * component classifies them all.
+ * segment lie on the same side of every edge, so one point-in-water query (edge index:
+ * sk_edge_index_point_in_water) per component classifies them all.
  */
 #include <math.h>
 #include <string.h>

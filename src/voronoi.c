@@ -20,8 +20,10 @@
  * otherwise by sk_edge_index_segment_clear.
  *
  * Water or land is decided once per connected component: vertices joined by a clear
- * segment lie on the same side of every map edge, so one sk_map_in_water call per
- * component classifies all of its vertices.
+ * segment lie on the same side of every map edge, so one point-in-water query per
+ * component (sk_edge_index_point_in_water) classifies all of its vertices; vertices
+ * that need a distance query are first tested for water (cheap) so land vertices skip
+ * the distance query.
  *
  * Coincident circumcentres (cocircular generators) of adjacent triangles are merged
  * into one node when they lie within 1e-9 of the map size of each other.
