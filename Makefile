@@ -147,3 +147,4 @@ clean:
 -include ports/cross.mk
 -include tools/extra.mk
 .SECONDARY:
+-include tests/fuzz/fuzz.mk
