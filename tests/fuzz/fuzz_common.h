@@ -129,6 +129,54 @@ FZ_UNUSED static skerry_status fz_plan(skerry_planner *p, uint64_t seed,
     return st;
 }
 
+/* The vessel target's plan: the island map (a 2 km square with a 400 m island) is
+   loaded, then a steps=2 plan between fixed ends around it with the given vessel
+   (its hull sets the start/goal clearance, the warm start integrates its model); the
+   hash picks roadmap kind and spacing. Returns the plan status. */
+FZ_UNUSED static skerry_status fz_plan_island(skerry_planner *p, uint64_t seed,
+                                              const skerry_vessel_params *vessel)
+{
+    static const char island_map[] =
+        "skerry-map 1\n"
+        "boundary 4\n0 0\n2000 0\n2000 2000\n0 2000\n"
+        "land 4\n800 800\n1200 800\n1200 1200\n800 1200\n";
+    skerry_settings s;
+    skerry_vessel vs;
+    skerry_pose a, g;
+    skerry_result res;
+    skerry_info info;
+    skerry_error err;
+    skerry_status st;
+    int i;
+    if (skerry_load_map_text(p, island_map, sizeof island_map - 1, "island", &err)
+        != SKERRY_OK) abort();
+    skerry_settings_default(&s);
+    s.steps = 2;
+    s.roadmap = (fz_next(&seed) & 1) ? SKERRY_ROADMAP_GRID : SKERRY_ROADMAP_VORONOI;
+    s.dd_m = 50.0 + 100.0 * fz_unit(&seed);
+    s.budget_s = 0;
+    vs.params = vessel;
+    s.vessel = &vs;
+    memset(&a, 0, sizeof a);
+    memset(&g, 0, sizeof g);
+    a.north_m = 200; a.east_m = 200; a.psi_rad = 0.5;
+    g.north_m = 1800; g.east_m = 1800;
+    memset(&res, 0, sizeof res);
+    st = skerry_plan(p, &a, &g, &s, &res, &info);
+    if (info.status != st) abort();
+    if (st == SKERRY_OK) {
+        if (res.n_refined_path < 2 || res.n_warmstart < 2) abort();
+        for (i = 0; i < res.n_warmstart; i++) {
+            const skerry_sample *w = &res.warmstart[i];
+            if (!(w->t_s == w->t_s) || !(w->north_m == w->north_m)
+                || !(w->east_m == w->east_m) || !(w->psi_rad == w->psi_rad)) abort();
+        }
+    } else if (res.n_trajectory != 0) {
+        abort();
+    }
+    return st;
+}
+
 /* An error must carry a non-empty message naming the source. */
 FZ_UNUSED static void fz_check_error(const skerry_error *e, const char *source)
 {
