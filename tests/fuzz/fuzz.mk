@@ -3,16 +3,18 @@
 # the fuzzers found is replayed by tests/test_corpus.c (and tests/test_map_text.c).
 #
 # make fuzz-deps          clang-14 and its libFuzzer runtime (Debian, as root)
-# make fuzz               build the three targets with ASan+UBSan+libFuzzer and run each
+# make fuzz               build the four targets with ASan+UBSan+libFuzzer and run each
 #                         for FUZZ_SECONDS (default 60) on one core
-# make fuzz-map_text      one target only (also fuzz-geojson, fuzz-vessel)
+# make fuzz-map_text      one target only (also fuzz-map_geom, fuzz-geojson, fuzz-vessel)
 # make fuzz-replay        run every target once over tests/corpus/ (no fuzzing)
 # make valgrind           the test programs and plan_cli on the headline scenario under
 #                         valgrind --leak-check=full --error-exitcode=1
 #
 # Targets (tests/fuzz/fuzz_*.c): map_text (bytes -> skerry_load_map_text, then a
-# steps=2 plan derived from the bytes), geojson (bytes -> geojson_load ->
-# skerry_set_map, then the same plan), vessel (bytes -> skerry_vessel_parse, then a
+# steps=2 plan derived from the bytes), map_geom (bytes -> a well-formed text map of
+# small-integer rings, so the geometry and the roadmaps get the attention; run it
+# with SKERRY_FUZZ_DUMP=x.map to get the text of a crashing input), geojson (bytes ->
+# geojson_load -> skerry_set_map, then the same plan), vessel (bytes -> skerry_vessel_parse, then a
 # steps=2 plan with that vessel on a synthetic map). Working corpora and crash
 # artifacts go to build/fuzz/; minimise a crash with
 #   build/fuzz/fuzz_<t> -minimize_crash=1 -runs=20000 build/fuzz/artifacts/<file>
@@ -23,7 +25,7 @@ FUZZ_CC      ?= clang-14
 FUZZ_SECONDS ?= 60
 FUZZ_MAXLEN  ?= 4096
 FUZZ_DIR     := build/fuzz
-FUZZ_NAMES   := map_text geojson vessel
+FUZZ_NAMES   := map_text map_geom geojson vessel
 FUZZ_PKGS    := clang-14 libclang-rt-14-dev
 FUZZ_SAN     := -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all
 FUZZ_OBJS    := $(patsubst %,$(BUILD)/tests/fuzz/fuzz_%.o,$(FUZZ_NAMES))
@@ -65,13 +67,13 @@ fuzz-run-%:
 	@for f in $(FUZZ_SEEDS_$*); do cp -f $$f $(FUZZ_DIR)/corpus_$*/seed_$$(basename $$f); done
 	@echo "== fuzz_$* for $(FUZZ_SECONDS) s"
 	$(FUZZ_DIR)/fuzz_$* -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
-	  -max_len=$(FUZZ_MAXLEN) -print_final_stats=1 -dict=tests/fuzz/$*.dict \
+	  -max_len=$(FUZZ_MAXLEN) -print_final_stats=1 $(if $(wildcard tests/fuzz/$*.dict),-dict=tests/fuzz/$*.dict) \
 	  -artifact_prefix=$(FUZZ_DIR)/artifacts/$*- $(FUZZ_DIR)/corpus_$*
 
 # Every target once over every corpus file of its kind (a reproducer check without
 # fuzzing; tests/test_corpus.c does the same in `make test`).
 fuzz-replay: fuzz-build
-	@for t in $(FUZZ_NAMES); do case $$t in map_text) ext=map;; *) ext=$$t;; esac; \
+	@for t in $(FUZZ_NAMES); do case $$t in map_text) ext=map;; map_geom) continue;; *) ext=$$t;; esac; \
 	  files=$$(ls tests/corpus/*.$$ext 2>/dev/null); [ -n "$$files" ] || continue; \
 	  echo "== fuzz_$$t over tests/corpus/*.$$ext"; \
 	  $(FUZZ_DIR)/fuzz_$$t -runs=1 $$files >/dev/null 2>$(FUZZ_DIR)/replay_$$t.log \
@@ -97,7 +99,9 @@ valgrind: deps all
 	    tail -n 30 $(BUILD)/valgrind/$$n.log; fail=1; fi; done; \
 	for t in $(VALGRIND_SKIP); do echo "valgrind: $$t skipped (VALGRIND_SKIP)"; done; \
 	s0=$$(date +%s); $(VALGRIND) $(VALGRIND_FLAGS) --log-file=$(BUILD)/valgrind/plan_cli.log \
-	  $(CLI) --map $(DEMO_MAP) --scenario paper --json /dev/null >$(BUILD)/valgrind/plan_cli.out 2>&1; \
+	  $(CLI) --map $(DEMO_MAP) --scenario paper --budget 0 --json $(BUILD)/valgrind/paper.json \
+	  --svg $(BUILD)/valgrind/paper.svg --plot $(BUILD)/valgrind/paper_plot.svg --csv $(BUILD)/valgrind/paper.csv \
+	  --geojson $(BUILD)/valgrind/paper.geojson >$(BUILD)/valgrind/plan_cli.out 2>&1; \
 	rc=$$?; s1=$$(date +%s); \
 	if [ $$rc = 0 ]; then echo "valgrind: plan_cli paper ok ($$((s1 - s0)) s)"; \
 	else echo "valgrind: plan_cli paper FAILED (exit $$rc): $(BUILD)/valgrind/plan_cli.log"; \
