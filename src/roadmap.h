@@ -24,9 +24,53 @@ typedef struct sk_roadmap_params {
 } sk_roadmap_params;
 
 /* Voronoi roadmap: generators every dd along every ring, Delaunay, circumcentres,
-   pruning by clearance, start and goal connected. */
+   pruning by clearance, start and goal connected. Uses the default generator
+   placement (sk_voronoi_opts_default). */
 skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
                                  const sk_roadmap_params *prm, sk_arena *a);
+
+/* ---- Voronoi generator placement (added) -----------------------------------------
+   SK_GEN_ARC (default): each ring is cut at its corners (vertices whose direction
+   turns by at least convex_deg where the land side is convex, a headland, or by at
+   least reflex_deg where it is concave, a bay), every run between consecutive corners
+   is walked by arc length and cut into ceil(run / dd) equal pieces; the piece ends
+   (corners included) are the generators. A ring without corners is one closed run
+   starting at its sharpest vertex. Every ring gets at least 3 generators. So the
+   generators lie on the ring at most dd apart by arc length, and their number is
+   about perimeter / dd plus the corners (the seed: "every dd along the boundary").
+   SK_GEN_VERTEX: every ring vertex is a generator and every edge is cut into
+   ceil(len / dd) equal pieces (= SK_GEN_ARC with every vertex a corner). */
+#define SK_GEN_ARC 0
+#define SK_GEN_VERTEX 1
+/* default corner thresholds, degrees of turn (>= 180: no corners of that kind) */
+#define SK_GEN_CONVEX_DEG 180.0
+#define SK_GEN_REFLEX_DEG 180.0
+
+typedef struct sk_voronoi_opts {
+    int placement;         /* SK_GEN_ARC or SK_GEN_VERTEX */
+    double convex_deg;     /* SK_GEN_ARC: headland corners, degrees of turn */
+    double reflex_deg;     /* SK_GEN_ARC: bay corners, degrees of turn */
+} sk_voronoi_opts;
+
+/* What the placement guarantees, used by the pruning bounds: every piece of ring
+   between consecutive generators of a ring has arc length <= smax_m, chord
+   <= cmax_m and stays within hmax_m of its chord. */
+typedef struct sk_gen_stats {
+    double smax_m, cmax_m, hmax_m;
+    long corners;          /* corner vertices used (SK_GEN_VERTEX: all vertices) */
+} sk_gen_stats;
+
+void sk_voronoi_opts_default(sk_voronoi_opts *o);
+/* Generators of map m for spacing dd > 0, ring by ring in ring order: written to
+   out[0..] when out is not NULL (out must hold the count). Returns the count, or -1
+   when it would exceed cap (nothing more is written then) or on bad arguments
+   (NULL opts means the defaults). gs (optional) receives the placement bounds. */
+long sk_voronoi_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
+                           sk_vec2 *out, long cap, sk_gen_stats *gs);
+/* sk_roadmap_voronoi with an explicit placement (NULL: the defaults). */
+skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
+                                    const sk_roadmap_params *prm,
+                                    const sk_voronoi_opts *o, sk_arena *a);
 /* Grid roadmap (the original method): dd x dd cells, 8-connected. */
 skerry_status sk_roadmap_grid(sk_roadmap *rm, sk_edge_index *ix,
                               const sk_roadmap_params *prm, sk_arena *a);

@@ -1,19 +1,20 @@
 /* Voronoi roadmap (DESIGN.md §5, the seed paper's step 1).
  *
- * Generators: every ring edge (boundary, land shells, holes) is cut into
- * ceil(len / dd) equal pieces; the piece ends (ring vertices included) are the
- * generators. Delaunay triangulation of the generators; Voronoi vertices are the
- * triangles' circumcentres, Voronoi edges join the circumcentres of adjacent
- * triangles (dual edges).
+ * Generators (sk_voronoi_generators, roadmap.h): by default every ring (boundary,
+ * land shells, holes) is walked by arc length and a generator placed every <= dd
+ * (equal pieces between corners; at least 3 per ring); SK_GEN_VERTEX instead makes
+ * every ring vertex a generator and cuts every edge into ceil(len / dd) pieces.
+ * Delaunay triangulation of the generators; Voronoi vertices are the triangles'
+ * circumcentres, Voronoi edges join the circumcentres of adjacent triangles (dual
+ * edges).
  *
  * Pruning. A vertex is kept when it is in water and at least clearance_m from every
- * map edge. Since every map edge is covered by chords of length <= dmax between
- * consecutive generators, and the circumcircle (radius R) holds no generator inside,
- * a chord can enter the circle by at most R - sqrt(R^2 - dmax^2/4). Hence
- *     sqrt(R^2 - dmax^2/4) <= dist(centre, map edges) <= R
- * (the upper bound because the generators lie on map edges). A vertex whose lower
- * bound already exceeds the clearance is kept without a query, one whose R is below
- * the clearance is dropped, and only those in between query the edge index.
+ * map edge. The circumcircle (radius R) holds no generator inside and every ring
+ * point lies on a short piece between consecutive generators, so gen_lb(R) <=
+ * dist(centre, map edges) <= R (the upper bound because the generators lie on map
+ * edges). A vertex whose lower bound already exceeds the clearance is kept without
+ * a query, one whose R is below the clearance is dropped, and only those in between
+ * query the edge index.
  * An edge is kept when its segment keeps the clearance: accepted at once when a
  * lower bound allows it (every point of a Voronoi edge has an empty disc through its
  * two generators, so the same chord argument applies along the edge; see edge_lb),
@@ -39,36 +40,230 @@ static double dist2d(sk_vec2 a, sk_vec2 b)
     return sqrt(dx * dx + dy * dy);   /* map coordinates are far from overflow */
 }
 
+/* ---- generator placement ------------------------------------------------------ */
+
+void sk_voronoi_opts_default(sk_voronoi_opts *o)
+{
+    if (!o) return;
+    o->placement = SK_GEN_ARC;
+    o->convex_deg = SK_GEN_CONVEX_DEG;
+    o->reflex_deg = SK_GEN_REFLEX_DEG;
+}
+
+/* turn of the ring direction at vertex i, radians in [0, pi]; *left = 1 for a left
+   (counter-clockwise) turn */
+static double turn_at(const sk_map *m, const sk_ring *rg, int i, int *left)
+{
+    int n = rg->n;
+    sk_vec2 p = m->v[rg->first + (i + n - 1) % n], c = m->v[rg->first + i];
+    sk_vec2 q = m->v[rg->first + (i + 1) % n];
+    double ax = c.x - p.x, ay = c.y - p.y, bx = q.x - c.x, by = q.y - c.y;
+    double cr = ax * by - ay * bx, dt = ax * bx + ay * by;
+    *left = cr > 0.0;
+    return atan2(fabs(cr), dt);
+}
+
+/* 1 if vertex i of ring rg is a corner under the placement. Land lies left of land
+   shells and holes (shells counter-clockwise, holes clockwise) and right of the
+   boundary (counter-clockwise), so a left turn is a headland (land-convex) corner on
+   land rings and a bay corner on the boundary. */
+static int is_corner(const sk_map *m, const sk_ring *rg, int i, int vertex_mode,
+                     double cvx_rad, double rfx_rad)
+{
+    int left, convex;
+    double t;
+    if (vertex_mode) return 1;
+    t = turn_at(m, rg, i, &left);
+    convex = rg->kind == SKERRY_RING_BOUNDARY ? !left : left;
+    return t >= (convex ? cvx_rad : rfx_rad) && t > 0.0;
+}
+
+/* walker along a run of ring vertices: position at arc length t from the run start,
+   moving forward only */
+typedef struct walker {
+    const sk_map *m;
+    const sk_ring *rg;
+    int i0, nedge;    /* run: edges i0 .. i0+nedge-1 (mod n) */
+    int j;            /* current edge of the run */
+    double acc, len;  /* arc length at the start of edge j, length of edge j */
+} walker;
+
+static sk_vec2 w_vert(const walker *w, int j)
+{
+    return w->m->v[w->rg->first + (w->i0 + j) % w->rg->n];
+}
+
+static void w_init(walker *w, const sk_map *m, const sk_ring *rg, int i0, int nedge)
+{
+    w->m = m; w->rg = rg; w->i0 = i0; w->nedge = nedge;
+    w->j = 0; w->acc = 0.0;
+    w->len = dist2d(w_vert(w, 0), w_vert(w, 1));
+}
+
+/* position at arc length t (t >= the previous t); the vertices passed lie strictly
+   inside the previous piece: they are w_vert(j_before + 1 .. j_after) */
+static sk_vec2 w_at(walker *w, double t)
+{
+    sk_vec2 a, b;
+    double f;
+    while (w->j < w->nedge - 1 && w->acc + w->len <= t) {
+        w->acc += w->len;
+        w->j++;
+        w->len = dist2d(w_vert(w, w->j), w_vert(w, w->j + 1));
+    }
+    a = w_vert(w, w->j);
+    b = w_vert(w, w->j + 1);
+    f = w->len > 0.0 ? (t - w->acc) / w->len : 0.0;
+    if (!(f > 0.0)) f = 0.0;
+    if (f > 1.0) f = 1.0;
+    return sk_v2(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y));
+}
+
+/* one run of ring rg from vertex i0 over nedge edges, arc length L, cut into pieces
+   equal pieces: writes the pieces generators (the run start first) at out[*k..] and
+   updates the bounds. */
+static void place_run(const sk_map *m, const sk_ring *rg, int i0, int nedge, double L,
+                      long pieces, sk_vec2 *out, long *k, sk_gen_stats *gs)
+{
+    walker w;
+    sk_vec2 g = m->v[rg->first + i0];
+    long s;
+    double ds = L / (double)pieces;
+    w_init(&w, m, rg, i0, nedge);
+    if (ds > gs->smax_m) gs->smax_m = ds;
+    for (s = 0; s < pieces; s++) {
+        int j0 = w.j, j;
+        sk_vec2 h;
+        double c, hmax = 0.0;
+        if (out) out[*k] = g;
+        (*k)++;
+        h = s + 1 < pieces ? w_at(&w, ds * (double)(s + 1))
+                           : m->v[rg->first + (i0 + nedge) % rg->n];
+        if (s + 1 == pieces) {      /* the rest of the run */
+            while (w.j < w.nedge - 1) { w.j++; }
+        }
+        c = dist2d(g, h);
+        if (c > gs->cmax_m) gs->cmax_m = c;
+        for (j = j0 + 1; j <= w.j; j++) {   /* vertices inside the piece */
+            double d2 = sk_seg_point_dist2(g, h, w_vert(&w, j));
+            if (d2 > hmax) hmax = d2;
+        }
+        hmax = sqrt(hmax);
+        if (hmax > gs->hmax_m) gs->hmax_m = hmax;
+        g = h;
+    }
+}
+
+long sk_voronoi_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
+                           sk_vec2 *out, long cap, sk_gen_stats *gsout)
+{
+    sk_voronoi_opts def;
+    sk_gen_stats gs;
+    long k = 0;
+    int r, vmode;
+    double cvx, rfx;
+    if (!m || !isfinite(dd) || !(dd > 0.0) || cap < 0) return -1;
+    if (!o) { sk_voronoi_opts_default(&def); o = &def; }
+    if (o->placement != SK_GEN_ARC && o->placement != SK_GEN_VERTEX) return -1;
+    if (!(o->convex_deg >= 0.0) || !(o->reflex_deg >= 0.0)) return -1;   /* also NaN */
+    vmode = o->placement == SK_GEN_VERTEX;
+    cvx = o->convex_deg * (3.14159265358979323846 / 180.0);
+    rfx = o->reflex_deg * (3.14159265358979323846 / 180.0);
+    memset(&gs, 0, sizeof gs);
+    for (r = 0; r < m->nring; r++) {
+        const sk_ring *rg = &m->ring[r];
+        int n = rg->n, i, i0 = -1, ncorner = 0, minp;
+        if (n < 3) return -1;        /* sk_map_build guarantees rings of >= 3 vertices */
+        for (i = 0; i < n; i++)
+            if (is_corner(m, rg, i, vmode, cvx, rfx)) { if (i0 < 0) i0 = i; ncorner++; }
+        gs.corners += ncorner;
+        /* at least 3 generators per ring: 3 pieces for a single run, 2 each for two */
+        minp = ncorner <= 1 ? 3 : ncorner == 2 ? 2 : 1;
+        if (ncorner == 0) {          /* one closed run from the sharpest vertex */
+            double best = -1.0;
+            for (i = 0; i < n; i++) {
+                int left;
+                double t = turn_at(m, rg, i, &left);
+                if (t > best) { best = t; i0 = i; }
+            }
+        }
+        /* runs from corner to corner (a single run around the ring if <= 1 corner) */
+        {
+            int a = i0, guard;
+            for (guard = 0; guard < n; guard++) {
+                int b = a, ne = 0;
+                double L = 0.0, pieces;
+                do {                   /* to the next corner, or back to the start */
+                    int nb = (b + 1) % n;
+                    L += dist2d(m->v[rg->first + b], m->v[rg->first + nb]);
+                    b = nb;
+                    ne++;
+                } while (b != i0 && (ncorner <= 1 || !is_corner(m, rg, b, vmode, cvx, rfx)));
+                pieces = ceil(L / dd);
+                if (!(pieces >= (double)minp)) pieces = (double)minp;
+                if (pieces > (double)(cap - k)) return -1;
+                place_run(m, rg, a, ne, L, (long)pieces, out, &k, &gs);
+                a = b;
+                if (a == i0) break;
+            }
+        }
+    }
+    if (gsout) *gsout = gs;
+    return k;
+}
+
+/* Lower bound on the distance to the map edges of a point whose disc of radius rho
+   holds no generator inside (a circumcentre: rho = R; a point of a Voronoi edge:
+   rho = its distance to the edge's generators). Every point p of the rings lies on
+   a piece between consecutive generators g1, g2 (sk_gen_stats): within arc length
+   smax/2, hence distance smax/2, of g1 or g2, so |p - c| >= rho - smax/2; and within
+   hmax of the chord [g1, g2], whose points are at least sqrt(rho^2 - cmax^2/4) from
+   the centre (both chord ends are outside the open disc), so
+   |p - c| >= sqrt(rho^2 - cmax^2/4) - hmax. The larger bound, less eps. */
+static double gen_lb(const sk_gen_stats *gs, double rho, double eps)
+{
+    double lb = rho - 0.5 * gs->smax_m, q = rho * rho - 0.25 * gs->cmax_m * gs->cmax_m;
+    if (q > 0.0) {
+        double l2 = sqrt(q) - gs->hmax_m;
+        if (l2 > lb) lb = l2;
+    }
+    return lb - eps;
+}
+
 /* Lower bound on the distance from the dual edge of triangle t's edge j (the
    Voronoi edge between its circumcentre and its neighbour's) to the map edges.
    Every point p of a Voronoi edge between generators ga, gb has an empty disc of
-   radius |p - ga| around it, so (as for the vertices) its distance to the map is at
-   least sqrt(rho^2 - dmax^2/4), rho = min over the edge of |p - ga|; the endpoint
-   bound (da + db - L)/2 also holds. The larger of the two is returned. */
+   radius |p - ga| around it, so gen_lb applies with rho = min over the edge of
+   |p - ga|; the endpoint bound (da + db - L)/2 also holds. The larger of the two is
+   returned. */
 static double edge_lb(const sk_delaunay *dt, int t, int j, const sk_vec2 *cc,
-                      const double *dlb, double dmax, double eps)
+                      const double *dlb, const sk_gen_stats *gs, double eps)
 {
     int u = dt->adj[3 * t + j];
     sk_vec2 ga = dt->pts[dt->tri[3 * t + (j + 1) % 3]];
     double lb = sk_segment_dist_lb(cc[t], cc[u], dlb[t], dlb[u]);
-    double rho2 = sk_seg_point_dist2(cc[t], cc[u], ga), q = rho2 - 0.25 * dmax * dmax;
-    if (q > 0.0) {
-        double lv = sqrt(q) - eps;
-        if (lv > lb) lb = lv;
-    }
-    return lb;
+    double lv = gen_lb(gs, sqrt(sk_seg_point_dist2(cc[t], cc[u], ga)), eps);
+    return lv > lb ? lv : lb;
 }
 
 skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
                                  const sk_roadmap_params *prm, sk_arena *a)
 {
+    return sk_roadmap_voronoi_ex(rm, ix, prm, NULL, a);
+}
+
+skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
+                                    const sk_roadmap_params *prm,
+                                    const sk_voronoi_opts *o, sk_arena *a)
+{
     size_t mark;
     skerry_status st;
     const sk_map *m;
     sk_delaunay dt;
-    double dd, cl, dmax = 0.0, tol, eps;
+    double dd, cl, tol, eps;
     long ngen_l = 0;
-    int ngen, r, t, ntri, nn, ne, k;
+    int ngen, t, ntri, nn, ne, k;
+    sk_gen_stats gs;
     sk_vec2 *gen, *cc, *nodes;
     double *dlb;
     int *ufm, *ufc, *eu, *ev, *nodeof;
@@ -77,6 +272,9 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
     if (!rm || !a) return SKERRY_E_ARG;
     memset(rm, 0, sizeof *rm);
     rm->start_node = rm->goal_node = -1;
+    if (o && ((o->placement != SK_GEN_ARC && o->placement != SK_GEN_VERTEX) ||
+              !(o->convex_deg >= 0.0) || !(o->reflex_deg >= 0.0)))   /* also NaN */
+        return SKERRY_E_ARG;
     st = sk_roadmap_check(ix, prm);
     if (st != SKERRY_OK) return st;
     m = ix->map;
@@ -86,20 +284,10 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
     eps = tol;
 
     /* count the generators first: the capacity check comes before any work */
-    for (r = 0; r < m->nring; r++) {
-        const sk_ring *rg = &m->ring[r];
-        int i;
-        for (i = 0; i < rg->n; i++) {
-            sk_vec2 p = m->v[rg->first + i], q = m->v[rg->first + (i + 1) % rg->n];
-            double len = dist2d(p, q), pieces = ceil(len / dd);
-            if (!(pieces >= 1.0)) pieces = 1.0;
-            if (pieces > (double)prm->max_generators) pieces = (double)prm->max_generators + 1.0;
-            ngen_l += (long)pieces;
-            if (ngen_l > (long)prm->max_generators) {
-                rm->capacity_limit = "max_generators";
-                return SKERRY_E_CAPACITY;
-            }
-        }
+    ngen_l = sk_voronoi_generators(m, dd, o, NULL, (long)prm->max_generators, &gs);
+    if (ngen_l < 0) {               /* the options were checked: over capacity */
+        rm->capacity_limit = "max_generators";
+        return SKERRY_E_CAPACITY;
     }
     ngen = (int)ngen_l;
     rm->generators = ngen;
@@ -107,23 +295,10 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
     mark = sk_arena_mark(a);
     gen = SK_NEW(a, sk_vec2, ngen > 0 ? ngen : 1);
     if (!gen) { st = SKERRY_E_NOMEM; goto fail; }
-    k = 0;
-    for (r = 0; r < m->nring; r++) {
-        const sk_ring *rg = &m->ring[r];
-        int i;
-        for (i = 0; i < rg->n; i++) {
-            sk_vec2 p = m->v[rg->first + i], q = m->v[rg->first + (i + 1) % rg->n];
-            double len = dist2d(p, q);
-            int pieces = (int)ceil(len / dd), s;
-            if (pieces < 1) pieces = 1;
-            if (len / pieces > dmax) dmax = len / pieces;
-            for (s = 0; s < pieces && k < ngen; s++) {
-                double f = (double)s / (double)pieces;
-                gen[k++] = sk_v2(p.x + f * (q.x - p.x), p.y + f * (q.y - p.y));
-            }
-        }
+    if (sk_voronoi_generators(m, dd, o, gen, ngen_l, &gs) != ngen_l) {
+        st = SKERRY_E_INTERNAL;
+        goto fail;
     }
-    if (k != ngen) { st = SKERRY_E_INTERNAL; goto fail; }
 
     memset(&dt, 0, sizeof dt);
     if (ngen >= 3) {
@@ -151,7 +326,7 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
         if (!isfinite(c.x) || !isfinite(c.y)) continue;
         if (c.x < m->bmin.x || c.x > m->bmax.x || c.y < m->bmin.y || c.y > m->bmax.y) continue;
         if (R < cl - eps) continue;                    /* upper bound below clearance */
-        if (2.0 * R > dmax) lb = sqrt(R * R - 0.25 * dmax * dmax) - eps;
+        lb = gen_lb(&gs, R, eps);
         if (lb > cl && (cl > 0.0 || lb > 0.0)) {
             keep[t] = 1;
             dlb[t] = lb;
@@ -179,7 +354,7 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
             if (L <= tol) {
                 sk_uf_union(ufm, t, u);
                 sk_uf_union(ufc, t, u);
-            } else if (edge_lb(&dt, t, j, cc, dlb, dmax, eps) > cl + eps ||
+            } else if (edge_lb(&dt, t, j, cc, dlb, &gs, eps) > cl + eps ||
                        sk_edge_index_segment_clear(ix, cc[t], cc[u], cl)) {
                 if (ne >= (3 * ntri) / 2 + 1) { st = SKERRY_E_INTERNAL; goto fail; }
                 eu[ne] = t; ev[ne] = u; ne++;
