@@ -28,8 +28,8 @@ struct sk_nlp {
     double *Jx;          /* N*36 dPhi/dz' */
     double *Jq;          /* N*6  dq/dz' */
     double *Jpos;        /* N*12(S-1) dpos/dz' */
-    double *w_val, *w_tan;
-    int val_ok, tan_ok;
+    double *z_val, *z_tan;   /* N*8: the z_k each interval's cache was computed at */
+    unsigned char *val_k, *tan_k;
     /* Hessian workspace: S*4 stages */
     double *stA, *stG, *stXi;
     double *seed;        /* 2(S-1) */
@@ -317,12 +317,22 @@ static void ivl_hessian(sk_nlp *nlp, const double *z, const double lamX[6], doub
 
 /* ---- caches ------------------------------------------------------------------------ */
 
-static void run_intervals(sk_nlp *nlp, const double *w, int tangents)
+/* Per-interval caches: interval k depends only on z_k = w[8k .. 8k+7], so an interval
+   is recomputed only when its own z_k changed (finite differences and Ipopt's
+   derivative checker then cost one interval per perturbed variable, not N). */
+static void ensure(sk_nlp *nlp, const double *w, int tangents)
 {
     const int S = nlp->S;
+    const size_t zb = sizeof(double) * 8;
     int k;
     for (k = 0; k < nlp->N; k++) {
+        const double *z = w + SK_NLP_XI(k);
         ivl_out o;
+        if (tangents) {
+            if (nlp->tan_k[k] && memcmp(nlp->z_tan + 8 * k, z, zb) == 0) continue;
+        } else {
+            if (nlp->val_k[k] && memcmp(nlp->z_val + 8 * k, z, zb) == 0) continue;
+        }
         o.xend = nlp->xend + 6 * k;
         o.q = nlp->q + k;
         o.en = nlp->en + k;
@@ -331,25 +341,13 @@ static void run_intervals(sk_nlp *nlp, const double *w, int tangents)
         o.Jq = nlp->Jq + 6 * k;
         o.Jpos = nlp->Jpos + 12 * (S - 1) * k;
         o.stA = o.stG = o.stXi = NULL;
-        ivl_forward(nlp, w + SK_NLP_XI(k), &o);
-    }
-}
-
-static void ensure(sk_nlp *nlp, const double *w, int tangents)
-{
-    size_t bytes = sizeof(double) * (size_t)nlp->n;
-    if (tangents) {
-        if (nlp->tan_ok && memcmp(nlp->w_tan, w, bytes) == 0) return;
-        run_intervals(nlp, w, 1);
-        memcpy(nlp->w_tan, w, bytes);
-        memcpy(nlp->w_val, w, bytes);
-        nlp->tan_ok = nlp->val_ok = 1;
-    } else {
-        if (nlp->val_ok && memcmp(nlp->w_val, w, bytes) == 0) return;
-        run_intervals(nlp, w, 0);
-        memcpy(nlp->w_val, w, bytes);
-        nlp->val_ok = 1;
-        nlp->tan_ok = nlp->tan_ok && memcmp(nlp->w_tan, w, bytes) == 0;
+        ivl_forward(nlp, z, &o);
+        memcpy(nlp->z_val + 8 * k, z, zb);
+        nlp->val_k[k] = 1;
+        if (tangents) {
+            memcpy(nlp->z_tan + 8 * k, z, zb);
+            nlp->tan_k[k] = 1;
+        }
     }
 }
 
@@ -685,8 +683,10 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     nlp->w_l = SK_NEW(ar, double, nlp->n);
     nlp->w_u = SK_NEW(ar, double, nlp->n);
     nlp->w0 = SK_NEW(ar, double, nlp->n);
-    nlp->w_val = SK_NEW(ar, double, nlp->n);
-    nlp->w_tan = SK_NEW(ar, double, nlp->n);
+    nlp->z_val = SK_NEW(ar, double, 8 * N);
+    nlp->z_tan = SK_NEW(ar, double, 8 * N);
+    nlp->val_k = SK_NEWZ(ar, unsigned char, N);
+    nlp->tan_k = SK_NEWZ(ar, unsigned char, N);
     nlp->g_l = SK_NEW(ar, double, nlp->m);
     nlp->g_u = SK_NEW(ar, double, nlp->m);
     nlp->xend = SK_NEW(ar, double, 6 * N);
@@ -702,7 +702,8 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     nlp->seed = SK_NEW(ar, double, 2 * nS + 1);
     nlp->spos = SK_NEW(ar, double, 2 * nS + 1);
     nlp->sJpos = SK_NEW(ar, double, 12 * nS + 1);
-    if (!nlp->w_l || !nlp->w_u || !nlp->w0 || !nlp->w_val || !nlp->w_tan || !nlp->g_l
+    if (!nlp->w_l || !nlp->w_u || !nlp->w0 || !nlp->z_val || !nlp->z_tan
+        || !nlp->val_k || !nlp->tan_k || !nlp->g_l
         || !nlp->g_u || !nlp->xend || !nlp->q || !nlp->en || !nlp->pos || !nlp->Jx
         || !nlp->Jq || !nlp->Jpos || !nlp->stA || !nlp->stG || !nlp->stXi || !nlp->seed
         || !nlp->spos || !nlp->sJpos)

@@ -1,0 +1,12 @@
+# Make fragment of the NLP module (included by the Makefile).
+#
+# make derivative-test: Ipopt's derivative checker, second order, on the NLP of the
+# headline scenario (stavanger_north / paper) planned through the public API.
+DERIVTEST := $(BUILD)/derivtest
+DERIVTEST_LOG := $(BUILD)/derivative-test.log
+
+$(DERIVTEST): $(BUILD)/tests/derivtest.o $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
+	$(CC) $(ALL_CFLAGS) -o $@ $^ $(TOOL_LIBS)
+
+derivative-test: deps $(DERIVTEST)
+	$(DERIVTEST) maps/stavanger_north_osm_clean.geojson maps/scenarios.json paper $(DERIVTEST_LOG)
