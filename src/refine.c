@@ -5,6 +5,9 @@
 
 #define SK_REFINE_DEFAULT_POINTS 4096
 #define SK_REFINE_DUP_M 1e-9
+#define SK_REFINE_ROUNDS 4           /* cut passes + line of sight, repeated */
+#define SK_FLIP_MAX_VERTS 1024       /* ring vertices in one flip hull at most */
+#define SK_FLIP_MAX_CELLS 65536      /* index cells in the box of one blocking query */
 
 static int finite(double x) { return (x - x) == 0.0; }
 
@@ -17,6 +20,8 @@ void sk_refine_params_default(sk_refine_params *p, double clearance_m)
     p->max_passes = 64;
     p->bisect_iters = 20;
     p->max_points = SK_REFINE_DEFAULT_POINTS;
+    p->max_flips = 8;
+    p->max_flip_evals = 48;
 }
 
 double sk_path_length(const sk_vec2 *p, int n)
@@ -109,23 +114,430 @@ static int cut_pass(rctx *r, const sk_refine_params *prm, const sk_vec2 *in, int
     return m;
 }
 
+/* Local refinement of b[0][0..m-1] in place (buffers swapped as needed): rounds of
+   corner-cutting passes followed by a line-of-sight reduction, until a round's line
+   of sight removes nothing (at most SK_REFINE_ROUNDS rounds). Returns the count.
+   *passes and *cuts are incremented by the passes run and the cuts made, *conv says
+   whether every round's cutting ended by the gain tolerance. */
+static int local_refine(rctx *r, const sk_refine_params *prm, sk_vec2 **b, int m, int cap,
+                        int *passes, int *cuts, int *sat, int *conv)
+{
+    int round, pass;
+    sk_vec2 *t;
+    *conv = 1;
+    for (round = 0; round < SK_REFINE_ROUNDS; round++) {
+        int m_cut, ok = 0;
+        double L = sk_path_length(b[0], m);
+        for (pass = 0; pass < prm->max_passes; pass++) {
+            double gain = 0.0;
+            int m2 = cut_pass(r, prm, b[0], m, b[1], cap, &gain, cuts, sat);
+            t = b[0]; b[0] = b[1]; b[1] = t;
+            m = m2;
+            (*passes)++;
+            L = sk_path_length(b[0], m);
+            if (gain < prm->tol_abs_m || gain < prm->tol_rel * L) { ok = 1; break; }
+        }
+        if (!ok && prm->max_passes > 0) *conv = 0;
+        if (m <= 2) break;
+        m_cut = m;
+        m = los_reduce(r, b[0], m, b[1]);
+        t = b[0]; b[0] = b[1]; b[1] = t;
+        if (m == m_cut || !ok) break;
+    }
+    return m;
+}
+
+/* ---- obstacle-side flips ----------------------------------------------------------
+   Corner cutting and line of sight only shorten a path inside its homotopy class:
+   a crude path that passes an island on the long side stays there. A flip takes an
+   island the refined path touches (the ring nearest to a bend), the convex hull of
+   its vertices pushed out by the clearance, and the two chains of the convex hull
+   of that and two anchor points A, C of the path (the taut strings from A to C
+   around the island on either side). A chain that meets another ring takes that
+   ring into the hull too (up to SK_FLIP_RINGS rings). A clear chain replaces the
+   path between A and C, the result is refined locally and kept if it is shorter. */
+
+static int cell_of(const sk_edge_index *ix, double v, double o, int n)
+{
+    double f = (v - o) / ix->cell;
+    if (!(f >= 0.0)) return 0;          /* also NaN */
+    if (f >= (double)(n - 1)) return n - 1;
+    return (int)f;
+}
+
+/* Ring of the map edge nearest to the segment [u, v] within dist_max, -1 if none.
+   skip[0..nskip-1]: rings not to return. Scans the index cells of the segment's box. */
+static int nearest_ring(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double dist_max,
+                        const int *skip, int nskip)
+{
+    int i0, i1, j0, j1, i, j, k, best = -1;
+    double bd = dist_max * dist_max, reach;
+    i0 = cell_of(ix, (u.x < v.x ? u.x : v.x) - dist_max, ix->origin.x, ix->gx);
+    i1 = cell_of(ix, (u.x > v.x ? u.x : v.x) + dist_max, ix->origin.x, ix->gx);
+    j0 = cell_of(ix, (u.y < v.y ? u.y : v.y) - dist_max, ix->origin.y, ix->gy);
+    j1 = cell_of(ix, (u.y > v.y ? u.y : v.y) + dist_max, ix->origin.y, ix->gy);
+    if ((double)(i1 - i0 + 1) * (double)(j1 - j0 + 1) > SK_FLIP_MAX_CELLS) return -1;
+    reach = dist_max + 0.7072 * ix->cell;      /* cell centre to its corners, and more */
+    for (j = j0; j <= j1; j++)
+        for (i = i0; i <= i1; i++) {
+            int c = j * ix->gx + i, e;
+            sk_vec2 cc = sk_v2(ix->origin.x + (i + 0.5) * ix->cell, ix->origin.y + (j + 0.5) * ix->cell);
+            if (sk_seg_point_dist2(u, v, cc) > reach * reach) continue;  /* cell off the way */
+            for (e = ix->cell_start[c]; e < ix->cell_start[c + 1]; e++) {
+                int ed = ix->cell_edges[e], rg = ix->edge_ring[ed], q = 0;
+                double d2;
+                for (k = 0; k < nskip; k++) if (skip[k] == rg) q = 1;
+                if (q) continue;
+                d2 = sk_seg_seg_dist2(u, v, ix->map->v[ix->edge_a[ed]], ix->map->v[ix->edge_b[ed]]);
+                if (d2 <= bd) { bd = d2; best = rg; }
+            }
+        }
+    return best;
+}
+
+static double cross3(sk_vec2 o, sk_vec2 a, sk_vec2 b)
+{
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+static int pt_less(sk_vec2 a, sk_vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
+
+static void sift_down(sk_vec2 *pt, int root, int n)
+{
+    while (2 * root + 1 < n) {          /* the depth is below log2(n) + 1 */
+        int ch = 2 * root + 1;
+        sk_vec2 t;
+        if (ch + 1 < n && pt_less(pt[ch], pt[ch + 1])) ch++;
+        if (!pt_less(pt[root], pt[ch])) break;
+        t = pt[root]; pt[root] = pt[ch]; pt[ch] = t;
+        root = ch;
+    }
+}
+
+/* Convex hull (Andrew's monotone chain), counter-clockwise, collinear points dropped.
+   pt[0..n-1] is sorted and deduplicated in place (heapsort); out needs room for
+   n + 1. Returns the vertex count (fewer than 3 when all points are collinear). */
+static int convex_hull(sk_vec2 *pt, int n, sk_vec2 *out)
+{
+    int i, k = 0, lo, u;
+    for (i = n / 2 - 1; i >= 0; i--) sift_down(pt, i, n);
+    for (i = n - 1; i > 0; i--) {
+        sk_vec2 t = pt[0]; pt[0] = pt[i]; pt[i] = t;
+        sift_down(pt, 0, i);
+    }
+    for (i = u = 0; i < n; i++)
+        if (u == 0 || pt[i].x != pt[u - 1].x || pt[i].y != pt[u - 1].y) pt[u++] = pt[i];
+    n = u;
+    if (n < 3) { for (i = 0; i < n; i++) out[i] = pt[i]; return n; }
+    for (i = 0; i < n; i++) {                       /* lower hull */
+        while (k >= 2 && cross3(out[k - 2], out[k - 1], pt[i]) <= 0.0) k--;
+        out[k++] = pt[i];
+    }
+    lo = k + 1;
+    for (i = n - 2; i >= 0; i--) {                  /* upper hull */
+        while (k >= lo && cross3(out[k - 2], out[k - 1], pt[i]) <= 0.0) k--;
+        out[k++] = pt[i];
+    }
+    return k - 1;                                   /* the last point repeats the first */
+}
+
+/* Pushes the convex polygon h[0..n-1] (counter-clockwise) out by d: a mitre point
+   per vertex, two where the polygon turns by more than 90 degrees, so every edge of
+   the result lies at least d from the polygon. Writes at most 2n points. */
+static int offset_hull(const sk_vec2 *h, int n, double d, sk_vec2 *out)
+{
+    int k, m = 0;
+    for (k = 0; k < n; k++) {
+        sk_vec2 a = h[(k + n - 1) % n], b = h[k], c = h[(k + 1) % n];
+        sk_vec2 e1 = sk_v2_sub(b, a), e2 = sk_v2_sub(c, b), n1, n2, bis;
+        double l1 = sk_v2_norm(e1), l2 = sk_v2_norm(e2), cs, lb;
+        if (!(l1 > 0.0) || !(l2 > 0.0)) continue;
+        n1 = sk_v2(e1.y / l1, -e1.x / l1);          /* outward normals (CCW polygon) */
+        n2 = sk_v2(e2.y / l2, -e2.x / l2);
+        cs = sk_v2_dot(n1, n2);
+        if (cs >= 0.0) {
+            out[m++] = sk_v2_add(b, sk_v2_scale(sk_v2_add(n1, n2), d / (1.0 + cs)));
+            continue;
+        }
+        bis = sk_v2_add(n1, n2);
+        lb = sk_v2_norm(bis);
+        bis = lb > 1e-9 ? sk_v2_scale(bis, 1.0 / lb) : sk_v2_scale(e1, 1.0 / l1);
+        out[m++] = sk_v2_add(b, sk_v2_scale(sk_v2_add(n1, bis), d / (1.0 + sk_v2_dot(n1, bis))));
+        out[m++] = sk_v2_add(b, sk_v2_scale(sk_v2_add(bis, n2), d / (1.0 + sk_v2_dot(bis, n2))));
+    }
+    return m;
+}
+
+#define SK_FLIP_NODES 192            /* nodes of one flip search at most */
+#define SK_FLIP_RINGS 12             /* rings in one flip search at most */
+#define SK_FLIP_SEEDS 6              /* rings a start-to-goal search starts with */
+#define SK_FLIP_ITERS (4 * SK_FLIP_NODES) /* open-set takes of one lazy A* run */
+
+typedef struct flipctx {
+    rctx *r;
+    const sk_refine_params *prm;
+    int cap;
+    /* scratch */
+    sk_vec2 *pts, *hull, *off;   /* ring hull work, 2*SK_FLIP_MAX_VERTS + 4 each */
+    sk_vec2 *node;               /* search nodes: 0 = A, 1 = C, then hull vertices */
+    sk_vec2 *nprev, *nnext;      /* a hull node's neighbours on its pushed-out hull */
+    unsigned char *hullnode;     /* 1: node is a hull vertex (nprev/nnext valid) */
+    sk_vec2 *hs;                 /* the rings' convex hulls (not pushed out), stored */
+    int hs_n, hs_first[SK_FLIP_RINGS + 1], nhs;   /* hull k: hs[hs_first[k] ..] */
+    double *dist, *h;
+    int *pred;
+    unsigned char *done, *edge;  /* edge state: 0 unknown, 1 clear, 2 blocked, 3 not
+                                    taut (enters a hull at a hull node: never on a
+                                    shortest path), 4 taut, unchecked */
+    sk_vec2 *cand[2];            /* candidate path buffers (cap each) */
+    int evals;
+} flipctx;
+
+static int in_list(const int *v, int n, int x)
+{
+    int k;
+    for (k = 0; k < n; k++) if (v[k] == x) return 1;
+    return 0;
+}
+
+/* Adds the pushed-out convex hull of ring rg as nodes (those in water with the
+   clearance). Returns 0, or -1 if the ring is too big or the nodes are full. */
+static int add_ring_nodes(flipctx *f, int rg, int *nn)
+{
+    const sk_ring *R = &f->r->ix->map->ring[rg];
+    double c = f->r->c, d = c + (c * 1e-4 > 1e-3 ? c * 1e-4 : 1e-3);
+    int j, nh, no;
+    if (R->kind != SKERRY_RING_LAND || R->n > SK_FLIP_MAX_VERTS) return -1;
+    for (j = 0; j < R->n; j++) f->pts[j] = f->r->ix->map->v[R->first + j];
+    nh = convex_hull(f->pts, R->n, f->hull);
+    if (nh < 3) return -1;
+    no = offset_hull(f->hull, nh, d, f->off);
+    if (*nn + no > SK_FLIP_NODES) return -1;
+    if (f->nhs < SK_FLIP_RINGS && f->hs_first[f->nhs] + nh <= 2 * SK_FLIP_MAX_VERTS) {
+        for (j = 0; j < nh; j++) f->hs[f->hs_first[f->nhs] + j] = f->hull[j];
+        f->nhs++;
+        f->hs_first[f->nhs] = f->hs_first[f->nhs - 1] + nh;
+    }
+    for (j = 0; j < no; j++) {
+        f->r->checks++;
+        if (!sk_edge_index_point_free(f->r->ix, f->off[j], c)) continue;
+        f->node[*nn] = f->off[j];
+        f->nprev[*nn] = f->off[(j + no - 1) % no];
+        f->nnext[*nn] = f->off[(j + 1) % no];
+        f->hullnode[*nn] = 1;
+        (*nn)++;
+    }
+    return 0;
+}
+
+/* 1 if the segment [a, b] passes through the interior of one of the stored ring
+   hulls (then it cannot keep the clearance: a cheap test before the index query) */
+static int through_hull(const flipctx *f, sk_vec2 a, sk_vec2 b)
+{
+    int k, j;
+    sk_vec2 d = sk_v2_sub(b, a);
+    for (k = 0; k < f->nhs; k++) {
+        const sk_vec2 *h = f->hs + f->hs_first[k];
+        int n = f->hs_first[k + 1] - f->hs_first[k];
+        double t0 = 0.0, t1 = 1.0;
+        for (j = 0; j < n && t0 < t1; j++) {
+            /* inside: cross(h[j+1] - h[j], p - h[j]) > 0 (counter-clockwise hull) */
+            sk_vec2 e = sk_v2_sub(h[(j + 1) % n], h[j]);
+            double num = sk_v2_cross(e, sk_v2_sub(a, h[j])), den = sk_v2_cross(e, d);
+            if (den == 0.0) { if (num <= 0.0) t1 = -1.0; continue; }
+            if (den > 0.0) { double t = -num / den; if (t > t0) t0 = t; }
+            else { double t = -num / den; if (t < t1) t1 = t; }
+        }
+        if (t1 - t0 > 1e-9) return 1;
+    }
+    return 0;
+}
+
+/* 1 unless the line from w through hull node u enters u's hull at u */
+static int taut_at(const flipctx *f, int u, int w)
+{
+    double s1, s2;
+    if (!f->hullnode[u]) return 1;
+    s1 = cross3(f->node[w], f->node[u], f->nprev[u]);
+    s2 = cross3(f->node[w], f->node[u], f->nnext[u]);
+    return !((s1 < 0.0 && s2 > 0.0) || (s1 > 0.0 && s2 < 0.0));
+}
+
+/* Shortest path from node 0 (A) to node 1 (C) over straight segments between the
+   nodes that keep the clearance: lazy A* (heuristic: straight to C). Segments are
+   assumed clear until a node is taken from the open set; then the segment to its
+   parent is checked, and if it is blocked the node gets the best other closed parent
+   and goes back to the open set. The ring nearest to a blocked segment joins the
+   search (its hull nodes are added); the search then restarts, the segment checks
+   kept. Segments that are not taut at a hull node are never used. Returns the node
+   count of the path (written to out from A to C), 0 if none was found. */
+static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int outcap)
+{
+    int run, it, v, w, hn = 0;
+    for (run = 0; run <= SK_FLIP_RINGS; run++) {
+        int added = 0, found = 0;
+        for (; hn < nn; hn++) f->h[hn] = sk_v2_dist(f->node[hn], f->node[1]);
+        for (v = 0; v < nn; v++) { f->dist[v] = 1e300; f->pred[v] = -1; f->done[v] = 0; }
+        f->dist[0] = 0.0;
+        for (it = 0; it < SK_FLIP_ITERS; it++) {
+            double bk = 1e300, bd;
+            int u = -1, pu, nn_run = hn;
+            for (v = 0; v < nn_run; v++)
+                if (!f->done[v] && f->dist[v] + f->h[v] < bk) { bk = f->dist[v] + f->h[v]; u = v; }
+            if (u < 0) break;
+            pu = f->pred[u];
+            if (pu >= 0 && f->edge[pu * SK_FLIP_NODES + u] != 1) {
+                int inside = through_hull(f, f->node[pu], f->node[u]);
+                int ok = !inside && clear(f->r, f->node[pu], f->node[u]);
+                f->edge[pu * SK_FLIP_NODES + u] = f->edge[u * SK_FLIP_NODES + pu] = ok ? 1 : 2;
+                if (!ok && !inside) {           /* inside: a ring of the search */
+                    int b = nearest_ring(f->r->ix, f->node[pu], f->node[u], f->r->c, NULL, 0);
+                    if (b >= 0 && nr < SK_FLIP_RINGS && !in_list(rings, nr, b)) {
+                        rings[nr++] = b;
+                        if (add_ring_nodes(f, b, &nn) == 0) added = 1;
+                    }
+                }
+                if (!ok) {
+                    /* the best other closed parent (its segment checked when u is
+                       taken again) */
+                    f->dist[u] = 1e300; f->pred[u] = -1;
+                    for (v = 0; v < nn_run; v++) {
+                        unsigned char e;
+                        double nd;
+                        if (!f->done[v]) continue;
+                        e = f->edge[v * SK_FLIP_NODES + u];
+                        if (e == 2 || e == 3) continue;
+                        nd = f->dist[v] + sk_v2_dist(f->node[v], f->node[u]);
+                        if (nd < f->dist[u]) { f->dist[u] = nd; f->pred[u] = v; }
+                    }
+                    continue;
+                }
+            }
+            f->done[u] = 1;
+            if (u == 1) { found = 1; break; }
+            bd = f->dist[u];
+            for (w = 0; w < nn_run; w++) {
+                double nd;
+                unsigned char *e = &f->edge[u * SK_FLIP_NODES + w];
+                if (f->done[w] || *e == 2 || *e == 3) continue;
+                if (*e == 0) {
+                    *e = (taut_at(f, u, w) && taut_at(f, w, u)) ? 4 : 3;
+                    f->edge[w * SK_FLIP_NODES + u] = *e;
+                    if (*e == 3) continue;
+                }
+                nd = bd + sk_v2_dist(f->node[u], f->node[w]);
+                if (nd < f->dist[w]) { f->dist[w] = nd; f->pred[w] = u; }
+            }
+        }
+        if (found && !added) {
+            int cnt = 0, k;
+            for (v = 1; v >= 0 && cnt <= nn; v = f->pred[v]) cnt++;
+            if (cnt > outcap || cnt > nn) return 0;
+            for (v = 1, k = cnt - 1; v >= 0; v = f->pred[v]) out[k--] = f->node[v];
+            return cnt;
+        }
+        if (!added) return 0;
+    }
+    return 0;
+}
+
+/* One flip search between the anchors P[ia] and P[ib] (ia < ib) over the path
+   between them and the hulls of rings[0..nr-1] (and the rings found to block the
+   way). If the path found is shorter than L - tol, it replaces P[ia..ib], the result
+   is refined locally into f->cand[0] and its count returned when it is still shorter
+   than L - tol. Returns 0 when nothing shorter was found, -1 when the search could
+   not be set up (too many path points between the anchors). */
+static int flip_between(flipctx *f, const sk_vec2 *P, int m, int ia, int ib, int *rings,
+                        int nr, double L, double tol, int *passes, int *cuts, int *sat)
+{
+    int nn = 2, nc, cnt, k, conv, prev, nr2 = 0;
+    sk_vec2 *q = f->cand[0];
+    if (ib - ia + 1 > SK_FLIP_NODES / 2 || ia + (m - ib) + SK_FLIP_NODES > f->cap) return -1;
+    for (k = 0; k < SK_FLIP_NODES * SK_FLIP_NODES; k++) f->edge[k] = 0;
+    f->nhs = 0; f->hs_first[0] = 0;
+    /* nodes: A, C, the path between them (its segments are clear), the rings */
+    f->node[0] = P[ia];
+    f->node[1] = P[ib];
+    f->hullnode[0] = f->hullnode[1] = 0;
+    prev = 0;
+    for (k = ia + 1; k < ib; k++) {
+        f->node[nn] = P[k];
+        f->hullnode[nn] = 0;
+        f->edge[prev * SK_FLIP_NODES + nn] = f->edge[nn * SK_FLIP_NODES + prev] = 1;
+        prev = nn++;
+    }
+    f->edge[prev * SK_FLIP_NODES + 1] = f->edge[1 * SK_FLIP_NODES + prev] = 1;
+    for (k = 0; k < nr; k++)
+        if (add_ring_nodes(f, rings[k], &nn) == 0) rings[nr2++] = rings[k];
+    if (nr2 == 0) return 0;
+    nc = flip_search(f, rings, nr2, nn, q + ia, f->cap - ia - (m - ib));
+    if (nc < 2) return 0;
+    for (k = 0; k < ia; k++) q[k] = P[k];
+    cnt = ia + nc;                               /* q[ia] = A ... q[cnt-1] = C */
+    for (k = ib + 1; k < m; k++) q[cnt++] = P[k];
+    /* the search graph holds the current path, so the result is never longer; a
+       result that does not gain the tolerance keeps the path's homotopy class (or
+       gains too little to matter) */
+    if (!(sk_path_length(q, cnt) < L - tol) || f->evals <= 0) return 0;
+    f->evals--;
+    cnt = local_refine(f->r, f->prm, f->cand, cnt, f->cap, passes, cuts, sat, &conv);
+    return sk_path_length(f->cand[0], cnt) < L - tol ? cnt : 0;
+}
+
+/* One round of flips on b[0][0..m-1]: a search from start to goal seeded with the
+   land rings nearest to the bends; if the path is too long for one search, a search
+   around each bend's ring between the bend's neighbours. The first candidate that
+   is shorter by more than the tolerance replaces the path (in b[0]); returns the
+   new count (*flipped = 1), else m. */
+static int flip_round(flipctx *f, sk_vec2 **b, int m, int *flipped, int *passes, int *cuts,
+                      int *sat)
+{
+    double L = sk_path_length(b[0], m), tol;
+    int i, k, seeds[SK_FLIP_RINGS], ns = 0, rings[SK_FLIP_RINGS], cnt;
+    tol = f->prm->tol_abs_m > f->prm->tol_rel * L ? f->prm->tol_abs_m : f->prm->tol_rel * L;
+    *flipped = 0;
+    for (i = 1; i + 1 < m && ns < SK_FLIP_SEEDS; i++) {
+        int ring = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, NULL, 0);
+        if (ring < 0 || f->r->ix->map->ring[ring].kind != SKERRY_RING_LAND) continue;
+        if (!in_list(seeds, ns, ring)) seeds[ns++] = ring;
+    }
+    if (ns == 0) return m;
+    for (k = 0; k < ns; k++) rings[k] = seeds[k];
+    cnt = flip_between(f, b[0], m, 0, m - 1, rings, ns, L, tol, passes, cuts, sat);
+    if (cnt < 0) {
+        for (i = 1; i + 1 < m && f->evals > 0; i++) {
+            rings[0] = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, NULL, 0);
+            if (rings[0] < 0) continue;
+            cnt = flip_between(f, b[0], m, i - 1, i + 1, rings, 1, L, tol, passes, cuts, sat);
+            if (cnt > 0) break;
+        }
+    }
+    if (cnt > 0) {
+        sk_vec2 *t = b[0];
+        b[0] = f->cand[0]; f->cand[0] = t;
+        *flipped = 1;
+        return cnt;
+    }
+    return m;
+}
+
 skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
                         const sk_refine_params *prm, sk_arena *a, sk_refine_result *out)
 {
     rctx r;
-    sk_vec2 *b0, *b1, *t;
-    int cap, i, m, pass;
-    double L;
+    sk_vec2 *b[2], *t;
+    int cap, i, m, conv;
     if (!out) return SKERRY_E_ARG;
     out->pt = NULL; out->n = 0;
     out->length_in_m = out->length_los_m = out->length_m = 0.0;
     out->n_los = 0; out->passes = 0; out->cuts = 0; out->checks = 0;
-    out->converged = 0; out->saturated = 0;
+    out->converged = 0; out->saturated = 0; out->flips = 0;
     if (!path || !ix || !prm || !a || n < 2) return SKERRY_E_ARG;
     if (!finite(prm->clearance_m) || prm->clearance_m < 0.0 || !finite(prm->tol_abs_m) ||
         prm->tol_abs_m < 0.0 || !finite(prm->tol_rel) || prm->tol_rel < 0.0 ||
         !finite(prm->min_cut_gain_m) || prm->min_cut_gain_m <= 0.0 ||
-        prm->max_passes < 0 || prm->bisect_iters < 0 || prm->bisect_iters > 200)
+        prm->max_passes < 0 || prm->bisect_iters < 0 || prm->bisect_iters > 200 ||
+        prm->max_flips < 0 || prm->max_flip_evals < 0)
         return SKERRY_E_ARG;
     cap = prm->max_points > 0 ? prm->max_points : SK_REFINE_DEFAULT_POINTS;
     if (cap < 2) return SKERRY_E_ARG;
@@ -134,45 +546,77 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
         if (!finite(path[i].x) || !finite(path[i].y)) return SKERRY_E_ARG;
     r.ix = ix; r.c = prm->clearance_m; r.checks = 0;
 
-    b0 = SK_NEW(a, sk_vec2, cap);
-    b1 = SK_NEW(a, sk_vec2, cap);
-    if (!b0 || !b1) return SKERRY_E_NOMEM;
+    b[0] = SK_NEW(a, sk_vec2, cap);
+    b[1] = SK_NEW(a, sk_vec2, cap);
+    if (!b[0] || !b[1]) return SKERRY_E_NOMEM;
 
     /* drop consecutive duplicates, check the input keeps the clearance */
     m = 0;
-    b0[m++] = path[0];
+    b[0][m++] = path[0];
     for (i = 1; i < n; i++) {
-        if (sk_v2_dist(path[i], b0[m - 1]) <= SK_REFINE_DUP_M) continue;
-        if (!clear(&r, b0[m - 1], path[i])) { out->checks = r.checks; return SKERRY_E_ARG; }
-        b0[m++] = path[i];
+        if (sk_v2_dist(path[i], b[0][m - 1]) <= SK_REFINE_DUP_M) continue;
+        if (!clear(&r, b[0][m - 1], path[i])) { out->checks = r.checks; return SKERRY_E_ARG; }
+        b[0][m++] = path[i];
     }
     if (m < 2) {                       /* start == goal */
-        b0[m++] = path[n - 1];
+        b[0][m++] = path[n - 1];
     }
-    out->length_in_m = sk_path_length(b0, m);
+    out->length_in_m = sk_path_length(b[0], m);
 
-    m = los_reduce(&r, b0, m, b1);
-    t = b0; b0 = b1; b1 = t;
+    m = los_reduce(&r, b[0], m, b[1]);
+    t = b[0]; b[0] = b[1]; b[1] = t;
     out->n_los = m;
-    out->length_los_m = L = sk_path_length(b0, m);
+    out->length_los_m = sk_path_length(b[0], m);
 
-    for (pass = 0; pass < prm->max_passes; pass++) {
-        double gain = 0.0;
-        int m2;
-        m2 = cut_pass(&r, prm, b0, m, b1, cap, &gain, &out->cuts, &out->saturated);
-        t = b0; b0 = b1; b1 = t;
-        m = m2;
-        out->passes = pass + 1;
-        L = sk_path_length(b0, m);
-        if (gain < prm->tol_abs_m || gain < prm->tol_rel * L) { out->converged = 1; break; }
+    m = local_refine(&r, prm, b, m, cap, &out->passes, &out->cuts, &out->saturated, &conv);
+    out->converged = conv;
+
+    if (prm->max_flips > 0 && m > 2) {
+        /* the flip scratch comes after the kept buffers; it is released at the end
+           (the kept path may sit in a candidate buffer: copied back to b[1] first) */
+        size_t mark = sk_arena_mark(a);
+        flipctx f;
+        int round, flipped = 0;
+        f.r = &r; f.prm = prm; f.cap = cap; f.evals = prm->max_flip_evals;
+        f.pts = SK_NEW(a, sk_vec2, 2 * SK_FLIP_MAX_VERTS + 4);
+        f.hull = SK_NEW(a, sk_vec2, 2 * SK_FLIP_MAX_VERTS + 4);
+        f.off = SK_NEW(a, sk_vec2, 2 * SK_FLIP_MAX_VERTS + 4);
+        f.node = SK_NEW(a, sk_vec2, SK_FLIP_NODES);
+        f.dist = SK_NEW(a, double, SK_FLIP_NODES);
+        f.h = SK_NEW(a, double, SK_FLIP_NODES);
+        f.nprev = SK_NEW(a, sk_vec2, SK_FLIP_NODES);
+        f.nnext = SK_NEW(a, sk_vec2, SK_FLIP_NODES);
+        f.hullnode = SK_NEW(a, unsigned char, SK_FLIP_NODES);
+        f.hs = SK_NEW(a, sk_vec2, 2 * SK_FLIP_MAX_VERTS);
+        f.pred = SK_NEW(a, int, SK_FLIP_NODES);
+        f.done = SK_NEW(a, unsigned char, SK_FLIP_NODES);
+        f.edge = SK_NEW(a, unsigned char, SK_FLIP_NODES * SK_FLIP_NODES);
+        f.cand[0] = SK_NEW(a, sk_vec2, cap);
+        f.cand[1] = b[1];
+        if (!f.pts || !f.hull || !f.off || !f.node || !f.dist || !f.pred || !f.done ||
+            !f.edge || !f.cand[0] || !f.h || !f.nprev || !f.nnext || !f.hullnode || !f.hs)
+            return SKERRY_E_NOMEM;
+        {
+            sk_vec2 *own0 = b[0], *own1 = b[1];
+            for (round = 0; round < prm->max_flips; round++) {
+                int c2 = 0, p2 = 0, s2 = 0;
+                m = flip_round(&f, b, m, &flipped, &p2, &c2, &s2);
+                if (!flipped) break;
+                out->flips++;
+                out->cuts += c2;
+                if (m <= 2) break;
+            }
+            /* the result back into one of the two buffers allocated before mark */
+            if (b[0] != own0 && b[0] != own1) {
+                for (i = 0; i < m; i++) own1[i] = b[0][i];
+                b[0] = own1;
+            }
+        }
+        sk_arena_reset(a, mark);
     }
-    if (m > 2) {
-        m = los_reduce(&r, b0, m, b1);
-        t = b0; b0 = b1; b1 = t;
-    }
-    out->pt = b0;
+    out->pt = b[0];
     out->n = m;
-    out->length_m = sk_path_length(b0, m);
+    out->length_m = sk_path_length(b[0], m);
     out->checks = r.checks;
     if (!out->converged && prm->max_passes > 0) return SKERRY_E_INTERNAL;
     if (prm->max_passes == 0) out->converged = 1;

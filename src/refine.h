@@ -8,7 +8,19 @@
  *      replace B by P, Q when that shortens the path by at least min_cut_gain_m;
  *      passes over all corners repeat until a pass gains less than
  *      max(tol_abs_m, tol_rel * length);
- *   3. a final line-of-sight reduction pass.
+ *   3. a line-of-sight reduction pass; 2 and 3 repeat (at most 4 rounds) while the
+ *      reduction removes points;
+ *   4. obstacle-side flips: 1-3 only shorten the path inside its homotopy class, so a
+ *      crude path that passes an island on the long side would stay there. For the
+ *      land ring nearest to each bend, the convex hull of its vertices pushed out by
+ *      the clearance (plus up to two more rings that block the way) and two anchor
+ *      points A, C of the path give two taut chains from A to C around the island,
+ *      one on each side (the boundary chains of the hull of the pushed-out hull and
+ *      A, C). A chain whose segments keep the clearance replaces the path between A
+ *      and C (anchors: the neighbours of the bend, then start and goal); the result
+ *      goes through 2-3 and is kept when it is shorter by the gain tolerance. At most
+ *      max_flips flips are kept and max_flip_evals candidates refined; rings with
+ *      more than 1024 vertices are not flipped around.
  * Every segment of the output keeps clearance_m from every map edge (checked with
  * sk_edge_index_segment_clear): new segments are checked, and kept ones are pieces of
  * checked segments. Everything lives in the arena; nothing is printed. */
@@ -24,6 +36,9 @@ typedef struct sk_refine_params {
     int max_passes;         /* corner-cutting pass cap (default 64) */
     int bisect_iters;       /* bisection steps per corner (default 14) */
     int max_points;         /* capacity of the working and output paths; <= 0: 4096 */
+    /* --- appended: obstacle-side flips (step 4 above) --- */
+    int max_flips;          /* flips accepted at most (default 8); 0: no flips */
+    int max_flip_evals;     /* flip candidates refined at most (default 48) */
 } sk_refine_params;
 
 /* Defaults above, with the given clearance. */
@@ -35,11 +50,12 @@ typedef struct sk_refine_result {
     double length_los_m;        /* after the first line-of-sight reduction */
     double length_m;            /* output length */
     int n_los;                  /* waypoints after the first reduction */
-    int passes;                 /* corner-cutting passes run */
+    int passes;                 /* corner-cutting passes run (all rounds) */
     int cuts;                   /* corner cuts made */
     long checks;                /* segment clearance queries made */
     int converged;              /* 1: the gain tolerance ended the corner cutting */
     int saturated;              /* 1: cuts were skipped because max_points was reached */
+    int flips;                  /* obstacle-side flips kept */
 } sk_refine_result;
 
 /* Refines path[0..n-1] (n >= 2; consecutive duplicate points are allowed and

@@ -114,12 +114,17 @@ static void refines_square_island_to_near_optimal(void **st)
     sk_oracle_map_free(&m);
 }
 
+/* Random maps: crude 8-connected grid paths (25 m cells) refined, against the oracle.
+   The grid metric overestimates diagonal-ish lengths by up to 8 %, so the grid path
+   often passes an island on the side that is longer in the plane: the flips must
+   bring those back (without them, about 1 % of these routes end above 1.03). */
+#define RANDOM_SEEDS 100
 static void refines_random_maps_within_3_percent(void **st)
 {
-    int seed, q, tested = 0;
+    int seed, q, tested = 0, flips = 0, flipped_routes = 0;
     double worst = 0.0, sum = 0.0;
     (void)st;
-    for (seed = 1; seed <= 12; seed++) {
+    for (seed = 1; seed <= RANDOM_SEEDS; seed++) {
         sk_map m;
         sk_oracle *o;
         sk_arena a;
@@ -138,8 +143,13 @@ static void refines_random_maps_within_3_percent(void **st)
             sk_refine_result r;
             size_t mark;
             do {
-                s = sk_v2(2000.0 * sk_oracle_rand(&rs), 2000.0 * sk_oracle_rand(&rs));
-                g = sk_v2(2000.0 * sk_oracle_rand(&rs), 2000.0 * sk_oracle_rand(&rs));
+                /* one draw per statement: the order in which a call's arguments are
+                   evaluated is unspecified (x86-64 and aarch64 GCC differ), and the
+                   routes must be the same on every target */
+                double r1 = sk_oracle_rand(&rs), r2 = sk_oracle_rand(&rs);
+                double r3 = sk_oracle_rand(&rs), r4 = sk_oracle_rand(&rs);
+                s = sk_v2(2000.0 * r2, 2000.0 * r1);
+                g = sk_v2(2000.0 * r4, 2000.0 * r3);
                 tries++;
             } while (tries < 100 && (!sk_oracle_in_water(&m, s) || !sk_oracle_in_water(&m, g) ||
                                      sk_oracle_point_clearance(&m, s) < c + 5.0 ||
@@ -159,9 +169,11 @@ static void refines_random_maps_within_3_percent(void **st)
                 if (ratio > worst) worst = ratio;
                 sum += ratio;
                 tested++;
+                flips += r.flips;
+                flipped_routes += r.flips > 0;
                 if (ratio > 1.03)
-                    fprintf(stderr, "seed %d q %d: raw %.4f refined %.4f (n %d, passes %d)\n",
-                            seed, q, raw, ratio, r.n, r.passes);
+                    fprintf(stderr, "seed %d q %d: raw %.4f refined %.4f (n %d, passes %d, flips %d)\n",
+                            seed, q, raw, ratio, r.n, r.passes, r.flips);
                 assert_true(ratio <= 1.03);
             }
             sk_arena_reset(&a, mark);
@@ -170,9 +182,71 @@ static void refines_random_maps_within_3_percent(void **st)
         sk_oracle_free(o);
         sk_oracle_map_free(&m);
     }
-    fprintf(stderr, "random maps: %d routes, refined/oracle mean %.5f worst %.5f\n",
-            tested, sum / tested, worst);
-    assert_true(tested >= 30);
+    fprintf(stderr, "random maps: %d routes, refined/oracle mean %.5f worst %.5f, "
+            "%d flips on %d routes\n", tested, sum / tested, worst, flips, flipped_routes);
+    assert_true(tested >= 300);
+    /* the flips ran: some crude paths start on the long side of an island */
+    assert_true(flipped_routes > 0);
+    /* within its homotopy class the refinement lands within ~0.05 %; a mean above
+       1.001 would mean routes are left in the wrong class */
+    assert_true(sum / tested <= 1.001);
+}
+
+/* A crude path around the far side of an island (the long way): corner cutting and
+   line of sight keep it there (about 1.5 x the shortest), the flip takes the near
+   side. Second map: a small island next to the big one blocks the flipped route's
+   straight legs, so the flip has to take that island into its search too and pass
+   between the two. */
+static void flip_takes_the_short_side_of_an_island(void **st)
+{
+    sk_vec2 pts[12], path[6];
+    int cnt[3] = {4, 4, 4}, k;
+    sk_map m;
+    sk_oracle *o;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_refine_params prm;
+    sk_refine_result r;
+    double c = 20.0, Lo, ratio;
+    sk_vec2 s = sk_v2(-600, 0), g = sk_v2(600, 0);
+    (void)st;
+    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
+    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
+    /* a wide island between start and goal; the crude path goes round its far end
+       (y = 400 side, via y = 600..700) although its near end (y = -50) is far closer */
+    pts[4] = sk_v2(-300, -50); pts[5] = sk_v2(300, -50);
+    pts[6] = sk_v2(300, 400); pts[7] = sk_v2(-300, 400);
+    /* map 2 only: a small island on the straight leg from the start to the big
+       island's near corner */
+    pts[8] = sk_v2(-480, -80); pts[9] = sk_v2(-420, -80);
+    pts[10] = sk_v2(-420, -30); pts[11] = sk_v2(-480, -30);
+    path[0] = s; path[1] = sk_v2(-600, 600); path[2] = sk_v2(0, 700);
+    path[3] = sk_v2(600, 600); path[4] = g;
+    for (k = 0; k < 2; k++) {
+        assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2 + k), 0);
+        o = sk_oracle_new(&m, c);
+        assert_non_null(o);
+        Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
+        setup_index(&a, &ix, &m);
+        /* without flips: stuck on the long side */
+        sk_refine_params_default(&prm, c);
+        prm.max_flips = 0;
+        assert_int_equal(sk_refine(path, 5, &ix, &prm, &a, &r), SKERRY_OK);
+        ratio = check_refined(&m, &r, s, g, c, Lo);
+        assert_int_equal(r.flips, 0);
+        assert_true(ratio > 1.3);
+        /* with flips: the short side, within 0.1 % of the exact length */
+        sk_refine_params_default(&prm, c);
+        assert_int_equal(sk_refine(path, 5, &ix, &prm, &a, &r), SKERRY_OK);
+        ratio = check_refined(&m, &r, s, g, c, Lo);
+        fprintf(stderr, "flip map %d: refined %.5f x exact (%.1f m), %d flips, %d pts\n",
+                k + 1, ratio, Lo, r.flips, r.n);
+        assert_true(r.flips >= 1);
+        assert_true(ratio <= 1.001);
+        assert_true(r.converged);
+        sk_oracle_free(o);
+        sk_oracle_map_free(&m);
+    }
 }
 
 static void straight_and_degenerate_paths(void **st)
@@ -383,6 +457,7 @@ int main(void)
         cmocka_unit_test(oracle_matches_closed_form_square_island),
         cmocka_unit_test(refines_square_island_to_near_optimal),
         cmocka_unit_test(refines_random_maps_within_3_percent),
+        cmocka_unit_test(flip_takes_the_short_side_of_an_island),
         cmocka_unit_test(straight_and_degenerate_paths),
         cmocka_unit_test(bad_input_is_rejected),
         cmocka_unit_test(pass_cap_is_reported),

@@ -85,6 +85,10 @@ double sk_oracle_point_clearance(const sk_map *m, sk_vec2 q)
     int k, j;
     for (k = 0; k < m->nring; k++) {
         const sk_ring *r = &m->ring[k];
+        /* skip a ring whose bounding box is farther than the best so far */
+        double bx = q.x < r->bmin.x ? r->bmin.x - q.x : (q.x > r->bmax.x ? q.x - r->bmax.x : 0.0);
+        double by = q.y < r->bmin.y ? r->bmin.y - q.y : (q.y > r->bmax.y ? q.y - r->bmax.y : 0.0);
+        if (bx * bx + by * by > best) continue;
         for (j = 0; j < r->n; j++) {
             double d = pseg2(m->v[r->first + j], m->v[r->first + (j + 1) % r->n], q);
             if (d < best) best = d;
@@ -115,6 +119,8 @@ int sk_oracle_in_water(const sk_map *m, sk_vec2 q)
     int k, j, cnt = 0;
     for (k = 0; k < m->nring; k++) {
         const sk_ring *r = &m->ring[k];
+        /* a ray at height q.y crosses no edge of a ring entirely above or below it */
+        if (q.y < r->bmin.y || q.y >= r->bmax.y) continue;
         for (j = 0; j < r->n; j++) {
             sk_vec2 a = m->v[r->first + j], b = m->v[r->first + (j + 1) % r->n];
             if ((a.y > q.y) != (b.y > q.y)) {
@@ -708,6 +714,7 @@ int sk_oracle_grid_path(const sk_map *m, sk_vec2 s, sk_vec2 g, double c, double 
     int gx, gy, n, i, k, nh = 0, res = 0, sn, gn;
     double *dist = NULL, x0 = m->bmin.x, y0 = m->bmin.y;
     int *pred = NULL;
+    double *ncl = NULL;
     char *ok = NULL, *done = NULL;
     heap_it *heap = NULL;
     sk_vec2 *pos = NULL;
@@ -722,12 +729,16 @@ int sk_oracle_grid_path(const sk_map *m, sk_vec2 s, sk_vec2 g, double c, double 
     done = (char *)calloc((size_t)n, 1);
     pos = (sk_vec2 *)malloc(sizeof(sk_vec2) * (size_t)n);
     heap = (heap_it *)malloc(sizeof(heap_it) * (size_t)n * 20);
-    if (!dist || !pred || !ok || !done || !pos || !heap) goto out;
+    ncl = (double *)malloc(sizeof(double) * (size_t)n);
+    if (!dist || !pred || !ok || !done || !pos || !heap || !ncl) goto out;
     for (i = 0; i < gx * gy; i++) {
         pos[i].x = x0 + cell * (i % gx); pos[i].y = y0 + cell * (i / gx);
-        ok[i] = sk_oracle_in_water(m, pos[i]) && sk_oracle_point_clearance(m, pos[i]) > c;
+        ncl[i] = sk_oracle_point_clearance(m, pos[i]);
+        ok[i] = sk_oracle_in_water(m, pos[i]) && ncl[i] > c;
     }
     pos[sn] = s; pos[gn] = g; ok[sn] = ok[gn] = 1;
+    ncl[sn] = sk_oracle_point_clearance(m, s);
+    ncl[gn] = sk_oracle_point_clearance(m, g);
     for (i = 0; i < n; i++) { dist[i] = 1e300; pred[i] = -1; }
     dist[sn] = 0.0;
     hpush(heap, &nh, 0.0, sn);
@@ -762,8 +773,12 @@ int sk_oracle_grid_path(const sk_map *m, sk_vec2 s, sk_vec2 g, double c, double 
             if (!ok[w] || done[w]) continue;
             nd = dist[v] + len2(sub2(pos[w], pos[v]));
             if (nd >= dist[w]) continue;
-            seg[0] = pos[v]; seg[1] = pos[w];
-            if (sk_oracle_polyline_clearance(m, seg, 2) <= c) continue;
+            /* every point of the move is within half its length of an end, so ends
+               that clear c by more than that need no brute-force check */
+            if ((ncl[v] < ncl[w] ? ncl[v] : ncl[w]) - 0.5 * len2(sub2(pos[w], pos[v])) <= c) {
+                seg[0] = pos[v]; seg[1] = pos[w];
+                if (sk_oracle_polyline_clearance(m, seg, 2) <= c) continue;
+            }
             dist[w] = nd; pred[w] = v;
             hpush(heap, &nh, nd, w);
         }
@@ -779,6 +794,6 @@ int sk_oracle_grid_path(const sk_map *m, sk_vec2 s, sk_vec2 g, double c, double 
         }
     }
 out:
-    free(dist); free(pred); free(ok); free(done); free(pos); free(heap);
+    free(dist); free(pred); free(ok); free(done); free(pos); free(heap); free(ncl);
     return res;
 }

@@ -63,6 +63,7 @@ int sk_oracle_make_map(sk_map *m, const sk_vec2 *pts, const int *counts, int nri
 double sk_oracle_rand(unsigned *state);
 /* A crude clear path: Dijkstra on an 8-connected grid of the given cell size whose
    nodes keep clearance c and whose moves (and the links to s and g) keep c by brute
-   force. *path is malloc'ed. Returns the number of points, 0 if none. */
+   force (skipped when both ends clear c by more than half the move length, which
+   implies it). *path is malloc'ed. Returns the number of points, 0 if none. */
 int sk_oracle_grid_path(const sk_map *m, sk_vec2 s, sk_vec2 g, double c, double cell,
                         sk_vec2 **path);
