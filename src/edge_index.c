@@ -487,39 +487,89 @@ int sk_edge_index_point_free(sk_edge_index *ix, sk_vec2 p, double clearance_m)
     return 1;
 }
 
+/* squared distance from p to segment [a,b]: the arithmetic of sk_seg_point_dist2,
+   here so that the hot loop below can inline it */
+static double pseg_d2(sk_vec2 a, sk_vec2 b, sk_vec2 p)
+{
+    double dx = b.x - a.x, dy = b.y - a.y, wx = p.x - a.x, wy = p.y - a.y;
+    double l2 = dx * dx + dy * dy, t, ex, ey;
+    if (!(l2 > 0.0)) return wx * wx + wy * wy;
+    t = (wx * dx + wy * dy) / l2;
+    if (t <= 0.0) return wx * wx + wy * wy;
+    if (t >= 1.0) { wx = p.x - b.x; wy = p.y - b.y; return wx * wx + wy * wy; }
+    ex = wx - t * dx;
+    ey = wy - t * dy;
+    return ex * ex + ey * ey;
+}
+
+/* Rings of cells around p's cell, nearest first. Ring k's cells are at least
+   (k - 1) * cell + (distance from p to the nearest side of its own cell) away, so the
+   search stops once that exceeds the best distance; inside a ring, a cell whose box
+   is farther than the best distance is skipped, and so is an edge whose bounding box
+   is. */
 double sk_edge_index_point_dist(sk_edge_index *ix, sk_vec2 p, double max_r)
 {
     const sk_map *m;
-    double best2, fi, fj;
+    double best2, fi, fj, rx, ry, edge0, cs;
     int ci, cj, k, kmax, i, j, kk;
     unsigned st;
     if (!ix || !ix->map || !finite2(p)) return 0.0;
     if (!(max_r > 0.0)) return max_r > 0.0 ? max_r : 0.0;
     m = ix->map;
+    cs = ix->cell;
     best2 = max_r * max_r;
-    fi = floor((p.x - ix->origin.x) / ix->cell);
-    fj = floor((p.y - ix->origin.y) / ix->cell);
+    rx = p.x - ix->origin.x;
+    ry = p.y - ix->origin.y;
+    fi = floor(rx / cs);
+    fj = floor(ry / cs);
     ci = fi < -1.0 ? -1 : fi > (double)ix->gx ? ix->gx : (int)fi;
     cj = fj < -1.0 ? -1 : fj > (double)ix->gy ? ix->gy : (int)fj;
+    /* distance from p to the nearest side of cell (ci, cj); 0 when p lies outside
+       the clamped cell (far outside the grid), which only weakens the bound */
+    {
+        double ox = rx - (double)ci * cs, oy = ry - (double)cj * cs;
+        edge0 = ox < cs - ox ? ox : cs - ox;
+        if (oy < edge0) edge0 = oy;
+        if (cs - oy < edge0) edge0 = cs - oy;
+        if (!(edge0 > 0.0)) edge0 = 0.0;
+    }
     kmax = ix->gx + ix->gy + 2;
     st = next_stamp(ix);
     for (k = 0; k <= kmax; k++) {
-        double lb = (double)(k - 1) * ix->cell;
-        if (k >= 1 && lb * lb >= best2) break;
+        if (k >= 1) {
+            double lb = (double)(k - 1) * cs + edge0;
+            if (lb * lb >= best2) break;
+        }
         for (j = cj - k; j <= cj + k; j++) {
             int step;
+            double gy;
             if (j < 0 || j >= ix->gy) continue;
+            gy = ry < (double)j * cs ? (double)j * cs - ry
+               : ry > (double)(j + 1) * cs ? ry - (double)(j + 1) * cs : 0.0;
+            if (gy * gy >= best2) continue;
             step = (j == cj - k || j == cj + k || k == 0) ? 1 : 2 * k;
             for (i = ci - k; i <= ci + k; i += step) {
                 int c;
+                double gx;
                 if (i < 0 || i >= ix->gx) continue;
+                gx = rx < (double)i * cs ? (double)i * cs - rx
+                   : rx > (double)(i + 1) * cs ? rx - (double)(i + 1) * cs : 0.0;
+                if (gx * gx + gy * gy >= best2) continue;     /* cell box too far */
                 c = j * ix->gx + i;
                 for (kk = ix->cell_start[c]; kk < ix->cell_start[c + 1]; kk++) {
                     int e = ix->cell_edges[kk];
-                    double d2;
+                    sk_vec2 u, w;
+                    double d2, bx, by;
                     if (ix->stamp[e] == st) continue;
                     ix->stamp[e] = st;
-                    d2 = sk_seg_point_dist2(m->v[ix->edge_a[e]], m->v[ix->edge_b[e]], p);
+                    u = m->v[ix->edge_a[e]];
+                    w = m->v[ix->edge_b[e]];
+                    bx = p.x < (u.x < w.x ? u.x : w.x) ? (u.x < w.x ? u.x : w.x) - p.x
+                       : p.x > (u.x < w.x ? w.x : u.x) ? p.x - (u.x < w.x ? w.x : u.x) : 0.0;
+                    by = p.y < (u.y < w.y ? u.y : w.y) ? (u.y < w.y ? u.y : w.y) - p.y
+                       : p.y > (u.y < w.y ? w.y : u.y) ? p.y - (u.y < w.y ? w.y : u.y) : 0.0;
+                    if (bx * bx + by * by >= best2) continue;  /* edge box too far */
+                    d2 = pseg_d2(u, w, p);
                     if (d2 < best2) best2 = d2;
                 }
             }

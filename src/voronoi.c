@@ -63,19 +63,33 @@ static double turn_at(const sk_map *m, const sk_ring *rg, int i, int *left)
     return atan2(fabs(cr), dt);
 }
 
-/* 1 if vertex i of ring rg is a corner under the placement. Land lies left of land
-   shells and holes (shells counter-clockwise, holes clockwise) and right of the
-   boundary (counter-clockwise), so a left turn is a headland (land-convex) corner on
-   land rings and a bay corner on the boundary. */
+/* 1 if vertex i of ring rg is a corner under the placement (use_cvx / use_rfx: that
+   kind of corner is enabled, i.e. its threshold is below 180 degrees). Land lies
+   left of land shells and holes (shells counter-clockwise, holes clockwise) and right
+   of the boundary (counter-clockwise), so a left turn is a headland (land-convex)
+   corner on land rings and a bay corner on the boundary. */
 static int is_corner(const sk_map *m, const sk_ring *rg, int i, int vertex_mode,
-                     double cvx_rad, double rfx_rad)
+                     int use_cvx, int use_rfx, double cvx_rad, double rfx_rad)
 {
     int left, convex;
     double t;
     if (vertex_mode) return 1;
+    if (!use_cvx && !use_rfx) return 0;
     t = turn_at(m, rg, i, &left);
     convex = rg->kind == SKERRY_RING_BOUNDARY ? !left : left;
+    if (convex ? !use_cvx : !use_rfx) return 0;
     return t >= (convex ? cvx_rad : rfx_rad) && t > 0.0;
+}
+
+/* minus the cosine of the turn at vertex i (larger: sharper; no trigonometry) */
+static double sharpness(const sk_map *m, const sk_ring *rg, int i)
+{
+    int n = rg->n;
+    sk_vec2 p = m->v[rg->first + (i + n - 1) % n], c = m->v[rg->first + i];
+    sk_vec2 q = m->v[rg->first + (i + 1) % n];
+    double ax = c.x - p.x, ay = c.y - p.y, bx = q.x - c.x, by = q.y - c.y;
+    double l = sqrt((ax * ax + ay * ay) * (bx * bx + by * by));
+    return l > 0.0 ? -(ax * bx + ay * by) / l : -1.0;
 }
 
 /* walker along a run of ring vertices: position at arc length t from the run start,
@@ -160,13 +174,15 @@ long sk_voronoi_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
     sk_voronoi_opts def;
     sk_gen_stats gs;
     long k = 0;
-    int r, vmode;
+    int r, vmode, ucv, urf, walk = out != NULL || gsout != NULL;
     double cvx, rfx;
     if (!m || !isfinite(dd) || !(dd > 0.0) || cap < 0) return -1;
     if (!o) { sk_voronoi_opts_default(&def); o = &def; }
     if (o->placement != SK_GEN_ARC && o->placement != SK_GEN_VERTEX) return -1;
     if (!(o->convex_deg >= 0.0) || !(o->reflex_deg >= 0.0)) return -1;   /* also NaN */
     vmode = o->placement == SK_GEN_VERTEX;
+    ucv = o->convex_deg < 180.0;
+    urf = o->reflex_deg < 180.0;
     cvx = o->convex_deg * (3.14159265358979323846 / 180.0);
     rfx = o->reflex_deg * (3.14159265358979323846 / 180.0);
     memset(&gs, 0, sizeof gs);
@@ -175,15 +191,14 @@ long sk_voronoi_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
         int n = rg->n, i, i0 = -1, ncorner = 0, minp;
         if (n < 3) return -1;        /* sk_map_build guarantees rings of >= 3 vertices */
         for (i = 0; i < n; i++)
-            if (is_corner(m, rg, i, vmode, cvx, rfx)) { if (i0 < 0) i0 = i; ncorner++; }
+            if (is_corner(m, rg, i, vmode, ucv, urf, cvx, rfx)) { if (i0 < 0) i0 = i; ncorner++; }
         gs.corners += ncorner;
         /* at least 3 generators per ring: 3 pieces for a single run, 2 each for two */
         minp = ncorner <= 1 ? 3 : ncorner == 2 ? 2 : 1;
         if (ncorner == 0) {          /* one closed run from the sharpest vertex */
-            double best = -1.0;
+            double best = -2.0;
             for (i = 0; i < n; i++) {
-                int left;
-                double t = turn_at(m, rg, i, &left);
+                double t = sharpness(m, rg, i);
                 if (t > best) { best = t; i0 = i; }
             }
         }
@@ -198,11 +213,13 @@ long sk_voronoi_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
                     L += dist2d(m->v[rg->first + b], m->v[rg->first + nb]);
                     b = nb;
                     ne++;
-                } while (b != i0 && (ncorner <= 1 || !is_corner(m, rg, b, vmode, cvx, rfx)));
+                } while (b != i0 &&
+                         (ncorner <= 1 || !is_corner(m, rg, b, vmode, ucv, urf, cvx, rfx)));
                 pieces = ceil(L / dd);
                 if (!(pieces >= (double)minp)) pieces = (double)minp;
                 if (pieces > (double)(cap - k)) return -1;
-                place_run(m, rg, a, ne, L, (long)pieces, out, &k, &gs);
+                if (walk) place_run(m, rg, a, ne, L, (long)pieces, out, &k, &gs);
+                else k += (long)pieces;
                 a = b;
                 if (a == i0) break;
             }
@@ -284,7 +301,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     eps = tol;
 
     /* count the generators first: the capacity check comes before any work */
-    ngen_l = sk_voronoi_generators(m, dd, o, NULL, (long)prm->max_generators, &gs);
+    ngen_l = sk_voronoi_generators(m, dd, o, NULL, (long)prm->max_generators, NULL);
     if (ngen_l < 0) {               /* the options were checked: over capacity */
         rm->capacity_limit = "max_generators";
         return SKERRY_E_CAPACITY;

@@ -109,6 +109,47 @@ static void stavanger_raw_queries_match_brute_force(void **state)
     sup_map_free(&sm);
 }
 
+/* sk_edge_index_point_dist against brute force for every kind of search radius
+   (a metre, below a cell, a few cells, beyond the map) and query point (near the
+   coast, anywhere in the box, far outside the grid on every side): the cell and
+   edge pruning must never skip the nearest edge. */
+static void point_dist_all_radii_and_far_points_match_brute_force(void **state)
+{
+    sup_map sm;
+    skerry_error err;
+    unsigned long long seed = 2024;
+    int i;
+    (void)state;
+    assert_int_equal(sup_map_load(&sm, "../maps/stavanger_north_osm_clean.geojson", &err), 0);
+    for (i = 0; i < 3000; i++) {
+        const sk_map *m = &sm.map;
+        double W = m->bmax.x - m->bmin.x, H = m->bmax.y - m->bmin.y;
+        double radii[5], d_br;
+        sk_vec2 p;
+        int k;
+        radii[0] = 1.0;
+        radii[1] = 0.3 * sm.ix.cell;
+        radii[2] = 2.5 * sm.ix.cell;
+        radii[3] = 0.5 * (W + H);
+        radii[4] = 1e7;
+        switch (i % 3) {
+        case 0: p = rand_near_coast(m, &seed, 200.0); break;
+        case 1: p = rand_in_box(m, &seed, 0.0); break;
+        default:   /* far outside: up to three map sizes away in any direction */
+            p = sk_v2(m->bmin.x + (sup_rand01(&seed) * 7.0 - 3.0) * W,
+                      m->bmin.y + (sup_rand01(&seed) * 7.0 - 3.0) * H);
+        }
+        d_br = sup_brute_point_dist(m, p);
+        for (k = 0; k < 5; k++) {
+            double d_ix = sk_edge_index_point_dist(&sm.ix, p, radii[k]);
+            if (d_ix != (d_br < radii[k] ? d_br : radii[k]))
+                fail_msg("point (%.3f, %.3f) radius %.3f: index %.9f brute %.9f", p.x, p.y,
+                         radii[k], d_ix, d_br);
+        }
+    }
+    sup_map_free(&sm);
+}
+
 static void froya_clean_with_holes_matches_brute_force(void **state)
 {
     sup_map sm;
@@ -256,6 +297,7 @@ int main(void)
         cmocka_unit_test(build_survives_every_allocation_failure),
         cmocka_unit_test(stavanger_raw_queries_match_brute_force),
         cmocka_unit_test(froya_clean_with_holes_matches_brute_force),
+        cmocka_unit_test(point_dist_all_radii_and_far_points_match_brute_force),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

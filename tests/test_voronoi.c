@@ -119,6 +119,17 @@ static double ring_turn(const sk_map *m, int r, int i)
     return atan2(fabs(ax * by - ay * bx), ax * bx + ay * by);
 }
 
+/* minus the cosine of the turn at vertex i: the rule's measure of sharpness */
+static double ring_sharpness(const sk_map *m, int r, int i)
+{
+    const sk_ring *R = &m->ring[r];
+    sk_vec2 p = m->v[R->first + (i + R->n - 1) % R->n], c = m->v[R->first + i];
+    sk_vec2 q = m->v[R->first + (i + 1) % R->n];
+    double ax = c.x - p.x, ay = c.y - p.y, bx = q.x - c.x, by = q.y - c.y;
+    double l = sqrt((ax * ax + ay * ay) * (bx * bx + by * by));
+    return l > 0.0 ? -(ax * bx + ay * by) / l : -1.0;
+}
+
 /* default arc-length rule, written independently of voronoi.c: per ring (map order),
    start at the sharpest vertex (first one on ties), perimeter P, g = max(3,
    ceil(P/dd)) generators at arc lengths k P / g, located by bisection on the
@@ -130,10 +141,10 @@ static int arc_generators(const sk_map *m, double dd, sk_vec2 *out, int cap)
     for (r = 0; r < m->nring; r++) {
         const sk_ring *R = &m->ring[r];
         int i, s = 0, g, k;
-        double best = -1.0, P;
+        double best = -2.0, P;
         assert_true(R->n <= 200000);
         for (i = 0; i < R->n; i++)
-            if (ring_turn(m, r, i) > best) { best = ring_turn(m, r, i); s = i; }
+            if (ring_sharpness(m, r, i) > best) { best = ring_sharpness(m, r, i); s = i; }
         cum[0] = 0.0;
         for (i = 0; i < R->n; i++) {
             sk_vec2 a = m->v[R->first + (s + i) % R->n], b = m->v[R->first + (s + i + 1) % R->n];
@@ -257,7 +268,9 @@ static long check_placement(const sk_map *m, double dd, const sk_voronoi_opts *o
                 sk_vec2 q = m->v[R->first + (i + 1) % R->n];
                 int left = (b.x - a.x) * (q.y - b.y) - (b.y - a.y) * (q.x - b.x) > 0.0;
                 int convex = R->kind == SKERRY_RING_BOUNDARY ? !left : left, found = 0;
-                lim = (convex ? o->convex_deg : o->reflex_deg) * SK_TEST_PI / 180.0;
+                lim = (convex ? o->convex_deg : o->reflex_deg);
+                if (lim >= 180.0) continue;         /* that kind of corner is off */
+                lim *= SK_TEST_PI / 180.0;
                 if (!(t >= lim && t > 0.0)) continue;
                 for (j = 0; j < c && !found; j++)
                     found = one[j].x == b.x && one[j].y == b.y;
