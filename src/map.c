@@ -229,6 +229,17 @@ static skerry_status copy_ring(build_ctx *bc, int dr, int mr)
             sk_sb_str(&sb, " m; the limit is 10000000 m from the origin)");
             return fail_ring(bc, dr, t, buf);
         }
+        /* the exact predicates that decide self-intersections and crossings (and the
+           Delaunay triangulation of the roadmap) are exact only for coordinates that
+           are 0 or at least SK_PRED_MIN_ABS in magnitude */
+        if ((p.north_m != 0.0 && fabs(p.north_m) < SK_PRED_MIN_ABS) ||
+            (p.east_m != 0.0 && fabs(p.east_m) < SK_PRED_MIN_ABS)) {
+            sk_sb_init(&sb, buf, sizeof buf);
+            sk_sb_str(&sb, "vertex ");
+            sk_sb_int(&sb, t);
+            sk_sb_str(&sb, " has a nonzero coordinate below 1e-60 m in magnitude (write 0)");
+            return fail_ring(bc, dr, t, buf);
+        }
         if (n > 0 && v[n - 1].x == p.north_m && v[n - 1].y == p.east_m) {
             m->repaired_duplicates++;
             continue;

@@ -295,12 +295,62 @@ static void empty_inputs_are_errors(void **state)
     assert_int_equal(replay_vessel("", 0, "empty.vessel", 0), SKERRY_E_PARSE);
 }
 
+/* Fuzz finding (tests/corpus/bad_tiny_coordinate.*): a nonzero coordinate below
+   1e-60 m in magnitude is outside the domain where the exact predicates are exact
+   (src/predicates.h). The map used to accept it, and the Delaunay triangulation of the
+   roadmap then refused the generators placed on its edges: skerry_plan returned
+   SKERRY_E_ARG for a valid map and valid settings. sk_map_build rejects it now, with
+   the ring's line and the vertex; 0 and exactly 1e-60 stay legal. */
+static void tiny_nonzero_coordinates_are_rejected_with_ring_and_vertex(void **state)
+{
+    static const char *const tiny[] = { "1e-61", "-1e-61", "4.9e-324", "9.99e-61" };
+    static const char *const fine[] = { "0", "-0", "1e-60", "-1e-60", "1e-30" };
+    char txt[256];
+    skerry_error e;
+    size_t i;
+    skerry_planner *p = fz_planner();
+    (void)state;
+    for (i = 0; i < sizeof tiny / sizeof tiny[0]; i++) {
+        int n = snprintf(txt, sizeof txt, "skerry-map 1\nboundary 4\n-100 -100\n100 -100\n101 100\n-100 100\n"
+                         "land 3\n10 0\n20 %s\n10 2\n", tiny[i]);
+        assert_int_equal(skerry_load_map_text(p, txt, (size_t)n, "tiny.map", &e), SKERRY_E_MAP);
+        assert_int_equal(e.line, 7);
+        assert_int_equal(e.ring, 1);
+        assert_int_equal(e.vertex, 1);
+        assert_non_null(strstr(e.msg, "tiny.map: line 7"));
+        assert_non_null(strstr(e.msg, "vertex 1 has a nonzero coordinate below 1e-60 m"));
+    }
+    for (i = 0; i < sizeof fine / sizeof fine[0]; i++) {
+        int n = snprintf(txt, sizeof txt, "skerry-map 1\nboundary 4\n-100 -100\n100 -100\n101 100\n-100 100\n"
+                         "land 3\n10 0\n20 %s\n10 2\n", fine[i]);
+        if (skerry_load_map_text(p, txt, (size_t)n, "fine.map", &e) != SKERRY_OK)
+            fail_msg("%s: %s", fine[i], e.msg);
+    }
+    /* small but legal coordinates (the 1e-30 map, loaded last) plan normally */
+    {
+        skerry_settings s;
+        skerry_pose a, g;
+        skerry_result r;
+        skerry_info in;
+        skerry_settings_default(&s);
+        s.steps = 2;
+        s.dd_m = 2.148;
+        s.clearance_m = 1.0;
+        memset(&a, 0, sizeof a);
+        memset(&g, 0, sizeof g);
+        a.north_m = 39.2; a.east_m = 21.5;
+        g.north_m = 77.1; g.east_m = 39.9;
+        assert_int_equal(skerry_plan(p, &a, &g, &s, &r, &in), SKERRY_OK);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_corpus_file_gives_its_expected_outcome),
         cmocka_unit_test(every_truncation_of_every_file_is_handled),
         cmocka_unit_test(empty_inputs_are_errors),
+        cmocka_unit_test(tiny_nonzero_coordinates_are_rejected_with_ring_and_vertex),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
