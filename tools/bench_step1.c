@@ -2,8 +2,13 @@
 /* bench_step1: step 1 (roadmap + A*) on the real maps.
  *
  *   stavanger_north (clean), scenario "paper", clearance from maps/scenarios.json:
- *     R1 Voronoi dd = 100 m, R2 grid 50 m, R3 grid 270 m
+ *     R1 Voronoi dd = 100 m (default arc-length generators, and the vertex rule),
+ *     R2 grid 50 m, R3 grid 270 m; whether the A* path goes through the paper
+ *     scenario's narrow passage (crosses the 151 m gate between its shores, see
+ *     tests/test_voronoi.c)
  *   froya_skerries (clean, and raw when it loads), scenario rand00: Voronoi dd = 100 m
+ *   every scenario of every clean map, both placements: how many get a route, the
+ *   summed path length, mean step-1 CPU time
  *
  * For each: generators, nodes, edges, roadmap build ms (generators + Delaunay +
  * pruning + start/goal connection, or the grid), A* ms, total, path length; times are
@@ -97,9 +102,26 @@ static int load(loaded *L, const char *path)
     return 1;
 }
 
-/* returns the total step-1 median in ms, or -1 on error */
+/* the paper scenario's narrow passage: shore points 151 m apart (tests/test_voronoi.c) */
+static const sk_vec2 GATE1 = { 2161.7, -1811.1 }, GATE2 = { 2312.2, -1825.7 };
+
+static double orient(sk_vec2 a, sk_vec2 b, sk_vec2 c)
+{
+    return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+static int crosses_gate(sk_vec2 a, sk_vec2 b)
+{
+    double o1 = orient(a, b, GATE1), o2 = orient(a, b, GATE2);
+    double o3 = orient(GATE1, GATE2, a), o4 = orient(GATE1, GATE2, b);
+    return ((o1 > 0) != (o2 > 0)) && o1 != 0 && o2 != 0 && ((o3 > 0) != (o4 > 0)) && o3 != 0 &&
+           o4 != 0;
+}
+
+/* returns the total step-1 median in ms, or -1 on error; *passage (if given) = number
+   of times the A* path crosses the passage gate. placement: NULL = default. */
 static double run(loaded *L, const char *label, int grid, double dd, const scen_t *sc,
-                  double *cpu)
+                  double *cpu, const sk_voronoi_opts *placement, int *passage)
 {
     double tb[RUNS], ta[RUNS], tt[RUNS], tc[RUNS], len = 0.0;
     sk_roadmap rm;
@@ -122,7 +144,7 @@ static double run(loaded *L, const char *label, int grid, double dd, const scen_
         c0 = cpu_ms();
         t0 = now_ms();
         st = grid ? sk_roadmap_grid(&rm, &L->ix, &p, &L->a)
-                  : sk_roadmap_voronoi(&rm, &L->ix, &p, &L->a);
+                  : sk_roadmap_voronoi_ex(&rm, &L->ix, &p, placement, &L->a);
         t1 = now_ms();
         if (st != SKERRY_OK) {
             printf("  %-28s roadmap failed: %s%s%s\n", label, skerry_status_str(st),
@@ -140,12 +162,62 @@ static double run(loaded *L, const char *label, int grid, double dd, const scen_
         tt[r] = t2 - t0;
         tc[r] = cpu_ms() - c0;
         high = L->a.high - L->mark;
+        if (passage) {
+            int k;
+            *passage = 0;
+            for (k = 0; k + 1 < np; k++)
+                *passage += crosses_gate(rm.node[path[k]], rm.node[path[k + 1]]);
+        }
     }
-    printf("  %-28s %7d %7d %7d %9.2f %8.3f %9.2f %8.2f %9.1f %8.1f\n", label, rm.generators,
+    printf("  %-28s %7d %7d %7d %9.2f %8.3f %9.2f %8.2f %9.1f %8.1f%s\n", label, rm.generators,
            rm.nn - 2, rm.nhalf / 2, median(tb, RUNS), median(ta, RUNS), median(tt, RUNS),
-           median(tc, RUNS), len, (double)high / 1048576.0);
+           median(tc, RUNS), len, (double)high / 1048576.0,
+           passage ? (*passage == 1 ? "  through the passage" : "  NOT through the passage") : "");
     *cpu = median(tc, RUNS);
     return median(tt, RUNS);
+}
+
+/* every scenario of the map: routed count, summed length, mean CPU ms; 1 on error */
+static int sweep(loaded *L, const char *mapkey, const char *label, const sk_voronoi_opts *o)
+{
+    static char names[64][64];
+    char err[256];
+    int cnt = 0, i, ok = 0;
+    double sum = 0.0, cpu = 0.0;
+    if (scen_list(SCEN_FILE, mapkey, names, 64, &cnt, err, sizeof err) != 0) {
+        printf("  scenarios: %s\n", err);
+        return 1;
+    }
+    if (cnt > 64) cnt = 64;
+    for (i = 0; i < cnt; i++) {
+        scen_t sc;
+        sk_roadmap rm;
+        sk_roadmap_params p;
+        int *path, np;
+        double len, c0;
+        skerry_status st;
+        if (scen_find(SCEN_FILE, mapkey, names[i], &sc, err, sizeof err) != 0) {
+            printf("  scenarios: %s\n", err);
+            return 1;
+        }
+        memset(&p, 0, sizeof p);
+        p.dd_m = 100.0;
+        p.clearance_m = sc.clearance_m > 0.0 ? sc.clearance_m : 20.0;
+        p.start = sk_v2(sc.start_north_m, sc.start_east_m);
+        p.goal = sk_v2(sc.goal_north_m, sc.goal_east_m);
+        p.max_nodes = 1 << 22;
+        p.max_generators = 1 << 22;
+        sk_arena_reset(&L->a, L->mark);
+        c0 = cpu_ms();
+        st = sk_roadmap_voronoi_ex(&rm, &L->ix, &p, o, &L->a);
+        if (st == SKERRY_OK) st = sk_astar(&rm, rm.start_node, rm.goal_node, &L->a, &path, &np, &len);
+        cpu += cpu_ms() - c0;
+        if (st == SKERRY_OK) { ok++; sum += len; }
+        else printf("  %s %s %s: %s\n", mapkey, label, names[i], skerry_status_str(st));
+    }
+    printf("  %-18s %-22s routed %2d/%2d, summed path %9.0f m, mean step-1 cpu %6.2f ms\n", mapkey,
+           label, ok, cnt, sum, cnt ? cpu / cnt : 0.0);
+    return ok == cnt ? 0 : 1;
 }
 
 static void header(void)
@@ -169,6 +241,9 @@ int main(void)
     char err[256];
     int bad = 0;
     double t, c, c2;
+    sk_voronoi_opts vertex;
+    vertex.placement = SK_GEN_VERTEX;
+    vertex.convex_deg = vertex.reflex_deg = 0.0;
     pool = malloc(POOL_BYTES);
     if (!pool) { fprintf(stderr, "bench_step1: out of memory\n"); return 1; }
     printf("bench_step1: step 1 (roadmap + A*), median of %d runs\n", RUNS);
@@ -182,10 +257,13 @@ int main(void)
            sc.start_north_m, sc.start_east_m, sc.goal_north_m, sc.goal_east_m, sc.clearance_m);
     if (load(&L, "maps/stavanger_north_osm_clean.geojson")) {
         header();
-        t = run(&L, "R1 Voronoi dd=100", 0, 100.0, &sc, &c);
+        int pass = 0, pass_v = 0;
+        t = run(&L, "R1 Voronoi dd=100", 0, 100.0, &sc, &c, NULL, &pass);
         bad |= t < 0.0;
-        bad |= run(&L, "R2 grid 50", 1, 50.0, &sc, &c2) < 0.0;
-        bad |= run(&L, "R3 grid 270", 1, 270.0, &sc, &c2) < 0.0;
+        bad |= run(&L, "R1 Voronoi dd=100 vertex", 0, 100.0, &sc, &c2, &vertex, &pass_v) < 0.0;
+        bad |= run(&L, "R2 grid 50", 1, 50.0, &sc, &c2, NULL, NULL) < 0.0;
+        bad |= run(&L, "R3 grid 270", 1, 270.0, &sc, &c2, NULL, NULL) < 0.0;
+        bad |= pass != 1;
         bad |= target("stavanger Voronoi dd=100 step 1", t, c, 10.0);
         geojson_free(&L.gj);
     } else bad = 1;
@@ -199,16 +277,29 @@ int main(void)
            sc.start_north_m, sc.start_east_m, sc.goal_north_m, sc.goal_east_m, sc.clearance_m);
     if (load(&L, "maps/froya_skerries_osm_clean.geojson")) {
         header();
-        t = run(&L, "froya clean Voronoi dd=100", 0, 100.0, &sc, &c);
+        t = run(&L, "froya clean Voronoi dd=100", 0, 100.0, &sc, &c, NULL, NULL);
         bad |= t < 0.0;
         bad |= target("froya clean Voronoi dd=100 step 1", t, c, 150.0);
         geojson_free(&L.gj);
     } else bad = 1;
     if (load(&L, "maps/froya_skerries_osm.geojson")) {
         header();
-        t = run(&L, "froya raw Voronoi dd=100", 0, 100.0, &sc, &c);
+        t = run(&L, "froya raw Voronoi dd=100", 0, 100.0, &sc, &c, NULL, NULL);
         if (t >= 0.0) target("froya raw Voronoi dd=100 step 1", t, c, 150.0);
         geojson_free(&L.gj);
+    }
+    {
+        static const char *keys[] = { "stavanger_north", "stockholm_vaxholm", "froya_skerries" };
+        int k;
+        printf("every scenario of every clean map, Voronoi dd=100, default (arc) and vertex placement\n");
+        for (k = 0; k < 3; k++) {
+            char file[128];
+            snprintf(file, sizeof file, "maps/%s_osm_clean.geojson", keys[k]);
+            if (!load(&L, file)) { bad = 1; continue; }
+            bad |= sweep(&L, keys[k], "arc (default)", NULL);
+            bad |= sweep(&L, keys[k], "vertex", &vertex);
+            geojson_free(&L.gj);
+        }
     }
     free(pool);
     return bad ? 1 : 0;
