@@ -24,10 +24,15 @@
 FUZZ_CC      ?= clang-14
 FUZZ_SECONDS ?= 60
 FUZZ_MAXLEN  ?= 4096
-FUZZ_DIR     := build/fuzz
+# FUZZ_STRICT=1: also treat the open findings as crashes (SKERRY_E_ARG from a plan
+# with valid settings, SKERRY_E_NOMEM in a pool of skerry_memsize(); see
+# tests/fuzz/fuzz_common.h), built separately in build/fuzz-strict
+FUZZ_STRICT  ?= 0
+FUZZ_DIR     := $(if $(filter 1,$(FUZZ_STRICT)),build/fuzz-strict,build/fuzz)
 FUZZ_NAMES   := map_text map_geom geojson vessel
 FUZZ_PKGS    := clang-14 libclang-rt-14-dev
-FUZZ_SAN     := -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all
+FUZZ_SAN     := -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all \
+                $(if $(filter 1,$(FUZZ_STRICT)),-DFZ_STRICT)
 FUZZ_OBJS    := $(patsubst %,$(BUILD)/tests/fuzz/fuzz_%.o,$(FUZZ_NAMES))
 
 .PHONY: fuzz fuzz-deps fuzz-build fuzz-bins fuzz-replay valgrind $(FUZZ_NAMES:%=fuzz-%)

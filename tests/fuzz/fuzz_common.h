@@ -89,8 +89,13 @@ FZ_UNUSED static skerry_status fz_plan(skerry_planner *p, uint64_t seed,
     skerry_settings_default(&s);
     s.steps = 2;
     s.roadmap = (fz_next(&seed) & 1) ? SKERRY_ROADMAP_GRID : SKERRY_ROADMAP_VORONOI;
+    /* scaled to the map, inside the range skerry_plan accepts (1 m .. 100 km spacing,
+       at most 10 km clearance: outside it is SKERRY_E_ARG, tested elsewhere) */
     s.dd_m = ext / (4.0 + 60.0 * fz_unit(&seed));
+    if (!(s.dd_m >= 1.0)) s.dd_m = 1.0;
+    if (s.dd_m > 1.0e5) s.dd_m = 1.0e5;
     s.clearance_m = ext * 0.05 * fz_unit(&seed);
+    if (!(s.clearance_m <= 1.0e4)) s.clearance_m = 1.0e4;
     s.budget_s = 0;
     if (vessel) { v.params = vessel; s.vessel = &v; }
     memset(&a, 0, sizeof a);
@@ -110,7 +115,19 @@ FZ_UNUSED static skerry_status fz_plan(skerry_planner *p, uint64_t seed,
     }
     memset(&res, 0, sizeof res);
     st = skerry_plan(p, &a, &g, &s, &res, &info);
+#ifdef FZ_REPORT
+    FZ_REPORT(p, &s, &a, &g, st, &info);   /* debugging hook of a replay driver */
+#endif
     if (info.status != st) abort();
+#ifdef FZ_STRICT
+    /* Open findings, checked only in strict builds (make fuzz FUZZ_STRICT=1) until
+       they are fixed, so that ordinary runs can look for other bugs:
+       - settings are valid and the poses finite, so an argument error from inside
+         the pipeline is a bug (tests/corpus/fuzz_generator_below_predicate_domain.map);
+       - the pool is skerry_memsize(limits), so within the limits it must suffice
+         (tests/corpus/fuzz_long_route_steps2_nomem.map). */
+    if (st == SKERRY_E_ARG || st == SKERRY_E_NOMEM) abort();
+#endif
     if (st == SKERRY_OK) {
         /* a successful steps=2 plan has a path from start to goal */
         if (res.n_roadmap_path < 2 || res.n_refined_path < 2 || !res.refined_path) abort();
@@ -164,6 +181,11 @@ FZ_UNUSED static skerry_status fz_plan_island(skerry_planner *p, uint64_t seed,
     memset(&res, 0, sizeof res);
     st = skerry_plan(p, &a, &g, &s, &res, &info);
     if (info.status != st) abort();
+#ifdef FZ_STRICT
+    /* the parser accepted the vessel, so the planner must not reject it as an
+       argument (open: tests/corpus/fuzz_vessel_no_reverse_thrust.vessel) */
+    if (st == SKERRY_E_ARG) abort();
+#endif
     if (st == SKERRY_OK) {
         if (res.n_refined_path < 2 || res.n_warmstart < 2) abort();
         for (i = 0; i < res.n_warmstart; i++) {
