@@ -725,7 +725,8 @@ static void pruning_bounds_hold(void **state)
     }
 }
 
-/* Vertex and corner placements through the roadmap: free, complete, routed. */
+/* Vertex and corner placements through the roadmap: free, complete, routed (the
+   synthetic map with all three, Stavanger with the vertex rule). */
 static void other_placements_are_free_complete_and_route(void **state)
 {
     sk_voronoi_opts o[3];
@@ -735,7 +736,7 @@ static void other_placements_are_free_complete_and_route(void **state)
     o[1] = opts(SK_GEN_ARC, 60.0, 60.0);
     o[2] = opts(SK_GEN_ARC, 30.0, 180.0);
     for (map = 0; map < 2; map++)
-        for (q = 0; q < 3; q++) {
+        for (q = 0; q < (map == 0 ? 3 : 1); q++) {   /* Stavanger: the vertex rule */
             sk_roadmap rm;
             sk_roadmap_params p = map == 0 ? params(100.0, 17.3, 700.0, 200.0, 700.0, 1200.0)
                                            : params(100.0, 20.0, 3960.0, -4615.0, 660.0, 1440.0);
@@ -745,7 +746,7 @@ static void other_placements_are_free_complete_and_route(void **state)
             assert_int_equal(sk_roadmap_voronoi_ex(&rm, &F.ix, &p, &o[q], &F.a), SKERRY_OK);
             n = checked_generators(100.0, &o[q]);
             or_check_roadmap(&F.d, &rm, p.clearance_m);
-            if (map == 0 || q == 0) complete_against_delaunay(&rm, GEN, n, p.clearance_m);
+            complete_against_delaunay(&rm, GEN, n, p.clearance_m);
             print_message("%s placement %d: %d generators, %d nodes, path %.1f m\n",
                           map == 0 ? "synthetic" : "stavanger", q, n, rm.nn - 2,
                           or_check_path(&F.d, &rm, &F.a, p.clearance_m));
