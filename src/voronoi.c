@@ -17,7 +17,7 @@
  * query the edge index.
  * An edge is kept when its segment keeps the clearance: accepted at once when a
  * lower bound allows it (every point of a Voronoi edge has an empty disc through its
- * two generators, so the same chord argument applies along the edge; see edge_lb),
+ * two generators, so the same argument applies along the edge; see edge_far),
  * otherwise by sk_edge_index_segment_clear.
  *
  * Water or land is decided once per connected component: vertices joined by a clear
@@ -247,20 +247,25 @@ static double gen_lb(const sk_gen_stats *gs, double rho, double eps)
     return lb - eps;
 }
 
-/* Lower bound on the distance from the dual edge of triangle t's edge j (the
-   Voronoi edge between its circumcentre and its neighbour's) to the map edges.
-   Every point p of a Voronoi edge between generators ga, gb has an empty disc of
-   radius |p - ga| around it, so gen_lb applies with rho = min over the edge of
-   |p - ga|; the endpoint bound (da + db - L)/2 also holds. The larger of the two is
-   returned. */
-static double edge_lb(const sk_delaunay *dt, int t, int j, const sk_vec2 *cc,
-                      const double *dlb, const sk_gen_stats *gs, double eps)
+/* 1 if the dual edge of triangle t's edge j (the Voronoi edge between its
+   circumcentre and its neighbour's, length L) is provably farther than need from
+   the map edges. Every point p of a Voronoi edge between generators ga, gb has an
+   empty disc of radius |p - ga| around it, so gen_lb applies with rho = min over the
+   edge of |p - ga|; the endpoint bound (da + db - L)/2 also holds. The cheap bounds
+   are tried first. */
+static int edge_far(const sk_delaunay *dt, int t, int j, const sk_vec2 *cc,
+                    const double *dlb, const sk_gen_stats *gs, double L, double need,
+                    double eps)
 {
     int u = dt->adj[3 * t + j];
     sk_vec2 ga = dt->pts[dt->tri[3 * t + (j + 1) % 3]];
-    double lb = sk_segment_dist_lb(cc[t], cc[u], dlb[t], dlb[u]);
-    double lv = gen_lb(gs, sqrt(sk_seg_point_dist2(cc[t], cc[u], ga)), eps);
-    return lv > lb ? lv : lb;
+    double rho2, rho, q;
+    if (0.5 * (dlb[t] + dlb[u] - L) > need) return 1;
+    rho2 = sk_seg_point_dist2(cc[t], cc[u], ga);
+    rho = sqrt(rho2);
+    if (rho - 0.5 * gs->smax_m - eps > need) return 1;
+    q = rho2 - 0.25 * gs->cmax_m * gs->cmax_m;
+    return q > 0.0 && sqrt(q) - gs->hmax_m - eps > need;
 }
 
 skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
@@ -371,7 +376,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
             if (L <= tol) {
                 sk_uf_union(ufm, t, u);
                 sk_uf_union(ufc, t, u);
-            } else if (edge_lb(&dt, t, j, cc, dlb, &gs, eps) > cl + eps ||
+            } else if (edge_far(&dt, t, j, cc, dlb, &gs, L, cl + eps, eps) ||
                        sk_edge_index_segment_clear(ix, cc[t], cc[u], cl)) {
                 if (ne >= (3 * ntri) / 2 + 1) { st = SKERRY_E_INTERNAL; goto fail; }
                 eu[ne] = t; ev[ne] = u; ne++;
