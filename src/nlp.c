@@ -31,7 +31,8 @@ struct sk_nlp {
     double *z_val, *z_tan;   /* N*8: the z_k each interval's cache was computed at */
     unsigned char *val_k, *tan_k;
     /* Hessian workspace: S*4 stages */
-    double *stA, *stG, *stXi;
+    double *st;          /* Hessian scratch: 4S stages of (xi, G rows 0..3) */
+    double *store;       /* N * 4S * 30 stage cache filled by tangent passes, or NULL */
     double *seed;        /* 2(S-1) */
     double *spos, *sJpos;   /* 2(S-1), 12(S-1) Hessian scratch */
     /* timing */
@@ -66,6 +67,12 @@ int sk_nlp_default_substeps(double t_max_s, int N)
 }
 
 int sk_nlp_substeps(const sk_nlp *nlp) { return nlp->S; }
+int sk_nlp_has_stage_cache(const sk_nlp *nlp) { return nlp->store != NULL; }
+
+size_t sk_nlp_stage_cache_bytes(int N, int S)
+{
+    return sizeof(double) * (size_t)N * 4u * (size_t)S * 30u + SK_ALIGN;
+}
 int sk_nlp_N(const sk_nlp *nlp) { return nlp->N; }
 double sk_nlp_callback_s(const sk_nlp *nlp) { return nlp->cb_s; }
 long sk_nlp_callback_calls(const sk_nlp *nlp) { return nlp->cb_calls; }
@@ -164,8 +171,12 @@ typedef struct ivl_out {
     double *Jx;      /* 36 or NULL (no tangents) */
     double *Jq;      /* 6 */
     double *Jpos;    /* 12(S-1) */
-    double *stA, *stG, *stXi;   /* stage storage for the Hessian, or NULL */
+    double *st;      /* stage storage for the Hessian (4S x SK_ST doubles), or NULL */
 } ivl_out;
+
+/* per stored RK4 stage: xi (6) and the rows 0..3 of G = dxi/dz' (24); rows 4, 5 of G
+   are the unit rows of X and N */
+#define SK_ST 30
 
 static const double rk_c[4] = { 0.0, 0.5, 0.5, 1.0 };
 static const double rk_b[4] = { 1.0, 2.0, 2.0, 1.0 };
@@ -179,7 +190,7 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
     const int tan = o->Jx != NULL;
     double X[6], Y[6], k[4][7], TX[36], TY[36], Tk[4][42], Tq[6];
     double q = 0.0, en = 0.0;
-    int j, i, a, b, c;
+    int j, i, a, b;
 
     for (i = 0; i < 6; i++) X[i] = z[i];
     if (tan) {
@@ -194,8 +205,8 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
             for (a = 0; a < 6; a++) Y[a] = i ? X[a] + rk_c[i] * h * k[i - 1][a] : X[a];
             xi[0] = Y[2]; xi[1] = Y[3]; xi[2] = Y[4]; xi[3] = Y[5];
             xi[4] = z[6]; xi[5] = z[7];
-            if (tan) A = o->stA ? o->stA + (j * 4 + i) * 42 : Abuf;
-            if (o->stXi) memcpy(o->stXi + (j * 4 + i) * 6, xi, sizeof xi);
+            if (tan) A = Abuf;
+            if (o->st) memcpy(o->st + (j * 4 + i) * SK_ST, xi, sizeof xi);
             faug(nlp, xi, k[i], A, &ei);
             en += h / 6.0 * rk_b[i] * ei;
             if (tan) {
@@ -209,14 +220,22 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
                 for (b = 0; b < NZ; b++) { G[4 * 6 + b] = 0.0; G[5 * 6 + b] = 0.0; }
                 G[4 * 6 + 4] = 1.0;
                 G[5 * 6 + 5] = 1.0;
-                if (o->stG) memcpy(o->stG + (j * 4 + i) * 36, G, sizeof G);
-                /* Tk = A G (7x6) */
-                for (a = 0; a < NF; a++)
-                    for (b = 0; b < NZ; b++) {
-                        double sacc = 0.0;
-                        for (c = 0; c < 6; c++) sacc += A[a * 6 + c] * G[c * 6 + b];
-                        Tk[i][a * 6 + b] = sacc;
-                    }
+                if (o->st) memcpy(o->st + (j * 4 + i) * SK_ST + 6, G, 24 * sizeof(double));
+                /* Tk = A G (7x6), with G rows 4, 5 the unit rows of X and N and the
+                   structural zeros of A: north', east' depend on (psi, u, v), psi' on
+                   r, nu' on (u, v, r, X, N), L on (u, r, X, N) */
+                for (b = 0; b < NZ; b++) {
+                    const double g0 = G[b], g1 = G[6 + b], g2 = G[12 + b], g3 = G[18 + b];
+                    const double e4 = b == 4 ? 1.0 : 0.0, e5 = b == 5 ? 1.0 : 0.0;
+                    double *T = Tk[i];
+                    T[0 * 6 + b] = A[0] * g0 + A[1] * g1 + A[2] * g2;
+                    T[1 * 6 + b] = A[6] * g0 + A[7] * g1 + A[8] * g2;
+                    T[2 * 6 + b] = g3;
+                    for (a = 3; a < 6; a++)
+                        T[a * 6 + b] = A[a * 6 + 1] * g1 + A[a * 6 + 2] * g2 + A[a * 6 + 3] * g3
+                                     + A[a * 6 + 4] * e4 + A[a * 6 + 5] * e5;
+                    T[6 * 6 + b] = A[37] * g1 + A[39] * g3 + A[40] * e4 + A[41] * e5;
+                }
             }
         }
         for (a = 0; a < 6; a++)
@@ -255,21 +274,28 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
    for interval input z: a forward pass with tangents stores every RK4 stage (xi, A,
    G = dxi/dz'), a backward pass gives the adjoint kb of every stage value k_i, and
    H = sum_stages G^T (sum_c kb_c d2f_c/dxi2) G (all other operations are linear). */
-static void ivl_hessian(sk_nlp *nlp, const double *z, const double lamX[6], double sigma,
-                        const double *seed, double H[36])
+static void ivl_hessian(sk_nlp *nlp, int k, const double *z, const double lamX[6],
+                        double sigma, const double *seed, double H[36])
 {
     const int S = nlp->S;
     const double h = nlp->h;
-    double xend[6], qv, Jx[36], Jq[6];
-    double Xb[6], kb[7], Wh[36], WG[36];
-    ivl_out o;
+    double Xb[6], kb[7], Wh[36], WG[36], A[42], fo[7];
+    const double *stage;
     int j, i, a, b, c;
 
-    o.xend = xend; o.q = &qv; o.en = NULL;
-    o.pos = nlp->spos;
-    o.Jx = Jx; o.Jq = Jq; o.Jpos = nlp->sJpos;
-    o.stA = nlp->stA; o.stG = nlp->stG; o.stXi = nlp->stXi;
-    ivl_forward(nlp, z, &o);
+    if (nlp->store && nlp->tan_k[k]
+        && memcmp(nlp->z_tan + 8 * k, z, 8 * sizeof(double)) == 0) {
+        stage = nlp->store + (size_t)k * 4 * S * SK_ST;   /* from the Jacobian's pass */
+    } else {
+        double xend[6], qv, Jx[36], Jq[6];
+        ivl_out o;
+        o.xend = xend; o.q = &qv; o.en = NULL;
+        o.pos = nlp->spos;
+        o.Jx = Jx; o.Jq = Jq; o.Jpos = nlp->sJpos;
+        o.st = nlp->st;
+        ivl_forward(nlp, z, &o);
+        stage = nlp->st;
+    }
 
     for (i = 0; i < 36; i++) H[i] = 0.0;
     for (a = 0; a < 6; a++) Xb[a] = lamX[a];
@@ -278,8 +304,8 @@ static void ivl_hessian(sk_nlp *nlp, const double *z, const double lamX[6], doub
         if (j < S - 1 && seed) { Xb[0] += seed[2 * j]; Xb[1] += seed[2 * j + 1]; }
         for (a = 0; a < 6; a++) Xacc[a] = Xb[a];
         for (i = 3; i >= 0; i--) {
-            const double *A = nlp->stA + (j * 4 + i) * 42;
-            const double *G = nlp->stG + (j * 4 + i) * 36;
+            const double *xi = stage + (j * 4 + i) * SK_ST;
+            const double *G = xi + 6;
             const double wt = h / 6.0 * rk_b[i];
             /* adjoint of k_i: its direct weight in X_{j+1} and q, plus its feed into
                the next stage point Y_{i+1} = X + c_{i+1} h k_i */
@@ -288,6 +314,7 @@ static void ivl_hessian(sk_nlp *nlp, const double *z, const double lamX[6], doub
             if (i < 3)
                 for (a = 0; a < 4; a++) kb[2 + a] += rk_c[i + 1] * h * yb[a];
             /* yb = A^T kb restricted to the state part of xi (psi, u, v, r) */
+            faug(nlp, xi, fo, A, NULL);
             for (c = 0; c < 4; c++) {
                 double sacc = 0.0;
                 for (a = 0; a < NF; a++) sacc += A[a * 6 + c] * kb[a];
@@ -295,17 +322,22 @@ static void ivl_hessian(sk_nlp *nlp, const double *z, const double lamX[6], doub
             }
             for (a = 0; a < 4; a++) Xacc[2 + a] += yb[a];
             /* H += G^T Wh G */
-            faug_hess(nlp, nlp->stXi + (j * 4 + i) * 6, kb, Wh);
+            faug_hess(nlp, xi, kb, Wh);
+            /* G rows 4, 5 are the unit rows of X and N */
             for (a = 0; a < 6; a++)
                 for (b = 0; b < NZ; b++) {
-                    double sacc = 0.0;
-                    for (c = 0; c < 6; c++) sacc += Wh[a * 6 + c] * G[c * 6 + b];
+                    double sacc = Wh[a * 6 + 0] * G[b] + Wh[a * 6 + 1] * G[6 + b]
+                                + Wh[a * 6 + 2] * G[12 + b] + Wh[a * 6 + 3] * G[18 + b];
+                    if (b == 4) sacc += Wh[a * 6 + 4];
+                    if (b == 5) sacc += Wh[a * 6 + 5];
                     WG[a * 6 + b] = sacc;
                 }
             for (a = 0; a < NZ; a++)
                 for (b = 0; b <= a; b++) {
-                    double sacc = 0.0;
-                    for (c = 0; c < 6; c++) sacc += G[c * 6 + a] * WG[c * 6 + b];
+                    double sacc = G[a] * WG[b] + G[6 + a] * WG[6 + b] + G[12 + a] * WG[12 + b]
+                                + G[18 + a] * WG[18 + b];
+                    if (a == 4) sacc += WG[24 + b];
+                    if (a == 5) sacc += WG[30 + b];
                     H[a * 6 + b] += sacc;
                 }
         }
@@ -340,7 +372,7 @@ static void ensure(sk_nlp *nlp, const double *w, int tangents)
         o.Jx = tangents ? nlp->Jx + 36 * k : NULL;
         o.Jq = nlp->Jq + 6 * k;
         o.Jpos = nlp->Jpos + 12 * (S - 1) * k;
-        o.stA = o.stG = o.stXi = NULL;
+        o.st = (tangents && nlp->store) ? nlp->store + (size_t)k * 4 * S * SK_ST : NULL;
         ivl_forward(nlp, z, &o);
         memcpy(nlp->z_val + 8 * k, z, zb);
         nlp->val_k[k] = 1;
@@ -532,6 +564,8 @@ static int cb_hess_values(void *ctx, const double *w, double obj_factor,
     const sk_corridor *cor = nlp->cor;
     double t0 = tic(nlp), sigma = obj_factor * nlp->set.weights.obj_scale;
     int k, j, hh, a, b, r, t = 0;
+    if (nlp->store) ensure(nlp, w, 1);   /* usually a no-op: Ipopt asked for the
+                                            Jacobian at this w already */
     for (k = 0; k < nlp->N; k++) {
         double lamX[6], H[36];
         r = nlp->row_start[k];
@@ -549,7 +583,7 @@ static int cb_hess_values(void *ctx, const double *w, double obj_factor,
         }
         /* defect rows x_{k+1} - Phi: the Lagrangian sees -lambda . Phi */
         for (a = 0; a < 6; a++) lamX[a] = -lambda[r + a];
-        ivl_hessian(nlp, w + SK_NLP_XI(k), lamX, sigma, nlp->seed, H);
+        ivl_hessian(nlp, k, w + SK_NLP_XI(k), lamX, sigma, nlp->seed, H);
         for (a = 0; a < NZ; a++)
             for (b = 0; b <= a; b++) v[t++] = H[a * 6 + b];
     }
@@ -696,18 +730,24 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     nlp->Jx = SK_NEW(ar, double, 36 * N);
     nlp->Jq = SK_NEW(ar, double, 6 * N);
     nlp->Jpos = SK_NEW(ar, double, 12 * nS * N + 1);
-    nlp->stA = SK_NEW(ar, double, 42 * 4 * S);
-    nlp->stG = SK_NEW(ar, double, 36 * 4 * S);
-    nlp->stXi = SK_NEW(ar, double, 6 * 4 * S);
+    nlp->st = SK_NEW(ar, double, SK_ST * 4 * S);
     nlp->seed = SK_NEW(ar, double, 2 * nS + 1);
     nlp->spos = SK_NEW(ar, double, 2 * nS + 1);
     nlp->sJpos = SK_NEW(ar, double, 12 * nS + 1);
     if (!nlp->w_l || !nlp->w_u || !nlp->w0 || !nlp->z_val || !nlp->z_tan
         || !nlp->val_k || !nlp->tan_k || !nlp->g_l
         || !nlp->g_u || !nlp->xend || !nlp->q || !nlp->en || !nlp->pos || !nlp->Jx
-        || !nlp->Jq || !nlp->Jpos || !nlp->stA || !nlp->stG || !nlp->stXi || !nlp->seed
+        || !nlp->Jq || !nlp->Jpos || !nlp->st || !nlp->seed
         || !nlp->spos || !nlp->sJpos)
         return SKERRY_E_NOMEM;
+    /* optional stage cache for the Hessian (see nlp.h: stage_cache) */
+    if (st->stage_cache >= 0) {
+        size_t need = sk_nlp_stage_cache_bytes(N, S);
+        if (st->stage_cache > 0 || sk_arena_free_bytes(ar) >= 2 * need + 4096) {
+            nlp->store = SK_NEW(ar, double, (size_t)N * 4 * S * SK_ST);
+            if (!nlp->store) return SKERRY_E_NOMEM;
+        }
+    }
     memset(nlp->Jq, 0, sizeof(double) * 6 * (size_t)N);
     memset(nlp->Jpos, 0, sizeof(double) * (12 * (size_t)nS * (size_t)N + 1));
 

@@ -82,6 +82,13 @@ typedef struct sk_nlp_setup {
     sk_nlp_weights weights;
     double (*now_s)(void *ctx);           /* callback timing clock, or NULL */
     void *clock_ctx;
+    int stage_cache;                      /* Hessian stage cache, sk_nlp_stage_cache_bytes()
+                                             (about 3.8 KB per interval at S = 4): the
+                                             Hessian then reuses the RK4 stages of the
+                                             Jacobian's pass at the same w (about 40 %
+                                             cheaper). 0 (default): allocated if the pool
+                                             keeps at least as much free after it;
+                                             1: required; -1: never. Results are identical. */
 } sk_nlp_setup;
 
 /* Defaults: Telemetron-free fields zeroed, weights default, substeps 0. */
@@ -102,6 +109,8 @@ skerry_status sk_nlp_build(const sk_nlp_setup *setup, sk_arena *a, sk_nlp **out,
 
 /* Sizes: substeps S actually used, rows of g, and the number of corridor rows. */
 int sk_nlp_substeps(const sk_nlp *nlp);
+int sk_nlp_has_stage_cache(const sk_nlp *nlp);
+size_t sk_nlp_stage_cache_bytes(int N, int S);
 int sk_nlp_N(const sk_nlp *nlp);
 
 /* Naive guess: straight line from start to goal at constant speed L/t_max, heading

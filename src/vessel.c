@@ -17,6 +17,12 @@ static double sabs(double a, double e, double *d1, double *d2)
     return s;
 }
 
+static int mat_zero(const double *E)
+{
+    return E[0] == 0.0 && E[1] == 0.0 && E[2] == 0.0 && E[3] == 0.0 && E[4] == 0.0
+        && E[5] == 0.0 && E[6] == 0.0 && E[7] == 0.0 && E[8] == 0.0;
+}
+
 /* g(nu) = C(nu) nu + D(nu) nu and, if J != NULL, dg/dnu (3x3 row-major). */
 static void g_eval(const skerry_vessel_params *p, const double nu[3], double g[3],
                    double J[9])
@@ -65,6 +71,7 @@ static void g_eval(const skerry_vessel_params *p, const double nu[3], double g[3
         for (k = 0; k < 6; k++) {
             const double *E = k < 3 ? p->D_abs[k] : p->D_sq[k - 3];
             int col = k % 3;
+            if (mat_zero(E)) continue;
             for (i = 0; i < 3; i++) {
                 double En = E[i * 3 + 0] * u + E[i * 3 + 1] * v + E[i * 3 + 2] * r;
                 J[i * 3 + col] += dphi[k] * En;
@@ -80,18 +87,21 @@ static void g_hess(const skerry_vessel_params *p, const double nu[3], const doub
     const double *M = p->M;
     double dphi[6], ddphi[6];
     int i, j, k;
-    for (i = 0; i < 9; i++) H[i] = 0.0;
-    /* Coriolis: g0 = -r p2, g1 = r p1, g2 = u p2 - v p1 (p linear in nu) */
-    for (j = 0; j < 3; j++) {
-        for (i = 0; i < 3; i++) {
-            double h = 0.0;
-            /* d2 g0/dnu_j dnu_l = -(d_j2 M[1][l] + d_l2 M[1][j]) */
-            h += mu[0] * -((j == 2 ? M[3 + i] : 0.0) + (i == 2 ? M[3 + j] : 0.0));
-            h += mu[1] * ((j == 2 ? M[0 + i] : 0.0) + (i == 2 ? M[0 + j] : 0.0));
-            h += mu[2] * ((j == 0 ? M[3 + i] : 0.0) + (i == 0 ? M[3 + j] : 0.0)
-                          - (j == 1 ? M[0 + i] : 0.0) - (i == 1 ? M[0 + j] : 0.0));
-            H[j * 3 + i] += h;
+    /* Coriolis: g0 = -r p2, g1 = r p1, g2 = u p2 - v p1 with p = M nu linear, so
+       mu . d2(C nu) = sym(e_r (mu1 M0 - mu0 M1) + e_u mu2 M1 - e_v mu2 M0), where
+       M0, M1 are the first two rows of M and sym(a b^T) = a b^T + b a^T. */
+    {
+        double rr[3], ru[3], rv[3];
+        for (j = 0; j < 3; j++) {
+            rr[j] = mu[1] * M[j] - mu[0] * M[3 + j];   /* row of e_r */
+            ru[j] = mu[2] * M[3 + j];                  /* row of e_u */
+            rv[j] = -mu[2] * M[j];                     /* row of e_v */
         }
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                H[i * 3 + j] = (i == 2 ? rr[j] : 0.0) + (j == 2 ? rr[i] : 0.0)
+                             + (i == 0 ? ru[j] : 0.0) + (j == 0 ? ru[i] : 0.0)
+                             + (i == 1 ? rv[j] : 0.0) + (j == 1 ? rv[i] : 0.0);
     }
     for (k = 0; k < 3; k++) {
         (void)sabs(nu[k], p->eps_abs_mps, &dphi[k], &ddphi[k]);
@@ -105,6 +115,7 @@ static void g_hess(const skerry_vessel_params *p, const double nu[3], const doub
         int c = k % 3;
         double wE[3];   /* sum_i mu_i E[i][l] */
         double wEn = 0.0;
+        if (mat_zero(E)) continue;
         for (j = 0; j < 3; j++) {
             wE[j] = mu[0] * E[0 * 3 + j] + mu[1] * E[1 * 3 + j] + mu[2] * E[2 * 3 + j];
             wEn += wE[j] * nu[j];

@@ -126,7 +126,8 @@ static double compare(const double *A, const double *F, const unsigned char *pat
     return worst;
 }
 
-static void check_all_derivatives(int ferry, int N, int S, int with_cor, int heading)
+static void check_all_derivatives(int ferry, int N, int S, int with_cor, int heading,
+                                  int cache)
 {
     static fixture fx;
     sk_arena ar;
@@ -139,8 +140,10 @@ static void check_all_derivatives(int ferry, int N, int S, int with_cor, int hea
     unsigned seed = 11u;
 
     make_fixture(&fx, ferry, N, S, with_cor, heading);
+    fx.st.stage_cache = cache;
     sk_arena_init(&ar, pool, sizeof pool);
     assert_int_equal(sk_nlp_build(&fx.st, &ar, &nlp, &pr), SKERRY_OK);
+    assert_int_equal(sk_nlp_has_stage_cache(nlp), cache >= 0);
     n = pr.n; m = pr.m;
     assert_int_equal(n, 8 * N + 6);
     w = malloc(sizeof(double) * n);
@@ -281,25 +284,68 @@ static void check_all_derivatives(int ferry, int N, int S, int with_cor, int hea
 static void derivatives_telemetron_open_water(void **state)
 {
     (void)state;
-    check_all_derivatives(0, 6, 4, 0, 0);
+    check_all_derivatives(0, 6, 4, 0, 0, 0);
 }
 
 static void derivatives_telemetron_corridor_at_substeps(void **state)
 {
     (void)state;
-    check_all_derivatives(0, 5, 3, 3, 1);
+    check_all_derivatives(0, 5, 3, 3, 1, 1);
 }
 
 static void derivatives_ferry_corridor(void **state)
 {
     (void)state;
-    check_all_derivatives(1, 5, 2, 2, 0);
+    check_all_derivatives(1, 5, 2, 2, 0, 0);
+    check_all_derivatives(1, 5, 2, 2, 0, -1);   /* without the Hessian stage cache */
 }
 
 static void derivatives_single_substep(void **state)
 {
     (void)state;
-    check_all_derivatives(1, 4, 1, 2, 1);
+    check_all_derivatives(1, 4, 1, 2, 1, -1);
+}
+
+/* the Hessian stage cache changes nothing: same values with and without it, whether
+   or not the Jacobian was evaluated at the same point before */
+static void stage_cache_gives_identical_hessians(void **state)
+{
+    static fixture fx;
+    sk_arena ar;
+    sk_nlp *nlp[2];
+    skerry_nlp_problem pr[2];
+    static unsigned char pool2[1 << 20];
+    double *w, *lam, *hv[2], *jv;
+    int c, i, t;
+    (void)state;
+    make_fixture(&fx, 1, 6, 3, 2, 0);
+    for (c = 0; c < 2; c++) {
+        fx.st.stage_cache = c ? 1 : -1;
+        if (c) sk_arena_init(&ar, pool2, sizeof pool2); else sk_arena_init(&ar, pool, sizeof pool);
+        assert_int_equal(sk_nlp_build(&fx.st, &ar, &nlp[c], &pr[c]), SKERRY_OK);
+        assert_int_equal(sk_nlp_has_stage_cache(nlp[c]), c);
+    }
+    w = malloc(sizeof(double) * pr[0].n);
+    lam = malloc(sizeof(double) * pr[0].m);
+    jv = malloc(sizeof(double) * pr[0].nnz_jac);
+    hv[0] = malloc(sizeof(double) * pr[0].nnz_hess);
+    hv[1] = malloc(sizeof(double) * pr[0].nnz_hess);
+    memcpy(w, pr[0].w0, sizeof(double) * pr[0].n);
+    for (i = 0; i < pr[0].m; i++) lam[i] = 0.1 * (i % 7) - 0.3;
+    for (t = 0; t < 3; t++) {
+        /* t = 0: Hessian at a fresh point; t = 1: after the Jacobian there; t = 2:
+           after the Jacobian at another point */
+        if (t == 1) for (c = 0; c < 2; c++) pr[c].jac_values(pr[c].ctx, w, jv);
+        if (t == 2) {
+            w[8 * 2 + 6] += 50.0;
+            for (c = 0; c < 2; c++) pr[c].jac_values(pr[c].ctx, w, jv);
+            w[8 * 2 + 6] -= 50.0;
+        }
+        for (c = 0; c < 2; c++) assert_int_equal(pr[c].hess_values(pr[c].ctx, w, 0.8, lam, hv[c]), 0);
+        assert_memory_equal(hv[0], hv[1], sizeof(double) * pr[0].nnz_hess);
+        w[3 * 8 + 4] += 0.01;
+    }
+    free(w); free(lam); free(jv); free(hv[0]); free(hv[1]);
 }
 
 /* layout: sizes, bounds, row order, corridor rows at the substep points */
@@ -498,6 +544,7 @@ int main(void)
         cmocka_unit_test(derivatives_telemetron_corridor_at_substeps),
         cmocka_unit_test(derivatives_ferry_corridor),
         cmocka_unit_test(derivatives_single_substep),
+        cmocka_unit_test(stage_cache_gives_identical_hessians),
         cmocka_unit_test(layout_bounds_and_rows),
         cmocka_unit_test(report_matches_closed_form),
         cmocka_unit_test(callback_timer_uses_injected_clock),

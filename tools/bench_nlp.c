@@ -4,14 +4,29 @@
  * substep point, Telemetron, 5 s intervals).
  *
  * A round changes w (so no cache is reused across rounds), then calls f, g, grad_f,
- * jac_values, hess_values as Ipopt does at a new accepted iterate. */
+ * jac_values, hess_values as Ipopt does at a new accepted iterate.
+ *
+ * usage: bench_nlp [quick | IPOPT_OPTIONS]: with an argument only the exact-Hessian
+ * solve runs ("name value" option lines for experiments); without, L-BFGS runs too. */
+#define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <stdio.h>
+#include <time.h>
 #include <stdlib.h>
 #include <string.h>
 #include "skerry_port.h"
 #include "nlp.h"
 #include "vessel.h"
+
+/* Process CPU time: the build machine is shared, and CPU time is what the callbacks
+   and Ipopt actually consume; wall time is printed next to it for the solve. */
+static double cpu_now(void *ctx)
+{
+    struct timespec ts;
+    (void)ctx;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 typedef struct bench_case {
     skerry_vessel_params vp;
@@ -83,8 +98,9 @@ static int make_case(bench_case *bc, int N, skerry_port *port)
     bc->st.corridor = &bc->cor;
     bc->st.x_guess = bc->xg;
     bc->st.u_guess = bc->ug;
-    bc->st.now_s = port->now_s;
-    bc->st.clock_ctx = port->ctx;
+    (void)port;
+    bc->st.now_s = cpu_now;
+    bc->st.clock_ctx = NULL;
     return 0;
 }
 
@@ -93,7 +109,7 @@ static void free_case(bench_case *bc)
     free(bc->xg); free(bc->ug); free(bc->pts); free(bc->hs); free(bc->a); free(bc->b);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     static const int Ns[] = { 100, 150, 200, 250, 284, 300 };
     skerry_port port;
@@ -127,17 +143,18 @@ int main(void)
         memcpy(w, pr.w0, sizeof(double) * pr.n);
         for (j = 0; j < pr.m; j++) lam[j] = 0.01 * ((j * 37) % 17 - 8);
         for (r = 0; r < rounds; r++) {
-            w[8 + 6] += 1e-6;   /* a new iterate: no cache reuse across rounds */
-            t0 = port.now_s(port.ctx);
+            for (j = 0; j < N; j++) w[SK_NLP_UI(j)] += 1e-6;   /* a new iterate in every
+                                                                interval: no cache reuse */
+            t0 = cpu_now(NULL);
             pr.f(pr.ctx, w, &f);
             pr.g(pr.ctx, w, gv);
-            t[0] += port.now_s(port.ctx) - t0; t0 = port.now_s(port.ctx);
+            t[0] += cpu_now(NULL) - t0; t0 = cpu_now(NULL);
             pr.grad_f(pr.ctx, w, gr);
-            t[1] += port.now_s(port.ctx) - t0; t0 = port.now_s(port.ctx);
+            t[1] += cpu_now(NULL) - t0; t0 = cpu_now(NULL);
             pr.jac_values(pr.ctx, w, jv);
-            t[2] += port.now_s(port.ctx) - t0; t0 = port.now_s(port.ctx);
+            t[2] += cpu_now(NULL) - t0; t0 = cpu_now(NULL);
             pr.hess_values(pr.ctx, w, 1.0, lam, hv);
-            t[3] += port.now_s(port.ctx) - t0;
+            t[3] += cpu_now(NULL) - t0;
         }
         for (j = 0; j < 4; j++) t[j] *= 1e6 / rounds;
         t[4] = t[0] + t[1] + t[2] + t[3];
@@ -158,7 +175,9 @@ int main(void)
         sk_nlp_report rep;
         const struct skerry_nlp_backend *be = skerry_nlp_backend_ipopt();
         int lb;
-        for (lb = 0; lb < 2; lb++) {
+        double c0, c1, cb, tot;
+        const char *extra = argc > 1 && strcmp(argv[1], "quick") != 0 ? argv[1] : NULL;
+        for (lb = 0; lb < (argc > 1 ? 1 : 2); lb++) {
             if (make_case(&bc, N, &port) != 0) return 1;
             sk_arena_init(&ar, pool, pool_sz);
             if (sk_nlp_build(&bc.st, &ar, &nlp, &pr) != SKERRY_OK) return 1;
@@ -166,17 +185,21 @@ int main(void)
             o.max_iter = 300;
             o.tol = 1e-6;
             o.lbfgs = lb;
+            o.extra_options = extra;
             sk_nlp_reset_timer(nlp);
+            c0 = cpu_now(NULL);
             be->solve(be->ctx, &pr, &o, &res);
+            c1 = cpu_now(NULL);
             sk_nlp_evaluate(nlp, pr.w0, &rep);
-            printf("Ipopt solve, N = %d, %s: %s, %d iterations, %.1f ms, callbacks %.1f ms "
-                   "(%.1f %%, %ld calls), Ipopt-internal %.1f ms (%.1f ms/iteration); "
-                   "max defect %.1e, energy %.4g J\n",
-                   N, lb ? "L-BFGS" : "exact Hessian", res.text, res.iterations, res.solver_ms,
-                   1e3 * sk_nlp_callback_s(nlp),
-                   res.solver_ms > 0 ? 100.0 * 1e3 * sk_nlp_callback_s(nlp) / res.solver_ms : 0.0,
-                   sk_nlp_callback_calls(nlp), res.solver_ms - 1e3 * sk_nlp_callback_s(nlp),
-                   res.iterations > 0 ? (res.solver_ms - 1e3 * sk_nlp_callback_s(nlp)) / res.iterations : 0.0,
+            cb = 1e3 * sk_nlp_callback_s(nlp);
+            tot = 1e3 * (c1 - c0);
+            printf("Ipopt solve, N = %d, %s: %s, %d iterations; CPU %.1f ms (wall %.1f ms), "
+                   "callbacks %.1f ms CPU = %.1f %% (%ld calls), Ipopt-internal %.1f ms CPU "
+                   "(%.1f ms/iteration); max defect %.1e, energy %.4g J\n",
+                   N, lb ? "L-BFGS" : "exact Hessian", res.text, res.iterations, tot,
+                   res.solver_ms, cb, tot > 0 ? 100.0 * cb / tot : 0.0,
+                   sk_nlp_callback_calls(nlp), tot - cb,
+                   res.iterations > 0 ? (tot - cb) / res.iterations : 0.0,
                    rep.max_defect, rep.energy_J);
             free_case(&bc);
         }
