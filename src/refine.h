@@ -23,7 +23,16 @@
  *      more than 1024 vertices are not flipped around.
  * Every segment of the output keeps clearance_m from every map edge (checked with
  * sk_edge_index_segment_clear): new segments are checked, and kept ones are pieces of
- * checked segments. Everything lives in the arena; nothing is printed. */
+ * checked segments. Everything lives in the arena; nothing is printed.
+ *
+ * Determinism: only +, -, *, / and sqrt (correctly rounded in IEEE 754) and the
+ * exact/adaptive predicates behind the edge index decide anything here; no libm
+ * transcendental is called. GCC in ISO C mode (-std=c99) does not contract a*b+c into
+ * fused multiply-adds (checked: no fmadd/fmsub in the aarch64 objects), so the output
+ * is bit-identical on IEEE-754 double targets for the same input path; measured
+ * identical on x86-64 and aarch64 (qemu) for 18 Stavanger scenarios.
+ * Cost: a flip search costs O(nodes^2) per lazy A* run plus its segment checks;
+ * step 2 on the Stavanger headline takes about 0.8 ms (bench_step2). */
 #ifndef SK_REFINE_H
 #define SK_REFINE_H
 #include "edge_index.h"

@@ -32,7 +32,16 @@
  * J_{k+1} = J_k + h/2 (F_k + F_{k+1}).
  * Grid: N intervals, node k at t_k = k t_max / N (the step-3 shooting grid); use
  * sk_warmstart_sample for any other time (e.g. RK4 substep points).
- * Memory: all arrays in the arena. Nothing is printed. */
+ * Memory: all arrays in the arena. Nothing is printed.
+ * Determinism: unlike sk_refine, this uses libm (sin, cos, tan, acos, atan2, exp), and
+ * some of it decides things: acos gives the chord count of an arc, sin/cos its chord
+ * ends, and the clearance check of those chords decides whether a radius is halved.
+ * Bit-identical results therefore need the same libm: glibc 2.36 on x86-64 and on
+ * aarch64 agree (measured: the warm starts of 18 Stavanger scenarios, and 10^6
+ * random arguments of each function), but C does not require correctly rounded
+ * transcendentals, and other libms (newlib on a Cortex-M, musl) or glibc's FMA and
+ * non-FMA variants may differ in the last bit, which can flip a borderline arc
+ * clearance check. */
 #ifndef SK_WARMSTART_H
 #define SK_WARMSTART_H
 #include "edge_index.h"

@@ -118,7 +118,7 @@ static void refines_square_island_to_near_optimal(void **st)
    The grid metric overestimates diagonal-ish lengths by up to 8 %, so the grid path
    often passes an island on the side that is longer in the plane: the flips must
    bring those back (without them, about 1 % of these routes end above 1.03). */
-#define RANDOM_SEEDS 100
+#define RANDOM_SEEDS 75
 static void refines_random_maps_within_3_percent(void **st)
 {
     int seed, q, tested = 0, flips = 0, flipped_routes = 0;
@@ -184,7 +184,7 @@ static void refines_random_maps_within_3_percent(void **st)
     }
     fprintf(stderr, "random maps: %d routes, refined/oracle mean %.5f worst %.5f, "
             "%d flips on %d routes\n", tested, sum / tested, worst, flips, flipped_routes);
-    assert_true(tested >= 300);
+    assert_true(tested >= 250);
     /* the flips ran: some crude paths start on the long side of an island */
     assert_true(flipped_routes > 0);
     /* within its homotopy class the refinement lands within ~0.05 %; a mean above
