@@ -22,12 +22,13 @@
  *
  * Water or land is decided once per connected component: vertices joined by a clear
  * segment lie on the same side of every map edge, so one point-in-water query per
- * component (sk_edge_index_point_in_water) classifies all of its vertices; vertices
- * that need a distance query are first tested for water (cheap) so land vertices skip
- * the distance query.
+ * component (sk_edge_index_point_in_water) classifies all of its vertices (a
+ * per-vertex water test before the distance query cost more than it saved: Frøya
+ * 21 -> 19 ms without it).
  *
  * Coincident circumcentres (cocircular generators) of adjacent triangles are merged
- * into one node when they lie within 1e-9 of the map size of each other.
+ * into one node when they lie within 1e-9 of the map size of each other and both
+ * are farther than that from the map edges (so on the same side of every edge).
  */
 #include <math.h>
 #include <string.h>
@@ -352,9 +353,10 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         if (lb > cl && (cl > 0.0 || lb > 0.0)) {
             keep[t] = 1;
             dlb[t] = lb;
-        } else if (sk_edge_index_point_in_water(ix, c)) {   /* cheap: one cell */
+        } else {
             /* the exact distance is at most R (g0 lies on a map edge), so searching
-               out to R finds it */
+               out to R finds it; land vertices that pass go with their land
+               component below */
             double d = sk_edge_index_point_dist(ix, c, R + eps);
             if (d >= cl && (cl > 0.0 || d > 0.0)) { keep[t] = 1; dlb[t] = d; }
         }
@@ -373,7 +375,9 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
             double L;
             if (u <= t || !keep[u]) continue;
             L = dist2d(cc[t], cc[u]);
-            if (L <= tol) {
+            /* merge only centres that are provably on the same side: both farther
+               from every map edge than they are apart */
+            if (L <= tol && dlb[t] > tol && dlb[u] > tol) {
                 sk_uf_union(ufm, t, u);
                 sk_uf_union(ufc, t, u);
             } else if (edge_far(&dt, t, j, cc, dlb, &gs, L, cl + eps, eps) ||
