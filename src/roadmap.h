@@ -42,7 +42,11 @@ skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
    ceil(len / dd) equal pieces (= SK_GEN_ARC with every vertex a corner). */
 #define SK_GEN_ARC 0
 #define SK_GEN_VERTEX 1
-/* default corner thresholds, degrees of turn (>= 180: no corners of that kind) */
+/* default corner thresholds, degrees of turn (>= 180: no corners of that kind).
+   Corners are off by default: on the bundled maps (clean and raw, dd 50..300) and on
+   random synthetic archipelagos, pure arc-length placement routed every scenario the
+   vertex rule or corner variants routed (at dd 300 one Frøya scenario more), with
+   paths within 0.5 % and 20-45 % fewer generators (bench_step1, tests/test_voronoi.c). */
 #define SK_GEN_CONVEX_DEG 180.0
 #define SK_GEN_REFLEX_DEG 180.0
 
