@@ -74,6 +74,15 @@ static int pop_min(astar_ws *w)
     return top;
 }
 
+/* Straight-line distance with sqrt, not hypot: sqrt is correctly rounded on every
+   IEEE target, hypot is not (glibc's differs between x86-64 and aarch64), and the
+   heuristic breaks ties, so it decides the path. */
+static double euclid(sk_vec2 a, sk_vec2 b)
+{
+    double dx = a.x - b.x, dy = a.y - b.y;
+    return sqrt(dx * dx + dy * dy);
+}
+
 skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
                        int **path, int *npath, double *length_m)
 {
@@ -133,7 +142,7 @@ skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
     }
     w.n = 0;
     w.g[from] = 0.0;
-    w.h[from] = s * hypot(rm->node[from].x - goal.x, rm->node[from].y - goal.y);
+    w.h[from] = s * euclid(rm->node[from], goal);
     w.f[from] = w.h[from];
     w.heap[0] = from; w.pos[from] = 0; w.n = 1;
 
@@ -148,7 +157,7 @@ skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
             double gv = w.g[u] + rm->w[e];
             if (w.closed[v] || !(gv < w.g[v])) continue;
             if (w.h[v] < 0.0)
-                w.h[v] = s * hypot(rm->node[v].x - goal.x, rm->node[v].y - goal.y);
+                w.h[v] = s * euclid(rm->node[v], goal);
             w.g[v] = gv;
             w.f[v] = gv + w.h[v];
             w.parent[v] = u;
