@@ -346,11 +346,20 @@ static int section_a(bench_t *b, const char *file)
            100.0 * t12[0] / t12[1], t12[0] <= 0.15 * t12[1] ? "met" : "MISSED");
     printf("| R1 step 1+2 time / R2's (CPU) | %.1f %% | <= 15 %% | %s |\n",
            100.0 * cpu12[0] / cpu12[1], cpu12[0] <= 0.15 * cpu12[1] ? "met" : "MISSED");
+    {
+        double s1[2];
+        for (k = 0; k < 2; k++) { COL(roadmap_ms); s1[k] = stats(v, NRUN).med; }
+        printf("| R1 step 1 time alone / R2's (wall) | %.1f %% (%.2f vs %.2f ms) | | |\n",
+               100.0 * s1[0] / s1[1], s1[0], s1[1]);
+    }
     printf("| R1 energy vs R2 | %+.3f %% (%.4e vs %.4e J) | within 2 %% | %s |\n",
            100.0 * (e[0] - e[1]) / e[1], e[0], e[1],
            (ok[0] && ok[1] && e[0] <= 1.02 * e[1] && e[0] >= 0.98 * e[1]) ? "met" : "MISSED");
-    printf("| R3 refined route vs R1 | %+.1f %% (%.0f vs %.0f m; A* %.0f vs %.0f m) | longer | %s |\n",
-           100.0 * (len[2] - len[0]) / len[0], len[2], len[0], alen[2], alen[0],
+    printf("| R3 A* path vs R2's (both grids) | %+.1f %% (%.0f vs %.0f m) | | %s |\n",
+           100.0 * (alen[2] - alen[1]) / alen[1], alen[2], alen[1],
+           alen[2] > 1.01 * alen[1] ? "R3's roadmap route is longer" : "same roadmap route");
+    printf("| R3 refined route vs R1 | %+.1f %% (%.0f vs %.0f m) | longer | %s |\n",
+           100.0 * (len[2] - len[0]) / len[0], len[2], len[0],
            len[2] > 1.01 * len[0] ? "longer" : "NOT longer");
     printf("| R3 energy vs R1 | %+.1f %% (%.4e vs %.4e J) | higher | %s |\n",
            100.0 * (e[2] - e[0]) / e[0], e[2], e[0],
@@ -358,14 +367,22 @@ static int section_a(bench_t *b, const char *file)
     printf("| Ipopt iterations R1 / R2 / R3 | %d / %d / %d | (seed 72 / 58 / 43) | |\n",
            iters_med[0], iters_med[1], iters_med[2]);
     if (len[2] > 1.01 * len[0])
-        printf("\nR3: the 270 m grid has no free cell chain through the passage R1 and R2 use, "
-               "so its A* route takes another, longer channel (%.0f m refined vs %.0f m); at the same t_max that "
-               "means a higher speed and %+.1f %% energy.\n",
+        printf("\nR3: the refined route of the 270 m grid is longer than R1's (%.0f vs %.0f m): it "
+               "keeps the longer channel its A* path took; at the same t_max that means a higher "
+               "speed and %+.1f %% energy. The seed's R3 result reproduces.\n",
                len[2], len[0], 100.0 * (e[2] - e[0]) / e[0]);
+    else if (alen[2] > 1.01 * alen[1])
+        printf("\nR3: the 270 m grid's A* path is %.0f %% longer than the 50 m grid's (%.0f vs %.0f m: "
+               "the coarse roadmap takes a longer channel), but step 2 brings the refined route "
+               "back to R1's (%.0f vs %.0f m), so R3's energy equals R1's: the seed's R3 result "
+               "(longer route, higher energy) does NOT reproduce here, because of step 2's "
+               "refinement, not step 1.\n", 100.0 * (alen[2] - alen[1]) / alen[1], alen[2],
+               alen[1], len[2], len[0]);
     else
-        printf("\nR3: on this map the 270 m grid still finds R1's route (refined %.0f m vs %.0f m): "
-               "the seed's R3 result (longer route, higher energy) does NOT reproduce here.\n",
-               len[2], len[0]);
+        printf("\nR3: on this map the 270 m grid's A* path is as short as the 50 m grid's (%.0f vs "
+               "%.0f m) and the refined route equals R1's (%.0f vs %.0f m): the coarse grid still "
+               "finds the passage, and the seed's R3 result does NOT reproduce here.\n",
+               alen[2], alen[1], len[2], len[0]);
     {
         double m_on, m_off;
         k = 0; COL(ocp_ms); m_on = stats(v, NRUN).med;
