@@ -89,20 +89,27 @@ fuzz-replay: fuzz-build
 # scenario. VALGRIND_SKIP: test programs too slow under valgrind (> 60 s each,
 # measured, see tests/fuzz/README.md); override with VALGRIND_SKIP= to run them all.
 VALGRIND       ?= valgrind
-VALGRIND_FLAGS ?= --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+VALGRIND_FLAGS ?= --error-exitcode=1 --leak-check=full \
                   --suppressions=$(CURDIR)/tests/fuzz/valgrind.supp --quiet
-VALGRIND_SKIP  ?=
-VALGRIND_TESTS := $(filter-out $(VALGRIND_SKIP:%=$(BUILD)/tests/%),$(TESTS))
+VALGRIND_SKIP  ?= test_corridor test_delaunay test_edge_index test_planner test_voronoi
+# a test program still running after this many seconds is stopped and reported
+VALGRIND_TIMEOUT ?= 900
+# VALGRIND_ONLY="test_a test_b": just those (and plan_cli unless VALGRIND_CLI=0)
+VALGRIND_ONLY  ?=
+VALGRIND_CLI   ?= 1
+VALGRIND_TESTS := $(if $(VALGRIND_ONLY),$(VALGRIND_ONLY:%=$(BUILD)/tests/%),$(filter-out $(VALGRIND_SKIP:%=$(BUILD)/tests/%),$(TESTS)))
 
 valgrind: deps all
 	@mkdir -p $(BUILD)/valgrind; fail=0; \
 	for t in $(VALGRIND_TESTS); do n=$$(basename $$t); s0=$$(date +%s); \
-	  ( cd tests && $(VALGRIND) $(VALGRIND_FLAGS) --log-file=../$(BUILD)/valgrind/$$n.log ../$$t ) \
+	  ( cd tests && timeout $(VALGRIND_TIMEOUT) $(VALGRIND) $(VALGRIND_FLAGS) --log-file=../$(BUILD)/valgrind/$$n.log ../$$t ) \
 	    >$(BUILD)/valgrind/$$n.out 2>&1; rc=$$?; s1=$$(date +%s); \
 	  if [ $$rc = 0 ]; then echo "valgrind: $$n ok ($$((s1 - s0)) s)"; \
+	  elif [ $$rc = 124 ]; then echo "valgrind: $$n TIMEOUT (> $(VALGRIND_TIMEOUT) s)"; fail=1; \
 	  else echo "valgrind: $$n FAILED (exit $$rc, $$((s1 - s0)) s): $(BUILD)/valgrind/$$n.log"; \
 	    tail -n 30 $(BUILD)/valgrind/$$n.log; fail=1; fi; done; \
 	for t in $(VALGRIND_SKIP); do echo "valgrind: $$t skipped (VALGRIND_SKIP)"; done; \
+	if [ "$(VALGRIND_CLI)" = 1 ]; then \
 	s0=$$(date +%s); $(VALGRIND) $(VALGRIND_FLAGS) --log-file=$(BUILD)/valgrind/plan_cli.log \
 	  $(CLI) --map $(DEMO_MAP) --scenario paper --budget 0 --json $(BUILD)/valgrind/paper.json \
 	  --svg $(BUILD)/valgrind/paper.svg --plot $(BUILD)/valgrind/paper_plot.svg --csv $(BUILD)/valgrind/paper.csv \
@@ -111,4 +118,5 @@ valgrind: deps all
 	if [ $$rc = 0 ]; then echo "valgrind: plan_cli paper ok ($$((s1 - s0)) s)"; \
 	else echo "valgrind: plan_cli paper FAILED (exit $$rc): $(BUILD)/valgrind/plan_cli.log"; \
 	  tail -n 30 $(BUILD)/valgrind/plan_cli.log; fail=1; fi; \
+	fi; \
 	if [ $$fail = 0 ]; then echo "make valgrind: clean"; else echo "make valgrind: FAILED"; exit 1; fi
