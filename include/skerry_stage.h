@@ -86,7 +86,8 @@ typedef struct skerry_nlp_problem {
 
 typedef struct skerry_nlp_options {
     int max_iter; double tol; double budget_s; int print_level; int lbfgs;
-    int derivative_test;          /* 0 none, 1 first-order, 2 second-order */
+    int derivative_test;          /* 0 none, 1 first-order, 2 second-order,
+                                     3 only-second-order */
     const char *extra_options;    /* "name value" lines passed through to the back end */
 } skerry_nlp_options;
 

@@ -260,8 +260,10 @@ static skerry_status ipopt_solve(void *bctx, skerry_nlp_problem *prob,
             ok &= AddIpoptStrOption(ip, "hessian_approximation", "limited-memory") != 0;
         if (opt->derivative_test == 1)
             ok &= AddIpoptStrOption(ip, "derivative_test", "first-order") != 0;
-        else if (opt->derivative_test >= 2)
+        else if (opt->derivative_test == 2)
             ok &= AddIpoptStrOption(ip, "derivative_test", "second-order") != 0;
+        else if (opt->derivative_test >= 3)
+            ok &= AddIpoptStrOption(ip, "derivative_test", "only-second-order") != 0;
         if (ok && opt->extra_options && add_extra(ip, opt->extra_options) != 0) ok = 0;
         if (!ok) {
             free(c.last_x);
