@@ -33,6 +33,7 @@
 #include <math.h>
 #include <string.h>
 #include "roadmap.h"
+#include "predicates.h"
 #include "delaunay.h"
 
 static double dist2d(sk_vec2 a, sk_vec2 b)
@@ -134,6 +135,17 @@ static sk_vec2 w_at(walker *w, double t)
     return sk_v2(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y));
 }
 
+/* An interpolated generator between map vertices can land below the exact
+   predicates' domain (0 < |x| < SK_PRED_MIN_ABS, e.g. on an edge from x = 0 to
+   x = 3e-59) although every map vertex is inside it; such a coordinate is moved to 0,
+   a shift below 1e-60 m. */
+static sk_vec2 flush_tiny(sk_vec2 p)
+{
+    if (fabs(p.x) < SK_PRED_MIN_ABS) p.x = 0.0;
+    if (fabs(p.y) < SK_PRED_MIN_ABS) p.y = 0.0;
+    return p;
+}
+
 /* one run of ring rg from vertex i0 over nedge edges, arc length L, cut into pieces
    equal pieces: writes the pieces generators (the run start first) at out[*k..] and
    updates the bounds. */
@@ -152,7 +164,7 @@ static void place_run(const sk_map *m, const sk_ring *rg, int i0, int nedge, dou
         double c, hmax = 0.0;
         if (out) out[*k] = g;
         (*k)++;
-        h = s + 1 < pieces ? w_at(&w, ds * (double)(s + 1))
+        h = s + 1 < pieces ? flush_tiny(w_at(&w, ds * (double)(s + 1)))
                            : m->v[rg->first + (i0 + nedge) % rg->n];
         if (s + 1 == pieces) {      /* the rest of the run */
             while (w.j < w.nedge - 1) { w.j++; }
