@@ -76,27 +76,35 @@ $(BUILD)/.deps:
 lib: $(LIB)
 $(LIB): $(LIB_OBJ)
 	@rm -f $@
-	ar rcs $@ $^
+	@$(if $(Q),echo "  AR  $@")
+	$(Q)ar rcs $@ $^
 
 $(BUILD)/src/nlp_ipopt.o: CPPFLAGS += $(IPOPT_CFLAGS)
 $(BUILD)/src/project.o: CPPFLAGS += $(SS_CFLAGS)
 
+# Quiet by default (one short line per file); V=1 prints the full commands.
+Q := $(if $(V),,@)
+
 $(BUILD)/%.o: %.c $(wildcard include/*.h src/*.h tools/*.h) | $(BUILD)/.deps
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -c $< -o $@
+	@$(if $(Q),echo "  CC  $<")
+	$(Q)$(CC) $(ALL_CFLAGS) -c $< -o $@
 
 $(CLI): $(BUILD)/tools/plan_cli.o $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
-	$(CC) $(ALL_CFLAGS) -o $@ $^ $(TOOL_LIBS)
+	@$(if $(Q),echo "  LD  $@")
+	$(Q)$(CC) $(ALL_CFLAGS) -o $@ $^ $(TOOL_LIBS)
 
 plan_cli: $(CLI)
 	ln -sf $(CLI) plan_cli
 
 $(BUILD)/bench_%: $(BUILD)/tools/bench_%.o $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
-	$(CC) $(ALL_CFLAGS) -o $@ $^ $(TOOL_LIBS)
+	@$(if $(Q),echo "  LD  $@")
+	$(Q)$(CC) $(ALL_CFLAGS) -o $@ $^ $(TOOL_LIBS)
 
 tests: $(TESTS)
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUP) $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
-	$(CC) $(ALL_CFLAGS) -o $@ $^ $(TEST_LIBS)
+	@$(if $(Q),echo "  LD  $@")
+	$(Q)$(CC) $(ALL_CFLAGS) -o $@ $^ $(TEST_LIBS)
 
 # ---- tests ----------------------------------------------------------------
 # Every CMocka binary, the heap check on the core objects, and the CLI tests.
