@@ -142,12 +142,18 @@ bench: deps
 benches: $(BENCHES)
 
 # ---- install ------------------------------------------------------------------
-install: $(LIB)
+# libskerry.a is the OS-free core; libskerry_posix.a the POSIX port (skerry_port_posix).
+PORT_LIB := $(BUILD)/libskerry_posix.a
+$(PORT_LIB): $(PORT_OBJ)
+	@rm -f $@
+	$(Q)ar rcs $@ $^
+
+install: $(LIB) $(PORT_LIB)
 	install -d $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/lib/pkgconfig
 	install -m 644 include/*.h $(DESTDIR)$(PREFIX)/include/
-	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
+	install -m 644 $(LIB) $(PORT_LIB) $(DESTDIR)$(PREFIX)/lib/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/.*SKERRY_VERSION_STRING "\(.*\)"/\1/p' include/skerry.h)|' \
-	  -e 's|@LIBS@|$(HOST_LIBS)|' tools/skerry.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/skerry.pc
+	  -e 's|@LIBS@|$(SS_LIBS) -lm|' tools/skerry.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/skerry.pc
 
 clean:
 	rm -rf build out plan_cli
