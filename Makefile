@@ -45,7 +45,7 @@ CLI     := $(BUILD)/plan_cli
 TOOL_LIBS := -lcjson $(HOST_LIBS)
 TEST_LIBS := -lcmocka $(TOOL_LIBS)
 
-.PHONY: all deps demo test check bench install clean help nomalloc-check lib tests \
+.PHONY: all deps demo test check bench install install-check clean help nomalloc-check lib tests \
         derivative-test cross-cortex-m cross-aarch64
 
 CLI_TARGETS := $(if $(wildcard tools/plan_cli.c),$(CLI) plan_cli)
@@ -154,6 +154,16 @@ install: $(LIB) $(PORT_LIB)
 	install -m 644 $(LIB) $(PORT_LIB) $(DESTDIR)$(PREFIX)/lib/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/.*SKERRY_VERSION_STRING "\(.*\)"/\1/p' include/skerry.h)|' \
 	  -e 's|@LIBS@|$(SS_LIBS) -lm|' tools/skerry.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/skerry.pc
+
+# Installs into a staging folder and builds tests/install/use_skerry.c with pkg-config.
+STAGE := $(abspath $(BUILD)/stage)
+install-check: deps
+	@rm -rf $(STAGE)
+	$(MAKE) --no-print-directory install DESTDIR=$(STAGE) PREFIX=/usr/local
+	$(CC) -std=c99 -Wall -Werror tests/install/use_skerry.c -o $(BUILD)/use_skerry \
+	  $$(PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
+	     pkg-config --cflags --libs --static skerry)
+	$(BUILD)/use_skerry
 
 clean:
 	rm -rf build out plan_cli
