@@ -7,6 +7,7 @@
 #define SK_WS_PI 3.14159265358979323846
 #define SK_WS_DUP_M 1e-9
 #define SK_WS_MAX_SHRINK 24
+#define SK_WS_SHRINK_BISECT 6        /* radius within 1/64 of the largest clear one */
 #define SK_WS_MAX_CHORDS 512
 #define SK_WS_MAX_CHORD_RAD 0.35     /* at most 20 degrees per chord */
 #define SK_WS_RADIUS_MARGIN 1.02     /* R = 1.02 U / r_max: |r| stays inside r_max */
@@ -76,6 +77,23 @@ static int arc_clear(sk_edge_index *ix, sk_vec2 S, double psi, double kappa, dou
     return 1;
 }
 
+/* arc_clear for the arc of radius R at corner P (incoming direction d, turn b,
+   th = tan(|b| / 2), incoming heading psi). */
+static int corner_arc_clear(sk_edge_index *ix, sk_vec2 P, sk_vec2 d, double th, double psi,
+                            double b, double R, double c, double sag_max)
+{
+    sk_vec2 S = sk_v2_sub(P, sk_v2_scale(d, R * th));
+    return arc_clear(ix, S, psi, (b > 0 ? 1.0 : -1.0) / R, R * fabs(b), c, sag_max);
+}
+
+static void piece_init(sk_ws_piece *q, double s0, double len, double kappa, sk_vec2 p0,
+                       double psi0)
+{
+    q->s0_m = s0; q->len_m = len; q->kappa = kappa; q->p0 = p0; q->psi0_rad = psi0;
+    q->turn_rad = 0.0; q->r_turn_radps = 0.0;
+    q->u_lim_mps = 0.0; q->a_mps2 = 0.0; q->d_mps2 = 0.0;
+}
+
 /* Lays the pieces out for the radius cap Rmax. Returns the count (pieces has room
    for 2n). */
 static int layout(const sk_vec2 *p, int n, const sk_vec2 *d, const double *len,
@@ -103,14 +121,26 @@ static int layout(const sk_vec2 *p, int n, const sk_vec2 *d, const double *len,
                 R = Rmax;
                 if (R * th > Tlim) R = Tlim / th;
                 for (k = 0; k <= SK_WS_MAX_SHRINK; k++) {
-                    sk_vec2 S;
                     if (R <= 0.0) break;
-                    S = sk_v2_sub(p[i + 1], sk_v2_scale(d[i], R * th));
-                    if (arc_clear(ix, S, psi, (b > 0 ? 1.0 : -1.0) / R, R * ab, c, sag_max)) break;
+                    if (corner_arc_clear(ix, p[i + 1], d[i], th, psi, b, R, c, sag_max)) break;
                     R *= 0.5;
                     if (k == 0) (*n_shrunk)++;
                 }
                 if (k > SK_WS_MAX_SHRINK || R <= 0.0) R = 0.0;
+                if (k > 0 && R > 0.0) {
+                    /* R clears, 2 R does not: the largest clear radius in between
+                       (a tighter arc than needed must be driven slower) */
+                    double lo = R, hi = 2.0 * R;
+                    int it;
+                    for (it = 0; it < SK_WS_SHRINK_BISECT; it++) {
+                        double mid = 0.5 * (lo + hi);
+                        if (corner_arc_clear(ix, p[i + 1], d[i], th, psi, b, mid, c, sag_max))
+                            lo = mid;
+                        else
+                            hi = mid;
+                    }
+                    R = lo;
+                }
                 T[i + 1] = R * th;
                 if (R > 0.0) (*n_arcs)++; else (*n_sharp)++;
                 /* curvature of the arc laid out below */
@@ -124,26 +154,29 @@ static int layout(const sk_vec2 *p, int n, const sk_vec2 *d, const double *len,
         if (lineLen < 0.0) lineLen = 0.0;
         a0 = sk_v2_add(p[i], sk_v2_scale(d[i], T[i]));
         if (lineLen > 0.0) {
-            pc[np].s0_m = s; pc[np].len_m = lineLen; pc[np].kappa = 0.0;
-            pc[np].p0 = a0; pc[np].psi0_rad = psi;
+            piece_init(&pc[np], s, lineLen, 0.0, a0, psi);
             np++;
             s += lineLen;
         }
         if (i + 1 < n - 1) {
             double kap = kap_next, b = beta[i + 1];
             if (kap != 0.0) {
-                pc[np].s0_m = s; pc[np].len_m = fabs(b) / fabs(kap); pc[np].kappa = kap;
-                pc[np].p0 = sk_v2_sub(p[i + 1], sk_v2_scale(d[i], T[i + 1]));
-                pc[np].psi0_rad = psi;
+                piece_init(&pc[np], s, fabs(b) / fabs(kap), kap,
+                           sk_v2_sub(p[i + 1], sk_v2_scale(d[i], T[i + 1])), psi);
                 s += pc[np].len_m;
+                np++;
+            } else if (fabs(b) > 1e-12) {
+                /* sharp corner: a turn on the spot */
+                piece_init(&pc[np], s, 0.0, 0.0, p[i + 1], psi);
+                pc[np].turn_rad = b;
                 np++;
             }
             psi += b;
         }
     }
     if (np == 0) {             /* cannot happen for a non-degenerate path; be safe */
-        pc[0].s0_m = 0.0; pc[0].len_m = 0.0; pc[0].kappa = 0.0; pc[0].p0 = p[0];
-        pc[0].psi0_rad = psi_first; np = 1;
+        piece_init(&pc[0], 0.0, 0.0, 0.0, p[0], psi_first);
+        np = 1;
     }
     *L_out = s;
     return np;
@@ -171,40 +204,302 @@ void sk_warmstart_at_s(const sk_warmstart *ws, double s, sk_vec2 *p, double *psi
     if (kappa) *kappa = q->kappa;
 }
 
+/* ---- speed limits of the pieces (ramps = 1) ------------------------------------- */
+
+/* 1 if the steady state at (u, r) and its ramp inputs (steady + M [acc, 0, kappa acc]
+   for acc = a and -d) keep SK_WS_BOUND_FRAC of every bound. With X_min >= 0 the
+   braking surge force is not checked (the vessel has no reverse thrust). */
+static int ss_feasible(const skerry_vessel_params *vp, double u, double r, double kappa,
+                       double a, double d)
+{
+    const double F = SK_WS_BOUND_FRAC, tol = 1.0 + 1e-12;
+    double v = 0.0, XN[2], acc[3];
+    int i;
+    if (sk_vessel_steady_inputs(vp, u, r, &v, XN) != 0) return 0;
+    if (fabs(r) > F * vp->r_max_radps * tol || fabs(v) > F * vp->v_max_mps * tol ||
+        u > F * vp->u_max_mps * tol)
+        return 0;
+    acc[0] = 0.0; acc[1] = a; acc[2] = -d;
+    for (i = 0; i < 3; i++) {
+        double X = XN[0] + (vp->M[0] + vp->M[2] * kappa) * acc[i];
+        double N = XN[1] + (vp->M[6] + vp->M[8] * kappa) * acc[i];
+        if (X > F * vp->X_max_N || N > F * vp->N_max_Nm || N < F * vp->N_min_Nm) return 0;
+        if (X < F * vp->X_min_N && !(acc[i] < 0.0 && vp->X_min_N >= 0.0)) return 0;
+    }
+    return 1;
+}
+
+/* ss_feasible at the speeds j/4 u_top, j = 0..4, on curvature kappa (r = kappa u). */
+static int feasible_upto(const skerry_vessel_params *vp, double u_top, double kappa,
+                         double a, double d)
+{
+    int j;
+    for (j = 0; j <= 4; j++) {
+        double u = u_top * (double)j / 4.0;
+        if (!ss_feasible(vp, u, kappa * u, kappa, a, d)) return 0;
+    }
+    return 1;
+}
+
+#define SK_WS_BISECT 60         /* bisection steps of a speed limit */
+#define SK_WS_HALVINGS 30       /* halvings of an acceleration or a turn rate */
+
+/* Largest u in [0, u_top] with feasible_upto(u, kappa, a, d) (bisection; 0 if none). */
+static double max_speed(const skerry_vessel_params *vp, double u_top, double kappa,
+                        double a, double d)
+{
+    double lo = 0.0, hi = u_top;
+    int it;
+    if (feasible_upto(vp, u_top, kappa, a, d)) return u_top;
+    for (it = 0; it < SK_WS_BISECT; it++) {
+        double mid = 0.5 * (lo + hi);
+        if (feasible_upto(vp, mid, kappa, a, d)) lo = mid; else hi = mid;
+    }
+    return lo;
+}
+
+/* Largest of a0 * 2^-k (k < SK_WS_HALVINGS) feasible at u_lim: the acceleration
+   (sign +1) or deceleration (-1) of a piece; the last halving if none is. */
+static double max_accel(const skerry_vessel_params *vp, double u_lim, double kappa,
+                        double a0, int sign)
+{
+    double a = a0;
+    int k;
+    for (k = 0; k < SK_WS_HALVINGS; k++) {
+        if (feasible_upto(vp, u_lim, kappa, sign > 0 ? a : 0.0, sign > 0 ? 0.0 : a)) break;
+        a *= 0.5;
+    }
+    return a;
+}
+
+/* Speed limits, accelerations and turn rates of every piece. Lines: the fastest
+   speed at which the line accelerations are still feasible; arcs: the fastest
+   steady speed (<= the line limit), then the accelerations it allows; turns: the
+   fastest feasible rate on the spot. */
+static void piece_limits(sk_warmstart *ws, const skerry_vessel_params *vp, double a_acc,
+                         double a_dec)
+{
+    double F = SK_WS_BOUND_FRAC, u_line, a_line = a_acc, d_line = a_dec;
+    int j, k;
+    u_line = max_speed(vp, F * vp->u_max_mps, 0.0, a_line, d_line);
+    for (k = 0; k < SK_WS_HALVINGS && !(u_line > 0.0); k++) {
+        /* not even a slow ramp fits (odd vessel data): gentler ramps */
+        a_line *= 0.5; d_line *= 0.5;
+        u_line = max_speed(vp, F * vp->u_max_mps, 0.0, a_line, d_line);
+    }
+    if (!(u_line > 0.0)) { u_line = F * vp->u_max_mps; ws->limits_met = 0; }
+    ws->u_line_mps = u_line;
+    for (j = 0; j < ws->npieces; j++) {
+        sk_ws_piece *q = &ws->piece[j];
+        if (q->turn_rad != 0.0) {
+            double r = F * vp->r_max_radps;
+            for (k = 0; k < SK_WS_HALVINGS && !ss_feasible(vp, 0.0, r, 0.0, 0.0, 0.0); k++)
+                r *= 0.5;
+            q->r_turn_radps = q->turn_rad > 0.0 ? r : -r;
+            q->u_lim_mps = 0.0; q->a_mps2 = a_line; q->d_mps2 = d_line;
+        } else if (q->kappa == 0.0) {
+            q->u_lim_mps = u_line; q->a_mps2 = a_line; q->d_mps2 = d_line;
+        } else {
+            double top = F * vp->r_max_radps / fabs(q->kappa), u;
+            if (top > u_line) top = u_line;
+            u = max_speed(vp, top, q->kappa, 0.0, 0.0);
+            if (!(u > 0.0)) { u = top; ws->limits_met = 0; }
+            q->u_lim_mps = u;
+            q->a_mps2 = max_accel(vp, u, q->kappa, a_line, 1);
+            q->d_mps2 = max_accel(vp, u, q->kappa, d_line, -1);
+        }
+    }
+}
+
+/* ---- the speed profile ------------------------------------------------------------ */
+
+static double piece_cap(const sk_ws_piece *q, double U)
+{
+    return q->u_lim_mps < U ? q->u_lim_mps : U;
+}
+
+static void add_seg(sk_ws_seg *seg, int *ns, double t0, double dur, double s0, double u0,
+                    double a, int piece)
+{
+    if (seg) {
+        sk_ws_seg *g = &seg[*ns];
+        g->t0_s = t0; g->dur_s = dur; g->s0_m = s0; g->u0_mps = u0; g->a_mps2 = a;
+        g->piece = piece;
+    }
+    (*ns)++;
+}
+
+#define SK_WS_SEG_PER_PIECE 7
+#define SK_WS_SLOW 1e300        /* "time" of a profile that never arrives */
+
+/* The profile for cruise speed U: its duration (profile time), and its segments if
+   seg != NULL (room for SK_WS_SEG_PER_PIECE per piece). vb: npieces + 1 scratch
+   (speeds at the piece ends). d_pre: braking rate from a start speed above the
+   limits. */
+static double profile(const sk_warmstart *ws, double U, double d_pre, double *vb,
+                      sk_ws_seg *seg, int *nseg)
+{
+    const sk_ws_piece *pc = ws->piece;
+    int np = ws->npieces, j, ns = 0;
+    double u0 = ws->u0_mps, u02 = u0 * u0, t = 0.0;
+    if (!ws->ramps) {
+        for (j = 0; j < np; j++) {
+            if (!(pc[j].len_m > 0.0)) continue;
+            add_seg(seg, &ns, t, pc[j].len_m / U, pc[j].s0_m, U, 0.0, j);
+            t += pc[j].len_m / U;
+        }
+        if (nseg) *nseg = ns;
+        return t;
+    }
+    /* forward pass (start speed, caps at the piece ends, accelerations) */
+    vb[0] = u0;
+    for (j = 0; j < np; j++) {
+        double bnd = 0.0, P, fwd;
+        if (j + 1 < np) {
+            double c0 = piece_cap(&pc[j], U), c1 = piece_cap(&pc[j + 1], U);
+            bnd = c0 < c1 ? c0 : c1;
+        }
+        bnd *= bnd;
+        P = u02 - 2.0 * d_pre * (pc[j].s0_m + pc[j].len_m);
+        if (P > bnd) bnd = P;
+        fwd = vb[j] * vb[j] + 2.0 * pc[j].a_mps2 * pc[j].len_m;
+        vb[j + 1] = sqrt(fwd < bnd ? fwd : bnd);
+    }
+    /* backward pass (at rest at the end, decelerations) */
+    vb[np] = 0.0;
+    for (j = np - 1; j >= 0; j--) {
+        double bw = sqrt(vb[j + 1] * vb[j + 1] + 2.0 * pc[j].d_mps2 * pc[j].len_m);
+        if (bw < vb[j]) vb[j] = bw;
+    }
+    /* each piece: u^2 = min(L1, L2, max(C, P)) with L1 = accelerating from the start
+       speed, L2 = decelerating to the end speed, C = cap^2, P = braking from u0; all
+       linear in x = s - s0: value A + B x */
+    for (j = 0; j < np; j++) {
+        const sk_ws_piece *q = &pc[j];
+        double len = q->len_m, c = piece_cap(q, U), A[4], B[4], xs[8];
+        int nx = 0, i, m;
+        if (q->turn_rad != 0.0) {
+            double dur = fabs(q->turn_rad / q->r_turn_radps);
+            add_seg(seg, &ns, t, dur, q->s0_m, 0.0, 0.0, j);
+            t += dur;
+            continue;
+        }
+        if (!(len > 0.0)) continue;
+        A[0] = vb[j] * vb[j]; B[0] = 2.0 * q->a_mps2;
+        A[1] = vb[j + 1] * vb[j + 1] + 2.0 * q->d_mps2 * len; B[1] = -2.0 * q->d_mps2;
+        A[2] = c * c; B[2] = 0.0;
+        A[3] = u02 - 2.0 * d_pre * q->s0_m; B[3] = -2.0 * d_pre;
+        xs[nx++] = 0.0;
+        for (i = 0; i < 4; i++)
+            for (m = i + 1; m < 4; m++) {
+                double x;
+                if (B[i] == B[m]) continue;
+                x = (A[m] - A[i]) / (B[i] - B[m]);
+                if (x > 0.0 && x < len) xs[nx++] = x;
+            }
+        xs[nx++] = len;
+        for (i = 1; i < nx; i++) {        /* insertion sort of <= 8 points */
+            double x = xs[i];
+            for (m = i - 1; m >= 0 && xs[m] > x; m--) xs[m + 1] = xs[m];
+            xs[m + 1] = x;
+        }
+        for (i = 0; i + 1 < nx; i++) {
+            double xa = xs[i], xb = xs[i + 1], xm, h, best, ua, ub, dur;
+            int act = 0, l;
+            if (!(xb > xa)) continue;
+            xm = 0.5 * (xa + xb);
+            /* active line at the middle */
+            best = A[2] + B[2] * xm; act = 2;
+            h = A[3] + B[3] * xm;
+            if (h > best) { best = h; act = 3; }
+            for (l = 0; l < 2; l++) {
+                h = A[l] + B[l] * xm;
+                if (h < best) { best = h; act = l; }
+            }
+            h = A[act] + B[act] * xa; ua = h > 0.0 ? sqrt(h) : 0.0;
+            h = A[act] + B[act] * xb; ub = h > 0.0 ? sqrt(h) : 0.0;
+            if (!(ua + ub > 0.0)) { if (nseg) *nseg = ns; return SK_WS_SLOW; }
+            dur = 2.0 * (xb - xa) / (ua + ub);
+            add_seg(seg, &ns, t, dur, q->s0_m + xa, ua, (ub - ua) / dur, j);
+            t += dur;
+        }
+    }
+    if (nseg) *nseg = ns;
+    return t;
+}
+
+/* The segment at time t (clamped), the time into it (profile time). */
+static const sk_ws_seg *seg_at(const sk_warmstart *ws, double t, double *dt)
+{
+    int lo = 0, hi = ws->nseg - 1, it;
+    double tau;
+    const sk_ws_seg *g;
+    if (t < 0.0) t = 0.0;
+    if (t > ws->t_max_s) t = ws->t_max_s;
+    tau = t * ws->tscale;
+    for (it = 0; it < 64 && lo < hi; it++) {
+        int mid = (lo + hi + 1) / 2;
+        if (ws->seg[mid].t0_s <= tau) lo = mid; else hi = mid - 1;
+    }
+    g = &ws->seg[lo];
+    tau -= g->t0_s;
+    if (tau > g->dur_s) tau = g->dur_s;
+    if (tau < 0.0) tau = 0.0;
+    *dt = tau;
+    return g;
+}
+
 double sk_warmstart_s_of_t(const sk_warmstart *ws, double t, double *u, double *udot)
 {
-    double Ta = ws->t_acc_s, Td = ws->t_dec_s, T = ws->t_max_s, U = ws->U_mps;
-    double u0 = ws->u0_mps, s, uu, ud;
-    if (t < 0.0) t = 0.0;
-    if (t > T) t = T;
-    if (!ws->ramps) {
-        s = U * t; uu = U; ud = 0.0;
-    } else if (t < Ta) {
-        double a1 = (U - u0) / Ta;
-        s = u0 * t + 0.5 * a1 * t * t; uu = u0 + a1 * t; ud = a1;
-    } else if (t <= T - Td) {
-        s = 0.5 * (u0 + U) * Ta + U * (t - Ta); uu = U; ud = 0.0;
-    } else {
-        double a2 = U / Td, tau = t - (T - Td);
-        s = 0.5 * (u0 + U) * Ta + U * (T - Td - Ta) + U * tau - 0.5 * a2 * tau * tau;
-        uu = U - a2 * tau; ud = -a2;
-        if (uu < 0.0) uu = 0.0;
-    }
+    double dt, s, uu, ts = ws->tscale;
+    const sk_ws_seg *g;
+    if (ws->nseg < 1) { if (u) *u = 0.0; if (udot) *udot = 0.0; return 0.0; }
+    g = seg_at(ws, t, &dt);
+    s = g->s0_m + g->u0_mps * dt + 0.5 * g->a_mps2 * dt * dt;
+    uu = g->u0_mps + g->a_mps2 * dt;
+    if (uu < 0.0) uu = 0.0;
+    if (t >= ws->t_max_s && ws->ramps) { s = ws->L_m; uu = 0.0; }
     if (s > ws->L_m) s = ws->L_m;
-    if (u) *u = uu;
-    if (udot) *udot = ud;
+    if (u) *u = uu * ts;
+    if (udot) *udot = g->a_mps2 * ts * ts;
     return s;
 }
 
 int sk_warmstart_sample(const sk_warmstart *ws, double t, double x[6], double XN[2])
 {
-    double u, ud, s, psi, kap, v = 0.0, r;
+    double u = 0.0, ud = 0.0, s, psi, kap, v = 0.0, r, dt = 0.0;
     const double *M = ws->vessel->M;
+    const sk_ws_piece *q;
+    const sk_ws_seg *g;
     sk_vec2 p;
     int rc;
+    if (ws->nseg < 1) {
+        x[0] = x[1] = x[2] = x[3] = x[4] = x[5] = 0.0;
+        XN[0] = XN[1] = 0.0;
+        return -1;
+    }
+    g = seg_at(ws, t, &dt);
+    q = &ws->piece[g->piece];
     s = sk_warmstart_s_of_t(ws, t, &u, &ud);
-    sk_warmstart_at_s(ws, s, &p, &psi, &kap);
-    r = kap * u;
+    if (q->turn_rad != 0.0) {
+        /* turning on the spot */
+        p = q->p0;
+        psi = q->psi0_rad + q->r_turn_radps * dt;
+        kap = 0.0;
+        r = q->r_turn_radps * ws->tscale;
+        u = 0.0; ud = 0.0;
+    } else {
+        double ds = s - q->s0_m;
+        if (ds > q->len_m) ds = q->len_m;
+        if (ds < 0.0) ds = 0.0;
+        if (s >= ws->L_m) sk_warmstart_at_s(ws, ws->L_m, &p, &psi, &kap);
+        else {
+            p = piece_point(q->p0, q->psi0_rad, q->kappa, ds);
+            psi = q->psi0_rad + q->kappa * ds;
+            kap = q->kappa;
+        }
+        r = kap * u;
+    }
     XN[0] = XN[1] = 0.0;
     rc = sk_vessel_steady_inputs(ws->vessel, u, r, &v, XN);
     if (ud != 0.0) {
@@ -223,37 +518,67 @@ double sk_warmstart_F(const sk_warmstart *ws, const double x[6], const double XN
            ws->K_t_W * (1.0 - exp(-r * r / (2.0 * sg * sg)));
 }
 
-static skerry_status timing(sk_warmstart *ws, const sk_ws_params *prm)
+#define SK_WS_BISECT_U 200      /* bisection steps of the cruise speed */
+
+/* Speed limits, the cruise speed and the profile. vb: npieces + 1 scratch; seg: room
+   for SK_WS_SEG_PER_PIECE * npieces + 1. */
+static skerry_status timing(sk_warmstart *ws, const sk_ws_params *prm, double *vb,
+                            sk_ws_seg *seg)
 {
     const skerry_vessel_params *vp = prm->vessel;
-    double L = ws->L_m, T, U0;
+    double L = ws->L_m, T, Tp, U, d_pre = 0.0;
+    int j;
     T = prm->t_max_s > 0.0 ? prm->t_max_s : L / prm->u_nom_mps;
     if (!(T > 0.0) || !finite(T)) return SKERRY_E_ARG;
     ws->t_max_s = T;
     ws->ramps = prm->ramps;
     ws->u0_mps = prm->ramps ? prm->u0_mps : 0.0;
-    U0 = L / T;
+    ws->limits_met = 1;
+    ws->n_slowed = 0;
+    ws->seg = seg;
     if (!prm->ramps) {
-        ws->t_acc_s = ws->t_dec_s = 0.0;
-        ws->U_mps = U0;
+        U = L / T;
+        ws->u_line_mps = U;
+        for (j = 0; j < ws->npieces; j++) ws->piece[j].u_lim_mps = U;
     } else {
-        double m11 = vp->M[0], aa, ad, Ta, Td, u0 = ws->u0_mps;
-        if (!(m11 > 0.0) || !(vp->X_max_N > 0.0) || !(vp->X_min_N < 0.0)) return SKERRY_E_ARG;
-        aa = prm->accel_frac * vp->X_max_N / m11;
-        ad = prm->accel_frac * -vp->X_min_N / m11;
-        Ta = fabs(U0 - u0) / aa;
-        Td = U0 / ad;
-        if (Ta + Td > 0.5 * T) {
-            double f = 0.5 * T / (Ta + Td);
-            Ta *= f; Td *= f;
+        double m11 = vp->M[0], a_acc, a_dec, lo = 0.0, hi;
+        int it;
+        if (!(m11 > 0.0) || !(vp->X_max_N > 0.0) || !(vp->X_min_N <= 0.0)) return SKERRY_E_ARG;
+        a_acc = prm->accel_frac * vp->X_max_N / m11;
+        a_dec = prm->accel_frac * (vp->X_min_N < 0.0 ? -vp->X_min_N : vp->X_max_N) / m11;
+        piece_limits(ws, vp, a_acc, a_dec);
+        d_pre = a_dec;
+        for (j = 0; j < ws->npieces; j++)
+            if (ws->piece[j].kappa == 0.0 && ws->piece[j].turn_rad == 0.0) {
+                d_pre = ws->piece[j].d_mps2;
+                break;
+            }
+        hi = ws->u_line_mps;
+        if (profile(ws, hi, d_pre, vb, NULL, NULL) > T) {
+            ws->limits_met = 0;           /* t_max too short for the limits */
+        } else {
+            for (it = 0; it < SK_WS_BISECT_U && hi - lo > 1e-13 * hi; it++) {
+                double mid = 0.5 * (lo + hi);
+                if (profile(ws, mid, d_pre, vb, NULL, NULL) > T) lo = mid; else hi = mid;
+            }
         }
-        /* zero-length ramps would divide by zero: keep them at least 1e-9 s */
-        if (Ta < 1e-9) Ta = 1e-9;
-        if (Td < 1e-9) Td = 1e-9;
-        ws->t_acc_s = Ta; ws->t_dec_s = Td;
-        ws->U_mps = (L - 0.5 * u0 * Ta) / (T - 0.5 * (Ta + Td));
-        if (!(ws->U_mps > 0.0)) return SKERRY_E_ARG;   /* u0 too large for L, T */
+        U = hi;
+        for (j = 0; j < ws->npieces; j++)
+            if ((ws->piece[j].kappa != 0.0 || ws->piece[j].turn_rad != 0.0) &&
+                ws->piece[j].u_lim_mps < U)
+                ws->n_slowed++;
     }
+    ws->U_mps = U;
+    Tp = profile(ws, U, d_pre, vb, seg, &ws->nseg);
+    if (!(Tp > 0.0) || !(Tp < SK_WS_SLOW) || ws->nseg < 1) return SKERRY_E_ARG;
+    ws->tscale = Tp / T;
+    /* the first and the last constant-acceleration runs */
+    ws->t_acc_s = ws->t_dec_s = 0.0;
+    for (j = 0; j < ws->nseg && seg[j].a_mps2 != 0.0 &&
+                (seg[j].a_mps2 > 0.0) == (seg[0].a_mps2 > 0.0); j++)
+        ws->t_acc_s += seg[j].dur_s / ws->tscale;
+    for (j = ws->nseg - 1; j >= 0 && seg[j].a_mps2 < 0.0; j--)
+        ws->t_dec_s += seg[j].dur_s / ws->tscale;
     return SKERRY_OK;
 }
 
@@ -262,12 +587,14 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
 {
     const skerry_vessel_params *vp;
     sk_vec2 *p, *d;
-    double *len, *beta, *T, Lpoly = 0.0, psi_first, Uref, Rmax, L;
+    double *len, *beta, *T, *vb, Lpoly = 0.0, psi_first, Uref, Rmax, L;
     sk_ws_piece *pc;
+    sk_ws_seg *seg;
     int i, m, np, N, k, round;
     skerry_status st;
     if (!out) return SKERRY_E_ARG;
     out->npieces = 0; out->piece = NULL; out->N = 0;
+    out->nseg = 0; out->seg = NULL; out->tscale = 1.0;
     out->t = out->x = out->XN = out->J = NULL;
     out->cost = 0.0;
     if (!path || !ix || !prm || !a || !prm->vessel || n < 2) return SKERRY_E_ARG;
@@ -291,7 +618,9 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
     beta = SK_NEW(a, double, n);
     T = SK_NEW(a, double, n);
     pc = SK_NEW(a, sk_ws_piece, 2 * (size_t)n);
-    if (!p || !d || !len || !beta || !T || !pc) return SKERRY_E_NOMEM;
+    vb = SK_NEW(a, double, 2 * (size_t)n + 1);
+    seg = SK_NEW(a, sk_ws_seg, SK_WS_SEG_PER_PIECE * 2 * (size_t)n + 1);
+    if (!p || !d || !len || !beta || !T || !pc || !vb || !seg) return SKERRY_E_NOMEM;
     m = 0;
     p[m++] = path[0];
     for (i = 1; i < n; i++)
@@ -322,7 +651,7 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
         out->npieces = np; out->piece = pc; out->L_m = L; out->radius_max_m = Rmax;
         out->vessel = vp;
         if (!(L > 0.0)) return SKERRY_E_ARG;
-        st = timing(out, prm);
+        st = timing(out, prm, vb, seg);
         if (st != SKERRY_OK) return st;
         if (prm->radius_max_m > 0.0 || out->U_mps <= Uref) break;
         Uref = out->U_mps;

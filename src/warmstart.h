@@ -6,21 +6,46 @@
  * shrunk to fit both legs (tangent length <= half of an interior leg, <= the whole of
  * the first/last leg), then halved (up to 24 times, then the corner is left sharp,
  * i.e. radius 0) until every chord of the arc keeps clearance_m + its sagitta from all
- * map edges, so every point of the arc keeps clearance_m. The straight pieces are
- * pieces of the (clear) polyline. Parametrised by arc length s in [0, L].
+ * map edges, so every point of the arc keeps clearance_m; after a halving, 6 bisection
+ * steps between the clear radius and the one twice as large give the largest clear
+ * radius within 1/64 (a tighter arc than needed would have to be driven slower). The
+ * straight pieces are pieces of the (clear) polyline. A sharp corner becomes a "turn
+ * piece" of length 0: the vessel stops there and turns on the spot (see timing).
+ * Parametrised by arc length s in [0, L].
  *
  * Timing (boundary conditions of DESIGN.md: nu(0) given, nu(t_max) = 0):
- *   ramps = 1 (default): surge speed u(t) ramps linearly from u0_mps to the cruise
- *     speed U over t_acc, cruises, and ramps linearly to rest over t_dec, where
- *     t_acc = |U0 - u0| / a_acc, t_dec = U0 / a_dec with U0 = L / t_max and
- *     a_acc = accel_frac * X_max / m11, a_dec = accel_frac * |X_min| / m11 (both ramps
- *     scaled down together if they would take more than half of t_max); U then
- *     solves s(t_max) = L exactly: U = (L - u0 t_acc / 2) / (t_max - (t_acc + t_dec)/2).
- *   ramps = 0: constant speed U = L / t_max from t = 0 to t_max (nu(0) and nu(t_max)
- *     are not met: the NLP's bounds fix them).
+ *   ramps = 1 (default): a speed profile u(s) that respects the vessel's limits by
+ *     construction. Every piece gets a speed limit u_lim and an acceleration a and
+ *     deceleration d (sk_ws_piece) such that the steady state at (u, kappa u) and the
+ *     ramp inputs (steady + M [+-a, 0, kappa (+-a)]) stay within SK_WS_BOUND_FRAC of
+ *     every state and input bound for every speed in [0, u_lim] (checked at 5 speeds):
+ *     lines: u_lim = the fastest speed at which the vessel can still accelerate at
+ *     a = accel_frac X_max / m11 (d = accel_frac |X_min| / m11; with X_min = 0 the
+ *     vessel cannot brake by thrust and d uses |X_max| instead, the ramp-down inputs
+ *     then fall below X_min and are counted in input_violations); arcs: u_lim <=
+ *     SK_WS_BOUND_FRAC r_max / |kappa|, so an arc tighter than U / r_max (shrunk for
+ *     clearance) is driven slower, and a, d halved until the yaw inertia kappa a m33
+ *     fits the moment limit; turn pieces: u = 0, |r| = SK_WS_BOUND_FRAC r_max (halved
+ *     until the steady moment fits) for |beta| / |r| seconds. The profile is the
+ *     largest u(s) <= min(U, u_lim) that starts at u0_mps (braking at the line d if u0
+ *     exceeds the limit), ends at rest and changes speed at most at each piece's a / d
+ *     (forward and backward passes over the piece ends; u^2 is piecewise linear in s,
+ *     so the time is piecewise constant-acceleration, stored as sk_ws_seg). The cruise
+ *     speed U (the only free number) is found by bisection so that the profile takes
+ *     t_max (the remaining ~1e-13 relative mismatch is absorbed by a time scale).
+ *     The driving time slowed at tight arcs is made up by cruising faster elsewhere,
+ *     at most at the line limit (Telemetron: about 6.6 m/s). If even that is too slow
+ *     for t_max (a t_max set too short), U = the line limit and the whole profile is
+ *     sped up by the factor needed (time scale > 1): limits_met = 0 and the bounds may
+ *     be exceeded (counted in input_violations, not clamped).
+ *     t_acc_s / t_dec_s report the time of the first / last constant-acceleration run.
+ *   ramps = 0: constant speed U = L / t_max from t = 0 to t_max, no limits (nu(0) and
+ *     nu(t_max) are not met: the NLP's bounds fix them; turn pieces take no time, the
+ *     heading jumps).
  * States along the path: heading psi = tangent direction (continuous, unwrapped, on
  * the 2 pi branch nearest psi0_rad), r = kappa * u (kappa = +-1/R on arcs, 0 on legs;
- * positive = clockwise seen from above = to starboard, NED), v and inputs (X, N) from
+ * positive = clockwise seen from above = to starboard, NED; on a turn piece u = 0 and
+ * psi turns at the piece's rate), v and inputs (X, N) from
  * the steady-state inverse sk_vessel_steady_inputs(u, r); inside a ramp the inertial
  * term M [du/dt, 0, kappa du/dt] is added to (X, N) (the sway and Y components are
  * left to the model). On steady pieces nu_dot(x, XN) = 0 up to the Newton tolerance.
@@ -46,6 +71,9 @@
 #define SK_WARMSTART_H
 #include "edge_index.h"
 #include "skerry_stage.h"
+
+/* fraction of every state and input bound the speed profile (ramps = 1) keeps to */
+#define SK_WS_BOUND_FRAC 0.99
 
 typedef struct sk_ws_params {
     const skerry_vessel_params *vessel;  /* required (sk_vessel_prepare'd) */
@@ -74,7 +102,20 @@ typedef struct sk_ws_piece {
     double kappa;       /* signed curvature, 1/m (0: line) */
     sk_vec2 p0;         /* start point */
     double psi0_rad;    /* heading at the start (unwrapped) */
+    double turn_rad;    /* turn piece (len 0, kappa 0, a sharp corner): heading change */
+    double r_turn_radps;/* turn piece: signed yaw rate of the turn on the spot */
+    double u_lim_mps;   /* speed limit on the piece (ramps = 1; 0 on a turn piece) */
+    double a_mps2, d_mps2;  /* acceleration / deceleration allowed on the piece */
 } sk_ws_piece;
+
+/* One constant-acceleration (or dwell) run of the speed profile, in profile time. */
+typedef struct sk_ws_seg {
+    double t0_s, dur_s; /* start and duration (profile time, see tscale) */
+    double s0_m;        /* arc length at the start */
+    double u0_mps;      /* speed at the start */
+    double a_mps2;      /* constant acceleration */
+    int piece;          /* the piece it runs on (a dwell: the turn piece) */
+} sk_ws_seg;
 
 typedef struct sk_warmstart {
     /* geometry */
@@ -82,11 +123,17 @@ typedef struct sk_warmstart {
     double L_m;             /* total length */
     int n_arcs;             /* corners with an arc */
     int n_shrunk;           /* arcs whose radius was reduced for clearance */
-    int n_sharp;            /* corners left sharp (radius 0: heading jumps there) */
+    int n_sharp;            /* corners left sharp (radius 0: a turn piece there) */
     double radius_max_m;    /* radius used before shrinking */
     /* timing */
     double t_max_s, U_mps, u0_mps, t_acc_s, t_dec_s;
     int ramps;
+    int nseg; sk_ws_seg *seg;   /* the speed profile, in order of time */
+    double tscale;          /* profile time = tscale * t (1 up to ~1e-13 unless limits_met
+                               = 0) */
+    double u_line_mps;      /* speed limit of the lines (ramps = 1) */
+    int n_slowed;           /* arcs and turns whose speed limit is below U */
+    int limits_met;         /* 1: the profile fits t_max within the limits (ramps = 1) */
     /* the grid */
     int N;                  /* intervals; nodes 0..N */
     double *t;              /* N+1 node times, s */
@@ -95,7 +142,9 @@ typedef struct sk_warmstart {
                                constant input of interval k is row k (k < N) */
     double *J;              /* N+1: accumulated cost (Heun), J[0] = 0 */
     double cost;            /* J[N] */
-    int input_violations;   /* nodes whose inputs exceed the vessel limits (not clamped) */
+    int input_violations;   /* nodes whose states or inputs exceed the vessel limits
+                               (not clamped): u > u_max, |v| > v_max, |r| > r_max, X or N
+                               outside their range */
     int steady_failures;    /* nodes where the steady-state inverse did not converge */
     /* copies for sk_warmstart_sample */
     const skerry_vessel_params *vessel;
@@ -113,7 +162,7 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
 void sk_warmstart_at_s(const sk_warmstart *ws, double s_m, sk_vec2 *p, double *psi_rad,
                        double *kappa);
 /* Arc length travelled at time t (clamped to [0, t_max]) and the surge speed and its
-   rate there. */
+   rate there (u = 0 during a turn on the spot). */
 double sk_warmstart_s_of_t(const sk_warmstart *ws, double t_s, double *u_mps,
                            double *udot_mps2);
 /* State and inputs at any time t in [0, t_max] (clamped), as on the grid. Returns 0,

@@ -552,6 +552,138 @@ static void stavanger_paper_warm_start_keeps_clearance(void **st)
     sup_map_free(&sm);
 }
 
+/* ---- bounds of the warm start on the real maps ------------------------------------
+   Every scenario of the three clean maps, through the planner's own steps 1-2 (Voronoi
+   dd = 100 m, clearance = scenario clearance + half the hull diagonal, start heading,
+   about 5 s per interval): the warm start sampled every 0.25 s (and at every node)
+   keeps every state and input bound of the vessel, the speed integrates to the
+   distance along the path, and the profile fits t_max without exceeding them. Before
+   the speed profile, tight arcs (radius shrunk for clearance) drove at the cruise
+   speed: |r| up to 4 r_max, X 1.26 X_max, N 1.9 N_max, |v| 3.2 m/s on 23 of the 61. */
+typedef struct bound_stats {
+    int routes, slowed, shrunk, sharp, samples;
+    double worst_r, worst_X, worst_N, worst_v, worst_u;  /* |value| / bound */
+} bound_stats;
+
+static void check_sample_bounds(const double x[6], const double XN[2], bound_stats *bs)
+{
+    double fr = fabs(x[5]) / VP.r_max_radps, fv = fabs(x[4]) / VP.v_max_mps;
+    double fu = x[3] / VP.u_max_mps;
+    double fX = XN[0] >= 0.0 ? XN[0] / VP.X_max_N : XN[0] / VP.X_min_N;
+    double fN = XN[1] >= 0.0 ? XN[1] / VP.N_max_Nm : XN[1] / VP.N_min_Nm;
+    assert_true(x[3] >= VP.u_min_mps - 1e-12);
+    if (fr > bs->worst_r) bs->worst_r = fr;
+    if (fv > bs->worst_v) bs->worst_v = fv;
+    if (fu > bs->worst_u) bs->worst_u = fu;
+    if (fX > bs->worst_X) bs->worst_X = fX;
+    if (fN > bs->worst_N) bs->worst_N = fN;
+    bs->samples++;
+}
+
+static void warm_start_route(sup_map *sm, const scen_t *sc, bound_stats *bs)
+{
+    sk_roadmap rm;
+    sk_roadmap_params rp;
+    sk_refine_params rfp;
+    sk_refine_result r;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    int *idx = NULL, np = 0, j, k, nk;
+    double len, c, dist = 0.0, uprev, h;
+    sk_vec2 *path, pprev;
+    size_t mark = sk_arena_mark(&sm->arena);
+    c = sc->clearance_m + 0.5 * hypot(VP.length_m, VP.beam_m);
+    memset(&rp, 0, sizeof rp);
+    rp.dd_m = 100.0; rp.clearance_m = c;
+    rp.start = sk_v2(sc->start_north_m, sc->start_east_m);
+    rp.goal = sk_v2(sc->goal_north_m, sc->goal_east_m);
+    rp.max_nodes = 200000; rp.max_generators = 200000;
+    assert_int_equal(sk_roadmap_voronoi(&rm, &sm->ix, &rp, &sm->arena), SKERRY_OK);
+    assert_int_equal(sk_astar(&rm, rm.start_node, rm.goal_node, &sm->arena, &idx, &np, &len),
+                     SKERRY_OK);
+    path = SK_NEW(&sm->arena, sk_vec2, np);
+    assert_non_null(path);
+    for (j = 0; j < np; j++) path[j] = rm.node[idx[j]];
+    sk_refine_params_default(&rfp, c);
+    assert_int_equal(sk_refine(path, np, &sm->ix, &rfp, &sm->arena, &r), SKERRY_OK);
+    sk_ws_params_default(&prm, &VP, c);
+    prm.psi0_set = 1; prm.psi0_rad = sc->start_heading_deg * PI / 180.0;
+    assert_int_equal(sk_warmstart_build(r.pt, r.n, &sm->ix, &prm, &sm->arena, &ws), SKERRY_OK);
+    assert_int_equal(ws.limits_met, 1);
+    assert_int_equal(ws.steady_failures, 0);
+    assert_int_equal(ws.input_violations, 0);
+    for (k = 0; k <= ws.N; k++) check_sample_bounds(ws.x + 6 * k, ws.XN + 2 * k, bs);
+    /* dense samples; the distance integrated from u (trapezoid) against the path
+       length between the sample positions (chords: <= the arc length, and within
+       a small fraction of it at 0.25 s steps) */
+    nk = (int)ceil(ws.t_max_s / 0.25);
+    h = ws.t_max_s / nk;
+    {
+        double x[6], XN[2];
+        assert_int_equal(sk_warmstart_sample(&ws, 0.0, x, XN), 0);
+        uprev = x[3]; pprev = sk_v2(x[0], x[1]);
+        assert_true(fabs(x[3] - prm.u0_mps) < 1e-9);
+    }
+    {
+        double chord = 0.0;
+        for (k = 1; k <= nk; k++) {
+            double x[6], XN[2];
+            assert_int_equal(sk_warmstart_sample(&ws, k * h, x, XN), 0);
+            check_sample_bounds(x, XN, bs);
+            dist += 0.5 * h * (uprev + x[3]);
+            chord += sk_v2_dist(pprev, sk_v2(x[0], x[1]));
+            uprev = x[3]; pprev = sk_v2(x[0], x[1]);
+        }
+        assert_true(fabs(dist - ws.L_m) < 1e-3 * ws.L_m);
+        assert_true(chord <= ws.L_m * (1.0 + 1e-9) && chord > ws.L_m * (1.0 - 1e-3));
+        assert_true(uprev < 1e-9);   /* at rest at the end */
+        assert_true(sk_v2_dist(pprev, rp.goal) < 1e-6);
+    }
+    bs->routes++;
+    bs->slowed += ws.n_slowed;
+    bs->shrunk += ws.n_shrunk;
+    bs->sharp += ws.n_sharp;
+    sk_arena_reset(&sm->arena, mark);
+}
+
+static void warm_start_keeps_every_bound_on_the_real_maps(void **st)
+{
+    static const char *maps[3] = {"stavanger_north", "stockholm_vaxholm", "froya_skerries"};
+    bound_stats bs;
+    int mi, i;
+    (void)st;
+    memset(&bs, 0, sizeof bs);
+    for (mi = 0; mi < 3; mi++) {
+        char file[128], msg[256], (*names)[64];
+        sup_map sm;
+        skerry_error err;
+        int count = 0;
+        snprintf(file, sizeof file, "../maps/%s_osm_clean.geojson", maps[mi]);
+        assert_int_equal(sup_map_load(&sm, file, &err), 0);
+        names = malloc(64 * sizeof *names);
+        assert_non_null(names);
+        assert_int_equal(scen_list("../maps/scenarios.json", file, names, 64, &count, msg,
+                                   sizeof msg), 0);
+        assert_true(count >= 20);
+        for (i = 0; i < count && i < 64; i++) {
+            scen_t sc;
+            assert_int_equal(scen_find("../maps/scenarios.json", file, names[i], &sc, msg,
+                                       sizeof msg), 0);
+            warm_start_route(&sm, &sc, &bs);
+        }
+        free(names);
+        sup_map_free(&sm);
+    }
+    fprintf(stderr, "real maps: %d routes, %d samples, %d arcs shrunk, %d sharp, %d slowed; "
+            "worst |r|/r_max %.4f |v|/v_max %.4f u/u_max %.4f X %.4f N %.4f of the limits\n",
+            bs.routes, bs.samples, bs.shrunk, bs.sharp, bs.slowed, bs.worst_r, bs.worst_v,
+            bs.worst_u, bs.worst_X, bs.worst_N);
+    assert_true(bs.routes >= 61);
+    assert_true(bs.slowed > 0);    /* the case this is about occurred */
+    assert_true(bs.worst_r <= 1.0 && bs.worst_v <= 1.0 && bs.worst_u <= 1.0 &&
+                bs.worst_X <= 1.0 && bs.worst_N <= 1.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -564,6 +696,7 @@ int main(void)
         cmocka_unit_test(arcs_shrink_at_tight_corners),
         cmocka_unit_test(bad_arguments_and_out_of_memory),
         cmocka_unit_test(stavanger_paper_warm_start_keeps_clearance),
+        cmocka_unit_test(warm_start_keeps_every_bound_on_the_real_maps),
     };
     int rc;
     skerry_vessel_telemetron(&VP);
