@@ -684,6 +684,197 @@ static void warm_start_keeps_every_bound_on_the_real_maps(void **st)
                 bs.worst_X <= 1.0 && bs.worst_N <= 1.0);
 }
 
+/* Square island [-100, 100]^2, clearance c. tight_corner: a right-angle turn around
+   its corner C = (100, 100) with both legs at c (+1e-6) from its sides: every arc
+   tangent to the legs with R <= c keeps c (its points nearest C are the legs'), a
+   larger one cuts into the disc of radius c around C, so the largest clear radius is
+   c (closed form), well below U / r_max for c = 10 m. blocked_corner: the vertex P at
+   c + 1e-9 from C on the diagonal, the path bending around C by 2 alpha: every arc
+   cuts towards C by R (1/cos(alpha) - 1), more than 1e-9 m down to 2^-24 of the
+   radius cap, so no arc clears and the corner is left sharp (the legs pass within
+   c cos(alpha) of C: such a corner never comes out of sk_refine, it is the fallback). */
+static void square_island(sk_map *m, sk_arena *a, sk_edge_index *ix)
+{
+    sk_vec2 pts[8];
+    int cnt[2] = {4, 4};
+    pts[0] = sk_v2(-3000, -3000); pts[1] = sk_v2(3000, -3000);
+    pts[2] = sk_v2(3000, 3000); pts[3] = sk_v2(-3000, 3000);
+    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
+    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
+    assert_int_equal(sk_oracle_make_map(m, pts, cnt, 2), 0);
+    setup_index(a, ix, m);
+}
+
+/* Samples every dt: all bounds, distance = integral of u, the end at rest. */
+static void profile_within_bounds(const sk_warmstart *ws, double dt, bound_stats *bs)
+{
+    int k, nk = (int)ceil(ws->t_max_s / dt);
+    double h = ws->t_max_s / nk, dist = 0.0, up = 0.0;
+    for (k = 0; k <= nk; k++) {
+        double x[6], XN[2];
+        assert_int_equal(sk_warmstart_sample(ws, k * h, x, XN), 0);
+        check_sample_bounds(x, XN, bs);
+        if (k > 0) dist += 0.5 * h * (up + x[3]);
+        up = x[3];
+    }
+    assert_true(fabs(dist - ws->L_m) < 1e-3 * ws->L_m);
+    assert_true(up < 1e-9);
+    assert_true(bs->worst_r <= SK_WS_BOUND_FRAC * (1.0 + 1e-9) && bs->worst_v <= 1.0 &&
+                bs->worst_u <= 1.0 && bs->worst_X <= 1.0 && bs->worst_N <= 1.0);
+}
+
+static void tight_arc_is_driven_slower_within_the_bounds(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws, ws0;
+    sk_vec2 path[3];
+    double c = 10.0, e = 1e-6, R = 0.0, Rc, umax_arc = 0.0, umax = 0.0;
+    bound_stats bs;
+    int i, k;
+    (void)st;
+    square_island(&m, &a, &ix);
+    path[0] = sk_v2(-1500, 100 + c + e); path[1] = sk_v2(100 + c + e, 100 + c + e);
+    path[2] = sk_v2(100 + c + e, -1500);
+    assert_true(sk_oracle_polyline_clearance(&m, path, 3) >= c);
+    sk_ws_params_default(&prm, &VP, c);
+    assert_int_equal(sk_warmstart_build(path, 3, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_int_equal(ws.n_arcs, 1);
+    assert_int_equal(ws.n_shrunk, 1);
+    assert_int_equal(ws.n_slowed, 1);
+    assert_int_equal(ws.limits_met, 1);
+    assert_int_equal(ws.input_violations, 0);
+    for (i = 0; i < ws.npieces; i++)
+        if (ws.piece[i].kappa != 0.0) R = 1.0 / fabs(ws.piece[i].kappa);
+    /* the largest clear radius: the arc itself clears for R <= c; the chord check
+       keeps c + sag (sag <= chord_sag_m = 0.02 m) and the arc's ends on the legs are at
+       sqrt((c - R)^2 + c^2) from C, so it passes for R <= c - sqrt((c + sag)^2 - c^2);
+       bisected to within R / 64 */
+    Rc = c - sqrt((c + 0.02) * (c + 0.02) - c * c);
+    fprintf(stderr, "tight arc: R %.4f m (closed form %.4f m with the chord margin, %.4f m "
+            "without; cap %.2f m)\n", R, Rc, c, ws.radius_max_m);
+    assert_true(R <= c && R >= Rc - R / 64.0);
+    assert_true(R < 0.6 * ws.radius_max_m);
+    /* on the arc u <= 0.99 r_max R; elsewhere the cruise makes up for it */
+    for (k = 0; k <= 4000; k++) {
+        double t = ws.t_max_s * k / 4000.0, u, s, kap;
+        s = sk_warmstart_s_of_t(&ws, t, &u, NULL);
+        sk_warmstart_at_s(&ws, s, NULL, NULL, &kap);
+        if (kap != 0.0 && u > umax_arc) umax_arc = u;
+        if (u > umax) umax = u;
+    }
+    assert_true(umax_arc > 0.0);
+    assert_true(umax_arc <= SK_WS_BOUND_FRAC * VP.r_max_radps * R * (1.0 + 1e-9));
+    assert_true(umax > 1.5 * umax_arc);
+    assert_true(ws.U_mps > ws.L_m / ws.t_max_s);
+    memset(&bs, 0, sizeof bs);
+    profile_within_bounds(&ws, 0.05, &bs);
+    assert_true(bs.worst_r > 0.98);     /* the arc is turned at (nearly) r_max */
+    /* the same corner at constant speed (ramps = 0, no profile) breaks the yaw-rate
+       bound: the case the profile is for */
+    prm.ramps = 0;
+    assert_int_equal(sk_warmstart_build(path, 3, &ix, &prm, &a, &ws0), SKERRY_OK);
+    assert_true(ws0.U_mps / R > VP.r_max_radps);
+    sk_oracle_map_free(&m);
+}
+
+static void sharp_corner_turns_on_the_spot(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[3], C = sk_v2(100, 100), nrm = sk_v2(sqrt(0.5), sqrt(0.5));
+    sk_vec2 t1 = sk_v2(sqrt(0.5), -sqrt(0.5)), e1, e2, P;
+    double c = 20.0, al = 0.2, beta, rate = SK_WS_BOUND_FRAC * VP.r_max_radps;
+    double t_stop = -1.0, t_go = -1.0, psi_in;
+    bound_stats bs;
+    int i, k, turn = -1, nk = 200000;
+    (void)st;
+    square_island(&m, &a, &ix);
+    P = sk_v2_add(C, sk_v2_scale(nrm, c + 1e-9));
+    e1 = sk_v2_sub(sk_v2_scale(t1, cos(al)), sk_v2_scale(nrm, sin(al)));
+    e2 = sk_v2_sub(sk_v2_scale(t1, -cos(al)), sk_v2_scale(nrm, sin(al)));
+    path[0] = sk_v2_add(P, sk_v2_scale(e1, 1500.0));
+    path[1] = P;
+    path[2] = sk_v2_add(P, sk_v2_scale(e2, 1500.0));
+    beta = atan2(sk_v2_cross(sk_v2_scale(e1, -1.0), e2), sk_v2_dot(sk_v2_scale(e1, -1.0), e2));
+    assert_true(fabs(fabs(beta) - 2.0 * al) < 1e-12);
+    psi_in = atan2(-e1.y, -e1.x);
+    sk_ws_params_default(&prm, &VP, c);
+    prm.psi0_set = 1; prm.psi0_rad = psi_in;
+    assert_int_equal(sk_warmstart_build(path, 3, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_int_equal(ws.n_sharp, 1);
+    assert_int_equal(ws.n_arcs, 0);
+    assert_int_equal(ws.limits_met, 1);
+    assert_int_equal(ws.input_violations, 0);
+    for (i = 0; i < ws.npieces; i++)
+        if (ws.piece[i].turn_rad != 0.0) turn = i;
+    assert_true(turn >= 0);
+    assert_true(fabs(ws.piece[turn].turn_rad - beta) < 1e-9);
+    /* at the corner: at rest, the heading turning at the rate, for |beta| / rate */
+    for (k = 0; k <= nk; k++) {
+        double t = ws.t_max_s * k / nk, x[6], XN[2];
+        assert_int_equal(sk_warmstart_sample(&ws, t, x, XN), 0);
+        if (sk_v2_dist(sk_v2(x[0], x[1]), P) < 1e-9 && x[3] == 0.0 && x[5] != 0.0) {
+            if (t_stop < 0.0) t_stop = t;
+            t_go = t;
+            assert_true(fabs(fabs(x[5]) - rate) < 1e-9);
+            assert_true((x[5] > 0.0) == (beta > 0.0));
+            /* the moment that holds the turn (steady) */
+            assert_true(fabs(XN[1]) < VP.N_max_Nm);
+        }
+    }
+    assert_true(t_stop > 0.0);
+    assert_true(fabs((t_go - t_stop) - fabs(beta) / rate) < 2.0 * ws.t_max_s / nk);
+    {   /* heading before and after: the two leg directions */
+        double x[6], XN[2];
+        sk_warmstart_sample(&ws, t_stop - 1e-3, x, XN);
+        assert_true(fabs(x[2] - psi_in) < 1e-6);
+        sk_warmstart_sample(&ws, t_go + 2.0 * ws.t_max_s / nk, x, XN);
+        assert_true(fabs(x[2] - (psi_in + beta)) < 1e-6);
+    }
+    memset(&bs, 0, sizeof bs);
+    profile_within_bounds(&ws, 0.05, &bs);
+    sk_oracle_map_free(&m);
+}
+
+/* A t_max too short for the limits: the profile is sped up, limits_met = 0, and the
+   bounds it then breaks are counted, not clamped. */
+static void too_short_t_max_is_reported(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[2];
+    double x[6], XN[2];
+    (void)st;
+    open_water(&m, 5000.0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(0, 0); path[1] = sk_v2(3000, 0);
+    sk_ws_params_default(&prm, &VP, 20.0);
+    prm.t_max_s = 3000.0 / 12.0;    /* a mean of 12 m/s > u_max */
+    prm.N = 100;
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_int_equal(ws.limits_met, 0);
+    assert_true(ws.input_violations > 0);
+    assert_true(fabs(ws.tscale - 1.0) > 0.1);
+    sk_warmstart_sample(&ws, ws.t_max_s, x, XN);
+    assert_true(fabs(x[0] - 3000.0) < 1e-6 && fabs(x[3]) < 1e-9);
+    /* the same route at 5 m/s mean fits */
+    prm.t_max_s = 600.0;
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_int_equal(ws.limits_met, 1);
+    assert_int_equal(ws.input_violations, 0);
+    assert_true(fabs(ws.tscale - 1.0) < 1e-9);
+    sk_oracle_map_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -697,6 +888,9 @@ int main(void)
         cmocka_unit_test(bad_arguments_and_out_of_memory),
         cmocka_unit_test(stavanger_paper_warm_start_keeps_clearance),
         cmocka_unit_test(warm_start_keeps_every_bound_on_the_real_maps),
+        cmocka_unit_test(tight_arc_is_driven_slower_within_the_bounds),
+        cmocka_unit_test(sharp_corner_turns_on_the_spot),
+        cmocka_unit_test(too_short_t_max_is_reported),
     };
     int rc;
     skerry_vessel_telemetron(&VP);
