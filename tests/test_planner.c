@@ -15,6 +15,7 @@
 #include "map.h"
 #include "support/oracle.h"
 #include "geojson.h"
+#include "scenarios.h"
 
 /* small limits for synthetic maps */
 static void small_limits(skerry_limits *lim)
@@ -1008,6 +1009,57 @@ static void stavanger_headline_scenario_is_optimised_and_verified(void **state)
     tp_close(&t);
 }
 
+/* ---- a formerly failing scenario ------------------------------------------------------
+   stockholm_vaxholm rand15: its route has an arc shrunk to 4.9 m for clearance; the
+   constant-speed warm start drove it at 5 m/s (r = 1.03 rad/s = 3.9 r_max, X and N
+   beyond their limits, |v| 3.2 m/s), Ipopt's restoration phase failed after one
+   iteration and the plan fell back to the warm start. Now the warm start slows down
+   there: every node keeps the vessel's bounds, and step 3 converges and verifies. */
+static void tight_arc_scenario_converges_and_verifies(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_error err;
+    geojson_map gm;
+    scen_t sc;
+    char msg[256];
+    skerry_pose a, g;
+    skerry_vessel_params vp;
+    int k;
+    (void)state;
+    skerry_vessel_telemetron(&vp);
+    assert_int_equal(scen_find("../maps/scenarios.json", "stockholm_vaxholm", "rand15", &sc, msg,
+                               sizeof msg), 0);
+    a = pose(sc.start_north_m, sc.start_east_m, sc.start_heading_deg);
+    g = pose(sc.goal_north_m, sc.goal_east_m, 0);
+    skerry_limits_default(&lim);
+    tp_open(&t, &lim, NULL);
+    assert_int_equal(geojson_load_file("../maps/stockholm_vaxholm_osm_clean.geojson", NULL, &gm,
+                                       &err), SKERRY_OK);
+    assert_int_equal(skerry_set_map(t.p, &gm.desc, &err), SKERRY_OK);
+    skerry_settings_default(&s);
+    s.clearance_m = sc.clearance_m;
+    s.budget_s = 60;     /* sanitizer builds are slow */
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_int_equal(info.verified, 1);
+    assert_true(info.iterations > 1 && info.iterations < 100);
+    assert_true(info.max_defect < 1e-3);
+    check_trajectory(&t, &res, &info, &a, &g, sc.clearance_m);
+    /* the warm start on the shooting grid keeps every bound */
+    for (k = 0; k < res.n_warmstart; k++) {
+        const skerry_sample *w = &res.warmstart[k];
+        assert_true(fabs(w->r_radps) <= vp.r_max_radps && fabs(w->v_mps) <= vp.v_max_mps);
+        assert_true(w->u_mps >= vp.u_min_mps && w->u_mps <= vp.u_max_mps);
+        assert_true(w->X_N >= vp.X_min_N && w->X_N <= vp.X_max_N);
+        assert_true(w->N_Nm >= vp.N_min_Nm && w->N_Nm <= vp.N_max_Nm);
+    }
+    geojson_free(&gm);
+    tp_close(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1032,6 +1084,7 @@ int main(void)
         cmocka_unit_test(two_planners_do_not_interfere_steps3),
         cmocka_unit_test(oom_loop_steps3),
         cmocka_unit_test(stavanger_headline_scenario_is_optimised_and_verified),
+        cmocka_unit_test(tight_arc_scenario_converges_and_verifies),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
