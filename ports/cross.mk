@@ -57,7 +57,7 @@ cross-cortex-m: $(CM_DIR)/firmware.elf
 # ---- aarch64 -------------------------------------------------------------------
 A64_CC   := aarch64-linux-gnu-gcc
 A64_DIR  := build/aarch64
-A64_TESTS ?= $(filter $(patsubst %,tests/test_%.c,arena predicates delaunay geom map map_text \
+A64_TESTS ?= $(filter $(patsubst %,tests/test_%.c,arena numparse predicates delaunay geom map map_text \
                edge_index astar voronoi grid refine warmstart),$(TEST_SRC))
 A64_OBJ  := $(patsubst %.c,$(A64_DIR)/%.o,$(CORE_SRC) $(TOOL_SRC) ports/posix/port_posix.c \
                $(wildcard tests/support/*.c))
