@@ -12,15 +12,6 @@
 #define IX_MAX_SIDE 4096
 #define IX_REF_TRIES 8
 
-static int orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c)
-{
-    double pa[2], pb[2], pc[2], o;
-    pa[0] = a.x; pa[1] = a.y;
-    pb[0] = b.x; pb[1] = b.y;
-    pc[0] = c.x; pc[1] = c.y;
-    o = sk_orient2d(pa, pb, pc);
-    return (o > 0) - (o < 0);
-}
 
 static int finite2(sk_vec2 p) { return isfinite(p.x) && isfinite(p.y); }
 
@@ -29,7 +20,7 @@ static int on_segment(sk_vec2 a, sk_vec2 b, sk_vec2 p)
 {
     if (p.x < (a.x < b.x ? a.x : b.x) || p.x > (a.x > b.x ? a.x : b.x)) return 0;
     if (p.y < (a.y < b.y ? a.y : b.y) || p.y > (a.y > b.y ? a.y : b.y)) return 0;
-    return orient_sign(a, b, p) == 0;
+    return sk_orient_sign(a, b, p) == 0;
 }
 
 /* ---- cell iteration over an inflated segment --------------------------------
@@ -261,12 +252,12 @@ static int cross_count(sk_edge_index *ix, sk_vec2 r, sk_vec2 p, int j, int i0, i
             if ((u.x < w.x ? w.x : u.x) < sminx || (u.x < w.x ? u.x : w.x) > smaxx ||
                 (u.y < w.y ? w.y : u.y) < sminy || (u.y < w.y ? u.y : w.y) > smaxy)
                 continue;
-            op = orient_sign(u, w, p);
+            op = sk_orient_sign(u, w, p);
             if (op == 0 && on_segment(u, w, p)) return 0;
-            su = orient_sign(r, p, u) > 0;
-            sw = orient_sign(r, p, w) > 0;
+            su = sk_orient_sign(r, p, u) > 0;
+            sw = sk_orient_sign(r, p, w) > 0;
             if (su == sw) continue;
-            orr = orient_sign(u, w, r);
+            orr = sk_orient_sign(u, w, r);
             if (orr * op >= 0) continue;
             if (isb) *db += su ? 1 : -1;
             else *dl += su ? 1 : -1;

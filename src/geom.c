@@ -9,8 +9,7 @@ double sk_v2_norm(sk_vec2 a) { return sqrt(a.x * a.x + a.y * a.y); }
 
 double sk_v2_dist(sk_vec2 a, sk_vec2 b) { return sk_v2_norm(sk_v2_sub(a, b)); }
 
-/* sign of the exact orientation of (a, b, c): +1 ccw, -1 cw, 0 collinear */
-static int orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c)
+int sk_orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c)
 {
     double pa[2], pb[2], pc[2], o;
     pa[0] = a.x; pa[1] = a.y;
@@ -48,11 +47,11 @@ int sk_seg_intersect(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
     if ((c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x)) return 0;
     if ((a.y < b.y ? a.y : b.y) > (c.y > d.y ? c.y : d.y)) return 0;
     if ((c.y < d.y ? c.y : d.y) > (a.y > b.y ? a.y : b.y)) return 0;
-    o1 = orient_sign(a, b, c);
-    o2 = orient_sign(a, b, d);
+    o1 = sk_orient_sign(a, b, c);
+    o2 = sk_orient_sign(a, b, d);
     if (o1 != 0 && o1 == o2) return 0;
-    o3 = orient_sign(c, d, a);
-    o4 = orient_sign(c, d, b);
+    o3 = sk_orient_sign(c, d, a);
+    o4 = sk_orient_sign(c, d, b);
     if (o3 != 0 && o3 == o4) return 0;
     if (o1 != 0 || o2 != 0 || o3 != 0 || o4 != 0) return 1;
     /* all four collinear: the boxes overlap (checked above) so do the segments,
@@ -64,11 +63,11 @@ int sk_seg_intersect(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
 
 int sk_seg_cross_proper(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
 {
-    int o1 = orient_sign(a, b, c), o2 = orient_sign(a, b, d);
+    int o1 = sk_orient_sign(a, b, c), o2 = sk_orient_sign(a, b, d);
     int o3, o4;
     if (o1 * o2 < 0) {
-        o3 = orient_sign(c, d, a);
-        o4 = orient_sign(c, d, b);
+        o3 = sk_orient_sign(c, d, a);
+        o4 = sk_orient_sign(c, d, b);
         return o3 * o4 < 0;
     }
     if (o1 != 0 || o2 != 0) return 0;
@@ -110,7 +109,7 @@ int sk_point_in_ring(const sk_vec2 *v, int n, sk_vec2 p)
         if ((a.x <= p.x) != (b.x <= p.x)) {
             /* crossing on the +y ray: p lies to the right of an edge pointing +x,
                to the left of an edge pointing -x */
-            s = orient_sign(a, b, p);
+            s = sk_orient_sign(a, b, p);
             if (b.x > a.x ? s < 0 : s > 0) inside = !inside;
         }
     }

@@ -13,6 +13,9 @@ static inline double sk_v2_cross(sk_vec2 a, sk_vec2 b) { return a.x * b.y - a.y 
 double sk_v2_norm(sk_vec2 a);
 double sk_v2_dist(sk_vec2 a, sk_vec2 b);
 
+/* Sign of the exact orientation of (a, b, c): +1 counter-clockwise, -1 clockwise,
+   0 collinear (sk_orient2d). */
+int sk_orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c);
 /* Squared distance from p to segment [a,b]. */
 double sk_seg_point_dist2(sk_vec2 a, sk_vec2 b, sk_vec2 p);
 /* Squared distance between segments [a,b] and [c,d] (0 if they intersect). */

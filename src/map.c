@@ -104,15 +104,6 @@ void sk_error_set(skerry_error *e, skerry_status st, const char *source, int lin
 }
 
 /* ---- helpers ---------------------------------------------------------------------- */
-static int orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c)
-{
-    double pa[2], pb[2], pc[2], o;
-    pa[0] = a.x; pa[1] = a.y;
-    pb[0] = b.x; pb[1] = b.y;
-    pc[0] = c.x; pc[1] = c.y;
-    o = sk_orient2d(pa, pb, pc);
-    return (o > 0) - (o < 0);
-}
 
 /* the open segments cross at a single interior point of both (exact) */
 static int cross_strict(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
@@ -122,11 +113,11 @@ static int cross_strict(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
     if ((c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x)) return 0;
     if ((a.y < b.y ? a.y : b.y) > (c.y > d.y ? c.y : d.y)) return 0;
     if ((c.y < d.y ? c.y : d.y) > (a.y > b.y ? a.y : b.y)) return 0;
-    o1 = orient_sign(a, b, c);
-    o2 = orient_sign(a, b, d);
+    o1 = sk_orient_sign(a, b, c);
+    o2 = sk_orient_sign(a, b, d);
     if (o1 * o2 >= 0) return 0;
-    o3 = orient_sign(c, d, a);
-    o4 = orient_sign(c, d, b);
+    o3 = sk_orient_sign(c, d, a);
+    o4 = sk_orient_sign(c, d, b);
     return o3 * o4 < 0;
 }
 
@@ -134,7 +125,7 @@ static int on_segment(sk_vec2 a, sk_vec2 b, sk_vec2 p)
 {
     if (p.x < (a.x < b.x ? a.x : b.x) || p.x > (a.x > b.x ? a.x : b.x)) return 0;
     if (p.y < (a.y < b.y ? a.y : b.y) || p.y > (a.y > b.y ? a.y : b.y)) return 0;
-    return orient_sign(a, b, p) == 0;
+    return sk_orient_sign(a, b, p) == 0;
 }
 
 static int on_ring(const sk_vec2 *v, int n, sk_vec2 p)
@@ -278,7 +269,7 @@ static skerry_status copy_ring(build_ctx *bc, int dr, int mr)
     }
     collinear = 1;
     for (i = 2; i < n && collinear; i++)
-        if (orient_sign(v[0], v[1], v[i]) != 0) collinear = 0;
+        if (sk_orient_sign(v[0], v[1], v[i]) != 0) collinear = 0;
     area = sk_ring_area(v, n);
     if (collinear || fabs(area) < SK_MAP_MIN_AREA) {
         sk_sb_init(&sb, buf, sizeof buf);
@@ -293,7 +284,7 @@ static skerry_status copy_ring(build_ctx *bc, int dr, int mr)
     /* spikes: consecutive edges that fold back onto each other */
     for (i = 0; i < n; i++) {
         sk_vec2 p0 = v[i > 0 ? i - 1 : n - 1], p1 = v[i], p2 = v[i + 1 < n ? i + 1 : 0];
-        if (orient_sign(p0, p1, p2) == 0 && sk_v2_dot(sk_v2_sub(p1, p0), sk_v2_sub(p2, p1)) < 0) {
+        if (sk_orient_sign(p0, p1, p2) == 0 && sk_v2_dot(sk_v2_sub(p1, p0), sk_v2_sub(p2, p1)) < 0) {
             sk_sb_init(&sb, buf, sizeof buf);
             sk_sb_str(&sb, "self-intersection: the edges before and after vertex ");
             sk_sb_int(&sb, orig[i]);

@@ -304,20 +304,6 @@ long sk_verify_sample_count(int N, double t_max_s, double dt_fine_s)
     return (long)M * N + 1;
 }
 
-/* classic RK4 of sk_vessel_rhs, one step */
-static void rk4(const skerry_vessel_params *p, double x[6], const double XN[2], double h)
-{
-    double k1[6], k2[6], k3[6], k4[6], t[6];
-    int i;
-    sk_vessel_rhs(p, x, XN, k1);
-    for (i = 0; i < 6; i++) t[i] = x[i] + 0.5 * h * k1[i];
-    sk_vessel_rhs(p, t, XN, k2);
-    for (i = 0; i < 6; i++) t[i] = x[i] + 0.5 * h * k2[i];
-    sk_vessel_rhs(p, t, XN, k3);
-    for (i = 0; i < 6; i++) t[i] = x[i] + h * k3[i];
-    sk_vessel_rhs(p, t, XN, k4);
-    for (i = 0; i < 6; i++) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-}
 
 static void put_sample(skerry_sample *s, double t, const double x[6], const double XN[2])
 {
@@ -375,7 +361,7 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
             idx++;
             check_pose(&K, &q);
             if (k > 0 || j > 0) state_bounds(&K, x[3], x[4], x[5]);
-            rk4(p, x, XN, h);
+            sk_vessel_rk4(p, x, XN, h, 1, x);
         }
     }
     for (i = 0; i < 6; i++) if (!isfinite(x[i])) { sk_arena_reset(a, mark); return SKERRY_E_ARG; }
