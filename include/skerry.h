@@ -74,7 +74,12 @@ typedef struct skerry_limits {
     int max_generators;     /* Voronoi generators (sites) */
     int max_nodes;          /* roadmap nodes (Voronoi vertices or grid cells) */
     int max_path;           /* waypoints of a path */
-    int max_intervals;      /* shooting intervals of step 3 (0: steps 1-2 only) */
+    int max_intervals;      /* shooting intervals of step 3 (0: steps 1-2 only). Also the
+                               cap of the step-2 warm-start grid; with 0 that grid is
+                               capped at max_path intervals (the memory formula's
+                               waypoint allowance pays for it): a longer default grid
+                               gets longer intervals, an explicit settings.intervals
+                               above the cap is SKERRY_E_CAPACITY naming "max_path" */
 } skerry_limits;
 
 void skerry_limits_default(skerry_limits *lim);
@@ -171,6 +176,13 @@ typedef struct skerry_settings {
     const struct skerry_roadmap_builder *roadmap_builder; /* NULL: built-in by kind */
     const struct skerry_nlp_backend *backend; /* NULL: the default back end (Ipopt
                                                   on hosts, none on bare metal) */
+    int initial_guess;            /* step-3 initial point: 0 the step-2 warm start
+                                     (default), 1 a naive straight line from start to
+                                     goal at constant speed L/t_max (for comparison;
+                                     same corridors, t_max and N, built around the
+                                     warm start, so the NLP is the same; the
+                                     projection follows project_warmstart; a failed
+                                     solve still falls back to the warm start) */
 } skerry_settings;
 
 void skerry_settings_default(skerry_settings *s);

@@ -32,6 +32,7 @@ static int settings_valid(const skerry_settings *s)
     if (!finite(s->budget_s)) return 0;
     if (s->project_warmstart != 0 && s->project_warmstart != 1) return 0;
     if (s->lbfgs != 0 && s->lbfgs != 1) return 0;
+    if (s->initial_guess != 0 && s->initial_guess != 1) return 0;
     if (!finite(s->K_e) || s->K_e < 0.0) return 0;
     if (!finite(s->K_t_W) || s->K_t_W < 0.0) return 0;
     if (!finite(s->sigma_r_rad) || s->sigma_r_rad <= 0.0) return 0;
@@ -262,6 +263,12 @@ skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
     }
     if (s->intervals > p->lim.max_intervals && (s->steps == 3 || p->lim.max_intervals > 0)) {
         sk_plan_set_limit(info, "max_intervals");
+        st = SKERRY_E_CAPACITY;
+        goto out;
+    }
+    if (s->steps >= 2 && p->lim.max_intervals == 0 && s->intervals > p->lim.max_path) {
+        /* steps 1-2 limits: the warm-start grid is capped by max_path (sk_plan_ws_cap) */
+        sk_plan_set_limit(info, "max_path");
         st = SKERRY_E_CAPACITY;
         goto out;
     }

@@ -69,6 +69,20 @@ static void fill_sample(skerry_sample *o, double t, const double x[6], const dou
     o->X_N = XN[0]; o->N_Nm = XN[1];
 }
 
+/* Interval cap of the step-2 warm-start grid (and so of step 3): max_intervals when it
+   is > 0; with max_intervals = 0 (steps 1-2 only) max_path. The memory formula gives
+   each waypoint SK_MEM_PER_WAYPOINT = 320 B, and the refinement needs far less per
+   point than that; a warm-start interval costs about 80 B of grid (t, x, XN, J) plus
+   72 B of public sample, so max_path intervals fit the waypoint allowance (measured
+   in tests/test_planner.c: a route of exactly max_path intervals plans in a pool of
+   skerry_memsize()). *name gets the limit to report. */
+int sk_plan_ws_cap(const skerry_limits *lim, const char **name)
+{
+    if (lim->max_intervals > 0) { *name = "max_intervals"; return lim->max_intervals; }
+    *name = "max_path";
+    return lim->max_path;
+}
+
 /* ---- step 2 ------------------------------------------------------------------- */
 skerry_status sk_plan_step2(sk_plan_ctx *c)
 {
@@ -83,6 +97,7 @@ skerry_status sk_plan_step2(sk_plan_ctx *c)
     skerry_point *outp;
     skerry_sample *smp;
     double t0 = sk_planner_now(p), t_est;
+    const char *lim_name = "max_intervals";
     int i, cap;
 
     st2 = SK_NEWZ(&p->arena, sk_step2, 1);
@@ -124,22 +139,23 @@ skerry_status sk_plan_step2(sk_plan_ctx *c)
     wp.u0_mps = c->start_pose->u_mps;
     wp.psi0_set = 1;
     wp.psi0_rad = c->start_pose->psi_rad;
+    /* interval cap of the warm-start grid: max_intervals, or with max_intervals = 0
+       (steps 1-2 only) max_path, whose per-waypoint allowance of the memory formula
+       also pays for the step-2 grid (sk_plan_ws_cap) */
+    cap = sk_plan_ws_cap(&p->lim, &lim_name);
     if (s->intervals > 0) {
+        if (s->intervals > cap) { sk_plan_set_limit(info, lim_name); return SKERRY_E_CAPACITY; }
         wp.N = s->intervals;
     } else {
-        /* default about 5 s per interval, capped by max_intervals: the arcs only
-           shorten the path, so t_max <= t_est and round(t_max / dt) <= cap */
-        cap = p->lim.max_intervals;
+        /* default about 5 s per interval, capped: the arcs only shorten the path, so
+           t_max <= t_est and round(t_max / dt) <= cap */
         t_est = s->t_max_s > 0.0 ? s->t_max_s : rr.length_m / s->u_nom_mps;
         wp.N = 0;
-        if (cap > 0 && t_est / SK_DT_NOM_S > (double)cap) wp.dt_nom_s = t_est / (double)cap;
+        if (t_est / SK_DT_NOM_S > (double)cap) wp.dt_nom_s = t_est / (double)cap;
     }
     st = sk_warmstart_build(rr.pt, rr.n, &p->ix, &wp, &p->arena, &st2->ws);
     if (st != SKERRY_OK) return st;
-    if (p->lim.max_intervals > 0 && st2->ws.N > p->lim.max_intervals) {
-        sk_plan_set_limit(info, "max_intervals");
-        return SKERRY_E_CAPACITY;
-    }
+    if (st2->ws.N > cap) { sk_plan_set_limit(info, lim_name); return SKERRY_E_CAPACITY; }
     info->warmstart_cost = st2->ws.cost;
     info->t_max_s = st2->ws.t_max_s;
     info->intervals = st2->ws.N;
@@ -411,6 +427,23 @@ skerry_status sk_plan_step3(sk_plan_ctx *c)
     w_ws = SK_NEW(&p->arena, double, prob.n);
     if (!w_ws) return SKERRY_E_NOMEM;
     memcpy(w_ws, prob.w0, (size_t)prob.n * sizeof *w_ws);
+    if (s->initial_guess == 1) {
+        /* the naive straight-line guess in place of the warm start (same NLP: the
+           corridors above stay those of the warm start); w_ws keeps the warm start
+           for the fallback */
+        size_t mk = sk_arena_mark(&p->arena);
+        double *xg = SK_NEW(&p->arena, double, 6 * ((size_t)N + 1));
+        double *ug = SK_NEW(&p->arena, double, 2 * (size_t)N);
+        if (!xg || !ug) return SKERRY_E_NOMEM;
+        sk_nlp_straight_guess(&su, xg, ug);
+        for (k = 0; k <= N; k++) {
+            memcpy(prob.w0 + SK_NLP_XI(k), xg + 6 * k, 6 * sizeof *xg);
+            if (k < N) { prob.w0[SK_NLP_UI(k)] = ug[2 * k]; prob.w0[SK_NLP_UI(k) + 1] = ug[2 * k + 1]; }
+        }
+        for (k = 0; k < prob.n; k++)   /* fixed variables keep their fixed values */
+            if (prob.w_l[k] == prob.w_u[k]) prob.w0[k] = prob.w_l[k];
+        sk_arena_reset(&p->arena, mk);
+    }
 
 #ifndef SKERRY_NO_HOST
     /* Gauss-Newton projection of the warm start onto the dynamics */

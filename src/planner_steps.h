@@ -33,6 +33,9 @@ skerry_status sk_plan_step3(sk_plan_ctx *c);
    prepared; SKERRY_E_ARG if its parameters are unusable. */
 skerry_status sk_plan_vessel(sk_plan_ctx *c, skerry_vessel_params **out);
 double sk_plan_hull_radius(const skerry_vessel_params *v);
+/* Interval cap of the warm-start grid: max_intervals, or max_path when max_intervals
+   is 0 (steps 1-2 only); *name = the limit to name in info->capacity_limit. */
+int sk_plan_ws_cap(const skerry_limits *lim, const char **name);
 /* Names the limit in info->capacity_limit. */
 void sk_plan_set_limit(skerry_info *info, const char *name);
 

@@ -125,6 +125,7 @@ static void settings_defaults_match_the_header(void **state)
     assert_null(s.vessel);
     assert_null(s.roadmap_builder);
     assert_null(s.backend);
+    assert_int_equal(s.initial_guess, 0);
 }
 
 static void every_status_has_its_own_sentence(void **state)
@@ -1060,6 +1061,157 @@ static void tight_arc_scenario_converges_and_verifies(void **state)
     tp_close(&t);
 }
 
+
+/* ---- step-3 initial guess (settings.initial_guess) ------------------------------ */
+/* a back end that records the node positions of the initial point, then solves */
+typedef struct rec_be { int n_nodes; double pos[2 * 1024]; } rec_be;
+static skerry_status rec_solve(void *ctx, skerry_nlp_problem *prob, const skerry_nlp_options *opt,
+                               skerry_nlp_result *res)
+{
+    rec_be *r = (rec_be *)ctx;
+    const struct skerry_nlp_backend *ip = skerry_nlp_backend_ipopt();
+    int k, nn = (prob->n + 2) / 8;   /* 8 variables per stage, the last node has 6 */
+    r->n_nodes = nn;
+    for (k = 0; k < nn && k < 1024; k++) {
+        r->pos[2 * k] = prob->w0[8 * k];
+        r->pos[2 * k + 1] = prob->w0[8 * k + 1];
+    }
+    return ip->solve(ip->ctx, prob, opt, res);
+}
+
+static void initial_guess_setting_is_honoured(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    rec_be rb;
+    struct skerry_nlp_backend be;
+    skerry_status st;
+    int k, N, N0;
+    double T0, dmax = 0.0, dws = 0.0;
+    (void)state;
+    small_limits(&lim);
+    tp_open(&t, &lim, island_map);
+    skerry_settings_default(&s);
+    assert_int_equal(s.initial_guess, 0);
+    be.solve = rec_solve; be.ctx = &rb;
+    s.backend = &be;
+    s.project_warmstart = 0;   /* the back end sees the guess itself */
+    /* default: the initial point is the warm start (the result's shooting grid) */
+    memset(&rb, 0, sizeof rb);
+    st = skerry_plan(t.p, &a, &g, &s, &res, &info);
+    assert_int_equal(st, SKERRY_OK);
+    N0 = info.intervals; T0 = info.t_max_s;
+    assert_int_equal(rb.n_nodes, N0 + 1);
+    assert_int_equal(res.n_warmstart, N0 + 1);
+    for (k = 0; k <= N0; k++) {
+        double d = hypot(rb.pos[2 * k] - res.warmstart[k].north_m,
+                         rb.pos[2 * k + 1] - res.warmstart[k].east_m);
+        if (d > dws) dws = d;
+    }
+    assert_true(dws < 1e-9);
+    /* 1: the straight line from start to goal at constant speed (closed form), on the
+       same grid; the line crosses the island, so it is not the warm start */
+    s.initial_guess = 1;
+    memset(&rb, 0, sizeof rb);
+    st = skerry_plan(t.p, &a, &g, &s, &res, &info);
+    assert_true(st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY ||
+                st == SKERRY_E_VERIFY);
+    N = info.intervals;
+    assert_int_equal(N, N0);
+    assert_true(info.t_max_s == T0);
+    assert_int_equal(rb.n_nodes, N + 1);
+    assert_true(info.iterations > 0);
+    assert_true(info.solver_status_text != NULL);
+    for (k = 0; k <= N; k++) {
+        double f = (double)k / N;
+        double d = hypot(rb.pos[2 * k] - (a.north_m + f * (g.north_m - a.north_m)),
+                         rb.pos[2 * k + 1] - (a.east_m + f * (g.east_m - a.east_m)));
+        if (d > dmax) dmax = d;
+    }
+    assert_true(dmax < 1e-9);
+    /* the midpoint of the line lies on the island (800..1200): not the warm start */
+    assert_true(fabs(rb.pos[2 * (N / 2)] - 1000.0) < 0.1 * 1600.0);
+    /* the real back end from the straight guess: a status and a filled info */
+    s.backend = NULL;
+    s.project_warmstart = 1;
+    st = skerry_plan(t.p, &a, &g, &s, &res, &info);
+    assert_true(st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY ||
+                st == SKERRY_E_VERIFY);
+    assert_int_equal(info.intervals, N0);
+    assert_true(info.iterations > 0);
+    if (st == SKERRY_OK) assert_int_equal(info.verified, 1);
+    /* out of range */
+    s.initial_guess = 2;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    tp_close(&t);
+}
+
+/* ---- the step-2 grid under steps 1-2 limits (fuzz finding 3) -------------------- */
+/* With max_intervals = 0 the warm-start grid is capped at max_path intervals: a long
+   route gets longer intervals (never SKERRY_E_NOMEM), an explicit interval count
+   above the cap is SKERRY_E_CAPACITY naming max_path, and a grid of exactly max_path
+   intervals fits the pool of skerry_memsize(). */
+static void steps2_grid_is_capped_by_max_path(void **state)
+{
+    static const char big_square[] =
+        "skerry-map 1\n"
+        "boundary 4\n0 0\n1000000 0\n1000000 1000000\n0 1000000\n"
+        "land 4\n400000 400000\n600000 400000\n600000 600000\n400000 600000\n";
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(50000, 50000, 0), g = pose(950000, 950000, 0);
+    skerry_status st;
+    int P;
+    (void)state;
+    small_limits(&lim);
+    lim.max_intervals = 0;
+    lim.max_path = P = 512;
+    tp_open(&t, &lim, big_square);
+    skerry_settings_default(&s);
+    s.steps = 2;
+    s.dd_m = 20000;
+    s.clearance_m = 100;
+    /* the route (> 1270 km, straight line) would need > 50000 intervals of 5 s */
+    st = skerry_plan(t.p, &a, &g, &s, &res, &info);
+    assert_int_equal(st, SKERRY_OK);
+    assert_true(info.refined_length_m > 1.27e6);
+    assert_true(info.intervals >= 1 && info.intervals <= P);
+    assert_int_equal(res.n_warmstart, info.intervals + 1);
+    assert_true(info.memory_bytes <= skerry_memsize(&lim));
+    /* the end of the warm start is the goal, its last time t_max */
+    assert_true(hypot(res.warmstart[info.intervals].north_m - g.north_m,
+                      res.warmstart[info.intervals].east_m - g.east_m) < 1.0);
+    assert_true(fabs(res.warmstart[info.intervals].t_s - info.t_max_s) < 1e-6 * info.t_max_s);
+    /* explicit: the cap itself fits, one more is a capacity error naming max_path */
+    s.intervals = P;
+    st = skerry_plan(t.p, &a, &g, &s, &res, &info);
+    assert_int_equal(st, SKERRY_OK);
+    assert_int_equal(info.intervals, P);
+    assert_true(info.memory_bytes <= skerry_memsize(&lim));
+    s.intervals = P + 1;
+    st = skerry_plan(t.p, &a, &g, &s, &res, &info);
+    assert_int_equal(st, SKERRY_E_CAPACITY);
+    assert_string_equal(info.capacity_limit, "max_path");
+    assert_int_equal(res.n_trajectory, 0);
+    tp_close(&t);
+    /* a bigger max_path: the per-waypoint allowance still pays for a full grid */
+    lim.max_path = P = 8192;
+    tp_open(&t, &lim, big_square);
+    s.intervals = P;
+    st = skerry_plan(t.p, &a, &g, &s, &res, &info);
+    assert_int_equal(st, SKERRY_OK);
+    assert_int_equal(info.intervals, P);
+    assert_true(info.memory_bytes <= skerry_memsize(&lim));
+    tp_close(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1085,6 +1237,8 @@ int main(void)
         cmocka_unit_test(oom_loop_steps3),
         cmocka_unit_test(stavanger_headline_scenario_is_optimised_and_verified),
         cmocka_unit_test(tight_arc_scenario_converges_and_verifies),
+        cmocka_unit_test(initial_guess_setting_is_honoured),
+        cmocka_unit_test(steps2_grid_is_capped_by_max_path),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
