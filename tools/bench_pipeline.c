@@ -14,6 +14,8 @@
    B  every clean map: rand00..rand19 with the defaults (Voronoi 100 m, t_max automatic,
       budget 10 s), each run once with the projection and once without, interleaved.
       Success = SKERRY_OK and verified. rand00 of the other maps is their headline.
+   E  stavanger_north: paper and rand00..rand19 from the warm start vs from a naive
+      straight-line guess (settings.initial_guess), Ipopt iterations, status, step-3 time.
    A wall-clock guard stops the projection-off runs of B when the bench has run
    longer than GUARD_S (make bench must finish in 5 minutes with the other benches);
    the output says which runs it skipped.
@@ -402,6 +404,8 @@ typedef struct map_sum {
     double ocp_on, ocp_off;
     run_t head;
     char headname[64];
+    run_t on[NRAND];      /* the projection-on (default) runs, for section E */
+    char rn[NRAND][64];
 } map_sum;
 
 static int section_b(bench_t *b, const char *file, double t_start, map_sum *ms)
@@ -443,6 +447,7 @@ static int section_b(bench_t *b, const char *file, double t_start, map_sum *ms)
         nr++;
     }
     ms->nscen = nr;
+    for (i = 0; i < nr; i++) { ms->on[i] = on[i]; memcpy(ms->rn[i], rn[i], sizeof rn[i]); }
     printf("\n### %s: %d random scenarios, defaults (Voronoi 100 m, t_max = L/5 m/s, "
            "budget %.0f s)\n\n", file, nr, s.budget_s);
     printf("| scenario | status | verified | Ipopt it | step 3 ms | total ms | energy J | "
@@ -481,6 +486,100 @@ static int section_b(bench_t *b, const char *file, double t_start, map_sum *ms)
                on[i].info.goal_error_m, on[i].info.intervals, on[i].info.t_max_s,
                on[i].info.ocp_ms);
     }
+    return 0;
+}
+
+/* ---- section E: warm start vs a naive straight-line guess ---------------------------
+   stavanger_north: paper (defaults) and rand00..rand19, each planned with the step-2
+   warm start (initial_guess 0) and with the straight line start -> goal at constant
+   speed (initial_guess 1) on the same NLP (same corridors, t_max, N; projection on as
+   by default). The warm-start runs of the random scenarios are those of section B
+   (the same settings); paper runs both here. A straight-guess run that hits the 10 s
+   budget counts as not converged. Guard: the straight-guess runs stop after E_GUARD_S
+   of their own wall time (the rest reported as skipped). */
+#define E_GUARD_S 55.0
+
+static int section_e(bench_t *b, const char *file, const map_sum *ms)
+{
+    static run_t W[NRAND + 1], G[NRAND + 1];
+    static char nm[NRAND + 1][64];
+    skerry_settings s;
+    scen_t sc;
+    char emsg[256];
+    double tg = 0.0, t1;
+    long itw = 0, itg = 0, pit_w = 0, pit_g = 0;
+    double ocw = 0.0, ocg = 0.0;
+    int i, n = 0, okw = 0, okg = 0, pairs = 0, skipped = 0, fewer = 0, both = 0;
+
+    if (scen_find(SCEN_FILE, file, "paper", &sc, emsg, sizeof emsg) != 0) {
+        fprintf(stderr, "bench_pipeline: %s\n", emsg);
+        return -1;
+    }
+    if (load_map(b, file, &sc) != 0) return -1;
+    scen_settings(&sc, &s);
+    snprintf(nm[0], sizeof nm[0], "paper");
+    W[0] = plan_one(b, &sc, &s);
+    s.initial_guess = 1;
+    t1 = mono_s();
+    G[0] = plan_one(b, &sc, &s);
+    tg += mono_s() - t1;
+    n = 1;
+    for (i = 0; i < ms->nscen && i < NRAND; i++) {
+        if (scen_find(SCEN_FILE, file, ms->rn[i], &sc, emsg, sizeof emsg) != 0) {
+            fprintf(stderr, "bench_pipeline: %s\n", emsg);
+            return -1;
+        }
+        snprintf(nm[n], sizeof nm[n], "%.63s", ms->rn[i]);
+        W[n] = ms->on[i];
+        memset(&G[n], 0, sizeof G[n]);
+        if (tg < E_GUARD_S) {
+            scen_settings(&sc, &s);
+            s.initial_guess = 1;
+            t1 = mono_s();
+            G[n] = plan_one(b, &sc, &s);
+            tg += mono_s() - t1;
+        } else {
+            skipped++;
+        }
+        n++;
+    }
+    printf("\n## E. %s: Ipopt from the warm start vs from a naive straight-line guess\n\n", file);
+    printf("Same NLP (corridors, t_max, N of the warm start), projection on, budget 10 s; "
+           "straight = settings.initial_guess 1 (start -> goal at constant speed L/t_max). "
+           "Warm-start runs of rand* are section B's.\n\n");
+    printf("| scenario | N | warm: status | verified | Ipopt it | step 3 ms | "
+           "straight: status | verified | Ipopt it | step 3 ms |\n"
+           "|---|---:|---|---:|---:|---:|---|---:|---:|---:|\n");
+    for (i = 0; i < n; i++) {
+        const skerry_info *w = &W[i].info, *g = &G[i].info;
+        printf("| %s | %d | %s | %d | %d | %.0f |", nm[i], w->intervals, st_name(W[i].st),
+               w->verified, w->iterations, w->ocp_ms);
+        if (G[i].done)
+            printf(" %s | %d | %d | %.0f |\n", st_name(G[i].st), g->verified, g->iterations,
+                   g->ocp_ms);
+        else
+            printf(" skipped (time guard) | | | |\n");
+        if (success(&W[i])) okw++;
+        if (!G[i].done) continue;
+        pairs++;
+        if (success(&G[i])) okg++;
+        itw += w->iterations; itg += g->iterations;
+        ocw += w->ocp_ms; ocg += g->ocp_ms;
+        if (success(&W[i]) && success(&G[i])) {
+            both++;
+            pit_w += w->iterations; pit_g += g->iterations;
+            if (w->iterations < g->iterations) fewer++;
+        }
+    }
+    printf("\nconverged + verified: warm start %d/%d, straight guess %d/%d (of %d pairs)\n",
+           okw, n, okg, pairs, pairs);
+    printf("totals over the %d pairs (all statuses): Ipopt iterations warm %ld / straight %ld; "
+           "step 3 %.1f s / %.1f s\n", pairs, itw, itg, ocw / 1e3, ocg / 1e3);
+    printf("over the %d pairs where both converged and verified: iterations warm %ld / "
+           "straight %ld; warm start fewer in %d/%d (target: fewer: %s)\n", both, pit_w, pit_g,
+           fewer, both, (both > 0 && pit_w < pit_g && okw >= okg) ? "met" : "MISSED");
+    if (skipped) printf("%d straight-guess runs skipped by the %.0f s time guard.\n", skipped, E_GUARD_S);
+    else printf("No run skipped by the time guard (straight-guess runs: %.1f s).\n", tg);
     return 0;
 }
 
@@ -550,8 +649,9 @@ int main(void)
     printf("\nProjection sums are over the pairs that ran both ways (all statuses). ");
     if (skipped) printf("%d projection-off runs skipped by the %.0f s time guard.\n", skipped, GUARD_S);
     else printf("No run skipped by the time guard.\n");
-    printf("Warm start vs a naive straight-line guess: not measured, the planner has no "
-           "setting for it (skerry_settings offers project_warmstart only).\n\n");
+    printf("\n");
+    if (ms[0].nscen && section_e(&b, maps[0], &ms[0]) != 0) bad = 1;
+    printf("\n");
     print_machine("end");
     printf("bench_pipeline: %.1f s\n", mono_s() - t0);
     if (b.loaded) geojson_free(&b.gm);
