@@ -12,13 +12,7 @@
 #include "geojson.h"
 #include "map.h"
 #include "edge_index.h"
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
-}
+#include "bench_util.h"
 
 static char *slurp(const char *path, size_t *len)
 {
@@ -61,35 +55,35 @@ static int bench_one(const char *path)
     if (!txt || !pool) { fprintf(stderr, "bench_map: cannot read %s\n", path); return 1; }
     for (r = 0; r < REPS; r++) {
         cJSON *root;
-        t = now_ms();
+        t = bench_now_ms();
         root = cJSON_ParseWithLength(txt, len);
-        t = now_ms() - t;
+        t = bench_now_ms() - t;
         if (!root) { fprintf(stderr, "bench_map: %s: JSON parse failed\n", path); return 1; }
         cJSON_Delete(root);
         if (t < best_parse) best_parse = t;
-        t = now_ms();
+        t = bench_now_ms();
         if (geojson_load(txt, len, path, NULL, &gj, &err) != SKERRY_OK) {
             fprintf(stderr, "bench_map: %s\n", err.msg);
             return 1;
         }
-        t = now_ms() - t;
+        t = bench_now_ms() - t;
         if (t < best_load) best_load = t;
         sk_arena_init(&a, pool, cap);
-        t = now_ms();
+        t = bench_now_ms();
         if (sk_map_build(&m, &a, &gj.desc, &err) != SKERRY_OK) {
             fprintf(stderr, "bench_map: %s\n", err.msg);
             return 1;
         }
-        t = now_ms() - t;
+        t = bench_now_ms() - t;
         if (t < best_build) best_build = t;
         map_bytes = a.high;
         mark = sk_arena_mark(&a);
-        t = now_ms();
+        t = bench_now_ms();
         if (sk_edge_index_build(&ix, &m, &a) != SKERRY_OK) {
             fprintf(stderr, "bench_map: %s: edge index build failed\n", path);
             return 1;
         }
-        t = now_ms() - t;
+        t = bench_now_ms() - t;
         if (t < best_ix) best_ix = t;
         ix_bytes = sk_arena_mark(&a) - mark;
         if (r + 1 < REPS) geojson_free(&gj);
@@ -99,15 +93,15 @@ static int bench_one(const char *path)
            path, gj.npolygons, gj.nland_vertices, gj.nholes, best_parse, best_load, best_build,
            best_ix, best_load + best_build + best_ix, map_bytes / 1024, ix_bytes / 1024, ix.gx, ix.gy);
     /* query costs on random points / 100 m segments inside the boundary */
-    t = now_ms();
+    t = bench_now_ms();
     for (i = 0; i < nq; i++) {
         sk_vec2 p = sk_v2(m.bmin.x + urand() * (m.bmax.x - m.bmin.x),
                           m.bmin.y + urand() * (m.bmax.y - m.bmin.y));
         water += sk_edge_index_point_in_water(&ix, p);
     }
-    t = now_ms() - t;
+    t = bench_now_ms() - t;
     printf("    point_in_water: %.3f us/query (%d%% water)", 1e3 * t / nq, 100 * water / nq);
-    t = now_ms();
+    t = bench_now_ms();
     for (i = 0; i < nq; i++) {
         sk_vec2 p = sk_v2(m.bmin.x + urand() * (m.bmax.x - m.bmin.x),
                           m.bmin.y + urand() * (m.bmax.y - m.bmin.y));
@@ -115,9 +109,9 @@ static int bench_one(const char *path)
         sk_vec2 q = sk_v2(p.x + 100.0 * cos(ang), p.y + 100.0 * sin(ang));
         clear += sk_edge_index_segment_clear(&ix, p, q, 20.0);
     }
-    t = now_ms() - t;
+    t = bench_now_ms() - t;
     printf("  segment_clear(100 m, 20 m): %.3f us/query (%d%% clear)", 1e3 * t / nq, 100 * clear / nq);
-    t = now_ms();
+    t = bench_now_ms();
     {
         double sum = 0;
         for (i = 0; i < nq; i++) {
@@ -125,7 +119,7 @@ static int bench_one(const char *path)
                               m.bmin.y + urand() * (m.bmax.y - m.bmin.y));
             sum += sk_edge_index_point_dist(&ix, p, 1000.0);
         }
-        t = now_ms() - t;
+        t = bench_now_ms() - t;
         printf("  point_dist(max 1 km): %.3f us/query (mean %.0f m)\n", 1e3 * t / nq, sum / nq);
     }
     geojson_free(&gj);

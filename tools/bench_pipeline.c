@@ -32,6 +32,7 @@
 #include "skerry_port.h"
 #include "geojson.h"
 #include "scenarios.h"
+#include "bench_util.h"
 
 #define SCEN_FILE "maps/scenarios.json"
 #define NRUN 5            /* runs of each headline configuration */
@@ -75,12 +76,6 @@ static const char *st_name(skerry_status s)
 static int success(const run_t *r) { return r->done && r->st == SKERRY_OK && r->info.verified; }
 
 /* ---- small statistics ---------------------------------------------------------- */
-static int cmp_d(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
 typedef struct stat3 { double med, lo, hi; int n; } stat3;
 
 static stat3 stats(const double *v, int n)
@@ -92,7 +87,7 @@ static stat3 stats(const double *v, int n)
     if (n <= 0) return s;
     if (n > 64) n = 64;
     for (i = 0; i < n; i++) t[i] = v[i];
-    qsort(t, (size_t)n, sizeof t[0], cmp_d);
+    qsort(t, (size_t)n, sizeof t[0], bench_cmp_double);
     s.n = n;
     s.lo = t[0];
     s.hi = t[n - 1];

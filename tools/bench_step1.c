@@ -27,37 +27,11 @@
 #include "map.h"
 #include "edge_index.h"
 #include "roadmap.h"
+#include "bench_util.h"
 
 #define SCEN_FILE "maps/scenarios.json"
 #define RUNS 5           /* the brief asks for the median of 5 */
 #define POOL_BYTES ((size_t)512 << 20)
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
-}
-
-/* CPU time of this process: on a shared machine wall time also counts other jobs */
-static double cpu_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
-}
-
-static int cmp_d(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof(double), cmp_d);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 typedef struct loaded {
     geojson_map gj;
@@ -73,12 +47,12 @@ static unsigned char *pool;
 static int load(loaded *L, const char *path)
 {
     skerry_error err;
-    double t0 = now_ms(), t1, t2;
+    double t0 = bench_now_ms(), t1, t2;
     skerry_status st;
     memset(L, 0, sizeof *L);
     st = geojson_load_file(path, NULL, &L->gj, &err);
     if (st != SKERRY_OK) { printf("  %s: does not load: %s\n", path, err.msg); return 0; }
-    t1 = now_ms();
+    t1 = bench_now_ms();
     sk_arena_init(&L->a, pool, POOL_BYTES);
     st = sk_map_build(&L->m, &L->a, &L->gj.desc, &err);
     if (st != SKERRY_OK) {
@@ -86,7 +60,7 @@ static int load(loaded *L, const char *path)
         geojson_free(&L->gj);
         return 0;
     }
-    t2 = now_ms();
+    t2 = bench_now_ms();
     st = sk_edge_index_build(&L->ix, &L->m, &L->a);
     if (st != SKERRY_OK) {
         printf("  %s: edge index failed: %s\n", path, skerry_status_str(st));
@@ -95,7 +69,7 @@ static int load(loaded *L, const char *path)
     }
     L->load_ms = t1 - t0;
     L->build_ms = t2 - t1;
-    L->index_ms = now_ms() - t2;
+    L->index_ms = bench_now_ms() - t2;
     L->mark = sk_arena_mark(&L->a);
     printf("  %s: %d vertices, %d rings; GeoJSON %.1f ms, map build %.1f ms, edge index %.1f ms\n",
            path, L->m.nv, L->m.nring, L->load_ms, L->build_ms, L->index_ms);
@@ -141,18 +115,18 @@ static double run(loaded *L, const char *label, int grid, double dd, const scen_
         skerry_status st;
         sk_arena_reset(&L->a, L->mark);
         L->a.high = L->a.used;
-        c0 = cpu_ms();
-        t0 = now_ms();
+        c0 = bench_cpu_ms();
+        t0 = bench_now_ms();
         st = grid ? sk_roadmap_grid(&rm, &L->ix, &p, &L->a)
                   : sk_roadmap_voronoi_ex(&rm, &L->ix, &p, placement, &L->a);
-        t1 = now_ms();
+        t1 = bench_now_ms();
         if (st != SKERRY_OK) {
             printf("  %-28s roadmap failed: %s%s%s\n", label, skerry_status_str(st),
                    rm.capacity_limit ? " " : "", rm.capacity_limit ? rm.capacity_limit : "");
             return -1.0;
         }
         st = sk_astar(&rm, rm.start_node, rm.goal_node, &L->a, &path, &np, &len);
-        t2 = now_ms();
+        t2 = bench_now_ms();
         if (st != SKERRY_OK) {
             printf("  %-28s A* failed: %s\n", label, skerry_status_str(st));
             return -1.0;
@@ -160,7 +134,7 @@ static double run(loaded *L, const char *label, int grid, double dd, const scen_
         tb[r] = t1 - t0;
         ta[r] = t2 - t1;
         tt[r] = t2 - t0;
-        tc[r] = cpu_ms() - c0;
+        tc[r] = bench_cpu_ms() - c0;
         high = L->a.high - L->mark;
         if (passage) {
             int k;
@@ -170,11 +144,11 @@ static double run(loaded *L, const char *label, int grid, double dd, const scen_
         }
     }
     printf("  %-28s %7d %7d %7d %9.2f %8.3f %9.2f %8.2f %9.1f %8.1f%s\n", label, rm.generators,
-           rm.nn - 2, rm.nhalf / 2, median(tb, RUNS), median(ta, RUNS), median(tt, RUNS),
-           median(tc, RUNS), len, (double)high / 1048576.0,
+           rm.nn - 2, rm.nhalf / 2, bench_median(tb, RUNS), bench_median(ta, RUNS), bench_median(tt, RUNS),
+           bench_median(tc, RUNS), len, (double)high / 1048576.0,
            passage ? (*passage == 1 ? "  through the passage" : "  NOT through the passage") : "");
-    *cpu = median(tc, RUNS);
-    return median(tt, RUNS);
+    *cpu = bench_median(tc, RUNS);
+    return bench_median(tt, RUNS);
 }
 
 /* every scenario of the map: routed count, summed length, mean CPU ms; 1 on error */
@@ -208,10 +182,10 @@ static int sweep(loaded *L, const char *mapkey, const char *label, const sk_voro
         p.max_nodes = 1 << 22;
         p.max_generators = 1 << 22;
         sk_arena_reset(&L->a, L->mark);
-        c0 = cpu_ms();
+        c0 = bench_cpu_ms();
         st = sk_roadmap_voronoi_ex(&rm, &L->ix, &p, o, &L->a);
         if (st == SKERRY_OK) st = sk_astar(&rm, rm.start_node, rm.goal_node, &L->a, &path, &np, &len);
-        cpu += cpu_ms() - c0;
+        cpu += bench_cpu_ms() - c0;
         if (st == SKERRY_OK) { ok++; sum += len; }
         else printf("  %s %s %s: %s\n", mapkey, label, names[i], skerry_status_str(st));
     }

@@ -26,30 +26,12 @@
 #include "vessel.h"
 /* the exact-shortest-path oracle of the tests, compiled into this program */
 #include "../tests/support/oracle.c"
+#include "bench_util.h"
 
 #define MAP_FILE "maps/stavanger_north_osm_clean.geojson"
 #define SCEN_FILE "maps/scenarios.json"
 #define HEAD_RUNS 41
 #define SCEN_RUNS 11
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
-}
-
-static int cmp_d(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof(double), cmp_d);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 typedef struct step2_out {
     sk_refine_result rr;
@@ -122,12 +104,12 @@ int main(void)
     base = sk_arena_mark(&a);
     c = sc.clearance_m > 0.0 ? sc.clearance_m : 20.0;
     skerry_vessel_telemetron(&vp);
-    t = now_ms();
+    t = bench_now_ms();
     o = sk_oracle_new(&m, c);
     if (!o) { fprintf(stderr, "bench_step2: oracle: out of memory\n"); return 1; }
     printf("bench_step2: %s, %d vertices, %d rings, clearance %.1f m; oracle: %d circles, "
            "%d tangents, built in %.0f ms\n", MAP_FILE, m.nv, m.nring, c,
-           sk_oracle_circles(o), sk_oracle_tangents(o), now_ms() - t);
+           sk_oracle_circles(o), sk_oracle_tangents(o), bench_now_ms() - t);
     printf("%-7s %6s %9s %7s %7s %8s %5s %5s %7s %7s %5s %8s\n", "scen", "A*pts", "exact_m",
            "A*/ex", "LOS/ex", "ref/ex", "refn", "pass", "cl_ref", "cl_ws", "arcs", "step2_ms");
     nscen = count < 64 ? count : 64;
@@ -161,11 +143,11 @@ int main(void)
         mark = sk_arena_mark(&a);
         for (j = 0; j < runs; j++) {
             sk_arena_reset(&a, mark);
-            t = now_ms();
+            t = bench_now_ms();
             run_step2(path, np, &ix, c, &vp, &a, &so);
-            times[j] = now_ms() - t;
+            times[j] = bench_now_ms() - t;
         }
-        med = median(times, runs);
+        med = bench_median(times, runs);
         if (so.st_ref != SKERRY_OK || so.st_ws != SKERRY_OK) {
             printf("%-7s step 2 failed: refine %d, warm start %d\n", names[i], so.st_ref, so.st_ws);
             fails++;
