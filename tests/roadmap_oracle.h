@@ -229,4 +229,36 @@ static double or_check_path(const skerry_map_desc *d, const sk_roadmap *rm, sk_a
     return len;
 }
 
+/* The map under test in an arena over the caller's pool: map, edge index, desc. */
+typedef struct or_fixture {
+    sk_arena a;
+    skerry_map_desc d;
+    sk_map m;
+    sk_edge_index ix;
+} or_fixture;
+
+static inline void or_fixture_setup(or_fixture *f, unsigned char *pool, size_t size,
+                                    const skerry_map_desc *d)
+{
+    skerry_error err;
+    sk_arena_init(&f->a, pool, size);
+    f->d = *d;
+    assert_int_equal(sk_map_build(&f->m, &f->a, d, &err), SKERRY_OK);
+    assert_int_equal(sk_edge_index_build(&f->ix, &f->m, &f->a), SKERRY_OK);
+}
+
+/* Roadmap parameters with capacities no test reaches unless it means to. */
+static inline sk_roadmap_params or_params(double dd, double cl, double sx, double sy,
+                                          double gx, double gy)
+{
+    sk_roadmap_params p;
+    p.dd_m = dd;
+    p.clearance_m = cl;
+    p.start = sk_v2(sx, sy);
+    p.goal = sk_v2(gx, gy);
+    p.max_nodes = 1 << 20;
+    p.max_generators = 1 << 20;
+    return p;
+}
+
 #endif

@@ -15,42 +15,15 @@
 
 static unsigned char pool[96 << 20];
 
-typedef struct fixture {
-    sk_arena a;
-    skerry_map_desc d;
-    sk_map m;
-    sk_edge_index ix;
-} fixture;
+static or_fixture F;
 
-static fixture F;
-
-static void setup_desc(const skerry_map_desc *d)
-{
-    skerry_error err;
-    sk_arena_init(&F.a, pool, sizeof pool);
-    F.d = *d;
-    assert_int_equal(sk_map_build(&F.m, &F.a, d, &err), SKERRY_OK);
-    assert_int_equal(sk_edge_index_build(&F.ix, &F.m, &F.a), SKERRY_OK);
-}
+static void setup_desc(const skerry_map_desc *d) { or_fixture_setup(&F, pool, sizeof pool, d); }
 
 static void setup_synth(void)
 {
     skerry_map_desc d;
     or_synth_map(&d);
     setup_desc(&d);
-}
-
-static sk_roadmap_params params(double dd, double cl, double sx, double sy, double gx,
-                                double gy)
-{
-    sk_roadmap_params p;
-    p.dd_m = dd;
-    p.clearance_m = cl;
-    p.start = sk_v2(sx, sy);
-    p.goal = sk_v2(gx, gy);
-    p.max_nodes = 1 << 20;
-    p.max_generators = 1 << 20;
-    return p;
 }
 
 static int has_edge(const sk_roadmap *rm, int u, int v)
@@ -77,7 +50,7 @@ static int find_node(const sk_roadmap *rm, sk_vec2 c)
 static void compare_with_brute_force(double dd, double cl, int check_edges)
 {
     sk_roadmap rm;
-    sk_roadmap_params p = params(dd, cl, 100.0, 100.0, 2900.0, 1500.0);
+    sk_roadmap_params p = or_params(dd, cl, 100.0, 100.0, 2900.0, 1500.0);
     const sk_map *m = &F.m;
     int nx = (int)ceil((m->bmax.x - m->bmin.x) / dd), ny = (int)ceil((m->bmax.y - m->bmin.y) / dd);
     int i, j, nfree = 0, border = 0, q;
@@ -150,7 +123,7 @@ static void nodes_match_brute_force_coarse(void **state)
 static void start_and_goal_connect_to_nearest_visible(void **state)
 {
     sk_roadmap rm;
-    sk_roadmap_params p = params(50.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
+    sk_roadmap_params p = or_params(50.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
     int k, deg;
     (void)state;
     setup_synth();
@@ -173,7 +146,7 @@ static void start_and_goal_connect_to_nearest_visible(void **state)
 static void direct_edge_when_start_sees_goal(void **state)
 {
     sk_roadmap rm;
-    sk_roadmap_params p = params(50.0, 17.3, 100.0, 100.0, 100.0, 2900.0);
+    sk_roadmap_params p = or_params(50.0, 17.3, 100.0, 100.0, 100.0, 2900.0);
     (void)state;
     setup_synth();
     assert_int_equal(sk_roadmap_grid(&rm, &F.ix, &p, &F.a), SKERRY_OK);
@@ -189,21 +162,21 @@ static void errors_start_goal_unreachable(void **state)
     double len;
     (void)state;
     setup_synth();
-    p = params(50.0, 17.3, 700.0, 700.0, 2900.0, 1500.0);      /* start on island A */
+    p = or_params(50.0, 17.3, 700.0, 700.0, 2900.0, 1500.0);      /* start on island A */
     assert_int_equal(sk_roadmap_grid(&rm, &F.ix, &p, &F.a), SKERRY_E_START);
-    p = params(50.0, 17.3, 100.0, 100.0, 700.0, 700.0);        /* goal on island A */
+    p = or_params(50.0, 17.3, 100.0, 100.0, 700.0, 700.0);        /* goal on island A */
     assert_int_equal(sk_roadmap_grid(&rm, &F.ix, &p, &F.a), SKERRY_E_GOAL);
-    p = params(50.0, 17.3, 100.0, 100.0, 100.0, 3010.0);       /* goal outside */
+    p = or_params(50.0, 17.3, 100.0, 100.0, 100.0, 3010.0);       /* goal outside */
     assert_int_equal(sk_roadmap_grid(&rm, &F.ix, &p, &F.a), SKERRY_E_GOAL);
-    p = params(50.0, 17.3, 510.0, 100.0, 2900.0, 1500.0);      /* start near land */
+    p = or_params(50.0, 17.3, 510.0, 100.0, 2900.0, 1500.0);      /* start near land */
     p.start = sk_v2(490.0, 700.0);
     assert_int_equal(sk_roadmap_grid(&rm, &F.ix, &p, &F.a), SKERRY_E_START);
-    p = params(0.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
+    p = or_params(0.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
     assert_int_equal(sk_roadmap_grid(&rm, &F.ix, &p, &F.a), SKERRY_E_ARG);
-    p = params(50.0, NAN, 100.0, 100.0, 2900.0, 1500.0);
+    p = or_params(50.0, NAN, 100.0, 100.0, 2900.0, 1500.0);
     assert_int_equal(sk_roadmap_grid(&rm, &F.ix, &p, &F.a), SKERRY_E_ARG);
     /* start in the enclosed water of D's hole: the roadmap builds, A* finds no path */
-    p = params(50.0, 17.3, 2350.0, 2550.0, 2900.0, 1500.0);
+    p = or_params(50.0, 17.3, 2350.0, 2550.0, 2900.0, 1500.0);
     assert_int_equal(sk_roadmap_grid(&rm, &F.ix, &p, &F.a), SKERRY_OK);
     or_check_roadmap(&F.d, &rm, 17.3);
     assert_int_equal(sk_astar(&rm, rm.start_node, rm.goal_node, &F.a, &path, &np, &len),
@@ -213,7 +186,7 @@ static void errors_start_goal_unreachable(void **state)
 static void capacity_is_reported(void **state)
 {
     sk_roadmap rm;
-    sk_roadmap_params p = params(50.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
+    sk_roadmap_params p = or_params(50.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
     size_t used;
     (void)state;
     setup_synth();
@@ -228,7 +201,7 @@ static void capacity_is_reported(void **state)
 static void out_of_memory_at_every_allocation(void **state)
 {
     sk_roadmap rm, ref;
-    sk_roadmap_params p = params(100.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
+    sk_roadmap_params p = or_params(100.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
     size_t used;
     long k;
     (void)state;
@@ -272,7 +245,7 @@ static int load_stavanger(void)
 static void stavanger_paper_grid(void **state)
 {
     sk_roadmap rm;
-    sk_roadmap_params p = params(270.0, 20.0, 3960.0, -4615.0, 660.0, 1440.0);
+    sk_roadmap_params p = or_params(270.0, 20.0, 3960.0, -4615.0, 660.0, 1440.0);
     const sk_map *m;
     int nx, ny, i, j, nfree = 0;
     double len, straight = hypot(3960.0 - 660.0, -4615.0 - 1440.0);

@@ -25,44 +25,17 @@
 
 static unsigned char pool[96 << 20];
 
-typedef struct fixture {
-    sk_arena a;
-    skerry_map_desc d;
-    sk_map m;
-    sk_edge_index ix;
-} fixture;
-
-static fixture F;
+static or_fixture F;
 
 #define SK_TEST_PI 3.14159265358979323846
 
-static void setup_desc(const skerry_map_desc *d)
-{
-    skerry_error err;
-    sk_arena_init(&F.a, pool, sizeof pool);
-    F.d = *d;
-    assert_int_equal(sk_map_build(&F.m, &F.a, d, &err), SKERRY_OK);
-    assert_int_equal(sk_edge_index_build(&F.ix, &F.m, &F.a), SKERRY_OK);
-}
+static void setup_desc(const skerry_map_desc *d) { or_fixture_setup(&F, pool, sizeof pool, d); }
 
 static void setup_synth(void)
 {
     skerry_map_desc d;
     or_synth_map(&d);
     setup_desc(&d);
-}
-
-static sk_roadmap_params params(double dd, double cl, double sx, double sy, double gx,
-                                double gy)
-{
-    sk_roadmap_params p;
-    p.dd_m = dd;
-    p.clearance_m = cl;
-    p.start = sk_v2(sx, sy);
-    p.goal = sk_v2(gx, gy);
-    p.max_nodes = 1 << 20;
-    p.max_generators = 1 << 20;
-    return p;
 }
 
 static sk_voronoi_opts opts(int placement, double convex_deg, double reflex_deg)
@@ -395,7 +368,7 @@ static void ends_connect_to_nearest_visible(const sk_roadmap *rm, int end, doubl
 static void synthetic_roadmap_is_free_complete_and_routes(void **state)
 {
     sk_roadmap rm;
-    sk_roadmap_params p = params(100.0, 17.3, 700.0, 200.0, 700.0, 1200.0);
+    sk_roadmap_params p = or_params(100.0, 17.3, 700.0, 200.0, 700.0, 1200.0);
     double len, straight = 1000.0;
     int n;
     (void)state;
@@ -431,7 +404,7 @@ static void other_spacings_and_clearances(void **state)
     (void)state;
     for (i = 0; i < 3; i++) {
         sk_roadmap rm;
-        sk_roadmap_params p = params(dds[i], cls[i], 100.0, 100.0, 2900.0, 1500.0);
+        sk_roadmap_params p = or_params(dds[i], cls[i], 100.0, 100.0, 2900.0, 1500.0);
         setup_synth();
         assert_int_equal(sk_roadmap_voronoi(&rm, &F.ix, &p, &F.a), SKERRY_OK);
         or_check_roadmap(&F.d, &rm, cls[i]);
@@ -443,7 +416,7 @@ static void other_spacings_and_clearances(void **state)
 static void enclosed_water_has_nodes_but_no_route(void **state)
 {
     sk_roadmap rm;
-    sk_roadmap_params p = params(50.0, 17.3, 2350.0, 2550.0, 2900.0, 1500.0);
+    sk_roadmap_params p = or_params(50.0, 17.3, 2350.0, 2550.0, 2900.0, 1500.0);
     int i, inside = 0, *path, np;
     double len;
     (void)state;
@@ -461,7 +434,7 @@ static void enclosed_water_has_nodes_but_no_route(void **state)
 static void direct_edge_and_determinism(void **state)
 {
     sk_roadmap r1, r2;
-    sk_roadmap_params p = params(100.0, 17.3, 100.0, 100.0, 100.0, 2900.0);
+    sk_roadmap_params p = or_params(100.0, 17.3, 100.0, 100.0, 100.0, 2900.0);
     (void)state;
     setup_synth();
     assert_int_equal(sk_roadmap_voronoi(&r1, &F.ix, &p, &F.a), SKERRY_OK);
@@ -484,13 +457,13 @@ static void errors_and_capacities(void **state)
     (void)state;
     setup_synth();
     used = F.a.used;
-    p = params(100.0, 17.3, 700.0, 700.0, 2900.0, 1500.0);
+    p = or_params(100.0, 17.3, 700.0, 700.0, 2900.0, 1500.0);
     assert_int_equal(sk_roadmap_voronoi(&rm, &F.ix, &p, &F.a), SKERRY_E_START);
-    p = params(100.0, 17.3, 100.0, 100.0, 1800.0, 1600.0);    /* goal on triangle B */
+    p = or_params(100.0, 17.3, 100.0, 100.0, 1800.0, 1600.0);    /* goal on triangle B */
     assert_int_equal(sk_roadmap_voronoi(&rm, &F.ix, &p, &F.a), SKERRY_E_GOAL);
-    p = params(-1.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
+    p = or_params(-1.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
     assert_int_equal(sk_roadmap_voronoi(&rm, &F.ix, &p, &F.a), SKERRY_E_ARG);
-    p = params(100.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
+    p = or_params(100.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
     ngen = arc_generators(&F.m, 100.0, NULL, 0);
     p.max_generators = ngen - 1;
     assert_int_equal(sk_roadmap_voronoi(&rm, &F.ix, &p, &F.a), SKERRY_E_CAPACITY);
@@ -507,7 +480,7 @@ static void errors_and_capacities(void **state)
 static void out_of_memory_at_every_allocation(void **state)
 {
     sk_roadmap rm, ref;
-    sk_roadmap_params p = params(100.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
+    sk_roadmap_params p = or_params(100.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
     long k;
     size_t base;
     (void)state;
@@ -597,7 +570,7 @@ static sk_vec2 *astar_points(const sk_roadmap *rm, int *np)
 static void stavanger_paper_voronoi(void **state)
 {
     sk_roadmap rm;
-    sk_roadmap_params p = params(100.0, 20.0, 3960.0, -4615.0, 660.0, 1440.0);
+    sk_roadmap_params p = or_params(100.0, 20.0, 3960.0, -4615.0, 660.0, 1440.0);
     double len, straight = hypot(3960.0 - 660.0, -4615.0 - 1440.0);
     (void)state;
     assert_true(load_stavanger());
@@ -738,8 +711,8 @@ static void other_placements_are_free_complete_and_route(void **state)
     for (map = 0; map < 2; map++)
         for (q = 0; q < (map == 0 ? 3 : 1); q++) {   /* Stavanger: the vertex rule */
             sk_roadmap rm;
-            sk_roadmap_params p = map == 0 ? params(100.0, 17.3, 700.0, 200.0, 700.0, 1200.0)
-                                           : params(100.0, 20.0, 3960.0, -4615.0, 660.0, 1440.0);
+            sk_roadmap_params p = map == 0 ? or_params(100.0, 17.3, 700.0, 200.0, 700.0, 1200.0)
+                                           : or_params(100.0, 20.0, 3960.0, -4615.0, 660.0, 1440.0);
             int n;
             if (map == 0) setup_synth();
             else assert_true(load_stavanger());
@@ -756,7 +729,7 @@ static void other_placements_are_free_complete_and_route(void **state)
 static void bad_placement_options(void **state)
 {
     sk_roadmap rm;
-    sk_roadmap_params p = params(100.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
+    sk_roadmap_params p = or_params(100.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
     sk_voronoi_opts o = opts(7, 180.0, 180.0);
     size_t used;
     (void)state;
@@ -812,7 +785,7 @@ static void every_scenario_is_routed(void **state)
             double len, clr;
             assert_int_equal(scen_find("../maps/scenarios.json", maps[mi], names[i], &sc, e,
                                        sizeof e), 0);
-            p = params(100.0, sc.clearance_m, sc.start_north_m, sc.start_east_m,
+            p = or_params(100.0, sc.clearance_m, sc.start_north_m, sc.start_east_m,
                        sc.goal_north_m, sc.goal_east_m);
             sk_arena_reset(&sm.arena, base);
             assert_int_equal(sk_roadmap_voronoi(&rm, &sm.ix, &p, &sm.arena), SKERRY_OK);
