@@ -82,6 +82,23 @@ static int mt_line(mt_state *st, mt_tok *tk)
     return nt;
 }
 
+/* "too few vertices: 'KW' at line L declares D<mid>GOT<end>" */
+static void too_few_msg(char *buf, size_t cap, const char *kw, long line, long declared,
+                        long got, const char *mid, const char *end)
+{
+    sk_strbuf sb;
+    sk_sb_init(&sb, buf, cap);
+    sk_sb_str(&sb, "too few vertices: '");
+    sk_sb_str(&sb, kw);
+    sk_sb_str(&sb, "' at line ");
+    sk_sb_int(&sb, line);
+    sk_sb_str(&sb, " declares ");
+    sk_sb_int(&sb, declared);
+    sk_sb_str(&sb, mid);
+    sk_sb_int(&sb, got);
+    sk_sb_str(&sb, end);
+}
+
 /* a decimal number; 0 on success, else an error */
 static skerry_status mt_number(mt_state *st, mt_tok t, double *out, double maxabs,
                                const char *what)
@@ -177,18 +194,9 @@ static skerry_status mt_pass(mt_state *st, skerry_map_desc *d, skerry_point *pts
             double x, y;
             skerry_status s;
             if (is_keyword(tk[0])) {
-                char buf[120];
-                sk_strbuf sb;
-                sk_sb_init(&sb, buf, sizeof buf);
-                sk_sb_str(&sb, "too few vertices: '");
-                sk_sb_str(&sb, ring_kw);
-                sk_sb_str(&sb, "' at line ");
-                sk_sb_int(&sb, ring_line);
-                sk_sb_str(&sb, " declares ");
-                sk_sb_int(&sb, declared);
-                sk_sb_str(&sb, " but only ");
-                sk_sb_int(&sb, declared - expect);
-                sk_sb_str(&sb, " follow before");
+                char buf[140];
+                too_few_msg(buf, sizeof buf, ring_kw, ring_line, declared, declared - expect,
+                            " but only ", " follow before");
                 return mt_fail(st, buf, tk[0], NULL);
             }
             if (nt < 2) return mt_fail(st, "a vertex line needs two numbers (north east), found only", tk[0], NULL);
@@ -269,16 +277,8 @@ static skerry_status mt_pass(mt_state *st, skerry_map_desc *d, skerry_point *pts
     }
     if (expect > 0) {
         char buf[140];
-        sk_strbuf sb;
-        sk_sb_init(&sb, buf, sizeof buf);
-        sk_sb_str(&sb, "too few vertices: '");
-        sk_sb_str(&sb, ring_kw);
-        sk_sb_str(&sb, "' at line ");
-        sk_sb_int(&sb, ring_line);
-        sk_sb_str(&sb, " declares ");
-        sk_sb_int(&sb, declared);
-        sk_sb_str(&sb, " but the text ends after ");
-        sk_sb_int(&sb, declared - expect);
+        too_few_msg(buf, sizeof buf, ring_kw, ring_line, declared, declared - expect,
+                    " but the text ends after ", "");
         return mt_fail(st, buf, no_tok(), NULL);
     }
     *npts = nv;
