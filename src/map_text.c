@@ -194,7 +194,7 @@ static skerry_status mt_pass(mt_state *st, skerry_map_desc *d, skerry_point *pts
             double x, y;
             skerry_status s;
             if (is_keyword(tk[0])) {
-                char buf[140];
+                char buf[120];
                 too_few_msg(buf, sizeof buf, ring_kw, ring_line, declared, declared - expect,
                             " but only ", " follow before");
                 return mt_fail(st, buf, tk[0], NULL);
