@@ -9,6 +9,9 @@
  *     path with the same clearance (tests/support/oracle.c, compiled in here), the
  *     brute-force clearance of the refined path and of the sampled warm start, and
  *     the step-2 time (median of 11) (target: refined <= 1.03 x exact).
+ * --fingerprint: also a line per scenario with the refined length, warm-start cost and
+ *   a hash of the refined path and the warm-start grid (to check speed-ups change
+ *   nothing).
  * Run from the project root (make bench). Exit status 1 only on errors, not on a
  * missed target (the table says "MISSED"). */
 #include <stdio.h>
@@ -52,6 +55,16 @@ static void run_step2(const sk_vec2 *path, int n, sk_edge_index *ix, double c,
     o->st_ws = sk_warmstart_build(o->rr.pt, o->rr.n, ix, &wp, a, &o->ws);
 }
 
+/* FNV-1a over the bytes of n doubles: a fingerprint of results that must stay
+   bit-identical across speed-ups (printed with --fingerprint) */
+static unsigned long long fnv_doubles(unsigned long long h, const double *v, size_t n)
+{
+    const unsigned char *b = (const unsigned char *)v;
+    size_t k;
+    for (k = 0; k < n * sizeof(double); k++) { h ^= b[k]; h *= 1099511628211ULL; }
+    return h;
+}
+
 /* min distance of the warm-start curve (samples every 1 m) to all edges, brute force */
 static double ws_clearance(const sk_map *m, const sk_warmstart *ws)
 {
@@ -67,7 +80,7 @@ static double ws_clearance(const sk_map *m, const sk_warmstart *ws)
     return best;
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     char names[64][64], err[256];
     int count = 0, i, j, fails = 0, ratio_ok = 1, nscen;
@@ -83,6 +96,7 @@ int main(void)
     sk_oracle *o;
     skerry_vessel_params vp;
     double c, t, worst = 0.0, head_ms = -1.0, sum_ratio = 0.0;
+    int fp = argc > 1 && !strcmp(argv[1], "--fingerprint");
     if (!pool) return 1;
     if (scen_list(SCEN_FILE, MAP_FILE, names, 64, &count, err, sizeof err) != 0 ||
         scen_find(SCEN_FILE, MAP_FILE, names[0], &sc, err, sizeof err) != 0) {
@@ -164,6 +178,14 @@ int main(void)
         printf("%-7s %6d %9.1f %7.4f %7.4f %8.5f %5d %5d %7.3f %7.3f %5d %8.3f\n", names[i], np,
                Lo, len / Lo, so.rr.length_los_m / Lo, ratio, so.rr.n, so.rr.passes, clr, clw,
                so.ws.n_arcs, med);
+        if (fp) {
+            unsigned long long h = 14695981039346656037ULL;
+            h = fnv_doubles(h, (const double *)so.rr.pt, 2 * (size_t)so.rr.n);
+            h = fnv_doubles(h, so.ws.x, 6 * ((size_t)so.ws.N + 1));
+            h = fnv_doubles(h, so.ws.XN, 2 * ((size_t)so.ws.N + 1));
+            printf("fp %-7s L %.17g cost %.17g U %.17g checks %ld hash %016llx\n", names[i],
+                   so.rr.length_m, so.ws.cost, so.ws.U_mps, so.rr.checks, h);
+        }
         if (clr < c * (1.0 - 1e-9) || clw < c * (1.0 - 1e-6)) {
             printf("%-7s CLEARANCE VIOLATED\n", names[i]);
             fails++;
