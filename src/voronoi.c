@@ -150,10 +150,11 @@ static sk_vec2 flush_tiny(sk_vec2 p)
    equal pieces: writes the pieces generators (the run start first) at out[*k..] and
    updates the bounds. */
 static void place_run(const sk_map *m, const sk_ring *rg, int i0, int nedge, double L,
-                      long pieces, sk_vec2 *out, long *k, sk_gen_stats *gs)
+                      long pieces, sk_vec2 *out, int *gedge, long *k, sk_gen_stats *gs)
 {
     walker w;
     sk_vec2 g = m->v[rg->first + i0];
+    int ge = i0;      /* ring edge (local index) that g lies on */
     long s;
     double ds = L / (double)pieces;
     w_init(&w, m, rg, i0, nedge);
@@ -163,6 +164,7 @@ static void place_run(const sk_map *m, const sk_ring *rg, int i0, int nedge, dou
         sk_vec2 h;
         double c, hmax = 0.0;
         if (out) out[*k] = g;
+        if (gedge) gedge[*k] = rg->first + ge;
         (*k)++;
         h = s + 1 < pieces ? flush_tiny(w_at(&w, ds * (double)(s + 1)))
                            : m->v[rg->first + (i0 + nedge) % rg->n];
@@ -178,16 +180,19 @@ static void place_run(const sk_map *m, const sk_ring *rg, int i0, int nedge, dou
         hmax = sqrt(hmax);
         if (hmax > gs->hmax_m) gs->hmax_m = hmax;
         g = h;
+        ge = (i0 + w.j) % rg->n;
     }
 }
 
-long sk_voronoi_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
-                           sk_vec2 *out, long cap, sk_gen_stats *gsout)
+/* sk_voronoi_generators; with gedge not NULL also the map edge of each generator
+   (gedge[k]: the index in m->v of the first vertex of the ring edge it lies on) */
+static long place_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
+                             sk_vec2 *out, int *gedge, long cap, sk_gen_stats *gsout)
 {
     sk_voronoi_opts def;
     sk_gen_stats gs;
     long k = 0;
-    int r, vmode, ucv, urf, walk = out != NULL || gsout != NULL;
+    int r, vmode, ucv, urf, walk = out != NULL || gedge != NULL || gsout != NULL;
     double cvx, rfx;
     if (!m || !isfinite(dd) || !(dd > 0.0) || cap < 0) return -1;
     if (!o) { sk_voronoi_opts_default(&def); o = &def; }
@@ -231,7 +236,7 @@ long sk_voronoi_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
                 pieces = ceil(L / dd);
                 if (!(pieces >= (double)minp)) pieces = (double)minp;
                 if (pieces > (double)(cap - k)) return -1;
-                if (walk) place_run(m, rg, a, ne, L, (long)pieces, out, &k, &gs);
+                if (walk) place_run(m, rg, a, ne, L, (long)pieces, out, gedge, &k, &gs);
                 else k += (long)pieces;
                 a = b;
                 if (a == i0) break;
@@ -240,6 +245,12 @@ long sk_voronoi_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
     }
     if (gsout) *gsout = gs;
     return k;
+}
+
+long sk_voronoi_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
+                           sk_vec2 *out, long cap, sk_gen_stats *gsout)
+{
+    return place_generators(m, dd, o, out, NULL, cap, gsout);
 }
 
 /* Lower bound on the distance to the map edges of a point whose disc of radius rho
@@ -281,6 +292,84 @@ static int edge_far(const sk_delaunay *dt, int t, int j, const sk_vec2 *cc,
     return q > 0.0 && sqrt(q) - gs->hmax_m - eps > need;
 }
 
+
+/* ---- quick refusals from the coast next to the generators ----------------------------
+   A Voronoi vertex or edge near the coast is usually refused because of the coast
+   pieces between its own generators and their ring neighbours (a Voronoi edge dual to
+   two consecutive generators crosses the coast between them when its ends lie on
+   either side). Before the edge index query, those few map edges are tested with the
+   same arithmetic as the query; a violation found there (by a margin of 1e-9 relative,
+   so rounding cannot matter) is a violation the query would find too, so the result is
+   the same, only cheaper. Nothing is ever accepted here. */
+#define PIECE_EDGES 8          /* map edges tested per coast piece */
+
+typedef struct gen_coast {
+    const sk_map *m;
+    const int *gedge;          /* map edge (index of its first vertex) of each generator */
+    const int *gring;          /* ring of each generator */
+    const int *g0;             /* first generator of each ring; g0[nring] = ngen */
+} gen_coast;
+
+/* If generators ga and gb are neighbours on their ring, the ring edges of the coast
+   piece between them (at most PIECE_EDGES, by local index from *i0) in *cnt, and 1;
+   else 0. */
+static int coast_piece(const gen_coast *gc, int ga, int gb, int *i0, int *cnt)
+{
+    int r = gc->gring[ga], a = gc->g0[r], z = gc->g0[r + 1] - 1, from, to, n;
+    if (gc->gring[gb] != r) return 0;
+    if (gb == ga + 1 || (ga == z && gb == a)) { from = ga; to = gb; }
+    else if (ga == gb + 1 || (gb == z && ga == a)) { from = gb; to = ga; }
+    else return 0;
+    n = gc->m->ring[r].n;
+    *i0 = gc->gedge[from] - gc->m->ring[r].first;
+    *cnt = gc->gedge[to] - gc->gedge[from];
+    if (*cnt < 0) *cnt += n;
+    *cnt += 1;                       /* the edge the later generator lies on */
+    if (*cnt > PIECE_EDGES) *cnt = PIECE_EDGES;
+    if (*cnt > n) *cnt = n;
+    return 1;
+}
+
+/* 1 if an edge of the coast piece between neighbours ga, gb is closer than cl to p */
+static int coast_near_point(const gen_coast *gc, int ga, int gb, sk_vec2 p, double cl2)
+{
+    const sk_ring *rg;
+    const sk_vec2 *v;
+    int i, j, cnt;
+    if (!coast_piece(gc, ga, gb, &i, &cnt)) return 0;
+    rg = &gc->m->ring[gc->gring[ga]];
+    v = gc->m->v + rg->first;
+    for (j = 0; j < cnt; j++) {
+        int i1 = i + 1 == rg->n ? 0 : i + 1;
+        if (sk_seg_point_dist2(v[i], v[i1], p) < cl2) return 1;
+        i = i1;
+    }
+    return 0;
+}
+
+/* 1 if an edge of the coast piece between neighbours ga, gb touches segment [p, q]
+   or comes closer than cl to it */
+static int coast_near_seg(const gen_coast *gc, int ga, int gb, sk_vec2 p, sk_vec2 q,
+                          double cl2)
+{
+    const sk_ring *rg;
+    const sk_vec2 *v;
+    int i, j, cnt;
+    if (!coast_piece(gc, ga, gb, &i, &cnt)) return 0;
+    rg = &gc->m->ring[gc->gring[ga]];
+    v = gc->m->v + rg->first;
+    for (j = 0; j < cnt; j++) {
+        int i1 = i + 1 == rg->n ? 0 : i + 1;
+        sk_vec2 u = v[i], w = v[i1];
+        if (sk_seg_intersect(p, q, u, w)) return 1;
+        if (cl2 > 0.0 && (sk_seg_point_dist2(p, q, u) < cl2 || sk_seg_point_dist2(p, q, w) < cl2 ||
+                          sk_seg_point_dist2(u, w, p) < cl2 || sk_seg_point_dist2(u, w, q) < cl2))
+            return 1;
+        i = i1;
+    }
+    return 0;
+}
+
 skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
                                  const sk_roadmap_params *prm, sk_arena *a)
 {
@@ -300,8 +389,9 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     int ngen, t, ntri, nn, ne, k;
     sk_gen_stats gs;
     sk_vec2 *gen, *cc, *nodes;
-    double *dlb;
-    int *ufm, *ufc, *eu, *ev, *nodeof;
+    double *dlb, cl2q;
+    int *ufm, *ufc, *eu, *ev, *nodeof, *gedge, *gring, *g0;
+    gen_coast gco;
     unsigned char *keep, *comp;
 
     if (!rm || !a) return SKERRY_E_ARG;
@@ -329,11 +419,27 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
 
     mark = sk_arena_mark(a);
     gen = SK_NEW(a, sk_vec2, ngen > 0 ? ngen : 1);
-    if (!gen) { st = SKERRY_E_NOMEM; goto fail; }
-    if (sk_voronoi_generators(m, dd, o, gen, ngen_l, &gs) != ngen_l) {
+    gedge = SK_NEW(a, int, ngen > 0 ? ngen : 1);
+    gring = SK_NEW(a, int, ngen > 0 ? ngen : 1);
+    g0 = SK_NEW(a, int, (size_t)m->nring + 1);
+    if (!gen || !gedge || !gring || !g0) { st = SKERRY_E_NOMEM; goto fail; }
+    if (place_generators(m, dd, o, gen, gedge, ngen_l, &gs) != ngen_l) {
         st = SKERRY_E_INTERNAL;
         goto fail;
     }
+    /* ring of each generator: generators come ring by ring, and every ring has >= 3 */
+    {
+        int r = 0, g;
+        g0[0] = 0;
+        for (g = 0; g < ngen; g++) {
+            while (r < m->nring && gedge[g] >= m->ring[r].first + m->ring[r].n) g0[++r] = g;
+            if (r >= m->nring || gedge[g] < m->ring[r].first) { st = SKERRY_E_INTERNAL; goto fail; }
+            gring[g] = r;
+        }
+        while (r < m->nring) g0[++r] = ngen;
+    }
+    gco.m = m; gco.gedge = gedge; gco.gring = gring; gco.g0 = g0;
+    cl2q = cl > 0.0 ? cl * cl * (1.0 - 1e-9) : 0.0;
 
     memset(&dt, 0, sizeof dt);
     if (ngen >= 3) {
@@ -369,7 +475,13 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
             /* the exact distance is at most R (g0 lies on a map edge), so searching
                out to R finds it; land vertices that pass go with their land
                component below */
-            double d = sk_edge_index_point_dist(ix, c, R + eps);
+            double d;
+            const int *gv = dt.tri + 3 * t;
+            if (cl2q > 0.0 && (coast_near_point(&gco, gv[0], gv[1], c, cl2q) ||
+                               coast_near_point(&gco, gv[1], gv[2], c, cl2q) ||
+                               coast_near_point(&gco, gv[2], gv[0], c, cl2q)))
+                continue;                              /* refused, as the query would */
+            d = sk_edge_index_point_dist(ix, c, R + eps);
             if (d >= cl && (cl > 0.0 || d > 0.0)) { keep[t] = 1; dlb[t] = d; }
         }
     }
@@ -393,7 +505,9 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
                 sk_uf_union(ufm, t, u);
                 sk_uf_union(ufc, t, u);
             } else if (edge_far(&dt, t, j, cc, dlb, &gs, L, cl + eps, eps) ||
-                       sk_edge_index_segment_clear(ix, cc[t], cc[u], cl)) {
+                       (!coast_near_seg(&gco, dt.tri[3 * t + (j + 1) % 3],
+                                        dt.tri[3 * t + (j + 2) % 3], cc[t], cc[u], cl2q) &&
+                        sk_edge_index_segment_clear(ix, cc[t], cc[u], cl))) {
                 if (ne >= (3 * ntri) / 2 + 1) { st = SKERRY_E_INTERNAL; goto fail; }
                 eu[ne] = t; ev[ne] = u; ne++;
                 sk_uf_union(ufc, t, u);
