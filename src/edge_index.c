@@ -404,6 +404,19 @@ int sk_edge_index_winding(sk_edge_index *ix, sk_vec2 p, int boundary_only, int *
     return 1;
 }
 
+int sk_edge_index_quick_side(const sk_edge_index *ix, sk_vec2 p)
+{
+    double rx = p.x - ix->origin.x, ry = p.y - ix->origin.y;
+    int c;
+    if (!(rx >= 0.0 && ry >= 0.0 && rx < (double)ix->gx * ix->cell &&
+          ry < (double)ix->gy * ix->cell))
+        return -1;                     /* outside the grid, or not finite */
+    c = cell_of(ry, ix->cell, ix->gy) * ix->gx + cell_of(rx, ix->cell, ix->gx);
+    if (!ix->cell_refok[c] || ix->cell_start[c] != ix->cell_start[c + 1]) return -1;
+    /* no edge touches the cell: p is on the reference point's side of every ring */
+    return ix->cell_wb[c] != 0 && ix->cell_wl[c] == 0;
+}
+
 int sk_edge_index_point_in_water(sk_edge_index *ix, sk_vec2 p)
 {
     int wb, wl;

@@ -61,6 +61,11 @@ int sk_edge_index_point_free(sk_edge_index *ix, sk_vec2 p, double clearance_m);
    are water); 0 otherwise, and 0 for points exactly on an edge (or non-finite).
    Cost: the edges of p's cell. */
 int sk_edge_index_point_in_water(sk_edge_index *ix, sk_vec2 p);
+/* O(1) side test: 1 if p is in water, 0 if on land or outside the boundary, as
+   sk_edge_index_point_in_water would say, when p's cell lists no edge (then the whole
+   cell is on the side of its reference point); -1 when that does not decide (the cell
+   lists edges, has no reference point, or p is outside the grid or not finite). */
+int sk_edge_index_quick_side(const sk_edge_index *ix, sk_vec2 p);
 /* Winding numbers of p: *wb about the boundary ring, *wl summed over land rings and
    holes (= number of land polygons containing p for a valid map). Returns 1, or 0
    if p lies exactly on an edge considered (boundary edges only when boundary_only)

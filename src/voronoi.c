@@ -24,7 +24,10 @@
  * segment lie on the same side of every map edge, so one point-in-water query per
  * component (sk_edge_index_point_in_water) classifies all of its vertices (a
  * per-vertex water test before the distance query cost more than it saved: Frøya
- * 21 -> 19 ms without it).
+ * 21 -> 19 ms without it). Only the O(1) side test of the edge index is made per
+ * vertex: a centre in a cell that no map edge touches has that cell's side; one on
+ * land is dropped at once (it could only join a land component), one in water marks
+ * its component as water.
  *
  * Coincident circumcentres (cocircular generators) of adjacent triangles are merged
  * into one node when they lie within 1e-9 of the map size of each other and both
@@ -386,13 +389,13 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     sk_delaunay dt;
     double dd, cl, tol, eps;
     long ngen_l = 0;
-    int ngen, t, ntri, nn, ne, k;
+    int ngen, t, ntri, nn, ne, k, side;
     sk_gen_stats gs;
     sk_vec2 *gen, *cc, *nodes;
     double *dlb, cl2q;
     int *ufm, *ufc, *eu, *ev, *nodeof, *gedge, *gring, *g0;
     gen_coast gco;
-    unsigned char *keep, *comp;
+    unsigned char *keep, *comp, *wet;
 
     if (!rm || !a) return SKERRY_E_ARG;
     memset(rm, 0, sizeof *rm);
@@ -452,9 +455,10 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     cc = SK_NEW(a, sk_vec2, ntri > 0 ? ntri : 1);
     dlb = SK_NEW(a, double, ntri > 0 ? ntri : 1);
     keep = SK_NEW(a, unsigned char, ntri > 0 ? ntri : 1);
+    wet = SK_NEWZ(a, unsigned char, ntri > 0 ? ntri : 1);
     ufm = SK_NEW(a, int, ntri > 0 ? ntri : 1);
     ufc = SK_NEW(a, int, ntri > 0 ? ntri : 1);
-    if (!cc || !dlb || !keep || !ufm || !ufc) { st = SKERRY_E_NOMEM; goto fail; }
+    if (!cc || !dlb || !keep || !wet || !ufm || !ufc) { st = SKERRY_E_NOMEM; goto fail; }
 
     /* vertices: circumcentres with clearance */
     for (t = 0; t < ntri; t++) {
@@ -467,6 +471,9 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         if (!isfinite(c.x) || !isfinite(c.y)) continue;
         if (c.x < m->bmin.x || c.x > m->bmax.x || c.y < m->bmin.y || c.y > m->bmax.y) continue;
         if (R < cl - eps) continue;                    /* upper bound below clearance */
+        side = sk_edge_index_quick_side(ix, c);
+        if (side == 0) continue;      /* on land: it would only join a land component */
+        wet[t] = side == 1;
         lb = gen_lb(&gs, R, eps);
         if (lb > cl && (cl > 0.0 || lb > 0.0)) {
             keep[t] = 1;
@@ -525,7 +532,8 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         nodeof[t] = -1;
         if (!keep[t]) continue;
         rc = sk_uf_find(ufc, t);
-        if (comp[rc] == 0) comp[rc] = sk_edge_index_point_in_water(ix, cc[rc]) ? 1 : 2;
+        if (comp[rc] == 0)
+            comp[rc] = wet[t] || sk_edge_index_point_in_water(ix, cc[rc]) ? 1 : 2;
         if (comp[rc] != 1) continue;
         if (sk_uf_find(ufm, t) == t) nodeof[t] = nn++;   /* roots come first (smallest index) */
     }

@@ -40,7 +40,7 @@ static sk_vec2 rand_near_coast(const sk_map *m, unsigned long long *s, double sp
 
 static void check_points(sup_map *sm, int n, unsigned long long seed, int check_dist)
 {
-    int i, water = 0, land = 0, onedge = 0;
+    int i, water = 0, land = 0, onedge = 0, quick = 0;
     for (i = 0; i < n; i++) {
         sk_vec2 p = (i & 1) ? rand_in_box(&sm->map, &seed, 50.0)
                             : rand_near_coast(&sm->map, &seed, (i & 2) ? 0.5 : 30.0);
@@ -51,7 +51,11 @@ static void check_points(sup_map *sm, int n, unsigned long long seed, int check_
             continue;
         }
         {
-            int w_br = sup_brute_in_water(&sm->map, p);
+            int w_br = sup_brute_in_water(&sm->map, p), q = sk_edge_index_quick_side(&sm->ix, p);
+            if (q != -1) {                /* the O(1) answer, when it gives one, is right */
+                assert_int_equal(q, w_br);
+                quick++;
+            }
             if (w_ix != w_br) print_error("point %.17g %.17g: index %d brute %d\n", p.x, p.y, w_ix, w_br);
             assert_int_equal(w_ix, w_br);
             assert_int_equal(sk_map_in_water(&sm->map, p), w_br);
@@ -70,6 +74,7 @@ static void check_points(sup_map *sm, int n, unsigned long long seed, int check_
     }
     assert_true(water > n / 10);
     assert_true(land > n / 10);
+    assert_true(quick > n / 20);      /* half the points are anywhere in the box */
     (void)onedge;
 }
 
