@@ -1,20 +1,30 @@
 /*
  * 2-D Delaunay triangulation: incremental insertion with Lawson flips.
  *
- * - Insertion order: BRIO-like rounds (a point goes to round r with probability
- *   2^-(r+1), from a hash of its index), each round in Hilbert-curve order (14 bits per
- *   axis), sorted with an LSD radix sort. Points are copied in that order so the walk
- *   touches nearby memory.
+ * - Insertion order: Hilbert-curve order (16 bits per axis, a 4-state automaton read
+ *   two levels at a time), sorted with an LSD radix sort; crowded cells are re-keyed
+ *   within their own bounding box. For n >= ROUNDS_MIN points the order is also split
+ *   into BRIO-like rounds (a point goes to round r with probability 2^-(r+1), from a
+ *   hash of its index; each round keeps the Hilbert order): for large inputs that
+ *   keeps the working set cache friendly, for small ones it only lengthens the walks.
+ *   Points are copied in insertion order so the walk touches nearby memory.
  * - The triangulation of the convex hull is closed by ghost triangles that share a
  *   vertex at infinity (INF); a point outside the hull lands in the ghost triangle of
  *   a hull edge it sees, and hull repairs are ordinary flips between ghost triangles.
- *   Every decision uses the exact predicates, so collinear, cocircular and duplicate
- *   points need no special tolerance.
- * - Point location: visibility walk from the last triangle made, first edge chosen
- *   pseudo-randomly (deterministic LCG), capped.
- * - Triangles: vertex array V (3 per triangle) and corner adjacency N: N[3t+k] is the
- *   corner 3u+j of the neighbour u across the edge opposite vertex k of t, where j is
- *   the vertex of u opposite that edge.
+ *   Every decision uses the exact predicates (their inline filtered fast paths, which
+ *   return the same values), so collinear, cocircular and duplicate points need no
+ *   special tolerance.
+ * - Point location: visibility walk from the triangle made by the previous insertion,
+ *   never re-testing the edge it came through, capped. The triangulation is Delaunay
+ *   whenever a walk starts, and in a Delaunay triangulation the visibility walk cannot
+ *   cycle whatever edge order it uses (Edelsbrunner's acyclicity of the in-front
+ *   relation), so the order is fixed; the cap only guards against a broken invariant.
+ * - Triangles: one record of 8 ints per triangle slot t, at R[8t]: R[8t + j] (j < 3)
+ *   is vertex j (counter-clockwise), R[8t + 4 + j] the corner of the neighbour across
+ *   the edge opposite vertex j, written as 8u + i where i is the vertex of u opposite
+ *   that edge; R[8t + 3] and R[8t + 7] are unused. A corner c thus names its triangle
+ *   (c & ~7) and vertex (c & 7) without a division, and a triangle's vertices and
+ *   neighbours share one 32-byte block.
  *
  * All memory comes from the arena; output first, then scratch that is given back.
  */
@@ -24,50 +34,59 @@
 #include <string.h>
 
 #define INF (-1)            /* the vertex at infinity */
-#define HILBERT_BITS 14     /* per axis */
+#define HILBERT_BITS 16     /* per axis */
+#define ROUNDS_MIN 16384    /* BRIO rounds from this many points on */
 #define MAX_ROUNDS 12       /* BRIO rounds beyond the last one */
 #define MAX_POINTS (1 << 28)
+#define REC 8               /* ints per triangle record */
 
 typedef struct dt_work {
     int n;            /* points (ranks 0..n-1 in insertion order) */
     const double *xy; /* 2n coordinates by rank */
-    int *V, *N;       /* 3 per triangle */
+    int *R;           /* REC ints per triangle slot (see the top of the file) */
     int ntri, cap;    /* triangle slots used, available */
     int *stack, stack_cap;
-    int last;         /* a finite triangle near the last insertion */
-    uint32_t rng;
+    int last;         /* record offset (8t) of a finite triangle at the last insertion */
 } dt_work;
 
-static const int NEXT[3] = {1, 2, 0};
-static const int PREV[3] = {2, 0, 1};
-
 #define XY(w, v) ((w)->xy + 2 * (size_t)(v))
+#define NB(R, c) ((R)[(c) + 4])     /* the neighbour corner across from corner c */
 
-static void link_corners(int *N, int c1, int c2)
+/* the next / previous corner of the same triangle (counter-clockwise) */
+static int cnext(int c) { return (c & 7) == 2 ? c - 2 : c + 1; }
+static int cprev(int c) { return (c & 7) == 0 ? c + 2 : c - 1; }
+
+static void link_corners(int *R, int c1, int c2)
 {
-    N[c1] = c2;
-    N[c2] = c1;
+    NB(R, c1) = c2;
+    NB(R, c2) = c1;
 }
 
-static int is_ghost(const dt_work *w, int t)
-{
-    const int *v = w->V + 3 * (size_t)t;
-    return v[0] < 0 || v[1] < 0 || v[2] < 0;
-}
+/* a ghost has INF (-1) among its vertices: the OR of the three is negative */
+static int is_ghost(const int *R, int t) { return (R[t] | R[t + 1] | R[t + 2]) < 0; }
 
 /* ---- insertion order ------------------------------------------------------------ */
 
+/* Hilbert index of (x, y) < 2^16 each. The curve is the automaton of the classic
+   quadrant recursion: the state is the transformation (swap x/y, complement both) the
+   remaining levels see; HILBERT2[state << 4 | x1 x0 y1 y0] = new state << 4 | the two
+   base-4 digits of two levels. Generated from, and checked against, the bitwise
+   rotate-and-flip formulation (tests/test_delaunay.c has that reference too). */
+static const unsigned char HILBERT2[64] = {
+    0x00, 0x13, 0x24, 0x05, 0x21, 0x22, 0x37, 0x06, 0x3e, 0x3d, 0x28, 0x09, 0x0f, 0x1c, 0x3b, 0x0a,
+    0x1a, 0x2b, 0x0c, 0x1f, 0x19, 0x38, 0x2d, 0x2e, 0x16, 0x27, 0x32, 0x31, 0x15, 0x34, 0x03, 0x10,
+    0x20, 0x01, 0x1e, 0x2f, 0x33, 0x02, 0x1d, 0x3c, 0x04, 0x17, 0x08, 0x1b, 0x25, 0x26, 0x29, 0x2a,
+    0x3a, 0x39, 0x36, 0x35, 0x0b, 0x18, 0x07, 0x14, 0x2c, 0x0d, 0x12, 0x23, 0x3f, 0x0e, 0x11, 0x30,
+};
+
 static uint32_t hilbert_index(uint32_t x, uint32_t y)
 {
-    uint32_t d = 0, s, rx, ry, t;
-    for (s = 1u << (HILBERT_BITS - 1); s > 0; s >>= 1) {
-        rx = (x & s) ? 1u : 0u;
-        ry = (y & s) ? 1u : 0u;
-        d += s * s * ((3u * rx) ^ ry);
-        if (ry == 0) {               /* rotate the quadrant */
-            if (rx == 1) { x = ~x; y = ~y; }
-            t = x; x = y; y = t;
-        }
+    uint32_t d = 0, s = 0;
+    int lv;
+    for (lv = HILBERT_BITS / 2 - 1; lv >= 0; lv--) {
+        uint32_t e = HILBERT2[(s << 4) | (((x >> (2 * lv)) & 3u) << 2) | ((y >> (2 * lv)) & 3u)];
+        d = (d << 4) | (e & 15u);
+        s = e >> 4;
     }
     return d;
 }
@@ -82,40 +101,58 @@ static uint32_t hash32(uint32_t x)
     return x;
 }
 
-/* LSD radix sort of keys[] on bits [31, 64), 11 bits a pass (stable); tmp has n
-   entries, count 2048. */
+/* keys: Hilbert cell in bits 32..63, input index in bits 0..31 */
+#define KEY_CELL(k) ((uint32_t)((k) >> 32))
+#define KEY_INDEX(k) ((int)((k) & 0xffffffffu))
+
+/* LSD radix sort of keys[0..n-1] on bits 32..63, 8 bits a pass (stable); tmp has n
+   entries, count 4 * 256. Passes whose digit is the same for every key are skipped. */
 static void radix_sort(uint64_t *keys, uint64_t *tmp, int n, unsigned *count)
 {
+    uint64_t *src = keys, *dst = tmp, *sw;
     int pass, i;
-    for (pass = 0; pass < 3; pass++) {
-        int shift = 31 + 11 * pass;
-        unsigned sum = 0;
-        memset(count, 0, 2048 * sizeof *count);
-        for (i = 0; i < n; i++) count[(keys[i] >> shift) & 2047u]++;
-        if (count[(keys[0] >> shift) & 2047u] == (unsigned)n) continue;   /* one bucket */
-        for (i = 0; i < 2048; i++) { unsigned c = count[i]; count[i] = sum; sum += c; }
-        for (i = 0; i < n; i++) tmp[count[(keys[i] >> shift) & 2047u]++] = keys[i];
-        memcpy(keys, tmp, (size_t)n * sizeof *keys);
+    memset(count, 0, 4 * 256 * sizeof *count);
+    for (i = 0; i < n; i++) {
+        uint32_t c = KEY_CELL(keys[i]);
+        count[c & 255u]++;
+        count[256 + ((c >> 8) & 255u)]++;
+        count[512 + ((c >> 16) & 255u)]++;
+        count[768 + (c >> 24)]++;
     }
+    for (pass = 0; pass < 4; pass++) {
+        unsigned *cnt = count + 256 * pass, sum = 0;
+        int shift = 32 + 8 * pass;
+        if (cnt[(src[0] >> shift) & 255u] == (unsigned)n) continue;   /* one bucket */
+        for (i = 0; i < 256; i++) { unsigned c = cnt[i]; cnt[i] = sum; sum += c; }
+        for (i = 0; i < n; i++) dst[cnt[(src[i] >> shift) & 255u]++] = src[i];
+        sw = src; src = dst; dst = sw;
+    }
+    if (src != keys) memcpy(keys, src, (size_t)n * sizeof *keys);
 }
 
-/* Crowded cells: a group of more than CROWD points with the same round and Hilbert
-   cell (a cluster much smaller than the bounding box) is re-keyed by the Hilbert
-   index within the group's own bounding box and re-sorted, up to REFINE_LEVELS
-   times; brk[i] = 1 where a group starts. Only the order changes, so this is about
-   speed (walk lengths), never about correctness. */
+/* Crowded cells: a group of more than CROWD points with the same Hilbert cell (a
+   cluster much smaller than the bounding box) is re-keyed by the Hilbert index within
+   the group's own bounding box and re-sorted, up to REFINE_LEVELS times; brk[i] = 1
+   where a group starts. Only the order changes, so this is about speed (walk
+   lengths), never about correctness. */
 #define CROWD 32
 #define REFINE_LEVELS 6
-#define KEY_CELL(k) (((k) >> 31) & 0x0fffffffu)
 
 static void sort_small(uint64_t *keys, int n)    /* stable insertion sort, n small */
 {
     int i, j;
     for (i = 1; i < n; i++) {
         uint64_t k = keys[i];
-        for (j = i; j > 0 && (keys[j - 1] >> 31) > (k >> 31); j--) keys[j] = keys[j - 1];
+        for (j = i; j > 0 && KEY_CELL(keys[j - 1]) > KEY_CELL(k); j--) keys[j] = keys[j - 1];
         keys[j] = k;
     }
+}
+
+/* Hilbert cells of pts[idx] in the square of side ext at (xmin, ymin) */
+static uint64_t cell_key(const sk_vec2 *p, double xmin, double ymin, double scale, int idx)
+{
+    uint32_t qx = (uint32_t)((p->x - xmin) * scale), qy = (uint32_t)((p->y - ymin) * scale);
+    return ((uint64_t)hilbert_index(qx, qy) << 32) | (uint32_t)idx;
 }
 
 static void refine_group(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigned char *brk,
@@ -123,11 +160,11 @@ static void refine_group(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigne
 {
     double xmin, xmax, ymin, ymax, ext, scale;
     int i;
-    const sk_vec2 *p = &pts[keys[s] & 0x7fffffffu];
+    const sk_vec2 *p = &pts[KEY_INDEX(keys[s])];
     xmin = xmax = p->x;
     ymin = ymax = p->y;
     for (i = s + 1; i < e; i++) {
-        p = &pts[keys[i] & 0x7fffffffu];
+        p = &pts[KEY_INDEX(keys[i])];
         if (p->x < xmin) xmin = p->x;
         if (p->x > xmax) xmax = p->x;
         if (p->y < ymin) ymin = p->y;
@@ -137,11 +174,8 @@ static void refine_group(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigne
     if (!(ext > 0.0)) return;                        /* all equal: nothing to refine */
     scale = ((double)(1u << HILBERT_BITS) - 1.0) / ext;
     for (i = s; i < e; i++) {
-        uint64_t k = keys[i];
-        p = &pts[k & 0x7fffffffu];
-        k &= ~((uint64_t)0x0fffffffu << 31);
-        keys[i] = k | ((uint64_t)hilbert_index((uint32_t)((p->x - xmin) * scale),
-                                               (uint32_t)((p->y - ymin) * scale)) << 31);
+        int k = KEY_INDEX(keys[i]);
+        keys[i] = cell_key(&pts[k], xmin, ymin, scale, k);
     }
     if (e - s <= 64) sort_small(keys + s, e - s);
     else radix_sort(keys + s, tmp, e - s, count);
@@ -153,7 +187,7 @@ static void refine_order(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigne
 {
     int level, i, j, any;
     brk[0] = 1;
-    for (i = 1; i < n; i++) brk[i] = (keys[i] >> 31) != (keys[i - 1] >> 31);
+    for (i = 1; i < n; i++) brk[i] = KEY_CELL(keys[i]) != KEY_CELL(keys[i - 1]);
     for (level = 0; level < REFINE_LEVELS; level++) {
         any = 0;
         for (i = 0; i < n; i = j) {
@@ -164,43 +198,55 @@ static void refine_order(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigne
     }
 }
 
+/* BRIO rounds: stable counting sort of the Hilbert order by round, the sparsest round
+   (the points whose hash has the most trailing zero bits, capped at rounds) first */
+static void brio_rounds(uint64_t *keys, uint64_t *tmp, int n, int rounds, unsigned *count)
+{
+    unsigned sum = 0;
+    int i;
+    memset(count, 0, (MAX_ROUNDS + 1) * sizeof *count);
+    for (i = 0; i < n; i++) {
+        uint32_t h = hash32((uint32_t)KEY_INDEX(keys[i])), r = 0;
+        while (r < (uint32_t)rounds && (h & 1u) == 0) { h >>= 1; r++; }
+        keys[i] = (keys[i] & 0xffffffffu) | ((uint64_t)((uint32_t)rounds - r) << 32);
+        count[rounds - (int)r]++;
+    }
+    for (i = 0; i <= rounds; i++) { unsigned c = count[i]; count[i] = sum; sum += c; }
+    for (i = 0; i < n; i++) tmp[count[KEY_CELL(keys[i])]++] = keys[i];
+    memcpy(keys, tmp, (size_t)n * sizeof *keys);
+}
+
 /* ---- point location --------------------------------------------------------------- */
 
 enum { LOC_INSIDE = 0, LOC_EDGE = 1, LOC_VERTEX = 2 };
 
-/* Finds the triangle containing p. *where: inside (a finite triangle, or the ghost of
-   a hull edge p is strictly outside of), on edge *k (open edge of finite triangle), or
-   on vertex *k. Returns the triangle, or -1 when the step cap is hit. */
-static int locate(dt_work *w, const double *p, int start, int *where, int *k)
+/* Finds the triangle (record offset) containing p, starting at w->last. *where:
+   inside (a finite triangle, or the ghost of a hull edge p is strictly outside of), on
+   edge *k (open edge of a finite triangle), or on vertex *k. Returns -1 when the step
+   cap is hit. */
+static int locate(const dt_work *w, const double *p, int *where, int *k)
 {
-    int t = start, from = -1, steps, cap = w->ntri + 8;
+    const int *R = w->R;
+    int t = w->last, from = -1, steps, cap = w->ntri + 8;
     for (steps = 0; steps < cap; steps++) {
-        const int *v = w->V + 3 * (size_t)t;
-        int j, e, k0, zeros = 0, z0 = -1, z1 = -1, moved = 0;
-        w->rng = w->rng * 1664525u + 1013904223u;
-        k0 = (int)((w->rng >> 24) % 3u);
-        for (j = 0; j < 3; j++) {
-            double o;
-            e = k0 + j;
-            if (e >= 3) e -= 3;
-            if (e == from) continue;
-            o = sk_orient2d(XY(w, v[NEXT[e]]), XY(w, v[PREV[e]]), p);
-            if (o < 0.0) {
-                int c = w->N[3 * t + e];
-                t = c / 3;
-                from = c - 3 * t;
-                moved = 1;
-                break;
-            }
-            if (o == 0.0) { if (zeros++ == 0) z0 = e; else z1 = e; }
-        }
-        if (!moved) {
-            if (zeros == 0) *where = LOC_INSIDE;
-            else if (zeros == 1) { *where = LOC_EDGE; *k = z0; }
-            else { *where = LOC_VERTEX; *k = 3 - z0 - z1; }
-            return t;
-        }
-        if (is_ghost(w, t)) { *where = LOC_INSIDE; return t; }
+        const double *a = XY(w, R[t]), *b = XY(w, R[t + 1]), *c = XY(w, R[t + 2]);
+        double o0 = 1.0, o1 = 1.0, o2 = 1.0;   /* the edge we came through is > 0 */
+        int e;
+        if (from != 0) { o0 = sk_orient2d_fast(b, c, p); if (o0 < 0.0) { e = 0; goto cross; } }
+        if (from != 1) { o1 = sk_orient2d_fast(c, a, p); if (o1 < 0.0) { e = 1; goto cross; } }
+        if (from != 2) { o2 = sk_orient2d_fast(a, b, p); if (o2 < 0.0) { e = 2; goto cross; } }
+        /* no edge separates p from t: inside, or on one edge, or on a vertex (two) */
+        if (o0 != 0.0 && o1 != 0.0 && o2 != 0.0) *where = LOC_INSIDE;
+        else if (o0 == 0.0 && o1 != 0.0 && o2 != 0.0) { *where = LOC_EDGE; *k = 0; }
+        else if (o1 == 0.0 && o0 != 0.0 && o2 != 0.0) { *where = LOC_EDGE; *k = 1; }
+        else if (o2 == 0.0 && o0 != 0.0 && o1 != 0.0) { *where = LOC_EDGE; *k = 2; }
+        else { *where = LOC_VERTEX; *k = o0 != 0.0 ? 0 : (o1 != 0.0 ? 1 : 2); }
+        return t;
+    cross:
+        e = NB(R, t + e);
+        t = e & ~7;
+        from = e & 7;
+        if (is_ghost(R, t)) { *where = LOC_INSIDE; return t; }
     }
     return -1;
 }
@@ -214,51 +260,63 @@ static int push(dt_work *w, int *top, int t)
     return 1;
 }
 
+/* a new triangle slot (record offset), or -1 */
+static int new_slot(dt_work *w)
+{
+    if (w->ntri >= w->cap) return -1;
+    return REC * w->ntri++;
+}
+
+static void set_tri(int *R, int t, int v0, int v1, int v2)
+{
+    R[t] = v0;
+    R[t + 1] = v1;
+    R[t + 2] = v2;
+}
+
 /* p into triangle t (finite, or ghost with p strictly beyond its hull edge) */
 static int split_triangle(dt_work *w, int t, int p, int *top)
 {
-    int *V = w->V, *N = w->N;
-    int A = t, B = w->ntri, C = w->ntri + 1;
-    int v0 = V[3 * t], v1 = V[3 * t + 1], v2 = V[3 * t + 2];
-    int n0 = N[3 * t], n1 = N[3 * t + 1], n2 = N[3 * t + 2];
-    if (w->ntri + 2 > w->cap) return 0;
-    w->ntri += 2;
-    V[3 * A] = p; V[3 * A + 1] = v1; V[3 * A + 2] = v2;
-    V[3 * B] = p; V[3 * B + 1] = v2; V[3 * B + 2] = v0;
-    V[3 * C] = p; V[3 * C + 1] = v0; V[3 * C + 2] = v1;
-    link_corners(N, 3 * A, n0);
-    link_corners(N, 3 * B, n1);
-    link_corners(N, 3 * C, n2);
-    link_corners(N, 3 * A + 1, 3 * B + 2);
-    link_corners(N, 3 * A + 2, 3 * C + 1);
-    link_corners(N, 3 * B + 1, 3 * C + 2);
-    w->last = v0 < 0 ? A : (v1 < 0 ? B : (v2 < 0 ? C : A));
+    int *R = w->R;
+    int A = t, B = new_slot(w), C = new_slot(w);
+    int v0 = R[t], v1 = R[t + 1], v2 = R[t + 2];
+    int n0 = NB(R, t), n1 = NB(R, t + 1), n2 = NB(R, t + 2);
+    if (B < 0 || C < 0) return 0;
+    set_tri(R, A, p, v1, v2);
+    set_tri(R, B, p, v2, v0);
+    set_tri(R, C, p, v0, v1);
+    link_corners(R, A, n0);
+    link_corners(R, B, n1);
+    link_corners(R, C, n2);
+    link_corners(R, A + 1, B + 2);
+    link_corners(R, A + 2, C + 1);
+    link_corners(R, B + 1, C + 2);
+    w->last = v0 < 0 ? A : (v1 < 0 ? B : (v2 < 0 ? C : A));   /* a finite one */
     return push(w, top, A) && push(w, top, B) && push(w, top, C);
 }
 
-/* p on the open edge opposite corner k1 of finite triangle t1 */
+/* p on the open edge opposite corner t1 + k1 of finite triangle t1 */
 static int split_edge(dt_work *w, int t1, int k1, int p, int *top)
 {
-    int *V = w->V, *N = w->N;
-    int c = V[3 * t1 + k1], a = V[3 * t1 + NEXT[k1]], b = V[3 * t1 + PREV[k1]];
-    int cc = N[3 * t1 + k1], t2 = cc / 3, k2 = cc - 3 * t2, d = V[cc];
-    int e_a1 = N[3 * t1 + NEXT[k1]], e_b1 = N[3 * t1 + PREV[k1]];
-    int e_b2 = N[3 * t2 + NEXT[k2]], e_a2 = N[3 * t2 + PREV[k2]];
-    int X = t1, Y = w->ntri, Z = t2, W = w->ntri + 1;
-    if (w->ntri + 2 > w->cap) return 0;
-    w->ntri += 2;
-    V[3 * X] = p; V[3 * X + 1] = c; V[3 * X + 2] = a;
-    V[3 * Y] = p; V[3 * Y + 1] = b; V[3 * Y + 2] = c;
-    V[3 * Z] = p; V[3 * Z + 1] = a; V[3 * Z + 2] = d;
-    V[3 * W] = p; V[3 * W + 1] = d; V[3 * W + 2] = b;
-    link_corners(N, 3 * X, e_b1);
-    link_corners(N, 3 * Y, e_a1);
-    link_corners(N, 3 * Z, e_b2);
-    link_corners(N, 3 * W, e_a2);
-    link_corners(N, 3 * X + 1, 3 * Z + 2);
-    link_corners(N, 3 * X + 2, 3 * Y + 1);
-    link_corners(N, 3 * Y + 2, 3 * W + 1);
-    link_corners(N, 3 * Z + 1, 3 * W + 2);
+    int *R = w->R;
+    int c1 = t1 + k1, c = R[c1], a = R[cnext(c1)], b = R[cprev(c1)];
+    int cc = NB(R, c1), t2 = cc & ~7, d = R[cc];
+    int e_a1 = NB(R, cnext(c1)), e_b1 = NB(R, cprev(c1));
+    int e_b2 = NB(R, cnext(cc)), e_a2 = NB(R, cprev(cc));
+    int X = t1, Y = new_slot(w), Z = t2, W = new_slot(w);
+    if (Y < 0 || W < 0) return 0;
+    set_tri(R, X, p, c, a);
+    set_tri(R, Y, p, b, c);
+    set_tri(R, Z, p, a, d);
+    set_tri(R, W, p, d, b);
+    link_corners(R, X, e_b1);
+    link_corners(R, Y, e_a1);
+    link_corners(R, Z, e_b2);
+    link_corners(R, W, e_a2);
+    link_corners(R, X + 1, Z + 2);
+    link_corners(R, X + 2, Y + 1);
+    link_corners(R, Y + 2, W + 1);
+    link_corners(R, Z + 1, W + 2);
     w->last = X;
     return push(w, top, X) && push(w, top, Y) && push(w, top, Z) && push(w, top, W);
 }
@@ -266,29 +324,29 @@ static int split_edge(dt_work *w, int t1, int k1, int p, int *top)
 /* Is the edge opposite p (corner 0 of t) illegal? */
 static int needs_flip(const dt_work *w, int t)
 {
-    const int *v = w->V + 3 * (size_t)t;
-    int q = w->V[w->N[3 * t]];
+    const int *R = w->R;
+    int q = R[NB(R, t)];
     if (q < 0) return 0;                       /* infinity is never inside a circle */
-    if (v[1] < 0) return sk_orient2d(XY(w, v[2]), XY(w, v[0]), XY(w, q)) > 0.0;
-    if (v[2] < 0) return sk_orient2d(XY(w, v[0]), XY(w, v[1]), XY(w, q)) > 0.0;
-    return sk_incircle(XY(w, v[0]), XY(w, v[1]), XY(w, v[2]), XY(w, q)) > 0.0;
+    if (R[t + 1] < 0) return sk_orient2d_fast(XY(w, R[t + 2]), XY(w, R[t]), XY(w, q)) > 0.0;
+    if (R[t + 2] < 0) return sk_orient2d_fast(XY(w, R[t]), XY(w, R[t + 1]), XY(w, q)) > 0.0;
+    return sk_incircle_fast(XY(w, R[t]), XY(w, R[t + 1]), XY(w, R[t + 2]), XY(w, q)) > 0.0;
 }
 
 /* t = (p, a, b), u = (q, b, a) across ab  ->  t = (p, a, q), u = (p, q, b) */
 static int flip(dt_work *w, int t, int *top)
 {
-    int *V = w->V, *N = w->N;
-    int cc = N[3 * t], u = cc / 3, k2 = cc - 3 * u;
-    int p = V[3 * t], a = V[3 * t + 1], b = V[3 * t + 2], q = V[cc];
-    int f_b = N[3 * u + NEXT[k2]], f_a = N[3 * u + PREV[k2]];
-    int g_a = N[3 * t + 1], g_b = N[3 * t + 2];
-    V[3 * t] = p; V[3 * t + 1] = a; V[3 * t + 2] = q;
-    V[3 * u] = p; V[3 * u + 1] = q; V[3 * u + 2] = b;
-    link_corners(N, 3 * t, f_b);
-    link_corners(N, 3 * t + 2, g_b);
-    link_corners(N, 3 * u, f_a);
-    link_corners(N, 3 * u + 1, g_a);
-    link_corners(N, 3 * t + 1, 3 * u + 2);
+    int *R = w->R;
+    int cc = NB(R, t), u = cc & ~7;
+    int p = R[t], a = R[t + 1], b = R[t + 2], q = R[cc];
+    int f_b = NB(R, cnext(cc)), f_a = NB(R, cprev(cc));
+    int g_a = NB(R, t + 1), g_b = NB(R, t + 2);
+    set_tri(R, t, p, a, q);
+    set_tri(R, u, p, q, b);
+    link_corners(R, t, f_b);
+    link_corners(R, t + 2, g_b);
+    link_corners(R, u, f_a);
+    link_corners(R, u + 1, g_a);
+    link_corners(R, t + 1, u + 2);
     return push(w, top, t) && push(w, top, u);
 }
 
@@ -307,17 +365,17 @@ static skerry_status legalize(dt_work *w, int top)
 /* first triangle (r0, r1, r2) counter-clockwise and its three ghosts */
 static void make_first(dt_work *w, int r0, int r1, int r2)
 {
-    int *V = w->V, *N = w->N;
-    V[0] = r0; V[1] = r1; V[2] = r2;
-    V[3] = r2; V[4] = r1; V[5] = INF;     /* ghost of edge r1 r2 */
-    V[6] = r0; V[7] = r2; V[8] = INF;     /* ghost of edge r2 r0 */
-    V[9] = r1; V[10] = r0; V[11] = INF;   /* ghost of edge r0 r1 */
-    link_corners(N, 0, 5);
-    link_corners(N, 1, 8);
-    link_corners(N, 2, 11);
-    link_corners(N, 3, 10);
-    link_corners(N, 4, 6);
-    link_corners(N, 7, 9);
+    int *R = w->R;
+    set_tri(R, 0, r0, r1, r2);
+    set_tri(R, 8, r2, r1, INF);      /* ghost of edge r1 r2 */
+    set_tri(R, 16, r0, r2, INF);     /* ghost of edge r2 r0 */
+    set_tri(R, 24, r1, r0, INF);     /* ghost of edge r0 r1 */
+    link_corners(R, 0, 10);
+    link_corners(R, 1, 18);
+    link_corners(R, 2, 26);
+    link_corners(R, 8, 25);
+    link_corners(R, 9, 16);
+    link_corners(R, 17, 24);
     w->ntri = 4;
     w->last = 0;
 }
@@ -366,6 +424,9 @@ typedef struct dt_sizes {
     size_t slots;     /* internal triangle slots */
 } dt_sizes;
 
+/* With the vertex at infinity the triangulation of m >= 3 distinct points is one of
+   the sphere with m + 1 vertices: 2(m + 1) - 4 = 2m - 2 triangles, ghosts included, so
+   2n + 8 slots always leave room for the two a split adds. */
 static dt_sizes plan(int n)
 {
     dt_sizes s;
@@ -374,21 +435,26 @@ static dt_sizes plan(int n)
     return s;
 }
 
+/* what sk_arena_alloc takes for a block of that many bytes at most (alignment) */
 static size_t rounded(size_t bytes) { return (bytes + 2 * SK_ALIGN - 1) & ~(size_t)(SK_ALIGN - 1); }
 
 size_t sk_delaunay_memsize(int n)
 {
     dt_sizes s;
-    size_t out, scratch, sort;
+    size_t out, scratch, sort, late;
     if (n < 0 || n > MAX_POINTS) return 0;
     s = plan(n);
+    /* dup_of, tri, adj */
     out = rounded((size_t)n * sizeof(int)) + 2 * rounded(s.out_tri * sizeof(int));
+    /* xy, orig, dupr, triangle records, stack */
     scratch = rounded(2 * (size_t)n * sizeof(double)) + 2 * rounded((size_t)n * sizeof(int)) +
-              2 * rounded(3 * s.slots * sizeof(int)) + rounded(((size_t)n + 16) * sizeof(int));
-    /* sort keys + temp + counts, later reused by the slot renumbering */
-    sort = 2 * rounded((size_t)n * sizeof(uint64_t)) + rounded(2048 * sizeof(unsigned)) +
+              rounded(REC * s.slots * sizeof(int)) + rounded(((size_t)n + 16) * sizeof(int));
+    /* sort keys + temp + counts + group breaks; given back, then the same place holds
+       the labels and the slot renumbering */
+    sort = 2 * rounded((size_t)n * sizeof(uint64_t)) + rounded(4 * 256 * sizeof(unsigned)) +
            rounded((size_t)n);
-    if (sort < rounded(s.slots * sizeof(int))) sort = rounded(s.slots * sizeof(int));
+    late = rounded((size_t)n * sizeof(int)) + rounded(s.slots * sizeof(int));
+    if (sort < late) sort = late;
     return out + scratch + sort + 4 * SK_ALIGN;
 }
 
@@ -447,17 +513,15 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     xy = SK_NEW(a, double, 2 * (size_t)n);
     orig = SK_NEW(a, int, n);
     dupr = SK_NEW(a, int, n);
-    w.V = SK_NEW(a, int, 3 * sz.slots);
-    w.N = SK_NEW(a, int, 3 * sz.slots);
+    w.R = SK_NEW(a, int, REC * sz.slots);
     w.stack = SK_NEW(a, int, (size_t)n + 16);
-    if (!xy || !orig || !dupr || !w.V || !w.N || !w.stack)
-        return fail(dt, a, mark0, SKERRY_E_NOMEM);
+    if (!xy || !orig || !dupr || !w.R || !w.stack) return fail(dt, a, mark0, SKERRY_E_NOMEM);
 
     /* insertion order */
     mark_sort = sk_arena_mark(a);
     keys = SK_NEW(a, uint64_t, n);
     tmp = SK_NEW(a, uint64_t, n);
-    count = SK_NEW(a, unsigned, 2048);
+    count = SK_NEW(a, unsigned, 4 * 256);
     brk = SK_NEW(a, unsigned char, n);
     if (!keys || !tmp || !count || !brk) return fail(dt, a, mark0, SKERRY_E_NOMEM);
     xmin = xmax = pts[0].x;
@@ -469,19 +533,17 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
         if (pts[i].y > ymax) ymax = pts[i].y;
     }
     ext = xmax - xmin > ymax - ymin ? xmax - xmin : ymax - ymin;
+    /* (p - min) * scale <= ext * scale < 2^16: the cell coordinates fit */
     scale = ext > 0.0 ? ((double)(1u << HILBERT_BITS) - 1.0) / ext : 0.0;
-    for (rounds = 0; rounds < MAX_ROUNDS && (n >> (rounds + 1)) >= 128; rounds++) {}
-    for (i = 0; i < n; i++) {
-        double fx = (pts[i].x - xmin) * scale, fy = (pts[i].y - ymin) * scale;
-        uint32_t qx = (uint32_t)fx, qy = (uint32_t)fy, h = hash32((uint32_t)i), r = 0;
-        while (r < (uint32_t)rounds && (h & 1u) == 0) { h >>= 1; r++; }
-        keys[i] = ((uint64_t)((uint32_t)rounds - r) << 59) |
-                  ((uint64_t)hilbert_index(qx, qy) << 31) | (uint64_t)i;
-    }
+    for (i = 0; i < n; i++) keys[i] = cell_key(&pts[i], xmin, ymin, scale, i);
     radix_sort(keys, tmp, n, count);
     refine_order(keys, tmp, count, brk, pts, n);
+    rounds = 0;
+    if (n >= ROUNDS_MIN)
+        for (rounds = 0; rounds < MAX_ROUNDS && (n >> (rounds + 1)) >= 128; rounds++) {}
+    if (rounds > 0) brio_rounds(keys, tmp, n, rounds, count);
     for (i = 0; i < n; i++) {
-        int k = (int)(keys[i] & 0x7fffffffu);
+        int k = KEY_INDEX(keys[i]);
         orig[i] = k;
         xy[2 * i] = pts[k].x;
         xy[2 * i + 1] = pts[k].y;
@@ -493,7 +555,6 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     w.xy = xy;
     w.cap = (int)sz.slots;
     w.stack_cap = n + 16;
-    w.rng = 2463534242u;
 
     /* first triangle: rank 0, the first point different from it, the first point off
        their line; the ranks skipped in between are inserted afterwards */
@@ -515,9 +576,9 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     for (i = 1; i < n; i++) {
         int where = 0, k = 0, top = 0;
         if (i == r1 || i == r2 || dupr[i] >= 0) continue;
-        t = locate(&w, xy + 2 * i, w.last, &where, &k);
+        t = locate(&w, xy + 2 * i, &where, &k);
         if (t < 0) return fail(dt, a, mark0, SKERRY_E_INTERNAL);
-        if (where == LOC_VERTEX) { dupr[i] = w.V[3 * t + k]; continue; }
+        if (where == LOC_VERTEX) { dupr[i] = w.R[t + k]; continue; }
         if (where == LOC_EDGE) { if (!split_edge(&w, t, k, i, &top)) return fail(dt, a, mark0, SKERRY_E_INTERNAL); }
         else if (!split_triangle(&w, t, i, &top)) return fail(dt, a, mark0, SKERRY_E_INTERNAL);
         st = legalize(&w, top);
@@ -535,14 +596,15 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
 
     /* finite triangles, renumbered; adjacency across ghosts is -1 */
     m = 0;
-    for (t = 0; t < w.ntri; t++) newid[t] = is_ghost(&w, t) ? -1 : m++;
+    for (t = 0; t < w.ntri; t++) newid[t] = is_ghost(w.R, REC * t) ? -1 : m++;
     if ((size_t)m * 3 > sz.out_tri) return fail(dt, a, mark0, SKERRY_E_INTERNAL);
     for (t = 0; t < w.ntri; t++) {
+        const int *r = w.R + REC * (size_t)t;
         int j, o = newid[t];
         if (o < 0) continue;
         for (j = 0; j < 3; j++) {
-            tri[3 * o + j] = label[w.V[3 * t + j]];
-            adj[3 * o + j] = newid[w.N[3 * t + j] / 3];
+            tri[3 * o + j] = label[r[j]];
+            adj[3 * o + j] = newid[r[4 + j] >> 3];
         }
     }
     dt->ntri = m;

@@ -22,4 +22,79 @@ double sk_incircle(const double a[2], const double b[2], const double c[2], cons
 /* 1 if x is finite and 0 or within the magnitude range above */
 int sk_pred_coord_ok(double x);
 
+/* ---- inline filtered fast paths (additive) ----------------------------------------
+   sk_orient2d_fast / sk_incircle_fast return exactly what sk_orient2d / sk_incircle
+   return (same value, not only the same sign): they evaluate the first stage (plain
+   floating point with Shewchuk's forward error bound) in the caller and call the
+   out-of-line predicate, which redoes that stage and continues adaptively, only when
+   the bound does not decide the sign. For hot loops (the Delaunay walk and flips).
+
+   The error bounds assume every product and sum is rounded separately: a fused
+   multiply-add would change the rounding the bound is about. Contraction is ruled out
+   per compiler: clang honours "#pragma STDC FP_CONTRACT OFF" at the start of the
+   function bodies below; GCC ignores (and warns about) that pragma but contracts only
+   with -ffp-contract=fast, which is its default in the GNU dialects and off in the ISO
+   modes (-std=c99, which the Makefile and the cross builds use; __STRICT_ANSI__).
+   -ffast-math (__FAST_MATH__) breaks the predicates anyway. When the mode cannot be
+   confirmed (GNU dialect, other compilers) the functions simply call the out-of-line
+   predicates, which predicates.c compiles with contraction off. Never build the core
+   with an explicit -ffp-contract=fast. */
+#if defined(__clang__)
+#define SK_PRED_INLINE 1
+#define SK_PRED_NO_CONTRACT _Pragma("STDC FP_CONTRACT OFF")
+#elif defined(__GNUC__) && defined(__STRICT_ANSI__) && !defined(__FAST_MATH__)
+#define SK_PRED_INLINE 1
+#define SK_PRED_NO_CONTRACT
+#else
+#define SK_PRED_INLINE 0
+#define SK_PRED_NO_CONTRACT
+#endif
+
+/* first-stage bounds of predicates.c: (3 + 16 eps) eps and (10 + 96 eps) eps, eps = 2^-53 */
+#define SK_PRED_CCW_A ((3.0 + 16.0 * 1.1102230246251565404e-16) * 1.1102230246251565404e-16)
+#define SK_PRED_ICC_A ((10.0 + 96.0 * 1.1102230246251565404e-16) * 1.1102230246251565404e-16)
+
+static inline double sk_orient2d_fast(const double a[2], const double b[2], const double c[2])
+{
+    SK_PRED_NO_CONTRACT
+#if SK_PRED_INLINE
+    /* Shewchuk's stage A without the sign case split (branch-free): when dl and dr
+       have opposite signs or one is 0, |det| >= |dl| + |dr| > bound (or det = 0 = the
+       bound with both products exactly 0: no underflow in the domain), so the single
+       test below accepts exactly when the bound decides the sign. */
+    double dl = (a[0] - c[0]) * (b[1] - c[1]);
+    double dr = (a[1] - c[1]) * (b[0] - c[0]);
+    double det = dl - dr;
+    double sum = (dl >= 0.0 ? dl : -dl) + (dr >= 0.0 ? dr : -dr);
+    double ad = det >= 0.0 ? det : -det;
+    if (ad >= SK_PRED_CCW_A * sum) return det;
+#endif
+    return sk_orient2d(a, b, c);
+}
+
+static inline double sk_incircle_fast(const double a[2], const double b[2], const double c[2],
+                                      const double d[2])
+{
+    SK_PRED_NO_CONTRACT
+#if SK_PRED_INLINE
+    double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+    double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+    double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+    double cdxady = cdx * ady, adxcdy = adx * cdy;
+    double adxbdy = adx * bdy, bdxady = bdx * ady;
+    double alift = adx * adx + ady * ady;
+    double blift = bdx * bdx + bdy * bdy;
+    double clift = cdx * cdx + cdy * cdy;
+    double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) +
+                 clift * (adxbdy - bdxady);
+    double p1 = (bdxcdy >= 0.0 ? bdxcdy : -bdxcdy) + (cdxbdy >= 0.0 ? cdxbdy : -cdxbdy);
+    double p2 = (cdxady >= 0.0 ? cdxady : -cdxady) + (adxcdy >= 0.0 ? adxcdy : -adxcdy);
+    double p3 = (adxbdy >= 0.0 ? adxbdy : -adxbdy) + (bdxady >= 0.0 ? bdxady : -bdxady);
+    double permanent = p1 * alift + p2 * blift + p3 * clift;
+    double errbound = SK_PRED_ICC_A * permanent;
+    if (det > errbound || -det > errbound) return det;
+#endif
+    return sk_incircle(a, b, c, d);
+}
+
 #endif
