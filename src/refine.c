@@ -2,6 +2,7 @@
    (Bhattacharya & Gavrilova 2008). See refine.h. */
 #include "refine.h"
 #include <math.h>
+#include <string.h>
 
 #define SK_REFINE_DEFAULT_POINTS 4096
 #define SK_REFINE_DUP_M 1e-9
@@ -22,6 +23,7 @@ void sk_refine_params_default(sk_refine_params *p, double clearance_m)
     p->max_points = SK_REFINE_DEFAULT_POINTS;
     p->max_flips = 8;
     p->max_flip_evals = 48;
+    p->reference = 0;
 }
 
 double sk_path_length(const sk_vec2 *p, int n)
@@ -32,16 +34,121 @@ double sk_path_length(const sk_vec2 *p, int n)
     return L;
 }
 
+/* ---- segment memo ------------------------------------------------------------------
+   The same segment is often queried again: a corner-cutting pass repeats the tests of
+   the corners the previous pass left alone, a flip candidate's local refinement
+   repeats most of the current path's tests, and the flip searches of one round share
+   most of their segments. The answer of sk_edge_index_segment_clear depends only on
+   the two end points (in order) and the clearance, which is fixed for one sk_refine
+   call, so a memo keyed by the exact bits of the four coordinates returns exactly
+   what the index would (the output is bit-identical with and without it). Open
+   addressing with linear probing; filled at most to 3/4 of its slots, then queries
+   of new segments go to the index without being stored. A blocked segment also
+   keeps the ring nearest to it within the clearance once a flip search asked. */
+typedef struct segmemo {
+    sk_vec2 *ab;                 /* 2 per slot: the segment's end points */
+    unsigned char *st;           /* 0 empty, 1 clear, 2 blocked */
+    int *ring;                   /* blocked: nearest ring within c (-1 none), -2 unknown */
+    unsigned mask;               /* slots - 1 (slots a power of two); 0: no memo */
+    int n, max;                  /* filled slots, fill cap */
+} segmemo;
+
+#define SK_MEMO_MIN_SLOTS 64
+#define SK_MEMO_MAX_SLOTS 4096
+
 typedef struct rctx {
     sk_edge_index *ix;
     double c;
-    long checks;
+    long checks;                 /* queries made */
+    long hits;                   /* of them answered by the memo */
+    int prune;                   /* nearest_ring skips edges that cannot be nearest */
+    segmemo memo;
 } rctx;
+
+static unsigned long long dbits(double v)
+{
+    unsigned long long u;
+    memcpy(&u, &v, sizeof u);
+    return u;
+}
+
+static int same_pt(sk_vec2 p, sk_vec2 q)
+{
+    return dbits(p.x) == dbits(q.x) && dbits(p.y) == dbits(q.y);
+}
+
+static unsigned seg_hash(sk_vec2 a, sk_vec2 b)
+{
+    const unsigned long long K = 0x9E3779B97F4A7C15ULL;
+    unsigned long long h = dbits(a.x);
+    h = (h ^ (h >> 31)) * K ^ dbits(a.y);
+    h = (h ^ (h >> 31)) * K ^ dbits(b.x);
+    h = (h ^ (h >> 31)) * K ^ dbits(b.y);
+    h = (h ^ (h >> 29)) * K;
+    return (unsigned)(h >> 32);
+}
+
+/* Slot count for max_points cap: the largest power of two <= cap within
+   [SK_MEMO_MIN_SLOTS, SK_MEMO_MAX_SLOTS] (37 bytes a slot, at most 37 bytes per
+   point of cap, well inside the memory formula's allowance per waypoint). */
+static unsigned memo_slots(int cap)
+{
+    unsigned s = SK_MEMO_MIN_SLOTS;
+    while (s < SK_MEMO_MAX_SLOTS && (long)s * 2 <= (long)cap) s *= 2;
+    return s;
+}
+
+/* Allocates the memo (slots a power of two). Returns 0, or -1 when the arena ran out. */
+static int memo_init(segmemo *mm, sk_arena *a, unsigned slots)
+{
+    unsigned k;
+    mm->mask = 0; mm->n = 0; mm->max = 0;
+    mm->ab = SK_NEW(a, sk_vec2, 2 * (size_t)slots);
+    mm->st = SK_NEW(a, unsigned char, slots);
+    mm->ring = SK_NEW(a, int, slots);
+    if (!mm->ab || !mm->st || !mm->ring) return -1;
+    for (k = 0; k < slots; k++) mm->st[k] = 0;
+    mm->mask = slots - 1;
+    mm->max = (int)(slots / 4 * 3);
+    return 0;
+}
+
+/* Clearance of [a, b] (with r->c); *slot gets the memo slot holding the answer, or
+   -1 when it is not stored. */
+static int clear_at(rctx *r, sk_vec2 a, sk_vec2 b, int *slot)
+{
+    segmemo *mm = &r->memo;
+    unsigned h, probe;
+    int v;
+    r->checks++;
+    *slot = -1;
+    if (mm->mask == 0) return sk_edge_index_segment_clear(r->ix, a, b, r->c);
+    h = seg_hash(a, b) & mm->mask;
+    /* at most max < slots slots are filled, so the probe meets an empty slot */
+    for (probe = 0; probe <= mm->mask && mm->st[h] != 0; probe++) {
+        if (same_pt(mm->ab[2 * h], a) && same_pt(mm->ab[2 * h + 1], b)) {
+            r->hits++;
+            *slot = (int)h;
+            return mm->st[h] == 1;
+        }
+        h = (h + 1) & mm->mask;
+    }
+    v = sk_edge_index_segment_clear(r->ix, a, b, r->c);
+    if (mm->st[h] == 0 && mm->n < mm->max) {
+        mm->ab[2 * h] = a;
+        mm->ab[2 * h + 1] = b;
+        mm->st[h] = v ? 1 : 2;
+        mm->ring[h] = -2;
+        mm->n++;
+        *slot = (int)h;
+    }
+    return v;
+}
 
 static int clear(rctx *r, sk_vec2 a, sk_vec2 b)
 {
-    r->checks++;
-    return sk_edge_index_segment_clear(r->ix, a, b, r->c);
+    int slot;
+    return clear_at(r, a, b, &slot);
 }
 
 /* Greedy line of sight: from the current point jump to the farthest later point
@@ -165,13 +272,18 @@ static int cell_of(const sk_edge_index *ix, double v, double o, int n)
     return (int)f;
 }
 
-/* Ring of the map edge nearest to the segment [u, v] within dist_max, -1 if none.
-   skip[0..nskip-1]: rings not to return. Scans the index cells of the segment's box. */
+/* Ring of the map edge nearest to the segment [u, v] within dist_max, -1 if none (of
+   edges equally near, the last one met in the scan). Scans the index cells of the
+   segment's box. prune: skip the distance of edges that cannot be taken (same
+   result, see below). */
 static int nearest_ring(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double dist_max,
-                        const int *skip, int nskip)
+                        int prune)
 {
-    int i0, i1, j0, j1, i, j, k, best = -1;
-    double bd = dist_max * dist_max, reach;
+    int i0, i1, j0, j1, i, j, best = -1;
+    double bd = dist_max * dist_max, sbd = dist_max, reach, lx = v.x - u.x, ly = v.y - u.y;
+    double ll = sqrt(lx * lx + ly * ly), slack = 1e-6 + ix->eps;
+    double sx0 = u.x < v.x ? u.x : v.x, sx1 = u.x < v.x ? v.x : u.x;
+    double sy0 = u.y < v.y ? u.y : v.y, sy1 = u.y < v.y ? v.y : u.y;
     i0 = cell_of(ix, (u.x < v.x ? u.x : v.x) - dist_max, ix->origin.x, ix->gx);
     i1 = cell_of(ix, (u.x > v.x ? u.x : v.x) + dist_max, ix->origin.x, ix->gx);
     j0 = cell_of(ix, (u.y < v.y ? u.y : v.y) - dist_max, ix->origin.y, ix->gy);
@@ -184,15 +296,47 @@ static int nearest_ring(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double di
             sk_vec2 cc = sk_v2(ix->origin.x + (i + 0.5) * ix->cell, ix->origin.y + (j + 0.5) * ix->cell);
             if (sk_seg_point_dist2(u, v, cc) > reach * reach) continue;  /* cell off the way */
             for (e = ix->cell_start[c]; e < ix->cell_start[c + 1]; e++) {
-                int ed = ix->cell_edges[e], rg = ix->edge_ring[ed], q = 0;
-                double d2;
-                for (k = 0; k < nskip; k++) if (skip[k] == rg) q = 1;
-                if (q) continue;
-                d2 = sk_seg_seg_dist2(u, v, ix->map->v[ix->edge_a[ed]], ix->map->v[ix->edge_b[ed]]);
-                if (d2 <= bd) { bd = d2; best = rg; }
+                int ed = ix->cell_edges[e], rg = ix->edge_ring[ed];
+                double d2, gx, gy, lb;
+                sk_vec2 p, q2;
+                p = ix->map->v[ix->edge_a[ed]];
+                q2 = ix->map->v[ix->edge_b[ed]];
+                /* lower bounds of the edge's distance: the gap between the two boxes,
+                   and the distance to the segment's line when both ends are on one
+                   side. An edge certainly farther than the best so far would not be
+                   taken (d2 <= bd fails) and is skipped: slack (1e-6 m plus the
+                   index's registration slack) is far above the rounding of d2 and of
+                   these bounds, so the result is the one without the skip */
+                gx = p.x < q2.x ? p.x : q2.x;
+                gx = gx - sx1 > sx0 - (p.x < q2.x ? q2.x : p.x) ? gx - sx1 : sx0 - (p.x < q2.x ? q2.x : p.x);
+                gy = p.y < q2.y ? p.y : q2.y;
+                gy = gy - sy1 > sy0 - (p.y < q2.y ? q2.y : p.y) ? gy - sy1 : sy0 - (p.y < q2.y ? q2.y : p.y);
+                lb = gx > gy ? gx : gy;
+                if (ll > 0.0) {
+                    double dp = (lx * (p.y - u.y) - ly * (p.x - u.x)) / ll;
+                    double dq = (lx * (q2.y - u.y) - ly * (q2.x - u.x)) / ll, dl;
+                    if (dp > 0.0 && dq > 0.0) dl = dp < dq ? dp : dq;
+                    else if (dp < 0.0 && dq < 0.0) dl = dp > dq ? -dp : -dq;
+                    else dl = 0.0;
+                    if (dl > lb) lb = dl;
+                }
+                if (prune && lb > sbd + slack) continue;
+                d2 = sk_seg_seg_dist2(u, v, p, q2);
+                if (d2 <= bd) { bd = d2; sbd = sqrt(bd); best = rg; }
             }
         }
     return best;
+}
+
+/* nearest_ring of the blocked segment [u, v] within the clearance, through the memo
+   slot of its clearance answer (slot < 0: not stored) */
+static int blocking_ring(rctx *r, sk_vec2 u, sk_vec2 v, int slot)
+{
+    int b;
+    if (slot >= 0 && r->memo.ring[slot] != -2) return r->memo.ring[slot];
+    b = nearest_ring(r->ix, u, v, r->c, r->prune);
+    if (slot >= 0) r->memo.ring[slot] = b;
+    return b;
 }
 
 static double cross3(sk_vec2 o, sk_vec2 a, sk_vec2 b)
@@ -388,10 +532,11 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
             pu = f->pred[u];
             if (pu >= 0 && f->edge[pu * SK_FLIP_NODES + u] != 1) {
                 int inside = through_hull(f, f->node[pu], f->node[u]);
-                int ok = !inside && clear(f->r, f->node[pu], f->node[u]);
+                int slot = -1;
+                int ok = !inside && clear_at(f->r, f->node[pu], f->node[u], &slot);
                 f->edge[pu * SK_FLIP_NODES + u] = f->edge[u * SK_FLIP_NODES + pu] = ok ? 1 : 2;
                 if (!ok && !inside) {           /* inside: a ring of the search */
-                    int b = nearest_ring(f->r->ix, f->node[pu], f->node[u], f->r->c, NULL, 0);
+                    int b = blocking_ring(f->r, f->node[pu], f->node[u], slot);
                     if (b >= 0 && nr < SK_FLIP_RINGS && !in_list(rings, nr, b)) {
                         rings[nr++] = b;
                         if (add_ring_nodes(f, b, &nn) == 0) added = 1;
@@ -497,7 +642,7 @@ static int flip_round(flipctx *f, sk_vec2 **b, int m, int *flipped, int *passes,
     tol = f->prm->tol_abs_m > f->prm->tol_rel * L ? f->prm->tol_abs_m : f->prm->tol_rel * L;
     *flipped = 0;
     for (i = 1; i + 1 < m && ns < SK_FLIP_SEEDS; i++) {
-        int ring = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, NULL, 0);
+        int ring = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, f->r->prune);
         if (ring < 0 || f->r->ix->map->ring[ring].kind != SKERRY_RING_LAND) continue;
         if (!in_list(seeds, ns, ring)) seeds[ns++] = ring;
     }
@@ -506,7 +651,7 @@ static int flip_round(flipctx *f, sk_vec2 **b, int m, int *flipped, int *passes,
     cnt = flip_between(f, b[0], m, 0, m - 1, rings, ns, L, tol, passes, cuts, sat);
     if (cnt < 0) {
         for (i = 1; i + 1 < m && f->evals > 0; i++) {
-            rings[0] = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, NULL, 0);
+            rings[0] = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, f->r->prune);
             if (rings[0] < 0) continue;
             cnt = flip_between(f, b[0], m, i - 1, i + 1, rings, 1, L, tol, passes, cuts, sat);
             if (cnt > 0) break;
@@ -526,12 +671,14 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
 {
     rctx r;
     sk_vec2 *b[2], *t;
+    size_t mark;
     int cap, i, m, conv;
     if (!out) return SKERRY_E_ARG;
     out->pt = NULL; out->n = 0;
     out->length_in_m = out->length_los_m = out->length_m = 0.0;
     out->n_los = 0; out->passes = 0; out->cuts = 0; out->checks = 0;
     out->converged = 0; out->saturated = 0; out->flips = 0;
+    out->memo_hits = 0;
     if (!path || !ix || !prm || !a || n < 2) return SKERRY_E_ARG;
     if (!finite(prm->clearance_m) || prm->clearance_m < 0.0 || !finite(prm->tol_abs_m) ||
         prm->tol_abs_m < 0.0 || !finite(prm->tol_rel) || prm->tol_rel < 0.0 ||
@@ -544,18 +691,25 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
     if (n > cap) return SKERRY_E_CAPACITY;
     for (i = 0; i < n; i++)
         if (!finite(path[i].x) || !finite(path[i].y)) return SKERRY_E_ARG;
-    r.ix = ix; r.c = prm->clearance_m; r.checks = 0;
+    r.ix = ix; r.c = prm->clearance_m; r.checks = 0; r.hits = 0;
+    r.memo.mask = 0;
+    r.prune = !prm->reference;
 
     b[0] = SK_NEW(a, sk_vec2, cap);
     b[1] = SK_NEW(a, sk_vec2, cap);
     if (!b[0] || !b[1]) return SKERRY_E_NOMEM;
+    /* the memo and the flip scratch come after the kept buffers; they are released
+       at the end (the kept path may sit in a candidate buffer: copied back to b[1]
+       first) */
+    mark = sk_arena_mark(a);
+    if (!prm->reference && memo_init(&r.memo, a, memo_slots(cap)) != 0) return SKERRY_E_NOMEM;
 
     /* drop consecutive duplicates, check the input keeps the clearance */
     m = 0;
     b[0][m++] = path[0];
     for (i = 1; i < n; i++) {
         if (sk_v2_dist(path[i], b[0][m - 1]) <= SK_REFINE_DUP_M) continue;
-        if (!clear(&r, b[0][m - 1], path[i])) { out->checks = r.checks; return SKERRY_E_ARG; }
+        if (!clear(&r, b[0][m - 1], path[i])) { out->checks = r.checks; out->memo_hits = r.hits; return SKERRY_E_ARG; }
         b[0][m++] = path[i];
     }
     if (m < 2) {                       /* start == goal */
@@ -572,9 +726,6 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
     out->converged = conv;
 
     if (prm->max_flips > 0 && m > 2) {
-        /* the flip scratch comes after the kept buffers; it is released at the end
-           (the kept path may sit in a candidate buffer: copied back to b[1] first) */
-        size_t mark = sk_arena_mark(a);
         flipctx f;
         int round, flipped = 0;
         f.r = &r; f.prm = prm; f.cap = cap; f.evals = prm->max_flip_evals;
@@ -612,12 +763,13 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
                 b[0] = own1;
             }
         }
-        sk_arena_reset(a, mark);
     }
+    sk_arena_reset(a, mark);
     out->pt = b[0];
     out->n = m;
     out->length_m = sk_path_length(b[0], m);
     out->checks = r.checks;
+    out->memo_hits = r.hits;
     if (!out->converged && prm->max_passes > 0) return SKERRY_E_INTERNAL;
     if (prm->max_passes == 0) out->converged = 1;
     return SKERRY_OK;

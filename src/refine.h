@@ -48,6 +48,10 @@ typedef struct sk_refine_params {
     /* --- appended: obstacle-side flips (step 4 above) --- */
     int max_flips;          /* flips accepted at most (default 8); 0: no flips */
     int max_flip_evals;     /* flip candidates refined at most (default 48) */
+    /* --- appended: shortcuts that leave the output bit-identical (see refine.c) --- */
+    int reference;          /* 1: reference mode (tests): no segment memo, every
+                               segment query goes to the edge index, and the nearest-
+                               ring search computes every edge's distance (default 0) */
 } sk_refine_params;
 
 /* Defaults above, with the given clearance. */
@@ -65,6 +69,7 @@ typedef struct sk_refine_result {
     int converged;              /* 1: the gain tolerance ended the corner cutting */
     int saturated;              /* 1: cuts were skipped because max_points was reached */
     int flips;                  /* obstacle-side flips kept */
+    long memo_hits;             /* appended: of the checks, those answered by the memo */
 } sk_refine_result;
 
 /* Refines path[0..n-1] (n >= 2; consecutive duplicate points are allowed and

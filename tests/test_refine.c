@@ -1,7 +1,8 @@
 /* Refinement (line of sight + corner cutting): length against the exact-shortest-path
    oracle (tests/support/oracle.c), clearance by brute force over every map edge, the
    oracle itself against a closed form, bad input, the out-of-memory loop, and the
-   real Stavanger map. */
+   real Stavanger map; the segment memo and the pruned nearest-ring scan against the
+   reference mode. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -451,6 +452,112 @@ static void stavanger_routes_within_3_percent_of_exact(void **st)
     sup_map_free(&sm);
 }
 
+/* ---- shortcuts change nothing ------------------------------------------------------
+   The segment memo and the nearest-ring pruning must give exactly the output of the
+   reference mode (every query from scratch): same points bit for bit, same counters,
+   on 90 routes over random maps and 4 Stavanger routes (flips among them). A small
+   max_points gives a 64-slot memo that fills up (queries of new segments then bypass
+   it). */
+static void same_result(const sk_refine_result *x, const sk_refine_result *y)
+{
+    assert_int_equal(x->n, y->n);
+    assert_memory_equal(x->pt, y->pt, sizeof(sk_vec2) * (size_t)x->n);
+    assert_memory_equal(&x->length_m, &y->length_m, sizeof(double));
+    assert_memory_equal(&x->length_los_m, &y->length_los_m, sizeof(double));
+    assert_int_equal(x->n_los, y->n_los);
+    assert_int_equal(x->passes, y->passes);
+    assert_int_equal(x->cuts, y->cuts);
+    assert_int_equal(x->checks, y->checks);
+    assert_int_equal(x->converged, y->converged);
+    assert_int_equal(x->saturated, y->saturated);
+    assert_int_equal(x->flips, y->flips);
+}
+
+/* refines path with and without the shortcuts, at the default max_points (a
+   4096-slot memo) and at max_points 100 (64 slots), and compares; adds the memo hits
+   of the two shortcut runs to hits[0], hits[1] */
+static void refine_both_ways(const sk_vec2 *path, int np, sk_edge_index *ix, double c,
+                             sk_arena *a, long hits[2], int *flips)
+{
+    sk_refine_params prm;
+    sk_refine_result ref, fast;
+    int k;
+    for (k = 0; k < 2; k++) {
+        size_t mark = sk_arena_mark(a);
+        skerry_status s0, s1;
+        sk_refine_params_default(&prm, c);
+        if (k == 1) prm.max_points = np > 100 ? np : 100;
+        prm.reference = 1;
+        s0 = sk_refine(path, np, ix, &prm, a, &ref);
+        assert_int_equal(ref.memo_hits, 0);
+        prm.reference = 0;
+        s1 = sk_refine(path, np, ix, &prm, a, &fast);
+        assert_int_equal(s0, SKERRY_OK);
+        assert_int_equal(s1, s0);
+        same_result(&fast, &ref);
+        hits[k] += fast.memo_hits;
+        if (k == 0) *flips += ref.flips;
+        sk_arena_reset(a, mark);
+    }
+}
+
+static void shortcuts_change_nothing(void **st)
+{
+    static const char *names[] = {"paper", "rand03", "rand10", "rand11"};
+    int seed, q, i, routes = 0, flips = 0;
+    long hits[2] = {0, 0};
+    sup_map sm;
+    skerry_error err;
+    (void)st;
+    for (seed = 1; seed <= 30; seed++) {
+        sk_map m;
+        sk_arena a;
+        sk_edge_index ix;
+        unsigned rs = (unsigned)seed * 104729u;
+        double c = 10.0 + 10.0 * (seed % 3);
+        assert_int_equal(sk_oracle_synth_map(&m, (unsigned)seed, 2000.0, 14, 1.5 * c + 5.0), 0);
+        setup_index(&a, &ix, &m);
+        for (q = 0; q < 3; q++) {
+            sk_vec2 s, g, *gp = NULL;
+            int ng, tries = 0;
+            do {
+                double r1 = sk_oracle_rand(&rs), r2 = sk_oracle_rand(&rs);
+                double r3 = sk_oracle_rand(&rs), r4 = sk_oracle_rand(&rs);
+                s = sk_v2(2000.0 * r2, 2000.0 * r1);
+                g = sk_v2(2000.0 * r4, 2000.0 * r3);
+                tries++;
+            } while (tries < 100 && (!sk_oracle_in_water(&m, s) || !sk_oracle_in_water(&m, g) ||
+                                     sk_oracle_point_clearance(&m, s) < c + 5.0 ||
+                                     sk_oracle_point_clearance(&m, g) < c + 5.0 ||
+                                     sk_v2_dist(s, g) < 800.0));
+            assert_true(tries < 100);
+            ng = sk_oracle_grid_path(&m, s, g, c, 25.0, &gp);
+            if (ng >= 2) {
+                refine_both_ways(gp, ng, &ix, c, &a, hits, &flips);
+                routes++;
+            }
+            free(gp);
+        }
+        sk_oracle_map_free(&m);
+    }
+    assert_int_equal(sup_map_load(&sm, STAV_MAP, &err), 0);
+    for (i = 0; i < (int)(sizeof names / sizeof names[0]); i++) {
+        sk_vec2 s, g, *path;
+        double c;
+        int np = stavanger_route(&sm, names[i], &c, &s, &g, &path);
+        refine_both_ways(path, np, &sm.ix, c, &sm.arena, hits, &flips);
+        routes++;
+        free(path);
+    }
+    sup_map_free(&sm);
+    fprintf(stderr, "shortcuts: %d routes (%d flips) identical; memo hits %ld (full memo), "
+            "%ld (64 slots)\n", routes, flips, hits[0], hits[1]);
+    assert_true(routes >= 60);
+    assert_true(flips > 0);             /* the flip searches (pruned scans) ran */
+    assert_true(hits[0] > 0);
+    assert_true(hits[1] > 0 && hits[1] < hits[0]);   /* the small memo filled up */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -463,6 +570,7 @@ int main(void)
         cmocka_unit_test(pass_cap_is_reported),
         cmocka_unit_test(out_of_memory_at_every_allocation),
         cmocka_unit_test(stavanger_routes_within_3_percent_of_exact),
+        cmocka_unit_test(shortcuts_change_nothing),
     };
     int rc;
     pool = (unsigned char *)malloc(POOL);
