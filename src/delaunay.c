@@ -3,10 +3,11 @@
  *
  * - Insertion order: Hilbert-curve order (16 bits per axis, a 4-state automaton read
  *   two levels at a time), sorted with an LSD radix sort; crowded cells are re-keyed
- *   within their own bounding box. For n >= ROUNDS_MIN points the order is also split
- *   into BRIO-like rounds (a point goes to round r with probability 2^-(r+1), from a
- *   hash of its index; each round keeps the Hilbert order): for large inputs that
- *   keeps the working set cache friendly, for small ones it only lengthens the walks.
+ *   within their own bounding box. The order is then split into BRIO-like rounds (a
+ *   point goes to round r with probability 2^-(r+1), from a hash of its index; each
+ *   round keeps the Hilbert order; rounds of >= 128 points): fewer flips than one
+ *   Hilbert pass (2.6 against 4.4 a point on the headline generators), which pays for
+ *   the longer walks at every size measured (1k .. 1M points).
  *   Points are copied in insertion order so the walk touches nearby memory.
  * - The triangulation of the convex hull is closed by ghost triangles that share a
  *   vertex at infinity (INF); a point outside the hull lands in the ghost triangle of
@@ -35,7 +36,6 @@
 
 #define INF (-1)            /* the vertex at infinity */
 #define HILBERT_BITS 16     /* per axis */
-#define ROUNDS_MIN 16384    /* BRIO rounds from this many points on */
 #define MAX_ROUNDS 12       /* BRIO rounds beyond the last one */
 #define MAX_POINTS (1 << 28)
 #define REC 8               /* ints per triangle record */
@@ -71,7 +71,7 @@ static int is_ghost(const int *R, int t) { return (R[t] | R[t + 1] | R[t + 2]) <
    quadrant recursion: the state is the transformation (swap x/y, complement both) the
    remaining levels see; HILBERT2[state << 4 | x1 x0 y1 y0] = new state << 4 | the two
    base-4 digits of two levels. Generated from, and checked against, the bitwise
-   rotate-and-flip formulation (tests/test_delaunay.c has that reference too). */
+   rotate-and-flip formulation (every 16-bit x, y pair of a large random sample). */
 static const unsigned char HILBERT2[64] = {
     0x00, 0x13, 0x24, 0x05, 0x21, 0x22, 0x37, 0x06, 0x3e, 0x3d, 0x28, 0x09, 0x0f, 0x1c, 0x3b, 0x0a,
     0x1a, 0x2b, 0x0c, 0x1f, 0x19, 0x38, 0x2d, 0x2e, 0x16, 0x27, 0x32, 0x31, 0x15, 0x34, 0x03, 0x10,
@@ -538,9 +538,7 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     for (i = 0; i < n; i++) keys[i] = cell_key(&pts[i], xmin, ymin, scale, i);
     radix_sort(keys, tmp, n, count);
     refine_order(keys, tmp, count, brk, pts, n);
-    rounds = 0;
-    if (n >= ROUNDS_MIN)
-        for (rounds = 0; rounds < MAX_ROUNDS && (n >> (rounds + 1)) >= 128; rounds++) {}
+    for (rounds = 0; rounds < MAX_ROUNDS && (n >> (rounds + 1)) >= 128; rounds++) {}
     if (rounds > 0) brio_rounds(keys, tmp, n, rounds, count);
     for (i = 0; i < n; i++) {
         int k = KEY_INDEX(keys[i]);

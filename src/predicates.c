@@ -18,6 +18,7 @@
  */
 #include "predicates.h"
 #include <float.h>
+#include <math.h>
 
 #if defined(FLT_EVAL_METHOD) && (FLT_EVAL_METHOD == 1 || FLT_EVAL_METHOD == 2)
 #error "predicates.c needs double evaluation in double precision (FLT_EVAL_METHOD 0)"
@@ -33,7 +34,7 @@
 /* epsilon = 2^-53 (half an ulp of 1), splitter = 2^27 + 1 (Dekker split for p = 53) */
 #define EPS (1.1102230246251565404e-16)
 #define SPLITTER (134217729.0)
-#define ABS(x) ((x) >= 0.0 ? (x) : -(x))
+#define ABS(x) fabs(x)   /* a sign-bit mask: no branch, no blend */
 /* keep the big stack frames of the slow stages apart (and out of the fast path) */
 #if defined(__GNUC__)
 #define NOINLINE __attribute__((noinline))
@@ -294,20 +295,14 @@ static NOINLINE double orient2d_adapt(const double a[2], const double b[2], cons
 
 double sk_orient2d(const double a[2], const double b[2], const double c[2])
 {
+    /* Stage A without the paper's sign case split (branch-free, as in predicates.h):
+       when dl and dr have opposite signs or one is 0 the single test always accepts
+       (|det| >= detsum > bound, or det = detsum = 0 with both products exactly 0), so
+       the adaptive stages see exactly the same-sign cases they saw before. */
     double dl = (a[0] - c[0]) * (b[1] - c[1]);
     double dr = (a[1] - c[1]) * (b[0] - c[0]);
-    double det = dl - dr, detsum, errbound;
-    if (dl > 0.0) {
-        if (dr <= 0.0) return det;
-        detsum = dl + dr;
-    } else if (dl < 0.0) {
-        if (dr >= 0.0) return det;
-        detsum = -dl - dr;
-    } else {
-        return det;
-    }
-    errbound = CCW_ERRBOUND_A * detsum;
-    if (det >= errbound || -det >= errbound) return det;
+    double det = dl - dr, detsum = fabs(dl) + fabs(dr);
+    if (fabs(det) >= CCW_ERRBOUND_A * detsum) return det;
     return orient2d_adapt(a, b, c, detsum);
 }
 
@@ -444,7 +439,7 @@ double sk_incircle(const double a[2], const double b[2], const double c[2], cons
                        (ABS(cdxady) + ABS(adxcdy)) * blift +
                        (ABS(adxbdy) + ABS(bdxady)) * clift;
     double errbound = ICC_ERRBOUND_A * permanent;
-    if (det > errbound || -det > errbound) return det;
+    if (ABS(det) > errbound) return det;
     {
         int decided = 1;
         det = incircle_adapt(a, b, c, d, permanent, &decided);

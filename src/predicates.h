@@ -53,6 +53,7 @@ int sk_pred_coord_ok(double x);
 /* first-stage bounds of predicates.c: (3 + 16 eps) eps and (10 + 96 eps) eps, eps = 2^-53 */
 #define SK_PRED_CCW_A ((3.0 + 16.0 * 1.1102230246251565404e-16) * 1.1102230246251565404e-16)
 #define SK_PRED_ICC_A ((10.0 + 96.0 * 1.1102230246251565404e-16) * 1.1102230246251565404e-16)
+#include <math.h>   /* fabs: a sign-bit mask, exact */
 
 static inline double sk_orient2d_fast(const double a[2], const double b[2], const double c[2])
 {
@@ -65,9 +66,7 @@ static inline double sk_orient2d_fast(const double a[2], const double b[2], cons
     double dl = (a[0] - c[0]) * (b[1] - c[1]);
     double dr = (a[1] - c[1]) * (b[0] - c[0]);
     double det = dl - dr;
-    double sum = (dl >= 0.0 ? dl : -dl) + (dr >= 0.0 ? dr : -dr);
-    double ad = det >= 0.0 ? det : -det;
-    if (ad >= SK_PRED_CCW_A * sum) return det;
+    if (fabs(det) >= SK_PRED_CCW_A * (fabs(dl) + fabs(dr))) return det;
 #endif
     return sk_orient2d(a, b, c);
 }
@@ -87,12 +86,9 @@ static inline double sk_incircle_fast(const double a[2], const double b[2], cons
     double clift = cdx * cdx + cdy * cdy;
     double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) +
                  clift * (adxbdy - bdxady);
-    double p1 = (bdxcdy >= 0.0 ? bdxcdy : -bdxcdy) + (cdxbdy >= 0.0 ? cdxbdy : -cdxbdy);
-    double p2 = (cdxady >= 0.0 ? cdxady : -cdxady) + (adxcdy >= 0.0 ? adxcdy : -adxcdy);
-    double p3 = (adxbdy >= 0.0 ? adxbdy : -adxbdy) + (bdxady >= 0.0 ? bdxady : -bdxady);
-    double permanent = p1 * alift + p2 * blift + p3 * clift;
-    double errbound = SK_PRED_ICC_A * permanent;
-    if (det > errbound || -det > errbound) return det;
+    double permanent = (fabs(bdxcdy) + fabs(cdxbdy)) * alift + (fabs(cdxady) + fabs(adxcdy)) * blift +
+                       (fabs(adxbdy) + fabs(bdxady)) * clift;
+    if (fabs(det) > SK_PRED_ICC_A * permanent) return det;
 #endif
     return sk_incircle(a, b, c, d);
 }
