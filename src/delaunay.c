@@ -1,14 +1,14 @@
 /*
  * 2-D Delaunay triangulation: incremental insertion with Lawson flips.
  *
- * - Insertion order: Hilbert-curve order (16 bits per axis, a 4-state automaton read
- *   two levels at a time), sorted with an LSD radix sort; crowded cells are re-keyed
- *   within their own bounding box. The order is then split into BRIO-like rounds (a
- *   point goes to round r with probability 2^-(r+1), from a hash of its index; each
- *   round keeps the Hilbert order; rounds of >= 128 points): fewer flips than one
- *   Hilbert pass (2.6 against 4.4 a point on the headline generators), which pays for
- *   the longer walks at every size measured (1k .. 1M points).
- *   Points are copied in insertion order so the walk touches nearby memory.
+ * - Insertion order: BRIO-like rounds (a point goes to round r with probability
+ *   2^-(r+1), from a hash of its index; rounds of >= 128 points), each in Hilbert-curve
+ *   order (14 bits per axis, a 4-state automaton read two levels at a time), one LSD
+ *   radix sort on (round, cell); crowded cells are re-keyed within their own bounding
+ *   box. The rounds cost longer walks but save flips (2.6 against 4.4 a point on the
+ *   headline generators with one Hilbert pass), a net gain at every size measured
+ *   (1k .. 1M points). Points are copied in insertion order so the walk touches
+ *   nearby memory.
  * - The triangulation of the convex hull is closed by ghost triangles that share a
  *   vertex at infinity (INF); a point outside the hull lands in the ghost triangle of
  *   a hull edge it sees, and hull repairs are ordinary flips between ghost triangles.
@@ -35,7 +35,7 @@
 #include <string.h>
 
 #define INF (-1)            /* the vertex at infinity */
-#define HILBERT_BITS 16     /* per axis */
+#define HILBERT_BITS 14     /* per axis: 28-bit cells, 4 bits above for the round */
 #define MAX_ROUNDS 12       /* BRIO rounds beyond the last one */
 #define MAX_POINTS (1 << 28)
 #define REC 8               /* ints per triangle record */
@@ -67,11 +67,12 @@ static int is_ghost(const int *R, int t) { return (R[t] | R[t + 1] | R[t + 2]) <
 
 /* ---- insertion order ------------------------------------------------------------ */
 
-/* Hilbert index of (x, y) < 2^16 each. The curve is the automaton of the classic
-   quadrant recursion: the state is the transformation (swap x/y, complement both) the
-   remaining levels see; HILBERT2[state << 4 | x1 x0 y1 y0] = new state << 4 | the two
-   base-4 digits of two levels. Generated from, and checked against, the bitwise
-   rotate-and-flip formulation (every 16-bit x, y pair of a large random sample). */
+/* Hilbert index of (x, y) < 2^HILBERT_BITS each (HILBERT_BITS even). The curve is
+   the automaton of the classic quadrant recursion: the state is the transformation
+   (swap x and y, complement both) the remaining levels see;
+   HILBERT2[state << 4 | x1 x0 y1 y0] = new state << 4 | the two base-4 digits of two
+   levels. Generated from, and checked against, the bitwise rotate-and-flip
+   formulation (a large random sample of 16-bit x, y pairs). */
 static const unsigned char HILBERT2[64] = {
     0x00, 0x13, 0x24, 0x05, 0x21, 0x22, 0x37, 0x06, 0x3e, 0x3d, 0x28, 0x09, 0x0f, 0x1c, 0x3b, 0x0a,
     0x1a, 0x2b, 0x0c, 0x1f, 0x19, 0x38, 0x2d, 0x2e, 0x16, 0x27, 0x32, 0x31, 0x15, 0x34, 0x03, 0x10,
@@ -101,8 +102,24 @@ static uint32_t hash32(uint32_t x)
     return x;
 }
 
-/* keys: Hilbert cell in bits 32..63, input index in bits 0..31 */
+/* BRIO round of input point i: the number of trailing zero bits of its hash, capped at
+   rounds (probability 2^-(r+1) for r < rounds); ctz by a de Bruijn multiply */
+static const unsigned char CTZ32[32] = {
+    0, 1, 28, 2, 29, 14, 24, 3, 30, 22, 20, 15, 25, 17, 4, 8,
+    31, 27, 13, 23, 21, 19, 16, 7, 26, 12, 18, 6, 11, 5, 10, 9,
+};
+
+static uint32_t brio_round(int i, int rounds)
+{
+    uint32_t h = hash32((uint32_t)i) | (1u << rounds);     /* nonzero, rounds <= 12 */
+    return CTZ32[((h & (0u - h)) * 0x077CB531u) >> 27];
+}
+
+/* keys: bits 60..63 the round (rounds - r: the sparsest round sorts first), bits
+   32..59 the Hilbert cell, bits 0..31 the input index. One sort orders by round, then
+   along the curve. */
 #define KEY_CELL(k) ((uint32_t)((k) >> 32))
+#define KEY_ROUND_MASK ((uint64_t)0xfu << 60)
 #define KEY_INDEX(k) ((int)((k) & 0xffffffffu))
 
 /* LSD radix sort of keys[0..n-1] on bits 32..63, 8 bits a pass (stable); tmp has n
@@ -148,11 +165,13 @@ static void sort_small(uint64_t *keys, int n)    /* stable insertion sort, n sma
     }
 }
 
-/* Hilbert cells of pts[idx] in the square of side ext at (xmin, ymin) */
-static uint64_t cell_key(const sk_vec2 *p, double xmin, double ymin, double scale, int idx)
+/* the key of pts[idx] (Hilbert cell in the square at (xmin, ymin), cells of 1 / scale)
+   with the round bits of round */
+static uint64_t cell_key(const sk_vec2 *p, double xmin, double ymin, double scale, int idx,
+                         uint64_t round)
 {
     uint32_t qx = (uint32_t)((p->x - xmin) * scale), qy = (uint32_t)((p->y - ymin) * scale);
-    return ((uint64_t)hilbert_index(qx, qy) << 32) | (uint32_t)idx;
+    return round | ((uint64_t)hilbert_index(qx, qy) << 32) | (uint32_t)idx;
 }
 
 static void refine_group(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigned char *brk,
@@ -175,7 +194,7 @@ static void refine_group(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigne
     scale = ((double)(1u << HILBERT_BITS) - 1.0) / ext;
     for (i = s; i < e; i++) {
         int k = KEY_INDEX(keys[i]);
-        keys[i] = cell_key(&pts[k], xmin, ymin, scale, k);
+        keys[i] = cell_key(&pts[k], xmin, ymin, scale, k, keys[i] & KEY_ROUND_MASK);
     }
     if (e - s <= 64) sort_small(keys + s, e - s);
     else radix_sort(keys + s, tmp, e - s, count);
@@ -196,24 +215,6 @@ static void refine_order(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigne
         }
         if (!any) break;
     }
-}
-
-/* BRIO rounds: stable counting sort of the Hilbert order by round, the sparsest round
-   (the points whose hash has the most trailing zero bits, capped at rounds) first */
-static void brio_rounds(uint64_t *keys, uint64_t *tmp, int n, int rounds, unsigned *count)
-{
-    unsigned sum = 0;
-    int i;
-    memset(count, 0, (MAX_ROUNDS + 1) * sizeof *count);
-    for (i = 0; i < n; i++) {
-        uint32_t h = hash32((uint32_t)KEY_INDEX(keys[i])), r = 0;
-        while (r < (uint32_t)rounds && (h & 1u) == 0) { h >>= 1; r++; }
-        keys[i] = (keys[i] & 0xffffffffu) | ((uint64_t)((uint32_t)rounds - r) << 32);
-        count[rounds - (int)r]++;
-    }
-    for (i = 0; i <= rounds; i++) { unsigned c = count[i]; count[i] = sum; sum += c; }
-    for (i = 0; i < n; i++) tmp[count[KEY_CELL(keys[i])]++] = keys[i];
-    memcpy(keys, tmp, (size_t)n * sizeof *keys);
 }
 
 /* ---- point location --------------------------------------------------------------- */
@@ -321,15 +322,27 @@ static int split_edge(dt_work *w, int t1, int k1, int p, int *top)
     return push(w, top, X) && push(w, top, Y) && push(w, top, Z) && push(w, top, W);
 }
 
+/* t = (p, a, b) with a or b at infinity: the hull edge p b (or a p) is illegal when q
+   lies strictly beyond it, i.e. the hull is not convex there. Kept out of line so the
+   finite case below stays a straight path (the compiler would otherwise evaluate this
+   orientation speculatively on every test). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static int ghost_needs_flip(const dt_work *w, int p, int a, int b, int q)
+{
+    if (a < 0) return sk_orient2d(XY(w, b), XY(w, p), XY(w, q)) > 0.0;
+    return sk_orient2d(XY(w, p), XY(w, a), XY(w, q)) > 0.0;
+}
+
 /* Is the edge opposite p (corner 0 of t) illegal? */
 static int needs_flip(const dt_work *w, int t)
 {
     const int *R = w->R;
-    int q = R[NB(R, t)];
+    int q = R[NB(R, t)], a = R[t + 1], b = R[t + 2];
     if (q < 0) return 0;                       /* infinity is never inside a circle */
-    if (R[t + 1] < 0) return sk_orient2d_fast(XY(w, R[t + 2]), XY(w, R[t]), XY(w, q)) > 0.0;
-    if (R[t + 2] < 0) return sk_orient2d_fast(XY(w, R[t]), XY(w, R[t + 1]), XY(w, q)) > 0.0;
-    return sk_incircle_fast(XY(w, R[t]), XY(w, R[t + 1]), XY(w, R[t + 2]), XY(w, q)) > 0.0;
+    if ((a | b) < 0) return ghost_needs_flip(w, R[t], a, b, q);
+    return sk_incircle_fast(XY(w, R[t]), XY(w, a), XY(w, b), XY(w, q)) > 0.0;
 }
 
 /* t = (p, a, b), u = (q, b, a) across ab  ->  t = (p, a, q), u = (p, q, b) */
@@ -535,11 +548,12 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     ext = xmax - xmin > ymax - ymin ? xmax - xmin : ymax - ymin;
     /* (p - min) * scale <= ext * scale < 2^16: the cell coordinates fit */
     scale = ext > 0.0 ? ((double)(1u << HILBERT_BITS) - 1.0) / ext : 0.0;
-    for (i = 0; i < n; i++) keys[i] = cell_key(&pts[i], xmin, ymin, scale, i);
+    for (rounds = 0; rounds < MAX_ROUNDS && (n >> (rounds + 1)) >= 128; rounds++) {}
+    for (i = 0; i < n; i++)
+        keys[i] = cell_key(&pts[i], xmin, ymin, scale, i,
+                           (uint64_t)((uint32_t)rounds - brio_round(i, rounds)) << 60);
     radix_sort(keys, tmp, n, count);
     refine_order(keys, tmp, count, brk, pts, n);
-    for (rounds = 0; rounds < MAX_ROUNDS && (n >> (rounds + 1)) >= 128; rounds++) {}
-    if (rounds > 0) brio_rounds(keys, tmp, n, rounds, count);
     for (i = 0; i < n; i++) {
         int k = KEY_INDEX(keys[i]);
         orig[i] = k;
@@ -577,8 +591,8 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
         t = locate(&w, xy + 2 * i, &where, &k);
         if (t < 0) return fail(dt, a, mark0, SKERRY_E_INTERNAL);
         if (where == LOC_VERTEX) { dupr[i] = w.R[t + k]; continue; }
-        if (where == LOC_EDGE) { if (!split_edge(&w, t, k, i, &top)) return fail(dt, a, mark0, SKERRY_E_INTERNAL); }
-        else if (!split_triangle(&w, t, i, &top)) return fail(dt, a, mark0, SKERRY_E_INTERNAL);
+        if (!(where == LOC_EDGE ? split_edge(&w, t, k, i, &top) : split_triangle(&w, t, i, &top)))
+            return fail(dt, a, mark0, SKERRY_E_INTERNAL);
         st = legalize(&w, top);
         if (st != SKERRY_OK) return fail(dt, a, mark0, st);
     }

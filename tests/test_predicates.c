@@ -160,6 +160,23 @@ static int oracle_incircle(const double a[2], const double b[2], const double c[
 
 static int sgn(double x) { return x > 0.0 ? 1 : (x < 0.0 ? -1 : 0); }
 
+/* the inline fast paths (predicates.h) must return the very same double as the
+   out-of-line predicates, bit for bit (they share the first stage and fall back) */
+static int same_bits(double x, double y) { return memcmp(&x, &y, sizeof x) == 0; }
+static double orient_both(const double a[2], const double b[2], const double c[2])
+{
+    double v = sk_orient2d(a, b, c);
+    assert_true(same_bits(sk_orient2d_fast(a, b, c), v));
+    return v;
+}
+static double incircle_both(const double a[2], const double b[2], const double c[2],
+                            const double d[2])
+{
+    double v = sk_incircle(a, b, c, d);
+    assert_true(same_bits(sk_incircle_fast(a, b, c, d), v));
+    return v;
+}
+
 /* own LCG (deterministic) */
 static uint64_t rng_state;
 static double urand(void)
@@ -181,12 +198,12 @@ static double ulps(double x, int k)
 static int check_orient(const double a[2], const double b[2], const double c[2])
 {
     int s = oracle_orient(a, b, c);
-    assert_int_equal(sgn(sk_orient2d(a, b, c)), s);
-    assert_int_equal(sgn(sk_orient2d(b, c, a)), s);
-    assert_int_equal(sgn(sk_orient2d(c, a, b)), s);
-    assert_int_equal(sgn(sk_orient2d(b, a, c)), -s);
-    assert_int_equal(sgn(sk_orient2d(a, c, b)), -s);
-    assert_int_equal(sgn(sk_orient2d(c, b, a)), -s);
+    assert_int_equal(sgn(orient_both(a, b, c)), s);
+    assert_int_equal(sgn(orient_both(b, c, a)), s);
+    assert_int_equal(sgn(orient_both(c, a, b)), s);
+    assert_int_equal(sgn(orient_both(b, a, c)), -s);
+    assert_int_equal(sgn(orient_both(a, c, b)), -s);
+    assert_int_equal(sgn(orient_both(c, b, a)), -s);
     return s;
 }
 
@@ -194,9 +211,9 @@ static int check_incircle(const double a[2], const double b[2], const double c[2
                           const double d[2])
 {
     int s = oracle_incircle(a, b, c, d);
-    assert_int_equal(sgn(sk_incircle(a, b, c, d)), s);
-    assert_int_equal(sgn(sk_incircle(b, c, a, d)), s);
-    assert_int_equal(sgn(sk_incircle(b, a, c, d)), -s);
+    assert_int_equal(sgn(incircle_both(a, b, c, d)), s);
+    assert_int_equal(sgn(incircle_both(b, c, a, d)), s);
+    assert_int_equal(sgn(incircle_both(b, a, c, d)), -s);
     return s;
 }
 
@@ -423,6 +440,57 @@ static void incircle_rectangles_with_inexact_differences(void **state)
     assert_true(zero >= 1000 && pos > 100 && neg > 100);
 }
 
+/* The inline fast paths against the oracle and bit for bit against the out-of-line
+   predicates on a mix the Delaunay sees: well-separated points (the filter decides)
+   and points on a line / circle at a 1e7 offset rounded to doubles (it cannot), in
+   all argument orders (check_orient / check_incircle). */
+static void fast_paths_match_out_of_line_and_oracle(void **state)
+{
+    int it, decided = 0, undecided = 0;
+    (void)state;
+    rng_state = 4242;
+    for (it = 0; it < 3000; it++) {
+        double off = it % 3 == 0 ? 0.0 : (it % 3 == 1 ? 1e7 : -6.4e5), r = 1.0 + 99.0 * urand();
+        double a[2], b[2], c[2], d[2], t[4], naive;
+        int k;
+        for (k = 0; k < 4; k++) t[k] = 6.283185307179586 * urand();
+        if (it % 2 == 0) {            /* generic */
+            a[0] = off + r * urand(); a[1] = off + r * urand();
+            b[0] = off + r * urand(); b[1] = off + r * urand();
+            c[0] = off + r * urand(); c[1] = off + r * urand();
+            d[0] = off + r * urand(); d[1] = off + r * urand();
+        } else {                      /* on a circle (and c on the line a b), rounded */
+            a[0] = off + r * cos(t[0]); a[1] = off + r * sin(t[0]);
+            b[0] = off + r * cos(t[1]); b[1] = off + r * sin(t[1]);
+            c[0] = off + r * cos(t[2]); c[1] = off + r * sin(t[2]);
+            d[0] = off + r * cos(t[3]); d[1] = off + r * sin(t[3]);
+        }
+        if (oracle_orient(a, b, c) < 0) {  /* a, b, c counter-clockwise */
+            double x = b[0], y = b[1];
+            b[0] = c[0]; b[1] = c[1]; c[0] = x; c[1] = y;
+        }
+        (void)check_incircle(a, b, c, d);
+        naive = sk_incircle_fast(a, b, c, d);
+        /* the first stage decided when the plain determinant came back */
+        {
+            double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+            double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+            double det = (adx * adx + ady * ady) * (bdx * cdy - cdx * bdy) +
+                         (bdx * bdx + bdy * bdy) * (cdx * ady - adx * cdy) +
+                         (cdx * cdx + cdy * cdy) * (adx * bdy - bdx * ady);
+            if (same_bits(det, naive)) decided++; else undecided++;
+        }
+        if (it % 2 == 1) {            /* c on the line a b */
+            double u = urand();
+            c[0] = a[0] + u * (b[0] - a[0]);
+            c[1] = a[1] + u * (b[1] - a[1]);
+        }
+        (void)check_orient(a, b, c);
+        (void)check_orient(a, b, d);
+    }
+    assert_true(decided > 1000 && undecided > 100);
+}
+
 static void coordinate_domain_check(void **state)
 {
     (void)state;
@@ -468,6 +536,7 @@ int main(void)
         cmocka_unit_test(incircle_near_cocircular_random_match_oracle),
         cmocka_unit_test(incircle_inexact_differences_match_oracle),
         cmocka_unit_test(incircle_rectangles_with_inexact_differences),
+        cmocka_unit_test(fast_paths_match_out_of_line_and_oracle),
         cmocka_unit_test(coordinate_domain_check),
         cmocka_unit_test(predicates_exact_at_domain_extremes),
     };
