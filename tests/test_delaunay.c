@@ -411,6 +411,79 @@ static void clustered_and_large_inputs(void **state)
     free(v);
 }
 
+/* The headline generator pattern: points every <= dd along closed wiggly rings, in
+   ring order (ordered, clustered along curves, long nearly collinear runs), at a large
+   offset; some runs exactly collinear on an axis-parallel shore, some points repeated
+   where rings touch. The insertion order comes from the sort, so the input order must
+   not matter: the same set shuffled gives the same number of triangles. */
+static int coastline(sk_vec2 *v, int cap, double off, int rings)
+{
+    int n = 0, r, k;
+    for (r = 0; r < rings && n < cap; r++) {
+        double cx = off + 3000.0 * urand(), cy = -off + 3000.0 * urand();
+        double rad = 50.0 + 800.0 * urand(), ph = 6.283185307179586 * urand();
+        int m = 20 + (int)(rad / 8.0);
+        for (k = 0; k < m && n < cap; k++) {
+            double t = 6.283185307179586 * k / m;
+            double rr = rad * (1.0 + 0.25 * sin(5.0 * t + ph) + 0.05 * sin(23.0 * t));
+            if (r % 4 == 1 && k < m / 3)              /* a straight shore: exactly y = cy */
+                v[n++] = sk_v2(cx + rad * (2.0 * k / m), cy);
+            else
+                v[n++] = sk_v2(cx + rr * cos(t), cy + rr * sin(t));
+        }
+        if (r % 5 == 2 && n > 10 && n < cap) { v[n] = v[n - 7]; n++; }   /* rings touch */
+    }
+    return n;
+}
+
+static void coastline_rings_are_delaunay(void **state)
+{
+    static sk_vec2 v[30000];
+    int n, rep;
+    (void)state;
+    rng_state = 31;
+    for (rep = 0; rep < 3; rep++) {
+        n = coastline(v, 1800, rep == 0 ? 0.0 : (rep == 1 ? 1e7 : 6.5e6), 12);
+        build_and_check(v, n, 1);
+    }
+    n = coastline(v, 30000, 6.5e6, 400);
+    build_and_check(v, n, 0);
+    {
+        pool p;
+        sk_delaunay dt;
+        int ntri;
+        pool_open(&p, sk_delaunay_memsize(n));
+        assert_int_equal(sk_delaunay_build(&dt, v, n, &p.a), SKERRY_OK);
+        ntri = dt.ntri;
+        shuffle(v, n);
+        sk_arena_init(&p.a, p.buf, p.size);
+        assert_int_equal(sk_delaunay_build(&dt, v, n, &p.a), SKERRY_OK);
+        assert_int_equal(dt.ntri, ntri);
+        pool_close(&p);
+    }
+}
+
+/* sk_delaunay_memsize(n) bytes suffice for every n across the sort's size classes
+   (no BRIO rounds below 256 points, one more round at every doubling), with
+   duplicates and collinear runs in the mix */
+static void memsize_suffices_for_every_small_n(void **state)
+{
+    static sk_vec2 v[1100];
+    int n, i;
+    (void)state;
+    rng_state = 32;
+    for (n = 1; n <= 1100; n += n < 300 ? 1 : 37) {
+        for (i = 0; i < n; i++) {
+            if (i % 9 == 4) v[i] = v[i / 2];                      /* duplicate */
+            else if (i % 9 == 7) v[i] = sk_v2(5.0 * i, 0.0);      /* on one line */
+            else v[i] = sk_v2(urand() * 100.0, urand() * 100.0);
+        }
+        build_and_check(v, n, n <= 300);
+    }
+    for (n = 250; n <= 260; n++) build_and_check(v, n, 1);
+    for (n = 508; n <= 516; n++) build_and_check(v, n, 0);
+}
+
 static void circumcentre_is_equidistant(void **state)
 {
     static sk_vec2 v[300];
@@ -514,6 +587,8 @@ int main(void)
         cmocka_unit_test(duplicates_are_merged),
         cmocka_unit_test(tiny_inputs),
         cmocka_unit_test(clustered_and_large_inputs),
+        cmocka_unit_test(coastline_rings_are_delaunay),
+        cmocka_unit_test(memsize_suffices_for_every_small_n),
         cmocka_unit_test(circumcentre_is_equidistant),
         cmocka_unit_test(arena_fault_loop),
         cmocka_unit_test(bad_arguments_are_rejected),
