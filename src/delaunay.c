@@ -37,7 +37,8 @@
 #define INF (-1)            /* the vertex at infinity */
 #define HILBERT_BITS 14     /* per axis: 28-bit cells, 4 bits above for the round */
 #define MAX_ROUNDS 12       /* BRIO rounds beyond the last one */
-#define MAX_POINTS (1 << 28)
+/* Corners are ints 8t + j over 2n + 8 slots: 16n + 64 < 2^31 needs n < 2^27 - 4. */
+#define MAX_POINTS (1 << 26)
 #define REC 8               /* ints per triangle record */
 
 typedef struct dt_work {
@@ -215,6 +216,36 @@ static void refine_order(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigne
         }
         if (!any) break;
     }
+}
+
+/* keys[0..n-1] in insertion order (the input index in the low 32 bits). Not inlined
+   into sk_delaunay_build so that its locals stay out of the frame that is live during
+   the insertions (the deepest stack chain runs through the exact in-circle stage). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static void insertion_order(const sk_vec2 *pts, int n, uint64_t *keys, uint64_t *tmp,
+                            unsigned *count, unsigned char *brk)
+{
+    double xmin, xmax, ymin, ymax, scale, ext;
+    int i, rounds;
+    xmin = xmax = pts[0].x;
+    ymin = ymax = pts[0].y;
+    for (i = 1; i < n; i++) {
+        if (pts[i].x < xmin) xmin = pts[i].x;
+        if (pts[i].x > xmax) xmax = pts[i].x;
+        if (pts[i].y < ymin) ymin = pts[i].y;
+        if (pts[i].y > ymax) ymax = pts[i].y;
+    }
+    ext = xmax - xmin > ymax - ymin ? xmax - xmin : ymax - ymin;
+    /* 0 <= (p - min) * scale <= ext * scale < 2^HILBERT_BITS: the cell coordinates fit */
+    scale = ext > 0.0 ? ((double)(1u << HILBERT_BITS) - 1.0) / ext : 0.0;
+    for (rounds = 0; rounds < MAX_ROUNDS && (n >> (rounds + 1)) >= 128; rounds++) {}
+    for (i = 0; i < n; i++)
+        keys[i] = cell_key(&pts[i], xmin, ymin, scale, i,
+                           (uint64_t)((uint32_t)rounds - brio_round(i, rounds)) << 60);
+    radix_sort(keys, tmp, n, count);
+    refine_order(keys, tmp, count, brk, pts, n);
 }
 
 /* ---- point location --------------------------------------------------------------- */
@@ -498,8 +529,7 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     uint64_t *keys, *tmp;
     unsigned *count;
     unsigned char *brk;
-    double xmin, xmax, ymin, ymax, scale, ext;
-    int i, r1, r2, rounds, m, t;
+    int i, r1, r2, m, t;
     skerry_status st;
 
     if (!dt || !a) return SKERRY_E_ARG;
@@ -537,23 +567,7 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     count = SK_NEW(a, unsigned, 4 * 256);
     brk = SK_NEW(a, unsigned char, n);
     if (!keys || !tmp || !count || !brk) return fail(dt, a, mark0, SKERRY_E_NOMEM);
-    xmin = xmax = pts[0].x;
-    ymin = ymax = pts[0].y;
-    for (i = 1; i < n; i++) {
-        if (pts[i].x < xmin) xmin = pts[i].x;
-        if (pts[i].x > xmax) xmax = pts[i].x;
-        if (pts[i].y < ymin) ymin = pts[i].y;
-        if (pts[i].y > ymax) ymax = pts[i].y;
-    }
-    ext = xmax - xmin > ymax - ymin ? xmax - xmin : ymax - ymin;
-    /* (p - min) * scale <= ext * scale < 2^16: the cell coordinates fit */
-    scale = ext > 0.0 ? ((double)(1u << HILBERT_BITS) - 1.0) / ext : 0.0;
-    for (rounds = 0; rounds < MAX_ROUNDS && (n >> (rounds + 1)) >= 128; rounds++) {}
-    for (i = 0; i < n; i++)
-        keys[i] = cell_key(&pts[i], xmin, ymin, scale, i,
-                           (uint64_t)((uint32_t)rounds - brio_round(i, rounds)) << 60);
-    radix_sort(keys, tmp, n, count);
-    refine_order(keys, tmp, count, brk, pts, n);
+    insertion_order(pts, n, keys, tmp, count, brk);
     for (i = 0; i < n; i++) {
         int k = KEY_INDEX(keys[i]);
         orig[i] = k;

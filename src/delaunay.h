@@ -30,7 +30,7 @@ sk_vec2 sk_delaunay_circumcentre(const sk_delaunay *dt, int t);
      among Delaunay triangulations is deterministic. adj is symmetric; -1 marks a
      convex hull edge. Collinear points on the hull are vertices (ntri = 2m - 2 - h for
      m distinct points, h of them on the hull boundary).
-   - Status: SKERRY_E_ARG for NULL dt/a, n < 0, n > 2^28, pts NULL with n > 0, or a
+   - Status: SKERRY_E_ARG for NULL dt/a, n < 0, n > 2^26, pts NULL with n > 0, or a
      coordinate that is not finite or outside the exact-predicate domain
      (sk_pred_coord_ok: 0 or magnitude in [1e-60, 1e60]); SKERRY_E_NOMEM when the
      arena runs out; SKERRY_E_INTERNAL when a walk or flip cap is hit (should not

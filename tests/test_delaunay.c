@@ -572,6 +572,10 @@ static void bad_arguments_are_rejected(void **state)
     assert_int_equal(sk_delaunay_build(&dt, v, 4, &p.a), SKERRY_OK);
     assert_int_equal(dt.ntri, 2);
     assert_int_equal(sk_delaunay_memsize(-1), 0);
+    /* the size limit (delaunay.h): 2^26 points; checked before pts is read */
+    assert_int_equal(sk_delaunay_memsize((1 << 26) + 1), 0);
+    assert_true(sk_delaunay_memsize(1 << 26) > 0);
+    assert_int_equal(sk_delaunay_build(&dt, v, (1 << 26) + 1, &p.a), SKERRY_E_ARG);
     pool_close(&p);
 }
 
