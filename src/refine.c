@@ -61,7 +61,7 @@ typedef struct rctx {
     double c;
     long checks;                 /* queries made */
     long hits;                   /* of them answered by the memo */
-    int prune;                   /* nearest_ring skips edges that cannot be nearest */
+    int fast;                    /* 0: reference mode, the plain scans (same output) */
     segmemo memo;
 } rctx;
 
@@ -334,7 +334,7 @@ static int blocking_ring(rctx *r, sk_vec2 u, sk_vec2 v, int slot)
 {
     int b;
     if (slot >= 0 && r->memo.ring[slot] != -2) return r->memo.ring[slot];
-    b = nearest_ring(r->ix, u, v, r->c, r->prune);
+    b = nearest_ring(r->ix, u, v, r->c, r->fast);
     if (slot >= 0) r->memo.ring[slot] = b;
     return b;
 }
@@ -430,6 +430,9 @@ typedef struct flipctx {
     int hs_n, hs_first[SK_FLIP_RINGS + 1], nhs;   /* hull k: hs[hs_first[k] ..] */
     double *dist, *h;
     int *pred;
+    double *key;                 /* open set: key = dist + h of the nodes in the heap */
+    int *heap, *hpos, nheap;     /* binary heap of node indices, a node's place or -1 */
+    int *closed, nclosed;        /* the nodes closed in this run, in closing order */
     unsigned char *done, *edge;  /* edge state: 0 unknown, 1 clear, 2 blocked, 3 not
                                     taut (enters a hull at a hull node: never on a
                                     shortest path), 4 taut, unchecked */
@@ -486,7 +489,7 @@ static int through_hull(const flipctx *f, sk_vec2 a, sk_vec2 b)
         double t0 = 0.0, t1 = 1.0;
         for (j = 0; j < n && t0 < t1; j++) {
             /* inside: cross(h[j+1] - h[j], p - h[j]) > 0 (counter-clockwise hull) */
-            sk_vec2 e = sk_v2_sub(h[(j + 1) % n], h[j]);
+            sk_vec2 e = sk_v2_sub(h[j + 1 < n ? j + 1 : 0], h[j]);
             double num = sk_v2_cross(e, sk_v2_sub(a, h[j])), den = sk_v2_cross(e, d);
             if (den == 0.0) { if (num <= 0.0) t1 = -1.0; continue; }
             if (den > 0.0) { double t = -num / den; if (t > t0) t0 = t; }
@@ -507,6 +510,65 @@ static int taut_at(const flipctx *f, int u, int w)
     return !((s1 < 0.0 && s2 > 0.0) || (s1 > 0.0 && s2 < 0.0));
 }
 
+/* The open set of a flip search: a binary heap of the nodes whose key dist + h is
+   below 1e300, ordered by (key, node index). That order is strict and total, so the
+   top is exactly the node a linear scan for the smallest key (the lowest index among
+   equal keys) would take. At most SK_FLIP_NODES entries, one per node. */
+static int open_less(const flipctx *f, int a, int b)
+{
+    return f->key[a] < f->key[b] || (f->key[a] == f->key[b] && a < b);
+}
+
+static void open_swap(flipctx *f, int i, int j)
+{
+    int t = f->heap[i];
+    f->heap[i] = f->heap[j]; f->heap[j] = t;
+    f->hpos[f->heap[i]] = i; f->hpos[f->heap[j]] = j;
+}
+
+/* moves the entry at place i up or down to its place (depth < log2(nheap) + 1) */
+static void open_fix(flipctx *f, int i)
+{
+    while (i > 0 && open_less(f, f->heap[i], f->heap[(i - 1) / 2])) {
+        open_swap(f, i, (i - 1) / 2);
+        i = (i - 1) / 2;
+    }
+    while (2 * i + 1 < f->nheap) {
+        int c = 2 * i + 1;
+        if (c + 1 < f->nheap && open_less(f, f->heap[c + 1], f->heap[c])) c++;
+        if (!open_less(f, f->heap[c], f->heap[i])) break;
+        open_swap(f, i, c);
+        i = c;
+    }
+}
+
+static void open_remove(flipctx *f, int v)
+{
+    int i = f->hpos[v];
+    if (i < 0) return;
+    f->hpos[v] = -1;
+    f->nheap--;
+    if (i < f->nheap) {
+        f->heap[i] = f->heap[f->nheap];
+        f->hpos[f->heap[i]] = i;
+        open_fix(f, i);
+    }
+}
+
+/* v's dist changed: its key becomes dist + h (inserted, moved, or removed when it is
+   not below 1e300: the linear scan never takes such a node) */
+static void open_set(flipctx *f, int v)
+{
+    double k = f->dist[v] + f->h[v];
+    if (!(k < 1e300)) { open_remove(f, v); return; }
+    f->key[v] = k;
+    if (f->hpos[v] < 0) {
+        f->hpos[v] = f->nheap;
+        f->heap[f->nheap++] = v;
+    }
+    open_fix(f, f->hpos[v]);
+}
+
 /* Shortest path from node 0 (A) to node 1 (C) over straight segments between the
    nodes that keep the clearance: lazy A* (heuristic: straight to C). Segments are
    assumed clear until a node is taken from the open set; then the segment to its
@@ -521,14 +583,27 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
     for (run = 0; run <= SK_FLIP_RINGS; run++) {
         int added = 0, found = 0;
         for (; hn < nn; hn++) f->h[hn] = sk_v2_dist(f->node[hn], f->node[1]);
-        for (v = 0; v < nn; v++) { f->dist[v] = 1e300; f->pred[v] = -1; f->done[v] = 0; }
+        for (v = 0; v < nn; v++) {
+            f->dist[v] = 1e300; f->pred[v] = -1; f->done[v] = 0; f->hpos[v] = -1;
+        }
+        f->nheap = 0;
+        f->nclosed = 0;
         f->dist[0] = 0.0;
+        open_set(f, 0);
         for (it = 0; it < SK_FLIP_ITERS; it++) {
-            double bk = 1e300, bd;
-            int u = -1, pu, nn_run = hn;
-            for (v = 0; v < nn_run; v++)
-                if (!f->done[v] && f->dist[v] + f->h[v] < bk) { bk = f->dist[v] + f->h[v]; u = v; }
-            if (u < 0) break;
+            double bd;
+            int u, pu, nn_run = hn;
+            /* the open node with the smallest dist + h (the lowest index among equal
+               ones); the heap holds exactly the open nodes below 1e300 */
+            if (f->r->fast) {
+                if (f->nheap == 0) break;
+                u = f->heap[0];
+            } else {                    /* reference: the linear scan itself */
+                double bk = 1e300;
+                for (u = -1, v = 0; v < nn_run; v++)
+                    if (!f->done[v] && f->dist[v] + f->h[v] < bk) { bk = f->dist[v] + f->h[v]; u = v; }
+                if (u < 0) break;
+            }
             pu = f->pred[u];
             if (pu >= 0 && f->edge[pu * SK_FLIP_NODES + u] != 1) {
                 int inside = through_hull(f, f->node[pu], f->node[u]);
@@ -545,20 +620,40 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
                 if (!ok) {
                     /* the best other closed parent (its segment checked when u is
                        taken again) */
-                    f->dist[u] = 1e300; f->pred[u] = -1;
-                    for (v = 0; v < nn_run; v++) {
+                    double best = 1e300;
+                    int bp = -1, q;
+                    /* the smallest dist[v] + |vu| over the closed v, the lowest v among
+                       equal ones (what a scan in index order keeping the first strict
+                       minimum gives); the closed list is in closing order, hence the
+                       explicit tie rule. dist[v] + a length >= dist[v] (rounding is
+                       monotone): no need for the length when that cannot win */
+                    for (q = 0; q < f->nclosed && f->r->fast; q++) {
+                        unsigned char e;
+                        double nd;
+                        v = f->closed[q];
+                        e = f->edge[v * SK_FLIP_NODES + u];
+                        if (e == 2 || e == 3) continue;
+                        if (f->dist[v] > best || (f->dist[v] == best && v > bp)) continue;
+                        nd = f->dist[v] + sk_v2_dist(f->node[v], f->node[u]);
+                        if (nd < best || (nd == best && v < bp)) { best = nd; bp = v; }
+                    }
+                    for (v = 0; v < nn_run && !f->r->fast; v++) {   /* reference */
                         unsigned char e;
                         double nd;
                         if (!f->done[v]) continue;
                         e = f->edge[v * SK_FLIP_NODES + u];
                         if (e == 2 || e == 3) continue;
                         nd = f->dist[v] + sk_v2_dist(f->node[v], f->node[u]);
-                        if (nd < f->dist[u]) { f->dist[u] = nd; f->pred[u] = v; }
+                        if (nd < best) { best = nd; bp = v; }
                     }
+                    f->dist[u] = best; f->pred[u] = bp;
+                    open_set(f, u);
                     continue;
                 }
             }
             f->done[u] = 1;
+            f->closed[f->nclosed++] = u;    /* each node closes once a run */
+            open_remove(f, u);
             if (u == 1) { found = 1; break; }
             bd = f->dist[u];
             for (w = 0; w < nn_run; w++) {
@@ -570,8 +665,9 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
                     f->edge[w * SK_FLIP_NODES + u] = *e;
                     if (*e == 3) continue;
                 }
+                if (bd >= f->dist[w] && f->r->fast) continue;   /* as above: cannot win */
                 nd = bd + sk_v2_dist(f->node[u], f->node[w]);
-                if (nd < f->dist[w]) { f->dist[w] = nd; f->pred[w] = u; }
+                if (nd < f->dist[w]) { f->dist[w] = nd; f->pred[w] = u; open_set(f, w); }
             }
         }
         if (found && !added) {
@@ -642,7 +738,7 @@ static int flip_round(flipctx *f, sk_vec2 **b, int m, int *flipped, int *passes,
     tol = f->prm->tol_abs_m > f->prm->tol_rel * L ? f->prm->tol_abs_m : f->prm->tol_rel * L;
     *flipped = 0;
     for (i = 1; i + 1 < m && ns < SK_FLIP_SEEDS; i++) {
-        int ring = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, f->r->prune);
+        int ring = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, f->r->fast);
         if (ring < 0 || f->r->ix->map->ring[ring].kind != SKERRY_RING_LAND) continue;
         if (!in_list(seeds, ns, ring)) seeds[ns++] = ring;
     }
@@ -651,7 +747,7 @@ static int flip_round(flipctx *f, sk_vec2 **b, int m, int *flipped, int *passes,
     cnt = flip_between(f, b[0], m, 0, m - 1, rings, ns, L, tol, passes, cuts, sat);
     if (cnt < 0) {
         for (i = 1; i + 1 < m && f->evals > 0; i++) {
-            rings[0] = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, f->r->prune);
+            rings[0] = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, f->r->fast);
             if (rings[0] < 0) continue;
             cnt = flip_between(f, b[0], m, i - 1, i + 1, rings, 1, L, tol, passes, cuts, sat);
             if (cnt > 0) break;
@@ -693,7 +789,7 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
         if (!finite(path[i].x) || !finite(path[i].y)) return SKERRY_E_ARG;
     r.ix = ix; r.c = prm->clearance_m; r.checks = 0; r.hits = 0;
     r.memo.mask = 0;
-    r.prune = !prm->reference;
+    r.fast = !prm->reference;
 
     b[0] = SK_NEW(a, sk_vec2, cap);
     b[1] = SK_NEW(a, sk_vec2, cap);
@@ -740,12 +836,17 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
         f.hullnode = SK_NEW(a, unsigned char, SK_FLIP_NODES);
         f.hs = SK_NEW(a, sk_vec2, 2 * SK_FLIP_MAX_VERTS);
         f.pred = SK_NEW(a, int, SK_FLIP_NODES);
+        f.key = SK_NEW(a, double, SK_FLIP_NODES);
+        f.heap = SK_NEW(a, int, SK_FLIP_NODES);
+        f.hpos = SK_NEW(a, int, SK_FLIP_NODES);
+        f.closed = SK_NEW(a, int, SK_FLIP_NODES);
         f.done = SK_NEW(a, unsigned char, SK_FLIP_NODES);
         f.edge = SK_NEW(a, unsigned char, SK_FLIP_NODES * SK_FLIP_NODES);
         f.cand[0] = SK_NEW(a, sk_vec2, cap);
         f.cand[1] = b[1];
         if (!f.pts || !f.hull || !f.off || !f.node || !f.dist || !f.pred || !f.done ||
-            !f.edge || !f.cand[0] || !f.h || !f.nprev || !f.nnext || !f.hullnode || !f.hs)
+            !f.edge || !f.cand[0] || !f.h || !f.nprev || !f.nnext || !f.hullnode || !f.hs ||
+            !f.key || !f.heap || !f.hpos || !f.closed)
             return SKERRY_E_NOMEM;
         {
             sk_vec2 *own0 = b[0], *own1 = b[1];

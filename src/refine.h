@@ -49,9 +49,10 @@ typedef struct sk_refine_params {
     int max_flips;          /* flips accepted at most (default 8); 0: no flips */
     int max_flip_evals;     /* flip candidates refined at most (default 48) */
     /* --- appended: shortcuts that leave the output bit-identical (see refine.c) --- */
-    int reference;          /* 1: reference mode (tests): no segment memo, every
-                               segment query goes to the edge index, and the nearest-
-                               ring search computes every edge's distance (default 0) */
+    int reference;          /* 1: reference mode (tests): no segment memo (every
+                               segment query goes to the edge index), the nearest-
+                               ring search measures every edge, the flip search
+                               scans for its open node and parents (default 0) */
 } sk_refine_params;
 
 /* Defaults above, with the given clearance. */

@@ -3,6 +3,7 @@
 #include "warmstart.h"
 #include "vessel.h"
 #include <math.h>
+#include <string.h>
 
 #define SK_WS_PI 3.14159265358979323846
 #define SK_WS_DUP_M 1e-9
@@ -33,6 +34,7 @@ void sk_ws_params_default(sk_ws_params *p, const skerry_vessel_params *vessel,
     p->psi0_set = 0;
     p->psi0_rad = 0.0;
     p->chord_sag_m = 0.02;
+    p->reference = 0;
 }
 
 /* s * sin(x)/x with x = kappa s / 2, robust for small x: the chord length factor. */
@@ -229,12 +231,15 @@ static int ss_feasible(const skerry_vessel_params *vp, double u, double r, doubl
     return 1;
 }
 
-/* ss_feasible at the speeds j/4 u_top, j = 0..4, on curvature kappa (r = kappa u). */
+/* ss_feasible at the speeds j/4 u_top, j = 0..4, on curvature kappa (r = kappa u).
+   The speeds are tried from the top down: the answer (all of them feasible) does not
+   depend on the order, and a speed too high for the limits usually fails first at
+   the top, which saves the steady-state solves of the lower speeds. */
 static int feasible_upto(const skerry_vessel_params *vp, double u_top, double kappa,
                          double a, double d)
 {
     int j;
-    for (j = 0; j <= 4; j++) {
+    for (j = 4; j >= 0; j--) {
         double u = u_top * (double)j / 4.0;
         if (!ss_feasible(vp, u, kappa * u, kappa, a, d)) return 0;
     }
@@ -272,41 +277,99 @@ static double max_accel(const skerry_vessel_params *vp, double u_lim, double kap
     return a;
 }
 
+/* Memo of the piece limits of one sk_warmstart_build. They are pure functions of the
+   vessel, the line accelerations a_acc, a_dec and (arcs) the curvature: the line
+   limit and the turn rate are the same for every piece and for both layout rounds,
+   and most arcs share a curvature (every arc not shrunk has kappa = +-1 / Rmax).
+   Recomputing gives exactly the stored values, so the memo changes no output. Arcs:
+   the last SK_WS_ARC_MEMO distinct inputs (first in, first out). */
+#define SK_WS_ARC_MEMO 8
+typedef struct ws_memo {
+    int use;                         /* 0: compute everything afresh (reference) */
+    int line_ok;                     /* the line values below are known */
+    double a_acc, a_dec;             /* for these inputs */
+    double u_line, a_line, d_line;
+    int line_met;                    /* 0: no line speed fitted (limits_met = 0) */
+    int turn_ok;                     /* r_turn known */
+    double r_turn;
+    int narc, next;                  /* arc entries filled, next one to replace */
+    double kappa[SK_WS_ARC_MEMO], top[SK_WS_ARC_MEMO], al[SK_WS_ARC_MEMO],
+        dl[SK_WS_ARC_MEMO], u[SK_WS_ARC_MEMO], a[SK_WS_ARC_MEMO], d[SK_WS_ARC_MEMO];
+    int met[SK_WS_ARC_MEMO];
+    long hits;                       /* lookups answered (tests) */
+} ws_memo;
+
+static void ws_memo_init(ws_memo *m, int use)
+{
+    memset(m, 0, sizeof *m);         /* nothing known */
+    m->use = use;
+}
+
 /* Speed limits, accelerations and turn rates of every piece. Lines: the fastest
    speed at which the line accelerations are still feasible; arcs: the fastest
    steady speed (<= the line limit), then the accelerations it allows; turns: the
    fastest feasible rate on the spot. */
 static void piece_limits(sk_warmstart *ws, const skerry_vessel_params *vp, double a_acc,
-                         double a_dec)
+                         double a_dec, ws_memo *mm)
 {
     double F = SK_WS_BOUND_FRAC, u_line, a_line = a_acc, d_line = a_dec;
-    int j, k;
-    u_line = max_speed(vp, F * vp->u_max_mps, 0.0, a_line, d_line);
-    for (k = 0; k < SK_WS_HALVINGS && !(u_line > 0.0); k++) {
-        /* not even a slow ramp fits (odd vessel data): gentler ramps */
-        a_line *= 0.5; d_line *= 0.5;
+    int j, k, met = 1;
+    if (mm->use && mm->line_ok && mm->a_acc == a_acc && mm->a_dec == a_dec) {
+        u_line = mm->u_line; a_line = mm->a_line; d_line = mm->d_line; met = mm->line_met;
+        mm->hits++;
+    } else {
         u_line = max_speed(vp, F * vp->u_max_mps, 0.0, a_line, d_line);
+        for (k = 0; k < SK_WS_HALVINGS && !(u_line > 0.0); k++) {
+            /* not even a slow ramp fits (odd vessel data): gentler ramps */
+            a_line *= 0.5; d_line *= 0.5;
+            u_line = max_speed(vp, F * vp->u_max_mps, 0.0, a_line, d_line);
+        }
+        if (!(u_line > 0.0)) { u_line = F * vp->u_max_mps; met = 0; }
+        mm->line_ok = 1; mm->a_acc = a_acc; mm->a_dec = a_dec;
+        mm->u_line = u_line; mm->a_line = a_line; mm->d_line = d_line; mm->line_met = met;
+        mm->narc = mm->next = 0;     /* arc entries were for other line values */
     }
-    if (!(u_line > 0.0)) { u_line = F * vp->u_max_mps; ws->limits_met = 0; }
+    if (!met) ws->limits_met = 0;
     ws->u_line_mps = u_line;
     for (j = 0; j < ws->npieces; j++) {
         sk_ws_piece *q = &ws->piece[j];
         if (q->turn_rad != 0.0) {
             double r = F * vp->r_max_radps;
-            for (k = 0; k < SK_WS_HALVINGS && !ss_feasible(vp, 0.0, r, 0.0, 0.0, 0.0); k++)
-                r *= 0.5;
+            if (mm->use && mm->turn_ok) { r = mm->r_turn; mm->hits++; }
+            else {
+                for (k = 0; k < SK_WS_HALVINGS && !ss_feasible(vp, 0.0, r, 0.0, 0.0, 0.0); k++)
+                    r *= 0.5;
+                mm->turn_ok = 1; mm->r_turn = r;
+            }
             q->r_turn_radps = q->turn_rad > 0.0 ? r : -r;
             q->u_lim_mps = 0.0; q->a_mps2 = a_line; q->d_mps2 = d_line;
         } else if (q->kappa == 0.0) {
             q->u_lim_mps = u_line; q->a_mps2 = a_line; q->d_mps2 = d_line;
         } else {
             double top = F * vp->r_max_radps / fabs(q->kappa), u;
+            int e = -1, arc_met = 1;
             if (top > u_line) top = u_line;
-            u = max_speed(vp, top, q->kappa, 0.0, 0.0);
-            if (!(u > 0.0)) { u = top; ws->limits_met = 0; }
-            q->u_lim_mps = u;
-            q->a_mps2 = max_accel(vp, u, q->kappa, a_line, 1);
-            q->d_mps2 = max_accel(vp, u, q->kappa, d_line, -1);
+            for (k = 0; mm->use && k < mm->narc; k++)
+                if (mm->kappa[k] == q->kappa && mm->top[k] == top && mm->al[k] == a_line &&
+                    mm->dl[k] == d_line) { e = k; break; }
+            if (e >= 0) {
+                q->u_lim_mps = mm->u[e]; q->a_mps2 = mm->a[e]; q->d_mps2 = mm->d[e];
+                arc_met = mm->met[e];
+                mm->hits++;
+            } else {
+                u = max_speed(vp, top, q->kappa, 0.0, 0.0);
+                if (!(u > 0.0)) { u = top; arc_met = 0; }
+                q->u_lim_mps = u;
+                q->a_mps2 = max_accel(vp, u, q->kappa, a_line, 1);
+                q->d_mps2 = max_accel(vp, u, q->kappa, d_line, -1);
+                e = mm->next;
+                mm->next = (mm->next + 1) % SK_WS_ARC_MEMO;
+                if (mm->narc < SK_WS_ARC_MEMO) mm->narc++;
+                mm->kappa[e] = q->kappa; mm->top[e] = top; mm->al[e] = a_line;
+                mm->dl[e] = d_line; mm->u[e] = u; mm->a[e] = q->a_mps2;
+                mm->d[e] = q->d_mps2; mm->met[e] = arc_met;
+            }
+            if (!arc_met) ws->limits_met = 0;
         }
     }
 }
@@ -465,7 +528,42 @@ double sk_warmstart_s_of_t(const sk_warmstart *ws, double t, double *u, double *
     return s;
 }
 
-int sk_warmstart_sample(const sk_warmstart *ws, double t, double x[6], double XN[2])
+/* The last steady state solved while sampling the grid: consecutive grid nodes on a
+   stretch at cruise speed ask for the same (u, r) (bit for bit), and
+   sk_vessel_steady_inputs is a pure function of them, so the stored answer is the
+   one a new solve would give. */
+typedef struct ws_steady {
+    int ok;                      /* an answer is stored */
+    double u, r;                 /* for these arguments */
+    int rc;
+    double v, XN[2];             /* what the solve left in v = 0, XN = {0, 0} */
+    long hits;
+} ws_steady;
+
+static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
+
+/* sk_vessel_steady_inputs(vp, u, r, v, XN) with *v = 0 and XN = 0 on entry, through
+   the one-entry store c (NULL: always solve) */
+static int steady_at(const skerry_vessel_params *vp, double u, double r, double *v,
+                     double XN[2], ws_steady *c)
+{
+    int rc;
+    if (c && c->ok && same_bits(c->u, u) && same_bits(c->r, r)) {
+        *v = c->v; XN[0] = c->XN[0]; XN[1] = c->XN[1];
+        c->hits++;
+        return c->rc;
+    }
+    *v = 0.0; XN[0] = XN[1] = 0.0;
+    rc = sk_vessel_steady_inputs(vp, u, r, v, XN);
+    if (c) {
+        c->ok = 1; c->u = u; c->r = r; c->rc = rc;
+        c->v = *v; c->XN[0] = XN[0]; c->XN[1] = XN[1];
+    }
+    return rc;
+}
+
+static int sample_at(const sk_warmstart *ws, double t, double x[6], double XN[2],
+                     ws_steady *cache)
 {
     double u = 0.0, ud = 0.0, s, psi, kap, v = 0.0, r, dt = 0.0;
     const double *M = ws->vessel->M;
@@ -500,8 +598,7 @@ int sk_warmstart_sample(const sk_warmstart *ws, double t, double x[6], double XN
         }
         r = kap * u;
     }
-    XN[0] = XN[1] = 0.0;
-    rc = sk_vessel_steady_inputs(ws->vessel, u, r, &v, XN);
+    rc = steady_at(ws->vessel, u, r, &v, XN, cache);
     if (ud != 0.0) {
         double rd = kap * ud;
         XN[0] += M[0] * ud + M[2] * rd;
@@ -509,6 +606,11 @@ int sk_warmstart_sample(const sk_warmstart *ws, double t, double x[6], double XN
     }
     x[0] = p.x; x[1] = p.y; x[2] = psi; x[3] = u; x[4] = v; x[5] = r;
     return rc == 0 ? 0 : -1;
+}
+
+int sk_warmstart_sample(const sk_warmstart *ws, double t, double x[6], double XN[2])
+{
+    return sample_at(ws, t, x, XN, NULL);
 }
 
 double sk_warmstart_F(const sk_warmstart *ws, const double x[6], const double XN[2])
@@ -523,7 +625,7 @@ double sk_warmstart_F(const sk_warmstart *ws, const double x[6], const double XN
 /* Speed limits, the cruise speed and the profile. vb: npieces + 1 scratch; seg: room
    for SK_WS_SEG_PER_PIECE * npieces + 1. */
 static skerry_status timing(sk_warmstart *ws, const sk_ws_params *prm, double *vb,
-                            sk_ws_seg *seg)
+                            sk_ws_seg *seg, ws_memo *mm)
 {
     const skerry_vessel_params *vp = prm->vessel;
     double L = ws->L_m, T, Tp, U, d_pre = 0.0;
@@ -546,7 +648,7 @@ static skerry_status timing(sk_warmstart *ws, const sk_ws_params *prm, double *v
         if (!(m11 > 0.0) || !(vp->X_max_N > 0.0) || !(vp->X_min_N <= 0.0)) return SKERRY_E_ARG;
         a_acc = prm->accel_frac * vp->X_max_N / m11;
         a_dec = prm->accel_frac * (vp->X_min_N < 0.0 ? -vp->X_min_N : vp->X_max_N) / m11;
-        piece_limits(ws, vp, a_acc, a_dec);
+        piece_limits(ws, vp, a_acc, a_dec, mm);
         d_pre = a_dec;
         for (j = 0; j < ws->npieces; j++)
             if (ws->piece[j].kappa == 0.0 && ws->piece[j].turn_rad == 0.0) {
@@ -592,7 +694,10 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
     sk_ws_seg *seg;
     int i, m, np, N, k, round;
     skerry_status st;
+    ws_memo memo;
+    ws_steady steady;
     if (!out) return SKERRY_E_ARG;
+    out->memo_hits = 0;
     out->npieces = 0; out->piece = NULL; out->N = 0;
     out->nseg = 0; out->seg = NULL; out->tscale = 1.0;
     out->t = out->x = out->XN = out->J = NULL;
@@ -609,6 +714,8 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
         !finite(prm->psi0_rad) || !finite(prm->chord_sag_m) || !(prm->chord_sag_m > 0.0))
         return SKERRY_E_ARG;
     if (prm->radius_max_m <= 0.0 && !(vp->r_max_radps > 0.0)) return SKERRY_E_ARG;
+    ws_memo_init(&memo, !prm->reference);
+    steady.ok = 0; steady.hits = 0;
     for (i = 0; i < n; i++)
         if (!finite(path[i].x) || !finite(path[i].y)) return SKERRY_E_ARG;
 
@@ -651,7 +758,7 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
         out->npieces = np; out->piece = pc; out->L_m = L; out->radius_max_m = Rmax;
         out->vessel = vp;
         if (!(L > 0.0)) return SKERRY_E_ARG;
-        st = timing(out, prm, vb, seg);
+        st = timing(out, prm, vb, seg, &memo);
         if (st != SKERRY_OK) return st;
         if (prm->radius_max_m > 0.0 || out->U_mps <= Uref) break;
         Uref = out->U_mps;
@@ -672,7 +779,8 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
         double *x = out->x + 6 * k, *u = out->XN + 2 * k;
         out->t[k] = out->t_max_s * (double)k / (double)N;
         if (k == N) out->t[k] = out->t_max_s;
-        if (sk_warmstart_sample(out, out->t[k], x, u) != 0) out->steady_failures++;
+        if (sample_at(out, out->t[k], x, u, prm->reference ? NULL : &steady) != 0)
+            out->steady_failures++;
         if (u[0] < vp->X_min_N || u[0] > vp->X_max_N || u[1] < vp->N_min_Nm ||
             u[1] > vp->N_max_Nm || fabs(x[5]) > vp->r_max_radps ||
             x[3] > vp->u_max_mps || fabs(x[4]) > vp->v_max_mps)
@@ -689,5 +797,6 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
         }
     }
     out->cost = out->J[N];
+    out->memo_hits = memo.hits + steady.hits;
     return SKERRY_OK;
 }

@@ -90,6 +90,9 @@ typedef struct sk_ws_params {
     int psi0_set;           /* 1: unwrap the heading on the branch nearest psi0_rad */
     double psi0_rad;
     double chord_sag_m;     /* sagitta bound of the arc chords checked (0.02 m) */
+    /* --- appended --- */
+    int reference;          /* 1: reference mode (tests): no memo of piece limits and
+                               steady states, everything solved afresh (same output) */
 } sk_ws_params;
 
 void sk_ws_params_default(sk_ws_params *p, const skerry_vessel_params *vessel,
@@ -149,6 +152,9 @@ typedef struct sk_warmstart {
     /* copies for sk_warmstart_sample */
     const skerry_vessel_params *vessel;
     double K_e, K_t_W, sigma_r_rad;
+    /* --- appended --- */
+    long memo_hits;         /* piece limits and steady states taken from the build's
+                               memo (0 in reference mode) */
 } sk_warmstart;
 
 /* Builds the warm start from the refined path path[0..n-1] (n >= 2, clear with

@@ -2,7 +2,8 @@
    meeting the boundary conditions, arc tangency and continuity, the sign of r, the
    steady-state inputs (nu_dot = 0 by the model), Heun cost against a fine independent
    integration, clearance of the whole curve by brute force on synthetic maps (after
-   sk_refine), bad arguments and the out-of-memory loop. */
+   sk_refine), bad arguments and the out-of-memory loop; the memo of piece limits and
+   steady states against the reference mode (bit for bit). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -562,8 +563,56 @@ static void stavanger_paper_warm_start_keeps_clearance(void **st)
    speed: |r| up to 4 r_max, X 1.26 X_max, N 1.9 N_max, |v| 3.2 m/s on 23 of the 61. */
 typedef struct bound_stats {
     int routes, slowed, shrunk, sharp, samples;
+    long memo_hits;
     double worst_r, worst_X, worst_N, worst_v, worst_u;  /* |value| / bound */
 } bound_stats;
+
+/* The memo of piece limits and steady states changes nothing: ws (built with prm)
+   against a build in reference mode, field by field and bit for bit. Returns the
+   memo hits of ws. */
+static long same_as_reference(const sk_vec2 *path, int n, sk_edge_index *ix,
+                              const sk_ws_params *prm, sk_arena *a, const sk_warmstart *ws)
+{
+    sk_ws_params rp = *prm;
+    sk_warmstart ref;
+    size_t mark = sk_arena_mark(a), N1;
+    int k;
+    assert_int_equal(prm->reference, 0);
+    rp.reference = 1;
+    assert_int_equal(sk_warmstart_build(path, n, ix, &rp, a, &ref), SKERRY_OK);
+    assert_int_equal(ref.memo_hits, 0);
+    assert_int_equal(ws->npieces, ref.npieces);
+    assert_memory_equal(ws->piece, ref.piece, sizeof(sk_ws_piece) * (size_t)ref.npieces);
+    assert_int_equal(ws->nseg, ref.nseg);
+    for (k = 0; k < ref.nseg; k++) {   /* field by field: the struct has padding */
+        const sk_ws_seg *p = &ws->seg[k], *q = &ref.seg[k];
+        assert_memory_equal(&p->t0_s, &q->t0_s, sizeof(double));
+        assert_memory_equal(&p->dur_s, &q->dur_s, sizeof(double));
+        assert_memory_equal(&p->s0_m, &q->s0_m, sizeof(double));
+        assert_memory_equal(&p->u0_mps, &q->u0_mps, sizeof(double));
+        assert_memory_equal(&p->a_mps2, &q->a_mps2, sizeof(double));
+        assert_int_equal(p->piece, q->piece);
+    }
+    assert_int_equal(ws->N, ref.N);
+    N1 = (size_t)ref.N + 1;
+    assert_memory_equal(ws->t, ref.t, sizeof(double) * N1);
+    assert_memory_equal(ws->x, ref.x, 6 * sizeof(double) * N1);
+    assert_memory_equal(ws->XN, ref.XN, 2 * sizeof(double) * N1);
+    assert_memory_equal(ws->J, ref.J, sizeof(double) * N1);
+    assert_memory_equal(&ws->U_mps, &ref.U_mps, sizeof(double));
+    assert_memory_equal(&ws->tscale, &ref.tscale, sizeof(double));
+    assert_memory_equal(&ws->u_line_mps, &ref.u_line_mps, sizeof(double));
+    assert_memory_equal(&ws->radius_max_m, &ref.radius_max_m, sizeof(double));
+    assert_int_equal(ws->n_arcs, ref.n_arcs);
+    assert_int_equal(ws->n_shrunk, ref.n_shrunk);
+    assert_int_equal(ws->n_sharp, ref.n_sharp);
+    assert_int_equal(ws->n_slowed, ref.n_slowed);
+    assert_int_equal(ws->limits_met, ref.limits_met);
+    assert_int_equal(ws->input_violations, ref.input_violations);
+    assert_int_equal(ws->steady_failures, ref.steady_failures);
+    sk_arena_reset(a, mark);
+    return ws->memo_hits;
+}
 
 static void check_sample_bounds(const double x[6], const double XN[2], bound_stats *bs)
 {
@@ -612,6 +661,7 @@ static void warm_start_route(sup_map *sm, const scen_t *sc, bound_stats *bs)
     assert_int_equal(ws.limits_met, 1);
     assert_int_equal(ws.steady_failures, 0);
     assert_int_equal(ws.input_violations, 0);
+    bs->memo_hits += same_as_reference(r.pt, r.n, &sm->ix, &prm, &sm->arena, &ws);
     for (k = 0; k <= ws.N; k++) check_sample_bounds(ws.x + 6 * k, ws.XN + 2 * k, bs);
     /* dense samples; the distance integrated from u (trapezoid) against the path
        length between the sample positions (chords: <= the arc length, and within
@@ -675,10 +725,12 @@ static void warm_start_keeps_every_bound_on_the_real_maps(void **st)
         sup_map_free(&sm);
     }
     fprintf(stderr, "real maps: %d routes, %d samples, %d arcs shrunk, %d sharp, %d slowed; "
-            "worst |r|/r_max %.4f |v|/v_max %.4f u/u_max %.4f X %.4f N %.4f of the limits\n",
+            "worst |r|/r_max %.4f |v|/v_max %.4f u/u_max %.4f X %.4f N %.4f of the limits; "
+            "identical to the reference mode (%ld memo hits)\n",
             bs.routes, bs.samples, bs.shrunk, bs.sharp, bs.slowed, bs.worst_r, bs.worst_v,
-            bs.worst_u, bs.worst_X, bs.worst_N);
+            bs.worst_u, bs.worst_X, bs.worst_N, bs.memo_hits);
     assert_true(bs.routes >= 61);
+    assert_true(bs.memo_hits > 0);
     assert_true(bs.slowed > 0);    /* the case this is about occurred */
     assert_true(bs.worst_r <= 1.0 && bs.worst_v <= 1.0 && bs.worst_u <= 1.0 &&
                 bs.worst_X <= 1.0 && bs.worst_N <= 1.0);
@@ -842,6 +894,32 @@ static void sharp_corner_turns_on_the_spot(void **st)
     sk_oracle_map_free(&m);
 }
 
+/* Two sharp corners (the blocked-corner fallback at two corners of the square
+   island: the legs pass within the clearance of its sides, so no arc clears): the
+   turn rate comes from the memo at the second; the result is the reference mode's. */
+static void memo_two_sharp_corners_as_reference(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[4];
+    double c = 20.0, o = (c + 1e-9) * sqrt(0.5);
+    long hits;
+    (void)st;
+    square_island(&m, &a, &ix);
+    path[0] = sk_v2(-1500, 100 + o); path[1] = sk_v2(100 + o, 100 + o);
+    path[2] = sk_v2(100 + o, -100 - o); path[3] = sk_v2(-1500, -100 - o);
+    sk_ws_params_default(&prm, &VP, c);
+    assert_int_equal(sk_warmstart_build(path, 4, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_int_equal(ws.n_sharp, 2);
+    assert_int_equal(ws.n_arcs, 0);
+    hits = same_as_reference(path, 4, &ix, &prm, &a, &ws);
+    assert_true(hits >= 2);           /* the line limit (2nd round) and a turn rate */
+    sk_oracle_map_free(&m);
+}
+
 /* A t_max too short for the limits: the profile is sped up, limits_met = 0, and the
    bounds it then breaks are counted, not clamped. */
 static void too_short_t_max_is_reported(void **st)
@@ -891,6 +969,7 @@ int main(void)
         cmocka_unit_test(tight_arc_is_driven_slower_within_the_bounds),
         cmocka_unit_test(sharp_corner_turns_on_the_spot),
         cmocka_unit_test(too_short_t_max_is_reported),
+        cmocka_unit_test(memo_two_sharp_corners_as_reference),
     };
     int rc;
     skerry_vessel_telemetron(&VP);
