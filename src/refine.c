@@ -53,6 +53,7 @@ typedef struct segmemo {
     int n, max;                  /* filled slots, fill cap */
 } segmemo;
 
+#define SK_HINTS 4                   /* blocking edges remembered */
 #define SK_MEMO_MIN_SLOTS 64
 #define SK_MEMO_MAX_SLOTS 4096
 
@@ -61,6 +62,7 @@ typedef struct rctx {
     double c;
     long checks;                 /* queries made */
     long hits;                   /* of them answered by the memo */
+    int hint[SK_HINTS], nhint, hnext;    /* the last blocking edges (clear_walk) */
     int fast;                    /* 0: reference mode, the plain scans (same output) */
     segmemo memo;
 } rctx;
@@ -113,6 +115,121 @@ static int memo_init(segmemo *mm, sk_arena *a, unsigned slots)
     return 0;
 }
 
+static int cell_of(const sk_edge_index *ix, double v, double o, int n)
+{
+    double f = (v - o) / ix->cell;
+    if (!(f >= 0.0)) return 0;          /* also NaN */
+    if (f >= (double)(n - 1)) return n - 1;
+    return (int)f;
+}
+
+/* ---- the segment query with blocker hints ------------------------------------------
+   clear_walk(r, a, b) answers exactly what sk_edge_index_segment_clear(ix, a, b, c)
+   answers and also remembers the edge that blocked. That query is 0 exactly when
+   some map edge passes its per-edge test: the box of the edge within c of the
+   segment's box (exact comparisons), then sk_seg_intersect or the squared distance
+   of the (non-crossing) pair below c^2; the order in which edges are tried does not
+   change the answer, and every edge that passes the test lies in a cell the index's
+   walk visits (it is within c plus rounding of the segment; the walk covers c plus
+   the index's registration slack eps, which is far above the rounding). So the same
+   per-edge test over (1) the last SK_HINTS blocking edges and then (2) a walk over a
+   superset of the index's cells (inflated by eps plus 1e-9 of a cell more) gives the
+   same answer. A blocked query then usually costs one edge test: the obstacle that
+   blocked the previous query (the bisection at one corner, the line-of-sight scan
+   from one point) mostly blocks the next one too. */
+
+/* squared distance of two segments that do not cross: the arithmetic of the index's
+   own helper (the same four point-segment distances, in the same order) */
+static double seg_seg_d2_nx(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
+{
+    double m = sk_seg_point_dist2(a, b, c), t;
+    t = sk_seg_point_dist2(a, b, d); if (t < m) m = t;
+    t = sk_seg_point_dist2(c, d, a); if (t < m) m = t;
+    t = sk_seg_point_dist2(c, d, b); if (t < m) m = t;
+    return m;
+}
+
+typedef struct segq {
+    sk_vec2 a, b;
+    double cl, cl2, x0, x1, y0, y1;  /* the segment's box inflated by cl */
+} segq;
+
+/* 1 if edge e fails the index's per-edge test for q (the segment is then blocked) */
+static int edge_blocks(const sk_edge_index *ix, int e, const segq *q)
+{
+    sk_vec2 u = ix->map->v[ix->edge_a[e]], w = ix->map->v[ix->edge_b[e]];
+    if ((u.x < w.x ? w.x : u.x) < q->x0 || (u.x < w.x ? u.x : w.x) > q->x1 ||
+        (u.y < w.y ? w.y : u.y) < q->y0 || (u.y < w.y ? u.y : w.y) > q->y1)
+        return 0;
+    if (sk_seg_intersect(q->a, q->b, u, w)) return 1;
+    return q->cl > 0.0 && seg_seg_d2_nx(q->a, q->b, u, w) < q->cl2;
+}
+
+static int clear_walk(rctx *r, sk_vec2 a, sk_vec2 b)
+{
+    sk_edge_index *ix = r->ix;
+    segq q;
+    double rr, ox = ix->origin.x, oy = ix->origin.y, cs = ix->cell;
+    double dx = b.x - a.x, dy = b.y - a.y;
+    int k, i, i0, i1;
+    unsigned st;
+    if (!finite(a.x) || !finite(a.y) || !finite(b.x) || !finite(b.y) || !finite(r->c))
+        return sk_edge_index_segment_clear(ix, a, b, r->c);
+    q.a = a; q.b = b;
+    q.cl = r->c > 0.0 ? r->c : 0.0; q.cl2 = q.cl * q.cl;
+    q.x0 = (a.x < b.x ? a.x : b.x) - q.cl; q.x1 = (a.x < b.x ? b.x : a.x) + q.cl;
+    q.y0 = (a.y < b.y ? a.y : b.y) - q.cl; q.y1 = (a.y < b.y ? b.y : a.y) + q.cl;
+    for (k = 0; k < r->nhint; k++)
+        if (edge_blocks(ix, r->hint[k], &q)) return 0;
+    rr = q.cl + ix->eps + 1e-9 * cs;
+    if (ix->gx <= 0 || ix->gy <= 0) return 1;
+    if (q.x1 + (rr - q.cl) < ox || q.x0 - (rr - q.cl) > ox + (double)ix->gx * cs ||
+        q.y1 + (rr - q.cl) < oy || q.y0 - (rr - q.cl) > oy + (double)ix->gy * cs)
+        return 1;                       /* the inflated segment misses the grid */
+    i0 = cell_of(ix, (a.x < b.x ? a.x : b.x) - rr, ox, ix->gx);
+    i1 = cell_of(ix, (a.x < b.x ? b.x : a.x) + rr, ox, ix->gx);
+    ix->cur++;                          /* a new stamp generation */
+    if (ix->cur == 0) {
+        for (k = 0; k < ix->ne; k++) ix->stamp[k] = 0;
+        ix->cur = 1;
+    }
+    st = ix->cur;
+    for (i = i0; i <= i1; i++) {
+        /* the rows of column i: the segment clipped to the column's slab +- rr */
+        double xl = ox + (double)i * cs - rr, xh = ox + (double)(i + 1) * cs + rr, ylo, yhi;
+        int j, j0, j1;
+        if (dx != 0.0) {
+            double t0 = (xl - a.x) / dx, t1 = (xh - a.x) / dx, ya, yb;
+            if (t0 > t1) { double s = t0; t0 = t1; t1 = s; }
+            if (t0 < 0.0) t0 = 0.0;
+            if (t1 > 1.0) t1 = 1.0;
+            if (t0 > t1) t0 = t1;
+            ya = a.y + t0 * dy; yb = a.y + t1 * dy;
+            ylo = (ya < yb ? ya : yb) - rr; yhi = (ya < yb ? yb : ya) + rr;
+        } else {
+            ylo = (a.y < b.y ? a.y : b.y) - rr; yhi = (a.y < b.y ? b.y : a.y) + rr;
+        }
+        if (yhi < oy || ylo > oy + (double)ix->gy * cs) continue;
+        j0 = cell_of(ix, ylo, oy, ix->gy);
+        j1 = cell_of(ix, yhi, oy, ix->gy);
+        for (j = j0; j <= j1; j++) {
+            int c = j * ix->gx + i, e;
+            for (e = ix->cell_start[c]; e < ix->cell_start[c + 1]; e++) {
+                int ed = ix->cell_edges[e];
+                if (ix->stamp[ed] == st) continue;
+                ix->stamp[ed] = st;
+                if (edge_blocks(ix, ed, &q)) {
+                    r->hint[r->hnext] = ed;     /* replaces the oldest hint */
+                    r->hnext = (r->hnext + 1) % SK_HINTS;
+                    if (r->nhint < SK_HINTS) r->nhint++;
+                    return 0;
+                }
+            }
+        }
+    }
+    return 1;
+}
+
 /* Clearance of [a, b] (with r->c); *slot gets the memo slot holding the answer, or
    -1 when it is not stored. */
 static int clear_at(rctx *r, sk_vec2 a, sk_vec2 b, int *slot)
@@ -122,7 +239,7 @@ static int clear_at(rctx *r, sk_vec2 a, sk_vec2 b, int *slot)
     int v;
     r->checks++;
     *slot = -1;
-    if (mm->mask == 0) return sk_edge_index_segment_clear(r->ix, a, b, r->c);
+    if (!r->fast) return sk_edge_index_segment_clear(r->ix, a, b, r->c);
     h = seg_hash(a, b) & mm->mask;
     /* at most max < slots slots are filled, so the probe meets an empty slot */
     for (probe = 0; probe <= mm->mask && mm->st[h] != 0; probe++) {
@@ -133,7 +250,7 @@ static int clear_at(rctx *r, sk_vec2 a, sk_vec2 b, int *slot)
         }
         h = (h + 1) & mm->mask;
     }
-    v = sk_edge_index_segment_clear(r->ix, a, b, r->c);
+    v = clear_walk(r, a, b);
     if (mm->st[h] == 0 && mm->n < mm->max) {
         mm->ab[2 * h] = a;
         mm->ab[2 * h + 1] = b;
@@ -263,14 +380,6 @@ static int local_refine(rctx *r, const sk_refine_params *prm, sk_vec2 **b, int m
    around the island on either side). A chain that meets another ring takes that
    ring into the hull too (up to SK_FLIP_RINGS rings). A clear chain replaces the
    path between A and C, the result is refined locally and kept if it is shorter. */
-
-static int cell_of(const sk_edge_index *ix, double v, double o, int n)
-{
-    double f = (v - o) / ix->cell;
-    if (!(f >= 0.0)) return 0;          /* also NaN */
-    if (f >= (double)(n - 1)) return n - 1;
-    return (int)f;
-}
 
 /* Ring of the map edge nearest to the segment [u, v] within dist_max, -1 if none (of
    edges equally near, the last one met in the scan). Scans the index cells of the
@@ -789,6 +898,7 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
         if (!finite(path[i].x) || !finite(path[i].y)) return SKERRY_E_ARG;
     r.ix = ix; r.c = prm->clearance_m; r.checks = 0; r.hits = 0;
     r.memo.mask = 0;
+    r.nhint = r.hnext = 0;
     r.fast = !prm->reference;
 
     b[0] = SK_NEW(a, sk_vec2, cap);

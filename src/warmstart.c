@@ -15,6 +15,8 @@
 
 static int finite(double x) { return (x - x) == 0.0; }
 
+static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
+
 void sk_ws_params_default(sk_ws_params *p, const skerry_vessel_params *vessel,
                           double clearance_m)
 {
@@ -211,13 +213,47 @@ void sk_warmstart_at_s(const sk_warmstart *ws, double s, sk_vec2 *p, double *psi
 /* 1 if the steady state at (u, r) and its ramp inputs (steady + M [acc, 0, kappa acc]
    for acc = a and -d) keep SK_WS_BOUND_FRAC of every bound. With X_min >= 0 the
    braking surge force is not checked (the vessel has no reverse thrust). */
+/* The steady states the speed limits have solved lately (the last SK_WS_SS_MEMO,
+   first in, first out): max_accel checks the speeds max_speed has just found
+   feasible, for a, then for d, and the bisections revisit few (u, r) pairs otherwise.
+   sk_vessel_steady_inputs is a pure function of (u, r), compared bit for bit, so a
+   stored answer is the one a new solve gives. */
+#define SK_WS_SS_MEMO 16
+typedef struct ss_cache {
+    int use, n, next;
+    double u[SK_WS_SS_MEMO], r[SK_WS_SS_MEMO], v[SK_WS_SS_MEMO], X[SK_WS_SS_MEMO],
+        N[SK_WS_SS_MEMO];
+    int rc[SK_WS_SS_MEMO];
+    long hits;
+} ss_cache;
+
+static int ss_solve(const skerry_vessel_params *vp, double u, double r, double *v,
+                    double XN[2], ss_cache *c)
+{
+    int k, rc;
+    if (c->use)
+        for (k = 0; k < c->n; k++)
+            if (same_bits(c->u[k], u) && same_bits(c->r[k], r)) {
+                *v = c->v[k]; XN[0] = c->X[k]; XN[1] = c->N[k];
+                c->hits++;
+                return c->rc[k];
+            }
+    *v = 0.0; XN[0] = XN[1] = 0.0;
+    rc = sk_vessel_steady_inputs(vp, u, r, v, XN);
+    k = c->next;
+    c->next = (c->next + 1) % SK_WS_SS_MEMO;
+    if (c->n < SK_WS_SS_MEMO) c->n++;
+    c->u[k] = u; c->r[k] = r; c->rc[k] = rc; c->v[k] = *v; c->X[k] = XN[0]; c->N[k] = XN[1];
+    return rc;
+}
+
 static int ss_feasible(const skerry_vessel_params *vp, double u, double r, double kappa,
-                       double a, double d)
+                       double a, double d, ss_cache *c)
 {
     const double F = SK_WS_BOUND_FRAC, tol = 1.0 + 1e-12;
     double v = 0.0, XN[2], acc[3];
     int i;
-    if (sk_vessel_steady_inputs(vp, u, r, &v, XN) != 0) return 0;
+    if (ss_solve(vp, u, r, &v, XN, c) != 0) return 0;
     if (fabs(r) > F * vp->r_max_radps * tol || fabs(v) > F * vp->v_max_mps * tol ||
         u > F * vp->u_max_mps * tol)
         return 0;
@@ -236,12 +272,12 @@ static int ss_feasible(const skerry_vessel_params *vp, double u, double r, doubl
    depend on the order, and a speed too high for the limits usually fails first at
    the top, which saves the steady-state solves of the lower speeds. */
 static int feasible_upto(const skerry_vessel_params *vp, double u_top, double kappa,
-                         double a, double d)
+                         double a, double d, ss_cache *c)
 {
     int j;
     for (j = 4; j >= 0; j--) {
         double u = u_top * (double)j / 4.0;
-        if (!ss_feasible(vp, u, kappa * u, kappa, a, d)) return 0;
+        if (!ss_feasible(vp, u, kappa * u, kappa, a, d, c)) return 0;
     }
     return 1;
 }
@@ -251,14 +287,14 @@ static int feasible_upto(const skerry_vessel_params *vp, double u_top, double ka
 
 /* Largest u in [0, u_top] with feasible_upto(u, kappa, a, d) (bisection; 0 if none). */
 static double max_speed(const skerry_vessel_params *vp, double u_top, double kappa,
-                        double a, double d)
+                        double a, double d, ss_cache *c)
 {
     double lo = 0.0, hi = u_top;
     int it;
-    if (feasible_upto(vp, u_top, kappa, a, d)) return u_top;
+    if (feasible_upto(vp, u_top, kappa, a, d, c)) return u_top;
     for (it = 0; it < SK_WS_BISECT; it++) {
         double mid = 0.5 * (lo + hi);
-        if (feasible_upto(vp, mid, kappa, a, d)) lo = mid; else hi = mid;
+        if (feasible_upto(vp, mid, kappa, a, d, c)) lo = mid; else hi = mid;
     }
     return lo;
 }
@@ -266,12 +302,12 @@ static double max_speed(const skerry_vessel_params *vp, double u_top, double kap
 /* Largest of a0 * 2^-k (k < SK_WS_HALVINGS) feasible at u_lim: the acceleration
    (sign +1) or deceleration (-1) of a piece; the last halving if none is. */
 static double max_accel(const skerry_vessel_params *vp, double u_lim, double kappa,
-                        double a0, int sign)
+                        double a0, int sign, ss_cache *c)
 {
     double a = a0;
     int k;
     for (k = 0; k < SK_WS_HALVINGS; k++) {
-        if (feasible_upto(vp, u_lim, kappa, sign > 0 ? a : 0.0, sign > 0 ? 0.0 : a)) break;
+        if (feasible_upto(vp, u_lim, kappa, sign > 0 ? a : 0.0, sign > 0 ? 0.0 : a, c)) break;
         a *= 0.5;
     }
     return a;
@@ -297,12 +333,14 @@ typedef struct ws_memo {
         dl[SK_WS_ARC_MEMO], u[SK_WS_ARC_MEMO], a[SK_WS_ARC_MEMO], d[SK_WS_ARC_MEMO];
     int met[SK_WS_ARC_MEMO];
     long hits;                       /* lookups answered (tests) */
+    ss_cache ss;                     /* the steady states solved lately */
 } ws_memo;
 
 static void ws_memo_init(ws_memo *m, int use)
 {
     memset(m, 0, sizeof *m);         /* nothing known */
     m->use = use;
+    m->ss.use = use;
 }
 
 /* Speed limits, accelerations and turn rates of every piece. Lines: the fastest
@@ -318,11 +356,11 @@ static void piece_limits(sk_warmstart *ws, const skerry_vessel_params *vp, doubl
         u_line = mm->u_line; a_line = mm->a_line; d_line = mm->d_line; met = mm->line_met;
         mm->hits++;
     } else {
-        u_line = max_speed(vp, F * vp->u_max_mps, 0.0, a_line, d_line);
+        u_line = max_speed(vp, F * vp->u_max_mps, 0.0, a_line, d_line, &mm->ss);
         for (k = 0; k < SK_WS_HALVINGS && !(u_line > 0.0); k++) {
             /* not even a slow ramp fits (odd vessel data): gentler ramps */
             a_line *= 0.5; d_line *= 0.5;
-            u_line = max_speed(vp, F * vp->u_max_mps, 0.0, a_line, d_line);
+            u_line = max_speed(vp, F * vp->u_max_mps, 0.0, a_line, d_line, &mm->ss);
         }
         if (!(u_line > 0.0)) { u_line = F * vp->u_max_mps; met = 0; }
         mm->line_ok = 1; mm->a_acc = a_acc; mm->a_dec = a_dec;
@@ -337,7 +375,7 @@ static void piece_limits(sk_warmstart *ws, const skerry_vessel_params *vp, doubl
             double r = F * vp->r_max_radps;
             if (mm->use && mm->turn_ok) { r = mm->r_turn; mm->hits++; }
             else {
-                for (k = 0; k < SK_WS_HALVINGS && !ss_feasible(vp, 0.0, r, 0.0, 0.0, 0.0); k++)
+                for (k = 0; k < SK_WS_HALVINGS && !ss_feasible(vp, 0.0, r, 0.0, 0.0, 0.0, &mm->ss); k++)
                     r *= 0.5;
                 mm->turn_ok = 1; mm->r_turn = r;
             }
@@ -357,11 +395,11 @@ static void piece_limits(sk_warmstart *ws, const skerry_vessel_params *vp, doubl
                 arc_met = mm->met[e];
                 mm->hits++;
             } else {
-                u = max_speed(vp, top, q->kappa, 0.0, 0.0);
+                u = max_speed(vp, top, q->kappa, 0.0, 0.0, &mm->ss);
                 if (!(u > 0.0)) { u = top; arc_met = 0; }
                 q->u_lim_mps = u;
-                q->a_mps2 = max_accel(vp, u, q->kappa, a_line, 1);
-                q->d_mps2 = max_accel(vp, u, q->kappa, d_line, -1);
+                q->a_mps2 = max_accel(vp, u, q->kappa, a_line, 1, &mm->ss);
+                q->d_mps2 = max_accel(vp, u, q->kappa, d_line, -1, &mm->ss);
                 e = mm->next;
                 mm->next = (mm->next + 1) % SK_WS_ARC_MEMO;
                 if (mm->narc < SK_WS_ARC_MEMO) mm->narc++;
@@ -539,8 +577,6 @@ typedef struct ws_steady {
     double v, XN[2];             /* what the solve left in v = 0, XN = {0, 0} */
     long hits;
 } ws_steady;
-
-static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
 /* sk_vessel_steady_inputs(vp, u, r, v, XN) with *v = 0 and XN = 0 on entry, through
    the one-entry store c (NULL: always solve) */
@@ -797,6 +833,6 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
         }
     }
     out->cost = out->J[N];
-    out->memo_hits = memo.hits + steady.hits;
+    out->memo_hits = memo.hits + memo.ss.hits + steady.hits;
     return SKERRY_OK;
 }
