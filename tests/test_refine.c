@@ -457,8 +457,8 @@ static void stavanger_routes_within_3_percent_of_exact(void **st)
    pruning and the flip search's heap and closed list must give exactly the output
    of the reference mode (plain scans, every query from scratch): same points bit for
    bit, same counters, on 90 routes over random maps and 4 Stavanger routes (flips
-   among them). A small max_points gives a 64-slot
-   memo that fills up (queries of new segments then bypass it). */
+   among them). A small max_points gives a 64-slot memo that fills up (queries of new
+   segments then bypass it). */
 static void same_result(const sk_refine_result *x, const sk_refine_result *y)
 {
     assert_int_equal(x->n, y->n);
