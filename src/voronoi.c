@@ -281,13 +281,14 @@ static double gen_lb(const sk_gen_stats *gs, double rho, double eps)
    edge of |p - ga|; the endpoint bound (da + db - L)/2 also holds. The cheap bounds
    are tried first. */
 static int edge_far(const sk_delaunay *dt, int t, int j, const sk_vec2 *cc,
-                    const double *dlb, const sk_gen_stats *gs, double L, double need,
+                    const double *dlb, const sk_gen_stats *gs, double L2, double need,
                     double eps)
 {
+    static const int NEXT[3] = {1, 2, 0};
     int u = dt->adj[3 * t + j];
-    sk_vec2 ga = dt->pts[dt->tri[3 * t + (j + 1) % 3]];
-    double rho2, rho, q;
-    if (0.5 * (dlb[t] + dlb[u] - L) > need) return 1;
+    sk_vec2 ga = dt->pts[dt->tri[3 * t + NEXT[j]]];
+    double rho2, rho, q, s = dlb[t] + dlb[u] - 2.0 * need;
+    if (s > 0.0 && L2 < s * s) return 1;           /* (da + db - L) / 2 > need */
     rho2 = sk_seg_point_dist2(cc[t], cc[u], ga);
     rho = sqrt(rho2);
     if (rho - 0.5 * gs->smax_m - eps > need) return 1;
@@ -462,8 +463,14 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
 
     /* vertices: circumcentres with clearance */
     for (t = 0; t < ntri; t++) {
-        sk_vec2 c = sk_delaunay_circumcentre(&dt, t), g0 = dt.pts[dt.tri[3 * t]];
-        double R = dist2d(c, g0), lb = 0.0;
+        /* the circumcentre, as sk_delaunay_circumcentre computes it */
+        sk_vec2 g0 = dt.pts[dt.tri[3 * t]], g1 = dt.pts[dt.tri[3 * t + 1]],
+                g2 = dt.pts[dt.tri[3 * t + 2]], c;
+        double bx = g1.x - g0.x, by = g1.y - g0.y, qx = g2.x - g0.x, qy = g2.y - g0.y;
+        double b2 = bx * bx + by * by, q2 = qx * qx + qy * qy, den = 2.0 * (bx * qy - by * qx);
+        double R, lb = 0.0;
+        c = sk_v2(g0.x + (qy * b2 - by * q2) / den, g0.y + (bx * q2 - qx * b2) / den);
+        R = dist2d(c, g0);
         cc[t] = c;
         ufm[t] = ufc[t] = t;
         keep[t] = 0;
@@ -503,15 +510,17 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         if (!keep[t]) continue;
         for (j = 0; j < 3; j++) {
             int u = dt.adj[3 * t + j];
-            double L;
+            double dx, dy, L2;
             if (u <= t || !keep[u]) continue;
-            L = dist2d(cc[t], cc[u]);
+            dx = cc[u].x - cc[t].x;
+            dy = cc[u].y - cc[t].y;
+            L2 = dx * dx + dy * dy;
             /* merge only centres that are provably on the same side: both farther
                from every map edge than they are apart */
-            if (L <= tol && dlb[t] > tol && dlb[u] > tol) {
+            if (L2 <= tol * tol && dlb[t] > tol && dlb[u] > tol) {
                 sk_uf_union(ufm, t, u);
                 sk_uf_union(ufc, t, u);
-            } else if (edge_far(&dt, t, j, cc, dlb, &gs, L, cl + eps, eps) ||
+            } else if (edge_far(&dt, t, j, cc, dlb, &gs, L2, cl + eps, eps) ||
                        (!coast_near_seg(&gco, dt.tri[3 * t + (j + 1) % 3],
                                         dt.tri[3 * t + (j + 2) % 3], cc[t], cc[u], cl2q) &&
                         sk_edge_index_segment_clear(ix, cc[t], cc[u], cl))) {
@@ -520,6 +529,14 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
                 sk_uf_union(ufc, t, u);
             }
         }
+    }
+
+    /* every element straight to its root, in one pass: a union makes the smaller
+       index the root and path halving keeps parents smaller than children, so the
+       parent of t already points at its root when t is reached */
+    for (t = 0; t < ntri; t++) {
+        ufc[t] = ufc[ufc[t]];
+        ufm[t] = ufm[ufm[t]];
     }
 
     /* water components, node numbering (one node per merged group) */
@@ -531,20 +548,19 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         int rc;
         nodeof[t] = -1;
         if (!keep[t]) continue;
-        rc = sk_uf_find(ufc, t);
+        rc = ufc[t];
         if (comp[rc] == 0)
             comp[rc] = wet[t] || sk_edge_index_point_in_water(ix, cc[rc]) ? 1 : 2;
         if (comp[rc] != 1) continue;
-        if (sk_uf_find(ufm, t) == t) nodeof[t] = nn++;   /* roots come first (smallest index) */
+        if (ufm[t] == t) nodeof[t] = nn++;   /* roots come first (smallest index) */
     }
     for (t = 0; t < ntri; t++)
-        if (keep[t] && comp[sk_uf_find(ufc, t)] == 1 && nodeof[t] < 0)
-            nodeof[t] = nodeof[sk_uf_find(ufm, t)];
+        if (keep[t] && comp[ufc[t]] == 1 && nodeof[t] < 0) nodeof[t] = nodeof[ufm[t]];
     if (nn > prm->max_nodes - 2) { rm->capacity_limit = "max_nodes"; st = SKERRY_E_CAPACITY; goto fail; }
     nodes = SK_NEW(a, sk_vec2, nn > 0 ? nn : 1);
     if (!nodes) { st = SKERRY_E_NOMEM; goto fail; }
     for (t = 0; t < ntri; t++)
-        if (nodeof[t] >= 0 && sk_uf_find(ufm, t) == t) nodes[nodeof[t]] = cc[t];
+        if (nodeof[t] >= 0 && ufm[t] == t) nodes[nodeof[t]] = cc[t];
     {
         int kept = 0;
         for (k = 0; k < ne; k++) {
