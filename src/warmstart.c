@@ -37,6 +37,7 @@ void sk_ws_params_default(sk_ws_params *p, const skerry_vessel_params *vessel,
     p->psi0_rad = 0.0;
     p->chord_sag_m = 0.02;
     p->reference = 0;
+    p->u_bisect = 0;
 }
 
 /* s * sin(x)/x with x = kappa s / 2, robust for small x: the chord length factor. */
@@ -656,7 +657,69 @@ double sk_warmstart_F(const sk_warmstart *ws, const double x[6], const double XN
            ws->K_t_W * (1.0 - exp(-r * r / (2.0 * sg * sg)));
 }
 
-#define SK_WS_BISECT_U 200      /* bisection steps of the cruise speed */
+#define SK_WS_BISECT_U 200      /* steps of the cruise speed search (either method) */
+#define SK_WS_U_TOL 1e-13       /* the search ends when hi - lo <= SK_WS_U_TOL hi */
+
+/* The cruise speed: the end of a search over [lo, hi] = [0, u_line] keeping
+   profile(lo) > T >= profile(hi) (hi = u_line satisfies the right side on entry, and
+   the "time" of U = 0 is infinite) until hi - lo <= SK_WS_U_TOL hi; returns hi.
+   bisect = 1: plain bisection (about 45 profiles). Otherwise false position with the
+   Illinois rule (Dowell & Jarratt 1971) on g(U) = profile(U) - T in the variable
+   w = 1 / U, where g is nearly linear (the cruise stretches take length / U); a
+   trial point is moved by 0.4 SK_WS_U_TOL hi towards the side the last trial did
+   not land on, so that once the estimate is that close to the root the next two
+   trials straddle it and the bracket closes; a bisection step is taken whenever
+   the bracket has not halved within the last three steps. Both methods return a
+   speed in the same bracket of the same width; they may differ in the last bits. */
+static double cruise_speed(const sk_warmstart *ws, double hi, double ghi, double T,
+                           double d_pre, double *vb, int bisect, int *evals)
+{
+    double lo = 0.0, glo = 0.0, w_before = hi, xp = 0.0, gp = 0.0;
+    int it, last = 0, since = 0;     /* last: +1 lo moved last, -1 hi moved last */
+    /* xp, gp: the hi end before the last one (xp = 0: none) */
+    for (it = 0; it < SK_WS_BISECT_U && hi - lo > SK_WS_U_TOL * hi; it++) {
+        double x, g, step = 0.4 * SK_WS_U_TOL * hi;
+        if (bisect) x = 0.5 * (lo + hi);
+        else {
+            if (since >= 3) {            /* slow progress: bisect once */
+                x = 0.5 * (lo + hi);
+                since = 0; w_before = hi - lo;
+            } else {
+                if (lo > 0.0) {
+                    /* the zero of the line through (1/lo, glo), (1/hi, ghi) */
+                    double wl = 1.0 / lo, wh = 1.0 / hi;
+                    x = 1.0 / (wh + (wl - wh) * (-ghi / (glo - ghi)));
+                } else if (xp > 0.0) {
+                    /* no lo end yet: the secant through the last two hi ends (the
+                       model g + T = alpha / U + beta) */
+                    double wp = 1.0 / xp, wh = 1.0 / hi;
+                    x = 1.0 / (wh + (wp - wh) * (-ghi / (gp - ghi)));
+                } else {                 /* only hi known: g + T proportional to 1/U */
+                    x = hi * (ghi + T) / T;
+                }
+                if (last > 0) x += step; else if (last < 0) x -= step;
+            }
+            if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);   /* also NaN */
+        }
+        g = profile(ws, x, d_pre, vb, NULL, NULL) - T;
+        (*evals)++;
+        if (g > 0.0) {
+            if (last > 0) ghi *= 0.5;    /* Illinois: the stale end's value halved */
+            lo = x; glo = g; last = 1;
+        } else {
+            if (last < 0) glo *= 0.5;
+            xp = hi; gp = ghi;
+            hi = x; ghi = g; last = -1;
+        }
+        if (!bisect) {
+            /* while lo = 0 the bracket is [0, hi]: secant steps, bisection after 8 */
+            if (lo == 0.0) { if (it >= 7) since = 3; }
+            else if (hi - lo <= 0.5 * w_before) { w_before = hi - lo; since = 0; }
+            else since++;
+        }
+    }
+    return hi;
+}
 
 /* Speed limits, the cruise speed and the profile. vb: npieces + 1 scratch; seg: room
    for SK_WS_SEG_PER_PIECE * npieces + 1. */
@@ -679,8 +742,7 @@ static skerry_status timing(sk_warmstart *ws, const sk_ws_params *prm, double *v
         ws->u_line_mps = U;
         for (j = 0; j < ws->npieces; j++) ws->piece[j].u_lim_mps = U;
     } else {
-        double m11 = vp->M[0], a_acc, a_dec, lo = 0.0, hi;
-        int it;
+        double m11 = vp->M[0], a_acc, a_dec, hi, t_hi;
         if (!(m11 > 0.0) || !(vp->X_max_N > 0.0) || !(vp->X_min_N <= 0.0)) return SKERRY_E_ARG;
         a_acc = prm->accel_frac * vp->X_max_N / m11;
         a_dec = prm->accel_frac * (vp->X_min_N < 0.0 ? -vp->X_min_N : vp->X_max_N) / m11;
@@ -692,14 +754,9 @@ static skerry_status timing(sk_warmstart *ws, const sk_ws_params *prm, double *v
                 break;
             }
         hi = ws->u_line_mps;
-        if (profile(ws, hi, d_pre, vb, NULL, NULL) > T) {
-            ws->limits_met = 0;           /* t_max too short for the limits */
-        } else {
-            for (it = 0; it < SK_WS_BISECT_U && hi - lo > 1e-13 * hi; it++) {
-                double mid = 0.5 * (lo + hi);
-                if (profile(ws, mid, d_pre, vb, NULL, NULL) > T) lo = mid; else hi = mid;
-            }
-        }
+        t_hi = profile(ws, hi, d_pre, vb, NULL, NULL);
+        if (t_hi > T) ws->limits_met = 0;     /* t_max too short for the limits */
+        else hi = cruise_speed(ws, hi, t_hi - T, T, d_pre, vb, prm->u_bisect, &ws->u_profiles);
         U = hi;
         for (j = 0; j < ws->npieces; j++)
             if ((ws->piece[j].kappa != 0.0 || ws->piece[j].turn_rad != 0.0) &&
@@ -734,6 +791,7 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
     ws_steady steady;
     if (!out) return SKERRY_E_ARG;
     out->memo_hits = 0;
+    out->u_profiles = 0;
     out->npieces = 0; out->piece = NULL; out->N = 0;
     out->nseg = 0; out->seg = NULL; out->tscale = 1.0;
     out->t = out->x = out->XN = out->J = NULL;

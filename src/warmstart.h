@@ -31,7 +31,8 @@
  *     exceeds the limit), ends at rest and changes speed at most at each piece's a / d
  *     (forward and backward passes over the piece ends; u^2 is piecewise linear in s,
  *     so the time is piecewise constant-acceleration, stored as sk_ws_seg). The cruise
- *     speed U (the only free number) is found by bisection so that the profile takes
+ *     speed U (the only free number) is found by a bracketing search (false position,
+ *     Illinois; u_bisect: bisection) so that the profile takes
  *     t_max (the remaining ~1e-13 relative mismatch is absorbed by a time scale).
  *     The driving time slowed at tight arcs is made up by cruising faster elsewhere,
  *     at most at the line limit (Telemetron: about 6.6 m/s). If even that is too slow
@@ -93,6 +94,10 @@ typedef struct sk_ws_params {
     /* --- appended --- */
     int reference;          /* 1: reference mode (tests): no memo of piece limits and
                                steady states, everything solved afresh (same output) */
+    int u_bisect;           /* 1: the cruise speed U by plain bisection over [0, u_line]
+                               (reference of the root finder, tests); 0 (default):
+                               false position (Illinois) to the same bracket width,
+                               U may differ in the last bits */
 } sk_ws_params;
 
 void sk_ws_params_default(sk_ws_params *p, const skerry_vessel_params *vessel,
@@ -155,6 +160,7 @@ typedef struct sk_warmstart {
     /* --- appended --- */
     long memo_hits;         /* piece limits and steady states taken from the build's
                                memo (0 in reference mode) */
+    int u_profiles;         /* speed profiles evaluated by the cruise speed searches */
 } sk_warmstart;
 
 /* Builds the warm start from the refined path path[0..n-1] (n >= 2, clear with

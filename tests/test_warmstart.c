@@ -564,6 +564,8 @@ static void stavanger_paper_warm_start_keeps_clearance(void **st)
 typedef struct bound_stats {
     int routes, slowed, shrunk, sharp, samples;
     long memo_hits;
+    long prof_fast, prof_bisect;    /* profiles evaluated by the U searches */
+    double worst_dU;                /* |U - U_bisect| / U */
     double worst_r, worst_X, worst_N, worst_v, worst_u;  /* |value| / bound */
 } bound_stats;
 
@@ -614,6 +616,41 @@ static long same_as_reference(const sk_vec2 *path, int n, sk_edge_index *ix,
     return ws->memo_hits;
 }
 
+/* The cruise speed search (false position) against plain bisection (u_bisect = 1):
+   both end in a bracket of relative width 1e-13 around the speed whose profile takes
+   t_max, so U agrees to a few 1e-13 (the second layout round's radius cap follows U,
+   so the geometry may differ in the last bits too), the time scale that absorbs the
+   mismatch is 1 to 1e-12 in both, the cost agrees to 1e-9 and the counts of pieces,
+   arcs, sharp corners and slowed pieces are the same. */
+static void same_as_bisection(const sk_vec2 *path, int n, sk_edge_index *ix,
+                              const sk_ws_params *prm, sk_arena *a, const sk_warmstart *ws,
+                              bound_stats *bs)
+{
+    sk_ws_params bp = *prm;
+    sk_warmstart b;
+    size_t mark = sk_arena_mark(a);
+    double dU;
+    assert_int_equal(prm->u_bisect, 0);
+    bp.u_bisect = 1;
+    assert_int_equal(sk_warmstart_build(path, n, ix, &bp, a, &b), SKERRY_OK);
+    dU = fabs(ws->U_mps - b.U_mps) / b.U_mps;
+    assert_true(dU <= 1e-12);
+    if (dU > bs->worst_dU) bs->worst_dU = dU;
+    assert_true(fabs(ws->tscale - 1.0) <= 1e-12 && fabs(b.tscale - 1.0) <= 1e-12);
+    assert_true(fabs(ws->cost - b.cost) <= 1e-9 * fabs(b.cost));
+    assert_int_equal(ws->npieces, b.npieces);
+    assert_int_equal(ws->n_arcs, b.n_arcs);
+    assert_int_equal(ws->n_shrunk, b.n_shrunk);
+    assert_int_equal(ws->n_sharp, b.n_sharp);
+    assert_int_equal(ws->n_slowed, b.n_slowed);
+    assert_int_equal(ws->limits_met, b.limits_met);
+    assert_int_equal(ws->N, b.N);
+    assert_true(ws->u_profiles > 0 && b.u_profiles > 0);
+    bs->prof_fast += ws->u_profiles;
+    bs->prof_bisect += b.u_profiles;
+    sk_arena_reset(a, mark);
+}
+
 static void check_sample_bounds(const double x[6], const double XN[2], bound_stats *bs)
 {
     double fr = fabs(x[5]) / VP.r_max_radps, fv = fabs(x[4]) / VP.v_max_mps;
@@ -662,6 +699,7 @@ static void warm_start_route(sup_map *sm, const scen_t *sc, bound_stats *bs)
     assert_int_equal(ws.steady_failures, 0);
     assert_int_equal(ws.input_violations, 0);
     bs->memo_hits += same_as_reference(r.pt, r.n, &sm->ix, &prm, &sm->arena, &ws);
+    same_as_bisection(r.pt, r.n, &sm->ix, &prm, &sm->arena, &ws, bs);
     for (k = 0; k <= ws.N; k++) check_sample_bounds(ws.x + 6 * k, ws.XN + 2 * k, bs);
     /* dense samples; the distance integrated from u (trapezoid) against the path
        length between the sample positions (chords: <= the arc length, and within
@@ -726,9 +764,12 @@ static void warm_start_keeps_every_bound_on_the_real_maps(void **st)
     }
     fprintf(stderr, "real maps: %d routes, %d samples, %d arcs shrunk, %d sharp, %d slowed; "
             "worst |r|/r_max %.4f |v|/v_max %.4f u/u_max %.4f X %.4f N %.4f of the limits; "
-            "identical to the reference mode (%ld memo hits)\n",
+            "identical to the reference mode (%ld memo hits); U search %ld profiles "
+            "(bisection %ld), U within %.1e of the bisection's\n",
             bs.routes, bs.samples, bs.shrunk, bs.sharp, bs.slowed, bs.worst_r, bs.worst_v,
-            bs.worst_u, bs.worst_X, bs.worst_N, bs.memo_hits);
+            bs.worst_u, bs.worst_X, bs.worst_N, bs.memo_hits, bs.prof_fast, bs.prof_bisect,
+            bs.worst_dU);
+    assert_true(bs.prof_fast * 3 < bs.prof_bisect);
     assert_true(bs.routes >= 61);
     assert_true(bs.memo_hits > 0);
     assert_true(bs.slowed > 0);    /* the case this is about occurred */

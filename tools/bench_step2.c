@@ -183,8 +183,9 @@ int main(int argc, char **argv)
             h = fnv_doubles(h, (const double *)so.rr.pt, 2 * (size_t)so.rr.n);
             h = fnv_doubles(h, so.ws.x, 6 * ((size_t)so.ws.N + 1));
             h = fnv_doubles(h, so.ws.XN, 2 * ((size_t)so.ws.N + 1));
-            printf("fp %-7s L %.17g cost %.17g U %.17g checks %ld hash %016llx\n", names[i],
-                   so.rr.length_m, so.ws.cost, so.ws.U_mps, so.rr.checks, h);
+            printf("fp %-7s L %.17g cost %.17g U %.17g checks %ld profiles %d hash %016llx\n",
+                   names[i], so.rr.length_m, so.ws.cost, so.ws.U_mps, so.rr.checks,
+                   so.ws.u_profiles, h);
         }
         if (clr < c * (1.0 - 1e-9) || clw < c * (1.0 - 1e-6)) {
             printf("%-7s CLEARANCE VIOLATED\n", names[i]);
