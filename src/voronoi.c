@@ -504,14 +504,26 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     eu = SK_NEW(a, int, (3 * (size_t)ntri) / 2 + 1);
     ev = SK_NEW(a, int, (3 * (size_t)ntri) / 2 + 1);
     if (!eu || !ev) { st = SKERRY_E_NOMEM; goto fail; }
-    ne = 0;
-    for (t = 0; t < ntri; t++) {
-        int j;
-        if (!keep[t]) continue;
-        for (j = 0; j < 3; j++) {
-            int u = dt.adj[3 * t + j];
+    /* candidates first, without branches (the keep flags are unpredictable): every
+       dual edge between two kept centres once, as (t, j) with u = adj[3t + j] > t */
+    {
+        int nc = 0, cap = (3 * ntri) / 2 + 1;
+        for (t = 0; t < ntri; t++) {
+            int j;
+            for (j = 0; j < 3; j++) {
+                int u = dt.adj[3 * t + j], uu = u > t ? u : t;
+                if (nc >= cap) { st = SKERRY_E_INTERNAL; goto fail; }
+                eu[nc] = t;
+                ev[nc] = j;
+                nc += (u > t) & (keep[t] != 0) & (keep[uu] != 0);
+            }
+        }
+        ne = 0;
+        for (k = 0; k < nc; k++) {       /* writes slot ne <= k after reading slot k */
+            int j = ev[k], u;
             double dx, dy, L2;
-            if (u <= t || !keep[u]) continue;
+            t = eu[k];
+            u = dt.adj[3 * t + j];
             dx = cc[u].x - cc[t].x;
             dy = cc[u].y - cc[t].y;
             L2 = dx * dx + dy * dy;
@@ -524,7 +536,6 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
                        (!coast_near_seg(&gco, dt.tri[3 * t + (j + 1) % 3],
                                         dt.tri[3 * t + (j + 2) % 3], cc[t], cc[u], cl2q) &&
                         sk_edge_index_segment_clear(ix, cc[t], cc[u], cl))) {
-                if (ne >= (3 * ntri) / 2 + 1) { st = SKERRY_E_INTERNAL; goto fail; }
                 eu[ne] = t; ev[ne] = u; ne++;
                 sk_uf_union(ufc, t, u);
             }
@@ -539,10 +550,13 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         ufm[t] = ufm[ufm[t]];
     }
 
-    /* water components, node numbering (one node per merged group) */
+    /* water components and node numbering in one pass: one node per merged group,
+       numbered in the order of the group roots (the smallest index, so a root comes
+       before the rest of its group) */
     comp = SK_NEWZ(a, unsigned char, ntri > 0 ? ntri : 1);
     nodeof = SK_NEW(a, int, ntri > 0 ? ntri : 1);
-    if (!comp || !nodeof) { st = SKERRY_E_NOMEM; goto fail; }
+    nodes = SK_NEW(a, sk_vec2, ntri > 0 ? ntri : 1);
+    if (!comp || !nodeof || !nodes) { st = SKERRY_E_NOMEM; goto fail; }
     nn = 0;
     for (t = 0; t < ntri; t++) {
         int rc;
@@ -552,15 +566,10 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         if (comp[rc] == 0)
             comp[rc] = wet[t] || sk_edge_index_point_in_water(ix, cc[rc]) ? 1 : 2;
         if (comp[rc] != 1) continue;
-        if (ufm[t] == t) nodeof[t] = nn++;   /* roots come first (smallest index) */
+        if (ufm[t] == t) { nodes[nn] = cc[t]; nodeof[t] = nn++; }
+        else nodeof[t] = nodeof[ufm[t]];
     }
-    for (t = 0; t < ntri; t++)
-        if (keep[t] && comp[ufc[t]] == 1 && nodeof[t] < 0) nodeof[t] = nodeof[ufm[t]];
     if (nn > prm->max_nodes - 2) { rm->capacity_limit = "max_nodes"; st = SKERRY_E_CAPACITY; goto fail; }
-    nodes = SK_NEW(a, sk_vec2, nn > 0 ? nn : 1);
-    if (!nodes) { st = SKERRY_E_NOMEM; goto fail; }
-    for (t = 0; t < ntri; t++)
-        if (nodeof[t] >= 0 && ufm[t] == t) nodes[nodeof[t]] = cc[t];
     {
         int kept = 0;
         for (k = 0; k < ne; k++) {
