@@ -102,6 +102,7 @@ static double sharpness(const sk_map *m, const sk_ring *rg, int i)
 typedef struct walker {
     const sk_map *m;
     const sk_ring *rg;
+    const double *elen;  /* ring edge lengths by first vertex, or NULL */
     int i0, nedge;    /* run: edges i0 .. i0+nedge-1 (mod n) */
     int j;            /* current edge of the run */
     double acc, len;  /* arc length at the start of edge j, length of edge j */
@@ -112,11 +113,19 @@ static sk_vec2 w_vert(const walker *w, int j)
     return w->m->v[w->rg->first + (w->i0 + j) % w->rg->n];
 }
 
-static void w_init(walker *w, const sk_map *m, const sk_ring *rg, int i0, int nedge)
+/* length of edge j of the run */
+static double w_len(const walker *w, int j)
 {
-    w->m = m; w->rg = rg; w->i0 = i0; w->nedge = nedge;
+    if (w->elen) return w->elen[w->rg->first + (w->i0 + j) % w->rg->n];
+    return dist2d(w_vert(w, j), w_vert(w, j + 1));
+}
+
+static void w_init(walker *w, const sk_map *m, const sk_ring *rg, const double *elen,
+                   int i0, int nedge)
+{
+    w->m = m; w->rg = rg; w->elen = elen; w->i0 = i0; w->nedge = nedge;
     w->j = 0; w->acc = 0.0;
-    w->len = dist2d(w_vert(w, 0), w_vert(w, 1));
+    w->len = w_len(w, 0);
 }
 
 /* position at arc length t (t >= the previous t); the vertices passed lie strictly
@@ -128,7 +137,7 @@ static sk_vec2 w_at(walker *w, double t)
     while (w->j < w->nedge - 1 && w->acc + w->len <= t) {
         w->acc += w->len;
         w->j++;
-        w->len = dist2d(w_vert(w, w->j), w_vert(w, w->j + 1));
+        w->len = w_len(w, w->j);
     }
     a = w_vert(w, w->j);
     b = w_vert(w, w->j + 1);
@@ -152,15 +161,16 @@ static sk_vec2 flush_tiny(sk_vec2 p)
 /* one run of ring rg from vertex i0 over nedge edges, arc length L, cut into pieces
    equal pieces: writes the pieces generators (the run start first) at out[*k..] and
    updates the bounds. */
-static void place_run(const sk_map *m, const sk_ring *rg, int i0, int nedge, double L,
-                      long pieces, sk_vec2 *out, int *gedge, long *k, sk_gen_stats *gs)
+static void place_run(const sk_map *m, const sk_ring *rg, const double *elen, int i0,
+                      int nedge, double L, long pieces, sk_vec2 *out, int *gedge, long *k,
+                      sk_gen_stats *gs)
 {
     walker w;
     sk_vec2 g = m->v[rg->first + i0];
     int ge = i0;      /* ring edge (local index) that g lies on */
     long s;
     double ds = L / (double)pieces;
-    w_init(&w, m, rg, i0, nedge);
+    w_init(&w, m, rg, elen, i0, nedge);
     if (ds > gs->smax_m) gs->smax_m = ds;
     for (s = 0; s < pieces; s++) {
         int j0 = w.j, j;
@@ -187,10 +197,21 @@ static void place_run(const sk_map *m, const sk_ring *rg, int i0, int nedge, dou
     }
 }
 
+/* What a counting pass learns for the placing pass that follows (same map and
+   options): every ring edge's length, and each ring's first run start and corner
+   count. */
+typedef struct gen_cache {
+    double *elen;              /* by the index in m->v of the edge's first vertex */
+    int *ring_i0, *ring_nc;    /* per ring */
+    int filled;                /* 1 once a pass has completed */
+} gen_cache;
+
 /* sk_voronoi_generators; with gedge not NULL also the map edge of each generator
-   (gedge[k]: the index in m->v of the first vertex of the ring edge it lies on) */
+   (gedge[k]: the index in m->v of the first vertex of the ring edge it lies on);
+   with gc not NULL, filled by the first pass and used by the next */
 static long place_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
-                             sk_vec2 *out, int *gedge, long cap, sk_gen_stats *gsout)
+                             sk_vec2 *out, int *gedge, gen_cache *gc, long cap,
+                             sk_gen_stats *gsout)
 {
     sk_voronoi_opts def;
     sk_gen_stats gs;
@@ -209,20 +230,27 @@ static long place_generators(const sk_map *m, double dd, const sk_voronoi_opts *
     memset(&gs, 0, sizeof gs);
     for (r = 0; r < m->nring; r++) {
         const sk_ring *rg = &m->ring[r];
-        int n = rg->n, i, i0 = -1, ncorner = 0, minp;
+        int n = rg->n, i, i0 = -1, ncorner = 0, minp, cached = gc && gc->filled;
+        double *elen = gc ? gc->elen : NULL;
         if (n < 3) return -1;        /* sk_map_build guarantees rings of >= 3 vertices */
-        for (i = 0; i < n; i++)
-            if (is_corner(m, rg, i, vmode, ucv, urf, cvx, rfx)) { if (i0 < 0) i0 = i; ncorner++; }
+        if (cached) {
+            i0 = gc->ring_i0[r];
+            ncorner = gc->ring_nc[r];
+        } else {
+            for (i = 0; i < n; i++)
+                if (is_corner(m, rg, i, vmode, ucv, urf, cvx, rfx)) { if (i0 < 0) i0 = i; ncorner++; }
+            if (ncorner == 0) {          /* one closed run from the sharpest vertex */
+                double best = -2.0;
+                for (i = 0; i < n; i++) {
+                    double t = sharpness(m, rg, i);
+                    if (t > best) { best = t; i0 = i; }
+                }
+            }
+            if (gc) { gc->ring_i0[r] = i0; gc->ring_nc[r] = ncorner; }
+        }
         gs.corners += ncorner;
         /* at least 3 generators per ring: 3 pieces for a single run, 2 each for two */
         minp = ncorner <= 1 ? 3 : ncorner == 2 ? 2 : 1;
-        if (ncorner == 0) {          /* one closed run from the sharpest vertex */
-            double best = -2.0;
-            for (i = 0; i < n; i++) {
-                double t = sharpness(m, rg, i);
-                if (t > best) { best = t; i0 = i; }
-            }
-        }
         /* runs from corner to corner (a single run around the ring if <= 1 corner) */
         {
             int a = i0, guard;
@@ -231,7 +259,9 @@ static long place_generators(const sk_map *m, double dd, const sk_voronoi_opts *
                 double L = 0.0, pieces;
                 do {                   /* to the next corner, or back to the start */
                     int nb = (b + 1) % n;
-                    L += dist2d(m->v[rg->first + b], m->v[rg->first + nb]);
+                    if (!elen) L += dist2d(m->v[rg->first + b], m->v[rg->first + nb]);
+                    else if (cached) L += elen[rg->first + b];
+                    else L += elen[rg->first + b] = dist2d(m->v[rg->first + b], m->v[rg->first + nb]);
                     b = nb;
                     ne++;
                 } while (b != i0 &&
@@ -239,13 +269,16 @@ static long place_generators(const sk_map *m, double dd, const sk_voronoi_opts *
                 pieces = ceil(L / dd);
                 if (!(pieces >= (double)minp)) pieces = (double)minp;
                 if (pieces > (double)(cap - k)) return -1;
-                if (walk) place_run(m, rg, a, ne, L, (long)pieces, out, gedge, &k, &gs);
+                if (walk)
+                    place_run(m, rg, cached ? elen : NULL, a, ne, L, (long)pieces, out, gedge,
+                              &k, &gs);
                 else k += (long)pieces;
                 a = b;
                 if (a == i0) break;
             }
         }
     }
+    if (gc) gc->filled = 1;
     if (gsout) *gsout = gs;
     return k;
 }
@@ -253,7 +286,7 @@ static long place_generators(const sk_map *m, double dd, const sk_voronoi_opts *
 long sk_voronoi_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
                            sk_vec2 *out, long cap, sk_gen_stats *gsout)
 {
-    return place_generators(m, dd, o, out, NULL, cap, gsout);
+    return place_generators(m, dd, o, out, NULL, NULL, cap, gsout);
 }
 
 /* Lower bound on the distance to the map edges of a point whose disc of radius rho
@@ -396,6 +429,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     double *dlb, cl2q;
     int *ufm, *ufc, *eu, *ev, *nodeof, *gedge, *gring, *g0;
     gen_coast gco;
+    gen_cache gcache;
     unsigned char *keep, *comp, *wet;
 
     if (!rm || !a) return SKERRY_E_ARG;
@@ -413,21 +447,27 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     eps = tol;
 
     /* count the generators first: the capacity check comes before any work */
-    ngen_l = sk_voronoi_generators(m, dd, o, NULL, (long)prm->max_generators, NULL);
+    mark = sk_arena_mark(a);
+    gcache.filled = 0;
+    gcache.elen = SK_NEW(a, double, m->nv > 0 ? m->nv : 1);
+    gcache.ring_i0 = SK_NEW(a, int, m->nring > 0 ? m->nring : 1);
+    gcache.ring_nc = SK_NEW(a, int, m->nring > 0 ? m->nring : 1);
+    if (!gcache.elen || !gcache.ring_i0 || !gcache.ring_nc) { st = SKERRY_E_NOMEM; goto fail; }
+    ngen_l = place_generators(m, dd, o, NULL, NULL, &gcache, (long)prm->max_generators, NULL);
     if (ngen_l < 0) {               /* the options were checked: over capacity */
         rm->capacity_limit = "max_generators";
-        return SKERRY_E_CAPACITY;
+        st = SKERRY_E_CAPACITY;
+        goto fail;
     }
     ngen = (int)ngen_l;
     rm->generators = ngen;
 
-    mark = sk_arena_mark(a);
     gen = SK_NEW(a, sk_vec2, ngen > 0 ? ngen : 1);
     gedge = SK_NEW(a, int, ngen > 0 ? ngen : 1);
     gring = SK_NEW(a, int, ngen > 0 ? ngen : 1);
     g0 = SK_NEW(a, int, (size_t)m->nring + 1);
     if (!gen || !gedge || !gring || !g0) { st = SKERRY_E_NOMEM; goto fail; }
-    if (place_generators(m, dd, o, gen, gedge, ngen_l, &gs) != ngen_l) {
+    if (place_generators(m, dd, o, gen, gedge, &gcache, ngen_l, &gs) != ngen_l) {
         st = SKERRY_E_INTERNAL;
         goto fail;
     }
