@@ -311,6 +311,7 @@ skerry_status sk_edge_index_build(sk_edge_index *ix, const sk_map *m, sk_arena *
     ix->cell = g.cell;
     ix->origin = g.origin;
     ix->eps = g.eps;
+    ix->inv_cell = 1.0 / g.cell;
     cells = (size_t)g.gx * (size_t)g.gy;
     ix->edge_a = SK_NEW(a, int, g.ne > 0 ? g.ne : 1);
     ix->edge_b = SK_NEW(a, int, g.ne > 0 ? g.ne : 1);
@@ -402,19 +403,6 @@ int sk_edge_index_winding(sk_edge_index *ix, sk_vec2 p, int boundary_only, int *
     *wb = b0 + db;
     *wl = boundary_only ? 0 : l0 + dl;
     return 1;
-}
-
-int sk_edge_index_quick_side(const sk_edge_index *ix, sk_vec2 p)
-{
-    double rx = p.x - ix->origin.x, ry = p.y - ix->origin.y;
-    int c;
-    if (!(rx >= 0.0 && ry >= 0.0 && rx < (double)ix->gx * ix->cell &&
-          ry < (double)ix->gy * ix->cell))
-        return -1;                     /* outside the grid, or not finite */
-    c = cell_of(ry, ix->cell, ix->gy) * ix->gx + cell_of(rx, ix->cell, ix->gx);
-    if (!ix->cell_refok[c] || ix->cell_start[c] != ix->cell_start[c + 1]) return -1;
-    /* no edge touches the cell: p is on the reference point's side of every ring */
-    return ix->cell_wb[c] != 0 && ix->cell_wl[c] == 0;
 }
 
 int sk_edge_index_point_in_water(sk_edge_index *ix, sk_vec2 p)

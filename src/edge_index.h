@@ -37,6 +37,7 @@ typedef struct sk_edge_index {
     unsigned char *cell_refok; /* 0: no reference point found in this cell (queries
                                   then walk to the previous cell of the row that has one) */
     double eps;                /* registration slack, m (about 1e-9 of the map size) */
+    double inv_cell;           /* 1 / cell */
 } sk_edge_index;
 
 /* Builds the index over every edge of m (the boundary included). Works on any map
@@ -64,8 +65,22 @@ int sk_edge_index_point_in_water(sk_edge_index *ix, sk_vec2 p);
 /* O(1) side test: 1 if p is in water, 0 if on land or outside the boundary, as
    sk_edge_index_point_in_water would say, when p's cell lists no edge (then the whole
    cell is on the side of its reference point); -1 when that does not decide (the cell
-   lists edges, has no reference point, or p is outside the grid or not finite). */
-int sk_edge_index_quick_side(const sk_edge_index *ix, sk_vec2 p);
+   lists edges, has no reference point, or p is outside the grid or not finite).
+   Inline: the Voronoi builder asks it for every circumcentre. The cell comes from a
+   product with 1 / cell, so a point within rounding of a cell side may be taken for
+   the neighbour's: still right, since edges are registered in every cell they come
+   within the registration slack of. */
+static inline int sk_edge_index_quick_side(const sk_edge_index *ix, sk_vec2 p)
+{
+    double fx = (p.x - ix->origin.x) * ix->inv_cell, fy = (p.y - ix->origin.y) * ix->inv_cell;
+    int c;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < (double)ix->gx && fy < (double)ix->gy))
+        return -1;                     /* outside the grid, or not finite */
+    c = (int)fy * ix->gx + (int)fx;
+    if (!ix->cell_refok[c] || ix->cell_start[c] != ix->cell_start[c + 1]) return -1;
+    /* no edge touches the cell: p is on the reference point's side of every ring */
+    return ix->cell_wb[c] != 0 && ix->cell_wl[c] == 0;
+}
 /* Winding numbers of p: *wb about the boundary ring, *wl summed over land rings and
    holes (= number of land polygons containing p for a valid map). Returns 1, or 0
    if p lies exactly on an edge considered (boundary edges only when boundary_only)
