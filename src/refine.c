@@ -48,7 +48,8 @@ double sk_path_length(const sk_vec2 *p, int n)
 typedef struct segmemo {
     sk_vec2 *ab;                 /* 2 per slot: the segment's end points */
     unsigned char *st;           /* 0 empty, 1 clear, 2 blocked */
-    int *ring;                   /* blocked: nearest ring within c (-1 none), -2 unknown */
+    int *ring;                   /* blocked: nearest ring within c (-1 none); not known
+                                    yet: -3 - e with e the edge that blocked, or -2 */
     unsigned mask;               /* slots - 1 (slots a power of two); 0: no memo */
     int n, max;                  /* filled slots, fill cap */
 } segmemo;
@@ -64,6 +65,7 @@ typedef struct rctx {
     long hits;                   /* of them answered by the memo */
     int hint[SK_HINTS], nhint, hnext;    /* the last blocking edges (clear_walk) */
     int fast;                    /* 0: reference mode, the plain scans (same output) */
+    int blk;                     /* the edge that blocked the last query, -1 unknown */
     segmemo memo;
 } rctx;
 
@@ -180,7 +182,7 @@ static int clear_walk(rctx *r, sk_vec2 a, sk_vec2 b)
     q.x0 = (a.x < b.x ? a.x : b.x) - q.cl; q.x1 = (a.x < b.x ? b.x : a.x) + q.cl;
     q.y0 = (a.y < b.y ? a.y : b.y) - q.cl; q.y1 = (a.y < b.y ? b.y : a.y) + q.cl;
     for (k = 0; k < r->nhint; k++)
-        if (edge_blocks(ix, r->hint[k], &q)) return 0;
+        if (edge_blocks(ix, r->hint[k], &q)) { r->blk = r->hint[k]; return 0; }
     rr = q.cl + ix->eps + 1e-9 * cs;
     if (ix->gx <= 0 || ix->gy <= 0) return 1;
     if (q.x1 + (rr - q.cl) < ox || q.x0 - (rr - q.cl) > ox + (double)ix->gx * cs ||
@@ -219,6 +221,7 @@ static int clear_walk(rctx *r, sk_vec2 a, sk_vec2 b)
                 if (ix->stamp[ed] == st) continue;
                 ix->stamp[ed] = st;
                 if (edge_blocks(ix, ed, &q)) {
+                    r->blk = ed;
                     r->hint[r->hnext] = ed;     /* replaces the oldest hint */
                     r->hnext = (r->hnext + 1) % SK_HINTS;
                     if (r->nhint < SK_HINTS) r->nhint++;
@@ -239,6 +242,7 @@ static int clear_at(rctx *r, sk_vec2 a, sk_vec2 b, int *slot)
     int v;
     r->checks++;
     *slot = -1;
+    r->blk = -1;
     if (!r->fast) return sk_edge_index_segment_clear(r->ix, a, b, r->c);
     h = seg_hash(a, b) & mm->mask;
     /* at most max < slots slots are filled, so the probe meets an empty slot */
@@ -246,6 +250,7 @@ static int clear_at(rctx *r, sk_vec2 a, sk_vec2 b, int *slot)
         if (same_pt(mm->ab[2 * h], a) && same_pt(mm->ab[2 * h + 1], b)) {
             r->hits++;
             *slot = (int)h;
+            if (mm->ring[h] <= -3) r->blk = -3 - mm->ring[h];
             return mm->st[h] == 1;
         }
         h = (h + 1) & mm->mask;
@@ -255,7 +260,7 @@ static int clear_at(rctx *r, sk_vec2 a, sk_vec2 b, int *slot)
         mm->ab[2 * h] = a;
         mm->ab[2 * h + 1] = b;
         mm->st[h] = v ? 1 : 2;
-        mm->ring[h] = -2;
+        mm->ring[h] = !v && r->blk >= 0 ? -3 - r->blk : -2;
         mm->n++;
         *slot = (int)h;
     }
@@ -384,13 +389,15 @@ static int local_refine(rctx *r, const sk_refine_params *prm, sk_vec2 **b, int m
 /* Ring of the map edge nearest to the segment [u, v] within dist_max, -1 if none (of
    edges equally near, the last one met in the scan). Scans the index cells of the
    segment's box. prune: skip the distance of edges that cannot be taken (same
-   result, see below). */
-static int nearest_ring(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double dist_max,
-                        int prune)
+   result, see below), with the threshold min(best so far, pcap); seed: an edge
+   whose distance is pcap (-1: none), *met = 1 if the scan met it. */
+static int ring_scan(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double dist_max,
+                     int prune, double pcap, int seed, int *met)
 {
     int i0, i1, j0, j1, i, j, best = -1;
     double bd = dist_max * dist_max, sbd = dist_max, reach, lx = v.x - u.x, ly = v.y - u.y;
     double ll = sqrt(lx * lx + ly * ly), slack = 1e-6 + ix->eps;
+    double sp = sbd < pcap ? sbd : pcap;        /* the prune threshold */
     double sx0 = u.x < v.x ? u.x : v.x, sx1 = u.x < v.x ? v.x : u.x;
     double sy0 = u.y < v.y ? u.y : v.y, sy1 = u.y < v.y ? v.y : u.y;
     i0 = cell_of(ix, (u.x < v.x ? u.x : v.x) - dist_max, ix->origin.x, ix->gx);
@@ -408,19 +415,23 @@ static int nearest_ring(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double di
                 int ed = ix->cell_edges[e], rg = ix->edge_ring[ed];
                 double d2, gx, gy, lb;
                 sk_vec2 p, q2;
+                if (ed == seed) *met = 1;
                 p = ix->map->v[ix->edge_a[ed]];
                 q2 = ix->map->v[ix->edge_b[ed]];
                 /* lower bounds of the edge's distance: the gap between the two boxes,
                    and the distance to the segment's line when both ends are on one
                    side. An edge certainly farther than the best so far would not be
-                   taken (d2 <= bd fails) and is skipped: slack (1e-6 m plus the
-                   index's registration slack) is far above the rounding of d2 and of
-                   these bounds, so the result is the one without the skip */
+                   taken (d2 <= bd fails) and is skipped (pcap: see nearest_ring):
+                   slack (1e-6 m plus the index's registration slack) is far above the
+                   rounding of d2 and of these bounds, so the result is the one
+                   without the skip */
                 gx = p.x < q2.x ? p.x : q2.x;
                 gx = gx - sx1 > sx0 - (p.x < q2.x ? q2.x : p.x) ? gx - sx1 : sx0 - (p.x < q2.x ? q2.x : p.x);
                 gy = p.y < q2.y ? p.y : q2.y;
                 gy = gy - sy1 > sy0 - (p.y < q2.y ? q2.y : p.y) ? gy - sy1 : sy0 - (p.y < q2.y ? q2.y : p.y);
                 lb = gx > gy ? gx : gy;
+                /* the box gap alone already decides most skips (lb only grows) */
+                if (prune && lb > sp + slack && ed != seed) continue;
                 if (ll > 0.0) {
                     double dp = (lx * (p.y - u.y) - ly * (p.x - u.x)) / ll;
                     double dq = (lx * (q2.y - u.y) - ly * (q2.x - u.x)) / ll, dl;
@@ -429,12 +440,38 @@ static int nearest_ring(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double di
                     else dl = 0.0;
                     if (dl > lb) lb = dl;
                 }
-                if (prune && lb > sbd + slack) continue;
+                if (prune && lb > sp + slack && ed != seed) continue;
                 d2 = sk_seg_seg_dist2(u, v, p, q2);
-                if (d2 <= bd) { bd = d2; sbd = sqrt(bd); best = rg; }
+                if (d2 <= bd) {
+                    bd = d2; sbd = sqrt(bd); best = rg;
+                    sp = sbd < pcap ? sbd : pcap;
+                }
             }
         }
     return best;
+}
+
+/* ring_scan without a seed, or (prune, seed >= 0: the edge that blocked the segment)
+   with the prune threshold capped at the seed's distance. The plain scan returns the
+   ring of the last edge met that attains the smallest distance m over the edges met
+   (m <= dist_max): bd never drops below m, so that edge is taken, and no later one
+   is. If the scan meets the seed, m <= d(seed), so an edge farther than d(seed) plus
+   the slack is not that edge and skipping it changes nothing (the seed itself is
+   never skipped). If the scan did not meet the seed (not expected: an edge within
+   dist_max of the segment lies in a cell the scan visits), it is redone without. */
+static int nearest_ring(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double dist_max,
+                        int prune, int seed)
+{
+    int met = 0, b;
+    if (prune && seed >= 0 && seed < ix->ne) {
+        double d2 = sk_seg_seg_dist2(u, v, ix->map->v[ix->edge_a[seed]],
+                                     ix->map->v[ix->edge_b[seed]]);
+        if (d2 <= dist_max * dist_max) {
+            b = ring_scan(ix, u, v, dist_max, prune, sqrt(d2), seed, &met);
+            if (met) return b;
+        }
+    }
+    return ring_scan(ix, u, v, dist_max, prune, dist_max, -1, &met);
 }
 
 /* nearest_ring of the blocked segment [u, v] within the clearance, through the memo
@@ -442,8 +479,8 @@ static int nearest_ring(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double di
 static int blocking_ring(rctx *r, sk_vec2 u, sk_vec2 v, int slot)
 {
     int b;
-    if (slot >= 0 && r->memo.ring[slot] != -2) return r->memo.ring[slot];
-    b = nearest_ring(r->ix, u, v, r->c, r->fast);
+    if (slot >= 0 && r->memo.ring[slot] >= -1) return r->memo.ring[slot];
+    b = nearest_ring(r->ix, u, v, r->c, r->fast, r->fast ? r->blk : -1);
     if (slot >= 0) r->memo.ring[slot] = b;
     return b;
 }
@@ -731,6 +768,7 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
                        taken again) */
                     double best = 1e300;
                     int bp = -1, q;
+                    const unsigned char *erow = f->edge + u * SK_FLIP_NODES;
                     /* the smallest dist[v] + |vu| over the closed v, the lowest v among
                        equal ones (what a scan in index order keeping the first strict
                        minimum gives); the closed list is in closing order, hence the
@@ -740,7 +778,7 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
                         unsigned char e;
                         double nd;
                         v = f->closed[q];
-                        e = f->edge[v * SK_FLIP_NODES + u];
+                        e = erow[v];    /* = edge[v][u]: every write is symmetric */
                         if (e == 2 || e == 3) continue;
                         if (f->dist[v] > best || (f->dist[v] == best && v > bp)) continue;
                         nd = f->dist[v] + sk_v2_dist(f->node[v], f->node[u]);
@@ -847,7 +885,7 @@ static int flip_round(flipctx *f, sk_vec2 **b, int m, int *flipped, int *passes,
     tol = f->prm->tol_abs_m > f->prm->tol_rel * L ? f->prm->tol_abs_m : f->prm->tol_rel * L;
     *flipped = 0;
     for (i = 1; i + 1 < m && ns < SK_FLIP_SEEDS; i++) {
-        int ring = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, f->r->fast);
+        int ring = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, f->r->fast, -1);
         if (ring < 0 || f->r->ix->map->ring[ring].kind != SKERRY_RING_LAND) continue;
         if (!in_list(seeds, ns, ring)) seeds[ns++] = ring;
     }
@@ -856,7 +894,7 @@ static int flip_round(flipctx *f, sk_vec2 **b, int m, int *flipped, int *passes,
     cnt = flip_between(f, b[0], m, 0, m - 1, rings, ns, L, tol, passes, cuts, sat);
     if (cnt < 0) {
         for (i = 1; i + 1 < m && f->evals > 0; i++) {
-            rings[0] = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, f->r->fast);
+            rings[0] = nearest_ring(f->r->ix, b[0][i], b[0][i], 1.5 * f->r->c + 1.0, f->r->fast, -1);
             if (rings[0] < 0) continue;
             cnt = flip_between(f, b[0], m, i - 1, i + 1, rings, 1, L, tol, passes, cuts, sat);
             if (cnt > 0) break;
@@ -899,6 +937,7 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
     r.ix = ix; r.c = prm->clearance_m; r.checks = 0; r.hits = 0;
     r.memo.mask = 0;
     r.nhint = r.hnext = 0;
+    r.blk = -1;
     r.fast = !prm->reference;
 
     b[0] = SK_NEW(a, sk_vec2, cap);

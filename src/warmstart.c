@@ -295,6 +295,10 @@ static double max_speed(const skerry_vessel_params *vp, double u_top, double kap
     if (feasible_upto(vp, u_top, kappa, a, d, c)) return u_top;
     for (it = 0; it < SK_WS_BISECT; it++) {
         double mid = 0.5 * (lo + hi);
+        /* lo, hi adjacent doubles: mid rounds to one of them, which was tested
+           already (hi = u_top failed above or hi a failed mid; lo > 0 a feasible
+           mid), so the remaining steps would change nothing */
+        if (mid == hi || (mid == lo && lo > 0.0)) break;
         if (feasible_upto(vp, mid, kappa, a, d, c)) lo = mid; else hi = mid;
     }
     return lo;
