@@ -344,7 +344,8 @@ typedef struct gen_coast {
     const sk_map *m;
     const int *gedge;          /* map edge (index of its first vertex) of each generator */
     const int *gring;          /* ring of each generator */
-    const int *g0;             /* first generator of each ring; g0[nring] = ngen */
+    const int *gnext;          /* the next generator along its ring */
+    const int *pcnt;           /* map edges of the piece from it to the next (capped) */
 } gen_coast;
 
 /* If generators ga and gb are neighbours on their ring, the ring edges of the coast
@@ -352,18 +353,12 @@ typedef struct gen_coast {
    else 0. */
 static int coast_piece(const gen_coast *gc, int ga, int gb, int *i0, int *cnt)
 {
-    int r = gc->gring[ga], a = gc->g0[r], z = gc->g0[r + 1] - 1, from, to, n;
-    if (gc->gring[gb] != r) return 0;
-    if (gb == ga + 1 || (ga == z && gb == a)) { from = ga; to = gb; }
-    else if (ga == gb + 1 || (gb == z && ga == a)) { from = gb; to = ga; }
+    int from;
+    if (gc->gnext[ga] == gb) from = ga;
+    else if (gc->gnext[gb] == ga) from = gb;
     else return 0;
-    n = gc->m->ring[r].n;
-    *i0 = gc->gedge[from] - gc->m->ring[r].first;
-    *cnt = gc->gedge[to] - gc->gedge[from];
-    if (*cnt < 0) *cnt += n;
-    *cnt += 1;                       /* the edge the later generator lies on */
-    if (*cnt > PIECE_EDGES) *cnt = PIECE_EDGES;
-    if (*cnt > n) *cnt = n;
+    *i0 = gc->gedge[from] - gc->m->ring[gc->gring[from]].first;
+    *cnt = gc->pcnt[from];
     return 1;
 }
 
@@ -427,7 +422,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     sk_gen_stats gs;
     sk_vec2 *gen, *cc, *nodes;
     double *dlb, cl2q;
-    int *ufm, *ufc, *eu, *ev, *nodeof, *gedge, *gring, *g0;
+    int *ufm, *ufc, *eu, *ev, *nodeof, *gedge, *gring, *g0, *gnext, *pcnt;
     gen_coast gco;
     gen_cache gcache;
     unsigned char *keep, *comp, *wet;
@@ -466,7 +461,9 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     gedge = SK_NEW(a, int, ngen > 0 ? ngen : 1);
     gring = SK_NEW(a, int, ngen > 0 ? ngen : 1);
     g0 = SK_NEW(a, int, (size_t)m->nring + 1);
-    if (!gen || !gedge || !gring || !g0) { st = SKERRY_E_NOMEM; goto fail; }
+    gnext = SK_NEW(a, int, ngen > 0 ? ngen : 1);
+    pcnt = SK_NEW(a, int, ngen > 0 ? ngen : 1);
+    if (!gen || !gedge || !gring || !g0 || !gnext || !pcnt) { st = SKERRY_E_NOMEM; goto fail; }
     if (place_generators(m, dd, o, gen, gedge, &gcache, ngen_l, &gs) != ngen_l) {
         st = SKERRY_E_INTERNAL;
         goto fail;
@@ -481,8 +478,18 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
             gring[g] = r;
         }
         while (r < m->nring) g0[++r] = ngen;
+        /* coast pieces: generator g to the next one of its ring, over the ring edges
+           from g's to the next one's (inclusive), at most PIECE_EDGES of them */
+        for (g = 0; g < ngen; g++) {
+            int nx = g + 1 < g0[gring[g] + 1] ? g + 1 : g0[gring[g]], n = m->ring[gring[g]].n;
+            int c = gedge[nx] - gedge[g];
+            if (c < 0) c += n;
+            c += 1;
+            gnext[g] = nx;
+            pcnt[g] = c < PIECE_EDGES ? (c < n ? c : n) : (PIECE_EDGES < n ? PIECE_EDGES : n);
+        }
     }
-    gco.m = m; gco.gedge = gedge; gco.gring = gring; gco.g0 = g0;
+    gco.m = m; gco.gedge = gedge; gco.gring = gring; gco.gnext = gnext; gco.pcnt = pcnt;
     cl2q = cl > 0.0 ? cl * cl * (1.0 - 1e-9) : 0.0;
 
     memset(&dt, 0, sizeof dt);
