@@ -13,8 +13,9 @@
  *   vertex at infinity (INF); a point outside the hull lands in the ghost triangle of
  *   a hull edge it sees, and hull repairs are ordinary flips between ghost triangles.
  *   Every decision uses the exact predicates (their inline filtered fast paths, which
- *   return the same values), so collinear, cocircular and duplicate points need no
- *   special tolerance.
+ *   return the same values; first a semi-static bound from the bounding box of the
+ *   input, then the dynamic one), so collinear, cocircular and duplicate points need
+ *   no special tolerance.
  * - Point location: visibility walk from the triangle made by the previous insertion,
  *   never re-testing the edge it came through, capped. The triangulation is Delaunay
  *   whenever a walk starts, and in a Delaunay triangulation the visibility walk cannot
@@ -42,12 +43,13 @@
 #define REC 8               /* ints per triangle record */
 
 typedef struct dt_work {
-    int n;            /* points (ranks 0..n-1 in insertion order) */
     const double *xy; /* 2n coordinates by rank */
     int *R;           /* REC ints per triangle slot (see the top of the file) */
     int ntri, cap;    /* triangle slots used, available */
     int *stack, stack_cap;
     int last;         /* record offset (8t) of a finite triangle at the last insertion */
+    const double *sb; /* semi-static filter bounds of the point set (predicates.h):
+                         sb[0] orient2d, sb[1] incircle; in the arena (a small frame) */
 } dt_work;
 
 #define XY(w, v) ((w)->xy + 2 * (size_t)(v))
@@ -218,26 +220,22 @@ static void refine_order(uint64_t *keys, uint64_t *tmp, unsigned *count, unsigne
     }
 }
 
-/* keys[0..n-1] in insertion order (the input index in the low 32 bits). Not inlined
+/* keys[0..n-1] in insertion order (the input index in the low 32 bits); ext the larger
+   side of the bounding box (check_coords). Not inlined
    into sk_delaunay_build so that its locals stay out of the frame that is live during
    the insertions (the deepest stack chain runs through the exact in-circle stage). */
 #if defined(__GNUC__)
 __attribute__((noinline))
 #endif
-static void insertion_order(const sk_vec2 *pts, int n, uint64_t *keys, uint64_t *tmp,
-                            unsigned *count, unsigned char *brk)
+static void insertion_order(const sk_vec2 *pts, int n, double ext, uint64_t *keys,
+                            uint64_t *tmp, unsigned *count, unsigned char *brk)
 {
-    double xmin, xmax, ymin, ymax, scale, ext;
+    double xmin = pts[0].x, ymin = pts[0].y, scale;
     int i, rounds;
-    xmin = xmax = pts[0].x;
-    ymin = ymax = pts[0].y;
     for (i = 1; i < n; i++) {
-        if (pts[i].x < xmin) xmin = pts[i].x;
-        if (pts[i].x > xmax) xmax = pts[i].x;
-        if (pts[i].y < ymin) ymin = pts[i].y;
-        if (pts[i].y > ymax) ymax = pts[i].y;
+        xmin = pts[i].x < xmin ? pts[i].x : xmin;
+        ymin = pts[i].y < ymin ? pts[i].y : ymin;
     }
-    ext = xmax - xmin > ymax - ymin ? xmax - xmin : ymax - ymin;
     /* 0 <= (p - min) * scale <= ext * scale < 2^HILBERT_BITS: the cell coordinates fit */
     scale = ext > 0.0 ? ((double)(1u << HILBERT_BITS) - 1.0) / ext : 0.0;
     for (rounds = 0; rounds < MAX_ROUNDS && (n >> (rounds + 1)) >= 128; rounds++) {}
@@ -246,6 +244,30 @@ static void insertion_order(const sk_vec2 *pts, int n, uint64_t *keys, uint64_t 
                            (uint64_t)((uint32_t)rounds - brio_round(i, rounds)) << 60);
     radix_sort(keys, tmp, n, count);
     refine_order(keys, tmp, count, brk, pts, n);
+}
+
+/* Every coordinate of pts[0..n-1] (n >= 1) in the exact-predicate domain
+   (sk_pred_coord_ok, written out without branches: a NaN fails every comparison)?
+   Returns the larger side of the bounding box, fl(max - min), or -1 if not. Not inlined
+   (its locals stay out of the insertion frame, as for insertion_order). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static double check_coords(const sk_vec2 *pts, int n)
+{
+    double xmin = pts[0].x, xmax = pts[0].x, ymin = pts[0].y, ymax = pts[0].y;
+    int i, ok = 1;
+    for (i = 0; i < n; i++) {
+        double x = pts[i].x, y = pts[i].y, ax = fabs(x), ay = fabs(y);
+        ok &= (x == 0.0) | ((ax >= SK_PRED_MIN_ABS) & (ax <= SK_PRED_MAX_ABS));
+        ok &= (y == 0.0) | ((ay >= SK_PRED_MIN_ABS) & (ay <= SK_PRED_MAX_ABS));
+        xmin = x < xmin ? x : xmin;
+        xmax = x > xmax ? x : xmax;
+        ymin = y < ymin ? y : ymin;
+        ymax = y > ymax ? y : ymax;
+    }
+    if (!ok) return -1.0;
+    return xmax - xmin > ymax - ymin ? xmax - xmin : ymax - ymin;
 }
 
 /* ---- point location --------------------------------------------------------------- */
@@ -264,9 +286,9 @@ static int locate(const dt_work *w, const double *p, int *where, int *k)
         const double *a = XY(w, R[t]), *b = XY(w, R[t + 1]), *c = XY(w, R[t + 2]);
         double o0 = 1.0, o1 = 1.0, o2 = 1.0;   /* the edge we came through is > 0 */
         int e;
-        if (from != 0) { o0 = sk_orient2d_fast(b, c, p); if (o0 < 0.0) { e = 0; goto cross; } }
-        if (from != 1) { o1 = sk_orient2d_fast(c, a, p); if (o1 < 0.0) { e = 1; goto cross; } }
-        if (from != 2) { o2 = sk_orient2d_fast(a, b, p); if (o2 < 0.0) { e = 2; goto cross; } }
+        if (from != 0) { o0 = sk_orient2d_fast_sb(b, c, p, w->sb[0]); if (o0 < 0.0) { e = 0; goto cross; } }
+        if (from != 1) { o1 = sk_orient2d_fast_sb(c, a, p, w->sb[0]); if (o1 < 0.0) { e = 1; goto cross; } }
+        if (from != 2) { o2 = sk_orient2d_fast_sb(a, b, p, w->sb[0]); if (o2 < 0.0) { e = 2; goto cross; } }
         /* no edge separates p from t: inside, or on one edge, or on a vertex (two) */
         if (o0 != 0.0 && o1 != 0.0 && o2 != 0.0) *where = LOC_INSIDE;
         else if (o0 == 0.0 && o1 != 0.0 && o2 != 0.0) { *where = LOC_EDGE; *k = 0; }
@@ -373,7 +395,7 @@ static int needs_flip(const dt_work *w, int t)
     int q = R[NB(R, t)], a = R[t + 1], b = R[t + 2];
     if (q < 0) return 0;                       /* infinity is never inside a circle */
     if ((a | b) < 0) return ghost_needs_flip(w, R[t], a, b, q);
-    return sk_incircle_fast(XY(w, R[t]), XY(w, a), XY(w, b), XY(w, q)) > 0.0;
+    return sk_incircle_fast_sb(XY(w, R[t]), XY(w, a), XY(w, b), XY(w, q), w->sb[1]) > 0.0;
 }
 
 /* t = (p, a, b), u = (q, b, a) across ab  ->  t = (p, a, q), u = (p, q, b) */
@@ -396,7 +418,7 @@ static int flip(dt_work *w, int t, int *top)
 
 static skerry_status legalize(dt_work *w, int top)
 {
-    long it, cap = 2L * w->n + 16;
+    long it, cap = 2L * w->stack_cap - 16;    /* 2n + 16 */
     for (it = 0; top > 0; it++) {
         int t;
         if (it >= cap) return SKERRY_E_INTERNAL;
@@ -490,9 +512,10 @@ size_t sk_delaunay_memsize(int n)
     s = plan(n);
     /* dup_of, tri, adj */
     out = rounded((size_t)n * sizeof(int)) + 2 * rounded(s.out_tri * sizeof(int));
-    /* xy, orig, dupr, triangle records, stack */
+    /* xy, orig, dupr, triangle records, stack, the two filter bounds */
     scratch = rounded(2 * (size_t)n * sizeof(double)) + 2 * rounded((size_t)n * sizeof(int)) +
-              rounded(REC * s.slots * sizeof(int)) + rounded(((size_t)n + 16) * sizeof(int));
+              rounded(REC * s.slots * sizeof(int)) + rounded(((size_t)n + 16) * sizeof(int)) +
+              rounded(2 * sizeof(double));
     /* sort keys + temp + counts + group breaks; given back, then the same place holds
        the labels and the slot renumbering */
     sort = 2 * rounded((size_t)n * sizeof(uint64_t)) + rounded(4 * 256 * sizeof(unsigned)) +
@@ -525,7 +548,7 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     dt_sizes sz;
     dt_work w;
     int *tri, *adj, *dup_of, *orig, *dupr, *label, *newid;
-    double *xy;
+    double *xy, *sb, ext;
     uint64_t *keys, *tmp;
     unsigned *count;
     unsigned char *brk;
@@ -535,8 +558,8 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     if (!dt || !a) return SKERRY_E_ARG;
     clear(dt);
     if (n < 0 || n > MAX_POINTS || (n > 0 && !pts)) return SKERRY_E_ARG;
-    for (i = 0; i < n; i++)
-        if (!sk_pred_coord_ok(pts[i].x) || !sk_pred_coord_ok(pts[i].y)) return SKERRY_E_ARG;
+    ext = n > 0 ? check_coords(pts, n) : 0.0;
+    if (ext < 0.0) return SKERRY_E_ARG;
 
     mark0 = sk_arena_mark(a);
     sz = plan(n);
@@ -558,7 +581,8 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     dupr = SK_NEW(a, int, n);
     w.R = SK_NEW(a, int, REC * sz.slots);
     w.stack = SK_NEW(a, int, (size_t)n + 16);
-    if (!xy || !orig || !dupr || !w.R || !w.stack) return fail(dt, a, mark0, SKERRY_E_NOMEM);
+    sb = SK_NEW(a, double, 2);
+    if (!xy || !orig || !dupr || !w.R || !w.stack || !sb) return fail(dt, a, mark0, SKERRY_E_NOMEM);
 
     /* insertion order */
     mark_sort = sk_arena_mark(a);
@@ -567,7 +591,7 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     count = SK_NEW(a, unsigned, 4 * 256);
     brk = SK_NEW(a, unsigned char, n);
     if (!keys || !tmp || !count || !brk) return fail(dt, a, mark0, SKERRY_E_NOMEM);
-    insertion_order(pts, n, keys, tmp, count, brk);
+    insertion_order(pts, n, ext, keys, tmp, count, brk);
     for (i = 0; i < n; i++) {
         int k = KEY_INDEX(keys[i]);
         orig[i] = k;
@@ -577,10 +601,13 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
     }
     sk_arena_reset(a, mark_sort);   /* the keys are no longer needed */
 
-    w.n = n;
     w.xy = xy;
     w.cap = (int)sz.slots;
     w.stack_cap = n + 16;
+    /* every coordinate difference is at most ext (see predicates.h) */
+    sb[0] = sk_orient2d_static_bound(ext);
+    sb[1] = sk_incircle_static_bound(ext);
+    w.sb = sb;
 
     /* first triangle: rank 0, the first point different from it, the first point off
        their line; the ranks skipped in between are inserted afterwards */

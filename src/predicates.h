@@ -94,4 +94,75 @@ static inline double sk_incircle_fast(const double a[2], const double b[2], cons
     return sk_incircle(a, b, c, d);
 }
 
+/* ---- semi-static filters (additive) ------------------------------------------------
+   For a point set whose coordinates differ by at most e (e = the larger side of its
+   bounding box, computed in floating point as fl(max - min)), the bound that the
+   first stage above compares against never exceeds sk_incircle_static_bound(e)
+   (resp. sk_orient2d_static_bound(e)): every rounded difference is at most e
+   (rounding is monotone and max - min bounds every difference exactly), so every
+   rounded product of two is at most fl(e * e), and the permanent, built from such
+   products by the same monotone operations, is at most fl(12 fl(e^2)^2) (fl(2 e^2)
+   for orient2d). A determinant whose magnitude beats the static bound therefore also
+   beats the dynamic one, and sk_incircle_fast_sb / sk_orient2d_fast_sb return exactly
+   what sk_incircle_fast / sk_orient2d_fast return (the same value) while skipping the
+   permanent in the common case; otherwise they continue as those do. The caller must
+   pass points of the set and the bound of the set (any larger bound is also valid).
+   In the exact-predicate domain a nonzero e lies in [2^-252, 2^201] (all values are
+   multiples of 2^-252), so e^4 and 12 e^4 are normal numbers and the scalings by 2, 4
+   and 8 in that argument are exact. */
+static inline double sk_incircle_static_bound(double e)
+{
+    SK_PRED_NO_CONTRACT
+    double e2 = e * e;
+    return SK_PRED_ICC_A * (12.0 * (e2 * e2));
+}
+
+static inline double sk_orient2d_static_bound(double e)
+{
+    SK_PRED_NO_CONTRACT
+    return SK_PRED_CCW_A * (2.0 * (e * e));
+}
+
+static inline double sk_orient2d_fast_sb(const double a[2], const double b[2],
+                                         const double c[2], double sb)
+{
+    SK_PRED_NO_CONTRACT
+#if SK_PRED_INLINE
+    double dl = (a[0] - c[0]) * (b[1] - c[1]);
+    double dr = (a[1] - c[1]) * (b[0] - c[0]);
+    double det = dl - dr;
+    if (fabs(det) >= sb) return det;   /* sb >= the bound below: the same acceptance */
+    if (fabs(det) >= SK_PRED_CCW_A * (fabs(dl) + fabs(dr))) return det;
+#else
+    (void)sb;
+#endif
+    return sk_orient2d(a, b, c);
+}
+
+static inline double sk_incircle_fast_sb(const double a[2], const double b[2],
+                                         const double c[2], const double d[2], double sb)
+{
+    SK_PRED_NO_CONTRACT
+#if SK_PRED_INLINE
+    double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+    double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+    double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+    double cdxady = cdx * ady, adxcdy = adx * cdy;
+    double adxbdy = adx * bdy, bdxady = bdx * ady;
+    double alift = adx * adx + ady * ady;
+    double blift = bdx * bdx + bdy * bdy;
+    double clift = cdx * cdx + cdy * cdy;
+    double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) +
+                 clift * (adxbdy - bdxady);
+    double permanent;
+    if (fabs(det) > sb) return det;    /* sb >= the bound below: the same acceptance */
+    permanent = (fabs(bdxcdy) + fabs(cdxbdy)) * alift + (fabs(cdxady) + fabs(adxcdy)) * blift +
+                (fabs(adxbdy) + fabs(bdxady)) * clift;
+    if (fabs(det) > SK_PRED_ICC_A * permanent) return det;
+#else
+    (void)sb;
+#endif
+    return sk_incircle(a, b, c, d);
+}
+
 #endif

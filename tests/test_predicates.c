@@ -163,17 +163,43 @@ static int sgn(double x) { return x > 0.0 ? 1 : (x < 0.0 ? -1 : 0); }
 /* the inline fast paths (predicates.h) must return the very same double as the
    out-of-line predicates, bit for bit (they share the first stage and fall back) */
 static int same_bits(double x, double y) { return memcmp(&x, &y, sizeof x) == 0; }
+/* the larger side of the bounding box of the k points p[0..k-1], as the Delaunay computes
+   it: the tightest e the semi-static filters accept (any larger one is valid too) */
+static double box_side(const double *const *p, int k)
+{
+    double x0 = p[0][0], x1 = p[0][0], y0 = p[0][1], y1 = p[0][1];
+    int i;
+    for (i = 1; i < k; i++) {
+        if (p[i][0] < x0) x0 = p[i][0];
+        if (p[i][0] > x1) x1 = p[i][0];
+        if (p[i][1] < y0) y0 = p[i][1];
+        if (p[i][1] > y1) y1 = p[i][1];
+    }
+    return x1 - x0 > y1 - y0 ? x1 - x0 : y1 - y0;
+}
+/* ... and so must the semi-static variants, with the tight bound of the points and
+   with a bound far too large to ever decide (always the dynamic path) */
 static double orient_both(const double a[2], const double b[2], const double c[2])
 {
-    double v = sk_orient2d(a, b, c);
+    const double *p[3];
+    double v = sk_orient2d(a, b, c), e;
+    p[0] = a; p[1] = b; p[2] = c;
+    e = box_side(p, 3);
     assert_true(same_bits(sk_orient2d_fast(a, b, c), v));
+    assert_true(same_bits(sk_orient2d_fast_sb(a, b, c, sk_orient2d_static_bound(e)), v));
+    assert_true(same_bits(sk_orient2d_fast_sb(a, b, c, HUGE_VAL), v));
     return v;
 }
 static double incircle_both(const double a[2], const double b[2], const double c[2],
                             const double d[2])
 {
-    double v = sk_incircle(a, b, c, d);
+    const double *p[4];
+    double v = sk_incircle(a, b, c, d), e;
+    p[0] = a; p[1] = b; p[2] = c; p[3] = d;
+    e = box_side(p, 4);
     assert_true(same_bits(sk_incircle_fast(a, b, c, d), v));
+    assert_true(same_bits(sk_incircle_fast_sb(a, b, c, d, sk_incircle_static_bound(e)), v));
+    assert_true(same_bits(sk_incircle_fast_sb(a, b, c, d, HUGE_VAL), v));
     return v;
 }
 
@@ -523,6 +549,60 @@ static void predicates_exact_at_domain_extremes(void **state)
     }
 }
 
+/* The semi-static filters as the Delaunay uses them: one bound from the bounding box of
+   a whole point set, applied to triples / quadruples of that set. Same bits as the
+   out-of-line predicates (and the oracle's sign) whether the static bound decides or
+   not; sets on two circles at a 1e7 offset (rounded: the exact stages), clustered (local triangles far smaller than the box) and
+   at the two ends of the domain; the static path must actually decide most generic
+   cases, and nearly cocircular ones must fall through. */
+static void semi_static_filters_match_with_a_set_bound(void **state)
+{
+    enum { NP = 64 };
+    int set, it, decided = 0, undecided = 0;
+    (void)state;
+    rng_state = 777;
+    for (set = 0; set < 40; set++) {
+        double pts[NP][2], x0, x1, y0, y1, e, sb_o, sb_i;
+        double off = set % 4 == 1 ? 1e7 : 0.0, sc = set % 4 == 2 ? 1e58 : (set % 4 == 3 ? 1e-58 : 1.0);
+        int i;
+        for (i = 0; i < NP; i++) {
+            /* half the set in a tight cluster (the box is 1000 times larger) */
+            double r = i < NP / 2 ? 1.0 : 1000.0, t = 6.283185307179586 * urand();
+            if (set % 4 == 1) {      /* on two circles, rounded: nearly cocircular */
+                pts[i][0] = off + r * cos(t);
+                pts[i][1] = off + r * sin(t);
+            } else {
+                pts[i][0] = off + sc * r * urand();
+                pts[i][1] = off + sc * r * urand();
+            }
+        }
+        x0 = x1 = pts[0][0]; y0 = y1 = pts[0][1];
+        for (i = 1; i < NP; i++) {
+            if (pts[i][0] < x0) x0 = pts[i][0];
+            if (pts[i][0] > x1) x1 = pts[i][0];
+            if (pts[i][1] < y0) y0 = pts[i][1];
+            if (pts[i][1] > y1) y1 = pts[i][1];
+        }
+        e = x1 - x0 > y1 - y0 ? x1 - x0 : y1 - y0;
+        sb_o = sk_orient2d_static_bound(e);
+        sb_i = sk_incircle_static_bound(e);
+        for (it = 0; it < 400; it++) {
+            const double *a = pts[irand(NP)], *b = pts[irand(NP)], *c = pts[irand(NP)];
+            const double *d = pts[irand(NP)];
+            double vo = sk_orient2d(a, b, c), vi;
+            assert_true(same_bits(sk_orient2d_fast_sb(a, b, c, sb_o), vo));
+            assert_int_equal(sgn(vo), oracle_orient(a, b, c));
+            if (vo <= 0.0) continue;
+            vi = sk_incircle(a, b, c, d);
+            assert_true(same_bits(sk_incircle_fast_sb(a, b, c, d, sb_i), vi));
+            assert_int_equal(sgn(vi), oracle_incircle(a, b, c, d));
+            if (fabs(vi) > sb_i) decided++; else undecided++;
+        }
+    }
+    assert_true(decided > 1000);     /* the static path is taken ... */
+    assert_true(undecided > 100);    /* ... and skipped (cluster quadruples, repeats) */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -539,6 +619,7 @@ int main(void)
         cmocka_unit_test(fast_paths_match_out_of_line_and_oracle),
         cmocka_unit_test(coordinate_domain_check),
         cmocka_unit_test(predicates_exact_at_domain_extremes),
+        cmocka_unit_test(semi_static_filters_match_with_a_set_bound),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
