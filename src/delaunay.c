@@ -55,9 +55,11 @@ typedef struct dt_work {
 #define XY(w, v) ((w)->xy + 2 * (size_t)(v))
 #define NB(R, c) ((R)[(c) + 4])     /* the neighbour corner across from corner c */
 
-/* the next / previous corner of the same triangle (counter-clockwise) */
-static int cnext(int c) { return (c & 7) == 2 ? c - 2 : c + 1; }
-static int cprev(int c) { return (c & 7) == 0 ? c + 2 : c - 1; }
+/* the next / previous corner of the same triangle (counter-clockwise), without a
+   branch (which corner of a neighbour is hit is unpredictable): 2-bit fields of a
+   constant hold j + 1 mod 3 (0x9 = 0b00'10'01) and j + 2 mod 3 (0x12 = 0b01'00'10) */
+static int cnext(int c) { return (c & ~7) | ((0x9 >> (2 * (c & 7))) & 3); }
+static int cprev(int c) { return (c & ~7) | ((0x12 >> (2 * (c & 7))) & 3); }
 
 static void link_corners(int *R, int c1, int c2)
 {
@@ -247,7 +249,7 @@ static void insertion_order(const sk_vec2 *pts, int n, double ext, uint64_t *key
 }
 
 /* Every coordinate of pts[0..n-1] (n >= 1) in the exact-predicate domain
-   (sk_pred_coord_ok, written out without branches: a NaN fails every comparison)?
+   (sk_pred_coord_ok, written out without branches)?
    Returns the larger side of the bounding box, fl(max - min), or -1 if not. Not inlined
    (its locals stay out of the insertion frame, as for insertion_order). */
 #if defined(__GNUC__)
@@ -259,8 +261,9 @@ static double check_coords(const sk_vec2 *pts, int n)
     int i, ok = 1;
     for (i = 0; i < n; i++) {
         double x = pts[i].x, y = pts[i].y, ax = fabs(x), ay = fabs(y);
-        ok &= (x == 0.0) | ((ax >= SK_PRED_MIN_ABS) & (ax <= SK_PRED_MAX_ABS));
-        ok &= (y == 0.0) | ((ay >= SK_PRED_MIN_ABS) & (ay <= SK_PRED_MAX_ABS));
+        /* a NaN fails ax <= max (every ordered comparison), and so does infinity */
+        ok &= (ax <= SK_PRED_MAX_ABS) & ((ax >= SK_PRED_MIN_ABS) | (ax == 0.0));
+        ok &= (ay <= SK_PRED_MAX_ABS) & ((ay >= SK_PRED_MIN_ABS) | (ay == 0.0));
         xmin = x < xmin ? x : xmin;
         xmax = x > xmax ? x : xmax;
         ymin = y < ymin ? y : ymin;
@@ -393,8 +396,9 @@ static int needs_flip(const dt_work *w, int t)
 {
     const int *R = w->R;
     int q = R[NB(R, t)], a = R[t + 1], b = R[t + 2];
-    if (q < 0) return 0;                       /* infinity is never inside a circle */
-    if ((a | b) < 0) return ghost_needs_flip(w, R[t], a, b, q);
+    if ((q | a | b) < 0)    /* one test for both rare cases on the hot path */
+        return q < 0 ? 0 : ghost_needs_flip(w, R[t], a, b, q);  /* infinity is never
+                                                                   inside a circle */
     return sk_incircle_fast_sb(XY(w, R[t]), XY(w, a), XY(w, b), XY(w, q), w->sb[1]) > 0.0;
 }
 
@@ -638,14 +642,22 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
         if (st != SKERRY_OK) return fail(dt, a, mark0, st);
     }
 
-    /* duplicates: every group is labelled with its smallest input index */
+    /* duplicates: every group is labelled with its smallest input index (without
+       duplicates the label of rank i is orig[i]) */
     label = SK_NEW(a, int, n);
     newid = SK_NEW(a, int, sz.slots);
     if (!label || !newid) return fail(dt, a, mark0, SKERRY_E_NOMEM);
-    for (i = 0; i < n; i++) label[i] = orig[i];
-    for (i = 0; i < n; i++)
-        if (dupr[i] >= 0 && orig[i] < label[dupr[i]]) label[dupr[i]] = orig[i];
-    for (i = 0; i < n; i++) dup_of[orig[i]] = label[dupr[i] >= 0 ? dupr[i] : i];
+    m = 0;                               /* any duplicate? */
+    for (i = 0; i < n; i++) m |= dupr[i] >= 0;
+    if (!m) {
+        label = orig;
+        for (i = 0; i < n; i++) dup_of[orig[i]] = orig[i];
+    } else {
+        for (i = 0; i < n; i++) label[i] = orig[i];
+        for (i = 0; i < n; i++)
+            if (dupr[i] >= 0 && orig[i] < label[dupr[i]]) label[dupr[i]] = orig[i];
+        for (i = 0; i < n; i++) dup_of[orig[i]] = label[dupr[i] >= 0 ? dupr[i] : i];
+    }
 
     /* finite triangles, renumbered; adjacency across ghosts is -1 */
     m = 0;
