@@ -362,27 +362,10 @@ static int coast_piece(const gen_coast *gc, int ga, int gb, int *i0, int *cnt)
     return 1;
 }
 
-/* 1 if an edge of the coast piece between neighbours ga, gb is closer than cl to p */
-static int coast_near_point(const gen_coast *gc, int ga, int gb, sk_vec2 p, double cl2)
-{
-    const sk_ring *rg;
-    const sk_vec2 *v;
-    int i, j, cnt;
-    if (!coast_piece(gc, ga, gb, &i, &cnt)) return 0;
-    rg = &gc->m->ring[gc->gring[ga]];
-    v = gc->m->v + rg->first;
-    for (j = 0; j < cnt; j++) {
-        int i1 = i + 1 == rg->n ? 0 : i + 1;
-        if (sk_seg_point_dist2(v[i], v[i1], p) < cl2) return 1;
-        i = i1;
-    }
-    return 0;
-}
-
-/* 1 if an edge of the coast piece between neighbours ga, gb touches segment [p, q]
-   or comes closer than cl to it */
-static int coast_near_seg(const gen_coast *gc, int ga, int gb, sk_vec2 p, sk_vec2 q,
-                          double cl2)
+/* 1 if an edge of the coast piece between neighbours ga, gb comes closer than cl to
+   the point p (q NULL), or touches the segment [p, *q] or comes closer than cl to it */
+static int coast_near(const gen_coast *gc, int ga, int gb, sk_vec2 p, const sk_vec2 *q,
+                      double cl2)
 {
     const sk_ring *rg;
     const sk_vec2 *v;
@@ -393,10 +376,15 @@ static int coast_near_seg(const gen_coast *gc, int ga, int gb, sk_vec2 p, sk_vec
     for (j = 0; j < cnt; j++) {
         int i1 = i + 1 == rg->n ? 0 : i + 1;
         sk_vec2 u = v[i], w = v[i1];
-        if (sk_seg_intersect(p, q, u, w)) return 1;
-        if (cl2 > 0.0 && (sk_seg_point_dist2(p, q, u) < cl2 || sk_seg_point_dist2(p, q, w) < cl2 ||
-                          sk_seg_point_dist2(u, w, p) < cl2 || sk_seg_point_dist2(u, w, q) < cl2))
-            return 1;
+        if (!q) {
+            if (sk_seg_point_dist2(u, w, p) < cl2) return 1;
+        } else {
+            if (sk_seg_intersect(p, *q, u, w)) return 1;
+            if (cl2 > 0.0 &&
+                (sk_seg_point_dist2(p, *q, u) < cl2 || sk_seg_point_dist2(p, *q, w) < cl2 ||
+                 sk_seg_point_dist2(u, w, p) < cl2 || sk_seg_point_dist2(u, w, *q) < cl2))
+                return 1;
+        }
         i = i1;
     }
     return 0;
@@ -538,9 +526,9 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
                component below */
             double d;
             const int *gv = dt.tri + 3 * t;
-            if (cl2q > 0.0 && (coast_near_point(&gco, gv[0], gv[1], c, cl2q) ||
-                               coast_near_point(&gco, gv[1], gv[2], c, cl2q) ||
-                               coast_near_point(&gco, gv[2], gv[0], c, cl2q)))
+            if (cl2q > 0.0 && (coast_near(&gco, gv[0], gv[1], c, NULL, cl2q) ||
+                               coast_near(&gco, gv[1], gv[2], c, NULL, cl2q) ||
+                               coast_near(&gco, gv[2], gv[0], c, NULL, cl2q)))
                 continue;                              /* refused, as the query would */
             d = sk_edge_index_point_dist(ix, c, R + eps);
             if (d >= cl && (cl > 0.0 || d > 0.0)) { keep[t] = 1; dlb[t] = d; }
@@ -580,8 +568,8 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
                 sk_uf_union(ufm, t, u);
                 sk_uf_union(ufc, t, u);
             } else if (edge_far(&dt, t, j, cc, dlb, &gs, L2, cl + eps, eps) ||
-                       (!coast_near_seg(&gco, dt.tri[3 * t + (j + 1) % 3],
-                                        dt.tri[3 * t + (j + 2) % 3], cc[t], cc[u], cl2q) &&
+                       (!coast_near(&gco, dt.tri[3 * t + (j + 1) % 3],
+                                    dt.tri[3 * t + (j + 2) % 3], cc[t], &cc[u], cl2q) &&
                         sk_edge_index_segment_clear(ix, cc[t], cc[u], cl))) {
                 eu[ne] = t; ev[ne] = u; ne++;
                 sk_uf_union(ufc, t, u);
