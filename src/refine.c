@@ -1,6 +1,7 @@
 /* Step 2a: line-of-sight waypoint reduction and iterative corner cutting
    (Bhattacharya & Gavrilova 2008). See refine.h. */
 #include "refine.h"
+#include "predicates.h"
 #include <math.h>
 #include <string.h>
 
@@ -140,30 +141,101 @@ static int cell_of(const sk_edge_index *ix, double v, double o, int n)
    blocked the previous query (the bisection at one corner, the line-of-sight scan
    from one point) mostly blocks the next one too. */
 
+/* The geometry of geom.c with the same arithmetic (so the same values, bit for bit),
+   here so that the hot loops below inline it; the orientation signs come from the
+   inline filtered predicate, which returns the sign of the exact one. */
+static double pseg_d2(sk_vec2 a, sk_vec2 b, sk_vec2 p)     /* sk_seg_point_dist2 */
+{
+    sk_vec2 d = sk_v2_sub(b, a), w = sk_v2_sub(p, a);
+    double l2 = sk_v2_dot(d, d), t, ex, ey;
+    if (!(l2 > 0.0)) return sk_v2_dot(w, w);
+    t = sk_v2_dot(w, d) / l2;
+    if (t <= 0.0) return sk_v2_dot(w, w);
+    if (t >= 1.0) { w = sk_v2_sub(p, b); return sk_v2_dot(w, w); }
+    ex = w.x - t * d.x;
+    ey = w.y - t * d.y;
+    return ex * ex + ey * ey;
+}
+
+static int osign(sk_vec2 a, sk_vec2 b, sk_vec2 c)          /* sk_orient_sign */
+{
+    double pa[2], pb[2], pc[2], o;
+    pa[0] = a.x; pa[1] = a.y;
+    pb[0] = b.x; pb[1] = b.y;
+    pc[0] = c.x; pc[1] = c.y;
+    o = sk_orient2d_fast(pa, pb, pc);
+    return (o > 0) - (o < 0);
+}
+
+static int on_coll(sk_vec2 a, sk_vec2 b, sk_vec2 c)
+{
+    return (c.x >= (a.x < b.x ? a.x : b.x)) && (c.x <= (a.x > b.x ? a.x : b.x)) &&
+           (c.y >= (a.y < b.y ? a.y : b.y)) && (c.y <= (a.y > b.y ? a.y : b.y));
+}
+
+static int seg_x(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)   /* sk_seg_intersect */
+{
+    int o1, o2, o3, o4;
+    if ((a.x < b.x ? a.x : b.x) > (c.x > d.x ? c.x : d.x)) return 0;
+    if ((c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x)) return 0;
+    if ((a.y < b.y ? a.y : b.y) > (c.y > d.y ? c.y : d.y)) return 0;
+    if ((c.y < d.y ? c.y : d.y) > (a.y > b.y ? a.y : b.y)) return 0;
+    o1 = osign(a, b, c);
+    o2 = osign(a, b, d);
+    if (o1 != 0 && o1 == o2) return 0;
+    o3 = osign(c, d, a);
+    o4 = osign(c, d, b);
+    if (o3 != 0 && o3 == o4) return 0;
+    if (o1 != 0 || o2 != 0 || o3 != 0 || o4 != 0) return 1;
+    return on_coll(a, b, c) || on_coll(a, b, d) || on_coll(c, d, a) || on_coll(c, d, b);
+}
+
 /* squared distance of two segments that do not cross: the arithmetic of the index's
    own helper (the same four point-segment distances, in the same order) */
 static double seg_seg_d2_nx(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
 {
-    double m = sk_seg_point_dist2(a, b, c), t;
-    t = sk_seg_point_dist2(a, b, d); if (t < m) m = t;
-    t = sk_seg_point_dist2(c, d, a); if (t < m) m = t;
-    t = sk_seg_point_dist2(c, d, b); if (t < m) m = t;
+    double m = pseg_d2(a, b, c), t;
+    t = pseg_d2(a, b, d); if (t < m) m = t;
+    t = pseg_d2(c, d, a); if (t < m) m = t;
+    t = pseg_d2(c, d, b); if (t < m) m = t;
     return m;
+}
+
+static double seg_seg_d2(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)  /* sk_seg_seg_dist2 */
+{
+    if (seg_x(a, b, c, d)) return 0.0;
+    return seg_seg_d2_nx(a, b, c, d);
 }
 
 typedef struct segq {
     sk_vec2 a, b;
     double cl, cl2, x0, x1, y0, y1;  /* the segment's box inflated by cl */
+    double lx, ly, ill, far;     /* b - a, 1 / |b - a| (0: a = b), the side margin */
 } segq;
 
-/* 1 if edge e fails the index's per-edge test for q (the segment is then blocked) */
+/* 1 if edge e fails the index's per-edge test for q (the segment is then blocked).
+   Side filter: when both ends u, w of the edge lie on one side of the segment's
+   line, farther than cl + 1e-6 m plus 1e-9 of the coordinate differences involved
+   (|b - a|, |u - a|, |w - a| in the 1-norm) by dp, dq below, whose rounding error
+   is about 1e-15 of those differences, they are that far exactly: the exact
+   orientations of u and w are equal and nonzero (sk_seg_intersect is 0) and all
+   four end-to-segment distances exceed cl + 1e-6 m plus 1e-9 of the differences,
+   far above the rounding of the squared distances (about 1e-15 of the squared
+   differences), so each computed one is >= cl^2. The edge then passes the test,
+   as the full test would find. */
 static int edge_blocks(const sk_edge_index *ix, int e, const segq *q)
 {
     sk_vec2 u = ix->map->v[ix->edge_a[e]], w = ix->map->v[ix->edge_b[e]];
     if ((u.x < w.x ? w.x : u.x) < q->x0 || (u.x < w.x ? u.x : w.x) > q->x1 ||
         (u.y < w.y ? w.y : u.y) < q->y0 || (u.y < w.y ? u.y : w.y) > q->y1)
         return 0;
-    if (sk_seg_intersect(q->a, q->b, u, w)) return 1;
+    if (q->ill > 0.0) {
+        double ux = u.x - q->a.x, uy = u.y - q->a.y, wx = w.x - q->a.x, wy = w.y - q->a.y;
+        double dp = (q->lx * uy - q->ly * ux) * q->ill, dq = (q->lx * wy - q->ly * wx) * q->ill;
+        double m = q->far + 1e-9 * (fabs(ux) + fabs(uy) + fabs(wx) + fabs(wy));
+        if ((dp > m && dq > m) || (dp < -m && dq < -m)) return 0;
+    }
+    if (seg_x(q->a, q->b, u, w)) return 1;
     return q->cl > 0.0 && seg_seg_d2_nx(q->a, q->b, u, w) < q->cl2;
 }
 
@@ -181,6 +253,9 @@ static int clear_walk(rctx *r, sk_vec2 a, sk_vec2 b)
     q.cl = r->c > 0.0 ? r->c : 0.0; q.cl2 = q.cl * q.cl;
     q.x0 = (a.x < b.x ? a.x : b.x) - q.cl; q.x1 = (a.x < b.x ? b.x : a.x) + q.cl;
     q.y0 = (a.y < b.y ? a.y : b.y) - q.cl; q.y1 = (a.y < b.y ? b.y : a.y) + q.cl;
+    q.lx = dx; q.ly = dy;
+    q.ill = dx != 0.0 || dy != 0.0 ? 1.0 / sqrt(dx * dx + dy * dy) : 0.0;
+    q.far = q.cl + 1e-6 + 1e-9 * (fabs(dx) + fabs(dy));
     for (k = 0; k < r->nhint; k++)
         if (edge_blocks(ix, r->hint[k], &q)) { r->blk = r->hint[k]; return 0; }
     rr = q.cl + ix->eps + 1e-9 * cs;
@@ -410,7 +485,7 @@ static int ring_scan(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double dist_
         for (i = i0; i <= i1; i++) {
             int c = j * ix->gx + i, e;
             sk_vec2 cc = sk_v2(ix->origin.x + (i + 0.5) * ix->cell, ix->origin.y + (j + 0.5) * ix->cell);
-            if (sk_seg_point_dist2(u, v, cc) > reach * reach) continue;  /* cell off the way */
+            if (pseg_d2(u, v, cc) > reach * reach) continue;  /* cell off the way */
             for (e = ix->cell_start[c]; e < ix->cell_start[c + 1]; e++) {
                 int ed = ix->cell_edges[e], rg = ix->edge_ring[ed];
                 double d2, gx, gy, lb;
@@ -441,7 +516,7 @@ static int ring_scan(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double dist_
                     if (dl > lb) lb = dl;
                 }
                 if (prune && lb > sp + slack && ed != seed) continue;
-                d2 = sk_seg_seg_dist2(u, v, p, q2);
+                d2 = seg_seg_d2(u, v, p, q2);
                 if (d2 <= bd) {
                     bd = d2; sbd = sqrt(bd); best = rg;
                     sp = sbd < pcap ? sbd : pcap;
@@ -464,7 +539,7 @@ static int nearest_ring(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double di
 {
     int met = 0, b;
     if (prune && seed >= 0 && seed < ix->ne) {
-        double d2 = sk_seg_seg_dist2(u, v, ix->map->v[ix->edge_a[seed]],
+        double d2 = seg_seg_d2(u, v, ix->map->v[ix->edge_a[seed]],
                                      ix->map->v[ix->edge_b[seed]]);
         if (d2 <= dist_max * dist_max) {
             b = ring_scan(ix, u, v, dist_max, prune, sqrt(d2), seed, &met);
@@ -574,6 +649,8 @@ typedef struct flipctx {
     unsigned char *hullnode;     /* 1: node is a hull vertex (nprev/nnext valid) */
     sk_vec2 *hs;                 /* the rings' convex hulls (not pushed out), stored */
     int hs_n, hs_first[SK_FLIP_RINGS + 1], nhs;   /* hull k: hs[hs_first[k] ..] */
+    int hs_kill[SK_FLIP_RINGS];  /* hull k: the edge that last put a segment out of it
+                                    (through_hull, fast mode), 0 at the start */
     double *dist, *h;
     int *pred;
     double *key;                 /* open set: key = dist + h of the nodes in the heap */
@@ -608,6 +685,7 @@ static int add_ring_nodes(flipctx *f, int rg, int *nn)
     if (*nn + no > SK_FLIP_NODES) return -1;
     if (f->nhs < SK_FLIP_RINGS && f->hs_first[f->nhs] + nh <= 2 * SK_FLIP_MAX_VERTS) {
         for (j = 0; j < nh; j++) f->hs[f->hs_first[f->nhs] + j] = f->hull[j];
+        f->hs_kill[f->nhs] = 0;
         f->nhs++;
         f->hs_first[f->nhs] = f->hs_first[f->nhs - 1] + nh;
     }
@@ -624,8 +702,18 @@ static int add_ring_nodes(flipctx *f, int rg, int *nn)
 }
 
 /* 1 if the segment [a, b] passes through the interior of one of the stored ring
-   hulls (then it cannot keep the clearance: a cheap test before the index query) */
-static int through_hull(const flipctx *f, sk_vec2 a, sk_vec2 b)
+   hulls (then it cannot keep the clearance: a cheap test before the index query).
+   Hull k clips the segment's parameter interval [t0, t1] = [0, 1] by the inner side
+   (num + t den > 0) of each of its edges and counts when more than 1e-9 is left.
+   The result for a hull does not depend on the order of its edges: t0 only grows
+   and t1 only shrinks, except that den = 0 with num <= 0 sets t1 = -1 < 0 <= t0;
+   once t0 >= t1 (the early exit) the hull is out whatever comes. An edge with
+   num <= 0 and (den <= 0 or -num >= den) alone puts the hull out: den > 0 gives
+   the quotient -num / den >= 1 (exactly, so also rounded), t0 >= 1 >= t1; den < 0
+   gives -num / den <= 0, t1 <= 0 <= t0. So the fast mode first tries, with the same
+   arithmetic, the edge of each hull that last put a segment out this way: if it
+   puts this one out too, the hull is out, as the full loop would find. */
+static int through_hull(flipctx *f, sk_vec2 a, sk_vec2 b)
 {
     int k, j;
     sk_vec2 d = sk_v2_sub(b, a);
@@ -633,10 +721,21 @@ static int through_hull(const flipctx *f, sk_vec2 a, sk_vec2 b)
         const sk_vec2 *h = f->hs + f->hs_first[k];
         int n = f->hs_first[k + 1] - f->hs_first[k];
         double t0 = 0.0, t1 = 1.0;
+        if (f->r->fast) {
+            int jk = f->hs_kill[k];
+            sk_vec2 e = sk_v2_sub(h[jk + 1 < n ? jk + 1 : 0], h[jk]);
+            double num = sk_v2_cross(e, sk_v2_sub(a, h[jk])), den = sk_v2_cross(e, d);
+            if (num <= 0.0 && (den <= 0.0 || -num >= den)) continue;
+        }
         for (j = 0; j < n && t0 < t1; j++) {
             /* inside: cross(h[j+1] - h[j], p - h[j]) > 0 (counter-clockwise hull) */
             sk_vec2 e = sk_v2_sub(h[j + 1 < n ? j + 1 : 0], h[j]);
             double num = sk_v2_cross(e, sk_v2_sub(a, h[j])), den = sk_v2_cross(e, d);
+            if (num <= 0.0 && (den <= 0.0 || -num >= den) && f->r->fast) {
+                f->hs_kill[k] = j;          /* out (see above) */
+                t1 = -1.0;
+                break;
+            }
             if (den == 0.0) { if (num <= 0.0) t1 = -1.0; continue; }
             if (den > 0.0) { double t = -num / den; if (t > t0) t0 = t; }
             else { double t = -num / den; if (t < t1) t1 = t; }
