@@ -10,6 +10,7 @@
 #define SK_REFINE_ROUNDS 4           /* cut passes + line of sight, repeated */
 #define SK_FLIP_MAX_VERTS 1024       /* ring vertices in one flip hull at most */
 #define SK_FLIP_MAX_CELLS 65536      /* index cells in the box of one blocking query */
+#define SK_RING_MEMO 4               /* edge distances a nearest-ring scan keeps */
 
 static int finite(double x) { return (x - x) == 0.0; }
 
@@ -465,13 +466,17 @@ static int local_refine(rctx *r, const sk_refine_params *prm, sk_vec2 **b, int m
    edges equally near, the last one met in the scan). Scans the index cells of the
    segment's box. prune: skip the distance of edges that cannot be taken (same
    result, see below), with the threshold min(best so far, pcap); seed: an edge
-   whose distance is pcap (-1: none), *met = 1 if the scan met it. */
+   whose distance is pcap (-1: none) and squared distance seed_d2, *met = 1 if the
+   scan met it. An edge registered in several cells is met once per cell; with
+   prune its squared distance is computed once (seg_seg_d2 gives the same value for
+   the same inputs): the seed's is known, and the last SK_RING_MEMO others are kept. */
 static int ring_scan(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double dist_max,
-                     int prune, double pcap, int seed, int *met)
+                     int prune, double pcap, int seed, double seed_d2, int *met)
 {
-    int i0, i1, j0, j1, i, j, best = -1;
+    int i0, i1, j0, j1, i, j, best = -1, ce[SK_RING_MEMO], nce = 0, k;
+    double cd[SK_RING_MEMO];
     double bd = dist_max * dist_max, sbd = dist_max, reach, lx = v.x - u.x, ly = v.y - u.y;
-    double ll = sqrt(lx * lx + ly * ly), slack = 1e-6 + ix->eps;
+    double ll = sqrt(lx * lx + ly * ly), ill = ll > 0.0 ? 1.0 / ll : 0.0, slack = 1e-6 + ix->eps;
     double sp = sbd < pcap ? sbd : pcap;        /* the prune threshold */
     double sx0 = u.x < v.x ? u.x : v.x, sx1 = u.x < v.x ? v.x : u.x;
     double sy0 = u.y < v.y ? u.y : v.y, sy1 = u.y < v.y ? v.y : u.y;
@@ -508,15 +513,25 @@ static int ring_scan(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double dist_
                 /* the box gap alone already decides most skips (lb only grows) */
                 if (prune && lb > sp + slack && ed != seed) continue;
                 if (ll > 0.0) {
-                    double dp = (lx * (p.y - u.y) - ly * (p.x - u.x)) / ll;
-                    double dq = (lx * (q2.y - u.y) - ly * (q2.x - u.x)) / ll, dl;
+                    double dp = (lx * (p.y - u.y) - ly * (p.x - u.x)) * ill;
+                    double dq = (lx * (q2.y - u.y) - ly * (q2.x - u.x)) * ill, dl;
                     if (dp > 0.0 && dq > 0.0) dl = dp < dq ? dp : dq;
                     else if (dp < 0.0 && dq < 0.0) dl = dp > dq ? -dp : -dq;
                     else dl = 0.0;
                     if (dl > lb) lb = dl;
                 }
                 if (prune && lb > sp + slack && ed != seed) continue;
-                d2 = seg_seg_d2(u, v, p, q2);
+                if (!prune) d2 = seg_seg_d2(u, v, p, q2);
+                else if (ed == seed) d2 = seed_d2;
+                else {
+                    for (k = 0; k < nce && ce[k] != ed; k++) ;
+                    if (k < nce) d2 = cd[k];
+                    else {
+                        d2 = seg_seg_d2(u, v, p, q2);
+                        k = nce < SK_RING_MEMO ? nce++ : (int)(ed % SK_RING_MEMO);
+                        ce[k] = ed; cd[k] = d2;
+                    }
+                }
                 if (d2 <= bd) {
                     bd = d2; sbd = sqrt(bd); best = rg;
                     sp = sbd < pcap ? sbd : pcap;
@@ -540,13 +555,13 @@ static int nearest_ring(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double di
     int met = 0, b;
     if (prune && seed >= 0 && seed < ix->ne) {
         double d2 = seg_seg_d2(u, v, ix->map->v[ix->edge_a[seed]],
-                                     ix->map->v[ix->edge_b[seed]]);
+                                ix->map->v[ix->edge_b[seed]]);
         if (d2 <= dist_max * dist_max) {
-            b = ring_scan(ix, u, v, dist_max, prune, sqrt(d2), seed, &met);
+            b = ring_scan(ix, u, v, dist_max, prune, sqrt(d2), seed, d2, &met);
             if (met) return b;
         }
     }
-    return ring_scan(ix, u, v, dist_max, prune, dist_max, -1, &met);
+    return ring_scan(ix, u, v, dist_max, prune, dist_max, -1, 0.0, &met);
 }
 
 /* nearest_ring of the blocked segment [u, v] within the clearance, through the memo
@@ -755,6 +770,22 @@ static int taut_at(const flipctx *f, int u, int w)
     return !((s1 < 0.0 && s2 > 0.0) || (s1 > 0.0 && s2 < 0.0));
 }
 
+/* Edge state of (u, w) with an unknown taut test (state 0) resolved to 3 or 4,
+   stored symmetrically. The taut test depends only on the two nodes (their points
+   and hull neighbours), so it gives the same state whenever it is made: the fast
+   mode makes it only where the state decides something (a relaxation or a
+   re-parent candidate that would win), the reference mode at the first relaxation
+   of the pair. Every decision is the same. */
+static unsigned char edge_taut(flipctx *f, int u, int w)
+{
+    unsigned char *e = &f->edge[u * SK_FLIP_NODES + w];
+    if (*e == 0) {
+        *e = (taut_at(f, u, w) && taut_at(f, w, u)) ? 4 : 3;
+        f->edge[w * SK_FLIP_NODES + u] = *e;
+    }
+    return *e;
+}
+
 /* The open set of a flip search: a binary heap of the nodes whose key dist + h is
    below 1e300, ordered by (key, node index). That order is strict and total, so the
    top is exactly the node a linear scan for the smallest key (the lowest index among
@@ -872,15 +903,32 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
                        equal ones (what a scan in index order keeping the first strict
                        minimum gives); the closed list is in closing order, hence the
                        explicit tie rule. dist[v] + a length >= dist[v] (rounding is
-                       monotone): no need for the length when that cannot win */
-                    for (q = 0; q < f->nclosed && f->r->fast; q++) {
+                       monotone): no need for the length when that cannot win. Nor
+                       when |vu|^2 > g^2, g = (best - dist[v]) + 1e-12 best (rounded;
+                       best < 1e300): then the rounded sqrt exceeds (best - dist[v]
+                       + 1e-12 best)(1 - 5u), u = 2^-53, and the rounded sum exceeds
+                       best by about 1e-12 best, so v would be neither better nor
+                       equal (g^2 overflowing to inf never skips) */
+                    const int ncl = f->r->fast ? f->nclosed : 0, *cl = f->closed;
+                    const double *dist = f->dist;
+                    const sk_vec2 *node = f->node, nu = f->node[u];
+                    for (q = 0; q < ncl; q++) {
                         unsigned char e;
-                        double nd;
-                        v = f->closed[q];
+                        double nd, d2, dvv;
+                        sk_vec2 dv;
+                        v = cl[q];
                         e = erow[v];    /* = edge[v][u]: every write is symmetric */
                         if (e == 2 || e == 3) continue;
-                        if (f->dist[v] > best || (f->dist[v] == best && v > bp)) continue;
-                        nd = f->dist[v] + sk_v2_dist(f->node[v], f->node[u]);
+                        dvv = dist[v];
+                        if (dvv > best || (dvv == best && v > bp)) continue;
+                        dv = sk_v2_sub(node[v], nu);
+                        d2 = dv.x * dv.x + dv.y * dv.y;     /* as in sk_v2_dist */
+                        if (best < 1e300) {
+                            double g = (best - dvv) + 1e-12 * best;
+                            if (d2 > g * g) continue;
+                        }
+                        if (e == 0 && edge_taut(f, u, v) == 3) continue;
+                        nd = dvv + sqrt(d2);
                         if (nd < best || (nd == best && v < bp)) { best = nd; bp = v; }
                     }
                     for (v = 0; v < nn_run && !f->r->fast; v++) {   /* reference */
@@ -902,18 +950,24 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
             open_remove(f, u);
             if (u == 1) { found = 1; break; }
             bd = f->dist[u];
-            for (w = 0; w < nn_run; w++) {
-                double nd;
-                unsigned char *e = &f->edge[u * SK_FLIP_NODES + w];
-                if (f->done[w] || *e == 2 || *e == 3) continue;
-                if (*e == 0) {
-                    *e = (taut_at(f, u, w) && taut_at(f, w, u)) ? 4 : 3;
-                    f->edge[w * SK_FLIP_NODES + u] = *e;
-                    if (*e == 3) continue;
+            {
+                unsigned char *erow = f->edge + u * SK_FLIP_NODES;
+                const unsigned char *done = f->done;
+                double *dist = f->dist;
+                const int fast = f->r->fast;
+                for (w = 0; w < nn_run; w++) {
+                    double nd;
+                    unsigned char e = erow[w];
+                    if (done[w] || e == 2 || e == 3) continue;
+                    if (fast) {         /* the taut test only for a relaxation that wins */
+                        if (bd >= dist[w]) continue;        /* as above: cannot win */
+                        if (e == 0 && edge_taut(f, u, w) == 3) continue;
+                    } else if (e == 0 && edge_taut(f, u, w) == 3) {
+                        continue;
+                    }
+                    nd = bd + sk_v2_dist(f->node[u], f->node[w]);
+                    if (nd < dist[w]) { dist[w] = nd; f->pred[w] = u; open_set(f, w); }
                 }
-                if (bd >= f->dist[w] && f->r->fast) continue;   /* as above: cannot win */
-                nd = bd + sk_v2_dist(f->node[u], f->node[w]);
-                if (nd < f->dist[w]) { f->dist[w] = nd; f->pred[w] = u; open_set(f, w); }
             }
         }
         if (found && !added) {
