@@ -107,13 +107,12 @@ static unsigned memo_slots(int cap)
 /* Allocates the memo (slots a power of two). Returns 0, or -1 when the arena ran out. */
 static int memo_init(segmemo *mm, sk_arena *a, unsigned slots)
 {
-    unsigned k;
     mm->mask = 0; mm->n = 0; mm->max = 0;
     mm->ab = SK_NEW(a, sk_vec2, 2 * (size_t)slots);
     mm->st = SK_NEW(a, unsigned char, slots);
     mm->ring = SK_NEW(a, int, slots);
     if (!mm->ab || !mm->st || !mm->ring) return -1;
-    for (k = 0; k < slots; k++) mm->st[k] = 0;
+    memset(mm->st, 0, slots);
     mm->mask = slots - 1;
     mm->max = (int)(slots / 4 * 3);
     return 0;
@@ -671,6 +670,7 @@ typedef struct flipctx {
     double *key;                 /* open set: key = dist + h of the nodes in the heap */
     int *heap, *hpos, nheap;     /* binary heap of node indices, a node's place or -1 */
     int *closed, nclosed;        /* the nodes closed in this run, in closing order */
+    int *cand_w;                 /* relaxation candidates (SK_FLIP_NODES) */
     unsigned char *done, *edge;  /* edge state: 0 unknown, 1 clear, 2 blocked, 3 not
                                     taut (enters a hull at a hull node: never on a
                                     shortest path), 4 taut, unchecked */
@@ -955,16 +955,29 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
                 const unsigned char *done = f->done;
                 double *dist = f->dist;
                 const int fast = f->r->fast;
-                for (w = 0; w < nn_run; w++) {
-                    double nd;
-                    unsigned char e = erow[w];
-                    if (done[w] || e == 2 || e == 3) continue;
-                    if (fast) {         /* the taut test only for a relaxation that wins */
-                        if (bd >= dist[w]) continue;        /* as above: cannot win */
-                        if (e == 0 && edge_taut(f, u, w) == 3) continue;
-                    } else if (e == 0 && edge_taut(f, u, w) == 3) {
-                        continue;
+                int *cand = f->cand_w, nc = 0, k;
+                if (fast) {
+                    /* the nodes a relaxation from u could improve, gathered without
+                       branches (open, edge neither blocked nor known slack, and
+                       bd < dist[w]: as above, bd >= dist[w] cannot win); nothing
+                       below changes done, dist or the edge state of another of them */
+                    for (w = 0; w < nn_run; w++) {
+                        unsigned char e = erow[w];
+                        cand[nc] = w;
+                        nc += (done[w] == 0) & (e != 2) & (e != 3) & (bd < dist[w]);
                     }
+                } else {
+                    for (w = 0; w < nn_run; w++) {          /* reference */
+                        unsigned char e = erow[w];
+                        if (done[w] || e == 2 || e == 3) continue;
+                        cand[nc++] = w;
+                    }
+                }
+                for (k = 0; k < nc; k++) {
+                    double nd;
+                    w = cand[k];
+                    /* fast: the taut test only for a relaxation that wins */
+                    if (erow[w] == 0 && edge_taut(f, u, w) == 3) continue;
                     nd = bd + sk_v2_dist(f->node[u], f->node[w]);
                     if (nd < dist[w]) { dist[w] = nd; f->pred[w] = u; open_set(f, w); }
                 }
@@ -1142,13 +1155,14 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
         f.heap = SK_NEW(a, int, SK_FLIP_NODES);
         f.hpos = SK_NEW(a, int, SK_FLIP_NODES);
         f.closed = SK_NEW(a, int, SK_FLIP_NODES);
+        f.cand_w = SK_NEW(a, int, SK_FLIP_NODES);
         f.done = SK_NEW(a, unsigned char, SK_FLIP_NODES);
         f.edge = SK_NEW(a, unsigned char, SK_FLIP_NODES * SK_FLIP_NODES);
         f.cand[0] = SK_NEW(a, sk_vec2, cap);
         f.cand[1] = b[1];
         if (!f.pts || !f.hull || !f.off || !f.node || !f.dist || !f.pred || !f.done ||
             !f.edge || !f.cand[0] || !f.h || !f.nprev || !f.nnext || !f.hullnode || !f.hs ||
-            !f.key || !f.heap || !f.hpos || !f.closed)
+            !f.key || !f.heap || !f.hpos || !f.closed || !f.cand_w)
             return SKERRY_E_NOMEM;
         {
             sk_vec2 *own0 = b[0], *own1 = b[1];
