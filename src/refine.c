@@ -173,8 +173,11 @@ static int on_coll(sk_vec2 a, sk_vec2 b, sk_vec2 c)
            (c.y >= (a.y < b.y ? a.y : b.y)) && (c.y <= (a.y > b.y ? a.y : b.y));
 }
 
-static int seg_x(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)   /* sk_seg_intersect */
+/* sk_seg_intersect; the coordinates one by one (see clear_at) */
+static int seg_x8(double ax, double ay, double bx, double by, double cx, double cy,
+                  double dx, double dy)
 {
+    sk_vec2 a = sk_v2(ax, ay), b = sk_v2(bx, by), c = sk_v2(cx, cy), d = sk_v2(dx, dy);
     int o1, o2, o3, o4;
     if ((a.x < b.x ? a.x : b.x) > (c.x > d.x ? c.x : d.x)) return 0;
     if ((c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x)) return 0;
@@ -188,6 +191,11 @@ static int seg_x(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)   /* sk_seg_interse
     if (o3 != 0 && o3 == o4) return 0;
     if (o1 != 0 || o2 != 0 || o3 != 0 || o4 != 0) return 1;
     return on_coll(a, b, c) || on_coll(a, b, d) || on_coll(c, d, a) || on_coll(c, d, b);
+}
+
+static int seg_x(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
+{
+    return seg_x8(a.x, a.y, b.x, b.y, c.x, c.y, d.x, d.y);
 }
 
 /* squared distance of two segments that do not cross: the arithmetic of the index's
@@ -308,13 +316,12 @@ static int clear_walk(rctx *r, sk_vec2 a, sk_vec2 b)
     return 1;
 }
 
-/* Clearance of [a, b] (with r->c); *slot gets the memo slot holding the answer, or
-   -1 when it is not stored. */
-static int clear_at(rctx *r, sk_vec2 a, sk_vec2 b, int *slot)
+static int clear_at4(rctx *r, double ax, double ay, double bx, double by, int *slot)
 {
     segmemo *mm = &r->memo;
     unsigned h, probe;
     int v;
+    sk_vec2 a = sk_v2(ax, ay), b = sk_v2(bx, by);
     r->checks++;
     *slot = -1;
     r->blk = -1;
@@ -340,6 +347,14 @@ static int clear_at(rctx *r, sk_vec2 a, sk_vec2 b, int *slot)
         *slot = (int)h;
     }
     return v;
+}
+
+/* Clearance of [a, b] (with r->c); *slot gets the memo slot holding the answer, or
+   -1 when it is not stored. (The coordinates go to clear_at4 one by one: a struct
+   argument is spilled and reloaded whole there, a store-forwarding stall.) */
+static int clear_at(rctx *r, sk_vec2 a, sk_vec2 b, int *slot)
+{
+    return clear_at4(r, a.x, a.y, b.x, b.y, slot);
 }
 
 static int clear(rctx *r, sk_vec2 a, sk_vec2 b)
