@@ -85,12 +85,11 @@ static int same_pt(sk_vec2 p, sk_vec2 q)
 
 static unsigned seg_hash(sk_vec2 a, sk_vec2 b)
 {
-    const unsigned long long K = 0x9E3779B97F4A7C15ULL;
-    unsigned long long h = dbits(a.x);
-    h = (h ^ (h >> 31)) * K ^ dbits(a.y);
-    h = (h ^ (h >> 31)) * K ^ dbits(b.x);
-    h = (h ^ (h >> 31)) * K ^ dbits(b.y);
-    h = (h ^ (h >> 29)) * K;
+    /* four independent products (a short dependency chain); the high half keeps
+       every input bit */
+    unsigned long long h = dbits(a.x) * 0x9E3779B97F4A7C15ULL ^ dbits(a.y) * 0xC2B2AE3D27D4EB4FULL ^
+                           dbits(b.x) * 0x165667B19E3779F9ULL ^ dbits(b.y) * 0x94D049BB133111EBULL;
+    h ^= h >> 29;
     return (unsigned)(h >> 32);
 }
 
@@ -218,30 +217,33 @@ static double seg_seg_d2(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)  /* sk_seg_
 typedef struct segq {
     sk_vec2 a, b;
     double cl, cl2, x0, x1, y0, y1;  /* the segment's box inflated by cl */
-    double lx, ly, ill, far;     /* b - a, 1 / |b - a| (0: a = b), the side margin */
+    double lx, ly, l2, far;      /* b - a, |b - a|^2 (0: a = b), the side margin */
 } segq;
 
 /* 1 if edge e fails the index's per-edge test for q (the segment is then blocked).
    Side filter: when both ends u, w of the edge lie on one side of the segment's
-   line, farther than cl + 1e-6 m plus 1e-9 of the coordinate differences involved
-   (|b - a|, |u - a|, |w - a| in the 1-norm) by dp, dq below, whose rounding error
-   is about 1e-15 of those differences, they are that far exactly: the exact
-   orientations of u and w are equal and nonzero (sk_seg_intersect is 0) and all
-   four end-to-segment distances exceed cl + 1e-6 m plus 1e-9 of the differences,
-   far above the rounding of the squared distances (about 1e-15 of the squared
-   differences), so each computed one is >= cl^2. The edge then passes the test,
-   as the full test would find. */
+   line, farther than m = cl + 1e-6 m plus 1e-9 of the coordinate differences
+   involved (|b - a|, |u - a|, |w - a| in the 1-norm) as computed (the distances
+   are cp / |b - a| and cq / |b - a|, compared by sign and through squares,
+   cp^2 > m^2 |b - a|^2: no root, no division; all that rounds by about 1e-15 of
+   those differences; segments shorter than 1e-6 m skip the filter), they are that
+   far exactly: the exact orientations of u and w are equal and nonzero
+   (sk_seg_intersect is 0) and all four end-to-segment distances exceed cl + 1e-6 m
+   plus 1e-9 of the differences, far above the rounding of the squared distances
+   (about 1e-15 of the squared differences), so each computed one is >= cl^2. The
+   edge then passes the test, as the full test would find. */
 static int edge_blocks(const sk_edge_index *ix, int e, const segq *q)
 {
     sk_vec2 u = ix->map->v[ix->edge_a[e]], w = ix->map->v[ix->edge_b[e]];
     if ((u.x < w.x ? w.x : u.x) < q->x0 || (u.x < w.x ? u.x : w.x) > q->x1 ||
         (u.y < w.y ? w.y : u.y) < q->y0 || (u.y < w.y ? u.y : w.y) > q->y1)
         return 0;
-    if (q->ill > 0.0) {
+    if (q->l2 >= 1e-12) {
         double ux = u.x - q->a.x, uy = u.y - q->a.y, wx = w.x - q->a.x, wy = w.y - q->a.y;
-        double dp = (q->lx * uy - q->ly * ux) * q->ill, dq = (q->lx * wy - q->ly * wx) * q->ill;
-        double m = q->far + 1e-9 * (fabs(ux) + fabs(uy) + fabs(wx) + fabs(wy));
-        if ((dp > m && dq > m) || (dp < -m && dq < -m)) return 0;
+        double cp = q->lx * uy - q->ly * ux, cq = q->lx * wy - q->ly * wx;
+        double m = q->far + 1e-9 * (fabs(ux) + fabs(uy) + fabs(wx) + fabs(wy)), t = m * m * q->l2;
+        if (((cp > 0.0 && cq > 0.0) || (cp < 0.0 && cq < 0.0)) && cp * cp > t && cq * cq > t)
+            return 0;
     }
     if (seg_x(q->a, q->b, u, w)) return 1;
     return q->cl > 0.0 && seg_seg_d2_nx(q->a, q->b, u, w) < q->cl2;
@@ -262,7 +264,7 @@ static int clear_walk(rctx *r, sk_vec2 a, sk_vec2 b)
     q.x0 = (a.x < b.x ? a.x : b.x) - q.cl; q.x1 = (a.x < b.x ? b.x : a.x) + q.cl;
     q.y0 = (a.y < b.y ? a.y : b.y) - q.cl; q.y1 = (a.y < b.y ? b.y : a.y) + q.cl;
     q.lx = dx; q.ly = dy;
-    q.ill = dx != 0.0 || dy != 0.0 ? 1.0 / sqrt(dx * dx + dy * dy) : 0.0;
+    q.l2 = dx * dx + dy * dy;
     q.far = q.cl + 1e-6 + 1e-9 * (fabs(dx) + fabs(dy));
     for (k = 0; k < r->nhint; k++)
         if (edge_blocks(ix, r->hint[k], &q)) { r->blk = r->hint[k]; return 0; }
