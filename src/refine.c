@@ -684,7 +684,7 @@ typedef struct flipctx {
                                     (through_hull, fast mode), 0 at the start */
     double *dist, *h;
     int *pred;
-    double *key;                 /* open set: key = dist + h of the nodes in the heap */
+    double *key;                 /* open set: key[i] = dist + h of the entry at place i */
     int *heap, *hpos, nheap;     /* binary heap of node indices, a node's place or -1 */
     int *closed, nclosed;        /* the nodes closed in this run, in closing order */
     int *cand_w;                 /* relaxation candidates (SK_FLIP_NODES) */
@@ -806,33 +806,32 @@ static unsigned char edge_taut(flipctx *f, int u, int w)
 /* The open set of a flip search: a binary heap of the nodes whose key dist + h is
    below 1e300, ordered by (key, node index). That order is strict and total, so the
    top is exactly the node a linear scan for the smallest key (the lowest index among
-   equal keys) would take. At most SK_FLIP_NODES entries, one per node. */
-static int open_less(const flipctx *f, int a, int b)
+   equal keys) would take. At most SK_FLIP_NODES entries, one per node; key[i] is
+   the key of the entry at place i (kept with it: no indirection in the sifts). */
+static int open_less(double ka, int a, double kb, int b)
 {
-    return f->key[a] < f->key[b] || (f->key[a] == f->key[b] && a < b);
+    return ka < kb || (ka == kb && a < b);
 }
 
-static void open_swap(flipctx *f, int i, int j)
-{
-    int t = f->heap[i];
-    f->heap[i] = f->heap[j]; f->heap[j] = t;
-    f->hpos[f->heap[i]] = i; f->hpos[f->heap[j]] = j;
-}
-
-/* moves the entry at place i up or down to its place (depth < log2(nheap) + 1) */
+/* moves the entry at place i up or down to its place (depth < log2(nheap) + 1),
+   moving the entries it passes by one place each */
 static void open_fix(flipctx *f, int i)
 {
-    while (i > 0 && open_less(f, f->heap[i], f->heap[(i - 1) / 2])) {
-        open_swap(f, i, (i - 1) / 2);
-        i = (i - 1) / 2;
+    int *heap = f->heap, *hpos = f->hpos, n = f->nheap, v = heap[i];
+    double *key = f->key, k = key[i];
+    while (i > 0 && open_less(k, v, key[(i - 1) / 2], heap[(i - 1) / 2])) {
+        int p = (i - 1) / 2;
+        heap[i] = heap[p]; key[i] = key[p]; hpos[heap[i]] = i;
+        i = p;
     }
-    while (2 * i + 1 < f->nheap) {
+    while (2 * i + 1 < n) {
         int c = 2 * i + 1;
-        if (c + 1 < f->nheap && open_less(f, f->heap[c + 1], f->heap[c])) c++;
-        if (!open_less(f, f->heap[c], f->heap[i])) break;
-        open_swap(f, i, c);
+        if (c + 1 < n && open_less(key[c + 1], heap[c + 1], key[c], heap[c])) c++;
+        if (!open_less(key[c], heap[c], k, v)) break;
+        heap[i] = heap[c]; key[i] = key[c]; hpos[heap[i]] = i;
         i = c;
     }
+    heap[i] = v; key[i] = k; hpos[v] = i;
 }
 
 static void open_remove(flipctx *f, int v)
@@ -843,6 +842,7 @@ static void open_remove(flipctx *f, int v)
     f->nheap--;
     if (i < f->nheap) {
         f->heap[i] = f->heap[f->nheap];
+        f->key[i] = f->key[f->nheap];
         f->hpos[f->heap[i]] = i;
         open_fix(f, i);
     }
@@ -853,13 +853,15 @@ static void open_remove(flipctx *f, int v)
 static void open_set(flipctx *f, int v)
 {
     double k = f->dist[v] + f->h[v];
+    int i;
     if (!(k < 1e300)) { open_remove(f, v); return; }
-    f->key[v] = k;
-    if (f->hpos[v] < 0) {
-        f->hpos[v] = f->nheap;
-        f->heap[f->nheap++] = v;
+    i = f->hpos[v];
+    if (i < 0) {
+        i = f->nheap++;
+        f->heap[i] = v;
     }
-    open_fix(f, f->hpos[v]);
+    f->key[i] = k;
+    open_fix(f, i);
 }
 
 /* Shortest path from node 0 (A) to node 1 (C) over straight segments between the
