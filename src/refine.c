@@ -486,9 +486,11 @@ static int local_refine(rctx *r, const sk_refine_params *prm, sk_vec2 **b, int m
    scan met it. An edge registered in several cells is met once per cell; with
    prune its squared distance is computed once (seg_seg_d2 gives the same value for
    the same inputs): the seed's is known, and the last SK_RING_MEMO others are kept. */
-static int ring_scan(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double dist_max,
-                     int prune, double pcap, int seed, double seed_d2, int *met)
+static int ring_scan(const sk_edge_index *ix, double ux, double uy, double vx, double vy,
+                     double dist_max, int prune, double pcap, int seed, double seed_d2,
+                     int *met)
 {
+    sk_vec2 u = sk_v2(ux, uy), v = sk_v2(vx, vy);   /* one by one: see clear_at */
     int i0, i1, j0, j1, i, j, best = -1, ce[SK_RING_MEMO], nce = 0, k;
     double cd[SK_RING_MEMO];
     double bd = dist_max * dist_max, sbd = dist_max, reach, lx = v.x - u.x, ly = v.y - u.y;
@@ -573,11 +575,11 @@ static int nearest_ring(const sk_edge_index *ix, sk_vec2 u, sk_vec2 v, double di
         double d2 = seg_seg_d2(u, v, ix->map->v[ix->edge_a[seed]],
                                 ix->map->v[ix->edge_b[seed]]);
         if (d2 <= dist_max * dist_max) {
-            b = ring_scan(ix, u, v, dist_max, prune, sqrt(d2), seed, d2, &met);
+            b = ring_scan(ix, u.x, u.y, v.x, v.y, dist_max, prune, sqrt(d2), seed, d2, &met);
             if (met) return b;
         }
     }
-    return ring_scan(ix, u, v, dist_max, prune, dist_max, -1, 0.0, &met);
+    return ring_scan(ix, u.x, u.y, v.x, v.y, dist_max, prune, dist_max, -1, 0.0, &met);
 }
 
 /* nearest_ring of the blocked segment [u, v] within the clearance, through the memo
