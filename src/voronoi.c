@@ -496,17 +496,23 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     ufc = SK_NEW(a, int, ntri > 0 ? ntri : 1);
     if (!cc || !dlb || !keep || !wet || !ufm || !ufc) { st = SKERRY_E_NOMEM; goto fail; }
 
-    /* vertices: circumcentres with clearance */
+    /* circumcentres (as sk_delaunay_circumcentre computes them) and their squared
+       radii, in a loop of their own: no branch waits for the divisions */
     for (t = 0; t < ntri; t++) {
-        /* the circumcentre, as sk_delaunay_circumcentre computes it */
         sk_vec2 g0 = dt.pts[dt.tri[3 * t]], g1 = dt.pts[dt.tri[3 * t + 1]],
-                g2 = dt.pts[dt.tri[3 * t + 2]], c;
+                g2 = dt.pts[dt.tri[3 * t + 2]];
         double bx = g1.x - g0.x, by = g1.y - g0.y, qx = g2.x - g0.x, qy = g2.y - g0.y;
         double b2 = bx * bx + by * by, q2 = qx * qx + qy * qy, den = 2.0 * (bx * qy - by * qx);
-        double R, lb = 0.0;
-        c = sk_v2(g0.x + (qy * b2 - by * q2) / den, g0.y + (bx * q2 - qx * b2) / den);
-        R = dist2d(c, g0);
-        cc[t] = c;
+        double cx = g0.x + (qy * b2 - by * q2) / den, cy = g0.y + (bx * q2 - qx * b2) / den;
+        double dx = g0.x - cx, dy = g0.y - cy;
+        cc[t].x = cx;
+        cc[t].y = cy;
+        dlb[t] = dx * dx + dy * dy;         /* R^2 for now */
+    }
+    /* vertices: circumcentres with clearance */
+    for (t = 0; t < ntri; t++) {
+        sk_vec2 c = cc[t];
+        double R = sqrt(dlb[t]), lb = 0.0;
         ufm[t] = ufc[t] = t;
         keep[t] = 0;
         dlb[t] = 0.0;
