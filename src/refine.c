@@ -54,6 +54,12 @@ typedef struct segmemo {
                                     yet: -3 - e with e the edge that blocked, or -2 */
     unsigned mask;               /* slots - 1 (slots a power of two); 0: no memo */
     int n, max;                  /* filled slots, fill cap */
+    /* the same for sk_edge_index_point_free(p, c) of flip hull vertices (the two
+       rounds of flips push out the same rings again): slots / 8 */
+    sk_vec2 *pp;
+    unsigned char *pst;          /* 0 empty, 1 free, 2 not */
+    unsigned pmask;
+    int pn, pmax;
 } segmemo;
 
 #define SK_HINTS 4                   /* blocking edges remembered */
@@ -94,8 +100,9 @@ static unsigned seg_hash(sk_vec2 a, sk_vec2 b)
 }
 
 /* Slot count for max_points cap: the largest power of two <= cap within
-   [SK_MEMO_MIN_SLOTS, SK_MEMO_MAX_SLOTS] (37 bytes a slot, at most 37 bytes per
-   point of cap, well inside the memory formula's allowance per waypoint). */
+   [SK_MEMO_MIN_SLOTS, SK_MEMO_MAX_SLOTS] (37 bytes a slot and 17 per point slot,
+   one for 8 slots: at most 40 bytes per point of cap, well inside the memory
+   formula's allowance per waypoint). */
 static unsigned memo_slots(int cap)
 {
     unsigned s = SK_MEMO_MIN_SLOTS;
@@ -106,14 +113,21 @@ static unsigned memo_slots(int cap)
 /* Allocates the memo (slots a power of two). Returns 0, or -1 when the arena ran out. */
 static int memo_init(segmemo *mm, sk_arena *a, unsigned slots)
 {
+    unsigned ps = slots / 8;
     mm->mask = 0; mm->n = 0; mm->max = 0;
+    mm->pmask = 0; mm->pn = 0; mm->pmax = 0;
     mm->ab = SK_NEW(a, sk_vec2, 2 * (size_t)slots);
     mm->st = SK_NEW(a, unsigned char, slots);
     mm->ring = SK_NEW(a, int, slots);
-    if (!mm->ab || !mm->st || !mm->ring) return -1;
+    mm->pp = SK_NEW(a, sk_vec2, ps);
+    mm->pst = SK_NEW(a, unsigned char, ps);
+    if (!mm->ab || !mm->st || !mm->ring || !mm->pp || !mm->pst) return -1;
     memset(mm->st, 0, slots);
+    memset(mm->pst, 0, ps);
     mm->mask = slots - 1;
     mm->max = (int)(slots / 4 * 3);
+    mm->pmask = ps - 1;
+    mm->pmax = (int)(ps / 4 * 3);
     return 0;
 }
 
@@ -357,6 +371,30 @@ static int clear_at4(rctx *r, double ax, double ay, double bx, double by, int *s
 static int clear_at(rctx *r, sk_vec2 a, sk_vec2 b, int *slot)
 {
     return clear_at4(r, a.x, a.y, b.x, b.y, slot);
+}
+
+/* sk_edge_index_point_free(ix, p, r->c), through the point memo (fast mode): the
+   answer depends only on p and the clearance */
+static int point_free(rctx *r, sk_vec2 p)
+{
+    segmemo *mm = &r->memo;
+    unsigned h, probe;
+    int v;
+    r->checks++;
+    if (!r->fast || mm->pmask == 0) return sk_edge_index_point_free(r->ix, p, r->c);
+    h = seg_hash(p, p) & mm->pmask;
+    /* at most pmax < slots slots are filled, so the probe meets an empty slot */
+    for (probe = 0; probe <= mm->pmask && mm->pst[h] != 0; probe++) {
+        if (same_pt(mm->pp[h], p)) { r->hits++; return mm->pst[h] == 1; }
+        h = (h + 1) & mm->pmask;
+    }
+    v = sk_edge_index_point_free(r->ix, p, r->c);
+    if (mm->pst[h] == 0 && mm->pn < mm->pmax) {
+        mm->pp[h] = p;
+        mm->pst[h] = v ? 1 : 2;
+        mm->pn++;
+    }
+    return v;
 }
 
 static int clear(rctx *r, sk_vec2 a, sk_vec2 b)
@@ -724,8 +762,7 @@ static int add_ring_nodes(flipctx *f, int rg, int *nn)
         f->hs_first[f->nhs] = f->hs_first[f->nhs - 1] + nh;
     }
     for (j = 0; j < no; j++) {
-        f->r->checks++;
-        if (!sk_edge_index_point_free(f->r->ix, f->off[j], c)) continue;
+        if (!point_free(f->r, f->off[j])) continue;
         f->node[*nn] = f->off[j];
         f->nprev[*nn] = f->off[(j + no - 1) % no];
         f->nnext[*nn] = f->off[(j + 1) % no];
@@ -1122,7 +1159,7 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
     for (i = 0; i < n; i++)
         if (!finite(path[i].x) || !finite(path[i].y)) return SKERRY_E_ARG;
     r.ix = ix; r.c = prm->clearance_m; r.checks = 0; r.hits = 0;
-    r.memo.mask = 0;
+    r.memo.mask = 0; r.memo.pmask = 0;
     r.nhint = r.hnext = 0;
     r.blk = -1;
     r.fast = !prm->reference;
