@@ -412,16 +412,6 @@ int sk_edge_index_point_in_water(sk_edge_index *ix, sk_vec2 p)
     return wb != 0 && wl == 0;
 }
 
-/* squared distance between two segments that do not intersect (caller checked) */
-static double seg_seg_d2_nx(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
-{
-    double m = sk_seg_point_dist2(a, b, c), t;
-    t = sk_seg_point_dist2(a, b, d); if (t < m) m = t;
-    t = sk_seg_point_dist2(c, d, a); if (t < m) m = t;
-    t = sk_seg_point_dist2(c, d, b); if (t < m) m = t;
-    return m;
-}
-
 int sk_edge_index_segment_clear(sk_edge_index *ix, sk_vec2 a, sk_vec2 b, double clearance_m)
 {
     const sk_map *m;
@@ -448,7 +438,7 @@ int sk_edge_index_segment_clear(sk_edge_index *ix, sk_vec2 a, sk_vec2 b, double 
                 (u.y < w.y ? w.y : u.y) < sminy || (u.y < w.y ? u.y : w.y) > smaxy)
                 continue;
             if (sk_seg_intersect(a, b, u, w)) return 0;
-            if (cl > 0.0 && seg_seg_d2_nx(a, b, u, w) < cl2) return 0;
+            if (cl > 0.0 && sk_seg_seg_dist2_apart(a, b, u, w) < cl2) return 0;
         }
     }
     return 1;
@@ -477,21 +467,6 @@ int sk_edge_index_point_free(sk_edge_index *ix, sk_vec2 p, double clearance_m)
         }
     }
     return 1;
-}
-
-/* squared distance from p to segment [a,b]: the arithmetic of sk_seg_point_dist2,
-   here so that the hot loop below can inline it */
-static double pseg_d2(sk_vec2 a, sk_vec2 b, sk_vec2 p)
-{
-    double dx = b.x - a.x, dy = b.y - a.y, wx = p.x - a.x, wy = p.y - a.y;
-    double l2 = dx * dx + dy * dy, t, ex, ey;
-    if (!(l2 > 0.0)) return wx * wx + wy * wy;
-    t = (wx * dx + wy * dy) / l2;
-    if (t <= 0.0) return wx * wx + wy * wy;
-    if (t >= 1.0) { wx = p.x - b.x; wy = p.y - b.y; return wx * wx + wy * wy; }
-    ex = wx - t * dx;
-    ey = wy - t * dy;
-    return ex * ex + ey * ey;
 }
 
 /* Rings of cells around p's cell, nearest first. Ring k's cells are at least
@@ -561,7 +536,7 @@ double sk_edge_index_point_dist(sk_edge_index *ix, sk_vec2 p, double max_r)
                     by = p.y < (u.y < w.y ? u.y : w.y) ? (u.y < w.y ? u.y : w.y) - p.y
                        : p.y > (u.y < w.y ? w.y : u.y) ? p.y - (u.y < w.y ? w.y : u.y) : 0.0;
                     if (bx * bx + by * by >= best2) continue;  /* edge box too far */
-                    d2 = pseg_d2(u, w, p);
+                    d2 = sk_seg_point_dist2(u, w, p);
                     if (d2 < best2) best2 = d2;
                 }
             }

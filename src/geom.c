@@ -19,19 +19,6 @@ int sk_orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c)
     return (o > 0) - (o < 0);
 }
 
-double sk_seg_point_dist2(sk_vec2 a, sk_vec2 b, sk_vec2 p)
-{
-    sk_vec2 d = sk_v2_sub(b, a), w = sk_v2_sub(p, a);
-    double l2 = sk_v2_dot(d, d), t, ex, ey;
-    if (!(l2 > 0.0)) return sk_v2_dot(w, w);
-    t = sk_v2_dot(w, d) / l2;
-    if (t <= 0.0) return sk_v2_dot(w, w);
-    if (t >= 1.0) { w = sk_v2_sub(p, b); return sk_v2_dot(w, w); }
-    ex = w.x - t * d.x;
-    ey = w.y - t * d.y;
-    return ex * ex + ey * ey;
-}
-
 /* c collinear with [a,b]: 1 if c lies within the closed bounding box of [a,b] */
 static int on_collinear_seg(sk_vec2 a, sk_vec2 b, sk_vec2 c)
 {
@@ -90,13 +77,8 @@ int sk_seg_cross_proper(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
 
 double sk_seg_seg_dist2(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
 {
-    double m, t;
     if (sk_seg_intersect(a, b, c, d)) return 0.0;
-    m = sk_seg_point_dist2(a, b, c);
-    t = sk_seg_point_dist2(a, b, d); if (t < m) m = t;
-    t = sk_seg_point_dist2(c, d, a); if (t < m) m = t;
-    t = sk_seg_point_dist2(c, d, b); if (t < m) m = t;
-    return m;
+    return sk_seg_seg_dist2_apart(a, b, c, d);
 }
 
 int sk_point_in_ring(const sk_vec2 *v, int n, sk_vec2 p)

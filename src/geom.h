@@ -16,8 +16,31 @@ double sk_v2_dist(sk_vec2 a, sk_vec2 b);
 /* Sign of the exact orientation of (a, b, c): +1 counter-clockwise, -1 clockwise,
    0 collinear (sk_orient2d). */
 int sk_orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c);
-/* Squared distance from p to segment [a,b]. */
-double sk_seg_point_dist2(sk_vec2 a, sk_vec2 b, sk_vec2 p);
+/* Squared distance from p to segment [a,b]. Inline, on scalars: the hot loops of the
+   edge index, the Voronoi builder and the refinement call it (a call with the
+   vectors as arguments cost a spill and a store-forwarding stall per call). */
+static inline double sk_seg_point_dist2(sk_vec2 a, sk_vec2 b, sk_vec2 p)
+{
+    double dx = b.x - a.x, dy = b.y - a.y, wx = p.x - a.x, wy = p.y - a.y;
+    double l2 = dx * dx + dy * dy, t, ex, ey;
+    if (!(l2 > 0.0)) return wx * wx + wy * wy;
+    t = (wx * dx + wy * dy) / l2;
+    if (t <= 0.0) return wx * wx + wy * wy;
+    if (t >= 1.0) { wx = p.x - b.x; wy = p.y - b.y; return wx * wx + wy * wy; }
+    ex = wx - t * dx;
+    ey = wy - t * dy;
+    return ex * ex + ey * ey;
+}
+/* Squared distance between segments [a,b] and [c,d] that do not intersect (the
+   caller knows): the least distance of an end point to the other segment. */
+static inline double sk_seg_seg_dist2_apart(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
+{
+    double m = sk_seg_point_dist2(a, b, c), t;
+    t = sk_seg_point_dist2(a, b, d); if (t < m) m = t;
+    t = sk_seg_point_dist2(c, d, a); if (t < m) m = t;
+    t = sk_seg_point_dist2(c, d, b); if (t < m) m = t;
+    return m;
+}
 /* Squared distance between segments [a,b] and [c,d] (0 if they intersect). */
 double sk_seg_seg_dist2(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d);
 /* 1 if closed segments [a,b] and [c,d] share a point (exact, via orient2d). */
