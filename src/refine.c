@@ -260,7 +260,10 @@ static int edge_blocks(const sk_edge_index *ix, int e, const segq *q)
             return 0;
     }
     if (seg_x(q->a, q->b, u, w)) return 1;
-    return q->cl > 0.0 && seg_seg_d2_nx(q->a, q->b, u, w) < q->cl2;
+    /* seg_seg_d2_nx < cl^2, i.e. one of its four distances is (stops at the first) */
+    return q->cl > 0.0 &&
+           (pseg_d2(q->a, q->b, u) < q->cl2 || pseg_d2(q->a, q->b, w) < q->cl2 ||
+            pseg_d2(u, w, q->a) < q->cl2 || pseg_d2(u, w, q->b) < q->cl2);
 }
 
 static int clear_walk(rctx *r, sk_vec2 a, sk_vec2 b)
