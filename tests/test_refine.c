@@ -559,6 +559,67 @@ static void shortcuts_change_nothing(void **st)
     assert_true(hits[1] > 0 && hits[1] < hits[0]);   /* the small memo filled up */
 }
 
+/* ---- the side filter at its margin -------------------------------------------------
+   The fast segment query passes an edge whose both ends lie beyond cl + 1e-6 m (plus
+   1e-9 of the coordinate differences) on one side of the segment's line. Segments
+   beside a long straight shore at cl + delta, delta from -1e-5 to 1e-3 m, parallel or
+   tilted, along the shore or past its corner, near the origin and 1e5 m away: the
+   input check of sk_refine (the fast query) must give the status of the reference
+   mode (the edge index), and the brute-force clearance decides it where it is not
+   within 1e-7 m of cl. */
+static void side_filter_agrees_at_its_margin(void **st)
+{
+    static const double deltas[] = {-1e-5, -2e-6, -1e-6, -1e-8, 0.0, 1e-8, 1e-7, 1e-6,
+                                    2e-6, 5e-6, 8e-6, 1e-5, 1e-4, 1e-3};
+    static const double tilts[] = {0.0, 1e-9, 1e-6, 1e-3, 0.05};
+    static const double offs[] = {0.0, 1e5};
+    static const double x0s[] = {-1000.0, 1500.0, 2010.0};  /* along, past the corner */
+    const double c = 20.0;
+    int io, id, it, ix0, runs = 0, decided = 0;
+    (void)st;
+    for (io = 0; io < 2; io++) {
+        double o = offs[io];
+        sk_vec2 pts[8];
+        int cnt[2] = {4, 4};
+        sk_map m;
+        sk_arena a;
+        sk_edge_index ix;
+        pts[0] = sk_v2(o - 5000, o - 5000); pts[1] = sk_v2(o + 5000, o - 5000);
+        pts[2] = sk_v2(o + 5000, o + 5000); pts[3] = sk_v2(o - 5000, o + 5000);
+        /* the island: its top side y = o is the straight shore */
+        pts[4] = sk_v2(o - 2000, o - 50); pts[5] = sk_v2(o + 2000, o - 50);
+        pts[6] = sk_v2(o + 2000, o); pts[7] = sk_v2(o - 2000, o);
+        assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+        setup_index(&a, &ix, &m);
+        for (id = 0; id < (int)(sizeof deltas / sizeof deltas[0]); id++)
+            for (it = 0; it < (int)(sizeof tilts / sizeof tilts[0]); it++)
+                for (ix0 = 0; ix0 < 3; ix0++) {
+                    sk_vec2 path[2];
+                    sk_refine_params prm;
+                    sk_refine_result ref, fast;
+                    skerry_status s0, s1;
+                    double cl, y = o + c + deltas[id];
+                    path[0] = sk_v2(o + x0s[ix0], y);
+                    path[1] = sk_v2(o + x0s[ix0] + 2000.0, y + 2000.0 * tilts[it]);
+                    sk_refine_params_default(&prm, c);
+                    prm.max_flips = 0;
+                    prm.reference = 1;
+                    s0 = sk_refine(path, 2, &ix, &prm, &a, &ref);
+                    prm.reference = 0;
+                    s1 = sk_refine(path, 2, &ix, &prm, &a, &fast);
+                    assert_int_equal(s1, s0);
+                    if (s0 == SKERRY_OK) same_result(&fast, &ref);
+                    cl = sk_oracle_polyline_clearance(&m, path, 2);
+                    if (cl >= c + 1e-7) { assert_int_equal(s0, SKERRY_OK); decided++; }
+                    if (cl <= c - 1e-7) { assert_int_equal(s0, SKERRY_E_ARG); decided++; }
+                    runs++;
+                }
+        sk_oracle_map_free(&m);
+    }
+    assert_true(runs == 2 * 14 * 5 * 3);
+    assert_true(decided > runs / 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -572,6 +633,7 @@ int main(void)
         cmocka_unit_test(out_of_memory_at_every_allocation),
         cmocka_unit_test(stavanger_routes_within_3_percent_of_exact),
         cmocka_unit_test(shortcuts_change_nothing),
+        cmocka_unit_test(side_filter_agrees_at_its_margin),
     };
     int rc;
     pool = (unsigned char *)malloc(POOL);
