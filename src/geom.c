@@ -9,15 +9,6 @@ double sk_v2_norm(sk_vec2 a) { return sqrt(a.x * a.x + a.y * a.y); }
 
 double sk_v2_dist(sk_vec2 a, sk_vec2 b) { return sk_v2_norm(sk_v2_sub(a, b)); }
 
-int sk_orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c)
-{
-    double pa[2], pb[2], pc[2], o;
-    pa[0] = a.x; pa[1] = a.y;
-    pb[0] = b.x; pb[1] = b.y;
-    pc[0] = c.x; pc[1] = c.y;
-    o = sk_orient2d(pa, pb, pc);
-    return (o > 0) - (o < 0);
-}
 
 /* c collinear with [a,b]: 1 if c lies within the closed bounding box of [a,b] */
 static int on_collinear_seg(sk_vec2 a, sk_vec2 b, sk_vec2 c)

@@ -1,6 +1,7 @@
 /* Plane geometry in the NED frame: x north, y east, metres. */
 #ifndef SK_GEOM_H
 #define SK_GEOM_H
+#include "predicates.h"
 
 typedef struct sk_vec2 { double x, y; } sk_vec2;
 
@@ -14,8 +15,16 @@ double sk_v2_norm(sk_vec2 a);
 double sk_v2_dist(sk_vec2 a, sk_vec2 b);
 
 /* Sign of the exact orientation of (a, b, c): +1 counter-clockwise, -1 clockwise,
-   0 collinear (sk_orient2d). */
-int sk_orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c);
+   0 collinear (sk_orient2d, through its inline filtered fast path). */
+static inline int sk_orient_sign(sk_vec2 a, sk_vec2 b, sk_vec2 c)
+{
+    double pa[2], pb[2], pc[2], o;
+    pa[0] = a.x; pa[1] = a.y;
+    pb[0] = b.x; pb[1] = b.y;
+    pc[0] = c.x; pc[1] = c.y;
+    o = sk_orient2d_fast(pa, pb, pc);
+    return (o > 0) - (o < 0);
+}
 /* Squared distance from p to segment [a,b]. Inline, on scalars: the hot loops of the
    edge index, the Voronoi builder and the refinement call it (a call with the
    vectors as arguments cost a spill and a store-forwarding stall per call). */

@@ -154,32 +154,9 @@ static int cell_of(const sk_edge_index *ix, double v, double o, int n)
    blocked the previous query (the bisection at one corner, the line-of-sight scan
    from one point) mostly blocks the next one too. */
 
-/* The geometry of geom.c with the same arithmetic (so the same values, bit for bit),
-   here so that the hot loops below inline it; the orientation signs come from the
-   inline filtered predicate, which returns the sign of the exact one. */
-static double pseg_d2(sk_vec2 a, sk_vec2 b, sk_vec2 p)     /* sk_seg_point_dist2 */
-{
-    sk_vec2 d = sk_v2_sub(b, a), w = sk_v2_sub(p, a);
-    double l2 = sk_v2_dot(d, d), t, ex, ey;
-    if (!(l2 > 0.0)) return sk_v2_dot(w, w);
-    t = sk_v2_dot(w, d) / l2;
-    if (t <= 0.0) return sk_v2_dot(w, w);
-    if (t >= 1.0) { w = sk_v2_sub(p, b); return sk_v2_dot(w, w); }
-    ex = w.x - t * d.x;
-    ey = w.y - t * d.y;
-    return ex * ex + ey * ey;
-}
-
-static int osign(sk_vec2 a, sk_vec2 b, sk_vec2 c)          /* sk_orient_sign */
-{
-    double pa[2], pb[2], pc[2], o;
-    pa[0] = a.x; pa[1] = a.y;
-    pb[0] = b.x; pb[1] = b.y;
-    pc[0] = c.x; pc[1] = c.y;
-    o = sk_orient2d_fast(pa, pb, pc);
-    return (o > 0) - (o < 0);
-}
-
+/* sk_seg_intersect of geom.c with the same decisions, here so that the hot loops below
+   inline it with the coordinates one by one (geom.h's inline distances and
+   orientation sign carry the rest of the geometry). */
 static int on_coll(sk_vec2 a, sk_vec2 b, sk_vec2 c)
 {
     return (c.x >= (a.x < b.x ? a.x : b.x)) && (c.x <= (a.x > b.x ? a.x : b.x)) &&
@@ -196,11 +173,11 @@ static int seg_x8(double ax, double ay, double bx, double by, double cx, double 
     if ((c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x)) return 0;
     if ((a.y < b.y ? a.y : b.y) > (c.y > d.y ? c.y : d.y)) return 0;
     if ((c.y < d.y ? c.y : d.y) > (a.y > b.y ? a.y : b.y)) return 0;
-    o1 = osign(a, b, c);
-    o2 = osign(a, b, d);
+    o1 = sk_orient_sign(a, b, c);
+    o2 = sk_orient_sign(a, b, d);
     if (o1 != 0 && o1 == o2) return 0;
-    o3 = osign(c, d, a);
-    o4 = osign(c, d, b);
+    o3 = sk_orient_sign(c, d, a);
+    o4 = sk_orient_sign(c, d, b);
     if (o3 != 0 && o3 == o4) return 0;
     if (o1 != 0 || o2 != 0 || o3 != 0 || o4 != 0) return 1;
     return on_coll(a, b, c) || on_coll(a, b, d) || on_coll(c, d, a) || on_coll(c, d, b);
@@ -211,21 +188,10 @@ static int seg_x(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
     return seg_x8(a.x, a.y, b.x, b.y, c.x, c.y, d.x, d.y);
 }
 
-/* squared distance of two segments that do not cross: the arithmetic of the index's
-   own helper (the same four point-segment distances, in the same order) */
-static double seg_seg_d2_nx(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
-{
-    double m = pseg_d2(a, b, c), t;
-    t = pseg_d2(a, b, d); if (t < m) m = t;
-    t = pseg_d2(c, d, a); if (t < m) m = t;
-    t = pseg_d2(c, d, b); if (t < m) m = t;
-    return m;
-}
-
 static double seg_seg_d2(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)  /* sk_seg_seg_dist2 */
 {
     if (seg_x(a, b, c, d)) return 0.0;
-    return seg_seg_d2_nx(a, b, c, d);
+    return sk_seg_seg_dist2_apart(a, b, c, d);
 }
 
 typedef struct segq {
@@ -262,8 +228,8 @@ static int edge_blocks(const sk_edge_index *ix, int e, const segq *q)
     if (seg_x(q->a, q->b, u, w)) return 1;
     /* seg_seg_d2_nx < cl^2, i.e. one of its four distances is (stops at the first) */
     return q->cl > 0.0 &&
-           (pseg_d2(q->a, q->b, u) < q->cl2 || pseg_d2(q->a, q->b, w) < q->cl2 ||
-            pseg_d2(u, w, q->a) < q->cl2 || pseg_d2(u, w, q->b) < q->cl2);
+           (sk_seg_point_dist2(q->a, q->b, u) < q->cl2 || sk_seg_point_dist2(q->a, q->b, w) < q->cl2 ||
+            sk_seg_point_dist2(u, w, q->a) < q->cl2 || sk_seg_point_dist2(u, w, q->b) < q->cl2);
 }
 
 static int clear_walk(rctx *r, sk_vec2 a, sk_vec2 b)
@@ -549,7 +515,7 @@ static int ring_scan(const sk_edge_index *ix, double ux, double uy, double vx, d
         for (i = i0; i <= i1; i++) {
             int c = j * ix->gx + i, e;
             sk_vec2 cc = sk_v2(ix->origin.x + (i + 0.5) * ix->cell, ix->origin.y + (j + 0.5) * ix->cell);
-            if (pseg_d2(u, v, cc) > reach * reach) continue;  /* cell off the way */
+            if (sk_seg_point_dist2(u, v, cc) > reach * reach) continue;  /* cell off the way */
             for (e = ix->cell_start[c]; e < ix->cell_start[c + 1]; e++) {
                 int ed = ix->cell_edges[e], rg = ix->edge_ring[ed];
                 double d2, gx, gy, lb;
