@@ -55,49 +55,10 @@ int sk_pred_coord_ok(double x);
 #define SK_PRED_ICC_A ((10.0 + 96.0 * 1.1102230246251565404e-16) * 1.1102230246251565404e-16)
 #include <math.h>   /* fabs: a sign-bit mask, exact */
 
-static inline double sk_orient2d_fast(const double a[2], const double b[2], const double c[2])
-{
-    SK_PRED_NO_CONTRACT
-#if SK_PRED_INLINE
-    /* Shewchuk's stage A without the sign case split (branch-free): when dl and dr
-       have opposite signs or one is 0, |det| >= |dl| + |dr| > bound (or det = 0 = the
-       bound with both products exactly 0: no underflow in the domain), so the single
-       test below accepts exactly when the bound decides the sign. */
-    double dl = (a[0] - c[0]) * (b[1] - c[1]);
-    double dr = (a[1] - c[1]) * (b[0] - c[0]);
-    double det = dl - dr;
-    if (fabs(det) >= SK_PRED_CCW_A * (fabs(dl) + fabs(dr))) return det;
-#endif
-    return sk_orient2d(a, b, c);
-}
-
-static inline double sk_incircle_fast(const double a[2], const double b[2], const double c[2],
-                                      const double d[2])
-{
-    SK_PRED_NO_CONTRACT
-#if SK_PRED_INLINE
-    double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
-    double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
-    double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-    double cdxady = cdx * ady, adxcdy = adx * cdy;
-    double adxbdy = adx * bdy, bdxady = bdx * ady;
-    double alift = adx * adx + ady * ady;
-    double blift = bdx * bdx + bdy * bdy;
-    double clift = cdx * cdx + cdy * cdy;
-    double det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) +
-                 clift * (adxbdy - bdxady);
-    double permanent = (fabs(bdxcdy) + fabs(cdxbdy)) * alift +
-                       (fabs(cdxady) + fabs(adxcdy)) * blift +
-                       (fabs(adxbdy) + fabs(bdxady)) * clift;
-    if (fabs(det) > SK_PRED_ICC_A * permanent) return det;
-#endif
-    return sk_incircle(a, b, c, d);
-}
-
 /* ---- semi-static filters (additive) ------------------------------------------------
    For a point set whose coordinates differ by at most e (e = the larger side of its
    bounding box, computed in floating point as fl(max - min)), the bound that the
-   first stage above compares against never exceeds sk_incircle_static_bound(e)
+   first stage (stage A of predicates.c) compares against never exceeds sk_incircle_static_bound(e)
    (resp. sk_orient2d_static_bound(e)): every rounded difference is at most e
    (rounding is monotone and max - min bounds every difference exactly), so every
    rounded product of two is at most fl(e * e), and the permanent, built from such
@@ -128,6 +89,10 @@ static inline double sk_orient2d_fast_sb(const double a[2], const double b[2],
 {
     SK_PRED_NO_CONTRACT
 #if SK_PRED_INLINE
+    /* Shewchuk's stage A without the sign case split (branch-free): when dl and dr
+       have opposite signs or one is 0, |det| >= |dl| + |dr| > bound (or det = 0 = the
+       bound with both products exactly 0: no underflow in the domain), so the single
+       dynamic test below accepts exactly when the bound decides the sign. */
     double dl = (a[0] - c[0]) * (b[1] - c[1]);
     double dr = (a[1] - c[1]) * (b[0] - c[0]);
     double det = dl - dr;
@@ -163,6 +128,19 @@ static inline double sk_incircle_fast_sb(const double a[2], const double b[2],
     (void)sb;
 #endif
     return sk_incircle(a, b, c, d);
+}
+
+/* The plain fast paths: the semi-static ones with no static bound (HUGE_VAL never
+   decides, so the dynamic test alone does, as described above). */
+static inline double sk_orient2d_fast(const double a[2], const double b[2], const double c[2])
+{
+    return sk_orient2d_fast_sb(a, b, c, HUGE_VAL);
+}
+
+static inline double sk_incircle_fast(const double a[2], const double b[2], const double c[2],
+                                      const double d[2])
+{
+    return sk_incircle_fast_sb(a, b, c, d, HUGE_VAL);
 }
 
 #endif
