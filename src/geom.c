@@ -10,35 +10,6 @@ double sk_v2_norm(sk_vec2 a) { return sqrt(a.x * a.x + a.y * a.y); }
 double sk_v2_dist(sk_vec2 a, sk_vec2 b) { return sk_v2_norm(sk_v2_sub(a, b)); }
 
 
-/* c collinear with [a,b]: 1 if c lies within the closed bounding box of [a,b] */
-static int on_collinear_seg(sk_vec2 a, sk_vec2 b, sk_vec2 c)
-{
-    return (c.x >= (a.x < b.x ? a.x : b.x)) && (c.x <= (a.x > b.x ? a.x : b.x)) &&
-           (c.y >= (a.y < b.y ? a.y : b.y)) && (c.y <= (a.y > b.y ? a.y : b.y));
-}
-
-int sk_seg_intersect(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
-{
-    int o1, o2, o3, o4;
-    /* quick reject on bounding boxes (exact comparisons) */
-    if ((a.x < b.x ? a.x : b.x) > (c.x > d.x ? c.x : d.x)) return 0;
-    if ((c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x)) return 0;
-    if ((a.y < b.y ? a.y : b.y) > (c.y > d.y ? c.y : d.y)) return 0;
-    if ((c.y < d.y ? c.y : d.y) > (a.y > b.y ? a.y : b.y)) return 0;
-    o1 = sk_orient_sign(a, b, c);
-    o2 = sk_orient_sign(a, b, d);
-    if (o1 != 0 && o1 == o2) return 0;
-    o3 = sk_orient_sign(c, d, a);
-    o4 = sk_orient_sign(c, d, b);
-    if (o3 != 0 && o3 == o4) return 0;
-    if (o1 != 0 || o2 != 0 || o3 != 0 || o4 != 0) return 1;
-    /* all four collinear: the boxes overlap (checked above) so do the segments,
-       unless a segment is a single point off the other: handled by the box test
-       along the common line */
-    return on_collinear_seg(a, b, c) || on_collinear_seg(a, b, d) ||
-           on_collinear_seg(c, d, a) || on_collinear_seg(c, d, b);
-}
-
 int sk_seg_cross_proper(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
 {
     int o1 = sk_orient_sign(a, b, c), o2 = sk_orient_sign(a, b, d);

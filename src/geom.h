@@ -52,8 +52,37 @@ static inline double sk_seg_seg_dist2_apart(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_
 }
 /* Squared distance between segments [a,b] and [c,d] (0 if they intersect). */
 double sk_seg_seg_dist2(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d);
-/* 1 if closed segments [a,b] and [c,d] share a point (exact, via orient2d). */
-int sk_seg_intersect(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d);
+/* c collinear with [a,b]: 1 if c lies within the closed bounding box of [a,b] */
+static inline int sk_on_collinear_seg(sk_vec2 a, sk_vec2 b, sk_vec2 c)
+{
+    return (c.x >= (a.x < b.x ? a.x : b.x)) && (c.x <= (a.x > b.x ? a.x : b.x)) &&
+           (c.y >= (a.y < b.y ? a.y : b.y)) && (c.y <= (a.y > b.y ? a.y : b.y));
+}
+
+/* 1 if closed segments [a,b] and [c,d] share a point (exact, via orient2d). Inline:
+   the edge index and the refinement test it in their hot loops. */
+static inline int sk_seg_intersect(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
+{
+    int o1, o2, o3, o4;
+    /* quick reject on bounding boxes (exact comparisons) */
+    if ((a.x < b.x ? a.x : b.x) > (c.x > d.x ? c.x : d.x)) return 0;
+    if ((c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x)) return 0;
+    if ((a.y < b.y ? a.y : b.y) > (c.y > d.y ? c.y : d.y)) return 0;
+    if ((c.y < d.y ? c.y : d.y) > (a.y > b.y ? a.y : b.y)) return 0;
+    o1 = sk_orient_sign(a, b, c);
+    o2 = sk_orient_sign(a, b, d);
+    if (o1 != 0 && o1 == o2) return 0;
+    o3 = sk_orient_sign(c, d, a);
+    o4 = sk_orient_sign(c, d, b);
+    if (o3 != 0 && o3 == o4) return 0;
+    if (o1 != 0 || o2 != 0 || o3 != 0 || o4 != 0) return 1;
+    /* all four collinear: the boxes overlap (checked above) so do the segments,
+       unless a segment is a single point off the other: handled by the box test
+       along the common line */
+    return sk_on_collinear_seg(a, b, c) || sk_on_collinear_seg(a, b, d) ||
+           sk_on_collinear_seg(c, d, a) || sk_on_collinear_seg(c, d, b);
+}
+
 /* 1 if the open segments cross properly or overlap collinearly (exact). */
 int sk_seg_cross_proper(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d);
 /* Crossing-number point-in-ring test: 1 inside, 0 outside (points on the boundary

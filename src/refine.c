@@ -154,33 +154,12 @@ static int cell_of(const sk_edge_index *ix, double v, double o, int n)
    blocked the previous query (the bisection at one corner, the line-of-sight scan
    from one point) mostly blocks the next one too. */
 
-/* sk_seg_intersect of geom.c with the same decisions, here so that the hot loops below
-   inline it with the coordinates one by one (geom.h's inline distances and
-   orientation sign carry the rest of the geometry). */
-static int on_coll(sk_vec2 a, sk_vec2 b, sk_vec2 c)
-{
-    return (c.x >= (a.x < b.x ? a.x : b.x)) && (c.x <= (a.x > b.x ? a.x : b.x)) &&
-           (c.y >= (a.y < b.y ? a.y : b.y)) && (c.y <= (a.y > b.y ? a.y : b.y));
-}
-
-/* sk_seg_intersect; the coordinates one by one (see clear_at) */
+/* geom.h's inline sk_seg_intersect, called with the coordinates one by one (see
+   clear_at: vectors passed to a call that is not inlined are spilled and reloaded) */
 static int seg_x8(double ax, double ay, double bx, double by, double cx, double cy,
                   double dx, double dy)
 {
-    sk_vec2 a = sk_v2(ax, ay), b = sk_v2(bx, by), c = sk_v2(cx, cy), d = sk_v2(dx, dy);
-    int o1, o2, o3, o4;
-    if ((a.x < b.x ? a.x : b.x) > (c.x > d.x ? c.x : d.x)) return 0;
-    if ((c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x)) return 0;
-    if ((a.y < b.y ? a.y : b.y) > (c.y > d.y ? c.y : d.y)) return 0;
-    if ((c.y < d.y ? c.y : d.y) > (a.y > b.y ? a.y : b.y)) return 0;
-    o1 = sk_orient_sign(a, b, c);
-    o2 = sk_orient_sign(a, b, d);
-    if (o1 != 0 && o1 == o2) return 0;
-    o3 = sk_orient_sign(c, d, a);
-    o4 = sk_orient_sign(c, d, b);
-    if (o3 != 0 && o3 == o4) return 0;
-    if (o1 != 0 || o2 != 0 || o3 != 0 || o4 != 0) return 1;
-    return on_coll(a, b, c) || on_coll(a, b, d) || on_coll(c, d, a) || on_coll(c, d, b);
+    return sk_seg_intersect(sk_v2(ax, ay), sk_v2(bx, by), sk_v2(cx, cy), sk_v2(dx, dy));
 }
 
 static int seg_x(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
