@@ -55,9 +55,10 @@ void skerry_error_clear(skerry_error *e)
    P = max_path, I = max_intervals. Calibration (measured high-water marks, see
    README "Memory"): the map region takes 92-99 B per vertex, rings included (plus 16
    B per vertex and 24 B per ring for the parsed text); the Voronoi roadmap about
-   130 B per generator plus 130 B per node (Delaunay peaks at about 150 B per
+   155 B per generator plus 155 B per node (Delaunay peaks at about 160 B per
    point); the 8-connected grid about 140 B per cell, i.e. 237 B per water node on
-   Stavanger at 50 m; step 3 about 7.5 KB per 5 s interval (4 RK4 substep points).
+   Stavanger at 50 m; step 3 about 11.3 KB per 5 s interval (4 RK4 substep points;
+   least-squares slope over the 21 Stavanger scenarios).
    The planner enforces what the formula assumes: a grid has at most max_nodes
    cells, and step 3 at most 4 * max_intervals constrained substep points
    (SK_SUBSTEPS_PER_INTERVAL_BUDGET): beyond them SKERRY_E_CAPACITY names the limit. */
