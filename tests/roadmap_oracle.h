@@ -261,4 +261,35 @@ static inline sk_roadmap_params or_params(double dd, double cl, double sx, doubl
     return p;
 }
 
+/* Fault injection: builds the roadmap (parameters p) with its k-th allocation failing,
+   for k = 1, 2, ... until a build succeeds, at most cap tries. Every failure must be
+   SKERRY_E_NOMEM and leave the arena as it was; the build that succeeds must equal ref
+   (made beforehand with the same parameters). Returns that k (cap when none did). */
+typedef skerry_status (*or_builder)(sk_roadmap *rm, sk_edge_index *ix,
+                                    const sk_roadmap_params *prm, sk_arena *a);
+
+static inline long or_fail_each_allocation(or_fixture *f, or_builder build,
+                                           const sk_roadmap_params *p, const sk_roadmap *ref,
+                                           sk_roadmap *rm, long cap)
+{
+    size_t used = f->a.used;
+    long k;
+    for (k = 1; k < cap; k++) {
+        skerry_status st;
+        f->a.fail_at = f->a.allocs + k;
+        st = build(rm, &f->ix, p, &f->a);
+        f->a.fail_at = 0;
+        if (st == SKERRY_OK) break;
+        assert_int_equal(st, SKERRY_E_NOMEM);
+        assert_int_equal(f->a.used, used);     /* nothing left behind */
+    }
+    if (k < cap) {
+        assert_int_equal(rm->nn, ref->nn);
+        assert_int_equal(rm->nhalf, ref->nhalf);
+        assert_memory_equal(rm->node, ref->node, (size_t)rm->nn * sizeof *rm->node);
+        assert_memory_equal(rm->adj, ref->adj, (size_t)rm->nhalf * sizeof *rm->adj);
+    }
+    return k;
+}
+
 #endif

@@ -208,20 +208,8 @@ static void out_of_memory_at_every_allocation(void **state)
     setup_synth();
     assert_int_equal(sk_roadmap_grid(&ref, &F.ix, &p, &F.a), SKERRY_OK);
     used = F.a.used;
-    for (k = 1; k < 200; k++) {
-        skerry_status st;
-        F.a.fail_at = F.a.allocs + k;
-        st = sk_roadmap_grid(&rm, &F.ix, &p, &F.a);
-        F.a.fail_at = 0;
-        if (st == SKERRY_OK) break;
-        assert_int_equal(st, SKERRY_E_NOMEM);
-        assert_int_equal(F.a.used, used);     /* nothing left behind */
-    }
+    k = or_fail_each_allocation(&F, sk_roadmap_grid, &p, &ref, &rm, 200);
     assert_true(k > 1 && k < 200);
-    assert_int_equal(rm.nn, ref.nn);
-    assert_int_equal(rm.nhalf, ref.nhalf);
-    assert_memory_equal(rm.node, ref.node, (size_t)rm.nn * sizeof *rm.node);
-    assert_memory_equal(rm.adj, ref.adj, (size_t)rm.nhalf * sizeof *rm.adj);
     assert_true(F.a.used > used);
 }
 

@@ -481,26 +481,10 @@ static void out_of_memory_at_every_allocation(void **state)
 {
     sk_roadmap rm, ref;
     sk_roadmap_params p = or_params(100.0, 17.3, 100.0, 100.0, 2900.0, 1500.0);
-    long k;
-    size_t base;
     (void)state;
     setup_synth();
     assert_int_equal(sk_roadmap_voronoi(&ref, &F.ix, &p, &F.a), SKERRY_OK);
-    base = F.a.used;
-    for (k = 1; k < 400; k++) {
-        skerry_status st;
-        F.a.fail_at = F.a.allocs + k;
-        st = sk_roadmap_voronoi(&rm, &F.ix, &p, &F.a);
-        F.a.fail_at = 0;
-        if (st == SKERRY_OK) break;
-        assert_int_equal(st, SKERRY_E_NOMEM);
-        assert_int_equal(F.a.used, base);
-    }
-    assert_true(k < 400);
-    assert_int_equal(rm.nn, ref.nn);
-    assert_int_equal(rm.nhalf, ref.nhalf);
-    assert_memory_equal(rm.node, ref.node, (size_t)rm.nn * sizeof *rm.node);
-    assert_memory_equal(rm.adj, ref.adj, (size_t)rm.nhalf * sizeof *rm.adj);
+    assert_true(or_fail_each_allocation(&F, sk_roadmap_voronoi, &p, &ref, &rm, 400) < 400);
 }
 
 /* ---- the real map ------------------------------------------------------------------ */
