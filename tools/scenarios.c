@@ -85,6 +85,23 @@ static const cJSON *find_map(const cJSON *root, const char *path, const char *ma
     return NULL;
 }
 
+/* the "scenarios" array of the map selected by map_file (its object in *map_out, its
+   key in *key_out), or NULL (err set) */
+static const cJSON *find_scenarios(const cJSON *root, const char *path, const char *map_file,
+                                   char *err, size_t errcap, const cJSON **map_out,
+                                   const char **key_out)
+{
+    const cJSON *m = find_map(root, path, map_file, err, errcap, key_out), *list;
+    *map_out = m;
+    if (!m) return NULL;
+    list = cJSON_GetObjectItemCaseSensitive(m, "scenarios");
+    if (!cJSON_IsArray(list)) {
+        set_err(err, errcap, path, "the map has no \"scenarios\" array:", *key_out);
+        return NULL;
+    }
+    return list;
+}
+
 static int num_array(const cJSON *a, double *v, int minn, int maxn)
 {
     const cJSON *x;
@@ -107,10 +124,8 @@ int scen_find(const char *scenarios_json_path, const char *map_file, const char 
     if (!root) return -1;
     if (!out || !name) { set_err(err, errcap, scenarios_json_path, "scen_find: NULL output or name", NULL); goto done; }
     memset(out, 0, sizeof *out);
-    m = find_map(root, scenarios_json_path, map_file, err, errcap, &key);
-    if (!m) goto done;
-    list = cJSON_GetObjectItemCaseSensitive(m, "scenarios");
-    if (!cJSON_IsArray(list)) { set_err(err, errcap, scenarios_json_path, "the map has no \"scenarios\" array:", key); goto done; }
+    list = find_scenarios(root, scenarios_json_path, map_file, err, errcap, &m, &key);
+    if (!list) goto done;
     cJSON_ArrayForEach(s, list) {
         const cJSON *nm = cJSON_GetObjectItemCaseSensitive(s, "name");
         double st[3], gl[3];
@@ -172,10 +187,8 @@ int scen_list(const char *scenarios_json_path, const char *map_file, char (*name
     int n = 0, rc = -1;
     if (!root) return -1;
     if (count) *count = 0;
-    m = find_map(root, scenarios_json_path, map_file, err, errcap, &key);
-    if (!m) goto done;
-    list = cJSON_GetObjectItemCaseSensitive(m, "scenarios");
-    if (!cJSON_IsArray(list)) { set_err(err, errcap, scenarios_json_path, "the map has no \"scenarios\" array:", key); goto done; }
+    list = find_scenarios(root, scenarios_json_path, map_file, err, errcap, &m, &key);
+    if (!list) goto done;
     cJSON_ArrayForEach(s, list) {
         const cJSON *nm = cJSON_GetObjectItemCaseSensitive(s, "name");
         if (!cJSON_IsString(nm)) continue;
