@@ -59,16 +59,21 @@ static inline int sk_on_collinear_seg(sk_vec2 a, sk_vec2 b, sk_vec2 c)
            (c.y >= (a.y < b.y ? a.y : b.y)) && (c.y <= (a.y > b.y ? a.y : b.y));
 }
 
+/* 1 if the bounding boxes of [a,b] and [c,d] are disjoint (exact comparisons) */
+static inline int sk_seg_boxes_apart(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
+{
+    return (a.x < b.x ? a.x : b.x) > (c.x > d.x ? c.x : d.x) ||
+           (c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x) ||
+           (a.y < b.y ? a.y : b.y) > (c.y > d.y ? c.y : d.y) ||
+           (c.y < d.y ? c.y : d.y) > (a.y > b.y ? a.y : b.y);
+}
+
 /* 1 if closed segments [a,b] and [c,d] share a point (exact, via orient2d). Inline:
    the edge index and the refinement test it in their hot loops. */
 static inline int sk_seg_intersect(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
 {
     int o1, o2, o3, o4;
-    /* quick reject on bounding boxes (exact comparisons) */
-    if ((a.x < b.x ? a.x : b.x) > (c.x > d.x ? c.x : d.x)) return 0;
-    if ((c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x)) return 0;
-    if ((a.y < b.y ? a.y : b.y) > (c.y > d.y ? c.y : d.y)) return 0;
-    if ((c.y < d.y ? c.y : d.y) > (a.y > b.y ? a.y : b.y)) return 0;
+    if (sk_seg_boxes_apart(a, b, c, d)) return 0;    /* quick reject */
     o1 = sk_orient_sign(a, b, c);
     o2 = sk_orient_sign(a, b, d);
     if (o1 != 0 && o1 == o2) return 0;

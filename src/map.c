@@ -109,10 +109,7 @@ void sk_error_set(skerry_error *e, skerry_status st, const char *source, int lin
 static int cross_strict(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)
 {
     int o1, o2, o3, o4;
-    if ((a.x < b.x ? a.x : b.x) > (c.x > d.x ? c.x : d.x)) return 0;
-    if ((c.x < d.x ? c.x : d.x) > (a.x > b.x ? a.x : b.x)) return 0;
-    if ((a.y < b.y ? a.y : b.y) > (c.y > d.y ? c.y : d.y)) return 0;
-    if ((c.y < d.y ? c.y : d.y) > (a.y > b.y ? a.y : b.y)) return 0;
+    if (sk_seg_boxes_apart(a, b, c, d)) return 0;
     o1 = sk_orient_sign(a, b, c);
     o2 = sk_orient_sign(a, b, d);
     if (o1 * o2 >= 0) return 0;
