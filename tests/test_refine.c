@@ -52,18 +52,12 @@ static double check_refined(const sk_map *m, const sk_refine_result *r, sk_vec2 
    s = (-300, 0), g = (300, 0), clearance c: around the top two corners. */
 static void oracle_matches_closed_form_square_island(void **st)
 {
-    sk_vec2 pts[8];
-    int cnt[2] = {4, 4};
     sk_map m;
     sk_oracle *o;
     double c = 20.0, d, th, L, Lo;
     sk_vec2 s = sk_v2(-300, 0), g = sk_v2(300, 0), A = sk_v2(-100, 100);
     (void)st;
-    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
-    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
-    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
-    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
-    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    assert_int_equal(sk_oracle_square_island(&m, 1000.0, 100.0), 0);
     o = sk_oracle_new(&m, c);
     assert_non_null(o);
     d = sqrt((A.x - s.x) * (A.x - s.x) + (A.y - s.y) * (A.y - s.y));
@@ -82,8 +76,7 @@ static void oracle_matches_closed_form_square_island(void **st)
 
 static void refines_square_island_to_near_optimal(void **st)
 {
-    sk_vec2 pts[8], path[5];
-    int cnt[2] = {4, 4};
+    sk_vec2 path[5];
     sk_map m;
     sk_oracle *o;
     sk_arena a;
@@ -93,11 +86,7 @@ static void refines_square_island_to_near_optimal(void **st)
     double c = 20.0, Lo, ratio;
     sk_vec2 s = sk_v2(-300, 0), g = sk_v2(300, 0);
     (void)st;
-    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
-    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
-    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
-    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
-    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    assert_int_equal(sk_oracle_square_island(&m, 1000.0, 100.0), 0);
     o = sk_oracle_new(&m, c);
     assert_non_null(o);
     Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
@@ -280,19 +269,14 @@ static void straight_and_degenerate_paths(void **st)
 
 static void bad_input_is_rejected(void **st)
 {
-    sk_vec2 pts[8], path[3];
-    int cnt[2] = {4, 4};
+    sk_vec2 path[3];
     sk_map m;
     sk_arena a;
     sk_edge_index ix;
     sk_refine_params prm;
     sk_refine_result r;
     (void)st;
-    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
-    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
-    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
-    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
-    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    assert_int_equal(sk_oracle_square_island(&m, 1000.0, 100.0), 0);
     setup_index(&a, &ix, &m);
     sk_refine_params_default(&prm, 20.0);
     path[0] = sk_v2(-300, 0); path[1] = sk_v2(300, 0); path[2] = sk_v2(300, 500);
@@ -318,19 +302,14 @@ static void bad_input_is_rejected(void **st)
 
 static void pass_cap_is_reported(void **st)
 {
-    sk_vec2 pts[8], path[5];
-    int cnt[2] = {4, 4};
+    sk_vec2 path[5];
     sk_map m;
     sk_arena a;
     sk_edge_index ix;
     sk_refine_params prm;
     sk_refine_result r;
     (void)st;
-    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
-    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
-    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
-    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
-    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    assert_int_equal(sk_oracle_square_island(&m, 1000.0, 100.0), 0);
     setup_index(&a, &ix, &m);
     path[0] = sk_v2(-300, 0); path[1] = sk_v2(-300, 400); path[2] = sk_v2(0, 500);
     path[3] = sk_v2(300, 400); path[4] = sk_v2(300, 0);
@@ -347,19 +326,15 @@ static void pass_cap_is_reported(void **st)
 
 static void out_of_memory_at_every_allocation(void **st)
 {
-    sk_vec2 pts[8], path[5];
-    int cnt[2] = {4, 4}, k, ok = 0;
+    sk_vec2 path[5];
+    int k, ok = 0;
     sk_map m;
     sk_arena a;
     sk_edge_index ix;
     sk_refine_params prm;
     sk_refine_result r;
     (void)st;
-    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
-    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
-    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
-    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
-    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    assert_int_equal(sk_oracle_square_island(&m, 1000.0, 100.0), 0);
     setup_index(&a, &ix, &m);
     path[0] = sk_v2(-300, 0); path[1] = sk_v2(-300, 400); path[2] = sk_v2(0, 500);
     path[3] = sk_v2(300, 400); path[4] = sk_v2(300, 0);

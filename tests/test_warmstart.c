@@ -416,8 +416,8 @@ static void warm_start_keeps_clearance_on_random_maps(void **st)
    island touches the clearance circle; the arcs must stay >= c everywhere. */
 static void arcs_shrink_at_tight_corners(void **st)
 {
-    sk_vec2 pts[8], path[5];
-    int cnt[2] = {4, 4}, wet;
+    sk_vec2 path[5];
+    int wet;
     sk_map m;
     sk_arena a;
     sk_edge_index ix;
@@ -427,11 +427,7 @@ static void arcs_shrink_at_tight_corners(void **st)
     sk_warmstart ws;
     double cl, ptmin;
     (void)st;
-    pts[0] = sk_v2(-1000, -1000); pts[1] = sk_v2(1000, -1000);
-    pts[2] = sk_v2(1000, 1000); pts[3] = sk_v2(-1000, 1000);
-    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
-    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
-    assert_int_equal(sk_oracle_make_map(&m, pts, cnt, 2), 0);
+    assert_int_equal(sk_oracle_square_island(&m, 1000.0, 100.0), 0);
     setup_index(&a, &ix, &m);
     path[0] = sk_v2(-300, 0); path[1] = sk_v2(-300, 400); path[2] = sk_v2(0, 500);
     path[3] = sk_v2(300, 400); path[4] = sk_v2(300, 0);
@@ -788,13 +784,7 @@ static void warm_start_keeps_every_bound_on_the_real_maps(void **st)
    c cos(alpha) of C: such a corner never comes out of sk_refine, it is the fallback). */
 static void square_island(sk_map *m, sk_arena *a, sk_edge_index *ix)
 {
-    sk_vec2 pts[8];
-    int cnt[2] = {4, 4};
-    pts[0] = sk_v2(-3000, -3000); pts[1] = sk_v2(3000, -3000);
-    pts[2] = sk_v2(3000, 3000); pts[3] = sk_v2(-3000, 3000);
-    pts[4] = sk_v2(-100, -100); pts[5] = sk_v2(100, -100);
-    pts[6] = sk_v2(100, 100); pts[7] = sk_v2(-100, 100);
-    assert_int_equal(sk_oracle_make_map(m, pts, cnt, 2), 0);
+    assert_int_equal(sk_oracle_square_island(m, 3000.0, 100.0), 0);
     setup_index(a, ix, m);
 }
 

@@ -668,6 +668,17 @@ int sk_oracle_make_map(sk_map *m, const sk_vec2 *pts, const int *counts, int nri
     return 0;
 }
 
+int sk_oracle_square_island(sk_map *m, double half, double side)
+{
+    sk_vec2 pts[8];
+    int cnt[2] = {4, 4};
+    pts[0] = sk_v2(-half, -half); pts[1] = sk_v2(half, -half);
+    pts[2] = sk_v2(half, half); pts[3] = sk_v2(-half, half);
+    pts[4] = sk_v2(-side, -side); pts[5] = sk_v2(side, -side);
+    pts[6] = sk_v2(side, side); pts[7] = sk_v2(-side, side);
+    return sk_oracle_make_map(m, pts, cnt, 2);
+}
+
 int sk_oracle_synth_map(sk_map *m, unsigned seed, double W, int npoly, double gap)
 {
     sk_vec2 *pts, *cen;

@@ -59,6 +59,10 @@ void sk_oracle_map_free(sk_map *m);
    counter-clockwise or not: orientation is normalised). pts holds all vertices,
    counts[k] the vertices of ring k. Returns 0 or -1. */
 int sk_oracle_make_map(sk_map *m, const sk_vec2 *pts, const int *counts, int nrings);
+/* A square boundary of half side `half` centred on the origin with one land square of
+   half side `side` at its centre (the refinement and warm-start tests' island).
+   Returns 0 or -1. */
+int sk_oracle_square_island(sk_map *m, double half, double side);
 /* Deterministic uniform random number in [0, 1) from *state. */
 double sk_oracle_rand(unsigned *state);
 /* A crude clear path: Dijkstra on an 8-connected grid of the given cell size whose
