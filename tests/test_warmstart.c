@@ -565,6 +565,16 @@ typedef struct bound_stats {
     double worst_r, worst_X, worst_N, worst_v, worst_u;  /* |value| / bound */
 } bound_stats;
 
+/* the layout counts of two warm starts of the same path agree */
+static void same_layout_counts(const sk_warmstart *x, const sk_warmstart *y)
+{
+    assert_int_equal(x->n_arcs, y->n_arcs);
+    assert_int_equal(x->n_shrunk, y->n_shrunk);
+    assert_int_equal(x->n_sharp, y->n_sharp);
+    assert_int_equal(x->n_slowed, y->n_slowed);
+    assert_int_equal(x->limits_met, y->limits_met);
+}
+
 /* The memo of piece limits and steady states changes nothing: ws (built with prm)
    against a build in reference mode, field by field and bit for bit. Returns the
    memo hits of ws. */
@@ -601,11 +611,7 @@ static long same_as_reference(const sk_vec2 *path, int n, sk_edge_index *ix,
     assert_memory_equal(&ws->tscale, &ref.tscale, sizeof(double));
     assert_memory_equal(&ws->u_line_mps, &ref.u_line_mps, sizeof(double));
     assert_memory_equal(&ws->radius_max_m, &ref.radius_max_m, sizeof(double));
-    assert_int_equal(ws->n_arcs, ref.n_arcs);
-    assert_int_equal(ws->n_shrunk, ref.n_shrunk);
-    assert_int_equal(ws->n_sharp, ref.n_sharp);
-    assert_int_equal(ws->n_slowed, ref.n_slowed);
-    assert_int_equal(ws->limits_met, ref.limits_met);
+    same_layout_counts(ws, &ref);
     assert_int_equal(ws->input_violations, ref.input_violations);
     assert_int_equal(ws->steady_failures, ref.steady_failures);
     sk_arena_reset(a, mark);
@@ -635,11 +641,7 @@ static void same_as_bisection(const sk_vec2 *path, int n, sk_edge_index *ix,
     assert_true(fabs(ws->tscale - 1.0) <= 1e-12 && fabs(b.tscale - 1.0) <= 1e-12);
     assert_true(fabs(ws->cost - b.cost) <= 1e-9 * fabs(b.cost));
     assert_int_equal(ws->npieces, b.npieces);
-    assert_int_equal(ws->n_arcs, b.n_arcs);
-    assert_int_equal(ws->n_shrunk, b.n_shrunk);
-    assert_int_equal(ws->n_sharp, b.n_sharp);
-    assert_int_equal(ws->n_slowed, b.n_slowed);
-    assert_int_equal(ws->limits_met, b.limits_met);
+    same_layout_counts(ws, &b);
     assert_int_equal(ws->N, b.N);
     assert_true(ws->u_profiles > 0 && b.u_profiles > 0);
     bs->prof_fast += ws->u_profiles;
