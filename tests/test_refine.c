@@ -104,6 +104,26 @@ static void refines_square_island_to_near_optimal(void **st)
     sk_oracle_map_free(&m);
 }
 
+/* A start and a goal on a random map of side 2000 m: in water, c + 5 m clear of land
+   and at least 800 m apart (at most 100 draws). One draw per statement: the order in
+   which a call's arguments are evaluated is unspecified (x86-64 and aarch64 GCC
+   differ), and the routes must be the same on every target. */
+static void draw_ends(const sk_map *m, unsigned *rs, double c, sk_vec2 *s, sk_vec2 *g)
+{
+    int tries = 0;
+    do {
+        double r1 = sk_oracle_rand(rs), r2 = sk_oracle_rand(rs);
+        double r3 = sk_oracle_rand(rs), r4 = sk_oracle_rand(rs);
+        *s = sk_v2(2000.0 * r2, 2000.0 * r1);
+        *g = sk_v2(2000.0 * r4, 2000.0 * r3);
+        tries++;
+    } while (tries < 100 && (!sk_oracle_in_water(m, *s) || !sk_oracle_in_water(m, *g) ||
+                             sk_oracle_point_clearance(m, *s) < c + 5.0 ||
+                             sk_oracle_point_clearance(m, *g) < c + 5.0 ||
+                             sk_v2_dist(*s, *g) < 800.0));
+    assert_true(tries < 100);
+}
+
 /* Random maps: crude 8-connected grid paths (25 m cells) refined, against the oracle.
    The grid metric overestimates diagonal-ish lengths by up to 8 %, so the grid path
    often passes an island on the side that is longer in the plane: the flips must
@@ -127,25 +147,12 @@ static void refines_random_maps_within_3_percent(void **st)
         setup_index(&a, &ix, &m);
         for (q = 0; q < 4; q++) {
             sk_vec2 s, g, *gp = NULL;
-            int ng, tries = 0;
+            int ng;
             double Lo;
             sk_refine_params prm;
             sk_refine_result r;
             size_t mark;
-            do {
-                /* one draw per statement: the order in which a call's arguments are
-                   evaluated is unspecified (x86-64 and aarch64 GCC differ), and the
-                   routes must be the same on every target */
-                double r1 = sk_oracle_rand(&rs), r2 = sk_oracle_rand(&rs);
-                double r3 = sk_oracle_rand(&rs), r4 = sk_oracle_rand(&rs);
-                s = sk_v2(2000.0 * r2, 2000.0 * r1);
-                g = sk_v2(2000.0 * r4, 2000.0 * r3);
-                tries++;
-            } while (tries < 100 && (!sk_oracle_in_water(&m, s) || !sk_oracle_in_water(&m, g) ||
-                                     sk_oracle_point_clearance(&m, s) < c + 5.0 ||
-                                     sk_oracle_point_clearance(&m, g) < c + 5.0 ||
-                                     sk_v2_dist(s, g) < 800.0));
-            assert_true(tries < 100);
+            draw_ends(&m, &rs, c, &s, &g);
             ng = sk_oracle_grid_path(&m, s, g, c, 25.0, &gp);
             Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
             if (ng == 0) { assert_true(Lo < 0.0); continue; }
@@ -495,18 +502,8 @@ static void shortcuts_change_nothing(void **st)
         setup_index(&a, &ix, &m);
         for (q = 0; q < 3; q++) {
             sk_vec2 s, g, *gp = NULL;
-            int ng, tries = 0;
-            do {
-                double r1 = sk_oracle_rand(&rs), r2 = sk_oracle_rand(&rs);
-                double r3 = sk_oracle_rand(&rs), r4 = sk_oracle_rand(&rs);
-                s = sk_v2(2000.0 * r2, 2000.0 * r1);
-                g = sk_v2(2000.0 * r4, 2000.0 * r3);
-                tries++;
-            } while (tries < 100 && (!sk_oracle_in_water(&m, s) || !sk_oracle_in_water(&m, g) ||
-                                     sk_oracle_point_clearance(&m, s) < c + 5.0 ||
-                                     sk_oracle_point_clearance(&m, g) < c + 5.0 ||
-                                     sk_v2_dist(s, g) < 800.0));
-            assert_true(tries < 100);
+            int ng;
+            draw_ends(&m, &rs, c, &s, &g);
             ng = sk_oracle_grid_path(&m, s, g, c, 25.0, &gp);
             if (ng >= 2) {
                 refine_both_ways(gp, ng, &ix, c, &a, hits, &flips);
