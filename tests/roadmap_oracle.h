@@ -4,8 +4,10 @@
 #ifndef ROADMAP_ORACLE_H
 #define ROADMAP_ORACLE_H
 #include <math.h>
+#include <string.h>
 #include "skerry.h"
 #include "roadmap.h"
+#include "geojson.h"
 
 static double or_pseg_d2(double px, double py, double ax, double ay, double bx, double by)
 {
@@ -259,6 +261,23 @@ static inline sk_roadmap_params or_params(double dd, double cl, double sx, doubl
     p.max_nodes = 1 << 20;
     p.max_generators = 1 << 20;
     return p;
+}
+
+/* Loads the clean Stavanger map into *gj (freeing what it held before) and sets the
+   fixture up on it over the caller's pool: 1, or 0 with the reason printed. */
+static inline int or_load_stavanger(or_fixture *f, unsigned char *pool, size_t size,
+                                    geojson_map *gj)
+{
+    skerry_error err;
+    geojson_free(gj);
+    memset(gj, 0, sizeof *gj);
+    if (geojson_load_file("../maps/stavanger_north_osm_clean.geojson", NULL, gj, &err) !=
+        SKERRY_OK) {
+        print_message("%s\n", err.msg);
+        return 0;
+    }
+    or_fixture_setup(f, pool, size, &gj->desc);
+    return 1;
 }
 
 /* Fault injection: builds the roadmap (parameters p) with its k-th allocation failing,

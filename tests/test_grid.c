@@ -217,18 +217,7 @@ static void out_of_memory_at_every_allocation(void **state)
 
 static geojson_map GJ;
 
-static int load_stavanger(void)
-{
-    skerry_error err;
-    geojson_free(&GJ);
-    memset(&GJ, 0, sizeof GJ);
-    if (geojson_load_file("../maps/stavanger_north_osm_clean.geojson", NULL, &GJ, &err) != SKERRY_OK) {
-        print_message("%s\n", err.msg);
-        return 0;
-    }
-    setup_desc(&GJ.desc);
-    return 1;
-}
+static int load_stavanger(void) { return or_load_stavanger(&F, pool, sizeof pool, &GJ); }
 
 static void stavanger_paper_grid(void **state)
 {
