@@ -412,36 +412,85 @@ int sk_edge_index_point_in_water(sk_edge_index *ix, sk_vec2 p)
     return wb != 0 && wl == 0;
 }
 
-int sk_edge_index_segment_clear(sk_edge_index *ix, sk_vec2 a, sk_vec2 b, double clearance_m)
+/* ---- the segment query ---------------------------------------------------------- */
+typedef struct segq {
+    sk_vec2 a, b;
+    double cl, cl2, x0, x1, y0, y1;  /* the segment's box inflated by cl */
+    double lx, ly, l2, far;      /* b - a, |b - a|^2 (0: a = b), the side margin */
+} segq;
+
+/* 1 if edge e blocks the segment query q: its box comes within cl of the segment's
+   box (exact comparisons), and then the two touch (sk_seg_intersect) or one of the
+   four end-to-segment squared distances is below cl^2.
+   Side filter: when both ends u, w of the edge lie on one side of the segment's
+   line, farther than m = cl + 1e-6 m plus 1e-9 of the coordinate differences
+   involved (|b - a|, |u - a|, |w - a| in the 1-norm) as computed (the distances
+   are cp / |b - a| and cq / |b - a|, compared by sign and through squares,
+   cp^2 > m^2 |b - a|^2: no root, no division; all that rounds by about 1e-15 of
+   those differences; segments shorter than 1e-6 m skip the filter), they are that
+   far exactly: the exact orientations of u and w are equal and nonzero
+   (sk_seg_intersect is 0) and all four end-to-segment distances exceed cl + 1e-6 m
+   plus 1e-9 of the differences, far above the rounding of the squared distances
+   (about 1e-15 of the squared differences), so each computed one is >= cl^2. The
+   edge then passes the test, as the full test would find. */
+static int edge_blocks(const sk_edge_index *ix, int e, const segq *q)
 {
-    const sk_map *m;
+    sk_vec2 u = ix->map->v[ix->edge_a[e]], w = ix->map->v[ix->edge_b[e]];
+    if ((u.x < w.x ? w.x : u.x) < q->x0 || (u.x < w.x ? u.x : w.x) > q->x1 ||
+        (u.y < w.y ? w.y : u.y) < q->y0 || (u.y < w.y ? u.y : w.y) > q->y1)
+        return 0;
+    if (q->l2 >= 1e-12) {
+        double ux = u.x - q->a.x, uy = u.y - q->a.y, wx = w.x - q->a.x, wy = w.y - q->a.y;
+        double cp = q->lx * uy - q->ly * ux, cq = q->lx * wy - q->ly * wx;
+        double m = q->far + 1e-9 * (fabs(ux) + fabs(uy) + fabs(wx) + fabs(wy));
+        double t = m * m * q->l2;
+        if (((cp > 0.0 && cq > 0.0) || (cp < 0.0 && cq < 0.0)) && cp * cp > t && cq * cq > t)
+            return 0;
+    }
+    if (sk_seg_intersect(q->a, q->b, u, w)) return 1;
+    /* sk_seg_seg_dist2_apart < cl^2, i.e. one of its four distances is (stops at the
+       first) */
+    return q->cl > 0.0 &&
+           (sk_seg_point_dist2(q->a, q->b, u) < q->cl2 ||
+            sk_seg_point_dist2(q->a, q->b, w) < q->cl2 ||
+            sk_seg_point_dist2(u, w, q->a) < q->cl2 || sk_seg_point_dist2(u, w, q->b) < q->cl2);
+}
+
+
+int sk_edge_index_segment_blocker(sk_edge_index *ix, sk_vec2 a, sk_vec2 b, double clearance_m,
+                                  const int *hints, int nhints)
+{
     cell_it it;
+    segq q;
     unsigned st;
     int c, k;
-    double cl = clearance_m > 0.0 ? clearance_m : 0.0, cl2 = cl * cl;
-    double sminx, smaxx, sminy, smaxy;
-    if (!ix || !ix->map || !finite2(a) || !finite2(b) || !isfinite(cl)) return 0;
-    m = ix->map;
-    sminx = (a.x < b.x ? a.x : b.x) - cl; smaxx = (a.x < b.x ? b.x : a.x) + cl;
-    sminy = (a.y < b.y ? a.y : b.y) - cl; smaxy = (a.y < b.y ? b.y : a.y) + cl;
-    if (!ci_begin(&it, ix, a, b, cl + ix->eps)) return 1;
+    double cl = clearance_m > 0.0 ? clearance_m : 0.0, dx = b.x - a.x, dy = b.y - a.y;
+    if (!ix || !ix->map || !finite2(a) || !finite2(b) || !isfinite(cl)) return -2;
+    q.a = a; q.b = b;
+    q.cl = cl; q.cl2 = cl * cl;
+    q.x0 = (a.x < b.x ? a.x : b.x) - cl; q.x1 = (a.x < b.x ? b.x : a.x) + cl;
+    q.y0 = (a.y < b.y ? a.y : b.y) - cl; q.y1 = (a.y < b.y ? b.y : a.y) + cl;
+    q.lx = dx; q.ly = dy;
+    q.l2 = dx * dx + dy * dy;
+    q.far = cl + 1e-6 + 1e-9 * (fabs(dx) + fabs(dy));
+    for (k = 0; k < nhints; k++)        /* any edge that blocks is an answer */
+        if (hints[k] >= 0 && hints[k] < ix->ne && edge_blocks(ix, hints[k], &q)) return hints[k];
+    if (!ci_begin(&it, ix, a, b, cl + ix->eps)) return -1;
     st = next_stamp(ix);
     while (ci_next(&it, &c)) {
         for (k = ix->cell_start[c]; k < ix->cell_start[c + 1]; k++) {
-            int e = ix->cell_edges[k];
-            sk_vec2 u, w;
-            if (ix->stamp[e] == st) continue;
-            ix->stamp[e] = st;
-            u = m->v[ix->edge_a[e]];
-            w = m->v[ix->edge_b[e]];
-            if ((u.x < w.x ? w.x : u.x) < sminx || (u.x < w.x ? u.x : w.x) > smaxx ||
-                (u.y < w.y ? w.y : u.y) < sminy || (u.y < w.y ? u.y : w.y) > smaxy)
-                continue;
-            if (sk_seg_intersect(a, b, u, w)) return 0;
-            if (cl > 0.0 && sk_seg_seg_dist2_apart(a, b, u, w) < cl2) return 0;
+            int ed = ix->cell_edges[k];
+            if (ix->stamp[ed] == st) continue;
+            ix->stamp[ed] = st;
+            if (edge_blocks(ix, ed, &q)) return ed;
         }
     }
-    return 1;
+    return -1;
+}
+
+int sk_edge_index_segment_clear(sk_edge_index *ix, sk_vec2 a, sk_vec2 b, double clearance_m)
+{
+    return sk_edge_index_segment_blocker(ix, a, b, clearance_m, NULL, 0) == -1;
 }
 
 int sk_edge_index_point_free(sk_edge_index *ix, sk_vec2 p, double clearance_m)

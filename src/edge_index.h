@@ -54,6 +54,12 @@ double sk_edge_index_point_dist(sk_edge_index *ix, sk_vec2 p, double max_r);
    edges (and, with clearance 0, merely does not touch). Does not check which side
    of the coast the segment is on: callers check one endpoint with sk_map_in_water. */
 int sk_edge_index_segment_clear(sk_edge_index *ix, sk_vec2 a, sk_vec2 b, double clearance_m);
+/* The same query, telling which edge blocks: -1 if [a,b] is clear, an edge that
+   blocks it otherwise (the first of hints[0..nhints) that does, else one found by the
+   walk), -2 for a non-finite segment or clearance (not clear, no edge). The hints
+   change only the cost, not the answer. */
+int sk_edge_index_segment_blocker(sk_edge_index *ix, sk_vec2 a, sk_vec2 b, double clearance_m,
+                                  const int *hints, int nhints);
 /* 1 if p is in water and at least clearance_m from every edge. */
 int sk_edge_index_point_free(sk_edge_index *ix, sk_vec2 p, double clearance_m);
 

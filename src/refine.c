@@ -140,17 +140,10 @@ static int cell_of(const sk_edge_index *ix, double v, double o, int n)
 }
 
 /* ---- the segment query with blocker hints ------------------------------------------
-   clear_walk(r, a, b) answers exactly what sk_edge_index_segment_clear(ix, a, b, c)
-   answers and also remembers the edge that blocked. That query is 0 exactly when
-   some map edge passes its per-edge test: the box of the edge within c of the
-   segment's box (exact comparisons), then sk_seg_intersect or the squared distance
-   of the (non-crossing) pair below c^2; the order in which edges are tried does not
-   change the answer, and every edge that passes the test lies in a cell the index's
-   walk visits (it is within c plus rounding of the segment; the walk covers c plus
-   the index's registration slack eps, which is far above the rounding). So the same
-   per-edge test over (1) the last SK_HINTS blocking edges and then (2) a walk over a
-   superset of the index's cells (inflated by eps plus 1e-9 of a cell more) gives the
-   same answer. A blocked query then usually costs one edge test: the obstacle that
+   clear_walk(r, a, b) answers what sk_edge_index_segment_clear(ix, a, b, c) answers and
+   remembers the edge that blocked: sk_edge_index_segment_blocker tries the last
+   SK_HINTS blocking edges first (the order in which edges are tried does not change
+   the answer). A blocked query then usually costs one edge test: the obstacle that
    blocked the previous query (the bisection at one corner, the line-of-sight scan
    from one point) mostly blocks the next one too. */
 
@@ -173,111 +166,20 @@ static double seg_seg_d2(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 d)  /* sk_seg_
     return sk_seg_seg_dist2_apart(a, b, c, d);
 }
 
-typedef struct segq {
-    sk_vec2 a, b;
-    double cl, cl2, x0, x1, y0, y1;  /* the segment's box inflated by cl */
-    double lx, ly, l2, far;      /* b - a, |b - a|^2 (0: a = b), the side margin */
-} segq;
-
-/* 1 if edge e fails the index's per-edge test for q (the segment is then blocked).
-   Side filter: when both ends u, w of the edge lie on one side of the segment's
-   line, farther than m = cl + 1e-6 m plus 1e-9 of the coordinate differences
-   involved (|b - a|, |u - a|, |w - a| in the 1-norm) as computed (the distances
-   are cp / |b - a| and cq / |b - a|, compared by sign and through squares,
-   cp^2 > m^2 |b - a|^2: no root, no division; all that rounds by about 1e-15 of
-   those differences; segments shorter than 1e-6 m skip the filter), they are that
-   far exactly: the exact orientations of u and w are equal and nonzero
-   (sk_seg_intersect is 0) and all four end-to-segment distances exceed cl + 1e-6 m
-   plus 1e-9 of the differences, far above the rounding of the squared distances
-   (about 1e-15 of the squared differences), so each computed one is >= cl^2. The
-   edge then passes the test, as the full test would find. */
-static int edge_blocks(const sk_edge_index *ix, int e, const segq *q)
-{
-    sk_vec2 u = ix->map->v[ix->edge_a[e]], w = ix->map->v[ix->edge_b[e]];
-    if ((u.x < w.x ? w.x : u.x) < q->x0 || (u.x < w.x ? u.x : w.x) > q->x1 ||
-        (u.y < w.y ? w.y : u.y) < q->y0 || (u.y < w.y ? u.y : w.y) > q->y1)
-        return 0;
-    if (q->l2 >= 1e-12) {
-        double ux = u.x - q->a.x, uy = u.y - q->a.y, wx = w.x - q->a.x, wy = w.y - q->a.y;
-        double cp = q->lx * uy - q->ly * ux, cq = q->lx * wy - q->ly * wx;
-        double m = q->far + 1e-9 * (fabs(ux) + fabs(uy) + fabs(wx) + fabs(wy)), t = m * m * q->l2;
-        if (((cp > 0.0 && cq > 0.0) || (cp < 0.0 && cq < 0.0)) && cp * cp > t && cq * cq > t)
-            return 0;
-    }
-    if (seg_x(q->a, q->b, u, w)) return 1;
-    /* seg_seg_d2_nx < cl^2, i.e. one of its four distances is (stops at the first) */
-    return q->cl > 0.0 &&
-           (sk_seg_point_dist2(q->a, q->b, u) < q->cl2 || sk_seg_point_dist2(q->a, q->b, w) < q->cl2 ||
-            sk_seg_point_dist2(u, w, q->a) < q->cl2 || sk_seg_point_dist2(u, w, q->b) < q->cl2);
-}
-
 static int clear_walk(rctx *r, sk_vec2 a, sk_vec2 b)
 {
-    sk_edge_index *ix = r->ix;
-    segq q;
-    double rr, ox = ix->origin.x, oy = ix->origin.y, cs = ix->cell;
-    double dx = b.x - a.x, dy = b.y - a.y;
-    int k, i, i0, i1;
-    unsigned st;
-    if (!finite(a.x) || !finite(a.y) || !finite(b.x) || !finite(b.y) || !finite(r->c))
-        return sk_edge_index_segment_clear(ix, a, b, r->c);
-    q.a = a; q.b = b;
-    q.cl = r->c > 0.0 ? r->c : 0.0; q.cl2 = q.cl * q.cl;
-    q.x0 = (a.x < b.x ? a.x : b.x) - q.cl; q.x1 = (a.x < b.x ? b.x : a.x) + q.cl;
-    q.y0 = (a.y < b.y ? a.y : b.y) - q.cl; q.y1 = (a.y < b.y ? b.y : a.y) + q.cl;
-    q.lx = dx; q.ly = dy;
-    q.l2 = dx * dx + dy * dy;
-    q.far = q.cl + 1e-6 + 1e-9 * (fabs(dx) + fabs(dy));
-    for (k = 0; k < r->nhint; k++)
-        if (edge_blocks(ix, r->hint[k], &q)) { r->blk = r->hint[k]; return 0; }
-    rr = q.cl + ix->eps + 1e-9 * cs;
-    if (ix->gx <= 0 || ix->gy <= 0) return 1;
-    if (q.x1 + (rr - q.cl) < ox || q.x0 - (rr - q.cl) > ox + (double)ix->gx * cs ||
-        q.y1 + (rr - q.cl) < oy || q.y0 - (rr - q.cl) > oy + (double)ix->gy * cs)
-        return 1;                       /* the inflated segment misses the grid */
-    i0 = cell_of(ix, (a.x < b.x ? a.x : b.x) - rr, ox, ix->gx);
-    i1 = cell_of(ix, (a.x < b.x ? b.x : a.x) + rr, ox, ix->gx);
-    ix->cur++;                          /* a new stamp generation */
-    if (ix->cur == 0) {
-        for (k = 0; k < ix->ne; k++) ix->stamp[k] = 0;
-        ix->cur = 1;
-    }
-    st = ix->cur;
-    for (i = i0; i <= i1; i++) {
-        /* the rows of column i: the segment clipped to the column's slab +- rr */
-        double xl = ox + (double)i * cs - rr, xh = ox + (double)(i + 1) * cs + rr, ylo, yhi;
-        int j, j0, j1;
-        if (dx != 0.0) {
-            double t0 = (xl - a.x) / dx, t1 = (xh - a.x) / dx, ya, yb;
-            if (t0 > t1) { double s = t0; t0 = t1; t1 = s; }
-            if (t0 < 0.0) t0 = 0.0;
-            if (t1 > 1.0) t1 = 1.0;
-            if (t0 > t1) t0 = t1;
-            ya = a.y + t0 * dy; yb = a.y + t1 * dy;
-            ylo = (ya < yb ? ya : yb) - rr; yhi = (ya < yb ? yb : ya) + rr;
-        } else {
-            ylo = (a.y < b.y ? a.y : b.y) - rr; yhi = (a.y < b.y ? b.y : a.y) + rr;
-        }
-        if (yhi < oy || ylo > oy + (double)ix->gy * cs) continue;
-        j0 = cell_of(ix, ylo, oy, ix->gy);
-        j1 = cell_of(ix, yhi, oy, ix->gy);
-        for (j = j0; j <= j1; j++) {
-            int c = j * ix->gx + i, e;
-            for (e = ix->cell_start[c]; e < ix->cell_start[c + 1]; e++) {
-                int ed = ix->cell_edges[e];
-                if (ix->stamp[ed] == st) continue;
-                ix->stamp[ed] = st;
-                if (edge_blocks(ix, ed, &q)) {
-                    r->blk = ed;
-                    r->hint[r->hnext] = ed;     /* replaces the oldest hint */
-                    r->hnext = (r->hnext + 1) % SK_HINTS;
-                    if (r->nhint < SK_HINTS) r->nhint++;
-                    return 0;
-                }
-            }
+    int e = sk_edge_index_segment_blocker(r->ix, a, b, r->c, r->hint, r->nhint), k;
+    if (e == -1) return 1;
+    if (e >= 0) {
+        r->blk = e;
+        for (k = 0; k < r->nhint && r->hint[k] != e; k++) {}
+        if (k == r->nhint) {            /* found by the walk: replaces the oldest hint */
+            r->hint[r->hnext] = e;
+            r->hnext = (r->hnext + 1) % SK_HINTS;
+            if (r->nhint < SK_HINTS) r->nhint++;
         }
     }
-    return 1;
+    return 0;
 }
 
 static int clear_at4(rctx *r, double ax, double ay, double bx, double by, int *slot)
