@@ -8,9 +8,14 @@
       and R1 without the Gauss-Newton projection, NRUN runs each, interleaved (so a
       change of machine load hits every configuration alike). t_max is fixed for all
       of them to R1's L/U_nom (refined length of R1 / 5 m/s, from a steps-1-2 probe),
-      as the paper compares routes at equal t_max. Times: median [min-max]. Ratios
-      from the same runs; step 1+2 also as process CPU time of separate steps-1-2
-      runs (robust against a loaded machine).
+      as the paper compares routes at equal t_max. Times: median [min-max]. The
+      step 1+2 ratios come from separate steps-1-2 runs made alike for every
+      configuration: "cold" right after a sweep through SWEEP_MB of memory (the caches
+      hold none of the planner's data, as after a step 3 or other work), "warm" right
+      after an identical run (the caches hold it); wall clock (skerry_info) and
+      process CPU time of the plan call (robust against a loaded machine). The full
+      runs' own step 1+2 times are not compared: each follows a different kind of
+      run (R1 follows a step 3, R2 a steps-1-2 run), so their caches differ.
    B  every clean map: rand00..rand19 with the defaults (Voronoi 100 m, t_max automatic,
       budget 10 s), each run once with the projection and once without, interleaved.
       Success = SKERRY_OK and verified. rand00 of the other maps is their headline.
@@ -35,10 +40,13 @@
 #include "bench_util.h"
 
 #define SCEN_FILE "maps/scenarios.json"
-#define NRUN 5            /* runs of each headline configuration */
+#define NRUN 9            /* runs of each headline configuration (on the 2-core VM, the R1/R2
+                             ratio of medians of 5 ranged 13.9-18.8 % over six runs, of 9
+                             14.3-14.9 % over three) */
 #define NCONF 4           /* R1, R2, R3, R1 without projection */
 #define NRAND 20          /* rand00..rand19 */
 #define GUARD_S 120.0     /* skip the projection-off random runs after this (s) */
+#define SWEEP_MB 32       /* memory swept before a cold run: 16 x the L2 of a core here */
 #define PI 3.14159265358979323846
 
 typedef struct run_t {
@@ -215,6 +223,22 @@ static run_t plan_one(bench_t *b, const scen_t *sc, const skerry_settings *s)
     return o;
 }
 
+/* Writes and reads SWEEP_MB of memory (volatile: every access is made), so that the
+   caches hold none of the planner's data. */
+static void sweep_caches(void)
+{
+    static volatile unsigned char *buf;
+    static unsigned pass;
+    size_t i, n = (size_t)SWEEP_MB << 20;
+    unsigned sum = 0;
+    if (!buf) buf = malloc(n);
+    if (!buf) return;
+    pass++;
+    for (i = 0; i < n; i += 64) buf[i] = (unsigned char)((i >> 6) ^ pass);
+    for (i = 0; i < n; i += 64) sum += buf[i];
+    buf[0] = (unsigned char)sum;
+}
+
 /* ---- section A: the seed's table ---------------------------------------------------- */
 static const char *const conf_name[NCONF] = {
     "R1 Voronoi dd=100", "R2 grid 50", "R3 grid 270", "R1, no projection"
@@ -238,11 +262,12 @@ static void conf_settings(int k, const scen_t *sc, double t_max, skerry_settings
 
 static int section_a(bench_t *b, const char *file)
 {
-    static run_t R[NCONF][NRUN], C[3][NRUN];
+    static run_t R[NCONF][NRUN], C[3][NRUN], W[3][NRUN];   /* full, cold, warm */
     skerry_settings s;
     scen_t sc;
     char emsg[256], b1[64], b2[64], b3[64], b4[64];
-    double v[NRUN], t_max, t12[3], cpu12[3], e[NCONF], len[NCONF], alen[NCONF];
+    double v[NRUN], t_max, e[NCONF], len[NCONF], alen[NCONF];
+    double cold_w[3], cold_c[3], warm_w[3], warm_c[3];
     int i, k, iters_med[NCONF], ok[NCONF];
     run_t probe;
 
@@ -274,12 +299,15 @@ static int section_a(bench_t *b, const char *file)
             R[k][i] = plan_one(b, &sc, &s);
             if (k < 3) {
                 s.steps = 2;
+                sweep_caches();
                 C[k][i] = plan_one(b, &sc, &s);
+                W[k][i] = plan_one(b, &sc, &s);
             }
         }
 
-    printf("Times in ms, median [min-max] of %d runs (wall clock of the plan call, "
-           "from skerry_info).\n\n", NRUN);
+    printf("Times in ms, median [min-max] of %d full runs (wall clock of the plan call, "
+           "from skerry_info; each row's runs follow a different kind of run, so the step "
+           "1+2 comparison further down uses separate steps-1-2 runs made alike).\n\n", NRUN);
     printf("| configuration | gens | nodes | edges | step 1 ms | step 2 ms | step 3 ms | "
            "total ms |\n|---|---:|---:|---:|---|---|---|---|\n");
     for (k = 0; k < NCONF; k++) {
@@ -327,26 +355,37 @@ static int section_a(bench_t *b, const char *file)
     }
 
     for (k = 0; k < 3; k++) {
-        double w[NRUN];
+        double w[NRUN], c[NRUN], w2[NRUN], c2[NRUN];
         for (i = 0; i < NRUN; i++) {
-            v[i] = R[k][i].info.roadmap_ms + R[k][i].info.refine_ms;
-            w[i] = C[k][i].cpu12_ms;
+            w[i] = C[k][i].info.roadmap_ms + C[k][i].info.refine_ms;
+            c[i] = C[k][i].cpu12_ms;
+            w2[i] = W[k][i].info.roadmap_ms + W[k][i].info.refine_ms;
+            c2[i] = W[k][i].cpu12_ms;
         }
-        t12[k] = stats(v, NRUN).med;
-        cpu12[k] = stats(w, NRUN).med;
+        cold_w[k] = stats(w, NRUN).med; cold_c[k] = stats(c, NRUN).med;
+        warm_w[k] = stats(w2, NRUN).med; warm_c[k] = stats(c2, NRUN).med;
     }
-    printf("\nStep 1+2, median: wall (full runs) R1 %.2f ms, R2 %.2f ms, R3 %.2f ms; process "
-           "CPU time of separate steps-1-2 runs R1 %.2f ms, R2 %.2f ms, R3 %.2f ms\n\n",
-           t12[0], t12[1], t12[2], cpu12[0], cpu12[1], cpu12[2]);
+    printf("\nStep 1+2 of separate steps-1-2 runs, median of %d: cold (after a %d MB sweep) "
+           "R1 %.2f / R2 %.2f / R3 %.2f ms wall, %.2f / %.2f / %.2f ms CPU; warm (after an "
+           "identical run) R1 %.2f / R2 %.2f / R3 %.2f ms wall, %.2f / %.2f / %.2f ms CPU\n\n",
+           NRUN, SWEEP_MB,
+           cold_w[0], cold_w[1], cold_w[2], cold_c[0], cold_c[1], cold_c[2],
+           warm_w[0], warm_w[1], warm_w[2], warm_c[0], warm_c[1], warm_c[2]);
     printf("| comparison (same run) | measured | target | verdict |\n|---|---|---|---|\n");
-    printf("| R1 step 1+2 time / R2's (wall) | %.1f %% | <= 15 %% | %s |\n",
-           100.0 * t12[0] / t12[1], t12[0] <= 0.15 * t12[1] ? "met" : "MISSED");
-    printf("| R1 step 1+2 time / R2's (CPU) | %.1f %% | <= 15 %% | %s |\n",
-           100.0 * cpu12[0] / cpu12[1], cpu12[0] <= 0.15 * cpu12[1] ? "met" : "MISSED");
+    {
+        static const char *const lab[4] = { "cold, wall", "cold, CPU", "warm, wall", "warm, CPU" };
+        const double *num[4] = { cold_w, cold_c, warm_w, warm_c };
+        for (i = 0; i < 4; i++)
+            printf("| R1 step 1+2 time / R2's (%s) | %.1f %% | <= 15 %% | %s |\n", lab[i],
+                   100.0 * num[i][0] / num[i][1], num[i][0] <= 0.15 * num[i][1] ? "met" : "MISSED");
+    }
     {
         double s1[2];
-        for (k = 0; k < 2; k++) { COL(roadmap_ms); s1[k] = stats(v, NRUN).med; }
-        printf("| R1 step 1 time alone / R2's (wall) | %.1f %% (%.2f vs %.2f ms) | | |\n",
+        for (k = 0; k < 2; k++) {
+            for (i = 0; i < NRUN; i++) v[i] = C[k][i].info.roadmap_ms;
+            s1[k] = stats(v, NRUN).med;
+        }
+        printf("| R1 step 1 time alone / R2's (cold, wall) | %.1f %% (%.2f vs %.2f ms) | | |\n",
                100.0 * s1[0] / s1[1], s1[0], s1[1]);
     }
     printf("| R1 energy vs R2 | %+.3f %% (%.4e vs %.4e J) | within 2 %% | %s |\n",
