@@ -295,6 +295,119 @@ static sk_vec2 row_start(const sk_edge_index *ix, int j)
     return sk_v2(ix->origin.x - ix->cell, ix->origin.y + ((double)j + 0.5) * ix->cell);
 }
 
+/* ---- side raster ---------------------------------------------------------------
+   Every cell is split into SK_IX_SUB x SK_IX_SUB sub-cells. A sub-cell that no edge
+   comes near lies wholly on one side of every ring (no edge crosses it), so one exact
+   point-in-water test decides all of it, and all of the sub-cells joined to it by
+   sides that no edge comes near either. Near means within mg = twice the registration
+   slack, in the Chebyshev sense: the edges listed in the cell are clipped against the
+   sub-cell's box grown by mg (clipping rounds by about 1e-16 of the coordinates, far
+   below mg); edges not listed there are farther than the slack from the whole cell. */
+
+/* 1 if the segment [u, w] meets the box [x0, x1] x [y0, y1] (Liang-Barsky) */
+static int seg_meets_box(sk_vec2 u, sk_vec2 w, double x0, double y0, double x1, double y1)
+{
+    double t0 = 0.0, t1 = 1.0, p[4], q[4];
+    int k;
+    p[0] = u.x - w.x; q[0] = u.x - x0;
+    p[1] = w.x - u.x; q[1] = x1 - u.x;
+    p[2] = u.y - w.y; q[2] = u.y - y0;
+    p[3] = w.y - u.y; q[3] = y1 - u.y;
+    for (k = 0; k < 4; k++) {
+        if (p[k] == 0.0) {
+            if (q[k] < 0.0) return 0;       /* parallel to this side, outside it */
+        } else {
+            double r = q[k] / p[k];
+            if (p[k] < 0.0) { if (r > t1) return 0; if (r > t0) t0 = r; }
+            else { if (r < t0) return 0; if (r < t1) t1 = r; }
+        }
+    }
+    return 1;
+}
+
+/* 2-bit code of sub-cell q of cell c in a raster */
+static int sub_code(const unsigned char *raster, int c, int q)
+{
+    return (raster[(size_t)SK_IX_SUB_BYTES * (size_t)c + (size_t)(q >> 2)] >> (2 * (q & 3))) & 3;
+}
+
+/* The side raster of cell (i, j) into raster (cells in row-major order: those left of
+   and below (i, j) are done). A group of sub-cells that no edge comes near, joined by
+   sides, takes the side of a done neighbour sub-cell across the cell's left or lower
+   side that no edge comes near either (the two together are clear of every edge), and
+   otherwise that of one exact point-in-water test at a sub-cell centre. */
+static void side_raster_cell(sk_edge_index *ix, int i, int j, unsigned char *raster)
+{
+    enum { NS = SK_IX_SUB * SK_IX_SUB, UNSET = 255, GROUP = 254 };
+    const sk_map *m = ix->map;
+    unsigned char code[NS], *out;
+    int stack[NS], member[NS], c = j * ix->gx + i, k, q;
+    double sub = ix->cell / SK_IX_SUB, mg = 2.0 * ix->eps, rg = mg + 1e-6 * sub;
+    double cx0 = ix->origin.x + (double)i * ix->cell, cy0 = ix->origin.y + (double)j * ix->cell;
+    if (ix->cell_start[c] == ix->cell_start[c + 1]) {
+        /* no edge near: the reference point's side, if the cell has one */
+        unsigned char v = !ix->cell_refok[c] ? 3
+                          : (unsigned char)(ix->cell_wb[c] != 0 && ix->cell_wl[c] == 0);
+        memset(code, v, sizeof code);
+    } else {
+        memset(code, UNSET, sizeof code);
+        for (k = ix->cell_start[c]; k < ix->cell_start[c + 1]; k++) {
+            int e = ix->cell_edges[k], si, sj, si0, si1, sj0, sj1;
+            sk_vec2 u = m->v[ix->edge_a[e]], w = m->v[ix->edge_b[e]];
+            /* the sub-cells the edge's box grown by mg overlaps (grown by 1e-6 of a
+               sub-cell more, far above the rounding of the quotients), then the clip */
+            si0 = (int)floor(((u.x < w.x ? u.x : w.x) - rg - cx0) / sub);
+            si1 = (int)floor(((u.x < w.x ? w.x : u.x) + rg - cx0) / sub);
+            sj0 = (int)floor(((u.y < w.y ? u.y : w.y) - rg - cy0) / sub);
+            sj1 = (int)floor(((u.y < w.y ? w.y : u.y) + rg - cy0) / sub);
+            si0 = si0 < 0 ? 0 : si0;
+            sj0 = sj0 < 0 ? 0 : sj0;
+            si1 = si1 > SK_IX_SUB - 1 ? SK_IX_SUB - 1 : si1;
+            sj1 = sj1 > SK_IX_SUB - 1 ? SK_IX_SUB - 1 : sj1;
+            for (sj = sj0; sj <= sj1; sj++)
+                for (si = si0; si <= si1; si++) {
+                    double x0 = cx0 + (double)si * sub, y0 = cy0 + (double)sj * sub;
+                    if (code[sj * SK_IX_SUB + si] != 2 &&
+                        seg_meets_box(u, w, x0 - mg, y0 - mg, x0 + sub + mg, y0 + sub + mg))
+                        code[sj * SK_IX_SUB + si] = 2;
+                }
+        }
+        /* the groups of sub-cells no edge comes near */
+        for (q = 0; q < NS; q++) {
+            int top = 0, nm = 0, v = -1, l;
+            if (code[q] != UNSET) continue;
+            code[q] = GROUP;
+            stack[top++] = q;
+            while (top > 0) {
+                int z = stack[--top], zi = z % SK_IX_SUB, zj = z / SK_IX_SUB, nb[4];
+                member[nm++] = z;
+                if (v < 0 && zi == 0 && i > 0) {
+                    int s = sub_code(raster, c - 1, zj * SK_IX_SUB + SK_IX_SUB - 1);
+                    if (s < 2) v = s;
+                }
+                if (v < 0 && zj == 0 && j > 0) {
+                    int s = sub_code(raster, c - ix->gx, (SK_IX_SUB - 1) * SK_IX_SUB + zi);
+                    if (s < 2) v = s;
+                }
+                nb[0] = zi > 0 ? z - 1 : -1;
+                nb[1] = zi < SK_IX_SUB - 1 ? z + 1 : -1;
+                nb[2] = zj > 0 ? z - SK_IX_SUB : -1;
+                nb[3] = zj < SK_IX_SUB - 1 ? z + SK_IX_SUB : -1;
+                for (l = 0; l < 4; l++)
+                    if (nb[l] >= 0 && code[nb[l]] == UNSET) { code[nb[l]] = GROUP; stack[top++] = nb[l]; }
+            }
+            if (v < 0)
+                v = sk_edge_index_point_in_water(
+                    ix, sk_v2(cx0 + ((double)(q % SK_IX_SUB) + 0.5) * sub,
+                              cy0 + ((double)(q / SK_IX_SUB) + 0.5) * sub));
+            for (l = 0; l < nm; l++) code[member[l]] = (unsigned char)v;
+        }
+    }
+    out = raster + (size_t)SK_IX_SUB_BYTES * (size_t)c;
+    memset(out, 0, SK_IX_SUB_BYTES);
+    for (q = 0; q < NS; q++) out[q >> 2] |= (unsigned char)(code[q] << (2 * (q & 3)));
+}
+
 skerry_status sk_edge_index_build(sk_edge_index *ix, const sk_map *m, sk_arena *a)
 {
     ix_geom g;
@@ -370,6 +483,26 @@ skerry_status sk_edge_index_build(sk_edge_index *ix, const sk_map *m, sk_arena *
             prev_i = i;
         }
     }
+    return SKERRY_OK;
+}
+
+size_t sk_edge_index_sides_bytes(const sk_edge_index *ix)
+{
+    if (!ix || !ix->map) return 0;
+    return al((size_t)SK_IX_SUB_BYTES * (size_t)ix->gx * (size_t)ix->gy);
+}
+
+skerry_status sk_edge_index_build_sides(sk_edge_index *ix, sk_arena *a)
+{
+    unsigned char *raster;
+    int i, j;
+    if (!ix || !ix->map || !ix->cell_start || !a) return SKERRY_E_ARG;
+    ix->sub_side = NULL;
+    raster = SK_NEW(a, unsigned char, (size_t)SK_IX_SUB_BYTES * (size_t)ix->gx * (size_t)ix->gy);
+    if (!raster) return SKERRY_E_NOMEM;
+    for (j = 0; j < ix->gy; j++)
+        for (i = 0; i < ix->gx; i++) side_raster_cell(ix, i, j, raster);
+    ix->sub_side = raster;    /* set last: side_raster_cell's own queries do not use it */
     return SKERRY_OK;
 }
 

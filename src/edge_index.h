@@ -38,7 +38,16 @@ typedef struct sk_edge_index {
                                   then walk to the previous cell of the row that has one) */
     double eps;                /* registration slack, m (about 1e-9 of the map size) */
     double inv_cell;           /* 1 / cell */
+    unsigned char *sub_side;   /* side raster (sk_edge_index_build_sides; NULL before):
+                                  SK_IX_SUB x SK_IX_SUB sub-cells per cell, 2 bits each
+                                  (SK_IX_SUB_BYTES bytes a cell, sub-cell q = row *
+                                  SK_IX_SUB + column in bits 2(q % 4) of byte q / 4): 0 on
+                                  land or outside the boundary, 1 in water, 2 an edge comes
+                                  within twice the registration slack, 3 unknown */
 } sk_edge_index;
+
+#define SK_IX_SUB 8            /* sub-cells per cell side in the side raster */
+#define SK_IX_SUB_BYTES (SK_IX_SUB * SK_IX_SUB / 4)
 
 /* Builds the index over every edge of m (the boundary included). Works on any map
    whose coordinates are finite (validity is not required: sk_map_build itself uses
@@ -47,6 +56,14 @@ typedef struct sk_edge_index {
 skerry_status sk_edge_index_build(sk_edge_index *ix, const sk_map *m, sk_arena *a);
 /* Arena bytes sk_edge_index_build will take for m (exact, including alignment). */
 size_t sk_edge_index_bytes(const sk_map *m);
+/* Adds the side raster to a built index (for sk_edge_index_quick_side): every sub-cell
+   that no edge comes near gets its side from one exact point-in-water test per group of
+   such sub-cells joined by sides. Costs about the point-in-water tests of two or three
+   points per cell that edges touch (Stavanger: 1.6 ms, twice the index itself), and
+   sk_edge_index_sides_bytes of the arena. SKERRY_E_NOMEM when the arena runs out
+   (sub_side stays NULL), SKERRY_E_ARG for a NULL or unbuilt index. */
+skerry_status sk_edge_index_build_sides(sk_edge_index *ix, sk_arena *a);
+size_t sk_edge_index_sides_bytes(const sk_edge_index *ix);
 /* Distance from p to the nearest edge, searched out to max_r (returns max_r if none
    is nearer). */
 double sk_edge_index_point_dist(sk_edge_index *ix, sk_vec2 p, double max_r);
@@ -69,20 +86,32 @@ int sk_edge_index_point_free(sk_edge_index *ix, sk_vec2 p, double clearance_m);
    Cost: the edges of p's cell. */
 int sk_edge_index_point_in_water(sk_edge_index *ix, sk_vec2 p);
 /* O(1) side test: 1 if p is in water, 0 if on land or outside the boundary, as
-   sk_edge_index_point_in_water would say, when p's cell lists no edge (then the whole
-   cell is on the side of its reference point); -1 when that does not decide (the cell
-   lists edges, has no reference point, or p is outside the grid or not finite).
-   Inline: the Voronoi builder asks it for every circumcentre. The cell comes from a
-   product with 1 / cell, so a point within rounding of a cell side may be taken for
-   the neighbour's: still right, since edges are registered in every cell they come
-   within the registration slack of. */
+   sk_edge_index_point_in_water would say, when p's sub-cell of the side raster is one
+   that no map edge comes near (then the whole sub-cell is on one side of every ring),
+   or without the raster when p's cell lists no edge; -1 when that does not decide (an
+   edge passes near, or p is outside the grid or not finite). Inline: the Voronoi
+   builder asks it for every circumcentre. The cell and sub-cell come from a product
+   with 1 / cell, so a point within rounding of a side may be taken for the
+   neighbour's: still right, since edges are registered in every cell they come within
+   the registration slack of, and a sub-cell that an edge comes within twice the slack
+   of is not decided; the slack is far above that rounding. */
 static inline int sk_edge_index_quick_side(const sk_edge_index *ix, sk_vec2 p)
 {
     double fx = (p.x - ix->origin.x) * ix->inv_cell, fy = (p.y - ix->origin.y) * ix->inv_cell;
-    int c;
+    int i, j, c;
     if (!(fx >= 0.0 && fy >= 0.0 && fx < (double)ix->gx && fy < (double)ix->gy))
         return -1;                     /* outside the grid, or not finite */
-    c = (int)fy * ix->gx + (int)fx;
+    i = (int)fx;
+    j = (int)fy;
+    c = j * ix->gx + i;
+    if (ix->sub_side) {
+        /* the fractions are exact and below 1: sub-cell indices 0 .. SK_IX_SUB - 1 */
+        int q = (int)((fy - (double)j) * SK_IX_SUB) * SK_IX_SUB +
+                (int)((fx - (double)i) * SK_IX_SUB);
+        int s = (ix->sub_side[(size_t)SK_IX_SUB_BYTES * (size_t)c + (size_t)(q >> 2)] >>
+                 (2 * (q & 3))) & 3;
+        return s < 2 ? s : -1;
+    }
     if (!ix->cell_refok[c] || ix->cell_start[c] != ix->cell_start[c + 1]) return -1;
     /* no edge touches the cell: p is on the reference point's side of every ring */
     return ix->cell_wb[c] != 0 && ix->cell_wl[c] == 0;

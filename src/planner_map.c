@@ -92,6 +92,7 @@ static skerry_status build_from_desc(skerry_planner *p, const skerry_map_desc *d
     st = sk_map_build(&p->map, &p->arena, d, err);
     if (st != SKERRY_OK) { unload(p); return st; }
     st = sk_edge_index_build(&p->ix, &p->map, &p->arena);
+    if (st == SKERRY_OK) st = sk_edge_index_build_sides(&p->ix, &p->arena);
     if (st != SKERRY_OK) {
         sk_error_set(err, st, d->source, 0, -1, -1, -1,
                      st == SKERRY_E_NOMEM ? "the pool ran out while building the edge index"

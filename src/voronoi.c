@@ -25,9 +25,11 @@
  * component (sk_edge_index_point_in_water) classifies all of its vertices (a
  * per-vertex water test before the distance query cost more than it saved: Frøya
  * 21 -> 19 ms without it). Only the O(1) side test of the edge index is made per
- * vertex: a centre in a cell that no map edge touches has that cell's side; one on
- * land is dropped at once (it could only join a land component), one in water marks
- * its component as water.
+ * vertex: a centre in a sub-cell of its side raster that no map edge comes near has
+ * that sub-cell's side; one on land is dropped at once (it could only join a land
+ * component: on the headline map that drops the island interiors, a third of the
+ * kept centres, before their edges and component tests), one in water marks its
+ * component as water.
  *
  * Coincident circumcentres (cocircular generators) of adjacent triangles are merged
  * into one node when they lie within 1e-9 of the map size of each other and both
@@ -55,13 +57,17 @@ void sk_voronoi_opts_default(sk_voronoi_opts *o)
     o->reflex_deg = SK_GEN_REFLEX_DEG;
 }
 
+/* k mod n for 0 <= k < 2n: ring indices one lap ahead at most (an integer division
+   per ring vertex was the largest cost of the placement) */
+static int wrap(int k, int n) { return k >= n ? k - n : k; }
+
 /* turn of the ring direction at vertex i, radians in [0, pi]; *left = 1 for a left
    (counter-clockwise) turn */
 static double turn_at(const sk_map *m, const sk_ring *rg, int i, int *left)
 {
     int n = rg->n;
-    sk_vec2 p = m->v[rg->first + (i + n - 1) % n], c = m->v[rg->first + i];
-    sk_vec2 q = m->v[rg->first + (i + 1) % n];
+    sk_vec2 p = m->v[rg->first + wrap(i + n - 1, n)], c = m->v[rg->first + i];
+    sk_vec2 q = m->v[rg->first + wrap(i + 1, n)];
     double ax = c.x - p.x, ay = c.y - p.y, bx = q.x - c.x, by = q.y - c.y;
     double cr = ax * by - ay * bx, dt = ax * bx + ay * by;
     *left = cr > 0.0;
@@ -90,8 +96,8 @@ static int is_corner(const sk_map *m, const sk_ring *rg, int i, int vertex_mode,
 static double sharpness(const sk_map *m, const sk_ring *rg, int i)
 {
     int n = rg->n;
-    sk_vec2 p = m->v[rg->first + (i + n - 1) % n], c = m->v[rg->first + i];
-    sk_vec2 q = m->v[rg->first + (i + 1) % n];
+    sk_vec2 p = m->v[rg->first + wrap(i + n - 1, n)], c = m->v[rg->first + i];
+    sk_vec2 q = m->v[rg->first + wrap(i + 1, n)];
     double ax = c.x - p.x, ay = c.y - p.y, bx = q.x - c.x, by = q.y - c.y;
     double l = sqrt((ax * ax + ay * ay) * (bx * bx + by * by));
     return l > 0.0 ? -(ax * bx + ay * by) / l : -1.0;
@@ -110,13 +116,13 @@ typedef struct walker {
 
 static sk_vec2 w_vert(const walker *w, int j)
 {
-    return w->m->v[w->rg->first + (w->i0 + j) % w->rg->n];
+    return w->m->v[w->rg->first + wrap(w->i0 + j, w->rg->n)];
 }
 
 /* length of edge j of the run */
 static double w_len(const walker *w, int j)
 {
-    if (w->elen) return w->elen[w->rg->first + (w->i0 + j) % w->rg->n];
+    if (w->elen) return w->elen[w->rg->first + wrap(w->i0 + j, w->rg->n)];
     return dist2d(w_vert(w, j), w_vert(w, j + 1));
 }
 
@@ -160,7 +166,7 @@ static sk_vec2 flush_tiny(sk_vec2 p)
 
 /* one run of ring rg from vertex i0 over nedge edges, arc length L, cut into pieces
    equal pieces: writes the pieces generators (the run start first) at out[*k..] and
-   updates the bounds. */
+   updates the bounds (gs->cmax_m and gs->hmax_m as squares). */
 static void place_run(const sk_map *m, const sk_ring *rg, const double *elen, int i0,
                       int nedge, double L, long pieces, sk_vec2 *out, int *gedge, long *k,
                       sk_gen_stats *gs)
@@ -180,20 +186,21 @@ static void place_run(const sk_map *m, const sk_ring *rg, const double *elen, in
         if (gedge) gedge[*k] = rg->first + ge;
         (*k)++;
         h = s + 1 < pieces ? flush_tiny(w_at(&w, ds * (double)(s + 1)))
-                           : m->v[rg->first + (i0 + nedge) % rg->n];
+                           : m->v[rg->first + wrap(i0 + nedge, rg->n)];
         if (s + 1 == pieces) {      /* the rest of the run */
             while (w.j < w.nedge - 1) { w.j++; }
         }
-        c = dist2d(g, h);
+        /* squared here, the root once at the end (place_generators): the root is
+           monotone, so the root of the largest square is the largest root */
+        c = (h.x - g.x) * (h.x - g.x) + (h.y - g.y) * (h.y - g.y);
         if (c > gs->cmax_m) gs->cmax_m = c;
         for (j = j0 + 1; j <= w.j; j++) {   /* vertices inside the piece */
             double d2 = sk_seg_point_dist2(g, h, w_vert(&w, j));
             if (d2 > hmax) hmax = d2;
         }
-        hmax = sqrt(hmax);
         if (hmax > gs->hmax_m) gs->hmax_m = hmax;
         g = h;
-        ge = (i0 + w.j) % rg->n;
+        ge = wrap(i0 + w.j, rg->n);
     }
 }
 
@@ -258,7 +265,7 @@ static long place_generators(const sk_map *m, double dd, const sk_voronoi_opts *
                 int b = a, ne = 0;
                 double L = 0.0, pieces;
                 do {                   /* to the next corner, or back to the start */
-                    int nb = (b + 1) % n;
+                    int nb = wrap(b + 1, n);
                     if (!elen) L += dist2d(m->v[rg->first + b], m->v[rg->first + nb]);
                     else if (cached) L += elen[rg->first + b];
                     else L += elen[rg->first + b] = dist2d(m->v[rg->first + b], m->v[rg->first + nb]);
@@ -279,6 +286,8 @@ static long place_generators(const sk_map *m, double dd, const sk_voronoi_opts *
         }
     }
     if (gc) gc->filled = 1;
+    gs.cmax_m = sqrt(gs.cmax_m);    /* place_run kept the squares */
+    gs.hmax_m = sqrt(gs.hmax_m);
     if (gsout) *gsout = gs;
     return k;
 }

@@ -260,6 +260,73 @@ static void degenerate_lattice_points_match_brute_force(void **state)
     sup_map_free(&sm);
 }
 
+/* The side raster behind sk_edge_index_quick_side: its answer, when it gives one, is
+   the brute-force side, for points at every distance from the coast down to 1e-9 m
+   and on the lattice map's exact lines; and it gives one for every point of the grid
+   farther than a sub-cell diagonal from all edges (the whole sub-cell is then clear
+   of them), so the raster does decide what it can. */
+static void check_side_raster(sup_map *sm, int n, unsigned long long seed)
+{
+    static const double spread[6] = {1e-9, 1e-4, 0.5, 5.0, 30.0, 120.0};
+    const sk_edge_index *ix = &sm->ix;
+    double sub = ix->cell / SK_IX_SUB, gxw = ix->gx * ix->cell, gyh = ix->gy * ix->cell;
+    int i, decided = 0, far = 0, wrong = 0;
+    for (i = 0; i < n; i++) {
+        sk_vec2 p = (i % 7 == 0) ? rand_in_box(&sm->map, &seed, 10.0)
+                                 : rand_near_coast(&sm->map, &seed, spread[i % 6]);
+        int q = sk_edge_index_quick_side(ix, p), inside;
+        double d;
+        if (sup_brute_on_edge(&sm->map, p)) { assert_int_equal(q, -1); continue; }
+        if (q != -1) {
+            decided++;
+            if (q != sup_brute_in_water(&sm->map, p)) {
+                print_error("point %.17g %.17g: quick %d brute %d\n", p.x, p.y, q,
+                            sup_brute_in_water(&sm->map, p));
+                wrong++;
+            }
+        }
+        inside = p.x - ix->origin.x >= 0.0 && p.x - ix->origin.x < gxw &&
+                 p.y - ix->origin.y >= 0.0 && p.y - ix->origin.y < gyh;
+        d = sup_brute_point_dist(&sm->map, p);
+        if (inside && d > sub * 1.4143 + 1e-6) {
+            far++;
+            if (q == -1) fail_msg("point %.17g %.17g, %.3f m from every edge: undecided", p.x, p.y, d);
+        }
+    }
+    assert_int_equal(wrong, 0);
+    assert_true(far > n / 20);
+    assert_true(decided > far);
+}
+
+static void side_raster_matches_brute_force(void **state)
+{
+    skerry_point pts[64];
+    skerry_ring rings[16];
+    skerry_map_desc d;
+    sup_map sm;
+    skerry_error err;
+    int i, j;
+    (void)state;
+    assert_int_equal(sup_map_load(&sm, "../maps/stavanger_north_osm_clean.geojson", &err), 0);
+    check_side_raster(&sm, 20000, 31337);
+    sup_map_free(&sm);
+    assert_int_equal(sup_map_load(&sm, "../maps/froya_skerries_osm_clean.geojson", &err), 0);
+    check_side_raster(&sm, 6000, 4711);
+    sup_map_free(&sm);
+    /* the lattice map: edges along sub-cell lines, points on and next to them */
+    lattice_map(&d, pts, rings);
+    assert_int_equal(sup_map_from_desc(&sm, &d, &err), 0);
+    check_side_raster(&sm, 6000, 99);
+    for (i = -4; i <= 404; i++)
+        for (j = -4; j <= 404; j++) {
+            sk_vec2 p = sk_v2(i * 2.5, j * 2.5);
+            int q = sk_edge_index_quick_side(&sm.ix, p);
+            if (sup_brute_on_edge(&sm.map, p)) assert_int_equal(q, -1);
+            else if (q != -1) assert_int_equal(q, sup_brute_in_water(&sm.map, p));
+        }
+    sup_map_free(&sm);
+}
+
 static void build_survives_every_allocation_failure(void **state)
 {
     skerry_point pts[64];
@@ -281,6 +348,10 @@ static void build_survives_every_allocation_failure(void **state)
         sm.arena.fail_at = k;
         sm.arena.failed = 0;
         st = sk_edge_index_build(&ix, &sm.map, &sm.arena);
+        if (st == SKERRY_OK) {
+            st = sk_edge_index_build_sides(&ix, &sm.arena);
+            if (st != SKERRY_OK) assert_null(ix.sub_side);   /* the index still works */
+        }
         if (st == SKERRY_OK) break;
         assert_int_equal(st, SKERRY_E_NOMEM);
     }
@@ -288,10 +359,16 @@ static void build_survives_every_allocation_failure(void **state)
     sm.arena.fail_at = 0;
     /* the index built in the last round works */
     assert_int_equal(sk_edge_index_point_in_water(&ix, sk_v2(750, 500)), 1);
-    /* and sk_edge_index_bytes is exact */
+    assert_int_equal(sk_edge_index_quick_side(&ix, sk_v2(750, 500)), 1);
+    /* and sk_edge_index_bytes and sk_edge_index_sides_bytes are exact */
     sk_arena_reset(&sm.arena, mark);
     assert_int_equal(sk_edge_index_build(&ix, &sm.map, &sm.arena), SKERRY_OK);
     assert_true(sk_arena_mark(&sm.arena) - mark == sk_edge_index_bytes(&sm.map));
+    mark = sk_arena_mark(&sm.arena);
+    assert_null(ix.sub_side);
+    assert_int_equal(sk_edge_index_build_sides(&ix, &sm.arena), SKERRY_OK);
+    assert_true(sk_arena_mark(&sm.arena) - mark == sk_edge_index_sides_bytes(&ix));
+    assert_int_equal(sk_edge_index_build_sides(NULL, &sm.arena), SKERRY_E_ARG);
     sup_map_free(&sm);
 }
 
@@ -303,6 +380,7 @@ int main(void)
         cmocka_unit_test(stavanger_raw_queries_match_brute_force),
         cmocka_unit_test(froya_clean_with_holes_matches_brute_force),
         cmocka_unit_test(point_dist_all_radii_and_far_points_match_brute_force),
+        cmocka_unit_test(side_raster_matches_brute_force),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,7 +1,8 @@
 #define _POSIX_C_SOURCE 199309L
 /* bench_map: load times of the bundled maps, split into JSON parse, GeoJSON load
-   (parse + walk + projection), sk_map_build (validation + copy) and
-   sk_edge_index_build, plus edge-index query costs. Run from the project root
+   (parse + walk + projection), sk_map_build (validation + copy),
+   sk_edge_index_build and sk_edge_index_build_sides (the side raster; skerry_set_map
+   does all four), plus edge-index query costs. Run from the project root
    (make bench). Each timing is the best of several repetitions. */
 #include <cjson/cJSON.h>
 #include <stdio.h>
@@ -44,14 +45,15 @@ static int bench_one(const char *path)
     size_t len = 0, cap = (size_t)64 << 20, mark;
     char *txt = slurp(path, &len);
     unsigned char *pool = malloc(cap);
-    double t, best_parse = 1e30, best_load = 1e30, best_build = 1e30, best_ix = 1e30;
+    double t, best_parse = 1e30, best_load = 1e30, best_build = 1e30, best_ix = 1e30,
+           best_sides = 1e30;
     geojson_map gj;
     skerry_error err;
     sk_arena a;
     sk_map m;
     sk_edge_index ix;
     int r, i, nq = 200000, water = 0, clear = 0;
-    size_t map_bytes = 0, ix_bytes = 0;
+    size_t map_bytes = 0, ix_bytes = 0, sides_bytes = 0;
     if (!txt || !pool) { fprintf(stderr, "bench_map: cannot read %s\n", path); return 1; }
     for (r = 0; r < REPS; r++) {
         cJSON *root;
@@ -86,12 +88,23 @@ static int bench_one(const char *path)
         t = bench_now_ms() - t;
         if (t < best_ix) best_ix = t;
         ix_bytes = sk_arena_mark(&a) - mark;
+        mark = sk_arena_mark(&a);
+        t = bench_now_ms();
+        if (sk_edge_index_build_sides(&ix, &a) != SKERRY_OK) {
+            fprintf(stderr, "bench_map: %s: side raster build failed\n", path);
+            return 1;
+        }
+        t = bench_now_ms() - t;
+        if (t < best_sides) best_sides = t;
+        sides_bytes = sk_arena_mark(&a) - mark;
         if (r + 1 < REPS) geojson_free(&gj);
     }
     printf("%-44s %5d polygons %6d vertices %3d holes | json %6.2f ms  load %6.2f ms  "
-           "map_build %6.2f ms  edge_index %5.2f ms  total %6.2f ms | pool: map %zu kB, index %zu kB (%dx%d cells)\n",
+           "map_build %6.2f ms  edge_index %5.2f ms  sides %5.2f ms  total %6.2f ms | pool: map %zu kB, "
+           "index %zu kB (%dx%d cells), sides %zu kB\n",
            path, gj.npolygons, gj.nland_vertices, gj.nholes, best_parse, best_load, best_build,
-           best_ix, best_load + best_build + best_ix, map_bytes / 1024, ix_bytes / 1024, ix.gx, ix.gy);
+           best_ix, best_sides, best_load + best_build + best_ix + best_sides, map_bytes / 1024,
+           ix_bytes / 1024, ix.gx, ix.gy, sides_bytes / 1024);
     /* query costs on random points / 100 m segments inside the boundary */
     t = bench_now_ms();
     for (i = 0; i < nq; i++) {

@@ -62,6 +62,7 @@ static int load(loaded *L, const char *path)
     }
     t2 = bench_now_ms();
     st = sk_edge_index_build(&L->ix, &L->m, &L->a);
+    if (st == SKERRY_OK) st = sk_edge_index_build_sides(&L->ix, &L->a);  /* as skerry_set_map */
     if (st != SKERRY_OK) {
         printf("  %s: edge index failed: %s\n", path, skerry_status_str(st));
         geojson_free(&L->gj);
