@@ -53,8 +53,9 @@ void skerry_error_clear(skerry_error *e)
 
    with V = max_map_vertices, R = max_map_rings, G = max_generators, N = max_nodes,
    P = max_path, I = max_intervals. Calibration (measured high-water marks, see
-   README "Memory"): the map region takes 92-99 B per vertex, rings included (plus 16
-   B per vertex and 24 B per ring for the parsed text); the Voronoi roadmap about
+   README "Memory"): the map region takes 108-115 B per vertex, rings included (16 B
+   per edge-index cell of it is the side raster, at most 2 cells per edge; plus 16 B
+   per vertex and 24 B per ring for the parsed text); the Voronoi roadmap about
    155 B per generator plus 155 B per node (Delaunay peaks at about 160 B per
    point); the 8-connected grid about 140 B per cell, i.e. 237 B per water node on
    Stavanger at 50 m; step 3 about 11.3 KB per 5 s interval (4 RK4 substep points;
