@@ -57,9 +57,10 @@ skerry_status sk_edge_index_build(sk_edge_index *ix, const sk_map *m, sk_arena *
 /* Arena bytes sk_edge_index_build will take for m (exact, including alignment). */
 size_t sk_edge_index_bytes(const sk_map *m);
 /* Adds the side raster to a built index (for sk_edge_index_quick_side): every sub-cell
-   that no edge comes near gets its side from one exact point-in-water test per group of
-   such sub-cells joined by sides. Costs about the point-in-water tests of two or three
-   points per cell that edges touch (Stavanger: 1.6 ms, twice the index itself), and
+   that no edge comes near gets its side, one exact point-in-water test per group of
+   such sub-cells joined by sides unless the group touches a done neighbour cell's.
+   Costs a clip of every listed edge against the sub-cells its box covers plus those
+   tests (Stavanger 1.0 ms, about three times the index itself; Frøya clean 7 ms), and
    sk_edge_index_sides_bytes of the arena. SKERRY_E_NOMEM when the arena runs out
    (sub_side stays NULL), SKERRY_E_ARG for a NULL or unbuilt index. */
 skerry_status sk_edge_index_build_sides(sk_edge_index *ix, sk_arena *a);

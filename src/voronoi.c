@@ -58,7 +58,7 @@ void sk_voronoi_opts_default(sk_voronoi_opts *o)
 }
 
 /* k mod n for 0 <= k < 2n: ring indices one lap ahead at most (an integer division
-   per ring vertex was the largest cost of the placement) */
+   per ring vertex cost a fifth of the placement) */
 static int wrap(int k, int n) { return k >= n ? k - n : k; }
 
 /* turn of the ring direction at vertex i, radians in [0, pi]; *left = 1 for a left

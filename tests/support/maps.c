@@ -16,7 +16,7 @@ static int finish(sup_map *sm, skerry_error *err)
     if (st == SKERRY_OK) st = sk_edge_index_build_sides(&sm->ix, &sm->arena);  /* as skerry_set_map */
     if (st != SKERRY_OK) {
         sk_error_set(err, (skerry_status)st, sm->gj.desc.source, 0, -1, -1, -1,
-                     "sk_edge_index_build failed");
+                     "edge index or side raster build failed");
         return st;
     }
     sm->ix_bytes = sk_arena_mark(&sm->arena) - m0;
