@@ -325,6 +325,13 @@ static void side_raster_matches_brute_force(void **state)
             else if (q != -1) assert_int_equal(q, sup_brute_in_water(&sm.map, p));
         }
     sup_map_free(&sm);
+    /* the same map 9e6 m from the origin (the limit is 1e7): the margins scale with
+       the coordinates */
+    lattice_map(&d, pts, rings);
+    for (i = 0; i < d.npts; i++) { pts[i].north_m += 9e6; pts[i].east_m -= 3e6; }
+    if (sup_map_from_desc(&sm, &d, &err) != 0) fail_msg("%s", err.msg);
+    check_side_raster(&sm, 4000, 7);
+    sup_map_free(&sm);
 }
 
 static void build_survives_every_allocation_failure(void **state)
