@@ -325,12 +325,6 @@ static int seg_meets_box(sk_vec2 u, sk_vec2 w, double x0, double y0, double x1, 
     return 1;
 }
 
-/* 2-bit code of sub-cell q of cell c in a raster */
-static int sub_code(const unsigned char *raster, int c, int q)
-{
-    return (raster[(size_t)SK_IX_SUB_BYTES * (size_t)c + (size_t)(q >> 2)] >> (2 * (q & 3))) & 3;
-}
-
 /* The side raster of cell (i, j) into raster (cells in row-major order: those left of
    and below (i, j) are done). A group of sub-cells that no edge comes near, joined by
    sides, takes the side of a done neighbour sub-cell across the cell's left or lower
@@ -347,7 +341,7 @@ static void side_raster_cell(sk_edge_index *ix, int i, int j, unsigned char *ras
     if (ix->cell_start[c] == ix->cell_start[c + 1]) {
         /* no edge near: the reference point's side, if the cell has one */
         unsigned char v = !ix->cell_refok[c] ? 3
-                          : (unsigned char)(ix->cell_wb[c] != 0 && ix->cell_wl[c] == 0);
+                          : (unsigned char)sk_winding_water(ix->cell_wb[c], ix->cell_wl[c]);
         memset(code, v, sizeof code);
     } else {
         memset(code, UNSET, sizeof code);
@@ -382,11 +376,11 @@ static void side_raster_cell(sk_edge_index *ix, int i, int j, unsigned char *ras
                 int z = stack[--top], zi = z % SK_IX_SUB, zj = z / SK_IX_SUB, nb[4];
                 member[nm++] = z;
                 if (v < 0 && zi == 0 && i > 0) {
-                    int s = sub_code(raster, c - 1, zj * SK_IX_SUB + SK_IX_SUB - 1);
+                    int s = sk_edge_index_sub_code(raster, c - 1, zj * SK_IX_SUB + SK_IX_SUB - 1);
                     if (s < 2) v = s;
                 }
                 if (v < 0 && zj == 0 && j > 0) {
-                    int s = sub_code(raster, c - ix->gx, (SK_IX_SUB - 1) * SK_IX_SUB + zi);
+                    int s = sk_edge_index_sub_code(raster, c - ix->gx, (SK_IX_SUB - 1) * SK_IX_SUB + zi);
                     if (s < 2) v = s;
                 }
                 nb[0] = zi > 0 ? z - 1 : -1;
@@ -542,7 +536,7 @@ int sk_edge_index_point_in_water(sk_edge_index *ix, sk_vec2 p)
 {
     int wb, wl;
     if (!sk_edge_index_winding(ix, p, 0, &wb, &wl)) return 0;
-    return wb != 0 && wl == 0;
+    return sk_winding_water(wb, wl);
 }
 
 /* ---- the segment query ---------------------------------------------------------- */

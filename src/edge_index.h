@@ -86,6 +86,16 @@ int sk_edge_index_point_free(sk_edge_index *ix, sk_vec2 p, double clearance_m);
    are water); 0 otherwise, and 0 for points exactly on an edge (or non-finite).
    Cost: the edges of p's cell. */
 int sk_edge_index_point_in_water(sk_edge_index *ix, sk_vec2 p);
+/* In water by the winding numbers of a point: inside the boundary, in no land polygon
+   (the one definition the queries, the reference points and the raster share). */
+static inline int sk_winding_water(int wb, int wl) { return wb != 0 && wl == 0; }
+
+/* The 2-bit code (see sub_side) of sub-cell q of cell c in a side raster */
+static inline int sk_edge_index_sub_code(const unsigned char *raster, int c, int q)
+{
+    return (raster[(size_t)SK_IX_SUB_BYTES * (size_t)c + (size_t)(q >> 2)] >> (2 * (q & 3))) & 3;
+}
+
 /* O(1) side test: 1 if p is in water, 0 if on land or outside the boundary, as
    sk_edge_index_point_in_water would say, when p's sub-cell of the side raster is one
    that no map edge comes near (then the whole sub-cell is on one side of every ring),
@@ -109,13 +119,12 @@ static inline int sk_edge_index_quick_side(const sk_edge_index *ix, sk_vec2 p)
         /* the fractions are exact and below 1: sub-cell indices 0 .. SK_IX_SUB - 1 */
         int q = (int)((fy - (double)j) * SK_IX_SUB) * SK_IX_SUB +
                 (int)((fx - (double)i) * SK_IX_SUB);
-        int s = (ix->sub_side[(size_t)SK_IX_SUB_BYTES * (size_t)c + (size_t)(q >> 2)] >>
-                 (2 * (q & 3))) & 3;
+        int s = sk_edge_index_sub_code(ix->sub_side, c, q);
         return s < 2 ? s : -1;
     }
     if (!ix->cell_refok[c] || ix->cell_start[c] != ix->cell_start[c + 1]) return -1;
     /* no edge touches the cell: p is on the reference point's side of every ring */
-    return ix->cell_wb[c] != 0 && ix->cell_wl[c] == 0;
+    return sk_winding_water(ix->cell_wb[c], ix->cell_wl[c]);
 }
 /* Winding numbers of p: *wb about the boundary ring, *wl summed over land rings and
    holes (= number of land polygons containing p for a valid map). Returns 1, or 0
