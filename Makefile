@@ -45,7 +45,7 @@ CLI     := $(BUILD)/plan_cli
 TOOL_LIBS := -lcjson $(HOST_LIBS)
 TEST_LIBS := -lcmocka $(TOOL_LIBS)
 
-.PHONY: all deps demo test check bench install install-check clean help nomalloc-check lib tests \
+.PHONY: all deps demo test check bench install install-check clean help nomalloc-check link-cycle-check lib tests \
         derivative-test cross-cortex-m cross-aarch64
 
 CLI_TARGETS := $(if $(wildcard tools/plan_cli.c),$(CLI) plan_cli)
@@ -110,10 +110,14 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_SUP) $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
 
 # ---- tests ----------------------------------------------------------------
 # Every CMocka binary, the heap check on the core objects, and the CLI tests.
-test: deps all nomalloc-check
+test: deps all nomalloc-check link-cycle-check
 	@fail=0; for t in $(TESTS); do echo "== $$t"; ( cd tests && ../$$t ) || fail=1; done; \
 	if [ -f tests/cli_test.sh ]; then echo "== tests/cli_test.sh"; bash tests/cli_test.sh $(CLI) || fail=1; fi; \
 	if [ $$fail = 0 ]; then echo "make test: all test programs passed"; else echo "make test: FAILED"; exit 1; fi
+
+# No link cycle among the library objects (tests/link_cycles.sh over nm output).
+link-cycle-check: $(LIB_OBJ)
+	@sh tests/link_cycles.sh $(LIB_OBJ)
 
 # No malloc/calloc/realloc/free in the core objects; the Ipopt adapter is the one
 # documented exception (Ipopt's C interface owns its heap).

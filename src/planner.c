@@ -1,6 +1,15 @@
-/* The planner, part 1: status strings, limits and memory sizing, creation in the
-   caller's buffer, default settings. Map loading is in planner_map.c, the plan call
-   in planner_plan.c (split so that each links only what it uses). */
+/* The planner's lifecycle: status strings, limits and memory sizing, creation in the
+   caller's buffer, the port clock and log, default settings.
+
+   The rest of the planner, by concern (each object links only what it uses, and
+   no two need each other):
+     planner_map.c    loading a map, map queries, the last roadmap
+     planner_plan.c   skerry_plan: request checks, the step sequence, final status
+     planner_ctx.c    the plan context: vessel, limit names, samples
+     planner_step1.c  step 1: roadmap (built-in or plug-in) + search
+     planner_step2.c  step 2: refinement + warm start
+     planner_step3.c  step 3: corridors, NLP, projection, back end, fallback
+     planner_verify.c verification of step 3's answers (host or portable) */
 #include "planner_int.h"
 #include <stdint.h>
 #include <string.h>
@@ -152,6 +161,16 @@ double sk_planner_now(const skerry_planner *p)
 {
     if (!p || !p->has_port || !p->port.now_s) return 0.0;
     return p->port.now_s(p->port.ctx);
+}
+
+double sk_planner_ms_since(const skerry_planner *p, double t0)
+{
+    return (sk_planner_now(p) - t0) * 1e3;
+}
+
+int sk_planner_valid(const skerry_planner *p)
+{
+    return p && p->magic == SK_PLANNER_MAGIC;
 }
 
 void sk_planner_log(const skerry_planner *p, skerry_log_level level, const char *line)

@@ -19,8 +19,6 @@
 #include "edge_index.h"
 
 #define SK_PLANNER_MAGIC 0x736b6572u   /* "sker" */
-/* info.roadmap_kind of a plug-in roadmap builder (the built-ins use skerry_roadmap_kind) */
-#define SK_ROADMAP_KIND_PLUGIN 2
 /* edge capacity offered to a plug-in builder: this many undirected edges per node */
 #define SK_MAX_EDGES_PER_NODE 4
 /* step 3 may use at most this many RK4 substep points per allowed interval
@@ -51,6 +49,10 @@ struct skerry_planner {
 
 /* Time from the port clock, 0 without a clock. */
 double sk_planner_now(const skerry_planner *p);
+/* Milliseconds since t0 (a value of sk_planner_now). */
+double sk_planner_ms_since(const skerry_planner *p, double t0);
+/* 1 if p is a planner made by skerry_create. */
+int sk_planner_valid(const skerry_planner *p);
 /* Log one line through the port (no-op without a log sink). */
 void sk_planner_log(const skerry_planner *p, skerry_log_level level, const char *line);
 

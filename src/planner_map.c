@@ -1,4 +1,4 @@
-/* The planner, part 2: loading a map into the map region of the pool, map queries,
+/* The planner: loading a map into the map region of the pool, map queries,
    and the roadmap of the last plan call. */
 #include "planner_int.h"
 #include <string.h>
@@ -127,18 +127,13 @@ static skerry_status build_from_desc(skerry_planner *p, const skerry_map_desc *d
     return SKERRY_OK;
 }
 
-static int planner_ok(const skerry_planner *p)
-{
-    return p && p->magic == SK_PLANNER_MAGIC;
-}
-
 skerry_status skerry_set_map(skerry_planner *p, const skerry_map_desc *map,
                              skerry_error *err)
 {
     skerry_error local;
     if (!err) err = &local;
     skerry_error_clear(err);
-    if (!planner_ok(p) || !map) {
+    if (!sk_planner_valid(p) || !map) {
         sk_error_set(err, SKERRY_E_ARG, map ? map->source : NULL, 0, -1, -1, -1,
                      "skerry_set_map: NULL or invalid planner or map");
         return SKERRY_E_ARG;
@@ -155,7 +150,7 @@ skerry_status skerry_load_map_text(skerry_planner *p, const char *text, size_t l
     skerry_status st;
     if (!err) err = &local;
     skerry_error_clear(err);
-    if (!planner_ok(p) || (!text && len > 0)) {
+    if (!sk_planner_valid(p) || (!text && len > 0)) {
         sk_error_set(err, SKERRY_E_ARG, source, 0, -1, -1, -1,
                      "skerry_load_map_text: NULL or invalid planner or text");
         return SKERRY_E_ARG;
@@ -172,7 +167,7 @@ skerry_status skerry_load_map_text(skerry_planner *p, const char *text, size_t l
 
 skerry_status skerry_get_map_info(const skerry_planner *p, skerry_map_info *mi)
 {
-    if (!planner_ok(p) || !mi) return SKERRY_E_ARG;
+    if (!sk_planner_valid(p) || !mi) return SKERRY_E_ARG;
     memset(mi, 0, sizeof *mi);
     if (!p->has_map) return SKERRY_E_NOMAP;
     mi->rings = p->map.nring;
@@ -192,7 +187,7 @@ skerry_status skerry_get_map_info(const skerry_planner *p, skerry_map_info *mi)
 
 skerry_status skerry_get_map(const skerry_planner *p, skerry_map_desc *out)
 {
-    if (!planner_ok(p) || !out) return SKERRY_E_ARG;
+    if (!sk_planner_valid(p) || !out) return SKERRY_E_ARG;
     memset(out, 0, sizeof *out);
     if (!p->has_map) return SKERRY_E_NOMAP;
     out->pts = p->map_pts;
@@ -218,7 +213,7 @@ static int finite2(skerry_point q)
 int skerry_point_is_free(const skerry_planner *p, skerry_point q, double clearance_m)
 {
     skerry_planner *w = (skerry_planner *)p;
-    if (!planner_ok(p) || !p->has_map || !finite2(q)) return 0;
+    if (!sk_planner_valid(p) || !p->has_map || !finite2(q)) return 0;
     if (!(clearance_m >= 0.0) || (clearance_m - clearance_m) != 0.0) return 0;
     return sk_edge_index_point_free(&w->ix, sk_v2(q.north_m, q.east_m), clearance_m);
 }
@@ -228,7 +223,7 @@ int skerry_segment_is_free(const skerry_planner *p, skerry_point a, skerry_point
 {
     skerry_planner *w = (skerry_planner *)p;
     sk_vec2 va, vb;
-    if (!planner_ok(p) || !p->has_map || !finite2(a) || !finite2(b)) return 0;
+    if (!sk_planner_valid(p) || !p->has_map || !finite2(a) || !finite2(b)) return 0;
     if (!(clearance_m >= 0.0) || (clearance_m - clearance_m) != 0.0) return 0;
     va = sk_v2(a.north_m, a.east_m);
     vb = sk_v2(b.north_m, b.east_m);
@@ -239,7 +234,7 @@ int skerry_segment_is_free(const skerry_planner *p, skerry_point a, skerry_point
 skerry_status skerry_get_roadmap(const skerry_planner *p, const skerry_point **nodes,
                                  int *n_nodes, const int **edges, int *n_edges)
 {
-    if (!planner_ok(p) || !nodes || !n_nodes || !edges || !n_edges) return SKERRY_E_ARG;
+    if (!sk_planner_valid(p) || !nodes || !n_nodes || !edges || !n_edges) return SKERRY_E_ARG;
     *nodes = NULL; *n_nodes = 0; *edges = NULL; *n_edges = 0;
     if (!p->has_map) return SKERRY_E_NOMAP;
     if (!p->rm_valid) return SKERRY_OK;    /* no roadmap yet: empty */

@@ -1,0 +1,207 @@
+/* Step 1 of a plan call: the roadmap (built-in Voronoi or grid, or the settings'
+   plug-in builder) and the search on it. */
+#include "planner_steps.h"
+#include "roadmap.h"
+#include <math.h>
+#include <string.h>
+
+static int finite(double x) { return (x - x) == 0.0; }
+
+/* The plug-in's output against its contract: counts within capacity, indices in
+   range, finite node coordinates, start_node at start and goal_node at goal (within
+   1e-6 m). */
+static skerry_status plugin_check(const skerry_roadmap_out *out, int max_nodes,
+                                  int max_edges, sk_vec2 start, sk_vec2 goal)
+{
+    int i;
+    if (out->nn < 2 || out->nn > max_nodes || out->ne < 0 || out->ne > max_edges)
+        return SKERRY_E_ARG;
+    if (out->start_node < 0 || out->start_node >= out->nn ||
+        out->goal_node < 0 || out->goal_node >= out->nn)
+        return SKERRY_E_ARG;
+    for (i = 0; i < out->nn; i++)
+        if (!finite(out->node[i].north_m) || !finite(out->node[i].east_m)) return SKERRY_E_ARG;
+    if (sk_v2_dist(sk_v2(out->node[out->start_node].north_m, out->node[out->start_node].east_m), start) > 1e-6 ||
+        sk_v2_dist(sk_v2(out->node[out->goal_node].north_m, out->node[out->goal_node].east_m), goal) > 1e-6)
+        return SKERRY_E_ARG;
+    for (i = 0; i < 2 * out->ne; i++)
+        if (out->edge[i] < 0 || out->edge[i] >= out->nn) return SKERRY_E_ARG;
+    return SKERRY_OK;
+}
+
+/* A checked plug-in roadmap (node list + undirected edge list) into the CSR roadmap;
+   self-loops dropped, edge weights the Euclidean lengths. */
+static skerry_status plugin_to_csr(const skerry_roadmap_out *out, sk_arena *a,
+                                   sk_roadmap *rm)
+{
+    int i, *deg;
+    memset(rm, 0, sizeof *rm);
+    rm->nn = out->nn;
+    rm->node = SK_NEW(a, sk_vec2, out->nn);
+    rm->adj_start = SK_NEWZ(a, int, (size_t)out->nn + 1);
+    deg = SK_NEWZ(a, int, out->nn);
+    if (!rm->node || !rm->adj_start || !deg) return SKERRY_E_NOMEM;
+    for (i = 0; i < out->nn; i++) rm->node[i] = sk_v2(out->node[i].north_m, out->node[i].east_m);
+    for (i = 0; i < out->ne; i++) {
+        int u = out->edge[2 * i], v = out->edge[2 * i + 1];
+        if (u == v) continue;
+        deg[u]++; deg[v]++;
+    }
+    for (i = 0; i < out->nn; i++) rm->adj_start[i + 1] = rm->adj_start[i] + deg[i];
+    rm->nhalf = rm->adj_start[out->nn];
+    rm->adj = SK_NEW(a, int, rm->nhalf > 0 ? rm->nhalf : 1);
+    rm->w = SK_NEW(a, double, rm->nhalf > 0 ? rm->nhalf : 1);
+    if (!rm->adj || !rm->w) return SKERRY_E_NOMEM;
+    for (i = 0; i < out->nn; i++) deg[i] = rm->adj_start[i];
+    for (i = 0; i < out->ne; i++) {
+        int u = out->edge[2 * i], v = out->edge[2 * i + 1];
+        double d;
+        if (u == v) continue;
+        d = sk_v2_dist(rm->node[u], rm->node[v]);
+        rm->adj[deg[u]] = v; rm->w[deg[u]++] = d;
+        rm->adj[deg[v]] = u; rm->w[deg[v]++] = d;
+    }
+    rm->start_node = out->start_node;
+    rm->goal_node = out->goal_node;
+    rm->generators = 0;
+    return SKERRY_OK;
+}
+
+/* The settings' plug-in builder, given room for max_nodes nodes and
+   SK_MAX_EDGES_PER_NODE edges per node. */
+static skerry_status plugin_roadmap(skerry_planner *p, const skerry_settings *s,
+                                    sk_vec2 start, sk_vec2 goal, sk_roadmap *rm)
+{
+    sk_arena *a = &p->arena;
+    skerry_roadmap_out out;
+    int max_nodes = p->lim.max_nodes, max_edges = SK_MAX_EDGES_PER_NODE * p->lim.max_nodes;
+    skerry_status st;
+    skerry_point sp, gp;
+    memset(&out, 0, sizeof out);
+    out.node = SK_NEW(a, skerry_point, max_nodes);
+    out.edge = SK_NEW(a, int, 2 * (size_t)max_edges);
+    if (!out.node || !out.edge) return SKERRY_E_NOMEM;
+    out.start_node = out.goal_node = -1;
+    sp.north_m = start.x; sp.east_m = start.y;
+    gp.north_m = goal.x; gp.east_m = goal.y;
+    st = s->roadmap_builder->build(s->roadmap_builder->ctx, p, sp, gp, s->clearance_m,
+                                   &out, max_nodes, max_edges);
+    if (st != SKERRY_OK) return st;
+    st = plugin_check(&out, max_nodes, max_edges, start, goal);
+    if (st != SKERRY_OK) return st;
+    return plugin_to_csr(&out, a, rm);
+}
+
+/* Public copy of the roadmap for skerry_get_roadmap: nodes and each undirected edge
+   once (u < v; a plug-in's duplicate edges are kept as given). */
+static skerry_status keep_roadmap(skerry_planner *p, const sk_roadmap *rm)
+{
+    int i, k, ne = 0;
+    for (i = 0; i < rm->nn; i++)
+        for (k = rm->adj_start[i]; k < rm->adj_start[i + 1]; k++)
+            if (rm->adj[k] > i) ne++;
+    p->rm_node = SK_NEW(&p->arena, skerry_point, rm->nn > 0 ? rm->nn : 1);
+    p->rm_edge = SK_NEW(&p->arena, int, 2 * (size_t)(ne > 0 ? ne : 1));
+    if (!p->rm_node || !p->rm_edge) return SKERRY_E_NOMEM;
+    for (i = 0; i < rm->nn; i++) {
+        p->rm_node[i].north_m = rm->node[i].x;
+        p->rm_node[i].east_m = rm->node[i].y;
+    }
+    ne = 0;
+    for (i = 0; i < rm->nn; i++)
+        for (k = rm->adj_start[i]; k < rm->adj_start[i + 1]; k++)
+            if (rm->adj[k] > i) { p->rm_edge[2 * ne] = i; p->rm_edge[2 * ne + 1] = rm->adj[k]; ne++; }
+    p->rm_nn = rm->nn;
+    p->rm_ne = ne;
+    p->rm_valid = 1;
+    return SKERRY_OK;
+}
+
+/* Phase 1a: the roadmap of the settings' kind; names the limit on SKERRY_E_CAPACITY. */
+static skerry_status build_roadmap(sk_plan_ctx *c, sk_roadmap *rm)
+{
+    skerry_planner *p = c->p;
+    const skerry_settings *s = c->s;
+    skerry_info *info = c->info;
+    sk_roadmap_params prm;
+    skerry_status st;
+
+    prm.dd_m = s->dd_m;
+    prm.clearance_m = c->c_eff;
+    prm.start = c->start;
+    prm.goal = c->goal;
+    prm.max_nodes = p->lim.max_nodes;
+    prm.max_generators = p->lim.max_generators;
+    if (s->roadmap_builder) {
+        info->roadmap_kind = SK_ROADMAP_KIND_PLUGIN;
+        st = plugin_roadmap(p, s, c->start, c->goal, rm);
+        if (st == SKERRY_E_CAPACITY) sk_plan_set_limit(info, "max_nodes");
+    } else if (s->roadmap == SKERRY_ROADMAP_GRID) {
+        /* the grid's memory grows with its cells, water or not: at most max_nodes */
+        double nx = ceil((p->map.bmax.x - p->map.bmin.x) / s->dd_m);
+        double ny = ceil((p->map.bmax.y - p->map.bmin.y) / s->dd_m);
+        info->roadmap_kind = SKERRY_ROADMAP_GRID;
+        if (nx * ny > (double)p->lim.max_nodes) {
+            sk_plan_set_limit(info, "max_nodes");
+            return SKERRY_E_CAPACITY;
+        }
+        st = sk_roadmap_grid(rm, &p->ix, &prm, &p->arena);
+    } else {
+        info->roadmap_kind = SKERRY_ROADMAP_VORONOI;
+        st = sk_roadmap_voronoi(rm, &p->ix, &prm, &p->arena);
+    }
+    if (st == SKERRY_E_CAPACITY && !info->capacity_limit[0]) {
+        sk_plan_set_limit(info, rm->capacity_limit ? rm->capacity_limit : "max_nodes");
+    }
+    return st;
+}
+
+/* Phase 1b: the shortest path on the roadmap into c->path and res->roadmap_path. */
+static skerry_status search_path(sk_plan_ctx *c, const sk_roadmap *rm, double t0)
+{
+    skerry_planner *p = c->p;
+    skerry_info *info = c->info;
+    skerry_status st;
+    int *idx = NULL, n = 0, i;
+    double len = 0.0;
+    skerry_point *rp;
+
+    st = sk_astar(rm, rm->start_node, rm->goal_node, &p->arena, &idx, &n, &len);
+    info->roadmap_ms = sk_planner_ms_since(p, t0);
+    if (st != SKERRY_OK) return st;
+    if (n < 1 || !idx) return SKERRY_E_INTERNAL;
+    if (n > p->lim.max_path) { sk_plan_set_limit(info, "max_path"); return SKERRY_E_CAPACITY; }
+    rp = SK_NEW(&p->arena, skerry_point, n);
+    c->path = SK_NEW(&p->arena, sk_vec2, n);
+    if (!rp || !c->path) return SKERRY_E_NOMEM;
+    for (i = 0; i < n; i++) {
+        if (idx[i] < 0 || idx[i] >= rm->nn) return SKERRY_E_INTERNAL;
+        c->path[i] = rm->node[idx[i]];
+        rp[i].north_m = c->path[i].x;
+        rp[i].east_m = c->path[i].y;
+    }
+    c->npath = n;
+    info->roadmap_length_m = len;
+    c->res->roadmap_path = rp;
+    c->res->n_roadmap_path = n;
+    return SKERRY_OK;
+}
+
+skerry_status sk_plan_step1(sk_plan_ctx *c)
+{
+    skerry_planner *p = c->p;
+    skerry_info *info = c->info;
+    sk_roadmap rm;
+    skerry_status st;
+    double t0 = sk_planner_now(p);
+
+    memset(&rm, 0, sizeof rm);
+    st = build_roadmap(c, &rm);
+    if (st != SKERRY_OK) { info->roadmap_ms = sk_planner_ms_since(p, t0); return st; }
+    info->roadmap_nodes = rm.nn;
+    info->roadmap_edges = rm.nhalf / 2;
+    info->generators = rm.generators;
+    st = keep_roadmap(p, &rm);
+    if (st != SKERRY_OK) return st;
+    return search_path(c, &rm, t0);
+}

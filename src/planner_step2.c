@@ -1,0 +1,133 @@
+/* Step 2 of a plan call: the refinement of the step-1 path and the warm start on the
+   shooting grid of step 3.
+
+   Clearance: settings.clearance_m is the clearance between the HULL FOOTPRINT and
+   land. The reference point (body origin) is kept c_eff = clearance_m + r_hull away,
+   r_hull = half the footprint diagonal (the disc of that radius holds the footprint),
+   in every geometric step (start/goal check, roadmap, refinement, warm-start arcs). */
+#include "planner_steps.h"
+#include "refine.h"
+#include <string.h>
+
+#define SK_DT_NOM_S 5.0             /* default shooting interval, s */
+
+/* Interval cap of the warm-start grid (and so of step 3): max_intervals when it is
+   > 0; with max_intervals = 0 (steps 1-2 only) max_path. The memory formula gives
+   each waypoint SK_MEM_PER_WAYPOINT = 320 B, and the refinement needs far less per
+   point than that; a warm-start interval costs about 80 B of grid (t, x, XN, J) plus
+   72 B of public sample, so max_path intervals fit the waypoint allowance (checked
+   in tests/test_planner.c: a route of exactly max_path intervals plans in a pool of
+   skerry_memsize()). *name gets the limit to report. */
+static int ws_cap(const skerry_limits *lim, const char **name)
+{
+    if (lim->max_intervals > 0) { *name = "max_intervals"; return lim->max_intervals; }
+    *name = "max_path";
+    return lim->max_path;
+}
+
+/* Phase 2a: the refined path into c->refined and res->refined_path. */
+static skerry_status refine_path(sk_plan_ctx *c)
+{
+    skerry_planner *p = c->p;
+    sk_refine_params rp;
+    sk_refine_result rr;
+    skerry_status st;
+    skerry_point *outp;
+    int i;
+
+    sk_refine_params_default(&rp, c->c_eff);
+    rp.max_points = p->lim.max_path;
+    memset(&rr, 0, sizeof rr);
+    st = sk_refine(c->path, c->npath, &p->ix, &rp, &p->arena, &rr);
+    if (st == SKERRY_E_INTERNAL && rr.pt && rr.n >= 2) {
+        /* pass cap hit: the path is valid and clear, only not fully shortened */
+        sk_planner_log(p, SKERRY_LOG_WARN, "refinement hit its pass cap; path kept as is");
+        st = SKERRY_OK;
+    }
+    if (st == SKERRY_E_CAPACITY) { sk_plan_set_limit(c->info, "max_path"); return st; }
+    if (st != SKERRY_OK) return st;
+    c->refined = rr.pt;
+    c->nrefined = rr.n;
+    c->info->refined_length_m = rr.length_m;
+    outp = SK_NEW(&p->arena, skerry_point, rr.n);
+    if (!outp) return SKERRY_E_NOMEM;
+    for (i = 0; i < rr.n; i++) { outp[i].north_m = rr.pt[i].x; outp[i].east_m = rr.pt[i].y; }
+    c->res->refined_path = outp;
+    c->res->n_refined_path = rr.n;
+    return SKERRY_OK;
+}
+
+/* The warm start's parameters from the settings and the start pose; the number of
+   intervals (or the nominal interval) within the cap. */
+static skerry_status warmstart_params(const sk_plan_ctx *c, sk_ws_params *wp,
+                                      int *cap, const char **lim_name)
+{
+    const skerry_settings *s = c->s;
+    double t_est;
+    sk_ws_params_default(wp, c->vessel, c->c_eff);
+    wp->t_max_s = s->t_max_s > 0.0 ? s->t_max_s : 0.0;
+    wp->u_nom_mps = s->u_nom_mps;
+    wp->dt_nom_s = SK_DT_NOM_S;
+    wp->K_e = s->K_e;
+    wp->K_t_W = s->K_t_W;
+    wp->sigma_r_rad = s->sigma_r_rad;
+    wp->u0_mps = c->start_pose->u_mps;
+    wp->psi0_set = 1;
+    wp->psi0_rad = c->start_pose->psi_rad;
+    *cap = ws_cap(&c->p->lim, lim_name);
+    if (s->intervals > 0) {
+        if (s->intervals > *cap) return SKERRY_E_CAPACITY;
+        wp->N = s->intervals;
+    } else {
+        /* default about 5 s per interval, capped: the arcs only shorten the path, so
+           t_max <= t_est and round(t_max / dt) <= cap */
+        t_est = s->t_max_s > 0.0 ? s->t_max_s : c->info->refined_length_m / s->u_nom_mps;
+        wp->N = 0;
+        if (t_est / SK_DT_NOM_S > (double)*cap) wp->dt_nom_s = t_est / (double)*cap;
+    }
+    return SKERRY_OK;
+}
+
+/* Phase 2b: the warm start into c->ws and res->warmstart. */
+static skerry_status build_warmstart(sk_plan_ctx *c)
+{
+    skerry_planner *p = c->p;
+    skerry_info *info = c->info;
+    sk_ws_params wp;
+    skerry_status st;
+    skerry_sample *smp;
+    const char *lim_name = "max_intervals";
+    sk_warmstart *ws = c->ws;
+    int i, cap;
+
+    st = warmstart_params(c, &wp, &cap, &lim_name);
+    if (st == SKERRY_E_CAPACITY) { sk_plan_set_limit(info, lim_name); return st; }
+    st = sk_warmstart_build(c->refined, c->nrefined, &p->ix, &wp, &p->arena, ws);
+    if (st != SKERRY_OK) return st;
+    if (ws->N > cap) { sk_plan_set_limit(info, lim_name); return SKERRY_E_CAPACITY; }
+    info->warmstart_cost = ws->cost;
+    info->t_max_s = ws->t_max_s;
+    info->intervals = ws->N;
+    smp = SK_NEW(&p->arena, skerry_sample, (size_t)ws->N + 1);
+    if (!smp) return SKERRY_E_NOMEM;
+    for (i = 0; i <= ws->N; i++)
+        sk_plan_fill_sample(&smp[i], ws->t[i], ws->x + 6 * i, ws->XN + 2 * i);
+    c->res->warmstart = smp;
+    c->res->n_warmstart = ws->N + 1;
+    return SKERRY_OK;
+}
+
+skerry_status sk_plan_step2(sk_plan_ctx *c)
+{
+    skerry_status st;
+    double t0 = sk_planner_now(c->p);
+    /* the warm start lives in the arena with the rest of the call's results */
+    c->ws = SK_NEWZ(&c->p->arena, sk_warmstart, 1);
+    if (!c->ws) return SKERRY_E_NOMEM;
+    st = refine_path(c);
+    if (st != SKERRY_OK) return st;
+    st = build_warmstart(c);
+    if (st != SKERRY_OK) return st;
+    c->info->refine_ms = sk_planner_ms_since(c->p, t0);
+    return SKERRY_OK;
+}
