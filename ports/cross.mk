@@ -10,7 +10,8 @@ CROSS_PKGS := gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-aarch64-linux-gnu qe
 
 .PHONY: cross-deps cross-cortex-m cross-aarch64
 
-cross-deps:
+##@ Cross builds (ports/cross.mk)
+cross-deps: ## install the cross toolchains, qemu-user and arm64 libraries (as root)
 	@if dpkg -s $(CROSS_PKGS) >/dev/null 2>&1; then echo "cross-deps: present"; else \
 	  dpkg --add-architecture arm64 && apt-get update && \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $(CROSS_PKGS); fi
@@ -44,6 +45,11 @@ $(CM_DIR)/firmware.elf: $(CM_OBJ)
 	$(CM_CC) $(CM_FLAGS) --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections \
 	  -Wl,-Map=$(CM_DIR)/firmware.map -o $@ $^ -lm
 
+# Without the toolchain, say what to do instead of failing with Error 127.
+ifeq ($(shell command -v $(CM_CC) 2>/dev/null),)
+cross-cortex-m: ## Cortex-M7 firmware of steps 1-2: sizes, stack depth, no malloc
+	@echo "cross-cortex-m: $(CM_CC) not found: run make cross-deps (as root) first" >&2; exit 1
+else
 cross-cortex-m: $(CM_DIR)/firmware.elf
 	@echo "== Cortex-M7 firmware (steps 1-2, bare-metal port, -Os)"
 	arm-none-eabi-size $(CM_DIR)/firmware.elf
@@ -53,6 +59,7 @@ cross-cortex-m: $(CM_DIR)/firmware.elf
 	  echo "cross-cortex-m: malloc is linked in" >&2; exit 1; else echo "no malloc linked in"; fi
 	@awk -f ports/stackdepth.awk $$(find $(CM_DIR) -name '*.ci')
 	@grep -h 'FW_POOL_BYTES\|FW_NOTE' $(CM_DIR)/firmware_map.h
+endif
 
 # ---- aarch64 -------------------------------------------------------------------
 A64_CC   := aarch64-linux-gnu-gcc
@@ -69,7 +76,13 @@ $(A64_DIR)/%.o: %.c $(wildcard include/*.h src/*.h tools/*.h tests/support/*.h)
 $(A64_DIR)/tests/%: $(A64_DIR)/tests/%.o $(A64_OBJ)
 	$(A64_CC) -o $@ $^ -lcmocka -lcjson -lm
 
+A64_MISSING := $(strip $(foreach t,$(A64_CC) qemu-aarch64,$(if $(shell command -v $(t) 2>/dev/null),,$(t))))
+ifneq ($(A64_MISSING),)
+cross-aarch64: ## the core and its step 1-2 tests for aarch64, run under qemu-aarch64
+	@echo "cross-aarch64: $(A64_MISSING) not found: run make cross-deps (as root) first" >&2; exit 1
+else
 cross-aarch64: $(patsubst tests/%.c,$(A64_DIR)/tests/%,$(A64_TESTS))
 	@echo "== aarch64 core + step 1-2 tests under qemu-aarch64"
 	@fail=0; for t in $^; do echo "== $$t"; ( cd tests && qemu-aarch64 -L /usr/aarch64-linux-gnu ../$$t ) || fail=1; done; \
 	if [ $$fail = 0 ]; then echo "cross-aarch64: all test programs passed"; else echo "cross-aarch64: FAILED"; exit 1; fi
+endif

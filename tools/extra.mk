@@ -8,5 +8,6 @@ DERIVTEST_LOG := $(BUILD)/derivative-test.log
 $(DERIVTEST): $(BUILD)/tests/derivtest.o $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $^ $(TOOL_LIBS)
 
-derivative-test: deps $(DERIVTEST)
+##@ NLP checks (tools/extra.mk)
+derivative-test: deps $(DERIVTEST) ## Ipopt's derivative checker on the headline scenario's NLP
 	$(DERIVTEST) maps/stavanger_north_osm_clean.geojson maps/scenarios.json paper $(DERIVTEST_LOG)

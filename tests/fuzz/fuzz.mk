@@ -37,18 +37,19 @@ FUZZ_OBJS    := $(patsubst %,$(BUILD)/tests/fuzz/fuzz_%.o,$(FUZZ_NAMES))
 
 .PHONY: fuzz fuzz-deps fuzz-build fuzz-bins fuzz-replay valgrind $(FUZZ_NAMES:%=fuzz-%)
 
-fuzz-deps:
+##@ Robustness (tests/fuzz/fuzz.mk)
+fuzz-deps: ## install clang-14 and its libFuzzer runtime (as root)
 	@if dpkg -s $(FUZZ_PKGS) >/dev/null 2>&1; then echo "fuzz-deps: $(FUZZ_PKGS) present"; \
 	else if [ "$$(id -u)" != 0 ]; then echo "fuzz-deps: run as root (or install: $(FUZZ_PKGS))" >&2; exit 1; fi; \
 	  apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $(FUZZ_PKGS); fi
 
 # The whole library and the tools objects again, with clang, the sanitizers and
 # libFuzzer's coverage instrumentation, in build/fuzz (a separate BUILD tree).
-fuzz-build: fuzz-deps deps
+fuzz-build: fuzz-deps deps ## the library and tools with clang, ASan+UBSan and libFuzzer (build/fuzz)
 	$(MAKE) BUILD=$(FUZZ_DIR) CC=$(FUZZ_CC) OPT="-O1 -g -fno-omit-frame-pointer" \
 	  SAN="$(FUZZ_SAN)" fuzz-bins
 
-fuzz-bins: $(patsubst %,$(BUILD)/fuzz_%,$(FUZZ_NAMES))
+fuzz-bins: $(patsubst %,$(BUILD)/fuzz_%,$(FUZZ_NAMES)) ## the fuzz programs in $(BUILD) (called by fuzz-build)
 
 $(FUZZ_OBJS): tests/fuzz/fuzz_common.h
 
@@ -60,9 +61,10 @@ FUZZ_SEEDS_map_text := $(wildcard tests/corpus/*.map)
 FUZZ_SEEDS_geojson  := $(wildcard tests/corpus/*.geojson)
 FUZZ_SEEDS_vessel   := $(wildcard tests/corpus/*.vessel)
 
-fuzz: fuzz-build
+fuzz: fuzz-build ## every fuzz target for FUZZ_SECONDS (default 60) on one core
 	@for t in $(FUZZ_NAMES); do $(MAKE) --no-print-directory fuzz-run-$$t || exit 1; done
 
+##: fuzz-NAME  one fuzz target: fuzz-map_text, fuzz-map_geom, fuzz-geojson, fuzz-vessel
 $(FUZZ_NAMES:%=fuzz-%): fuzz-%: fuzz-build
 	@$(MAKE) --no-print-directory fuzz-run-$*
 
@@ -77,7 +79,7 @@ fuzz-run-%:
 
 # Every target once over every corpus file of its kind (a reproducer check without
 # fuzzing; tests/test_corpus.c does the same in `make test`).
-fuzz-replay: fuzz-build
+fuzz-replay: fuzz-build ## every fuzz target once over tests/corpus/ (no fuzzing)
 	@for t in $(FUZZ_NAMES); do case $$t in map_text) ext=map;; map_geom) continue;; *) ext=$$t;; esac; \
 	  files=$$(ls tests/corpus/*.$$ext 2>/dev/null); [ -n "$$files" ] || continue; \
 	  echo "== fuzz_$$t over tests/corpus/*.$$ext"; \
@@ -99,7 +101,7 @@ VALGRIND_ONLY  ?=
 VALGRIND_CLI   ?= 1
 VALGRIND_TESTS := $(if $(VALGRIND_ONLY),$(VALGRIND_ONLY:%=$(BUILD)/tests/%),$(filter-out $(VALGRIND_SKIP:%=$(BUILD)/tests/%),$(TESTS)))
 
-valgrind: deps all
+valgrind: deps all ## the test programs and plan_cli under valgrind --leak-check=full
 	@mkdir -p $(BUILD)/valgrind; fail=0; \
 	for t in $(VALGRIND_TESTS); do n=$$(basename $$t); s0=$$(date +%s); \
 	  ( cd tests && timeout $(VALGRIND_TIMEOUT) $(VALGRIND) $(VALGRIND_FLAGS) --log-file=../$(BUILD)/valgrind/$$n.log ../$$t ) \
