@@ -679,9 +679,26 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
         || (st->u_guess && !all_finite(st->u_guess, 2 * N)))
         return SKERRY_E_ARG;
 
+    if (!isfinite(st->goal_u_mps) || (st->goal_u_mps != 0.0
+        && (st->goal_u_mps < vp->u_min_mps || st->goal_u_mps > vp->u_max_mps)))
+        return SKERRY_E_ARG;
     nlp = SK_NEWZ(ar, sk_nlp, 1);
     if (!nlp) return SKERRY_E_NOMEM;
     nlp->set = *st;
+    /* headings are angles: the goal heading on the 2 pi branch nearest the guess's
+       final heading (the warm start's, else the straight line's), so that 450, -270
+       and 90 deg ask for the same turn and never an extra revolution */
+    if (st->goal_heading_set) {
+        double ref;
+        if (st->x_guess) ref = st->x_guess[6 * N + 2];
+        else {
+            double dn = st->goal_north_m - st->x_start[0], de = st->goal_east_m - st->x_start[1];
+            ref = (dn != 0.0 || de != 0.0) ? wrap_near(atan2(de, dn), st->x_start[2])
+                                           : st->x_start[2];
+        }
+        nlp->set.goal_psi_rad = wrap_near(st->goal_psi_rad, ref);
+    }
+    st = &nlp->set;
     nlp->vp = vp;
     nlp->cor = st->corridor;
     nlp->N = N;
@@ -770,6 +787,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
         l[1] = u[1] = st->goal_east_m;
         if (st->goal_heading_set) l[2] = u[2] = st->goal_psi_rad;
         for (i = 3; i < 6; i++) l[i] = u[i] = 0.0;
+        l[3] = u[3] = st->goal_u_mps;    /* arrival surge speed (0: at rest) */
     }
     /* constraint bounds */
     for (k = 0; k < N; k++) {
@@ -864,6 +882,7 @@ int sk_nlp_eval_dynamics(sk_nlp *nlp, const double *w, double *c, double *jv)
         c[6 + 6 * N] = xN[0] - st->goal_north_m;
         c[6 + 6 * N + 1] = xN[1] - st->goal_east_m;
         for (i = 0; i < 3; i++) c[6 + 6 * N + 2 + i] = xN[3 + i];
+        c[6 + 6 * N + 2] -= st->goal_u_mps;
         if (st->goal_heading_set) c[6 + 6 * N + 5] = xN[2] - st->goal_psi_rad;
         if (!all_finite(c, nlp->m_dyn)) return -1;
     }

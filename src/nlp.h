@@ -8,8 +8,9 @@
  * h = dt/S (S chosen so that h <= 1.5 s unless given). Phi(x_k, u_k) is that map.
  *
  * Boundary conditions are VARIABLE BOUNDS (Ipopt treats fixed variables as
- * parameters): x_0 = start; position(x_N) = goal; nu(x_N) = 0; psi_N = goal heading if
- * given, else free. State bounds at nodes 1..N-1: u in [u_min, u_max], |v| <= v_max,
+ * parameters): x_0 = start (all six states, as given); position(x_N) = goal;
+ * nu(x_N) = (goal_u_mps, 0, 0); psi_N = goal heading if given (on the 2 pi branch
+ * nearest the guess's final heading: a heading is an angle), else free. State bounds at nodes 1..N-1: u in [u_min, u_max], |v| <= v_max,
  * |r| <= r_max; north, east, psi free. Input bounds from the vessel.
  *
  * Constraints g(w), stage by stage; for k = 0 .. N-1:
@@ -89,6 +90,10 @@ typedef struct sk_nlp_setup {
                                              cheaper). 0 (default): allocated if the pool
                                              keeps at least as much free after it;
                                              1: required; -1: never. Results are identical. */
+    /* --- appended --- */
+    double goal_u_mps;                    /* arrival surge speed u(x_N) (default 0: at
+                                             rest; v and r end at 0); within the vessel's
+                                             u bounds */
 } sk_nlp_setup;
 
 /* Defaults: Telemetron-free fields zeroed, weights default, substeps 0. */
@@ -131,7 +136,7 @@ void sk_nlp_guess_points(const skerry_vessel_params *p, const double *x_guess,
  *   rows 0..5                : x_0 - x_start
  *   rows 6+6k .. 6+6k+5      : x_{k+1} - Phi(x_k, u_k),   k = 0..N-1
  *   rows 6+6N .. 6+6N+1      : position(x_N) - goal
- *   rows 6+6N+2 .. 6+6N+4    : nu(x_N)
+ *   rows 6+6N+2 .. 6+6N+4    : nu(x_N) - (goal_u_mps, 0, 0)
  *   row  6+6N+5              : psi_N - goal_psi          (only if goal heading set)
  * m_dyn = 6N + 11 (+1). Jacobian in triplets (0-based row, column of w), the
  * structure fixed by sk_nlp_dyn_structure, values in the same order. */

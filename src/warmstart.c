@@ -17,6 +17,8 @@ static int finite(double x) { return (x - x) == 0.0; }
 
 static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
+static double vp_max_u(const skerry_vessel_params *vp) { return vp ? vp->u_max_mps : 0.0; }
+
 void sk_ws_params_default(sk_ws_params *p, const skerry_vessel_params *vessel,
                           double clearance_m)
 {
@@ -38,6 +40,50 @@ void sk_ws_params_default(sk_ws_params *p, const skerry_vessel_params *vessel,
     p->chord_sag_m = 0.02;
     p->reference = 0;
     p->u_bisect = 0;
+    p->v0_mps = 0.0;
+    p->r0_radps = 0.0;
+    p->goal_psi_set = 0;
+    p->goal_psi_rad = 0.0;
+    p->u_end_mps = 0.0;
+}
+
+/* a - 2 pi k in [-pi, pi) */
+static double wrap_pi(double a)
+{
+    return a - 2.0 * SK_WS_PI * floor((a + SK_WS_PI) / (2.0 * SK_WS_PI));
+}
+
+/* ---- reasons in words and numbers (no printf in the core: a bare-metal libc may
+   allocate inside it) ------------------------------------------------------------ */
+static void msg_add(char *b, size_t cap, const char *t)
+{
+    size_t n = strlen(b);
+    while (*t && n + 1 < cap) b[n++] = *t++;
+    b[n] = '\0';
+}
+
+/* x with one decimal */
+static void msg_num(char *b, size_t cap, double x)
+{
+    char t[24];
+    int n = 0, i, fr;
+    double ip;
+    if (!finite(x)) { msg_add(b, cap, "inf"); return; }
+    if (x < 0.0) { msg_add(b, cap, "-"); x = -x; }
+    if (x >= 1e12) { msg_add(b, cap, ">1e12"); return; }
+    x = floor(x * 10.0 + 0.5);
+    ip = floor(x / 10.0);
+    fr = (int)(x - 10.0 * ip);
+    do {
+        double q = floor(ip / 10.0);
+        t[n++] = (char)('0' + (int)(ip - 10.0 * q));
+        ip = q;
+    } while (ip > 0.0 && n < 14);
+    for (i = 0; i < n / 2; i++) { char c = t[i]; t[i] = t[n - 1 - i]; t[n - 1 - i] = c; }
+    t[n++] = '.';
+    t[n++] = (char)('0' + fr);
+    t[n] = '\0';
+    msg_add(b, cap, t);
 }
 
 /* s * sin(x)/x with x = kappa s / 2, robust for small x: the chord length factor. */
@@ -187,6 +233,175 @@ static int layout(const sk_vec2 *p, int n, const sk_vec2 *d, const double *len,
     return np;
 }
 
+/* defined with the speed limits below */
+typedef struct ss_cache ss_cache;
+static double max_speed(const skerry_vessel_params *vp, double u_top, double kappa,
+                        double a, double d, ss_cache *c);
+
+#define SK_WS_LEAD_RADIUS_TRIES 16   /* radius growths by 1.25 (about x35) */
+#define SK_WS_BRAKE_MARGIN 1.05      /* braking line = 1.05 u0^2 / (2 d) */
+
+/* The start manoeuvre (psi0_set = 2): pieces lp[0..*nl-1] (at most 2) from the
+   start state (p[0], psi0, u0) to the start of the polyline p[0..*m-1], which it may
+   change (p[0] moved to where the manoeuvre ends, or a point inserted: p has room
+   for one more); *psi_first = the heading there, continuous with psi0. See
+   warmstart.h ("Start and goal"). */
+static skerry_status start_manoeuvre(const sk_ws_params *prm, sk_edge_index *ix, sk_vec2 *p,
+                                     int *m_io, sk_ws_piece *lp, int *nl, double *psi_first,
+                                     sk_warmstart *out, ss_cache *ss)
+{
+    const skerry_vessel_params *vp = prm->vessel;
+    const double F = SK_WS_BOUND_FRAC, c = prm->clearance_m, psi0 = prm->psi0_rad;
+    const double u0 = prm->u0_mps;
+    sk_vec2 S = p[0], W = p[1], t0 = sk_v2(cos(psi0), sin(psi0)), P, bestA = p[0];
+    double a_dec, Lb, R = 0.0, best_len = 1e300, best_turn = 0.0, turn;
+    int m = *m_io, k, side, best = 0, n = 0, arc_tried = 0;
+    char *msg = out->reason;
+    const size_t cap = sizeof out->reason;
+
+    *nl = 0;
+    if (u0 > vp->u_max_mps || fabs(prm->v0_mps) > vp->v_max_mps ||
+        fabs(prm->r0_radps) > vp->r_max_radps) {
+        msg_add(msg, cap, "the start state is outside the vessel's limits: u ");
+        msg_num(msg, cap, u0); msg_add(msg, cap, " m/s (max "); msg_num(msg, cap, vp->u_max_mps);
+        msg_add(msg, cap, "), v "); msg_num(msg, cap, prm->v0_mps);
+        msg_add(msg, cap, " m/s (max "); msg_num(msg, cap, vp->v_max_mps);
+        msg_add(msg, cap, "), r "); msg_num(msg, cap, prm->r0_radps * 180.0 / SK_WS_PI);
+        msg_add(msg, cap, " deg/s (max "); msg_num(msg, cap, vp->r_max_radps * 180.0 / SK_WS_PI);
+        msg_add(msg, cap, ")");
+        return SKERRY_E_START;
+    }
+    a_dec = prm->accel_frac * (vp->X_min_N < 0.0 ? -vp->X_min_N : vp->X_max_N) / vp->M[0];
+
+    /* underway: an arc at u0 to either side, tangent to the line to W */
+    if (u0 >= SK_WS_SLOW_MPS) {
+        R = SK_WS_RADIUS_MARGIN * u0 / vp->r_max_radps;
+        for (k = 0; k < SK_WS_LEAD_RADIUS_TRIES; k++) {
+            double top = F * vp->r_max_radps * R;
+            if (top >= u0 && max_speed(vp, top, 1.0 / R, 0.0, 0.0, ss) >= u0) break;
+            R *= 1.25;
+        }
+        arc_tried = k < SK_WS_LEAD_RADIUS_TRIES;
+        for (side = -1; arc_tried && side <= 1; side += 2) {
+            /* centre on the turning side: psi grows (starboard) for side = +1 */
+            sk_vec2 C = sk_v2_add(S, sk_v2_scale(sk_v2(-t0.y, t0.x), (double)side * R));
+            sk_vec2 CW = sk_v2_sub(W, C), A;
+            double D = sqrt(sk_v2_dot(CW, CW)), phi, al, thS, thA, len;
+            if (!(D > R * (1.0 + 1e-9))) continue;       /* W inside the turning circle */
+            phi = atan2(CW.y, CW.x);
+            al = acos(R / D);
+            thS = atan2(S.y - C.y, S.x - C.x);
+            thA = side > 0 ? phi - al : phi + al;
+            turn = side > 0 ? thA - thS : thS - thA;
+            turn -= 2.0 * SK_WS_PI * floor(turn / (2.0 * SK_WS_PI));
+            if (turn > 2.0 * SK_WS_PI - 1e-12) turn = 0.0;
+            A = sk_v2_add(C, sk_v2_scale(sk_v2(cos(thA), sin(thA)), R));
+            if (turn <= 1e-12) A = S;
+            if (!(sk_v2_dist(A, W) > SK_WS_DUP_M)) continue;
+            len = R * turn + sk_v2_dist(A, W);
+            if (!(len < best_len)) continue;
+            if (turn > 1e-12 &&
+                !arc_clear(ix, S, psi0, (double)side / R, R * turn, c, prm->chord_sag_m))
+                continue;
+            if (!sk_edge_index_segment_clear(ix, A, W, c)) continue;
+            best = side; best_len = len; best_turn = turn; bestA = A;
+        }
+        if (best != 0) {
+            out->lead_radius_m = R;
+            if (best_turn > 1e-12) {
+                piece_init(&lp[0], 0.0, R * best_turn, (double)best / R, S, psi0);
+                *nl = 1;
+                out->lead_kind = SK_WS_LEAD_ARC;
+                out->lead_len_m = R * best_turn;
+                p[0] = bestA;
+            }
+            *psi_first = psi0 + (double)best * best_turn;
+            return SKERRY_OK;
+        }
+    }
+
+    /* slow, or no arc keeps the clearance: brake to rest straight ahead, then turn on
+       the spot */
+    Lb = u0 > 0.0 ? SK_WS_BRAKE_MARGIN * u0 * u0 / (2.0 * a_dec) : 0.0;
+    P = sk_v2_add(S, sk_v2_scale(t0, Lb));
+    if (Lb > 0.0 && !sk_edge_index_segment_clear(ix, S, P, c)) {
+        double lo = 0.0, hi = Lb;
+        int it;
+        for (it = 0; it < 40; it++) {
+            double mid = 0.5 * (lo + hi);
+            if (sk_edge_index_segment_clear(ix, S, sk_v2_add(S, sk_v2_scale(t0, mid)), c)) lo = mid;
+            else hi = mid;
+        }
+        msg_add(msg, cap, "no manoeuvre from the start state keeps the clearance: heading ");
+        msg_num(msg, cap, wrap_pi(psi0) * 180.0 / SK_WS_PI);
+        msg_add(msg, cap, " deg at "); msg_num(msg, cap, u0);
+        msg_add(msg, cap, " m/s, the clearance band (");
+        msg_num(msg, cap, c); msg_add(msg, cap, " m from land) is ");
+        msg_num(msg, cap, lo); msg_add(msg, cap, " m ahead (");
+        msg_num(msg, cap, lo / u0); msg_add(msg, cap, " s), stopping needs ");
+        msg_num(msg, cap, Lb / SK_WS_BRAKE_MARGIN); msg_add(msg, cap, " m");
+        if (arc_tried) {
+            msg_add(msg, cap, ", and no turn of radius "); msg_num(msg, cap, R);
+            msg_add(msg, cap, " m to either side keeps it");
+        }
+        return SKERRY_E_START;
+    }
+    if (Lb > 0.0) {
+        piece_init(&lp[n], 0.0, Lb, 0.0, S, psi0);
+        n++;
+        if (sk_edge_index_segment_clear(ix, P, W, c)) p[0] = P;
+        else {
+            /* back to the start point, then the route (both legs are clear) */
+            for (k = m; k > 0; k--) p[k] = p[k - 1];
+            p[0] = P;
+            m++;
+        }
+        out->lead_kind = SK_WS_LEAD_BRAKE;
+        out->lead_len_m = Lb;
+    }
+    turn = wrap_pi(atan2(p[1].y - p[0].y, p[1].x - p[0].x) - psi0);
+    if (fabs(turn) > 1e-12) {
+        piece_init(&lp[n], Lb, 0.0, 0.0, p[0], psi0);
+        lp[n].turn_rad = turn;
+        n++;
+        if (Lb == 0.0) out->lead_kind = SK_WS_LEAD_TURN;
+    } else turn = 0.0;
+    *psi_first = psi0 + turn;
+    *nl = n;
+    *m_io = m;
+    return SKERRY_OK;
+}
+
+/* Goal heading with an arrival speed: a straight approach along it before the goal
+   (p has room for one more point). */
+static skerry_status goal_approach(const sk_ws_params *prm, sk_edge_index *ix, sk_vec2 *p,
+                                   int *m_io, sk_warmstart *out)
+{
+    const skerry_vessel_params *vp = prm->vessel;
+    int m = *m_io;
+    double Re = SK_WS_RADIUS_MARGIN * prm->u_end_mps / vp->r_max_radps, La = 4.0 * Re;
+    sk_vec2 G = p[m - 1], Gp;
+    if (La < 50.0) La = 50.0;
+    Gp = sk_v2_sub(G, sk_v2_scale(sk_v2(cos(prm->goal_psi_rad), sin(prm->goal_psi_rad)), La));
+    if (!sk_edge_index_segment_clear(ix, Gp, G, prm->clearance_m) ||
+        !sk_edge_index_segment_clear(ix, p[m - 2], Gp, prm->clearance_m)) {
+        msg_add(out->reason, sizeof out->reason, "an arrival at ");
+        msg_num(out->reason, sizeof out->reason, prm->u_end_mps);
+        msg_add(out->reason, sizeof out->reason, " m/s along the goal heading ");
+        msg_num(out->reason, sizeof out->reason, wrap_pi(prm->goal_psi_rad) * 180.0 / SK_WS_PI);
+        msg_add(out->reason, sizeof out->reason, " deg needs a straight approach of ");
+        msg_num(out->reason, sizeof out->reason, La);
+        msg_add(out->reason, sizeof out->reason, " m that does not keep the clearance of ");
+        msg_num(out->reason, sizeof out->reason, prm->clearance_m);
+        msg_add(out->reason, sizeof out->reason, " m");
+        return SKERRY_E_GOAL;
+    }
+    p[m] = G;
+    p[m - 1] = Gp;
+    *m_io = m + 1;
+    return SKERRY_OK;
+}
+
 void sk_warmstart_at_s(const sk_warmstart *ws, double s, sk_vec2 *p, double *psi,
                        double *kappa)
 {
@@ -220,13 +435,13 @@ void sk_warmstart_at_s(const sk_warmstart *ws, double s, sk_vec2 *p, double *psi
    sk_vessel_steady_inputs is a pure function of (u, r), compared bit for bit, so a
    stored answer is the one a new solve gives. */
 #define SK_WS_SS_MEMO 16
-typedef struct ss_cache {
+struct ss_cache {
     int use, n, next;
     double u[SK_WS_SS_MEMO], r[SK_WS_SS_MEMO], v[SK_WS_SS_MEMO], X[SK_WS_SS_MEMO],
         N[SK_WS_SS_MEMO];
     int rc[SK_WS_SS_MEMO];
     long hits;
-} ss_cache;
+};
 
 static int ss_solve(const skerry_vessel_params *vp, double u, double r, double *v,
                     double XN[2], ss_cache *c)
@@ -464,6 +679,10 @@ static double profile(const sk_warmstart *ws, double U, double d_pre, double *vb
         if (j + 1 < np) {
             double c0 = piece_cap(&pc[j], U), c1 = piece_cap(&pc[j + 1], U);
             bnd = c0 < c1 ? c0 : c1;
+        } else if (ws->u_end_mps > 0.0) {
+            /* the path end: the arrival speed */
+            double c0 = piece_cap(&pc[j], U);
+            bnd = c0 < ws->u_end_mps ? c0 : ws->u_end_mps;
         }
         bnd *= bnd;
         P = u02 - 2.0 * d_pre * (pc[j].s0_m + pc[j].len_m);
@@ -471,8 +690,8 @@ static double profile(const sk_warmstart *ws, double U, double d_pre, double *vb
         fwd = vb[j] * vb[j] + 2.0 * pc[j].a_mps2 * pc[j].len_m;
         vb[j + 1] = sqrt(fwd < bnd ? fwd : bnd);
     }
-    /* backward pass (at rest at the end, decelerations) */
-    vb[np] = 0.0;
+    /* backward pass (at rest at the end, or at the arrival speed, decelerations) */
+    if (vb[np] > ws->u_end_mps) vb[np] = ws->u_end_mps;
     for (j = np - 1; j >= 0; j--) {
         double bw = sqrt(vb[j + 1] * vb[j + 1] + 2.0 * pc[j].d_mps2 * pc[j].len_m);
         if (bw < vb[j]) vb[j] = bw;
@@ -512,7 +731,10 @@ static double profile(const sk_warmstart *ws, double U, double d_pre, double *vb
         for (i = 0; i + 1 < nx; i++) {
             double xa = xs[i], xb = xs[i + 1], xm, h, best, ua, ub, dur;
             int act = 0, l;
-            if (!(xb > xa)) continue;
+            /* slivers between nearly equal crossing points (1e-15 m) would carry
+               a meaningless acceleration (their speed change over their rounding-
+               size duration): skipped, the next run starts where they end */
+            if (!(xb - xa > 1e-9)) continue;
             xm = 0.5 * (xa + xb);
             /* active line at the middle */
             best = A[2] + B[2] * xm; act = 2;
@@ -564,7 +786,7 @@ double sk_warmstart_s_of_t(const sk_warmstart *ws, double t, double *u, double *
     s = g->s0_m + g->u0_mps * dt + 0.5 * g->a_mps2 * dt * dt;
     uu = g->u0_mps + g->a_mps2 * dt;
     if (uu < 0.0) uu = 0.0;
-    if (t >= ws->t_max_s && ws->ramps) { s = ws->L_m; uu = 0.0; }
+    if (t >= ws->t_max_s && ws->ramps) { s = ws->L_m; uu = ws->u_end_mps / ts; }
     if (s > ws->L_m) s = ws->L_m;
     if (u) *u = uu * ts;
     if (udot) *udot = g->a_mps2 * ts * ts;
@@ -738,6 +960,9 @@ static skerry_status timing(sk_warmstart *ws, const sk_ws_params *prm, double *v
     ws->t_max_s = T;
     ws->ramps = prm->ramps;
     ws->u0_mps = prm->ramps ? prm->u0_mps : 0.0;
+    ws->u_end_mps = prm->ramps ? prm->u_end_mps : 0.0;
+    ws->t_min_s = 0.0;
+    ws->t_max_raised = 0;
     ws->limits_met = 1;
     ws->n_slowed = 0;
     ws->seg = seg;
@@ -759,6 +984,14 @@ static skerry_status timing(sk_warmstart *ws, const sk_ws_params *prm, double *v
             }
         hi = ws->u_line_mps;
         t_hi = profile(ws, hi, d_pre, vb, NULL, NULL);
+        ws->t_min_s = t_hi;
+        if (t_hi > T && prm->t_max_s <= 0.0 && t_hi < SK_WS_SLOW) {
+            /* L / u_nom is too short for the vessel (a short route from rest, turns on
+               the spot): take a feasible t_max instead */
+            T = SK_WS_TMIN_MARGIN * t_hi;
+            ws->t_max_s = T;
+            ws->t_max_raised = 1;
+        }
         if (t_hi > T) ws->limits_met = 0;     /* t_max too short for the limits */
         else hi = cruise_speed(ws, hi, t_hi - T, T, d_pre, vb, prm->u_bisect, &ws->u_profiles);
         U = hi;
@@ -770,6 +1003,8 @@ static skerry_status timing(sk_warmstart *ws, const sk_ws_params *prm, double *v
     ws->U_mps = U;
     Tp = profile(ws, U, d_pre, vb, seg, &ws->nseg);
     if (!(Tp > 0.0) || !(Tp < SK_WS_SLOW) || ws->nseg < 1) return SKERRY_E_ARG;
+    /* the arrival speed not reached (the last stretch too short to accelerate) */
+    if (prm->ramps && vb[ws->npieces] < (1.0 - 1e-9) * ws->u_end_mps) ws->limits_met = 0;
     ws->tscale = Tp / T;
     /* the first and the last constant-acceleration runs */
     ws->t_acc_s = ws->t_dec_s = 0.0;
@@ -787,9 +1022,11 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
     const skerry_vessel_params *vp;
     sk_vec2 *p, *d;
     double *len, *beta, *T, *vb, Lpoly = 0.0, psi_first, Uref, Rmax, L;
+    double psi_lead = 0.0, lead_L = 0.0;
     sk_ws_piece *pc;
     sk_ws_seg *seg;
-    int i, m, np, N, k, round;
+    size_t maxpc;
+    int i, m, np, N, k, round, nlead = 0;
     skerry_status st;
     ws_memo memo;
     ws_steady steady;
@@ -800,6 +1037,11 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
     out->nseg = 0; out->seg = NULL; out->tscale = 1.0;
     out->t = out->x = out->XN = out->J = NULL;
     out->cost = 0.0;
+    out->lead_kind = SK_WS_LEAD_NONE; out->lead_pieces = 0;
+    out->lead_len_m = 0.0; out->lead_radius_m = 0.0;
+    out->psi_start_rad = out->psi_end_rad = 0.0;
+    out->u_end_mps = 0.0; out->t_min_s = 0.0; out->t_max_raised = 0;
+    out->reason[0] = '\0';
     if (!path || !ix || !prm || !a || !prm->vessel || n < 2) return SKERRY_E_ARG;
     vp = prm->vessel;
     if (!finite(prm->clearance_m) || prm->clearance_m < 0.0 || !finite(prm->t_max_s) ||
@@ -809,7 +1051,11 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
         !finite(prm->sigma_r_rad) || !(prm->sigma_r_rad > 0.0) ||
         (prm->ramps != 0 && prm->ramps != 1) || !finite(prm->accel_frac) ||
         !(prm->accel_frac > 0.0) || !finite(prm->u0_mps) || prm->u0_mps < 0.0 ||
-        !finite(prm->psi0_rad) || !finite(prm->chord_sag_m) || !(prm->chord_sag_m > 0.0))
+        !finite(prm->psi0_rad) || !finite(prm->chord_sag_m) || !(prm->chord_sag_m > 0.0) ||
+        prm->psi0_set < 0 || prm->psi0_set > 2 || !finite(prm->v0_mps) ||
+        !finite(prm->r0_radps) || (prm->goal_psi_set != 0 && prm->goal_psi_set != 1) ||
+        !finite(prm->goal_psi_rad) || !finite(prm->u_end_mps) || prm->u_end_mps < 0.0 ||
+        prm->u_end_mps > vp_max_u(prm->vessel))
         return SKERRY_E_ARG;
     if (prm->radius_max_m <= 0.0 && !(vp->r_max_radps > 0.0)) return SKERRY_E_ARG;
     ws_memo_init(&memo, !prm->reference);
@@ -817,20 +1063,32 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
     for (i = 0; i < n; i++)
         if (!finite(path[i].x) || !finite(path[i].y)) return SKERRY_E_ARG;
 
-    p = SK_NEW(a, sk_vec2, n);
-    d = SK_NEW(a, sk_vec2, n);
-    len = SK_NEW(a, double, n);
-    beta = SK_NEW(a, double, n);
-    T = SK_NEW(a, double, n);
-    pc = SK_NEW(a, sk_ws_piece, 2 * (size_t)n);
-    vb = SK_NEW(a, double, 2 * (size_t)n + 1);
-    seg = SK_NEW(a, sk_ws_seg, SK_WS_SEG_PER_PIECE * 2 * (size_t)n + 1);
+    /* room for two more polyline points (a goal approach, a way back to the start
+       point) and for the start manoeuvre's and the goal turn's pieces */
+    p = SK_NEW(a, sk_vec2, (size_t)n + 2);
+    d = SK_NEW(a, sk_vec2, (size_t)n + 2);
+    len = SK_NEW(a, double, (size_t)n + 2);
+    beta = SK_NEW(a, double, (size_t)n + 2);
+    T = SK_NEW(a, double, (size_t)n + 2);
+    maxpc = 2 * ((size_t)n + 2) + 4;
+    pc = SK_NEW(a, sk_ws_piece, maxpc);
+    vb = SK_NEW(a, double, maxpc + 1);
+    seg = SK_NEW(a, sk_ws_seg, SK_WS_SEG_PER_PIECE * maxpc + 1);
     if (!p || !d || !len || !beta || !T || !pc || !vb || !seg) return SKERRY_E_NOMEM;
     m = 0;
     p[m++] = path[0];
     for (i = 1; i < n; i++)
         if (sk_v2_dist(path[i], p[m - 1]) > SK_WS_DUP_M) p[m++] = path[i];
     if (m < 2) return SKERRY_E_ARG;
+    if (prm->goal_psi_set && prm->u_end_mps > 0.0 && prm->ramps) {
+        st = goal_approach(prm, ix, p, &m, out);
+        if (st != SKERRY_OK) return st;
+    }
+    if (prm->psi0_set == 2) {
+        st = start_manoeuvre(prm, ix, p, &m, pc, &nlead, &psi_lead, out, &memo.ss);
+        if (st != SKERRY_OK) return st;
+        for (i = 0; i < nlead; i++) lead_L += pc[i].len_m;
+    }
     for (i = 0; i + 1 < m; i++) {
         len[i] = sk_v2_dist(p[i], p[i + 1]);
         d[i] = sk_v2_scale(sk_v2_sub(p[i + 1], p[i]), 1.0 / len[i]);
@@ -840,7 +1098,8 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
     for (i = 1; i + 1 < m; i++)
         beta[i] = atan2(sk_v2_cross(d[i - 1], d[i]), sk_v2_dot(d[i - 1], d[i]));
     psi_first = atan2(d[0].y, d[0].x);
-    if (prm->psi0_set)
+    if (prm->psi0_set == 2) psi_first = psi_lead;
+    else if (prm->psi0_set)
         psi_first += 2.0 * SK_WS_PI * floor((prm->psi0_rad - psi_first) / (2.0 * SK_WS_PI) + 0.5);
 
     /* radius cap from the cruise speed; two rounds because the speed depends on the
@@ -851,9 +1110,29 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
         Rmax = prm->radius_max_m > 0.0 ? prm->radius_max_m
                                        : SK_WS_RADIUS_MARGIN * Uref / vp->r_max_radps;
         np = layout(p, m, d, len, beta, psi_first, Rmax, prm->clearance_m,
-                    prm->chord_sag_m, ix, T, pc, &out->n_arcs, &out->n_shrunk,
+                    prm->chord_sag_m, ix, T, pc + nlead, &out->n_arcs, &out->n_shrunk,
                     &out->n_sharp, &L);
+        for (i = nlead; i < nlead + np; i++) pc[i].s0_m += lead_L;
+        np += nlead;
+        L += lead_L;
+        {
+            /* the heading at the end; with a goal heading (at rest) a turn on the
+               spot to its nearest branch */
+            const sk_ws_piece *q = &pc[np - 1];
+            double psi_last = q->psi0_rad + q->kappa * q->len_m + q->turn_rad;
+            if (prm->goal_psi_set && !(prm->u_end_mps > 0.0)) {
+                double tg = wrap_pi(prm->goal_psi_rad - psi_last);
+                if (fabs(tg) > 1e-12) {
+                    piece_init(&pc[np], L, 0.0, 0.0, p[m - 1], psi_last);
+                    pc[np].turn_rad = tg;
+                    np++;
+                    psi_last += tg;
+                }
+            }
+            out->psi_end_rad = psi_last;
+        }
         out->npieces = np; out->piece = pc; out->L_m = L; out->radius_max_m = Rmax;
+        out->lead_pieces = nlead;
         out->vessel = vp;
         if (!(L > 0.0)) return SKERRY_E_ARG;
         st = timing(out, prm, vb, seg, &memo);
@@ -879,11 +1158,18 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
         if (k == N) out->t[k] = out->t_max_s;
         if (sample_at(out, out->t[k], x, u, prm->reference ? NULL : &steady) != 0)
             out->steady_failures++;
+        if (k == 0 && prm->psi0_set == 2) {
+            /* node 0 is the start state as given (the steady state of the first piece
+               differs in v and r; the NLP starts from the given state) */
+            x[0] = path[0].x; x[1] = path[0].y; x[2] = prm->psi0_rad;
+            x[3] = prm->u0_mps; x[4] = prm->v0_mps; x[5] = prm->r0_radps;
+        }
         if (u[0] < vp->X_min_N || u[0] > vp->X_max_N || u[1] < vp->N_min_Nm ||
             u[1] > vp->N_max_Nm || fabs(x[5]) > vp->r_max_radps ||
             x[3] > vp->u_max_mps || fabs(x[4]) > vp->v_max_mps)
             out->input_violations++;
     }
+    out->psi_start_rad = out->x[2];
     /* improved Euler (Heun) on node values: J' = F(t) */
     out->J[0] = 0.0;
     {

@@ -53,6 +53,22 @@
  * Note: psi is kept on the tangent although the steady sway v makes the course differ
  * from the heading on arcs (Telemetron at 5 m/s and r_max: |v| about 1.5 m/s, some 17
  * degrees): positions follow the path exactly, eta_dot = R(psi) nu holds only on legs.
+ * Start and goal (psi0_set = 2): the grid's node 0 is the start state exactly
+ * (path[0], psi0_rad as given, u0, v0, r0), and the pieces open with a manoeuvre the
+ * vessel can fly from it onto the route (lead_kind): from rest or below
+ * SK_WS_SLOW_MPS, brake straight ahead (u0^2 / 2d, d the line deceleration, a few
+ * cm) and turn on the spot to the first leg; underway, an arc of radius R (the
+ * smallest of 1.02 u0 / r_max * 1.25^k whose steady state at u0 keeps the limits)
+ * turning to starboard or port from psi0 until tangent to the line to path[1], that
+ * line replacing the first leg (the shorter of the two clear ones); if neither
+ * keeps the clearance, braking to rest straight ahead, then a turn on the spot
+ * towards path[1] (or back to path[0] when that leg is not clear). When even the
+ * braking line does not keep clearance: SKERRY_E_START with the distance to the
+ * clearance band ahead, the time to reach it and the stopping distance. Goal:
+ * goal_psi_set adds a turn on the spot at the goal to the branch of goal_psi_rad
+ * nearest the arrival heading (headings are angles: 450, -270 and 90 deg are one
+ * goal); u_end_mps > 0 ends the profile at that speed, and with a goal heading
+ * inserts a straight approach of max(50 m, 4 R(u_end)) along it before the goal.
  * Cost: F = K_e (|X u| + |N r|) + K_t (1 - exp(-r^2 / (2 sigma_r^2))) at the nodes,
  * accumulated by improved Euler (Heun, i.e. the trapezoid rule on node values):
  * J_{k+1} = J_k + h/2 (F_k + F_{k+1}).
@@ -88,7 +104,9 @@ typedef struct sk_ws_params {
     int ramps;              /* 1 (default) speed ramps at both ends; 0 constant speed */
     double accel_frac;      /* fraction of the thrust limits for the ramps (0.5) */
     double u0_mps;          /* start surge speed (default 0: at rest) */
-    int psi0_set;           /* 1: unwrap the heading on the branch nearest psi0_rad */
+    int psi0_set;           /* 1: unwrap the heading on the branch nearest psi0_rad;
+                               2: psi0_rad IS the start heading: the warm start opens
+                               with a manoeuvre from (psi0, u0) onto the route */
     double psi0_rad;
     double chord_sag_m;     /* sagitta bound of the arc chords checked (0.02 m) */
     /* --- appended --- */
@@ -98,6 +116,12 @@ typedef struct sk_ws_params {
                                (reference of the root finder, tests); 0 (default):
                                false position (Illinois) to the same bracket width,
                                U may differ in the last bits */
+    /* --- appended: the start and goal states (see "Start and goal" above) --- */
+    double v0_mps, r0_radps;  /* start sway and yaw rate (node 0 of the grid; 0) */
+    int goal_psi_set;       /* 1: end at rest turned to goal_psi_rad (any 2 pi branch),
+                               or, with u_end_mps > 0, arrive along it */
+    double goal_psi_rad;
+    double u_end_mps;       /* arrival surge speed at the goal (default 0: at rest) */
 } sk_ws_params;
 
 void sk_ws_params_default(sk_ws_params *p, const skerry_vessel_params *vessel,
@@ -161,12 +185,43 @@ typedef struct sk_warmstart {
     long memo_hits;         /* piece limits and steady states taken from the build's
                                memo (0 in reference mode) */
     int u_profiles;         /* speed profiles evaluated by the cruise speed searches */
+    /* --- appended: the start manoeuvre and the goal state --- */
+    int lead_kind;          /* SK_WS_LEAD_*: how the warm start leaves the start state */
+    int lead_pieces;        /* pieces 0..lead_pieces-1 are the start manoeuvre */
+    double lead_len_m;      /* its length (arc or braking line), m */
+    double lead_radius_m;   /* its arc radius (SK_WS_LEAD_ARC), m */
+    double psi_start_rad;   /* heading at t = 0 (psi0_rad when psi0_set = 2) */
+    double psi_end_rad;     /* heading at t_max, unwrapped (the goal heading's branch
+                               when goal_psi_set) */
+    double u_end_mps;       /* surge speed at t_max */
+    double t_min_s;         /* the profile's duration at the fastest cruise speed the
+                               limits allow: the shortest t_max the warm start can fly
+                               within the limits (limits_met = 0 when t_max < t_min_s) */
+    int t_max_raised;       /* 1: t_max = L / u_nom was too short and was raised to
+                               SK_WS_TMIN_MARGIN t_min_s */
+    char reason[256];       /* SKERRY_E_START / SKERRY_E_GOAL: why, in words and numbers */
 } sk_warmstart;
+
+/* lead_kind */
+#define SK_WS_LEAD_NONE 0   /* heading free (psi0_set 0/1) or already along the route */
+#define SK_WS_LEAD_TURN 1   /* at rest (or braked to rest): a turn on the spot */
+#define SK_WS_LEAD_ARC 2    /* underway: an arc within the yaw-rate limit onto the route */
+#define SK_WS_LEAD_BRAKE 3  /* underway: brake to rest straight ahead, turn on the spot */
+
+/* underway below this surge speed counts as "slow": brake (a few cm) and turn on
+   the spot instead of an arc of a metre or two */
+#define SK_WS_SLOW_MPS 0.5
+/* t_max derived from u_nom below the shortest feasible one is raised to this
+   multiple of it */
+#define SK_WS_TMIN_MARGIN 1.1
 
 /* Builds the warm start from the refined path path[0..n-1] (n >= 2, clear with
    clearance_m, e.g. from sk_refine). Returns SKERRY_OK, SKERRY_E_ARG (NULL, n < 2,
    non-finite values, zero-length path, bad parameters, a vessel without yaw-rate
-   limit when radius_max_m <= 0), or SKERRY_E_NOMEM. */
+   limit when radius_max_m <= 0), SKERRY_E_START (psi0_set = 2: no manoeuvre from the
+   start state keeps the clearance; out->reason says why), SKERRY_E_GOAL (an arrival
+   speed along a goal heading whose straight approach does not keep the clearance;
+   out->reason), or SKERRY_E_NOMEM. */
 skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
                                  const sk_ws_params *prm, sk_arena *a, sk_warmstart *out);
 

@@ -691,8 +691,10 @@ static void warm_start_route(sup_map *sm, const scen_t *sc, bound_stats *bs)
     sk_refine_params_default(&rfp, c);
     assert_int_equal(sk_refine(path, np, &sm->ix, &rfp, &sm->arena, &r), SKERRY_OK);
     sk_ws_params_default(&prm, &VP, c);
-    prm.psi0_set = 1; prm.psi0_rad = sc->start_heading_deg * PI / 180.0;
+    /* the scenario's own start heading, from rest: a turn on the spot first */
+    prm.psi0_set = 2; prm.psi0_rad = sc->start_heading_deg * PI / 180.0;
     assert_int_equal(sk_warmstart_build(r.pt, r.n, &sm->ix, &prm, &sm->arena, &ws), SKERRY_OK);
+    assert_true(ws.x[2] == prm.psi0_rad);
     assert_int_equal(ws.limits_met, 1);
     assert_int_equal(ws.steady_failures, 0);
     assert_int_equal(ws.input_violations, 0);
@@ -986,6 +988,216 @@ static void too_short_t_max_is_reported(void **st)
     sk_oracle_map_free(&m);
 }
 
+
+/* ---- the start and goal states (psi0_set = 2) --------------------------------------
+   Node 0 is the requested start state bit for bit; the warm start flies from it
+   without a jump: between samples 0.02 s apart the position moves at most u_max dt
+   and the heading at most r_max dt (an instant turn at speed breaks both); every
+   bound holds and t_max fits the limits; the manoeuvre is the one the state calls
+   for (a turn on the spot from rest, an arc underway). */
+static void fly_check(const sk_warmstart *ws, const sk_ws_params *prm, sk_vec2 start,
+                      sk_vec2 goal)
+{
+    int k, nk = (int)ceil(ws->t_max_s / 0.02);
+    double h = ws->t_max_s / nk, xp[6], x[6], XN[2];
+    bound_stats bs;
+    memset(&bs, 0, sizeof bs);
+    assert_true(ws->x[0] == start.x && ws->x[1] == start.y);
+    assert_true(ws->x[2] == prm->psi0_rad && ws->x[3] == prm->u0_mps);
+    assert_true(ws->x[4] == prm->v0_mps && ws->x[5] == prm->r0_radps);
+    assert_int_equal(ws->limits_met, 1);
+    assert_int_equal(ws->input_violations, 0);
+    assert_int_equal(ws->steady_failures, 0);
+    assert_int_equal(sk_warmstart_sample(ws, 0.0, xp, XN), 0);
+    assert_true(fabs(xp[0] - start.x) < 1e-9 && fabs(xp[1] - start.y) < 1e-9);
+    assert_true(fabs(xp[2] - prm->psi0_rad) < 1e-12);
+    assert_true(fabs(xp[3] - prm->u0_mps) < 1e-6 * (1.0 + prm->u0_mps));
+    for (k = 1; k <= nk; k++) {
+        assert_int_equal(sk_warmstart_sample(ws, k * h, x, XN), 0);
+        check_sample_bounds(x, XN, &bs);
+        assert_true(sk_v2_dist(sk_v2(x[0], x[1]), sk_v2(xp[0], xp[1])) <=
+                    VP.u_max_mps * h * (1.0 + 1e-9) + 1e-9);
+        assert_true(fabs(x[2] - xp[2]) <= VP.r_max_radps * h * (1.0 + 1e-9) + 1e-12);
+        memcpy(xp, x, sizeof x);
+    }
+    assert_true(bs.worst_r <= 1.0 && bs.worst_v <= 1.0 && bs.worst_u <= 1.0 &&
+                bs.worst_X <= 1.0 && bs.worst_N <= 1.0);
+    assert_true(fabs(x[0] - goal.x) < 1e-6 && fabs(x[1] - goal.y) < 1e-6);
+    assert_true(fabs(x[3] - prm->u_end_mps) < 1e-9);
+}
+
+static void start_state_is_node_zero_and_flown_onto_the_route(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[3];
+    unsigned rs = 12345u;
+    const double u0v[5] = { 0.0, 0.3, 2.0, 4.0, 6.0 };
+    int trial, kinds[4] = { 0, 0, 0, 0 };
+    (void)st;
+    open_water(&m, 8000.0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(0, 0); path[1] = sk_v2(2000, 1000); path[2] = sk_v2(2500, -1500);
+    for (trial = 0; trial < 60; trial++) {
+        size_t mark = sk_arena_mark(&a);
+        double u0 = u0v[trial % 5];
+        sk_ws_params_default(&prm, &VP, 30.0);
+        prm.psi0_set = 2;
+        prm.psi0_rad = -20.0 + 40.0 * sk_oracle_rand(&rs);
+        prm.u0_mps = u0;
+        prm.v0_mps = u0 > 0.0 ? 0.4 * (sk_oracle_rand(&rs) - 0.5) : 0.0;
+        prm.r0_radps = u0 > 0.0 ? 0.1 * (sk_oracle_rand(&rs) - 0.5) : 0.0;
+        assert_int_equal(sk_warmstart_build(path, 3, &ix, &prm, &a, &ws), SKERRY_OK);
+        fly_check(&ws, &prm, path[0], path[2]);
+        kinds[ws.lead_kind]++;
+        if (u0 >= SK_WS_SLOW_MPS) {
+            assert_int_equal(ws.lead_kind, SK_WS_LEAD_ARC);
+            assert_true(ws.lead_radius_m >= u0 / VP.r_max_radps);
+            assert_true(ws.piece[0].kappa != 0.0 && ws.piece[0].psi0_rad == prm.psi0_rad);
+        } else {
+            assert_int_equal(ws.lead_kind, u0 > 0.0 ? SK_WS_LEAD_BRAKE : SK_WS_LEAD_TURN);
+        }
+        /* the heading of the route's first leg after the manoeuvre, up to 2 pi */
+        {
+            const sk_ws_piece *q = &ws.piece[ws.lead_pieces];
+            sk_vec2 e = sk_v2_sub(path[1], q->p0);
+            double want = atan2(e.y, e.x), dpsi = q->psi0_rad - want;
+            dpsi -= 2.0 * PI * floor(dpsi / (2.0 * PI) + 0.5);
+            assert_true(fabs(dpsi) < 1e-9);
+            /* the manoeuvre turns by less than a full revolution */
+            assert_true(fabs(q->psi0_rad - prm.psi0_rad) < 2.0 * PI);
+        }
+        sk_arena_reset(&a, mark);
+    }
+    assert_true(kinds[SK_WS_LEAD_ARC] > 0 && kinds[SK_WS_LEAD_TURN] > 0 &&
+                kinds[SK_WS_LEAD_BRAKE] > 0);
+    sk_oracle_map_free(&m);
+}
+
+/* Next to the square island (land |x|, |y| <= 100 m), 5 m outside the clearance band
+   of c = 20 m, heading straight at it: at 5 m/s the vessel needs 15.2 m to stop and
+   every arc (radius 19.5 m) advances more than 5 m, so SKERRY_E_START says so in
+   numbers; at 2 m/s it brakes (2.4 m) and turns; heading away at 5 m/s it turns on an
+   arc. Brute-force clearance of the manoeuvres. */
+static void start_at_a_quay_brakes_turns_or_fails(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[2];
+    double c = 20.0, cl, ptmin;
+    int wet;
+    (void)st;
+    square_island(&m, &a, &ix);
+    path[0] = sk_v2(-125.0, 0.0); path[1] = sk_v2(-125.0, -1500.0);
+    sk_ws_params_default(&prm, &VP, c);
+    prm.psi0_set = 2; prm.psi0_rad = 0.0; prm.u0_mps = 5.0;
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_E_START);
+    fprintf(stderr, "quay at 5 m/s: %s\n", ws.reason);
+    assert_non_null(strstr(ws.reason, "5.0 m ahead (1.0 s)"));
+    assert_non_null(strstr(ws.reason, "stopping needs 15.2 m"));
+    assert_non_null(strstr(ws.reason, "no turn of radius 19.5 m"));
+    prm.u0_mps = 2.0;
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_int_equal(ws.lead_kind, SK_WS_LEAD_BRAKE);
+    fly_check(&ws, &prm, path[0], path[1]);
+    cl = curve_clearance(&m, &ws, &wet, &ptmin);
+    assert_true(wet && ptmin >= c * (1.0 - 1e-9) && cl >= c - 0.05);
+    prm.u0_mps = 5.0; prm.psi0_rad = PI + 4.0 * PI;   /* heading away (any branch) */
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_int_equal(ws.lead_kind, SK_WS_LEAD_ARC);
+    fly_check(&ws, &prm, path[0], path[1]);
+    cl = curve_clearance(&m, &ws, &wet, &ptmin);
+    assert_true(wet && ptmin >= c * (1.0 - 1e-9) && cl >= c - 0.05);
+    /* outside the vessel's limits */
+    prm.u0_mps = VP.u_max_mps + 1.0;
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_E_START);
+    assert_non_null(strstr(ws.reason, "outside the vessel's limits"));
+    sk_oracle_map_free(&m);
+}
+
+/* Goal headings are angles: 450, -270 and 90 deg give the same warm start up to the
+   2 pi branch of psi, which is the one nearest the arrival heading (a quarter turn
+   on the spot at the goal, not a turn and a quarter); with an arrival speed the
+   route ends along the goal heading at that speed. */
+static void goal_heading_is_an_angle_and_arrival_speed_is_met(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[2];
+    const double gdeg[3] = { 450.0, -270.0, 90.0 };
+    double cost0 = 0.0, end0 = 0.0, x[6], XN[2];
+    int i;
+    (void)st;
+    open_water(&m, 5000.0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(0, 0); path[1] = sk_v2(3000, 0);
+    for (i = 0; i < 3; i++) {
+        sk_ws_params_default(&prm, &VP, 20.0);
+        prm.psi0_set = 2; prm.psi0_rad = 0.0;
+        prm.goal_psi_set = 1; prm.goal_psi_rad = gdeg[i] * PI / 180.0;
+        assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+        fly_check(&ws, &prm, path[0], path[1]);
+        assert_true(fabs(ws.psi_end_rad - 0.5 * PI) < 1e-12);
+        assert_true(fabs(ws.x[6 * ws.N + 2] - 0.5 * PI) < 1e-9);
+        assert_true(ws.piece[ws.npieces - 1].turn_rad != 0.0);
+        if (i == 0) { cost0 = ws.cost; end0 = ws.t_max_s; }
+        assert_true(ws.cost == cost0 && ws.t_max_s == end0);
+    }
+    /* arrival at 3 m/s heading east, i.e. after a bend onto a 50 m approach */
+    prm.u_end_mps = 3.0;
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+    fly_check(&ws, &prm, path[0], path[1]);
+    assert_int_equal(sk_warmstart_sample(&ws, ws.t_max_s, x, XN), 0);
+    assert_true(fabs(x[3] - 3.0) < 1e-9);
+    {
+        const sk_ws_piece *q = &ws.piece[ws.npieces - 1];
+        double e = ws.psi_end_rad - 0.5 * PI;
+        e -= 2.0 * PI * floor(e / (2.0 * PI) + 0.5);
+        assert_true(fabs(e) < 1e-9);
+        assert_true(q->kappa == 0.0 && q->turn_rad == 0.0 && q->len_m > 1.0);
+    }
+    sk_oracle_map_free(&m);
+}
+
+/* t_max from the nominal speed too short for the vessel (a 30 m route from rest
+   facing away, a turn on the spot first): raised to a feasible one, the shortest
+   reported; a t_max set that short is kept and reported as not met. */
+static void short_route_gets_a_feasible_t_max(void **st)
+{
+    sk_map m;
+    sk_arena a;
+    sk_edge_index ix;
+    sk_ws_params prm;
+    sk_warmstart ws;
+    sk_vec2 path[2];
+    (void)st;
+    open_water(&m, 5000.0);
+    setup_index(&a, &ix, &m);
+    path[0] = sk_v2(0, 0); path[1] = sk_v2(30, 0);
+    sk_ws_params_default(&prm, &VP, 20.0);
+    prm.psi0_set = 2; prm.psi0_rad = PI;
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_int_equal(ws.t_max_raised, 1);
+    assert_true(ws.t_min_s > 30.0 / 5.0);
+    assert_true(fabs(ws.t_max_s - SK_WS_TMIN_MARGIN * ws.t_min_s) < 1e-9);
+    fly_check(&ws, &prm, path[0], path[1]);
+    prm.t_max_s = 6.0; prm.N = 2;
+    assert_int_equal(sk_warmstart_build(path, 2, &ix, &prm, &a, &ws), SKERRY_OK);
+    assert_int_equal(ws.t_max_raised, 0);
+    assert_int_equal(ws.limits_met, 0);
+    assert_true(ws.t_min_s > 6.0);
+    sk_oracle_map_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1003,6 +1215,10 @@ int main(void)
         cmocka_unit_test(sharp_corner_turns_on_the_spot),
         cmocka_unit_test(too_short_t_max_is_reported),
         cmocka_unit_test(memo_two_sharp_corners_as_reference),
+        cmocka_unit_test(start_state_is_node_zero_and_flown_onto_the_route),
+        cmocka_unit_test(start_at_a_quay_brakes_turns_or_fails),
+        cmocka_unit_test(goal_heading_is_an_angle_and_arrival_speed_is_met),
+        cmocka_unit_test(short_route_gets_a_feasible_t_max),
     };
     int rc;
     skerry_vessel_telemetron(&VP);
