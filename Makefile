@@ -174,3 +174,4 @@ clean:
 -include tools/extra.mk
 .SECONDARY:
 -include tests/fuzz/fuzz.mk
+-include tests/reliability.mk

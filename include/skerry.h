@@ -9,6 +9,16 @@
  * calls malloc; everything lives in that buffer (Ipopt's own heap, inside the
  * Ipopt back end, is the one documented exception).
  *
+ * Threads: planners share nothing; two planners (two buffers) may plan at the same
+ * time in two threads, and each gives the same bits as when run alone. One planner
+ * is not to be used by two threads at once. The built-in Ipopt back end is the one
+ * shared part: MUMPS, its linear solver, keeps process-global state, so the back end
+ * runs one solve at a time in the process (a mutex inside src/nlp_ipopt.c; a plan
+ * waits for another planner's solve, at most until its own budget ends, and its
+ * budget counts that wait). If Ipopt or MUMPS calls exit() on the solving thread
+ * during a solve (MUMPS's "MPI_ABORT called"), the process ends with status
+ * SKERRY_IPOPT_EXIT_STATUS (skerry_stage.h) instead of the library's, never 0.
+ *
  * Errors: every fallible function returns a skerry_status; 0 is success.
  * skerry_status_str() gives a sentence. Map errors also fill a skerry_error that
  * names the source, the line or feature and the reason.

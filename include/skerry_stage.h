@@ -104,8 +104,11 @@ struct skerry_nlp_backend {
     void *ctx;
 };
 
-/* The built-in Ipopt back end (host builds only). */
+/* The built-in Ipopt back end (host builds only). One solve at a time per process
+   (see "Threads" in skerry.h); an exit() by Ipopt or MUMPS on the solving thread
+   during a solve ends the process with SKERRY_IPOPT_EXIT_STATUS. */
 const struct skerry_nlp_backend *skerry_nlp_backend_ipopt(void);
+#define SKERRY_IPOPT_EXIT_STATUS 70   /* EX_SOFTWARE of sysexits.h */
 
 #ifdef __cplusplus
 }

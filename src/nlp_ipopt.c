@@ -18,13 +18,18 @@
  * Compiles against Ipopt 3.11 (Bool = int, Number, Index; header in coin/) and 3.14
  * (bool, ipnumber, ipindex; header in coin-or/): pkg-config's --cflags points into the
  * right folder, and IpoptConfig.h gives the version. */
-#define _POSIX_C_SOURCE 199309L
+#define _POSIX_C_SOURCE 200809L
 #include "skerry_stage.h"
 #include "IpoptConfig.h"
 #include "IpStdCInterface.h"
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #if defined(IPOPT_VERSION_MAJOR) && defined(IPOPT_VERSION_MINOR) \
     && (IPOPT_VERSION_MAJOR > 3 || (IPOPT_VERSION_MAJOR == 3 && IPOPT_VERSION_MINOR >= 14))
@@ -89,8 +94,9 @@ static sk_ipbool ip_g(sk_ipidx n, sk_ipnum *x, sk_ipbool new_x, sk_ipidx m, sk_i
                       UserDataPtr ud)
 {
     ipctx *c = ud;
-    (void)n; (void)m;
+    (void)n;
     seen_x(c, x, new_x);
+    if (m == 0) return SK_IP_TRUE;   /* bounds only: no constraint callbacks needed */
     return c->prob->g(c->prob->ctx, x, g) == 0 ? SK_IP_TRUE : SK_IP_FALSE;
 }
 
@@ -98,7 +104,8 @@ static sk_ipbool ip_jac(sk_ipidx n, sk_ipnum *x, sk_ipbool new_x, sk_ipidx m, sk
                         sk_ipidx *ir, sk_ipidx *jc, sk_ipnum *v, UserDataPtr ud)
 {
     ipctx *c = ud;
-    (void)n; (void)m; (void)nele;
+    (void)n; (void)nele;
+    if (m == 0) return SK_IP_TRUE;
     if (!v) return c->prob->jac_structure(c->prob->ctx, ir, jc) == 0 ? SK_IP_TRUE : SK_IP_FALSE;
     seen_x(c, x, new_x);
     return c->prob->jac_values(c->prob->ctx, x, v) == 0 ? SK_IP_TRUE : SK_IP_FALSE;
@@ -210,8 +217,9 @@ static int add_extra(IpoptProblem ip, const char *s)
     return 0;
 }
 
-static skerry_status ipopt_solve(void *bctx, skerry_nlp_problem *prob,
-                                 const skerry_nlp_options *opt, skerry_nlp_result *res)
+static skerry_status ipopt_solve_unlocked(void *bctx, skerry_nlp_problem *prob,
+                                          const skerry_nlp_options *opt,
+                                          skerry_nlp_result *res, double t_entry)
 {
     IpoptProblem ip;
     ipctx c;
@@ -276,7 +284,7 @@ static skerry_status ipopt_solve(void *bctx, skerry_nlp_problem *prob,
     }
     SetIntermediateCallback(ip, ip_iter);
     t0 = mono_s();
-    c.t0 = t0;
+    c.t0 = t_entry;   /* the budget counts from the call, waiting for the lock included */
     raw = (int)IpoptSolve(ip, prob->w0, NULL, &obj, NULL, NULL, NULL, &c);
     res->solver_ms = 1e3 * (mono_s() - t0);
     FreeIpoptProblem(ip);
@@ -287,6 +295,80 @@ static skerry_status ipopt_solve(void *bctx, skerry_nlp_problem *prob,
     res->text = text;
     res->iterations = c.iter;
     res->objective = obj;
+    return st;
+}
+
+/* ---- one solve at a time, and no silent exit during a solve ---------------------
+ * MUMPS (Ipopt's linear solver in Debian) keeps module-global state: two solves at
+ * once in one process crash in dmumps_upper_predict / dmumps_load_init, or end in
+ * "** MPI_ABORT called" followed by exit(0). So every solve of this back end, from
+ * CreateIpoptProblem to FreeIpoptProblem, holds one process-wide mutex (the only
+ * mutable static state of the project, host-only; the planners themselves share
+ * nothing). A library that calls exit() on the solving thread while the solve runs
+ * (MUMPS's MPI_ABORT stub, a Fortran STOP) would end the process with that status,
+ * often 0, which a supervisor reads as success: an atexit handler sees the solve in
+ * progress on the exiting thread and ends the process with
+ * SKERRY_IPOPT_EXIT_STATUS instead, after one line on stderr. An exit() called by
+ * another thread is left alone. */
+static pthread_mutex_t ipopt_lock = PTHREAD_MUTEX_INITIALIZER;
+static pthread_once_t ipopt_once = PTHREAD_ONCE_INIT;
+static volatile int ipopt_in_solve;   /* written under ipopt_lock */
+static pthread_t ipopt_solver;        /* valid while ipopt_in_solve */
+
+static void ipopt_exit_guard(void)
+{
+    if (ipopt_in_solve && pthread_equal(pthread_self(), ipopt_solver)) {
+        static const char msg[] = "skerry: the Ipopt back end (or MUMPS) called exit() "
+                                  "during a solve; ending the process with a failure "
+                                  "status\n";
+        ssize_t w = write(STDERR_FILENO, msg, sizeof msg - 1);
+        (void)w;
+        _exit(SKERRY_IPOPT_EXIT_STATUS);
+    }
+}
+
+static void ipopt_register_guard(void)
+{
+    (void)atexit(ipopt_exit_guard);
+}
+
+static skerry_status ipopt_solve(void *bctx, skerry_nlp_problem *prob,
+                                 const skerry_nlp_options *opt, skerry_nlp_result *res)
+{
+    skerry_status st;
+    double t_entry = mono_s();
+    int lk;
+    (void)pthread_once(&ipopt_once, ipopt_register_guard);
+    if (opt && opt->budget_s > 0.0) {
+        /* wait for another planner's solve at most until this call's budget ends */
+        struct timespec ts;
+        double whole;
+        clock_gettime(CLOCK_REALTIME, &ts);
+        whole = floor(opt->budget_s);
+        ts.tv_sec += (time_t)whole;
+        ts.tv_nsec += (long)(1e9 * (opt->budget_s - whole));
+        if (ts.tv_nsec >= 1000000000L) { ts.tv_sec++; ts.tv_nsec -= 1000000000L; }
+        lk = pthread_mutex_timedlock(&ipopt_lock, &ts);
+    } else {
+        lk = pthread_mutex_lock(&ipopt_lock);
+    }
+    if (lk != 0) {
+        if (res) {
+            memset(res, 0, sizeof *res);
+            res->raw_status = 5;
+            res->status = lk == ETIMEDOUT ? SKERRY_W_BUDGET : SKERRY_E_BACKEND;
+            res->text = lk == ETIMEDOUT ? "Ipopt back end: the budget ran out while another "
+                                          "planner's solve held the solver"
+                                        : "Ipopt back end: cannot take the solver lock";
+            res->solver_ms = 1e3 * (mono_s() - t_entry);
+        }
+        return lk == ETIMEDOUT ? SKERRY_W_BUDGET : SKERRY_E_BACKEND;
+    }
+    ipopt_solver = pthread_self();
+    ipopt_in_solve = 1;
+    st = ipopt_solve_unlocked(bctx, prob, opt, res, t_entry);
+    ipopt_in_solve = 0;
+    (void)pthread_mutex_unlock(&ipopt_lock);
     return st;
 }
 

@@ -115,6 +115,24 @@ expect_fail "no goal" 2 "--goal is required" --map "$MAP" --start "$START"
 expect_fail "csv with step 1 only" 2 "--csv needs --steps 2 or 3" \
   --map "$MAP" --start "$START" --goal "$GOAL" --steps 1
 
+# argument checks with the real limits, before any work; exit 2 writes no --json either
+expect_fail "spacing below the planner's 1 m" 2 "^plan_cli: --dd: 0.5 is out of range \\(must be >= 1 and <= 100000\\)$" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --dd 0.5 --json "$T/o/j.json"
+expect_fail "start equals goal" 2 "start .* and goal .* are 0 m apart; they must be at least 0.1 m apart" \
+  --map "$MAP" --start "$START" --goal 3960,-4615 --json "$T/o/j.json"
+printf 'base telemetron\nX_max_N 1e300\n' >"$T/thrust.vessel"
+expect_fail "absurd thrust limit" 2 "thrust.vessel: thrust limits X -6550..1e\\+300 N.* beyond what plan_cli accepts" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --vessel "$T/thrust.vessel" --json "$T/o/j.json"
+# input bytes in messages: escaped, quoted excerpts cut short
+long=$(head -c 3000 /dev/zero | tr '\0' 'C')
+expect_fail "a 3000-byte argument is cut in the message" 2 "^plan_cli: --dd: 'C{40}\\.\\.\\.' is not a number$" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --dd "$long"
+expect_fail "control bytes in an argument are escaped" 2 '\\x01\\x1b\[31m' \
+  --map "$MAP" --start "$START" --goal "$GOAL" --dd "$(printf 'x\001\033[31m')"
+printf '{"type":"FeatureCollection","features":[{"type":"Feature","properties":{},"geometry":{"type":"\001\002%s"}}]}' "$long" >"$T/binary.geojson"
+expect_fail "control bytes from a map file are escaped and cut" 3 'binary.geojson: .*"\\x01\\x02C{38}\.\.\.$' \
+  --map "$T/binary.geojson" --start 0,0 --goal 1,1
+
 # ---- input file errors (exit 3) -----------------------------------------------------------
 expect_fail "missing map file" 3 "no-such-map.geojson: cannot open" \
   --map "$T/no-such-map.geojson" --start 0,0 --goal 1,1

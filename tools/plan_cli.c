@@ -22,6 +22,15 @@
 
 #define CLI_PI 3.14159265358979323846
 
+/* Argument limits checked before any work (exit 2, nothing written). */
+#define CLI_DD_MIN_M 1.0          /* the planner rejects dd_m < 1 m (settings check) */
+#define CLI_DD_MAX_M 1.0e5        /* ... and dd_m > 1e5 m */
+#define CLI_MIN_START_GOAL_M 0.1  /* start and goal closer than this: the same point */
+#define CLI_MAX_POOL_MB 2048.0    /* the largest planner pool plan_cli allocates */
+#define CLI_MAX_THRUST_N 1.0e7    /* |X_min_N|, X_max_N of a vessel file (the largest
+                                     ships' propulsion is a few MN) */
+#define CLI_MAX_MOMENT_NM 1.0e9   /* |N_min_Nm|, N_max_Nm of a vessel file */
+
 /* Exit codes (documented in --help and README). */
 enum {
     EXIT_OK = 0,
@@ -337,14 +346,90 @@ typedef struct cli_opts {
     int view_route;
 } cli_opts;
 
+/* Error lines quote input bytes (file contents, argument values): every byte that is
+   not printable ASCII or part of a valid UTF-8 sequence is written as \xNN, and a
+   quoted stretch ('...' or "...") longer than CLI_QUOTE_MAX characters is cut to that
+   many with "..." (a binary file or a 2000-byte argument gives a short, safe line).
+   The whole line is at most CLI_LINE_MAX bytes. */
+#define CLI_QUOTE_MAX 40
+#define CLI_LINE_MAX 600
+
+/* bytes of the valid UTF-8 sequence at s (2..4), 0 if none */
+static int utf8_len(const unsigned char *s)
+{
+    int n, k;
+    if (s[0] >= 0xc2 && s[0] <= 0xdf) n = 2;
+    else if (s[0] >= 0xe0 && s[0] <= 0xef) n = 3;
+    else if (s[0] >= 0xf0 && s[0] <= 0xf4) n = 4;
+    else return 0;
+    for (k = 1; k < n; k++)
+        if ((s[k] & 0xc0) != 0x80) return 0;
+    if (s[0] == 0xe0 && s[1] < 0xa0) return 0;   /* overlong */
+    if (s[0] == 0xed && s[1] > 0x9f) return 0;   /* surrogates */
+    if (s[0] == 0xf0 && s[1] < 0x90) return 0;
+    if (s[0] == 0xf4 && s[1] > 0x8f) return 0;
+    return n;
+}
+
+static int is_alnum_byte(unsigned char c)
+{
+    return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
+}
+
+static void cli_clean_line(const char *in, char *out, size_t cap)
+{
+    const unsigned char *s = (const unsigned char *)in;
+    size_t o = 0;
+    char quote = 0;
+    int qlen = 0, cut = 0;
+    if (cap == 0) return;
+    while (*s && o + 8 < cap) {
+        unsigned char c = *s;
+        int n = 1, k;
+        if (!quote && (c == '\'' || c == '"') &&
+            !(s != (const unsigned char *)in && is_alnum_byte(s[-1]) && is_alnum_byte(s[1]))) {
+            /* an opening quote (an apostrophe inside a word is not one); a quote that
+               a module's own length cap left unclosed runs to the end */
+            quote = (char)c; qlen = 0; cut = 0; out[o++] = (char)c; s++;
+            continue;
+        } else if (quote && c == (unsigned char)quote &&
+                   !(is_alnum_byte(s[-1]) && is_alnum_byte(s[1]))) {
+            if (cut) { memcpy(out + o, "...", 3); o += 3; }
+            quote = 0;
+            out[o++] = (char)c;
+            s++;
+            continue;
+        }
+        if (c >= 0x80) n = utf8_len(s);
+        if (quote && ++qlen > CLI_QUOTE_MAX) {
+            cut = 1;
+            s += n > 0 ? n : 1;
+            continue;
+        }
+        if (c >= 0x20 && c < 0x7f) {
+            out[o++] = (char)c;
+        } else if (c >= 0x80 && n > 0) {
+            for (k = 0; k < n; k++) out[o++] = (char)s[k];
+        } else {
+            snprintf(out + o, cap - o, "\\x%02x", c);
+            o += 4;
+            n = 1;
+        }
+        s += n > 0 ? n : 1;
+    }
+    if ((*s || (quote && cut)) && o + 4 <= cap) { memcpy(out + o, "...", 3); o += 3; }
+    out[o] = '\0';
+}
+
 static void fail_line(const char *fmt, ...)
 {
+    char raw[8192], clean[CLI_LINE_MAX + 1];
     va_list ap;
-    fputs("plan_cli: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    vsnprintf(raw, sizeof raw, fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
+    cli_clean_line(raw, clean, sizeof clean);
+    fprintf(stderr, "plan_cli: %s\n", clean);
 }
 
 static int quiet_flag;
@@ -560,7 +645,8 @@ static int parse_args(int argc, char **argv, cli_opts *o)
                 return -1;
             }
         } else if (IS("--dd")) {
-            if (parse_range(name, val, 0.0, 1, 1e5, &o->dd)) return -1;
+            /* the planner's own limits (settings.dd_m in [1, 1e5] m) */
+            if (parse_range(name, val, CLI_DD_MIN_M, 0, CLI_DD_MAX_M, &o->dd)) return -1;
             o->has_dd = 1;
         } else if (IS("--clearance")) {
             if (parse_range(name, val, 0.0, 0, 1e4, &o->clearance)) return -1;
@@ -970,6 +1056,17 @@ int main(int argc, char **argv)
         goal.psi_rad = o.goal_nf == 3 ? o.goal[2] * CLI_PI / 180.0 : 0.0;
     }
 
+    {   /* a plan from a point to itself is not a plan */
+        double d = hypot(goal.north_m - start.north_m, goal.east_m - start.east_m);
+        if (!(d >= CLI_MIN_START_GOAL_M)) {
+            fail_line("start (%.3f N, %.3f E) and goal (%.3f N, %.3f E) are %.3g m apart; "
+                      "they must be at least %g m apart", start.north_m, start.east_m,
+                      goal.north_m, goal.east_m, d, CLI_MIN_START_GOAL_M);
+            cli_map_free(&map);
+            return EXIT_USAGE;
+        }
+    }
+
     /* settings */
     if (o.roadmap >= 0) st.roadmap = (skerry_roadmap_kind)o.roadmap;
     if (o.has_dd) st.dd_m = o.dd;
@@ -994,6 +1091,15 @@ int main(int argc, char **argv)
             fail_line("%s", verr.msg[0] ? verr.msg : skerry_status_str(s));
             cli_map_free(&map);
             return EXIT_INPUT;
+        }
+        if (fabs(vp.X_min_N) > CLI_MAX_THRUST_N || vp.X_max_N > CLI_MAX_THRUST_N ||
+            fabs(vp.N_min_Nm) > CLI_MAX_MOMENT_NM || vp.N_max_Nm > CLI_MAX_MOMENT_NM) {
+            fail_line("--vessel %s: thrust limits X %g..%g N, N %g..%g N m are beyond what "
+                      "plan_cli accepts (|X| <= %g N, |N| <= %g N m)", o.vessel, vp.X_min_N,
+                      vp.X_max_N, vp.N_min_Nm, vp.N_max_Nm, CLI_MAX_THRUST_N,
+                      CLI_MAX_MOMENT_NM);
+            cli_map_free(&map);
+            return EXIT_USAGE;
         }
         vessel.params = &vp;
         st.vessel = &vessel;
@@ -1028,6 +1134,15 @@ int main(int argc, char **argv)
             fail_line("internal: limits rejected by skerry_memsize");
             cli_map_free(&map);
             return EXIT_PLAN;
+        }
+        if (pool_size / 1048576.0 > CLI_MAX_POOL_MB) {
+            fail_line("the planner pool for this map and these settings would be %.0f MB, "
+                      "more than plan_cli's %.0f MB cap (limit %s); a larger --dd needs "
+                      "less", pool_size / 1048576.0, CLI_MAX_POOL_MB,
+                      attempt == 0 ? "from the map" : info.capacity_limit);
+            free(pool);
+            cli_map_free(&map);
+            return attempt == 0 ? EXIT_USAGE : EXIT_PLAN;
         }
         pool = malloc(pool_size);
         if (!pool) {
@@ -1192,6 +1307,7 @@ int main(int argc, char **argv)
             }
             if (!path) continue;
             if (k < 4 && !ok_plan) continue;
+            if (code == EXIT_USAGE) continue;   /* exit 2 leaves nothing behind */
             j->opt = opt;
             if (out_open(&j->f, path, err, sizeof err) != 0) {
                 fail_line("%s: %s", opt, err);
