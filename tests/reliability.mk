@@ -9,7 +9,7 @@ TSAN_BUILD := build/tsan
 TSAN_OPTIONS_RUN := halt_on_error=1 second_deadlock_stack=1
 
 .PHONY: tsan soak
-tsan: deps
+tsan: ## the planners-in-threads test under ThreadSanitizer (build/tsan)
 	$(MAKE) --no-print-directory BUILD=$(TSAN_BUILD) OPT="-O1 -g" SAN="-fsanitize=thread" \
 	  $(TSAN_BUILD)/tests/test_threads
 	cd tests && TSAN_OPTIONS="$(TSAN_OPTIONS_RUN)" ../$(TSAN_BUILD)/tests/test_threads
@@ -21,5 +21,5 @@ $(SOAK): $(BUILD)/tests/soak.o $(TOOL_OBJ) $(PORT_OBJ) $(LIB)
 	@$(if $(Q),echo "  LD  $@")
 	$(Q)$(CC) $(ALL_CFLAGS) -o $@ $^ $(TOOL_LIBS)
 
-soak: deps $(SOAK)
+soak: $(SOAK) ## SOAK_PLANS (10000) plans on one planner: flat pool, heap and RSS, same bits
 	$(SOAK) $(SOAK_PLANS)
