@@ -252,3 +252,4 @@ FORCE:
 -include tests/fuzz/fuzz.mk
 # header dependencies written by -MMD (absent before the first build)
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
+-include tests/reliability.mk
