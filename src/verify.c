@@ -18,6 +18,11 @@ void sk_verify_options_default(sk_verify_options *o)
     o->goal_tol_m = 5.0;
     o->bound_tol = 1e-3;
     o->max_path_step_m = 1.0;
+    o->mode = SK_VERIFY_PER_INTERVAL;
+    o->gap_pos_m = 0.5;
+    o->gap_psi_rad = 0.01;
+    o->gap_vel_mps = 0.05;
+    o->gap_r_radps = 0.005;
 }
 
 /* ---- geometry --------------------------------------------------------------- */
@@ -270,6 +275,7 @@ static skerry_status check_init(vf_check *k, const skerry_vessel_params *p, sk_e
     rep->min_clearance_m = 1e300;
     rep->in_water = 1;
     rep->bounds_ok = 1;
+    rep->gaps_ok = 1;
     return SKERRY_OK;
 }
 
@@ -278,7 +284,32 @@ static void verdict(sk_verify_report *rep, double clearance_m, const sk_verify_o
 {
     rep->clearance_ok = rep->min_clearance_m >= clearance_m - o->clear_tol_m;
     rep->verified = rep->clearance_ok && rep->swept_hits == 0 && rep->in_water &&
-                    rep->bounds_ok && (!check_goal || rep->goal_error_m <= o->goal_tol_m);
+                    rep->bounds_ok && rep->gaps_ok &&
+                    (!check_goal || rep->goal_error_m <= o->goal_tol_m);
+}
+
+/* Per-interval mode: the gap between where interval k-1's simulation ends (or the
+   requested start, for k = 0) and the node the next interval starts from. */
+static void node_gap(sk_verify_report *rep, const sk_verify_options *o, const double x[6],
+                     const double node[6])
+{
+    double dp = sqrt((x[0] - node[0]) * (x[0] - node[0]) + (x[1] - node[1]) * (x[1] - node[1]));
+    double dpsi = fabs(x[2] - node[2]);
+    double dv = fabs(x[3] - node[3]) > fabs(x[4] - node[4]) ? fabs(x[3] - node[3])
+                                                             : fabs(x[4] - node[4]);
+    double dr = fabs(x[5] - node[5]);
+    int i;
+    for (i = 0; i < 6; i++) {
+        double d = fabs(x[i] - node[i]);
+        if (!(d <= rep->max_defect)) rep->max_defect = d;
+    }
+    if (!(dp <= rep->gap_pos_m)) rep->gap_pos_m = dp;
+    if (!(dpsi <= rep->gap_psi_rad)) rep->gap_psi_rad = dpsi;
+    if (!(dv <= rep->gap_vel_mps)) rep->gap_vel_mps = dv;
+    if (!(dr <= rep->gap_r_radps)) rep->gap_r_radps = dr;
+    if (!(dp <= o->gap_pos_m) || !(dpsi <= o->gap_psi_rad) || !(dv <= o->gap_vel_mps) ||
+        !(dr <= o->gap_r_radps))
+        rep->gaps_ok = 0;
 }
 
 static int params_ok(const skerry_vessel_params *p)
@@ -291,7 +322,10 @@ static int opts_ok(const sk_verify_options *o)
 {
     return o->dt_fine_s > 0.0 && isfinite(o->dt_fine_s) && o->clear_tol_m >= 0.0 &&
            o->goal_tol_m >= 0.0 && o->bound_tol >= 0.0 && o->max_path_step_m > 0.0 &&
-           isfinite(o->max_path_step_m);
+           isfinite(o->max_path_step_m) &&
+           (o->mode == SK_VERIFY_OPEN_LOOP || o->mode == SK_VERIFY_PER_INTERVAL) &&
+           o->gap_pos_m >= 0.0 && o->gap_psi_rad >= 0.0 && o->gap_vel_mps >= 0.0 &&
+           o->gap_r_radps >= 0.0;
 }
 
 long sk_verify_sample_count(int N, double t_max_s, double dt_fine_s)
@@ -323,7 +357,7 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
     size_t mark;
     long ns, M, k, j, idx = 0;
     double x[6], h, dtk;
-    int i;
+    int i, per_interval;
     skerry_status st;
     if (!rep) return SKERRY_E_ARG;
     memset(rep, 0, sizeof *rep);
@@ -331,6 +365,11 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
     if (!params_ok(p) || !ix || !ix->map || !x0 || !inputs || !goal || !a || !opts_ok(opt) ||
         !(clearance_m >= 0.0) || !isfinite(clearance_m))
         return SKERRY_E_ARG;
+    /* per interval needs the nodes; without them the one simulation is open loop */
+    per_interval = opt->mode == SK_VERIFY_PER_INTERVAL && node_states != NULL;
+    if (node_states)
+        for (i = 0; i < 6 * (N + 1); i++)
+            if (!isfinite(node_states[i])) return SKERRY_E_ARG;
     for (i = 0; i < 6; i++) if (!isfinite(x0[i])) return SKERRY_E_ARG;
     for (i = 0; i < 2 * N; i++) if (!isfinite(inputs[i])) return SKERRY_E_ARG;
     ns = sk_verify_sample_count(N, t_max_s, opt->dt_fine_s);
@@ -341,15 +380,30 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
     mark = sk_arena_mark(a);
     st = check_init(&K, p, ix, clearance_m, opt, a, rep);
     if (st != SKERRY_OK) { sk_arena_reset(a, mark); return st; }
+    rep->mode = per_interval ? SK_VERIFY_PER_INTERVAL : SK_VERIFY_OPEN_LOOP;
 
     memcpy(x, x0, sizeof x);
     for (k = 0; k < N; k++) {
         const double *XN = inputs + 2 * k;
         bound_check(&K, XN[0], p->X_min_N, p->X_max_N);
         bound_check(&K, XN[1], p->N_min_Nm, p->N_max_Nm);
+        if (per_interval) {
+            /* the gap to node k (for k = 0 between the requested start and node 0),
+               then the check before this interval's pose (the swept test covers the
+               step from the previous simulation's end to the node) and its simulation
+               from the node */
+            node_gap(rep, opt, x, node_states + 6 * k);
+            if (k > 0) {
+                vf_pose q;
+                q.t = (double)k * dtk; q.n = x[0]; q.e = x[1]; q.psi = x[2];
+                check_pose(&K, &q);
+            }
+            memcpy(x, node_states + 6 * k, sizeof x);
+            if (k == 0) memcpy(x, x0, sizeof x);   /* the first interval flies from the start */
+        }
         for (j = 0; j < M; j++) {
             vf_pose q;
-            if (j == 0 && node_states) {
+            if (j == 0 && node_states && !per_interval) {
                 for (i = 0; i < 6; i++) {
                     double d = fabs(x[i] - node_states[6 * k + i]);
                     if (!(d <= rep->max_defect)) rep->max_defect = d;
@@ -371,7 +425,9 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
         if (out_samples) put_sample(&out_samples[idx], q.t, x, inputs + 2 * (N - 1));
         check_pose(&K, &q);
         state_bounds(&K, x[3], x[4], x[5]);
-        if (node_states)
+        if (per_interval)
+            node_gap(rep, opt, x, node_states + 6 * N);
+        else if (node_states)
             for (i = 0; i < 6; i++) {
                 double d = fabs(x[i] - node_states[6 * N + i]);
                 if (!(d <= rep->max_defect)) rep->max_defect = d;

@@ -1,9 +1,23 @@
 /* Verification of a step-3 result (host build only: uses libccd).
  *
  * sk_verify_run simulates the optimal inputs (piecewise constant on N equal intervals of
- * t_max/N) from the start state with a fine classic RK4 of sk_vessel_rhs (each interval
- * split into M = ceil((t_max/N)/dt_fine) equal steps, so the shooting nodes fall on the
- * fine grid), then checks along the simulated trajectory:
+ * t_max/N) with a fine classic RK4 of sk_vessel_rhs (each interval split into
+ * M = ceil((t_max/N)/dt_fine) equal steps, so the shooting nodes fall on the fine grid)
+ * in one of two modes:
+ *   - SK_VERIFY_PER_INTERVAL (the default, and what the planner's `verified` means):
+ *     interval k is flown from its planned node state x_k (interval 0 from the
+ *     requested start state) with its planned input, and where it ends must lie
+ *     within the gap bounds of node x_{k+1} (position gap_pos_m, heading gap_psi_rad,
+ *     u and v gap_vel_mps, r gap_r_radps; the requested start against node 0 too).
+ *     This is what an autopilot flies that follows the planned inputs and corrects a
+ *     deviation of at most those bounds once per interval (about 5 s) with feedback on
+ *     the planned states; it holds for open-loop unstable vessels (the ferry: sway-yaw
+ *     eigenvalue near +0.85 1/s at 2.5 m/s), where one open-loop simulation of the
+ *     whole plan drifts kilometres away on round-off alone. The step from an
+ *     interval's end to the next node is part of the swept clearance check.
+ *   - SK_VERIFY_OPEN_LOOP (and whenever node_states is NULL): one simulation of all
+ *     inputs from the start state, no correction (stable vessels pass it too).
+ * Checks along the simulated trajectory:
  *   - clearance of the hull footprint (length_m x beam_m rectangle about the body
  *     origin, rotated by psi) to the true map edges (land, holes, boundary):
  *       * analytic rectangle-segment distance at every fine sample (reported as
@@ -23,9 +37,11 @@
  *   - state bounds (u, |v|, |r| with a relative tolerance bound_tol) along the samples
  *     and input bounds of the given inputs;
  *   - the max defect between the simulated states at the nodes and the NLP's node
- *     states (any component; reported only, not part of the verdict).
+ *     states (any component; open loop: reported only; per interval: the node gaps,
+ *     part of the verdict through the gap bounds).
  * verified = 1 iff min_clearance_m >= clearance_m - clear_tol_m and no swept GJK test
- * hit and goal_error_m <= goal_tol_m and bounds are ok and the start is in water.
+ * hit and goal_error_m <= goal_tol_m and bounds are ok and the start is in water and
+ * (per interval) every node gap is within its bound.
  *
  * The |.| inside the damping is the model's smooth one (eps_abs_mps): the difference
  * to the exact model is far below the tolerances. */
@@ -37,12 +53,19 @@
 #define SK_VERIFY_SEARCH_M 50.0   /* extra search radius beyond the clearance, m */
 #define SK_VERIFY_MAX_STEPS 10000000L  /* cap on fine steps of one simulation */
 
+enum { SK_VERIFY_OPEN_LOOP = 0, SK_VERIFY_PER_INTERVAL = 1 };
+
 typedef struct sk_verify_options {
     double dt_fine_s;      /* fine RK4 step, s (default 0.05) */
     double clear_tol_m;    /* clearance tolerance, m (default 0.5) */
     double goal_tol_m;     /* goal position tolerance, m (default 5) */
     double bound_tol;      /* relative state/input bound tolerance (default 1e-3) */
     double max_path_step_m;/* sk_verify_samples: interpolation spacing, m (default 1) */
+    int mode;              /* SK_VERIFY_PER_INTERVAL (default) or SK_VERIFY_OPEN_LOOP */
+    double gap_pos_m;      /* per interval: position gap bound at a node (default 0.5) */
+    double gap_psi_rad;    /* heading gap bound (default 0.01) */
+    double gap_vel_mps;    /* u and v gap bound (default 0.05) */
+    double gap_r_radps;    /* yaw-rate gap bound (default 0.005) */
 } sk_verify_options;
 
 void sk_verify_options_default(sk_verify_options *o);
@@ -61,6 +84,9 @@ typedef struct sk_verify_report {
     int bounds_ok;
     double max_bound_violation; /* max over states and inputs of the excess, own units */
     int n_samples;            /* fine samples checked */
+    int mode;                 /* the mode that ran (SK_VERIFY_...) */
+    int gaps_ok;              /* per interval: every node gap within bounds (else 1) */
+    double gap_pos_m, gap_psi_rad, gap_vel_mps, gap_r_radps; /* largest node gaps */
 } sk_verify_report;
 
 /* Number of fine samples sk_verify_run produces (N*M + 1), or -1 for bad arguments. */

@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
@@ -252,6 +253,7 @@ static void node_defects_and_bounds_are_reported(void **state)
 {
     double x0[6] = { 2000, 2000, 0, 3, 0, 0 }, in[8], goal[2] = { 0, 0 };
     double nodes[30];
+    sk_verify_options o;
     sk_verify_report rep;
     skerry_sample *smp;
     long ns, M;
@@ -271,12 +273,36 @@ static void node_defects_and_bounds_are_reported(void **state)
     }
     assert_int_equal(sk_verify_run(&E.p, &E.ix, x0, in, 4, 40.0, nodes, goal, 20.0, NULL,
                                    &E.a, &rep, NULL), SKERRY_OK);
+    assert_int_equal(rep.mode, SK_VERIFY_PER_INTERVAL);
     assert_true(rep.max_defect < 1e-12);
+    assert_true(rep.gaps_ok);
     assert_true(rep.bounds_ok);
+    sk_verify_options_default(&o);
+    o.mode = SK_VERIFY_OPEN_LOOP;
+    assert_int_equal(sk_verify_run(&E.p, &E.ix, x0, in, 4, 40.0, nodes, goal, 20.0, &o,
+                                   &E.a, &rep, NULL), SKERRY_OK);
+    assert_true(rep.max_defect < 1e-12);
     nodes[6 * 2 + 4] += 0.25;
-    assert_int_equal(sk_verify_run(&E.p, &E.ix, x0, in, 4, 40.0, nodes, goal, 20.0, NULL,
+    /* open loop: the defect at node 2 is the perturbation, reported only */
+    assert_int_equal(sk_verify_run(&E.p, &E.ix, x0, in, 4, 40.0, nodes, goal, 20.0, &o,
                                    &E.a, &rep, NULL), SKERRY_OK);
     assert_true(fabs(rep.max_defect - 0.25) < 1e-12);
+    assert_true(rep.gaps_ok);
+    /* per interval: a 0.25 m/s sway gap at node 2 is beyond the 0.05 m/s bound */
+    assert_int_equal(sk_verify_run(&E.p, &E.ix, x0, in, 4, 40.0, nodes, goal, 20.0, NULL,
+                                   &E.a, &rep, NULL), SKERRY_OK);
+    assert_true(rep.max_defect >= 0.25 - 1e-12);
+    assert_true(fabs(rep.gap_vel_mps - rep.max_defect) < 1e-12 || rep.gap_vel_mps >= 0.25);
+    assert_false(rep.gaps_ok);
+    assert_false(rep.verified);
+    nodes[6 * 2 + 4] -= 0.25;
+    /* a start state other than node 0 is a gap too (the plan must start where asked) */
+    x0[5] = 0.01;
+    assert_int_equal(sk_verify_run(&E.p, &E.ix, x0, in, 4, 40.0, nodes, goal, 20.0, NULL,
+                                   &E.a, &rep, NULL), SKERRY_OK);
+    assert_true(rep.gap_r_radps >= 0.01 - 1e-12);
+    assert_false(rep.verified);
+    x0[5] = 0.0;
     /* an input beyond the surge force bound */
     in[2] = E.p.X_max_N * 1.1;
     assert_int_equal(sk_verify_run(&E.p, &E.ix, x0, in, 4, 40.0, NULL, goal, 20.0, NULL,
@@ -290,6 +316,51 @@ static void node_defects_and_bounds_are_reported(void **state)
     assert_int_equal(sk_verify_run(&E.p, &E.ix, x0, in, 4, 40.0, NULL, goal, 20.0, NULL,
                                    &E.a, &rep, NULL), SKERRY_OK);
     assert_false(rep.bounds_ok);
+}
+
+/* The ferry is open-loop unstable in sway-yaw. A plan like the NLP's: 300 intervals
+   of 1 s, the yaw moment of each chosen at its node by a heading hold (as an
+   optimiser's inputs would keep the plan straight), the nodes from the NLP's coarse
+   RK4 (4 substeps an interval, each interval from its own node). One open-loop fine
+   simulation of those inputs amplifies the small integration differences into a
+   course hundreds of metres off the plan; flown interval by interval from the nodes,
+   the plan is consistent to far below the gap bounds and verifies. */
+static void unstable_ferry_verifies_per_interval_not_open_loop(void **state)
+{
+    enum { NI = 300, SUB = 4 };
+    static double in[2 * NI], nodes[6 * (NI + 1)];
+    double x0[6] = { 1700, 2500, 0.0, 2.5, 0.0, 1e-4 }, goal[2], x[6];
+    sk_verify_options o;
+    sk_verify_report rep;
+    int k;
+    (void)state;
+    env_init();
+    skerry_vessel_ferry(&E.p);
+    memcpy(x, x0, sizeof x);
+    memcpy(nodes, x0, sizeof x);
+    for (k = 0; k < NI; k++) {
+        double N = -(8000.0 * x[5] + 2000.0 * x[2]);
+        in[2 * k] = (80.0 + 190.0 * 2.5) * 2.5;   /* steady surge force at 2.5 m/s */
+        in[2 * k + 1] = N > E.p.N_max_Nm ? E.p.N_max_Nm : N < E.p.N_min_Nm ? E.p.N_min_Nm : N;
+        sk_vessel_rk4(&E.p, x, in + 2 * k, 1.0, SUB, x);
+        memcpy(nodes + 6 * (k + 1), x, sizeof x);
+    }
+    goal[0] = x[0]; goal[1] = x[1];
+    assert_true(x[0] > 2300.0);   /* the plan goes north, about straight */
+    sk_verify_options_default(&o);
+    o.mode = SK_VERIFY_OPEN_LOOP;
+    assert_int_equal(sk_verify_run(&E.p, &E.ix, x0, in, NI, 1.0 * NI, nodes, goal, 20.0, &o,
+                                   &E.a, &rep, NULL), SKERRY_OK);
+    assert_false(rep.verified);
+    assert_true(rep.goal_error_m > 100.0);
+    assert_int_equal(sk_verify_run(&E.p, &E.ix, x0, in, NI, 1.0 * NI, nodes, goal, 20.0, NULL,
+                                   &E.a, &rep, NULL), SKERRY_OK);
+    assert_int_equal(rep.mode, SK_VERIFY_PER_INTERVAL);
+    assert_true(rep.gaps_ok);
+    assert_true(rep.gap_pos_m < 1e-3);
+    assert_true(rep.goal_error_m < 1e-3);
+    assert_true(rep.bounds_ok);
+    assert_true(rep.verified);
 }
 
 static void sampled_path_cutting_a_corner_fails(void **state)
@@ -397,6 +468,7 @@ int main(void)
         cmocka_unit_test(clearance_beside_an_island_is_measured_exactly),
         cmocka_unit_test(driving_into_an_island_fails),
         cmocka_unit_test(node_defects_and_bounds_are_reported),
+        cmocka_unit_test(unstable_ferry_verifies_per_interval_not_open_loop),
         cmocka_unit_test(sampled_path_cutting_a_corner_fails),
         cmocka_unit_test(random_poses_match_brute_force_clearance),
         cmocka_unit_test(bad_arguments_are_rejected),
