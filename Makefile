@@ -217,15 +217,28 @@ install: $(LIB) $(PORT_LIB) ## PREFIX=/usr/local DESTDIR=: headers, libraries, s
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(SKERRY_VERSION)|' \
 	  -e 's|@LIBS@|$(SS_LIBS) -lm|' tools/skerry.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/skerry.pc
 
-# Installs into a staging folder and builds tests/install/use_skerry.c with pkg-config.
+# Installs with PREFIX=$(STAGE) (as a user's `make install PREFIX=/tmp/x`), then builds
+# and runs, with nothing but pkg-config's answer, both without and with --static:
+# the README's API example (the C block after README.md's "install-check" marker, with
+# tests/install/readme_main.c; it plans steps 1-3) and tests/install/use_skerry.c.
 STAGE := $(abspath $(BUILD)/stage)
-install-check: ## install into build/stage, build and run tests/install/ with pkg-config
-	@rm -rf $(STAGE)
-	$(MAKE) --no-print-directory install DESTDIR=$(STAGE) PREFIX=/usr/local
-	$(CC) -std=c99 -Wall -Werror tests/install/use_skerry.c -o $(BUILD)/use_skerry \
-	  $$(PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
-	     pkg-config --cflags --libs --static skerry)
-	$(BUILD)/use_skerry
+IC_DIR := $(BUILD)/install
+IC_PC  := PKG_CONFIG_PATH=$(STAGE)/lib/pkgconfig pkg-config
+install-check: ## install into build/stage, build the README example with pkg-config (plain and --static), run it
+	@rm -rf $(STAGE) $(IC_DIR); mkdir -p $(IC_DIR)
+	$(MAKE) --no-print-directory install PREFIX=$(STAGE) DESTDIR=
+	@v=$$($(IC_PC) --modversion skerry); [ "$$v" = "$(SKERRY_VERSION)" ] || \
+	  { echo "install-check: skerry.pc says '$$v', skerry.h $(SKERRY_VERSION)" >&2; exit 1; }
+	@awk '/<!-- install-check: API example -->/ { m = 1; next } m && /^```c$$/ { f = 1; next } \
+	  f && /^```$$/ { exit } f { print }' README.md > $(IC_DIR)/readme_api.c; \
+	  [ -s $(IC_DIR)/readme_api.c ] || { echo "install-check: no API example in README.md" >&2; exit 1; }
+	@set -e; for form in plain static; do \
+	  flags=$$($(IC_PC) --cflags --libs $$([ $$form = static ] && echo --static) skerry); \
+	  echo "install-check ($$form): cc ... $$flags"; \
+	  $(CC) -std=c99 -Wall -Wextra -Werror -o $(IC_DIR)/readme_$$form $(IC_DIR)/readme_api.c tests/install/readme_main.c $$flags; \
+	  $(CC) -std=c99 -Wall -Wextra -Werror -o $(IC_DIR)/use_skerry_$$form tests/install/use_skerry.c $$flags; \
+	  $(IC_DIR)/readme_$$form; $(IC_DIR)/use_skerry_$$form; done
+	@echo "install-check: passed (pkg-config --cflags --libs skerry, with and without --static)"
 
 ##@ Other
 clean: ## remove build/, out/ and ./plan_cli

@@ -51,7 +51,8 @@ fr_cleanup() {
   done
 }
 
-# fr_new NAME: a fresh root with the project cloned; prints its path
+# fr_new NAME: a fresh root with the project cloned; its path in FR_ROOT (not printed:
+# FR_ROOTS must grow in this shell for the cleanup)
 fr_new() {
   local r
   r=$(mktemp -d "/tmp/skerry-ci-$1.XXXXXX")
@@ -61,7 +62,7 @@ fr_new() {
   git clone -q "$FR_REPO" "$r/root/project"
   mount -t proc proc "$r/proc"
   mount --bind "$FR_CACHE/apt" "$r/var/cache/apt/archives"
-  echo "$r"
+  FR_ROOT=$r
 }
 
 # fr_sh ROOT CMD: run CMD in the project folder of ROOT (a login-like clean environment)
@@ -73,7 +74,7 @@ fr_sh() {
 if [ "${BASH_SOURCE[0]}" = "$0" ]; then
   case "${1:-}" in
     base) fr_base ;;
-    run)  fr_base; trap fr_cleanup EXIT; root=$(fr_new "$2"); fr_sh "$root" "$3" ;;
+    run)  fr_base; trap fr_cleanup EXIT; fr_new "$2"; fr_sh "$FR_ROOT" "$3" ;;
     *)    echo "usage: $0 base | run NAME CMD" >&2; exit 2 ;;
   esac
 fi

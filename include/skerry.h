@@ -26,6 +26,9 @@ extern "C" {
 #define SKERRY_VERSION_MINOR 1
 #define SKERRY_VERSION_PATCH 0
 #define SKERRY_VERSION_STRING "0.1.0"
+/* The version the library was built as (SKERRY_VERSION_STRING of its build), to compare
+   with the header's when linking against an installed copy. */
+const char *skerry_version(void);
 
 /* ---- status ----------------------------------------------------------- */
 typedef enum skerry_status {

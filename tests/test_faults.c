@@ -1,5 +1,5 @@
-/* Fault injection for the whole planner through the public API (CONVENTIONS.md
-   "Tests", SQLite's OOM loop): the k-th pool allocation of a map load or of a
+/* Fault injection for the whole planner through the public API (docs/design.md §9,
+   tests; SQLite's OOM loop): the k-th pool allocation of a map load or of a
    steps=2 plan fails (sk_arena.fail_at, reached through the private planner struct)
    for every k until the call succeeds, on the real Stavanger map with both roadmaps.
    Each failing call must return SKERRY_E_NOMEM (or SKERRY_E_CAPACITY), hand out no

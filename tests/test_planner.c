@@ -737,7 +737,7 @@ static void oom_loop_steps2(void **state)
 }
 
 /* ---- step 3 ------------------------------------------------------------------------------ */
-/* Independent model of DESIGN.md's Telemetron table (not src/vessel.c): eta' = R(psi) nu,
+/* Independent model of the Telemetron table of docs/design.md §3 (not src/vessel.c): eta' = R(psi) nu,
    M nu' + C(nu) nu + D(nu) nu = [X, 0, N], integrated by RK4. */
 static void tele_rhs(const double x[6], const double XN[2], double f[6])
 {

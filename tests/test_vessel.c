@@ -1,5 +1,5 @@
 /* Vessel model: derivatives against central finite differences (Telemetron and the
-   coupled ferry), the closed-form Telemetron model of DESIGN.md, steady-state inverse,
+   coupled ferry), the closed-form Telemetron model of docs/design.md §3, steady-state inverse,
    RK4 against a fine reference, and the vessel file parser. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -140,7 +140,7 @@ static void ferry_derivatives_match_finite_differences(void **state)
     check_rhs_derivs(&p);
 }
 
-/* Closed form of DESIGN.md section 3 (with the same smooth |.|) */
+/* Closed form of docs/design.md §3 (with the same smooth |.|) */
 static void telemetron_matches_design_table(void **state)
 {
     skerry_vessel_params p;
