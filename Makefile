@@ -265,3 +265,4 @@ FORCE:
 -include tests/fuzz/fuzz.mk
 # header dependencies written by -MMD (absent before the first build)
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
+-include tests/reliability.mk
