@@ -62,6 +62,10 @@ typedef enum skerry_status {
     SKERRY_W_BUDGET,        /* the budget ran out in step 3; the returned trajectory is
                                the best verified Ipopt iterate */
     SKERRY_E_VERIFY,        /* no trajectory passed verification */
+    SKERRY_E_BUDGET,        /* the budget ran out before a usable trajectory: none is
+                               returned (info.budget_note says where) */
+    SKERRY_E_CANCELLED,     /* the port's cancel hook stopped the plan before a usable
+                               trajectory: none is returned */
     SKERRY_STATUS_COUNT
 } skerry_status;
 
@@ -247,6 +251,22 @@ typedef struct skerry_info {
                              planner struct + map region + plan work */
     char capacity_limit[48];  /* which limit ran out, for SKERRY_E_CAPACITY (for
                                  SKERRY_E_NOMEM: "pool (skerry_memsize)") */
+    /* the budget (settings.budget_s) covers the whole call: steps 1-2, the corridors,
+       the NLP set-up, the projection, the solve, the verification and the fallback.
+       It is checked between them, inside their long loops, and before each against
+       a prediction of its cost, so a phase that cannot finish in what is left is not
+       started. When the budget or the cancel hook ends a plan, budget_note says in
+       which phase and why (e.g. "budget ended in step 3: solver (predicted 1200 ms,
+       left 31 ms)"); "" otherwise. The per-phase times above (roadmap_ms,
+       refine_ms, project_ms, ocp_ms, callback_ms, verify_ms) say where it went. */
+    char budget_note[96];
+    double verify_ms;     /* verification and fallback checks of step 3, ms */
+    /* Step 3's fallback: any returned trajectory, whatever the status, starts at the
+       start state, keeps the vessel's state and input bounds and the clearance, and
+       has a finite energy. When the solver's point is not usable and the warm start
+       fails one of these, no trajectory is returned and fallback_text says which
+       (e.g. "the warm start breaks the vessel's input bounds"); "" otherwise. */
+    const char *fallback_text;
 } skerry_info;
 
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,

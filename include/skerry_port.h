@@ -28,6 +28,15 @@ typedef struct skerry_port {
     long (*read_file)(void *ctx, const char *path, char *buf, size_t cap,
                       char *errbuf, size_t errcap);
     void *ctx;
+    /* Optional cancel hook: polled during a plan call (between its phases, inside
+       its long loops and at every solver iteration, with the same cheap clock test
+       as the budget); return non-zero to stop the plan, which then ends with
+       SKERRY_E_CANCELLED or a usable result found before (status and
+       info.budget_note say which). A supervisor thread typically sets an atomic
+       flag that this reads: it is called on the planning thread with cancel_ctx.
+       NULL: none. */
+    int (*cancel)(void *cancel_ctx);
+    void *cancel_ctx;
 } skerry_port;
 
 /* ports/posix: a ready port (clock_gettime(CLOCK_MONOTONIC), log to stderr at or

@@ -30,6 +30,8 @@ static const char *const status_text[SKERRY_STATUS_COUNT] = {
     "warm start only: step 3 failed or ran out of budget, the trajectory is not dynamically optimised",
     "budget exhausted in step 3: the trajectory is the best verified iterate, not converged",
     "no trajectory passed verification",
+    "the budget ran out before a usable trajectory was found (no trajectory)",
+    "the plan was cancelled through the port's cancel hook (no trajectory)",
 };
 
 const char *skerry_status_str(skerry_status s)

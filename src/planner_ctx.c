@@ -40,3 +40,8 @@ void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const do
     o->u_mps = x[3]; o->v_mps = x[4]; o->r_radps = x[5];
     o->X_N = XN[0]; o->N_Nm = XN[1];
 }
+
+skerry_status sk_plan_budget_status(const sk_plan_ctx *c)
+{
+    return c->budget.state == SK_BUDGET_CANCELLED ? SKERRY_E_CANCELLED : SKERRY_E_BUDGET;
+}

@@ -95,17 +95,26 @@ static skerry_status prepare(sk_plan_ctx *c)
     return SKERRY_OK;
 }
 
-/* Steps 1..settings.steps, stopping at the first that does not succeed. */
+/* Steps 1..settings.steps, stopping at the first that does not succeed, and between
+   steps when the budget has run out or the cancel hook says stop (a step that
+   finished keeps its results; the call has no trajectory then). */
 static skerry_status run_steps(sk_plan_ctx *c)
 {
+    const skerry_planner *p = c->p;
     skerry_status st = check_request(c);
     if (st != SKERRY_OK) return st;
+    sk_budget_init(&c->budget, p->has_port ? &p->port : NULL, c->t0, c->s->budget_s);
     st = prepare(c);
     if (st != SKERRY_OK) return st;
+    if (sk_budget_check(&c->budget, "the request checks")) return sk_plan_budget_status(c);
     st = sk_plan_step1(c);
     if (st != SKERRY_OK || c->s->steps == 1) return st;
+    if (sk_budget_check(&c->budget, "step 1 (roadmap and search)"))
+        return sk_plan_budget_status(c);
     st = sk_plan_step2(c);
     if (st != SKERRY_OK || c->s->steps == 2) return st;
+    if (sk_budget_check(&c->budget, "step 2 (refinement and warm start)"))
+        return sk_plan_budget_status(c);
     return sk_plan_step3(c);
 }
 
@@ -117,6 +126,12 @@ static skerry_status finish(sk_plan_ctx *c, skerry_status st)
     skerry_info *info = c->info;
     if (p->arena.failed && st != SKERRY_E_NOMEM && usable(st)) st = SKERRY_E_NOMEM;
     if (st == SKERRY_E_NOMEM && !info->capacity_limit[0]) sk_plan_set_limit(info, "pool (skerry_memsize)");
+    if (c->budget.note[0]) {
+        size_t k;
+        for (k = 0; c->budget.note[k] && k + 1 < sizeof info->budget_note; k++)
+            info->budget_note[k] = c->budget.note[k];
+        info->budget_note[k] = '\0';
+    }
     info->total_ms = sk_planner_ms_since(p, c->t0);
     info->memory_bytes = sizeof(skerry_planner) + p->arena.high;
     if (!usable(st)) {
@@ -142,6 +157,7 @@ skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
     memset(info, 0, sizeof *info);
     info->solver_status = -1;
     info->solver_status_text = "";
+    info->fallback_text = "";
     info->min_clearance_m = -1.0;
     info->goal_error_m = -1.0;
     if (!sk_planner_valid(p)) {

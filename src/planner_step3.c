@@ -18,6 +18,7 @@
 #ifndef SKERRY_NO_HOST
 #include "project.h"   /* host only: SuiteSparse AMD + LDL */
 #endif
+#include <math.h>
 #include <string.h>
 
 #define SK_CORRIDOR_MARGIN_M 1.0    /* extra corridor shrink, m */
@@ -25,6 +26,19 @@
 #define SK_CORRIDOR_MAX_HS 6        /* land halfspaces per constrained point */
 #define SK_VERIFY_DEFECT 1e-3       /* max NLP defect accepted (any component) */
 #define SK_NLP_TOL 1e-6             /* back end tolerance */
+
+/* Cost models of the phases, for the budget (budget.h): never start a phase that
+   cannot finish in what is left, and keep the fallback's cost in reserve while the
+   solver iterates. Per-unit costs measured on the development host (2 shared cores,
+   tools/bench_budget.c and docs/benchmarks.md), times SK_COST_SAFETY. */
+#define SK_COST_SAFETY 2.0
+#define SK_COST_CORRIDOR_S 2.0e-6   /* per constrained point */
+#define SK_COST_NLP_S 2.0e-6        /* NLP set-up, per interval */
+#define SK_COST_PROJECT_S 1.0e-4    /* projection, per interval */
+#define SK_COST_IPOPT_S 0.05        /* first solver iteration at 1e4 rows + columns ... */
+#define SK_COST_IPOPT_EXP 1.5       /* ... growing as (rows + columns)^1.5 (MUMPS) */
+#define SK_COST_VERIFY_S 2.0e-6     /* verification, per fine step of 0.05 s */
+#define SK_COST_FALLBACK_S 3.0e-6   /* warm-start check, per metre of path and per sample */
 
 /* The step's working state, shared by its phases. */
 typedef struct sk_ocp {
@@ -41,21 +55,52 @@ typedef struct sk_ocp {
     double *w_ws;              /* the warm start as an NLP point (for the fallback) */
 } sk_ocp;
 
-/* Phase: corridors at every node and RK4 substep point of the warm start. */
-static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
+/* ---- predictions (seconds) ---- */
+static double predict_solve_start(const sk_plan_ctx *c, const sk_ocp *o)
 {
-    skerry_planner *p = c->p;
-    const sk_warmstart *ws = o->ws;
-    sk_vec2 *pts;
-    int k, j, N = o->N, S;
+    /* corridors, NLP, projection and one solver iteration; rows + columns of the KKT
+       system: 8 variables and about 6 dynamics + corridor rows per interval, plus a
+       corridor row per substep point */
+    double kkt = 14.0 * (double)o->N + 2.0 * (double)o->npts;
+    double t = SK_COST_CORRIDOR_S * o->npts + SK_COST_NLP_S * o->N +
+               SK_COST_IPOPT_S * pow(kkt / 1e4, SK_COST_IPOPT_EXP);
+    if (c->s->project_warmstart) t += SK_COST_PROJECT_S * o->N;
+    return SK_COST_SAFETY * t;
+}
 
+static double predict_verify(const sk_ocp *o)
+{
+    return SK_COST_SAFETY * SK_COST_VERIFY_S * (o->ws->t_max_s / 0.05 + (double)o->N);
+}
+
+static double predict_fallback(const sk_ocp *o)
+{
+    return SK_COST_SAFETY * SK_COST_FALLBACK_S * (o->ws->L_m + (double)o->npts);
+}
+
+/* Phase: corridors at every node and RK4 substep point of the warm start. */
+/* The grid: RK4 substeps per interval, constrained points, substep length. */
+static skerry_status ocp_grid(sk_plan_ctx *c, sk_ocp *o)
+{
+    const sk_warmstart *ws = o->ws;
+    int N = o->N, S;
     S = o->S = sk_nlp_default_substeps(ws->t_max_s, N);
-    if ((long)N * S > (long)SK_SUBSTEPS_PER_INTERVAL_BUDGET * p->lim.max_intervals) {
+    if ((long)N * S > (long)SK_SUBSTEPS_PER_INTERVAL_BUDGET * c->p->lim.max_intervals) {
         sk_plan_set_limit(c->info, "max_intervals");
         return SKERRY_E_CAPACITY;
     }
     o->npts = N * S + 1;
     o->h = ws->t_max_s / ((double)N * (double)S);
+    return SKERRY_OK;
+}
+
+static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
+{
+    skerry_planner *p = c->p;
+    const sk_warmstart *ws = o->ws;
+    sk_vec2 *pts;
+    int k, j, N = o->N, S = o->S;
+
     pts = SK_NEW(&p->arena, sk_vec2, o->npts);
     if (!pts) return SKERRY_E_NOMEM;
     for (k = 0; k < N; k++)
@@ -218,28 +263,113 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
    raw_status 0) is SKERRY_E_BACKEND; every other outcome (converged, budget or
    iteration cap, solver failure) is SKERRY_OK here and goes through the
    verification and the fallback rules. */
+/* The problem as the back end sees it: the NLP's callbacks, and at every iteration
+   the call's budget and cancel hook. The solve stops when what is left would not
+   pay for one more iteration (as long as the last one took) plus the reserve (the
+   verification of the point and the fallback). */
+typedef struct sk_budget_nlp {
+    skerry_nlp_problem *orig;
+    sk_budget *b;
+    double reserve_s, t_last_s;
+} sk_budget_nlp;
+
+static int bn_f(void *x, const double *w, double *f)
+{
+    skerry_nlp_problem *o = ((sk_budget_nlp *)x)->orig;
+    return o->f(o->ctx, w, f);
+}
+static int bn_grad_f(void *x, const double *w, double *g)
+{
+    skerry_nlp_problem *o = ((sk_budget_nlp *)x)->orig;
+    return o->grad_f(o->ctx, w, g);
+}
+static int bn_g(void *x, const double *w, double *gv)
+{
+    skerry_nlp_problem *o = ((sk_budget_nlp *)x)->orig;
+    return o->g(o->ctx, w, gv);
+}
+static int bn_jac_structure(void *x, int *irow, int *jcol)
+{
+    skerry_nlp_problem *o = ((sk_budget_nlp *)x)->orig;
+    return o->jac_structure(o->ctx, irow, jcol);
+}
+static int bn_jac_values(void *x, const double *w, double *vals)
+{
+    skerry_nlp_problem *o = ((sk_budget_nlp *)x)->orig;
+    return o->jac_values(o->ctx, w, vals);
+}
+static int bn_hess_structure(void *x, int *irow, int *jcol)
+{
+    skerry_nlp_problem *o = ((sk_budget_nlp *)x)->orig;
+    return o->hess_structure(o->ctx, irow, jcol);
+}
+static int bn_hess_values(void *x, const double *w, double obj_factor, const double *lambda,
+                          double *vals)
+{
+    skerry_nlp_problem *o = ((sk_budget_nlp *)x)->orig;
+    return o->hess_values(o->ctx, w, obj_factor, lambda, vals);
+}
+static int bn_iterate(void *x, int iter, double obj, double inf_pr, double inf_du,
+                      const double *w)
+{
+    sk_budget_nlp *bn = (sk_budget_nlp *)x;
+    skerry_nlp_problem *o = bn->orig;
+    double now, step;
+    if (o->iterate && !o->iterate(o->ctx, iter, obj, inf_pr, inf_du, w)) return 0;
+    if (sk_budget_check(bn->b, "step 3: solver")) return 0;
+    if (!(bn->b->limit_s > 0.0)) return 1;
+    now = bn->b->now_s(bn->b->ctx);
+    step = now - bn->t_last_s;
+    bn->t_last_s = now;
+    return sk_budget_would_fit(bn->b, bn->reserve_s + step,
+                               "step 3: another solver iteration");
+}
+
+static void budget_problem(sk_budget_nlp *bn, skerry_nlp_problem *q)
+{
+    skerry_nlp_problem *o = bn->orig;
+    *q = *o;   /* same sizes and arrays (w0 in/out), our callbacks */
+    q->ctx = bn;
+    q->f = o->f ? bn_f : NULL;
+    q->grad_f = o->grad_f ? bn_grad_f : NULL;
+    q->g = o->g ? bn_g : NULL;
+    q->jac_structure = o->jac_structure ? bn_jac_structure : NULL;
+    q->jac_values = o->jac_values ? bn_jac_values : NULL;
+    q->hess_structure = o->hess_structure ? bn_hess_structure : NULL;
+    q->hess_values = o->hess_values ? bn_hess_values : NULL;
+    q->iterate = bn_iterate;
+}
+
 static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
-                               const struct skerry_nlp_backend *be)
+                               const struct skerry_nlp_backend *be, double reserve_s)
 {
     skerry_planner *p = c->p;
     const skerry_settings *s = c->s;
     skerry_info *info = c->info;
     skerry_nlp_options opt;
+    skerry_nlp_problem q;
+    sk_budget_nlp bn;
     skerry_status st;
     double budget_left;
 
     memset(&opt, 0, sizeof opt);
     opt.max_iter = s->ipopt_max_iter;
     opt.tol = SK_NLP_TOL;
-    if (s->budget_s > 0.0 && p->has_port && p->port.now_s) {
-        budget_left = s->budget_s - (sk_planner_now(p) - c->t0);
+    if (c->budget.limit_s > 0.0) {
+        /* the back end's own clock test too: what is left minus the reserve */
+        budget_left = sk_budget_left(&c->budget) - reserve_s;
         opt.budget_s = budget_left > 1e-3 ? budget_left : 1e-3;
     }
     opt.print_level = s->verbose > 0 ? s->verbose : 0;
     opt.lbfgs = s->lbfgs;
     memset(&o->nres, 0, sizeof o->nres);
     sk_nlp_reset_timer(o->nlp);
-    st = be->solve(be->ctx, &o->prob, &opt, &o->nres);
+    bn.orig = &o->prob;
+    bn.b = &c->budget;
+    bn.reserve_s = reserve_s;
+    bn.t_last_s = sk_planner_now(p);
+    budget_problem(&bn, &q);
+    st = be->solve(be->ctx, &q, &opt, &o->nres);
     info->iterations = o->nres.iterations;
     info->solver_status = o->nres.raw_status;
     info->solver_status_text = o->nres.text ? o->nres.text : "";
@@ -285,17 +415,23 @@ static skerry_status ocp_accept(sk_plan_ctx *c, sk_ocp *o, sk_verify_out *vo, in
     skerry_info *info = c->info;
     sk_nlp_report rep;
     skerry_status st;
+    double tv = sk_planner_now(c->p);
     *done = 0;
     memset(&rep, 0, sizeof rep);
     memset(vo, 0, sizeof *vo);
-    if (sk_nlp_evaluate(o->nlp, o->prob.w0, &rep) == 0) {
+    vo->why = "";
+    if (sk_nlp_evaluate(o->nlp, o->prob.w0, &rep) == 0 &&
+        sk_budget_would_fit(&c->budget, predict_verify(o), "step 3: verification")) {
         st = sk_plan_verify_solution(c, o->v, o->prob.w0, o->N, o->ws->t_max_s, vo);
+        info->verify_ms += sk_planner_ms_since(c->p, tv);
         if (st == SKERRY_E_NOMEM) return st;
     } else {
         vo->ok = 0;
     }
     info->max_defect = rep.max_defect;
-    if (rep.max_defect > SK_VERIFY_DEFECT) vo->ok = 0;
+    if (rep.max_defect > SK_VERIFY_DEFECT || !(rep.energy_J == rep.energy_J) ||
+        rep.energy_J - rep.energy_J != 0.0)
+        vo->ok = 0;
     if (!vo->ok || (o->nres.status != SKERRY_OK && o->nres.status != SKERRY_W_BUDGET))
         return SKERRY_OK;
     st = fill_trajectory(c, o, o->prob.w0);
@@ -310,17 +446,59 @@ static skerry_status ocp_accept(sk_plan_ctx *c, sk_ocp *o, sk_verify_out *vo, in
     return o->nres.status == SKERRY_OK ? SKERRY_OK : SKERRY_W_BUDGET;
 }
 
-/* Phase: the fallback. The warm start, if it keeps the clearance (it is not
-   dynamically feasible: the check is geometric, on the warm-start poses at every
-   RK4 substep point); else SKERRY_E_VERIFY with the solver point's verification. */
+/* 1 if the first sample is the requested start state within the node-gap bounds of
+   the verification (verify.h: 0.5 m, 0.01 rad modulo 2 pi, 0.05 m/s, 0.005 rad/s):
+   the deviation an autopilot corrects once. */
+#define SK_START_GAP_M 0.5
+#define SK_START_GAP_RAD 0.01
+#define SK_START_GAP_MPS 0.05
+#define SK_START_GAP_RADPS 0.005
+static int starts_at_start(const sk_plan_ctx *c, const skerry_sample *q)
+{
+    const skerry_pose *a = c->start_pose;
+    double dpsi = q->psi_rad - a->psi_rad;
+    dpsi -= 6.283185307179586 * floor(dpsi / 6.283185307179586 + 0.5);
+    return hypot(q->north_m - a->north_m, q->east_m - a->east_m) <= SK_START_GAP_M &&
+           fabs(dpsi) <= SK_START_GAP_RAD && fabs(q->u_mps - a->u_mps) <= SK_START_GAP_MPS &&
+           fabs(q->v_mps - a->v_mps) <= SK_START_GAP_MPS &&
+           fabs(q->r_radps - a->r_radps) <= SK_START_GAP_RADPS;
+}
+
+/* Energy of samples: integral of |X u| + |N r| by the trapezoid rule, J. */
+static double samples_energy(const skerry_sample *q, int n)
+{
+    double E = 0.0;
+    int k;
+    for (k = 1; k < n; k++) {
+        double p0 = fabs(q[k - 1].X_N * q[k - 1].u_mps) + fabs(q[k - 1].N_Nm * q[k - 1].r_radps);
+        double p1 = fabs(q[k].X_N * q[k].u_mps) + fabs(q[k].N_Nm * q[k].r_radps);
+        E += 0.5 * (q[k].t_s - q[k - 1].t_s) * (p0 + p1);
+    }
+    return E;
+}
+
+/* Phase: the fallback. The warm start (not dynamically optimised: the check is of its
+   poses, states and inputs at every RK4 substep point) if it starts at the start
+   state, keeps the vessel's state and input bounds and the clearance, and has a
+   finite energy; else no trajectory: SKERRY_E_VERIFY (or the budget's status) with
+   the reason in info->fallback_text. */
 static skerry_status ocp_fallback(sk_plan_ctx *c, sk_ocp *o, const sk_verify_out *vo)
 {
     skerry_info *info = c->info;
     skerry_sample *wsmp;
     sk_verify_out vws;
-    sk_nlp_report rep;
     skerry_status st;
+    double E, tv;
     int k;
+    info->verified = 0;
+    info->min_clearance_m = vo->min_clearance_m;
+    info->goal_error_m = vo->goal_error_m;
+    info->ocp_ms = sk_planner_ms_since(c->p, o->t0);
+    if (!sk_budget_affords(&c->budget, predict_fallback(o), "step 3: warm-start check")) {
+        info->fallback_text = "the budget left no time to check the warm start";
+        return sk_plan_budget_status(c);
+    }
+    tv = sk_planner_now(c->p);
     wsmp = SK_NEW(&c->p->arena, skerry_sample, o->npts);
     if (!wsmp) return SKERRY_E_NOMEM;
     for (k = 0; k < o->npts; k++) {
@@ -329,26 +507,44 @@ static skerry_status ocp_fallback(sk_plan_ctx *c, sk_ocp *o, const sk_verify_out
         (void)sk_warmstart_sample(o->ws, t, x, XN);
         sk_plan_fill_sample(&wsmp[k], t, x, XN);
     }
+    if (!starts_at_start(c, &wsmp[0])) {
+        info->fallback_text = "the warm start does not start at the start state";
+        info->verify_ms += sk_planner_ms_since(c->p, tv);
+        return SKERRY_E_VERIFY;
+    }
+    E = samples_energy(wsmp, o->npts);
+    if (!(E - E == 0.0)) {
+        info->fallback_text = "the warm start's energy is not finite";
+        info->verify_ms += sk_planner_ms_since(c->p, tv);
+        return SKERRY_E_VERIFY;
+    }
     memset(&vws, 0, sizeof vws);
     st = sk_plan_verify_samples(c, o->v, wsmp, o->npts, &vws);
-    if (st == SKERRY_E_NOMEM) return st;
-    memset(&rep, 0, sizeof rep);
-    (void)sk_nlp_evaluate(o->nlp, o->w_ws, &rep);
+    info->verify_ms += sk_planner_ms_since(c->p, tv);
     info->ocp_ms = sk_planner_ms_since(c->p, o->t0);
-    info->verified = 0;
-    if (vws.ok) {
-        c->res->trajectory = wsmp;
-        c->res->n_trajectory = o->npts;
-        info->min_clearance_m = vws.min_clearance_m;
-        info->goal_error_m = vws.goal_error_m;
-        info->energy_J = rep.energy_J;
+    if (st == SKERRY_E_NOMEM) return st;
+    if (c->budget.state != SK_BUDGET_RUNNING) {
+        info->fallback_text = "the budget ended the warm-start check";
+        return sk_plan_budget_status(c);
+    }
+    if (!vws.ok) {
+        info->fallback_text = vws.why && vws.why[0] ? vws.why
+                              : "the warm start failed its check";
+        return SKERRY_E_VERIFY;
+    }
+    c->res->trajectory = wsmp;
+    c->res->n_trajectory = o->npts;
+    info->min_clearance_m = vws.min_clearance_m;
+    info->goal_error_m = vws.goal_error_m;
+    info->energy_J = E;
+    if (o->nlp) {
+        sk_nlp_report rep;
+        memset(&rep, 0, sizeof rep);
+        (void)sk_nlp_evaluate(o->nlp, o->w_ws, &rep);
         info->objective = rep.cost;
         info->max_defect = rep.max_defect;
-        return SKERRY_W_WARMSTART_ONLY;
     }
-    info->min_clearance_m = vo->min_clearance_m;
-    info->goal_error_m = vo->goal_error_m;
-    return SKERRY_E_VERIFY;
+    return SKERRY_W_WARMSTART_ONLY;
 }
 
 skerry_status sk_plan_step3(sk_plan_ctx *c)
@@ -364,23 +560,40 @@ skerry_status sk_plan_step3(sk_plan_ctx *c)
 #endif
     if (!be || !be->solve) return SKERRY_E_BACKEND;
     memset(&o, 0, sizeof o);
+    memset(&vo, 0, sizeof vo);
+    vo.min_clearance_m = -1.0;
+    vo.goal_error_m = -1.0;
     o.t0 = sk_planner_now(c->p);
     o.v = c->vessel;
     o.ws = c->ws;
     o.N = c->ws->N;
     if (o.N < 1) return SKERRY_E_INTERNAL;
+    st = ocp_grid(c, &o);
+    if (st != SKERRY_OK) return st;
 
-    st = ocp_corridors(c, &o);
-    if (st != SKERRY_OK) return st;
-    st = ocp_nlp(c, &o);
-    if (st != SKERRY_OK) return st;
-    if (c->s->project_warmstart) {
-        st = ocp_project(c, &o);
+    /* the solver's way only if it can reach one iteration and its verification with
+       the fallback's cost still in reserve; else straight to the fallback */
+    if (sk_budget_would_fit(&c->budget, predict_solve_start(c, &o) + predict_verify(&o) +
+                                            predict_fallback(&o),
+                            "step 3: NLP and solver")) {
+        st = ocp_corridors(c, &o);
         if (st != SKERRY_OK) return st;
+        if (sk_budget_check(&c->budget, "step 3: corridors")) return sk_plan_budget_status(c);
+        st = ocp_nlp(c, &o);
+        if (st != SKERRY_OK) return st;
+        if (sk_budget_check(&c->budget, "step 3: NLP set-up")) return sk_plan_budget_status(c);
+        if (c->s->project_warmstart &&
+            sk_budget_would_fit(&c->budget, SK_COST_SAFETY * SK_COST_PROJECT_S * o.N +
+                                                predict_verify(&o) + predict_fallback(&o),
+                                "step 3: projection")) {
+            st = ocp_project(c, &o);
+            if (st != SKERRY_OK) return st;
+        }
+        if (sk_budget_check(&c->budget, "step 3: projection")) return sk_plan_budget_status(c);
+        st = ocp_solve(c, &o, be, predict_verify(&o) + predict_fallback(&o));
+        if (st != SKERRY_OK) return st;
+        st = ocp_accept(c, &o, &vo, &done);
+        if (done || st != SKERRY_OK) return st;
     }
-    st = ocp_solve(c, &o, be);
-    if (st != SKERRY_OK) return st;
-    st = ocp_accept(c, &o, &vo, &done);
-    if (done || st != SKERRY_OK) return st;
     return ocp_fallback(c, &o, &vo);
 }

@@ -14,6 +14,7 @@
 #define SK_PLANNER_STEPS_H
 #include "planner_int.h"
 #include "warmstart.h"
+#include "budget.h"
 
 /* info.roadmap_kind of a plug-in roadmap builder (the built-ins use skerry_roadmap_kind) */
 #define SK_ROADMAP_KIND_PLUGIN 2
@@ -34,7 +35,13 @@ typedef struct sk_plan_ctx {
     /* step 2 */
     int nrefined; sk_vec2 *refined;
     sk_warmstart *ws;          /* the warm start on the shooting grid (in the arena) */
+    /* the call's budget and cancel hook (budget.h): every step and phase checks it */
+    sk_budget budget;
 } sk_plan_ctx;
+
+/* The status of a plan that the budget or the cancel hook stopped before a usable
+   trajectory: SKERRY_E_CANCELLED or SKERRY_E_BUDGET. */
+skerry_status sk_plan_budget_status(const sk_plan_ctx *c);
 
 /* Step 1: roadmap + search. Fills c->path, res->roadmap_path, the planner's public
    roadmap and the step-1 fields of info. */
@@ -62,13 +69,17 @@ void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const do
 typedef struct sk_verify_out {
     int ok;
     double min_clearance_m, goal_error_m, energy_J;
+    const char *why;           /* the first failed check, or "" */
 } sk_verify_out;
 
-/* The NLP point w (N intervals, final time t_max) simulated from the start pose. */
+/* The NLP point w (N intervals, final time t_max), each interval flown from its node
+   (the first from the start pose), the node gaps bounded (verify.h). Polls the
+   call's budget: when it ends the check, vo->ok = 0 and the budget says so. */
 skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params *v,
                                       const double *w, int N, double t_max,
                                       sk_verify_out *vo);
-/* Poses only (the warm-start fallback): clearance and goal error of n samples. */
+/* Poses only (the warm-start fallback): clearance, goal error and the vessel's state
+   and input bounds at n samples; vo->why names the first failed check. */
 skerry_status sk_plan_verify_samples(sk_plan_ctx *c, const skerry_vessel_params *v,
                                      const skerry_sample *smp, int n, sk_verify_out *vo);
 

@@ -11,6 +11,8 @@
 #include "nlp.h"
 #ifndef SKERRY_NO_HOST
 #include "verify.h"    /* host only: libccd */
+#include <math.h>
+#define SK_TWO_PI 6.283185307179586
 #else
 #include "vessel.h"
 #include <math.h>
@@ -62,14 +64,33 @@ static void verify_inputs(sk_plan_ctx *c, const skerry_vessel_params *v, double 
     if (vo->goal_error_m > SK_VERIFY_GOAL_M) vo->ok = 0;
 }
 
+/* a value within [lo, hi] up to a relative 1e-3 (as verify.c's bound_tol) */
+static int within(double x, double lo, double hi)
+{
+    double tl = 1e-3 * (fabs(lo) > 1.0 ? fabs(lo) : 1.0), th = 1e-3 * (fabs(hi) > 1.0 ? fabs(hi) : 1.0);
+    return x >= lo - tl && x <= hi + th;
+}
+
 /* Portable geometric check of poses (warm-start fallback): disc bound at each sample;
-   in between, the warm start's arcs keep c_eff by construction. */
-static void check_samples_disc(sk_plan_ctx *c, double r_hull, const skerry_sample *smp,
-                               int n, sk_verify_out *vo)
+   in between, the warm start's arcs keep c_eff by construction. States and inputs
+   within the vessel's bounds at every sample. */
+static void check_samples_disc(sk_plan_ctx *c, const skerry_vessel_params *v, double r_hull,
+                               const skerry_sample *smp, int n, sk_verify_out *vo)
 {
     int k;
     vo->ok = 1;
+    vo->why = "";
     vo->min_clearance_m = 1e300;
+    for (k = 0; k < n; k++) {
+        const skerry_sample *q = &smp[k];
+        if (!within(q->u_mps, v->u_min_mps, v->u_max_mps) ||
+            !within(q->v_mps, -v->v_max_mps, v->v_max_mps) ||
+            !within(q->r_radps, -v->r_max_radps, v->r_max_radps) ||
+            !within(q->X_N, v->X_min_N, v->X_max_N) || !within(q->N_Nm, v->N_min_Nm, v->N_max_Nm)) {
+            vo->ok = 0;
+            vo->why = "a state or input breaks the vessel's bounds";
+        }
+    }
     for (k = 0; k < n; k++) {
         sk_vec2 q = sk_v2(smp[k].north_m, smp[k].east_m);
         double d = sk_edge_index_point_dist(&c->p->ix, q, c->s->clearance_m + r_hull + 10.0);
@@ -77,22 +98,26 @@ static void check_samples_disc(sk_plan_ctx *c, double r_hull, const skerry_sampl
         if (d - r_hull < vo->min_clearance_m) vo->min_clearance_m = d - r_hull;
     }
     vo->goal_error_m = n > 0 ? sk_v2_dist(sk_v2(smp[n - 1].north_m, smp[n - 1].east_m), c->goal) : -1.0;
-    if (vo->min_clearance_m < c->s->clearance_m - SK_VERIFY_TOL_M) vo->ok = 0;
+    if (vo->min_clearance_m < c->s->clearance_m - SK_VERIFY_TOL_M) {
+        vo->ok = 0;
+        vo->why = "it comes within the clearance of land";
+    }
 }
 
 skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params *v,
                                       const double *w, int N, double t_max,
                                       sk_verify_out *vo)
 {
+    vo->why = "";
     verify_inputs(c, v, c->r_hull, w, N, t_max, vo);
+    if (!vo->ok) vo->why = "clearance or goal not met";
     return SKERRY_OK;
 }
 
 skerry_status sk_plan_verify_samples(sk_plan_ctx *c, const skerry_vessel_params *v,
                                      const skerry_sample *smp, int n, sk_verify_out *vo)
 {
-    (void)v;
-    check_samples_disc(c, c->r_hull, smp, n, vo);
+    check_samples_disc(c, v, c->r_hull, smp, n, vo);
     return SKERRY_OK;
 }
 
@@ -108,21 +133,33 @@ skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params
     double *xn = SK_NEW(&p->arena, double, 6 * ((size_t)N + 1));
     double x0[6], goal[2];
     sk_verify_report vr;
+    sk_verify_options vopt;
     skerry_status st;
     int k;
     if (!u || !xn) { sk_arena_reset(&p->arena, mark); return SKERRY_E_NOMEM; }
     for (k = 0; k < N; k++) { u[2 * k] = w[SK_NLP_UI(k)]; u[2 * k + 1] = w[SK_NLP_UI(k) + 1]; }
     for (k = 0; k <= N; k++) memcpy(xn + 6 * k, w + SK_NLP_XI(k), 6 * sizeof *xn);
-    x0[0] = c->start_pose->north_m; x0[1] = c->start_pose->east_m; x0[2] = w[SK_NLP_XI(0) + 2];
+    /* the requested start state; its heading on node 0's branch of the angle (the NLP
+       keeps psi continuous), so the start gap tests the heading modulo 2 pi */
+    x0[0] = c->start_pose->north_m; x0[1] = c->start_pose->east_m;
+    x0[2] = c->start_pose->psi_rad +
+            SK_TWO_PI * floor((w[SK_NLP_XI(0) + 2] - c->start_pose->psi_rad) / SK_TWO_PI + 0.5);
     x0[3] = c->start_pose->u_mps; x0[4] = c->start_pose->v_mps; x0[5] = c->start_pose->r_radps;
     goal[0] = c->goal.x; goal[1] = c->goal.y;
     memset(&vr, 0, sizeof vr);
-    st = sk_verify_run(v, &p->ix, x0, u, N, t_max, xn, goal, c->s->clearance_m, NULL,
+    sk_verify_options_default(&vopt);
+    vopt.budget = &c->budget;
+    st = sk_verify_run(v, &p->ix, x0, u, N, t_max, xn, goal, c->s->clearance_m, &vopt,
                        &p->arena, &vr, NULL);
     sk_arena_reset(&p->arena, mark);
     vo->ok = st == SKERRY_OK && vr.verified;
     vo->min_clearance_m = vr.min_clearance_m;
     vo->goal_error_m = vr.goal_error_m;
+    vo->why = st == SKERRY_E_BUDGET ? "the budget ended the verification"
+            : st != SKERRY_OK ? "the simulation failed"
+            : !vr.gaps_ok ? "an interval ends off its next node (or the plan off the start)"
+            : !vr.bounds_ok ? "a state or input breaks the vessel's bounds"
+            : !vr.verified ? "clearance or goal not met" : "";
     return st == SKERRY_E_NOMEM ? st : SKERRY_OK;
 }
 
@@ -131,14 +168,23 @@ skerry_status sk_plan_verify_samples(sk_plan_ctx *c, const skerry_vessel_params 
 {
     skerry_planner *p = c->p;
     sk_verify_report vr;
+    sk_verify_options vopt;
     skerry_status st;
     double goal[2];
     goal[0] = c->goal.x; goal[1] = c->goal.y;
     memset(&vr, 0, sizeof vr);
-    st = sk_verify_samples(v, &p->ix, smp, n, goal, c->s->clearance_m, NULL, &p->arena, &vr);
-    vo->ok = st == SKERRY_OK && vr.clearance_ok && vr.swept_hits == 0 && vr.in_water;
+    sk_verify_options_default(&vopt);
+    vopt.budget = &c->budget;
+    st = sk_verify_samples(v, &p->ix, smp, n, goal, c->s->clearance_m, &vopt, &p->arena, &vr);
+    vo->ok = st == SKERRY_OK && vr.clearance_ok && vr.swept_hits == 0 && vr.in_water &&
+             vr.bounds_ok;
     vo->min_clearance_m = vr.min_clearance_m;
     vo->goal_error_m = vr.goal_error_m;
+    vo->why = st == SKERRY_E_BUDGET ? "the budget ended the check"
+            : st != SKERRY_OK ? "the samples could not be checked"
+            : !vr.bounds_ok ? "a state or input breaks the vessel's bounds"
+            : !(vr.clearance_ok && vr.swept_hits == 0 && vr.in_water)
+              ? "it comes within the clearance of land" : "";
     return st == SKERRY_E_NOMEM ? st : SKERRY_OK;
 }
 

@@ -23,6 +23,7 @@ void sk_verify_options_default(sk_verify_options *o)
     o->gap_psi_rad = 0.01;
     o->gap_vel_mps = 0.05;
     o->gap_r_radps = 0.005;
+    o->budget = NULL;
 }
 
 /* ---- geometry --------------------------------------------------------------- */
@@ -403,6 +404,11 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
         }
         for (j = 0; j < M; j++) {
             vf_pose q;
+            if (sk_budget_poll(opt->budget, "step 3: verification")) {
+                sk_arena_reset(a, mark);
+                rep->verified = 0;
+                return SKERRY_E_BUDGET;
+            }
             if (j == 0 && node_states && !per_interval) {
                 for (i = 0; i < 6; i++) {
                     double d = fabs(x[i] - node_states[6 * k + i]);
@@ -481,6 +487,11 @@ skerry_status sk_verify_samples(const skerry_vessel_params *p, sk_edge_index *ix
             }
             sub = (long)fs;
             total += sub;
+            if (sk_budget_poll(opt->budget, "step 3: warm-start check")) {
+                sk_arena_reset(a, mark);
+                rep->verified = 0;
+                return SKERRY_E_BUDGET;
+            }
             for (j = 1; j < sub; j++) {
                 double t = (double)j / (double)sub;
                 q.t = u->t_s + t * (v->t_s - u->t_s);

@@ -49,6 +49,7 @@
 #define SK_VERIFY_H
 #include "skerry_stage.h"
 #include "edge_index.h"
+#include "budget.h"
 
 #define SK_VERIFY_SEARCH_M 50.0   /* extra search radius beyond the clearance, m */
 #define SK_VERIFY_MAX_STEPS 10000000L  /* cap on fine steps of one simulation */
@@ -66,6 +67,8 @@ typedef struct sk_verify_options {
     double gap_psi_rad;    /* heading gap bound (default 0.01) */
     double gap_vel_mps;    /* u and v gap bound (default 0.05) */
     double gap_r_radps;    /* yaw-rate gap bound (default 0.005) */
+    sk_budget *budget;     /* polled every fine step (NULL: none, the default); when it
+                              stops, the call returns SKERRY_E_BUDGET (no verdict) */
 } sk_verify_options;
 
 void sk_verify_options_default(sk_verify_options *o);
@@ -96,7 +99,8 @@ long sk_verify_sample_count(int N, double t_max_s, double dt_fine_s);
    node_states: 6(N+1) values or NULL; goal[2] = north, east. out_samples: NULL, or
    room for sk_verify_sample_count() samples (t, states, and the interval's inputs).
    opt may be NULL (defaults). Returns SKERRY_OK when the checks ran (the verdict is in
-   rep->verified), SKERRY_E_ARG for bad arguments or a non-finite simulation,
+   rep->verified), SKERRY_E_BUDGET when opt->budget stopped it (verified = 0),
+   SKERRY_E_ARG for bad arguments or a non-finite simulation,
    SKERRY_E_CAPACITY when more than SK_VERIFY_MAX_STEPS steps would be needed,
    SKERRY_E_NOMEM. Arena scratch is released before returning. */
 skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,

@@ -331,7 +331,7 @@ const char *out_status_token(skerry_status s)
     static const char *const tok[SKERRY_STATUS_COUNT] = {
         "ok", "nomem", "capacity", "bad_argument", "map_parse", "map_invalid",
         "start_invalid", "goal_invalid", "no_path", "no_map", "backend", "internal",
-        "warmstart_only", "budget", "verify_failed"
+        "warmstart_only", "budget", "verify_failed", "budget_exhausted", "cancelled"
     };
     if ((int)s < 0 || s >= SKERRY_STATUS_COUNT) return "unknown";
     return tok[s];
@@ -424,10 +424,15 @@ int out_write_summary(FILE *f, const out_summary *s)
         jw_num(&w, "project_ms", in->project_ms);
         jw_int(&w, "project_iterations", in->project_iterations);
         jw_num(&w, "max_defect", in->max_defect);
+        jw_num(&w, "verify_ms", in->verify_ms);
         jw_end(&w);
     } else {
         jw_null(&w, "ocp");
     }
+    /* where the budget (or the cancel hook) ended the plan; "" when it did not */
+    jw_str(&w, "budget_note", in->budget_note);
+    /* why the warm start was not returned when step 3 fell back on it; "" otherwise */
+    jw_str(&w, "fallback_text", in->fallback_text ? in->fallback_text : "");
 
     jw_num(&w, "total_ms", in->total_ms);
     jw_num(&w, "energy_J", s->n_trajectory > 0 ? in->energy_J : NAN);

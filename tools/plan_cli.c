@@ -1250,6 +1250,11 @@ int main(int argc, char **argv)
             fail_line("planning failed: %s (step 3 ended with \"%s\" after %d iterations; "
                       "t_max %.0f s, %d intervals)", skerry_status_str(s),
                       info.solver_status_text, info.iterations, info.t_max_s, info.intervals);
+        else if (info.budget_note[0])
+            fail_line("planning failed: %s (%s)", skerry_status_str(s), info.budget_note);
+        else if (info.fallback_text && info.fallback_text[0])
+            fail_line("planning failed: %s (the warm start is not returned: %s)",
+                      skerry_status_str(s), info.fallback_text);
         else
             fail_line("planning failed: %s", skerry_status_str(s));
     } else if (code == EXIT_PARTIAL) {

@@ -12,4 +12,6 @@ void skerry_port_baremetal(skerry_port *port, double (*now_s)(void *),
     port->log = log;
     port->read_file = 0;
     port->ctx = ctx;
+    port->cancel = 0;
+    port->cancel_ctx = 0;
 }

@@ -60,4 +60,6 @@ void skerry_port_posix(skerry_port *port, skerry_log_level max_level)
     port->log = posix_log;
     port->read_file = posix_read_file;
     port->ctx = (void *)&levels[(int)max_level & 3];
+    port->cancel = 0;
+    port->cancel_ctx = 0;
 }
