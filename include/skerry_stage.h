@@ -66,6 +66,20 @@ int skerry_segment_is_free(const skerry_planner *p, skerry_point a, skerry_point
 /* ---- NLP back end ---------------------------------------------------------------
  * A generic sparse NLP: min f(w) s.t. g_l <= g(w) <= g_u, w_l <= w <= w_u, with the
  * Jacobian and the Hessian of the Lagrangian in triplet form. The built-in is Ipopt. */
+
+/* Optional stage structure of an optimal-control NLP (filled by the built-in
+ * transcription; NULL when unknown). Stage k = 0..N-1 owns the nx + nu consecutive
+ * variables w[x_start[k] ..] = (x_k, u_k); stage N owns the nx variables of x_N at
+ * x_start[N]. Interval k has nx dynamics rows dyn_row[k] .. dyn_row[k] + nx - 1,
+ * row i of the form x_{k+1,i} - Phi_{k,i}(x_k, u_k) = 0 (g_l = g_u = 0). Every other
+ * row and every Hessian entry must involve the variables of one stage only; back
+ * ends that exploit the structure check that against the sparsity. */
+typedef struct skerry_nlp_stages {
+    int N, nx, nu;
+    const int *x_start;   /* N + 1 variable indices */
+    const int *dyn_row;   /* N row indices */
+} skerry_nlp_stages;
+
 typedef struct skerry_nlp_problem {
     int n, m, nnz_jac, nnz_hess;
     const double *w_l, *w_u, *g_l, *g_u;
@@ -82,6 +96,7 @@ typedef struct skerry_nlp_problem {
     /* called every iteration; return 0 to stop (budget) */
     int (*iterate)(void *ctx, int iter, double obj, double inf_pr, double inf_du,
                    const double *w_or_null);
+    const skerry_nlp_stages *stages;   /* optional stage structure, or NULL */
 } skerry_nlp_problem;
 
 typedef struct skerry_nlp_options {
@@ -89,6 +104,12 @@ typedef struct skerry_nlp_options {
     int derivative_test;          /* 0 none, 1 first-order, 2 second-order,
                                      3 only-second-order */
     const char *extra_options;    /* "name value" lines passed through to the back end */
+    /* Work memory for back ends that take it from the caller (the native one: at least
+       skerry_nlp_native_work_bytes(prob) bytes, 16-byte aligned not required), and the
+       clock the wall-clock budget is measured with (NULL: budget not enforced by back
+       ends without their own clock). Ipopt ignores work and uses its own clock. */
+    void *work; size_t work_bytes;
+    double (*now_s)(void *ctx); void *now_ctx;
 } skerry_nlp_options;
 
 typedef struct skerry_nlp_result {
@@ -96,6 +117,9 @@ typedef struct skerry_nlp_result {
     skerry_status status;         /* SKERRY_OK converged, SKERRY_W_BUDGET, ... */
     const char *text;             /* the back end's words for raw_status */
     double solver_ms;
+    size_t work_used_bytes;       /* native back end: high-water mark of opt->work */
+    double kkt_ms;                /* native back end: time in the stage-wise KKT solves
+                                     (0 without a clock) */
 } skerry_nlp_result;
 
 struct skerry_nlp_backend {
@@ -106,6 +130,30 @@ struct skerry_nlp_backend {
 
 /* The built-in Ipopt back end (host builds only). */
 const struct skerry_nlp_backend *skerry_nlp_backend_ipopt(void);
+
+/* The native back end (portable C99, libm only, no heap): a primal-dual interior-point
+ * method whose Newton steps come from a Riccati recursion over prob->stages (required).
+ * Memory: opt->work (skerry_nlp_native_work_bytes(prob) bytes); nothing else. Status as
+ * the Ipopt back end: SKERRY_OK converged; SKERRY_W_BUDGET budget, iteration cap or the
+ * iterate callback stopped it (prob->w0 holds the last iterate); SKERRY_E_BACKEND
+ * infeasible / line search failed / NaN in a callback (raw_status and text tell which);
+ * SKERRY_E_ARG a problem it cannot take (no stage structure, rows across stages);
+ * SKERRY_E_NOMEM work memory too small. */
+const struct skerry_nlp_backend *skerry_nlp_backend_native(void);
+size_t skerry_nlp_native_work_bytes(const skerry_nlp_problem *prob);
+
+/* The native back end with its own work buffer and clock, for callers whose options
+ * carry neither (settings.backend = &nb.backend): nb.work / nb.now_s are used when
+ * opt->work / opt->now_s are NULL. The caller owns nb and the buffer; one solve at a
+ * time per nb. */
+typedef struct skerry_nlp_native {
+    struct skerry_nlp_backend backend;     /* filled by skerry_nlp_native_init */
+    void *work; size_t work_bytes;
+    double (*now_s)(void *ctx); void *now_ctx;
+    size_t work_high_bytes;                /* largest work use of a solve so far */
+} skerry_nlp_native;
+void skerry_nlp_native_init(skerry_nlp_native *nb, void *work, size_t work_bytes,
+                            double (*now_s)(void *ctx), void *now_ctx);
 
 #ifdef __cplusplus
 }

@@ -37,6 +37,9 @@ struct sk_nlp {
     double *spos, *sJpos;   /* 2(S-1), 12(S-1) Hessian scratch */
     /* timing */
     double cb_s; long cb_calls;
+    /* stage structure for back ends that use it (prob->stages) */
+    skerry_nlp_stages stages;
+    int *stage_x, *stage_dyn;   /* N+1 and N */
 };
 
 void sk_nlp_weights_default(sk_nlp_weights *w)
@@ -829,6 +832,19 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     prob->hess_structure = cb_hess_structure;
     prob->hess_values = cb_hess_values;
     prob->iterate = NULL;
+    /* stage structure: x_k at 8k, u_k after it; the defect rows of interval k are the
+       last 6 rows of its block (corridor rows first, see the layout in nlp.h) */
+    nlp->stage_x = SK_NEW(ar, int, N + 1);
+    nlp->stage_dyn = SK_NEW(ar, int, N);
+    if (!nlp->stage_x || !nlp->stage_dyn) return SKERRY_E_NOMEM;
+    for (k = 0; k <= N; k++) nlp->stage_x[k] = SK_NLP_XI(k);
+    for (k = 0; k < N; k++) nlp->stage_dyn[k] = nlp->row_start[k + 1] - 6;
+    nlp->stages.N = N;
+    nlp->stages.nx = SK_NLP_NX;
+    nlp->stages.nu = SK_NLP_NU;
+    nlp->stages.x_start = nlp->stage_x;
+    nlp->stages.dyn_row = nlp->stage_dyn;
+    prob->stages = &nlp->stages;
     *out = nlp;
     return SKERRY_OK;
 }
