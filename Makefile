@@ -106,7 +106,7 @@ CORE_LIB := $(CORE_DIR)/libskerry.a
 CORE_OBJ := $(patsubst %.c,$(CORE_DIR)/%.o,$(CORE_SRC))
 
 .PHONY: all deps demo test check bench benches install install-check clean help \
-        nomalloc-check lib tests plan_cli derivative-test FORCE
+        nomalloc-check link-cycle-check lib tests plan_cli derivative-test FORCE
 
 CLI_TARGETS := $(if $(wildcard tools/plan_cli.c),$(CLI) plan_cli)
 
@@ -174,10 +174,13 @@ demo: $(CLI_TARGETS) ## build the library and plan_cli, plan on the bundled Stav
 ##@ Test
 # ---- tests ----------------------------------------------------------------
 # Every CMocka binary, the heap check on the core objects, and the CLI tests.
-test: all nomalloc-check ## build, then every test: CMocka programs, heap check, CLI tests
+test: all nomalloc-check link-cycle-check ## build, then every test: CMocka programs, heap check, CLI tests
 	@fail=0; for t in $(TESTS); do echo "== $$t"; ( cd tests && ../$$t ) || fail=1; done; \
 	if [ -f tests/cli_test.sh ]; then echo "== tests/cli_test.sh"; bash tests/cli_test.sh $(CLI) || fail=1; fi; \
 	if [ $$fail = 0 ]; then echo "make test: all test programs passed"; else echo "make test: FAILED"; exit 1; fi
+
+link-cycle-check: $(LIB_OBJ) ## no link cycle among the library objects (tests/link_cycles.sh over nm)
+	@sh tests/link_cycles.sh $(LIB_OBJ)
 
 # No malloc/calloc/realloc/free in the core objects; the Ipopt adapter is the one
 # documented exception (Ipopt's C interface owns its heap).
