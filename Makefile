@@ -72,10 +72,10 @@ HOST_CFLAGS = $(IPOPT_CFLAGS) $(SS_CFLAGS) $(CCD_CFLAGS)
 HOST_LIBS   = $(IPOPT_LIBS) $(CCD_LIBS) $(SS_LIBS) -lm
 
 # ---- sources ----------------------------------------------------------------
-# Host files of the library (Ipopt adapter, projection with SuiteSparse, verification
-# with libccd): left out of the OS-free core, which defines SKERRY_NO_HOST instead.
-HOST_SRC := $(sort $(wildcard src/host/*.c) $(wildcard src/nlp_ipopt.c src/project.c src/verify.c))
-CORE_SRC := $(filter-out $(HOST_SRC),$(wildcard src/*.c))
+# src/host/: the host files of the library (Ipopt adapter, projection with SuiteSparse,
+# verification with libccd), left out of the OS-free core (src/*.c, -DSKERRY_NO_HOST).
+HOST_SRC := $(sort $(wildcard src/host/*.c))
+CORE_SRC := $(wildcard src/*.c)
 LIB_SRC  := $(CORE_SRC) $(HOST_SRC)
 TOOL_MAINS := tools/plan_cli.c $(wildcard tools/bench_*.c)
 TOOL_SRC := $(filter-out $(TOOL_MAINS),$(wildcard tools/*.c))

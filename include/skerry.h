@@ -13,7 +13,7 @@
  * time in two threads, and each gives the same bits as when run alone. One planner
  * is not to be used by two threads at once. The built-in Ipopt back end is the one
  * shared part: MUMPS, its linear solver, keeps process-global state, so the back end
- * runs one solve at a time in the process (a mutex inside src/nlp_ipopt.c; a plan
+ * runs one solve at a time in the process (a mutex inside src/host/nlp_ipopt.c; a plan
  * waits for another planner's solve, at most until its own budget ends, and its
  * budget counts that wait). If Ipopt or MUMPS calls exit() on the solving thread
  * during a solve (MUMPS's "MPI_ABORT called"), the process ends with status

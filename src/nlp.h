@@ -130,7 +130,7 @@ void sk_nlp_guess_points(const skerry_vessel_params *p, const double *x_guess,
                          const double *u_guess, int N, int S, double t_max_s,
                          sk_vec2 *pts);
 
-/* ---- for the Gauss-Newton projection (src/project.c) --------------------------
+/* ---- for the Gauss-Newton projection (src/host/project.c) --------------------------
  * The equality constraints c(w) = 0 of the dynamics and the boundary conditions,
  * stage by stage:
  *   rows 0..5                : x_0 - x_start

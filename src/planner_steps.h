@@ -57,7 +57,7 @@ void sk_plan_set_limit(skerry_info *info, const char *name);
 void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const double XN[2]);
 
 /* ---- verification of step 3's answers (planner_verify.c) ----
-   Host builds use src/verify.c (fine RK4 + analytic footprint distance + swept
+   Host builds use src/host/verify.c (fine RK4 + analytic footprint distance + swept
    libccd tests); bare-metal builds a portable conservative disc check. */
 typedef struct sk_verify_out {
     int ok;

@@ -1,7 +1,7 @@
 /* Verification of step 3's answers: the solver's inputs simulated from the start
    pose, or (for the warm-start fallback) the poses alone.
 
-   Host builds use src/verify.c (fine RK4 + analytic footprint distance + swept
+   Host builds use src/host/verify.c (fine RK4 + analytic footprint distance + swept
    libccd tests). Bare-metal builds (SKERRY_NO_HOST) use the portable conservative
    check below: RK4 steps of at most SK_VERIFY_DT_S and the clearance of the hull
    bounded from below by the disc of radius r_hull: clearance >= d(p) - r_hull - ds/2

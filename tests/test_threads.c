@@ -1,7 +1,7 @@
 /* Planners in threads: two, then four planners planning at the same time in their
    own threads give the same bits (trajectory, warm start, info numbers) as the same
    plans run one at a time on one planner; and an exit() inside an Ipopt solve never
-   ends the process with status 0 (the adapter's guard, src/nlp_ipopt.c). */
+   ends the process with status 0 (the adapter's guard, src/host/nlp_ipopt.c). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdarg.h>
 #include <stddef.h>
