@@ -172,5 +172,6 @@ clean:
 
 -include ports/cross.mk
 -include tools/extra.mk
+-include tools/chart.mk
 .SECONDARY:
 -include tests/fuzz/fuzz.mk

@@ -144,6 +144,23 @@ typedef struct skerry_map_info {
 } skerry_map_info;
 skerry_status skerry_get_map_info(const skerry_planner *p, skerry_map_info *mi);
 
+/* ---- geo: WGS84 lat/lon <-> the local NED frame (docs/geo.md) ------------ */
+/* Equirectangular projection about the origin (lat0, lon0) on a sphere of radius
+   SKERRY_EARTH_RADIUS_M: north = R (lat - lat0) pi/180, east = R cos(lat0)
+   (lon - lon0) pi/180. Degrees in, metres out and back. SKERRY_E_ARG for a NULL
+   pointer, a non-finite number, |lat| > 90 or |lon| > 180, or |lat0| >= 89.9. The
+   map variants use the origin of a loaded map (skerry_get_map_info); SKERRY_E_ARG
+   when it has none. */
+#define SKERRY_EARTH_RADIUS_M 6371008.8
+skerry_status skerry_geo_to_ned(double lat0_deg, double lon0_deg, double lat_deg,
+                                double lon_deg, skerry_point *out);
+skerry_status skerry_geo_from_ned(double lat0_deg, double lon0_deg, skerry_point p,
+                                  double *lat_deg, double *lon_deg);
+skerry_status skerry_map_geo_to_ned(const skerry_map_info *mi, double lat_deg,
+                                    double lon_deg, skerry_point *out);
+skerry_status skerry_map_geo_from_ned(const skerry_map_info *mi, skerry_point p,
+                                      double *lat_deg, double *lon_deg);
+
 /* Point classification against the loaded map: 1 in water (inside the boundary and
    outside all land) and at least clearance_m from land and boundary, 0 otherwise. */
 int skerry_point_is_free(const skerry_planner *p, skerry_point q, double clearance_m);

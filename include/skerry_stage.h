@@ -28,6 +28,9 @@ typedef struct skerry_vessel_params {
     double eps_abs_mps;   /* smoothing of |.| inside damping: sqrt(a^2 + eps^2) */
     double Minv[9];       /* inverse of M, row-major (derived: filled by the built-in
                              profiles, the parser and sk_vessel_prepare()) */
+    double draft_m;       /* draft (hull bottom below the waterline), m; 0: not stated
+                             (the built-in profiles state none); used by the tools to
+                             read charts (no-go depth = draft + under-keel clearance) */
 } skerry_vessel_params;
 
 /* Built-in profiles. */

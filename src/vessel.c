@@ -428,12 +428,13 @@ static skerry_status vfail(skerry_error *err, skerry_status st, const char *sour
 
 enum { K_NAME, K_BASE, K_M, K_DLIN, K_DABS_U, K_DABS_V, K_DABS_R, K_DSQ_U, K_DSQ_V,
        K_DSQ_R, K_XMIN, K_XMAX, K_NMIN, K_NMAX, K_UMIN, K_UMAX, K_VMAX, K_RMAX,
-       K_RMAXDEG, K_LEN, K_BEAM, K_EPS, K_COUNT };
+       K_RMAXDEG, K_LEN, K_BEAM, K_EPS, K_DRAFT, K_COUNT };
 
 static const char *const key_names[K_COUNT] = {
     "name", "base", "M", "D_lin", "D_abs_u", "D_abs_v", "D_abs_r", "D_sq_u", "D_sq_v",
     "D_sq_r", "X_min_N", "X_max_N", "N_min_Nm", "N_max_Nm", "u_min_mps", "u_max_mps",
-    "v_max_mps", "r_max_radps", "r_max_degps", "length_m", "beam_m", "eps_abs_mps"
+    "v_max_mps", "r_max_radps", "r_max_degps", "length_m", "beam_m", "eps_abs_mps",
+    "draft_m"
 };
 
 static int is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
@@ -577,6 +578,7 @@ skerry_status skerry_vessel_parse(skerry_vessel_params *p, const char *text, siz
                     case K_RMAXDEG: q.r_max_radps = val * 3.14159265358979323846 / 180.0; break;
                     case K_LEN: q.length_m = val; break;
                     case K_BEAM: q.beam_m = val; break;
+                    case K_DRAFT: q.draft_m = val; break;
                     default: q.eps_abs_mps = val; break;
                     }
                 }
@@ -620,6 +622,8 @@ skerry_status skerry_vessel_parse(skerry_vessel_params *p, const char *text, siz
     VCHECK(q.length_m > 0.0, K_LEN, "must be positive");
     VCHECK(q.beam_m > 0.0, K_BEAM, "must be positive");
     VCHECK(q.eps_abs_mps > 0.0, K_EPS, "must be positive");
+    VCHECK(q.draft_m >= 0.0 && q.draft_m <= 100.0, K_DRAFT,
+           "must be between 0 (not stated) and 100 m");
 #undef VCHECK
     *p = q;
     return SKERRY_OK;

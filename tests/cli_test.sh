@@ -243,7 +243,7 @@ if [ "$rc" -eq 0 ] && [ -z "$err" ]; then
   grep -q 'OpenStreetMap contributors' "$T/o/s2.svg" && grep -q '</svg>' "$T/o/s2.svg" &&
     ok "--steps 2: SVG complete with the OSM credit" || bad "--steps 2" "SVG incomplete or no credit"
   grep -q '</svg>' "$T/o/s2p.svg" && ok "--steps 2: plot SVG complete" || bad "--steps 2" "plot incomplete"
-  [ "$(head -1 "$T/o/s2.csv")" = "t,north,east,heading,u,v,r,X,N" ] && [ "$(wc -l <"$T/o/s2.csv")" -gt 10 ] &&
+  [ "$(head -1 "$T/o/s2.csv")" = "t,north,east,heading,u,v,r,X,N,lat,lon" ] && [ "$(wc -l <"$T/o/s2.csv")" -gt 10 ] &&
     ok "--steps 2: CSV header and rows" || bad "--steps 2" "CSV header/rows wrong"
   grep -q '"name":"warm_start"' "$T/o/s2.geojson" && grep -q '"name":"roadmap_path"' "$T/o/s2.geojson" &&
     grep -q '"type":"LineString"' "$T/o/s2.geojson" && ok "--steps 2: GeoJSON LineStrings" ||

@@ -11,18 +11,26 @@
 #define GJ_PI 3.14159265358979323846
 #define GJ_D2R (GJ_PI / 180.0)
 
+/* Both go through the library's geo API (skerry_geo_to_ned / _from_ned), so the
+   tools and firmware share one projection; NaN for out-of-range input. */
 void geojson_project(double lat0_deg, double lon0_deg, double lat_deg, double lon_deg,
                      double *north_m, double *east_m)
 {
-    *north_m = GEOJSON_EARTH_RADIUS_M * (lat_deg - lat0_deg) * GJ_D2R;
-    *east_m = GEOJSON_EARTH_RADIUS_M * cos(lat0_deg * GJ_D2R) * (lon_deg - lon0_deg) * GJ_D2R;
+    skerry_point q;
+    if (skerry_geo_to_ned(lat0_deg, lon0_deg, lat_deg, lon_deg, &q) != SKERRY_OK)
+        q.north_m = q.east_m = NAN;
+    *north_m = q.north_m;
+    *east_m = q.east_m;
 }
 
 void geojson_unproject(double lat0_deg, double lon0_deg, double north_m, double east_m,
                        double *lat_deg, double *lon_deg)
 {
-    *lat_deg = lat0_deg + north_m / (GEOJSON_EARTH_RADIUS_M * GJ_D2R);
-    *lon_deg = lon0_deg + east_m / (GEOJSON_EARTH_RADIUS_M * cos(lat0_deg * GJ_D2R) * GJ_D2R);
+    skerry_point q;
+    q.north_m = north_m;
+    q.east_m = east_m;
+    if (skerry_geo_from_ned(lat0_deg, lon0_deg, q, lat_deg, lon_deg) != SKERRY_OK)
+        *lat_deg = *lon_deg = NAN;
 }
 
 /* ---- loader state --------------------------------------------------------------- */

@@ -116,12 +116,23 @@ void out_abort(out_file *o)
 /* ---- CSV ---------------------------------------------------------------------- */
 int out_write_csv(FILE *f, const skerry_sample *s, int n)
 {
+    return out_write_csv_ll(f, s, n, NULL, NULL);
+}
+
+int out_write_csv_ll(FILE *f, const skerry_sample *s, int n, out_inverse_fn inv, void *ctx)
+{
     int i;
-    fprintf(f, "t,north,east,heading,u,v,r,X,N\n");
+    fprintf(f, "t,north,east,heading,u,v,r,X,N%s\n", inv ? ",lat,lon" : "");
     for (i = 0; i < n; i++) {
         const skerry_sample *q = &s[i];
-        fprintf(f, "%.6f,%.4f,%.4f,%.8f,%.6f,%.6f,%.8f,%.3f,%.3f\n", q->t_s, q->north_m,
+        fprintf(f, "%.6f,%.4f,%.4f,%.8f,%.6f,%.6f,%.8f,%.3f,%.3f", q->t_s, q->north_m,
                 q->east_m, q->psi_rad, q->u_mps, q->v_mps, q->r_radps, q->X_N, q->N_Nm);
+        if (inv) {
+            double lat, lon;
+            inv(ctx, q->north_m, q->east_m, &lat, &lon);
+            fprintf(f, ",%.9f,%.9f", lat, lon);
+        }
+        fputc('\n', f);
     }
     return ferror(f) ? -1 : 0;
 }
@@ -452,6 +463,7 @@ int out_write_summary(FILE *f, const out_summary *s)
         jw_end(&w);
     }
     jw_int(&w, "trajectory_points", s->n_trajectory);
+    if (s->extra) s->extra(&w, s->extra_ctx);
     jw_end(&w);
     return (ferror(f) || w.error) ? -1 : 0;
 }

@@ -31,11 +31,15 @@ void out_abort(out_file *o);
  * Header "t,north,east,heading,u,v,r,X,N"; units s, m, m, rad (continuous, not
  * wrapped), m/s, m/s, rad/s, N, N m. Returns 0, or -1 on a write error. */
 int out_write_csv(FILE *f, const skerry_sample *s, int n);
+/* The same with two more columns "lat,lon" (degrees, WGS84) from inv when inv is not
+   NULL (out_write_csv is this with inv NULL). */
+typedef void (*out_inverse_fn)(void *ctx, double north_m, double east_m,
+                               double *lat_deg, double *lon_deg);
+int out_write_csv_ll(FILE *f, const skerry_sample *s, int n, out_inverse_fn inv,
+                     void *ctx);
 
 /* ---- GeoJSON ------------------------------------------------------------
  * inv(ctx, north_m, east_m, &lat_deg, &lon_deg): the map's inverse projection. */
-typedef void (*out_inverse_fn)(void *ctx, double north_m, double east_m,
-                               double *lat_deg, double *lon_deg);
 
 typedef struct out_geo_input {
     const skerry_result *res;
@@ -88,6 +92,9 @@ typedef struct out_summary {
     double limits_pool_bytes;    /* size of the pool given to skerry_create() */
     const skerry_limits *limits;
     int n_trajectory, n_warmstart, n_roadmap_path, n_refined_path;
+    /* optional: writes more members into the top-level object before it is closed
+       (NULL: none) */
+    void (*extra)(json_w *w, const void *ctx); const void *extra_ctx;
 } out_summary;
 
 /* Writes the summary object documented in README ("## plan_cli"). "refine" and "ocp"

@@ -10,6 +10,7 @@
 #include "svg.h"
 #include "geojson.h"
 #include "scenarios.h"
+#include "cli_charts.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -110,10 +111,12 @@ typedef struct cli_map {
     char source[256];
     int osm_credit;
     double load_ms;
+    chart_map *chart;    /* the GDAL reader's map (cli_charts.h), freed with this one */
 } cli_map;
 
 static void cli_map_free(cli_map *m)
 {
+    if (m->chart) chart_free(m->chart);
     free(m->pts);
     free(m->rings);
     m->pts = NULL;
@@ -198,14 +201,20 @@ static int load_text_map(cli_map *m, const char *path, char *err, size_t cap)
 }
 
 /* A GeoJSON map through the map module (tools/geojson.h). */
-static int load_geojson_map(cli_map *m, const char *path, char *err, size_t cap)
+static int load_geojson_map(cli_map *m, const char *path, char *err, size_t cap,
+                            const cx_opts *cx)
 {
     geojson_map g;
+    geojson_options go;
     skerry_error e;
     skerry_status s;
     int rc;
     skerry_error_clear(&e);
-    s = geojson_load_file(path, NULL, &g, &e);
+    memset(&go, 0, sizeof go);
+    go.has_origin = cx->has_origin;   /* --origin */
+    go.lat0_deg = cx->origin[0];
+    go.lon0_deg = cx->origin[1];
+    s = geojson_load_file(path, &go, &g, &e);
     if (s != SKERRY_OK) {
         if (e.msg[0] && strstr(e.msg, path)) snprintf(err, cap, "%s", e.msg);
         else snprintf(err, cap, "%s: %s", path, e.msg[0] ? e.msg : skerry_status_str(s));
@@ -295,7 +304,8 @@ static int cli_scenario_find(cli_scenario *sc, const cli_map *m, const char *map
 }
 
 /* Loads the map file; names it, looks for the OpenStreetMap credit. */
-static int cli_map_load(cli_map *m, const char *path, int geojson, char *err, size_t cap)
+static int cli_map_load(cli_map *m, const char *path, int geojson, char *err, size_t cap,
+                        const cx_opts *cx, const char *vessel, chart_map *chart)
 {
     double t0 = cli_now_s();
     const char *b = strrchr(path, '/');
@@ -306,7 +316,14 @@ static int cli_map_load(cli_map *m, const char *path, int geojson, char *err, si
     snprintf(m->name, sizeof m->name, "%s", b ? b + 1 : path);
     dot = strrchr(m->name, '.');
     if (dot && dot != m->name) *dot = '\0';
-    rc = geojson ? load_geojson_map(m, path, err, cap) : load_text_map(m, path, err, cap);
+    if (cx_use_gdal(cx, path)) {   /* GDAL/OGR (tools/chart.c) */
+        m->chart = chart;
+        rc = cx_load(cx, path, vessel, chart, err, cap);
+        if (rc == 0) rc = copy_desc(m, &chart->desc, err, cap);
+        if (rc == 0) m->load_ms = 1e3 * (cli_now_s() - t0);
+        return rc;
+    }
+    rc = geojson ? load_geojson_map(m, path, err, cap, cx) : load_text_map(m, path, err, cap);
     if (rc != 0) return rc;
     if (!geojson) {   /* credit OSM when the file says its data comes from it */
         FILE *f = fopen(path, "rb");
@@ -335,6 +352,7 @@ typedef struct cli_opts {
     int intervals, steps;
     int quiet;
     int view_route;
+    cx_opts cx;                     /* chart, geo and autopilot options (cli_charts.h) */
 } cli_opts;
 
 static void fail_line(const char *fmt, ...)
@@ -466,11 +484,13 @@ static int parse_args(int argc, char **argv, cli_opts *o)
     o->roadmap = -1;
     o->steps = 3;
     o->view_route = 1;
+    cx_init(&o->cx);
     for (i = 1; i < argc; i++) {
         char name[64];
         const char *a = argv[i], *val = NULL, *eq;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             fputs(usage_text, stdout);
+            fputs(cx_usage_text, stdout);   /* chart, geo and autopilot options */
             return 1;
         }
         if (strcmp(a, "--version") == 0) {
@@ -494,6 +514,15 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             val = eq + 1;
         } else {
             snprintf(name, sizeof name, "%s", a);
+        }
+        if (cx_is_option(name)) {   /* tools/cli_charts.c */
+            if (!val && (i + 1 >= argc || strncmp(argv[i + 1], "--", 2) == 0)) {
+                fail_line("%s needs a value (see --help)", name);
+                return -1;
+            }
+            if (!val) val = argv[++i];
+            if (cx_parse_option(&o->cx, name, val)) return -1;
+            continue;
         }
 #define IS(s) (strcmp(name, s) == 0)
         if (!(IS("--map") || IS("--start") || IS("--goal") || IS("--start-ll") ||
@@ -582,7 +611,10 @@ static int parse_args(int argc, char **argv, cli_opts *o)
         fail_line("--map FILE is required (see --help)");
         return -1;
     }
-    if (!o->scenario && (!o->has_start || !o->has_goal)) {
+    if (!o->scenario && !o->has_start && !o->has_goal && (o->svg || o->cx.export_map) &&
+        !o->csv && !o->geojson && !o->plot && !o->cx.mission && !o->cx.gpx) {
+        /* map only: --svg draws the map, --export-map writes it */
+    } else if (!o->scenario && (!o->has_start || !o->has_goal)) {
         fail_line("%s is required (or --scenario NAME; see --help)",
                   o->has_start ? "--goal" : "--start");
         return -1;
@@ -903,6 +935,8 @@ int main(int argc, char **argv)
     int njobs = 0, k;
     cli_backend progress_be;
     struct skerry_nlp_backend progress_backend;
+    chart_map chart;                /* a map read through GDAL (empty otherwise) */
+    cx_summary cxs;
 
     rc = parse_args(argc, argv, &o);
     if (rc > 0) return EXIT_OK;
@@ -917,10 +951,19 @@ int main(int argc, char **argv)
     skerry_settings_default(&st);
 
     /* map */
+    memset(&chart, 0, sizeof chart);
     if (cli_map_load(&map, o.map, has_ext(o.map, ".geojson") || has_ext(o.map, ".json"),
-                     err, sizeof err) != 0) {
+                     err, sizeof err, &o.cx, o.vessel, &chart) != 0) {
         fail_line("%s", err);
+        cli_map_free(&map);
         return EXIT_INPUT;
+    }
+    if (chart.desc.npts > 0 && !o.quiet) cx_print_layers(&chart);
+    if (!o.scenario && !o.has_start && !o.has_goal) {   /* map only (cli_charts.c) */
+        code = cx_map_only(&o.cx, &map.desc, &chart, map.name, o.svg,
+                           map.osm_credit ? "\xc2\xa9 OpenStreetMap contributors" : NULL);
+        cli_map_free(&map);
+        return code;
     }
     progress("map %s: %d rings, %d vertices%s (%.0f ms)", base_name(o.map), map.desc.nrings,
              map.desc.npts, map.desc.has_origin ? "" : ", no WGS84 origin", map.load_ms);
@@ -1203,7 +1246,8 @@ int main(int argc, char **argv)
             if (k == 0) {
                 const skerry_sample *smp = res.n_trajectory > 0 ? res.trajectory : res.warmstart;
                 int n = res.n_trajectory > 0 ? res.n_trajectory : res.n_warmstart;
-                wr = out_write_csv(j->f.f, smp, n);
+                wr = out_write_csv_ll(j->f.f, smp, n, map.desc.has_origin ? inv_proj : NULL,
+                                      &map);
             } else if (k == 1) {
                 out_geo_input gi;
                 gi.res = &res;
@@ -1255,6 +1299,16 @@ int main(int argc, char **argv)
                 sm.n_warmstart = res.n_warmstart;
                 sm.n_roadmap_path = res.n_roadmap_path;
                 sm.n_refined_path = res.n_refined_path;
+                memset(&cxs, 0, sizeof cxs);   /* origin, start/goal lat/lon, chart */
+                cxs.chart = chart.desc.npts > 0 ? &chart : NULL;
+                cxs.has_origin = map.desc.has_origin;
+                cxs.lat0_deg = map.desc.lat0_deg;
+                cxs.lon0_deg = map.desc.lon0_deg;
+                cxs.start = start;
+                cxs.goal = goal;
+                cxs.has_ends = 1;
+                sm.extra = cx_write_json;
+                sm.extra_ctx = &cxs;
                 wr = out_write_summary(j->f.f, &sm);
             }
             if (wr != 0) {

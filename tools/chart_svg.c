@@ -1,0 +1,275 @@
+/* plan_cli --map M without a start and goal: the map drawn on its own (depth areas of a
+ * chart shaded by depth, the no-go set over them, a lat/lon graticule), its extent
+ * printed, and --export-map written. See cli_charts.h. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli_charts.h"
+#include "output.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static void out_xml_text(FILE *f, const char *s)
+{
+    for (; s && *s; s++) {
+        switch (*s) {
+        case '&': fputs("&amp;", f); break;
+        case '<': fputs("&lt;", f); break;
+        case '>': fputs("&gt;", f); break;
+        case '"': fputs("&quot;", f); break;
+        default: fputc(*s, f);
+        }
+    }
+}
+
+typedef struct cv { double nmin, nmax, emin, emax, s, x0, y0; } cv;
+
+static double cx_x(const cv *v, double e) { return v->x0 + (e - v->emin) * v->s; }
+static double cx_y(const cv *v, double n) { return v->y0 + (v->nmax - n) * v->s; }
+
+static void ring_path(FILE *f, const cv *v, const skerry_point *p, int first, int count)
+{
+    int i;
+    for (i = 0; i < count; i++)
+        fprintf(f, "%s%.1f %.1f", i ? "L" : "M", cx_x(v, p[first + i].east_m),
+                cx_y(v, p[first + i].north_m));
+    fputc('Z', f);
+}
+
+/* Chart depth colours (shallow dark to deep white), by DRVAL1 of the area. */
+static const char *depth_fill(double d)
+{
+    if (isnan(d)) return "#b7b7b7";
+    if (d < 0.0) return "#a9c98f";    /* drying */
+    if (d < 2.0) return "#5b9bd5";
+    if (d < 5.0) return "#8fbce6";
+    if (d < 10.0) return "#c4dcf2";
+    if (d < 20.0) return "#e3eef9";
+    return "#ffffff";
+}
+
+static double nice_step(double span_deg)
+{
+    static const double steps[] = { 5, 2, 1, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01, 0.005, 0.002,
+                                    0.001, 0.0005, 0.0002, 0.0001 };
+    size_t i;
+    for (i = 0; i < sizeof steps / sizeof steps[0]; i++)
+        if (span_deg / steps[i] >= 4.0) return steps[i];
+    return 0.0001;
+}
+
+static void deg_label(char *buf, size_t cap, double v, int lat)
+{
+    double a = fabs(v);
+    int d = (int)floor(a + 1e-9);
+    double m = (a - d) * 60.0;
+    if (m > 59.9995) { d++; m = 0.0; }
+    snprintf(buf, cap, "%d\xc2\xb0%06.3f'%c", d, m, lat ? (v < 0 ? 'S' : 'N')
+                                                        : (v < 0 ? 'W' : 'E'));
+}
+
+static int write_svg(FILE *f, const skerry_map_desc *d, const chart_map *cm,
+                     const char *name, const char *credit)
+{
+    double b[4] = { 1e300, -1e300, 1e300, -1e300 }, W = 1000.0, lat0 = d->lat0_deg,
+           lon0 = d->lon0_deg;
+    double top = 50.0, bottom = 70.0, left = 84.0, right = 20.0, H;
+    cv v;
+    int i, j, bnd = 0;
+    for (i = 0; i < d->nrings; i++)
+        if (d->rings[i].kind == SKERRY_RING_BOUNDARY) bnd = i;
+    for (i = 0; i < d->rings[bnd].count; i++) {
+        const skerry_point *p = &d->pts[d->rings[bnd].first + i];
+        if (p->north_m < b[0]) b[0] = p->north_m;
+        if (p->north_m > b[1]) b[1] = p->north_m;
+        if (p->east_m < b[2]) b[2] = p->east_m;
+        if (p->east_m > b[3]) b[3] = p->east_m;
+    }
+    if (!(b[1] > b[0] && b[3] > b[2])) return -1;
+    v.nmin = b[0]; v.nmax = b[1]; v.emin = b[2]; v.emax = b[3];
+    v.s = W / (b[3] - b[2]);
+    if ((b[1] - b[0]) * v.s > 1.4 * W) v.s = 1.4 * W / (b[1] - b[0]);
+    v.x0 = left;
+    v.y0 = top;
+    H = (b[1] - b[0]) * v.s;
+    fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/"
+            "2000/svg\" width=\"%.0f\" height=\"%.0f\" font-family=\"DejaVu Sans, Helvetica, "
+            "Arial, sans-serif\">\n", left + (b[3] - b[2]) * v.s + right, top + H + bottom);
+    fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"#f4f1ea\"/>\n");
+    fprintf(f, "<text x=\"%.0f\" y=\"22\" font-size=\"16\" font-weight=\"bold\">skerry map: ",
+            left);
+    out_xml_text(f, name);
+    fprintf(f, "</text>\n<text x=\"%.0f\" y=\"40\" font-size=\"12\">", left);
+    if (cm && cm->is_chart)
+        fprintf(f, "S-57 chart, updates applied; no-go: land, depths and soundings under "
+                "%.2f m, unsurveyed areas (%d polygons, %d holes, %d vertices)",
+                cm->safety_depth_m, cm->npolygons, cm->nholes, cm->nland_vertices);
+    else
+        fprintf(f, "%d rings, %d vertices; origin %.6f, %.6f", d->nrings, d->npts, lat0, lon0);
+    fprintf(f, "</text>\n");
+    /* water inside the boundary */
+    fprintf(f, "<path fill=\"#ffffff\" stroke=\"#333\" stroke-width=\"1\" d=\"");
+    ring_path(f, &v, d->pts, d->rings[bnd].first, d->rings[bnd].count);
+    fprintf(f, "\"/>\n");
+    /* depth areas */
+    if (cm) {
+        for (i = 0; i < cm->nareas; i++) {
+            const chart_area *a = &cm->areas[i];
+            fprintf(f, "<path fill=\"%s\" fill-rule=\"evenodd\" stroke=\"#7aa6cf\" "
+                    "stroke-width=\"0.3\" d=\"", depth_fill(a->drval1_m));
+            for (j = 0; j < a->nrings; j++) {
+                const skerry_ring *r = &cm->shade_rings[a->first_ring + j];
+                ring_path(f, &v, cm->shade_pts, r->first, r->count);
+            }
+            fprintf(f, "\"/>\n");
+        }
+    }
+    /* the no-go set (land polygons with their holes) */
+    fprintf(f, "<path fill=\"#d9c38f\" fill-opacity=\"%s\" fill-rule=\"evenodd\" "
+            "stroke=\"#8a6d2f\" stroke-width=\"0.5\" d=\"", cm && cm->is_chart ? "0.8" : "1");
+    for (i = 0; i < d->nrings; i++) {
+        const skerry_ring *r = &d->rings[i];
+        if (r->kind == SKERRY_RING_BOUNDARY) continue;
+        ring_path(f, &v, d->pts, r->first, r->count);
+    }
+    fprintf(f, "\"/>\n");
+    /* graticule: meridians and parallels are straight lines in the local frame */
+    if (d->has_origin) {
+        skerry_point p0 = { b[0], b[2] }, p1 = { b[1], b[3] };
+        double la0, lo0, la1, lo1, step, x;
+        skerry_geo_from_ned(lat0, lon0, p0, &la0, &lo0);
+        skerry_geo_from_ned(lat0, lon0, p1, &la1, &lo1);
+        step = nice_step(fmin(la1 - la0, lo1 - lo0));
+        fprintf(f, "<g stroke=\"#555\" stroke-width=\"0.6\" stroke-dasharray=\"4 3\" "
+                "font-size=\"10\" fill=\"#333\">\n");
+        for (x = ceil(la0 / step) * step; x <= la1 + 1e-12; x += step) {
+            skerry_point q;
+            char lab[32];
+            if (skerry_geo_to_ned(lat0, lon0, x, lon0, &q) != SKERRY_OK) continue;
+            fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"/>", cx_x(&v, b[2]),
+                    cx_y(&v, q.north_m), cx_x(&v, b[3]), cx_y(&v, q.north_m));
+            deg_label(lab, sizeof lab, x, 1);
+            fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\" stroke=\"none\">%s"
+                    "</text>\n", left - 4, cx_y(&v, q.north_m) + 3, lab);
+        }
+        for (x = ceil(lo0 / step) * step; x <= lo1 + 1e-12; x += step) {
+            skerry_point q;
+            char lab[32];
+            if (skerry_geo_to_ned(lat0, lon0, lat0, x, &q) != SKERRY_OK) continue;
+            fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"/>",
+                    cx_x(&v, q.east_m), cx_y(&v, b[1]), cx_x(&v, q.east_m), cx_y(&v, b[0]));
+            deg_label(lab, sizeof lab, x, 0);
+            fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" stroke=\"none\">%s"
+                    "</text>\n", cx_x(&v, q.east_m), top + H + 14, lab);
+        }
+        fprintf(f, "</g>\n");
+    }
+    /* legend */
+    if (cm && cm->is_chart) {
+        static const double ds[] = { -1, 1, 3, 7, 15, 30 };
+        static const char *const labs[] = { "drying", "0-2 m", "2-5 m", "5-10 m", "10-20 m",
+                                            "20 m +" };
+        double y = top + H + 30;
+        for (i = 0; i < 6; i++) {
+            fprintf(f, "<rect x=\"%.0f\" y=\"%.0f\" width=\"14\" height=\"10\" fill=\"%s\" "
+                    "stroke=\"#7aa6cf\"/><text x=\"%.0f\" y=\"%.0f\" font-size=\"11\">%s</text>\n",
+                    left + 95.0 * i, y, depth_fill(ds[i]), left + 95.0 * i + 18, y + 9, labs[i]);
+        }
+        fprintf(f, "<rect x=\"%.0f\" y=\"%.0f\" width=\"14\" height=\"10\" fill=\"#d9c38f\" "
+                "stroke=\"#8a6d2f\"/><text x=\"%.0f\" y=\"%.0f\" font-size=\"11\">no-go "
+                "(&lt; %.1f m)</text>\n", left + 570, y, left + 588, y + 9, cm->safety_depth_m);
+        fprintf(f, "<text x=\"%.0f\" y=\"%.0f\" font-size=\"10\">Source: NOAA ENC data "
+                "(not an official NOAA ENC; NOAA ENC User Agreement); not for navigation"
+                "</text>\n", left, y + 26);
+    } else if (credit) {
+        fprintf(f, "<text x=\"%.0f\" y=\"%.0f\" font-size=\"11\">", left, top + H + 40);
+        out_xml_text(f, credit);
+        fprintf(f, "</text>\n");
+    }
+    fprintf(f, "</svg>\n");
+    return ferror(f) ? -1 : 0;
+}
+
+int cx_map_only(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
+                const char *name, const char *svg_path, const char *credit)
+{
+    char err[512];
+    out_file of;
+    int i;
+    double b[4] = { 1e300, -1e300, 1e300, -1e300 };
+    const chart_map *chart = cm && cm->desc.npts > 0 ? cm : NULL;
+    for (i = 0; i < d->nrings; i++)
+        if (d->rings[i].kind == SKERRY_RING_BOUNDARY) {
+            int k;
+            for (k = 0; k < d->rings[i].count; k++) {
+                const skerry_point *p = &d->pts[d->rings[i].first + k];
+                if (p->north_m < b[0]) b[0] = p->north_m;
+                if (p->north_m > b[1]) b[1] = p->north_m;
+                if (p->east_m < b[2]) b[2] = p->east_m;
+                if (p->east_m > b[3]) b[3] = p->east_m;
+            }
+        }
+    if (!(b[1] >= b[0])) {
+        fprintf(stderr, "plan_cli: %s: the map has no boundary\n", name);
+        return 3;
+    }
+    printf("map %s: extent north %.1f..%.1f m, east %.1f..%.1f m (%.1f x %.1f km)\n", name,
+           b[0], b[1], b[2], b[3], (b[1] - b[0]) / 1e3, (b[3] - b[2]) / 1e3);
+    if (d->has_origin) {
+        skerry_point p0 = { b[0], b[2] }, p1 = { b[1], b[3] };
+        double la0, lo0, la1, lo1;
+        skerry_geo_from_ned(d->lat0_deg, d->lon0_deg, p0, &la0, &lo0);
+        skerry_geo_from_ned(d->lat0_deg, d->lon0_deg, p1, &la1, &lo1);
+        printf("map %s: origin %.7f, %.7f; lat %.7f..%.7f, lon %.7f..%.7f\n", name,
+               d->lat0_deg, d->lon0_deg, la0, la1, lo0, lo1);
+    }
+    if (svg_path) {
+        if (out_open(&of, svg_path, err, sizeof err) != 0) {
+            fprintf(stderr, "plan_cli: --svg: %s\n", err);
+            return 6;
+        }
+        if (write_svg(of.f, d, chart, name, credit) != 0) {
+            out_abort(&of);
+            fprintf(stderr, "plan_cli: --svg: could not write %s\n", svg_path);
+            return 6;
+        }
+        if (out_commit(&of, err, sizeof err) != 0) {
+            fprintf(stderr, "plan_cli: --svg: %s\n", err);
+            return 6;
+        }
+        fprintf(stderr, "plan_cli: wrote %s\n", svg_path);
+    }
+    if (c->export_map && cx_export_map(c, d, chart, name) != 0) return 6;
+    return 0;
+}
+
+int cx_export_map(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
+                  const char *name)
+{
+    char err[512], note[640];
+    out_file of;
+    if (cm && cm->is_chart)
+        snprintf(note, sizeof note, "%s: S-57 chart %s, updates applied, read through GDAL\n"
+                 "no-go: LNDARE, DEPARE/DRGARE with DRVAL1 < %.2f m, UNSARE, OBSTRN/WRECKS/"
+                 "UWTROC with VALSOU unknown or < %.2f m, SLCONS\n"
+                 "Source: NOAA ENC data; not an official NOAA ENC (NOAA ENC User Agreement)."
+                 " Not for navigation.", name, cm->source, cm->safety_depth_m,
+                 cm->safety_depth_m);
+    else
+        snprintf(note, sizeof note, "%s: map exported by plan_cli", name);
+    if (out_open(&of, c->export_map, err, sizeof err) != 0) {
+        fprintf(stderr, "plan_cli: --export-map: %s\n", err);
+        return -1;
+    }
+    if (chart_write_map_text(of.f, d, note) != 0) {
+        out_abort(&of);
+        fprintf(stderr, "plan_cli: --export-map: could not write %s\n", c->export_map);
+        return -1;
+    }
+    if (out_commit(&of, err, sizeof err) != 0) {
+        fprintf(stderr, "plan_cli: --export-map: %s\n", err);
+        return -1;
+    }
+    fprintf(stderr, "plan_cli: wrote %s\n", c->export_map);
+    return 0;
+}

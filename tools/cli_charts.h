@@ -1,0 +1,66 @@
+/* plan_cli's chart and geo options, kept out of plan_cli.c (which calls these hooks):
+ *
+ *   --draft M, --under-keel M      the vessel's draft (else draft_m of --vessel) and the
+ *                                  under-keel clearance (default 0.5 m): the no-go depth
+ *   --hazard-radius M              radius of point/line hazards grown to polygons (10 m)
+ *   --origin LAT,LON               origin of the local frame (maps read through GDAL,
+ *                                  GeoJSON without metadata)
+ *   --margin M                     the land box grown by M for maps without a stated box
+ *   --map-reader auto|gdal|builtin  how --map is read (auto: GDAL for charts, Shapefile,
+ *                                  GeoPackage, ...; the built-in reader for GeoJSON and
+ *                                  skerry text)
+ *   --export-map FILE              the map as built (after the chart rules) as skerry text
+ *   --mission FILE, --mission-tolerance M   QGC WPL 110 waypoints (tools/mission.h)
+ *   --gpx FILE                     the trajectory as a GPX track with times
+ */
+#ifndef SKERRY_TOOLS_CLI_CHARTS_H
+#define SKERRY_TOOLS_CLI_CHARTS_H
+#include <stddef.h>
+#include "skerry.h"
+#include "chart.h"
+#include "output.h"
+
+typedef struct cx_opts {
+    int has_draft, has_under_keel, has_radius, has_margin, has_origin;
+    double draft_m, under_keel_m, radius_m, margin_m, origin[2];
+    int reader;                 /* 0 auto, 1 gdal, 2 built-in */
+    const char *export_map, *mission, *gpx;
+    double mission_tol_m;       /* default 2 m */
+} cx_opts;
+
+extern const char *const cx_usage_text;   /* appended to plan_cli --help */
+void cx_init(cx_opts *c);
+/* 1 if name (e.g. "--draft") is one of the options above. */
+int cx_is_option(const char *name);
+/* Parses one option's value; 0, or -1 after printing "plan_cli: ..." on stderr. */
+int cx_parse_option(cx_opts *c, const char *name, const char *val);
+
+/* 1 if --map is to be read through GDAL (chart_load). */
+int cx_use_gdal(const cx_opts *c, const char *path);
+/* Reads the map through GDAL with the options; the draft from --draft or else
+   draft_m of the vessel file (vessel_path may be NULL). 0 or -1 with err. */
+int cx_load(const cx_opts *c, const char *path, const char *vessel_path, chart_map *cm,
+            char *err, size_t cap);
+/* One progress line per contributing layer (to stderr unless quiet). */
+void cx_print_layers(const chart_map *cm);
+
+/* The extra members of the JSON summary: "origin", "start_ll", "goal_ll" and, for
+   maps read through GDAL, "chart" (driver, safety depth, per-layer counts). */
+typedef struct cx_summary {
+    const chart_map *chart;      /* NULL: not read through GDAL */
+    int has_origin; double lat0_deg, lon0_deg;
+    skerry_pose start, goal;
+    int has_ends;
+} cx_summary;
+void cx_write_json(json_w *w, const void *cx_summary_ptr);
+
+/* plan_cli --map M without a start and goal (tools/chart_svg.c): prints the extent
+   (metres and lat/lon), writes --svg (the map, depth areas shaded for charts, a lat/lon
+   graticule) and --export-map. Returns a plan_cli exit code (0, 3 or 6). */
+int cx_map_only(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
+                const char *name, const char *svg_path, const char *credit);
+/* Writes --export-map (the map d as skerry text, a note on its source first). */
+int cx_export_map(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
+                  const char *name);
+
+#endif
