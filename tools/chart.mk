@@ -1,9 +1,7 @@
-# Make fragment of the chart reader (tools/chart.c; included by the Makefile).
-# GDAL/OGR is used by the tools and tests only, never by the core (src/).
-DEB_PKGS    += libgdal-dev gdal-bin
-# -isystem: GDAL's headers are not -pedantic C99 clean (enumerators beyond int)
-GDAL_CFLAGS ?= $(patsubst -I%,-isystem %,$(shell pkg-config --cflags gdal 2>/dev/null))
-GDAL_LIBS   ?= $(shell pkg-config --libs gdal 2>/dev/null || echo -lgdal)
+# Make fragment of the chart reader (tools/chart.c, tools/cli_charts.c; included by the
+# Makefile). GDAL/OGR is used by the tools and tests only, never by the core (src/);
+# GDAL_CFLAGS and GDAL_LIBS come from build/config.mk.
+# -isystem: GDAL's headers are not -pedantic C99 clean (enumerators beyond int).
+GDAL_ISYSTEM = $(patsubst -I%,-isystem %,$(GDAL_CFLAGS))
 TOOL_LIBS   += $(GDAL_LIBS)
-TEST_LIBS   += $(GDAL_LIBS)
-$(BUILD)/tools/chart.o $(BUILD)/tools/chart_%.o $(BUILD)/tests/test_chart%.o: CPPFLAGS += $(GDAL_CFLAGS)
+$(BUILD)/tools/chart.o $(BUILD)/tests/test_chart%.o: CPPFLAGS += $(GDAL_ISYSTEM)
