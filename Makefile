@@ -264,6 +264,7 @@ FORCE:
 
 -include ports/cross.mk
 -include tools/extra.mk
+-include tools/chart.mk
 .SECONDARY:
 -include tests/fuzz/fuzz.mk
 # header dependencies written by -MMD (absent before the first build)
