@@ -13,7 +13,7 @@
  * time in two threads, and each gives the same bits as when run alone. One planner
  * is not to be used by two threads at once. The built-in Ipopt back end is the one
  * shared part: MUMPS, its linear solver, keeps process-global state, so the back end
- * runs one solve at a time in the process (a mutex inside src/nlp_ipopt.c; a plan
+ * runs one solve at a time in the process (a mutex inside src/host/nlp_ipopt.c; a plan
  * waits for another planner's solve, at most until its own budget ends, and its
  * budget counts that wait). If Ipopt or MUMPS calls exit() on the solving thread
  * during a solve (MUMPS's "MPI_ABORT called"), the process ends with status
@@ -156,6 +156,23 @@ typedef struct skerry_map_info {
     int has_origin; double lat0_deg, lon0_deg;
 } skerry_map_info;
 skerry_status skerry_get_map_info(const skerry_planner *p, skerry_map_info *mi);
+
+/* ---- geo: WGS84 lat/lon <-> the local NED frame (docs/geo.md) ------------ */
+/* Equirectangular projection about the origin (lat0, lon0) on a sphere of radius
+   SKERRY_EARTH_RADIUS_M: north = R (lat - lat0) pi/180, east = R cos(lat0)
+   (lon - lon0) pi/180. Degrees in, metres out and back. SKERRY_E_ARG for a NULL
+   pointer, a non-finite number, |lat| > 90 or |lon| > 180, or |lat0| >= 89.9. The
+   map variants use the origin of a loaded map (skerry_get_map_info); SKERRY_E_ARG
+   when it has none. */
+#define SKERRY_EARTH_RADIUS_M 6371008.8
+skerry_status skerry_geo_to_ned(double lat0_deg, double lon0_deg, double lat_deg,
+                                double lon_deg, skerry_point *out);
+skerry_status skerry_geo_from_ned(double lat0_deg, double lon0_deg, skerry_point p,
+                                  double *lat_deg, double *lon_deg);
+skerry_status skerry_map_geo_to_ned(const skerry_map_info *mi, double lat_deg,
+                                    double lon_deg, skerry_point *out);
+skerry_status skerry_map_geo_from_ned(const skerry_map_info *mi, skerry_point p,
+                                      double *lat_deg, double *lon_deg);
 
 /* Point classification against the loaded map: 1 in water (inside the boundary and
    outside all land) and at least clearance_m from land and boundary, 0 otherwise. */
