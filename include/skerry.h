@@ -194,7 +194,9 @@ typedef struct skerry_settings {
                                      clearance_m + half the hull diagonal, also for the
                                      start/goal checks */
     int steps;                    /* run steps 1..steps (1, 2 or 3; default 3) */
-    double u_nom_mps;             /* nominal speed for t_max = L/U (default 5 m/s) */
+    double u_nom_mps;             /* nominal speed for t_max = L/U (default 5 m/s;
+                                     at most 0.8 of the vessel's u_max_mps, so that a
+                                     slower vessel's default t_max is reachable) */
     double t_max_s;               /* fixed final time; <= 0: L/u_nom (default 0) */
     int intervals;                /* shooting intervals; <= 0: about 5 s each (default 0) */
     double budget_s;              /* wall-clock budget of a plan call; <= 0: none (default 10) */

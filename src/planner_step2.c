@@ -57,16 +57,22 @@ static skerry_status refine_path(sk_plan_ctx *c)
     return SKERRY_OK;
 }
 
+/* the default nominal speed is at most this fraction of the vessel's u_max_mps */
+#define SK_UNOM_OF_UMAX 0.8
+
 /* The warm start's parameters from the settings and the start pose; the number of
    intervals (or the nominal interval) within the cap. */
 static skerry_status warmstart_params(const sk_plan_ctx *c, sk_ws_params *wp,
                                       int *cap, const char **lim_name)
 {
     const skerry_settings *s = c->s;
-    double t_est;
+    double t_est, u_nom = s->u_nom_mps;
+    /* the default t_max = L / u_nom must be reachable: a vessel slower than the
+       nominal speed (the ferry, 3 m/s) plans at SK_UNOM_OF_UMAX of its top speed */
+    if (u_nom > SK_UNOM_OF_UMAX * c->vessel->u_max_mps) u_nom = SK_UNOM_OF_UMAX * c->vessel->u_max_mps;
     sk_ws_params_default(wp, c->vessel, c->c_eff);
     wp->t_max_s = s->t_max_s > 0.0 ? s->t_max_s : 0.0;
-    wp->u_nom_mps = s->u_nom_mps;
+    wp->u_nom_mps = u_nom;
     wp->dt_nom_s = SK_DT_NOM_S;
     wp->K_e = s->K_e;
     wp->K_t_W = s->K_t_W;
@@ -81,7 +87,7 @@ static skerry_status warmstart_params(const sk_plan_ctx *c, sk_ws_params *wp,
     } else {
         /* default about 5 s per interval, capped: the arcs only shorten the path, so
            t_max <= t_est and round(t_max / dt) <= cap */
-        t_est = s->t_max_s > 0.0 ? s->t_max_s : c->info->refined_length_m / s->u_nom_mps;
+        t_est = s->t_max_s > 0.0 ? s->t_max_s : c->info->refined_length_m / u_nom;
         wp->N = 0;
         if (t_est / SK_DT_NOM_S > (double)*cap) wp->dt_nom_s = t_est / (double)*cap;
     }

@@ -38,7 +38,7 @@
 #define SK_COST_IPOPT_S 0.05        /* first solver iteration at 1e4 rows + columns ... */
 #define SK_COST_IPOPT_EXP 1.5       /* ... growing as (rows + columns)^1.5 (MUMPS) */
 #define SK_COST_VERIFY_S 2.0e-6     /* verification, per fine step of 0.05 s */
-#define SK_COST_FALLBACK_S 3.0e-6   /* warm-start check, per metre of path and per sample */
+#define SK_COST_FALLBACK_S 1.5e-6   /* warm-start check, per metre of path and per sample */
 
 /* The step's working state, shared by its phases. */
 typedef struct sk_ocp {
@@ -125,7 +125,11 @@ static void ocp_setup(const sk_plan_ctx *c, sk_ocp *o)
     sk_nlp_setup_default(su);
     su->vessel = o->v;
     su->x_start[0] = c->start_pose->north_m; su->x_start[1] = c->start_pose->east_m;
-    su->x_start[2] = o->ws->x[2];   /* the warm start's unwrapped start heading */
+    /* the requested start heading, on the warm start's branch of the angle (psi is
+       continuous in the NLP): x(0) is the vessel's real state */
+    su->x_start[2] = c->start_pose->psi_rad +
+                     6.283185307179586 * floor((o->ws->x[2] - c->start_pose->psi_rad) /
+                                               6.283185307179586 + 0.5);
     su->x_start[3] = c->start_pose->u_mps; su->x_start[4] = c->start_pose->v_mps;
     su->x_start[5] = c->start_pose->r_radps;
     su->goal_north_m = c->goal.x; su->goal_east_m = c->goal.y;
@@ -370,6 +374,10 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
     bn.t_last_s = sk_planner_now(p);
     budget_problem(&bn, &q);
     st = be->solve(be->ctx, &q, &opt, &o->nres);
+    if (o->nres.status == SKERRY_W_BUDGET && o->nres.raw_status == 5 && !c->budget.note[0] &&
+        opt.budget_s > 0.0)
+        /* the back end's own clock test (or its wait for the solver lock) ended it */
+        (void)sk_budget_would_fit(&c->budget, 1e300, "step 3: solver (the back end's clock)");
     info->iterations = o->nres.iterations;
     info->solver_status = o->nres.raw_status;
     info->solver_status_text = o->nres.text ? o->nres.text : "";

@@ -872,6 +872,34 @@ static skerry_status fake_solve(void *ctx, skerry_nlp_problem *prob, const skerr
     }
 }
 
+/* 1 if the warm start's first sample is the requested start state (within the
+   verification's node-gap bounds: 0.5 m, 0.01 rad modulo 2 pi, 0.05 m/s, 0.005 rad/s) */
+static int warmstart_starts_at(const skerry_result *r, const skerry_pose *a)
+{
+    const skerry_sample *q = r->warmstart;
+    double d = q->psi_rad - a->psi_rad;
+    d -= 6.283185307179586 * floor(d / 6.283185307179586 + 0.5);
+    return hypot(q->north_m - a->north_m, q->east_m - a->east_m) <= 0.5 && fabs(d) <= 0.01 &&
+           fabs(q->u_mps - a->u_mps) <= 0.05 && fabs(q->v_mps - a->v_mps) <= 0.05 &&
+           fabs(q->r_radps - a->r_radps) <= 0.005;
+}
+
+/* The warm-start fallback keeps its word: it is returned (W_WARMSTART_ONLY) only when
+   it starts at the requested start state; otherwise no trajectory, E_VERIFY, and the
+   reason. */
+static void expect_warmstart_fallback(skerry_status st, const skerry_result *r,
+                                      const skerry_info *in, const skerry_pose *a)
+{
+    if (warmstart_starts_at(r, a)) {
+        assert_int_equal(st, SKERRY_W_WARMSTART_ONLY);
+        assert_true(r->n_trajectory > 0);
+    } else {
+        assert_int_equal(st, SKERRY_E_VERIFY);
+        assert_int_equal(r->n_trajectory, 0);
+        assert_non_null(strstr(in->fallback_text, "start state"));
+    }
+}
+
 static void fallback_rules_follow_the_verification(void **state)
 {
     skerry_limits lim;
@@ -894,15 +922,15 @@ static void fallback_rules_follow_the_verification(void **state)
     assert_true(res.n_warmstart > 0);   /* steps 1-2 results stay for inspection */
     /* solver failure: the warm start, which keeps the clearance, flagged as such */
     fb.mode = FAKE_SOLVER_FAIL;
-    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    expect_warmstart_fallback(skerry_plan(t.p, &a, &g, &s, &res, &info), &res, &info, &a);
     assert_int_equal(info.verified, 0);
-    assert_true(res.n_trajectory > res.n_warmstart);
-    assert_true(info.min_clearance_m >= s.clearance_m - 0.5);
+    assert_true(res.n_trajectory == 0 || res.n_trajectory > res.n_warmstart);
+    if (res.n_trajectory > 0) assert_true(info.min_clearance_m >= s.clearance_m - 0.5);
     assert_int_equal(info.iterations, 7);
     /* success claimed on an undynamic point: never reported OK */
     fb.mode = FAKE_OK_UNTOUCHED;
     s.project_warmstart = 0;
-    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    expect_warmstart_fallback(skerry_plan(t.p, &a, &g, &s, &res, &info), &res, &info, &a);
     s.project_warmstart = 1;
     /* budget stop with a good iterate: that iterate, verified */
     fb.mode = FAKE_BUDGET_GOOD;
@@ -911,16 +939,23 @@ static void fallback_rules_follow_the_verification(void **state)
     check_trajectory(&t, &res, &info, &a, &g, s.clearance_m);
     /* budget stop with an iterate that crosses land: the warm start */
     fb.mode = FAKE_BUDGET_BAD;
-    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    expect_warmstart_fallback(skerry_plan(t.p, &a, &g, &s, &res, &info), &res, &info, &a);
     assert_int_equal(info.verified, 0);
-    /* the real back end with a budget too small to converge */
+    /* the real back end with a budget too small for anything: the budget's status or
+       a usable result, never a trajectory without a usable status */
     s.backend = NULL;
     s.budget_s = 1e-6;
     {
         skerry_status st = skerry_plan(t.p, &a, &g, &s, &res, &info);
-        assert_true(st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY);
+        assert_true(st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY ||
+                    st == SKERRY_E_BUDGET);
         if (st == SKERRY_W_BUDGET) assert_int_equal(info.verified, 1);
-        assert_true(res.n_trajectory > 0);
+        if (st == SKERRY_E_BUDGET) {
+            assert_int_equal(res.n_trajectory, 0);
+            assert_non_null(strstr(info.budget_note, "budget"));
+        } else {
+            assert_true(res.n_trajectory > 0);
+        }
     }
     tp_close(&t);
 }

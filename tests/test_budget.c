@@ -1,0 +1,446 @@
+/* One budget over the whole plan call, the port's cancel hook, honest fallbacks and
+   solver fault injection, on a 2 km square map with one island.
+
+   Whatever ends a plan (the budget, the cancel hook, an injected solver fault, an
+   iteration cap), the status must say what was returned, and every returned
+   trajectory is checked here against the request, independently of the planner:
+   it starts at the requested start state, every sample keeps the vessel's state and
+   input bounds, the times increase and the energy (trapezoid of |X u| + |N r|) is
+   finite. Documented outcomes (skerry.h, src/planner_step3.c):
+     budget ran out before anything usable        SKERRY_E_BUDGET, no trajectory,
+                                                   info.budget_note says where
+     cancel hook said stop                        SKERRY_E_CANCELLED, no trajectory
+     solver fault / NaN / cap, point not verified  the warm start (W_WARMSTART_ONLY)
+                                                   if it passes its check, else
+                                                   E_VERIFY with info.fallback_text
+     iteration cap or budget, point verified      SKERRY_W_BUDGET */
+#define _POSIX_C_SOURCE 200809L
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <cmocka.h>
+#include "skerry.h"
+#include "skerry_port.h"
+#include "skerry_stage.h"
+
+static const char island_map[] =
+    "skerry-map 1\n"
+    "boundary 4\n0 0\n2000 0\n2000 2000\n0 2000\n"
+    "land 4\n800 800\n1200 800\n1200 1200\n800 1200\n";
+
+typedef struct tp { unsigned char *buf; skerry_planner *p; skerry_port port; } tp;
+
+static void tp_open(tp *t, int max_intervals)
+{
+    skerry_limits lim;
+    skerry_error e;
+    size_t n;
+    lim.max_map_vertices = 256;
+    lim.max_map_rings = 16;
+    lim.max_generators = 2048;
+    lim.max_nodes = 8192;
+    lim.max_path = 512;
+    lim.max_intervals = max_intervals;
+    n = skerry_memsize(&lim);
+    t->buf = malloc(n);
+    assert_non_null(t->buf);
+    skerry_port_posix(&t->port, SKERRY_LOG_ERROR);
+    assert_int_equal(skerry_create(&lim, t->buf, n, &t->port, &t->p), SKERRY_OK);
+    skerry_error_clear(&e);
+    assert_int_equal(skerry_load_map_text(t->p, island_map, sizeof island_map - 1, "island", &e),
+                     SKERRY_OK);
+}
+
+static void tp_close(tp *t) { free(t->buf); }
+
+static skerry_pose pose(double n, double e, double hdg_deg)
+{
+    skerry_pose q;
+    memset(&q, 0, sizeof q);
+    q.north_m = n; q.east_m = e; q.psi_rad = hdg_deg * 3.14159265358979323846 / 180.0;
+    return q;
+}
+
+static int within(double x, double lo, double hi)
+{
+    double tl = 1e-3 * (fabs(lo) > 1.0 ? fabs(lo) : 1.0), th = 1e-3 * (fabs(hi) > 1.0 ? fabs(hi) : 1.0);
+    return x >= lo - tl && x <= hi + th;
+}
+
+/* The request-side check of a result (see the file comment). */
+static void check_honest(skerry_status st, const skerry_result *r, const skerry_info *in,
+                         const skerry_pose *a)
+{
+    skerry_vessel_params v;
+    double E = 0.0, d;
+    int k;
+    int usable = st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY;
+    assert_int_equal(in->status, st);
+    if (!usable) {
+        assert_int_equal(r->n_trajectory, 0);
+        assert_null(r->trajectory);
+        return;
+    }
+    assert_true(r->n_trajectory >= 2);
+    if (st == SKERRY_OK || st == SKERRY_W_BUDGET) assert_int_equal(in->verified, 1);
+    if (st == SKERRY_W_WARMSTART_ONLY) assert_int_equal(in->verified, 0);
+    skerry_vessel_telemetron(&v);
+    d = r->trajectory[0].psi_rad - a->psi_rad;
+    d -= 6.283185307179586 * floor(d / 6.283185307179586 + 0.5);
+    assert_true(hypot(r->trajectory[0].north_m - a->north_m,
+                      r->trajectory[0].east_m - a->east_m) <= 0.5);
+    assert_true(fabs(d) <= 0.01);
+    assert_true(fabs(r->trajectory[0].u_mps - a->u_mps) <= 0.05);
+    assert_true(fabs(r->trajectory[0].v_mps - a->v_mps) <= 0.05);
+    assert_true(fabs(r->trajectory[0].r_radps - a->r_radps) <= 0.005);
+    for (k = 0; k < r->n_trajectory; k++) {
+        const skerry_sample *q = &r->trajectory[k];
+        assert_true(within(q->u_mps, v.u_min_mps, v.u_max_mps));
+        assert_true(within(q->v_mps, -v.v_max_mps, v.v_max_mps));
+        assert_true(within(q->r_radps, -v.r_max_radps, v.r_max_radps));
+        assert_true(within(q->X_N, v.X_min_N, v.X_max_N));
+        assert_true(within(q->N_Nm, v.N_min_Nm, v.N_max_Nm));
+        if (k > 0) {
+            const skerry_sample *p = &r->trajectory[k - 1];
+            assert_true(q->t_s > p->t_s);
+            E += 0.5 * (q->t_s - p->t_s) * (fabs(p->X_N * p->u_mps) + fabs(p->N_Nm * p->r_radps) +
+                                           fabs(q->X_N * q->u_mps) + fabs(q->N_Nm * q->r_radps));
+        }
+    }
+    assert_true(E - E == 0.0);
+    assert_true(in->energy_J - in->energy_J == 0.0);
+}
+
+/* ---- the cancel hook -------------------------------------------------------------- */
+typedef struct cancel_after { int calls, after; } cancel_after;
+static int cancel_after_fn(void *ctx)
+{
+    cancel_after *c = ctx;
+    return c->calls++ >= c->after;
+}
+
+static void cancel_hook_stops_the_plan_at_once_and_later(void **state)
+{
+    tp t;
+    skerry_settings s;
+    skerry_result r;
+    skerry_info in;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    cancel_after ca;
+    skerry_status st;
+    int after, polls;
+    (void)state;
+    tp_open(&t, 512);
+    skerry_settings_default(&s);
+    /* how many polls a whole plan makes (the hook never says stop) */
+    ca.calls = 0; ca.after = 1 << 30;
+    t.p = NULL;
+    t.port.cancel = cancel_after_fn; t.port.cancel_ctx = &ca;
+    {
+        skerry_limits lim; size_t n; skerry_error e;
+        lim.max_map_vertices = 256; lim.max_map_rings = 16; lim.max_generators = 2048;
+        lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 512;
+        n = skerry_memsize(&lim);
+        assert_int_equal(skerry_create(&lim, t.buf, n, &t.port, &t.p), SKERRY_OK);
+        skerry_error_clear(&e);
+        assert_int_equal(skerry_load_map_text(t.p, island_map, sizeof island_map - 1, "island", &e),
+                         SKERRY_OK);
+    }
+    st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+    assert_int_equal(st, SKERRY_OK);
+    polls = ca.calls;
+    assert_true(polls >= 6);   /* between the steps and phases, and in the solver */
+    /* stop at the k-th poll, for every k: cancelled, nothing returned, note says so */
+    for (after = 0; after < polls; after = after < 4 ? after + 1 : after * 3) {
+        ca.calls = 0; ca.after = after;
+        st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+        assert_int_equal(st, SKERRY_E_CANCELLED);
+        assert_int_equal(r.n_trajectory, 0);
+        assert_non_null(strstr(in.budget_note, "cancelled in "));
+        check_honest(st, &r, &in, &a);
+    }
+    tp_close(&t);
+}
+
+/* A supervisor thread raises a flag while a long plan runs. */
+typedef struct flag { pthread_mutex_t mu; int raised; } flag;
+static int flag_read(void *ctx)
+{
+    flag *f = ctx;
+    int v;
+    pthread_mutex_lock(&f->mu);
+    v = f->raised;
+    pthread_mutex_unlock(&f->mu);
+    return v;
+}
+static void *supervisor(void *ctx)
+{
+    flag *f = ctx;
+    struct timespec ts = { 0, 20 * 1000 * 1000 };
+    nanosleep(&ts, NULL);
+    pthread_mutex_lock(&f->mu);
+    f->raised = 1;
+    pthread_mutex_unlock(&f->mu);
+    return NULL;
+}
+
+static void supervisor_thread_cancels_a_long_plan(void **state)
+{
+    tp t;
+    skerry_settings s;
+    skerry_result r;
+    skerry_info in;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    pthread_t th;
+    flag f;
+    skerry_status st;
+    (void)state;
+    tp_open(&t, 4096);
+    skerry_settings_default(&s);
+    s.intervals = 400;    /* a solve of about a second */
+    s.budget_s = 0.0;     /* no budget: only the supervisor can stop it */
+    pthread_mutex_init(&f.mu, NULL);
+    f.raised = 0;
+    t.port.cancel = flag_read; t.port.cancel_ctx = &f;
+    {
+        skerry_limits lim; size_t n; skerry_error e;
+        lim.max_map_vertices = 256; lim.max_map_rings = 16; lim.max_generators = 2048;
+        lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 4096;
+        n = skerry_memsize(&lim);
+        assert_int_equal(skerry_create(&lim, t.buf, n, &t.port, &t.p), SKERRY_OK);
+        skerry_error_clear(&e);
+        assert_int_equal(skerry_load_map_text(t.p, island_map, sizeof island_map - 1, "island", &e),
+                         SKERRY_OK);
+    }
+    assert_int_equal(pthread_create(&th, NULL, supervisor, &f), 0);
+    st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+    pthread_join(th, NULL);
+    assert_int_equal(st, SKERRY_E_CANCELLED);
+    assert_non_null(strstr(in.budget_note, "cancelled in step 3"));
+    check_honest(st, &r, &in, &a);
+    pthread_mutex_destroy(&f.mu);
+    tp_close(&t);
+}
+
+/* ---- the budget with a fake clock: every cut-off point ------------------------------ */
+typedef struct fake_clock { double t, dt; } fake_clock;
+static double fake_now(void *ctx)
+{
+    fake_clock *c = ctx;
+    c->t += c->dt;
+    return c->t;
+}
+
+static void budget_cut_anywhere_gives_an_honest_status(void **state)
+{
+    tp t;
+    skerry_settings s;
+    skerry_result r;
+    skerry_info in;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    fake_clock fc;
+    skerry_status st;
+    int reads, k, seen[SKERRY_STATUS_COUNT];
+    (void)state;
+    tp_open(&t, 512);
+    memset(seen, 0, sizeof seen);
+    /* a clock that advances 1 ms per read: the budget is a count of clock reads, the
+       same on every machine */
+    t.port.now_s = fake_now;
+    t.port.ctx = &fc;
+    {
+        skerry_limits lim; size_t n; skerry_error e;
+        lim.max_map_vertices = 256; lim.max_map_rings = 16; lim.max_generators = 2048;
+        lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 512;
+        n = skerry_memsize(&lim);
+        assert_int_equal(skerry_create(&lim, t.buf, n, &t.port, &t.p), SKERRY_OK);
+        skerry_error_clear(&e);
+        assert_int_equal(skerry_load_map_text(t.p, island_map, sizeof island_map - 1, "island", &e),
+                         SKERRY_OK);
+    }
+    skerry_settings_default(&s);
+    s.budget_s = 0.0;
+    fc.t = 0.0; fc.dt = 1e-3;
+    st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+    assert_int_equal(st, SKERRY_OK);
+    reads = (int)(fc.t / fc.dt + 0.5);
+    assert_true(reads > 10);
+    print_message("a full plan reads the clock %d times\n", reads);
+    /* budgets of 0, 1, 2, ... reads, then growing by a quarter, up to the whole plan
+       plus 10 s (the phases' cost predictions are in seconds of this clock too) */
+    for (k = 0; k <= reads + 10000; k = k < 8 ? k + 1 : k + k / 2) {
+        fc.t = 0.0;
+        s.budget_s = (k + 0.5) * fc.dt;
+        st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+        seen[st]++;
+        assert_true(st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY ||
+                    st == SKERRY_E_BUDGET || st == SKERRY_E_VERIFY);
+        if (st == SKERRY_E_VERIFY) assert_true(in.fallback_text[0] != '\0');
+        if (st == SKERRY_E_BUDGET) assert_true(strlen(in.budget_note) > 10);
+        if (st != SKERRY_OK && !in.budget_note[0])
+            print_message("budget %d reads: status %d, solver %d (%s), fallback '%s'\n", k,
+                          (int)st, in.solver_status, in.solver_status_text, in.fallback_text);
+        if (st != SKERRY_OK) assert_true(in.budget_note[0] != '\0');
+        check_honest(st, &r, &in, &a);
+    }
+    assert_true(seen[SKERRY_E_BUDGET] > 0);   /* small budgets end the plan */
+    assert_true(seen[SKERRY_OK] > 0);         /* and a large one does not */
+    tp_close(&t);
+}
+
+/* The solver is not started when one iteration cannot finish in what is left. */
+static void work_that_cannot_finish_is_not_started(void **state)
+{
+    tp t;
+    skerry_settings s;
+    skerry_result r;
+    skerry_info in;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    skerry_status st;
+    (void)state;
+    tp_open(&t, 5000);
+    skerry_settings_default(&s);
+    s.intervals = 5000;    /* a KKT system of about 80 000 rows and columns */
+    s.budget_s = 1.0;
+    st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+    assert_int_equal(in.iterations, 0);
+    assert_int_equal(in.solver_status, -1);   /* the back end never ran */
+    assert_non_null(strstr(in.budget_note, "not started: step 3: NLP and solver"));
+    assert_true(st == SKERRY_W_WARMSTART_ONLY || st == SKERRY_E_VERIFY || st == SKERRY_E_BUDGET);
+    check_honest(st, &r, &in, &a);
+    tp_close(&t);
+}
+
+/* ---- solver faults ------------------------------------------------------------------ */
+enum { FAULT_NAN_F, FAULT_NAN_GRAD, FAULT_FAIL_AFTER, FAULT_NONE };
+typedef struct fault_be {
+    int mode, at, calls;
+    skerry_nlp_problem *orig;
+} fault_be;
+
+static int fb_f(void *c, const double *w, double *f)
+{
+    fault_be *b = c;
+    int rc = b->orig->f(b->orig->ctx, w, f);
+    if (b->mode == FAULT_NAN_F && b->calls++ == b->at) *f = NAN;
+    return rc;
+}
+static int fb_grad(void *c, const double *w, double *g)
+{
+    fault_be *b = c;
+    int rc = b->orig->grad_f(b->orig->ctx, w, g);
+    if (b->mode == FAULT_NAN_GRAD && b->calls++ == b->at) g[0] = NAN;
+    return rc;
+}
+static int fb_g(void *c, const double *w, double *gv) { fault_be *b = c; return b->orig->g(b->orig->ctx, w, gv); }
+static int fb_js(void *c, int *i, int *j) { fault_be *b = c; return b->orig->jac_structure(b->orig->ctx, i, j); }
+static int fb_jv(void *c, const double *w, double *v) { fault_be *b = c; return b->orig->jac_values(b->orig->ctx, w, v); }
+static int fb_hs(void *c, int *i, int *j) { fault_be *b = c; return b->orig->hess_structure(b->orig->ctx, i, j); }
+static int fb_hv(void *c, const double *w, double s, const double *l, double *v)
+{
+    fault_be *b = c;
+    return b->orig->hess_values(b->orig->ctx, w, s, l, v);
+}
+static int fb_it(void *c, int it, double o, double p, double d, const double *w)
+{
+    fault_be *b = c;
+    if (b->mode == FAULT_FAIL_AFTER && it >= b->at) return 0;
+    return b->orig->iterate ? b->orig->iterate(b->orig->ctx, it, o, p, d, w) : 1;
+}
+
+static skerry_status fault_solve(void *ctx, skerry_nlp_problem *prob,
+                                 const skerry_nlp_options *opt, skerry_nlp_result *res)
+{
+    fault_be *b = ctx;
+    const struct skerry_nlp_backend *ip = skerry_nlp_backend_ipopt();
+    skerry_nlp_problem q = *prob;
+    skerry_status st;
+    b->orig = prob;
+    b->calls = 0;
+    q.ctx = b;
+    q.f = fb_f; q.grad_f = fb_grad; q.g = fb_g; q.jac_structure = fb_js; q.jac_values = fb_jv;
+    q.hess_structure = fb_hs; q.hess_values = fb_hv; q.iterate = fb_it;
+    st = ip->solve(ip->ctx, &q, opt, res);
+    if (b->mode == FAULT_FAIL_AFTER) {
+        /* an Ipopt failure after some iterations: restoration failed */
+        res->status = SKERRY_E_BACKEND;
+        res->raw_status = -2;
+        res->text = "injected: restoration phase failed";
+        return SKERRY_E_BACKEND;
+    }
+    return st;
+}
+
+static void solver_faults_map_to_documented_statuses(void **state)
+{
+    tp t;
+    skerry_settings s;
+    skerry_result r;
+    skerry_info in;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    fault_be fb;
+    struct skerry_nlp_backend be;
+    skerry_status st;
+    int k, cap;
+    static const int ats[] = { 0, 4 };
+    (void)state;
+    tp_open(&t, 512);
+    skerry_settings_default(&s);
+    be.solve = fault_solve; be.ctx = &fb;
+    s.backend = &be;
+    for (k = 0; k < 2; k++) {
+        /* NaN objective at evaluation k: Ipopt stops (invalid number) or backs off */
+        fb.mode = FAULT_NAN_F; fb.at = ats[k];
+        st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+        assert_true(st == SKERRY_OK || st == SKERRY_W_WARMSTART_ONLY || st == SKERRY_E_VERIFY);
+        if (in.solver_status == -13) assert_int_not_equal(st, SKERRY_OK);
+        check_honest(st, &r, &in, &a);
+        /* NaN gradient */
+        fb.mode = FAULT_NAN_GRAD; fb.at = ats[k];
+        st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+        assert_true(st == SKERRY_OK || st == SKERRY_W_WARMSTART_ONLY || st == SKERRY_E_VERIFY);
+        check_honest(st, &r, &in, &a);
+        /* an Ipopt failure after ats[k] iterations: never OK, never a trajectory that is
+           not the verified fallback */
+        fb.mode = FAULT_FAIL_AFTER; fb.at = ats[k];
+        st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+        assert_true(st == SKERRY_W_WARMSTART_ONLY || st == SKERRY_E_VERIFY);
+        assert_int_equal(in.solver_status, -2);
+        if (st == SKERRY_E_VERIFY) assert_true(in.fallback_text[0] != '\0');
+        check_honest(st, &r, &in, &a);
+    }
+    /* iteration caps: Ipopt's -1 is a budget-like stop; a verified point is W_BUDGET */
+    s.backend = NULL;
+    for (cap = 1; cap <= 25; cap = cap * 3 + 2) {
+        s.ipopt_max_iter = cap;
+        st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+        if (in.solver_status == -1) {
+            assert_true(st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY ||
+                        st == SKERRY_E_VERIFY);
+            assert_true(in.iterations <= cap);
+        } else {
+            assert_int_equal(st, SKERRY_OK);
+        }
+        check_honest(st, &r, &in, &a);
+    }
+    tp_close(&t);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(cancel_hook_stops_the_plan_at_once_and_later),
+        cmocka_unit_test(supervisor_thread_cancels_a_long_plan),
+        cmocka_unit_test(budget_cut_anywhere_gives_an_honest_status),
+        cmocka_unit_test(work_that_cannot_finish_is_not_started),
+        cmocka_unit_test(solver_faults_map_to_documented_statuses),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
