@@ -4,4 +4,4 @@
 # -isystem: GDAL's headers are not -pedantic C99 clean (enumerators beyond int).
 GDAL_ISYSTEM = $(patsubst -I%,-isystem %,$(GDAL_CFLAGS))
 TOOL_LIBS   += $(GDAL_LIBS)
-$(BUILD)/tools/chart.o $(BUILD)/tests/test_chart%.o: CPPFLAGS += $(GDAL_ISYSTEM)
+$(BUILD)/tools/chart.o $(BUILD)/tests/test_chart.o: CPPFLAGS += $(GDAL_ISYSTEM)

@@ -237,7 +237,7 @@ int cx_map_only(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
             fprintf(stderr, "plan_cli: --svg: %s\n", err);
             return 6;
         }
-        fprintf(stderr, "plan_cli: wrote %s\n", svg_path);
+        if (!c->quiet) fprintf(stderr, "plan_cli: wrote %s\n", svg_path);
     }
     if (c->export_map && cx_export_map(c, d, chart, name) != 0) return 6;
     return 0;
@@ -270,6 +270,6 @@ int cx_export_map(const cx_opts *c, const skerry_map_desc *d, const chart_map *c
         fprintf(stderr, "plan_cli: --export-map: %s\n", err);
         return -1;
     }
-    fprintf(stderr, "plan_cli: wrote %s\n", c->export_map);
+    if (!c->quiet) fprintf(stderr, "plan_cli: wrote %s\n", c->export_map);
     return 0;
 }

@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli_charts.h"
 #include "skerry_stage.h"
+#include "mission.h"
 
 #include <errno.h>
 #include <math.h>
@@ -9,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 static void cx_fail(const char *fmt, ...)
 {
@@ -52,7 +54,7 @@ void cx_init(cx_opts *c)
 
 static const char *const cx_names[] = { "--draft", "--under-keel", "--hazard-radius",
     "--origin", "--margin", "--map-reader", "--export-map", "--mission",
-    "--mission-tolerance", "--gpx" };
+    "--mission-tolerance", "--gpx", "--departure" };
 
 int cx_is_option(const char *name)
 {
@@ -138,6 +140,12 @@ int cx_parse_option(cx_opts *c, const char *name, const char *val)
         c->mission = val;
     } else if (strcmp(name, "--gpx") == 0) {
         c->gpx = val;
+    } else if (strcmp(name, "--departure") == 0) {
+        if (mission_parse_utc(val, &c->departure_unix_s) != 0) {
+            cx_fail("--departure: '%s' is not a UTC time YYYY-MM-DDTHH:MM:SS[.sss]Z", val);
+            return -1;
+        }
+        c->has_departure = 1;
     } else {
         cx_fail("internal: option %s not handled", name);
         return -1;
@@ -296,4 +304,56 @@ void cx_write_json(json_w *w, const void *ctx)
         jw_end(w);
         jw_end(w);
     }
+}
+
+int cx_write_outputs(const cx_opts *c, const skerry_map_desc *md, const chart_map *cm,
+                     const char *name, const skerry_result *res, int ok_plan,
+                     double lat0_deg, double lon0_deg)
+{
+    const skerry_sample *smp = res->n_trajectory > 0 ? res->trajectory : res->warmstart;
+    int n = res->n_trajectory > 0 ? res->n_trajectory : res->n_warmstart, k;
+    char err[512];
+    const char *written[2] = { NULL, NULL };
+    if (c->export_map && cx_export_map(c, md, cm, name) != 0) return -1;
+    if (!ok_plan || n < 2) return 0;
+    for (k = 0; k < 2; k++) {
+        const char *path = k == 0 ? c->mission : c->gpx;
+        out_file of;
+        int wr;
+        if (!path) continue;
+        if (out_open(&of, path, err, sizeof err) != 0) {
+            cx_fail("%s: %s", k == 0 ? "--mission" : "--gpx", err);
+            goto fail;
+        }
+        if (k == 0) {
+            int nsp = 0;
+            wr = mission_write_qgc(of.f, smp, n, lat0_deg, lon0_deg, c->mission_tol_m,
+                                   MISSION_DV_MPS, &nsp);
+            if (wr >= 0 && !c->quiet)
+                fprintf(stderr, "plan_cli: mission: %d waypoints within %g m of the "
+                        "trajectory's %d samples, %d speed changes (steps of %g m/s)\n", wr,
+                        c->mission_tol_m, n, nsp, MISSION_DV_MPS);
+            wr = wr < 0 ? -1 : 0;
+        } else {
+            double t0 = c->has_departure ? c->departure_unix_s : (double)time(NULL);
+            wr = mission_write_gpx(of.f, smp, n, lat0_deg, lon0_deg, t0, name);
+        }
+        if (wr != 0) {
+            out_abort(&of);
+            cx_fail("%s: could not write %s", k == 0 ? "--mission" : "--gpx", path);
+            goto fail;
+        }
+        if (out_commit(&of, err, sizeof err) != 0) {
+            cx_fail("%s: %s", k == 0 ? "--mission" : "--gpx", err);
+            goto fail;
+        }
+        written[k] = path;
+        if (!c->quiet) fprintf(stderr, "plan_cli: wrote %s\n", path);
+    }
+    return 0;
+fail:
+    for (k = 0; k < 2; k++)
+        if (written[k]) remove(written[k]);
+    if (c->export_map) remove(c->export_map);
+    return -1;
 }

@@ -26,6 +26,8 @@ typedef struct cx_opts {
     int reader;                 /* 0 auto, 1 gdal, 2 built-in */
     const char *export_map, *mission, *gpx;
     double mission_tol_m;       /* default 2 m */
+    int has_departure; double departure_unix_s;   /* --departure (GPX times) */
+    int quiet;                  /* --quiet: no progress lines */
 } cx_opts;
 
 extern const char *const cx_usage_text;   /* appended to plan_cli --help */
@@ -59,6 +61,12 @@ void cx_write_json(json_w *w, const void *cx_summary_ptr);
    graticule) and --export-map. Returns a plan_cli exit code (0, 3 or 6). */
 int cx_map_only(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
                 const char *name, const char *svg_path, const char *credit);
+/* After planning: --export-map (md: the map as the planner checked it) and, for a
+   usable plan, --mission and --gpx of the trajectory (or the warm start with steps
+   2). All or nothing: on an error the files already written are removed. 0 or -1. */
+int cx_write_outputs(const cx_opts *c, const skerry_map_desc *md, const chart_map *cm,
+                     const char *name, const skerry_result *res, int ok_plan,
+                     double lat0_deg, double lon0_deg);
 /* Writes --export-map (the map d as skerry text, a note on its source first). */
 int cx_export_map(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
                   const char *name);

@@ -108,6 +108,15 @@ static skerry_status read_pos(gj_ctx *c, const cJSON *pos, int ring, long k, ll 
         return gj_fail(c, 0, c->feature, "%s holds a value that is not a number", where, 0);
     if (!isfinite(x->valuedouble) || !isfinite(y->valuedouble))
         return gj_fail(c, 0, c->feature, "%s has a non-finite coordinate", where, 0);
+    if ((fabs(y->valuedouble) > 1000.0 || fabs(x->valuedouble) > 1000.0))
+        return gj_fail(c, 0, c->feature, "%s is not a longitude/latitude: the coordinates "
+                       "look projected (metres); RFC 7946 GeoJSON is WGS84 [lon, lat]: "
+                       "reproject it (ogr2ogr -s_srs EPSG:<its code> -t_srs EPSG:4326)",
+                       where, 0);
+    if ((y->valuedouble < -90.0 || y->valuedouble > 90.0) && fabs(x->valuedouble) <= 90.0 &&
+        fabs(y->valuedouble) <= 180.0)
+        return gj_fail(c, 0, c->feature, "%s: latitude beyond 90 degrees: latitude and "
+                       "longitude look swapped (GeoJSON positions are [lon, lat])", where, 0);
     if (y->valuedouble < -90.0 || y->valuedouble > 90.0)
         return gj_fail(c, 0, c->feature, "%s: latitude out of range [-90, 90]", where, 0);
     if (x->valuedouble < -180.0 || x->valuedouble > 180.0)
@@ -198,6 +207,12 @@ static skerry_status read_geometry(gj_ctx *c, const cJSON *g)
         }
         return SKERRY_OK;
     }
+    if (!strcmp(type->valuestring, "LineString") || !strcmp(type->valuestring, "MultiLineString"))
+        return gj_fail(c, 0, c->feature,
+                       "a %s (a coastline line?): skerry needs land as Polygon or "
+                       "MultiPolygon features; close the coast into land polygons (e.g. "
+                       "OSM land polygons, or ogr2ogr -nlt POLYGON on closed lines)",
+                       type->valuestring, 0);
     return gj_fail(c, 0, c->feature,
                    "geometry type \"%s\" is not supported (only Polygon and MultiPolygon)",
                    type->valuestring, 0);

@@ -298,6 +298,9 @@ static void geo_samples(FILE *f, int *nfeat, const out_geo_input *in, const char
         jw_string(f, in->status ? in->status : "unknown");
         if (isfinite(in->energy_J)) fprintf(f, ",\"energy_J\":%.6g", in->energy_J);
     }
+    fputs(",\"times_s\":[", f);   /* the time of each vertex, s from the start */
+    for (i = 0; i < n; i++) fprintf(f, "%s%.3f", i ? "," : "", s[i].t_s);
+    fprintf(f, "],\"start_heading_deg\":%.3f", s[0].psi_rad * 180.0 / 3.14159265358979323846);
     fputs("},\"geometry\":{\"type\":\"LineString\",\"coordinates\":[", f);
     for (i = 0; i < n; i++) {
         if (i) fputc(',', f);
@@ -310,9 +313,9 @@ static void geo_pose(FILE *f, int *nfeat, const out_geo_input *in, const char *n
                      const char *desc, const skerry_pose *p)
 {
     geo_begin(f, nfeat, name, desc);
-    fprintf(f, ",\"north_m\":%.3f,\"east_m\":%.3f},"
+    fprintf(f, ",\"north_m\":%.3f,\"east_m\":%.3f,\"heading_deg\":%.3f},"
                "\"geometry\":{\"type\":\"Point\",\"coordinates\":",
-            p->north_m, p->east_m);
+            p->north_m, p->east_m, p->psi_rad * 180.0 / 3.14159265358979323846);
     geo_coord(f, in, p->north_m, p->east_m);
     fputs("}}", f);
 }

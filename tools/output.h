@@ -51,7 +51,9 @@ typedef struct out_geo_input {
 
 /* A FeatureCollection: LineStrings "trajectory", "roadmap_path", "refined_path",
    "warm_start" (each only when present) and Points "start", "goal", coordinates
-   [lon, lat] (RFC 7946). Returns 0, or -1 on a write error. */
+   [lon, lat] (RFC 7946). The two trajectories carry "times_s" (the time of each vertex,
+   s) and "start_heading_deg"; start and goal carry "heading_deg". Returns 0, or -1 on
+   a write error. */
 int out_write_geojson(FILE *f, const out_geo_input *in);
 
 /* ---- a minimal JSON writer -------------------------------------------------

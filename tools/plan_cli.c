@@ -1028,6 +1028,7 @@ int main(int argc, char **argv)
     if (rc > 0) return EXIT_OK;
     if (rc < 0) return EXIT_USAGE;
     quiet_flag = o.quiet;
+    o.cx.quiet = o.quiet;
 
     memset(&map, 0, sizeof map);
     memset(&res, 0, sizeof res);
@@ -1053,6 +1054,12 @@ int main(int argc, char **argv)
     }
     progress("map %s: %d rings, %d vertices%s (%.0f ms)", base_name(o.map), map.desc.nrings,
              map.desc.npts, map.desc.has_origin ? "" : ", no WGS84 origin", map.load_ms);
+    if ((o.cx.mission || o.cx.gpx) && !map.desc.has_origin) {
+        fail_line("%s needs a map with a WGS84 origin; %s has none (give --origin LAT,LON)",
+                  o.cx.mission ? "--mission" : "--gpx", o.map);
+        cli_map_free(&map);
+        return EXIT_USAGE;
+    }
     if ((o.start_ll || o.goal_ll || o.geojson) && !map.desc.has_origin) {
         fail_line("%s needs a map with a WGS84 origin; %s has none",
                   o.geojson ? "--geojson" : o.start_ll ? "--start-ll" : "--goal-ll", o.map);
@@ -1444,6 +1451,9 @@ int main(int argc, char **argv)
             }
             jobs[k].open = 0;
         }
+        if (!werr && cx_write_outputs(&o.cx, &md, map.chart, map.name, &res, ok_plan,
+                                      map.desc.lat0_deg, map.desc.lon0_deg) != 0)
+            werr = 1;   /* --export-map, --mission, --gpx (cli_charts.c) */
         if (werr) {
             /* remove the outputs already renamed: all or nothing */
             for (k = 0; k < njobs; k++)
