@@ -94,6 +94,107 @@ static int clamp_cell(double v, double origin, double cell, int n)
     return (int)f;
 }
 
+/* The region of one point: up to 4 sides (a trust box or a triangle inscribed in it)
+   and, after region_clip, the polygon region n land halfspaces, which of the land
+   halfspaces and sides are facets of it (a vertex on the line), and the row count. */
+typedef struct region {
+    int nside;
+    sk_vec2 sa[4]; double sb[4];   /* side i: sa[i] . x <= sb[i] */
+    cor_poly P;
+    unsigned char side_on[4], land_on[SK_CORRIDOR_MAX_HS];
+    int rows;
+} region;
+
+/* the trust box |x - p|_inf <= T */
+static void region_box(region *r, sk_vec2 p, double T)
+{
+    static const double sx[4] = { 1.0, -1.0, 0.0, 0.0 };
+    static const double sy[4] = { 0.0, 0.0, 1.0, -1.0 };
+    int s;
+    r->nside = 4;
+    for (s = 0; s < 4; s++) {
+        r->sa[s] = sk_v2(sx[s], sy[s]);
+        r->sb[s] = sk_v2_dot(r->sa[s], p) + T;
+    }
+    r->P.n = 4;
+    r->P.v[0] = sk_v2(p.x - T, p.y - T); r->P.v[1] = sk_v2(p.x + T, p.y - T);
+    r->P.v[2] = sk_v2(p.x + T, p.y + T); r->P.v[3] = sk_v2(p.x - T, p.y + T);
+}
+
+/* The equilateral triangle with vertices p - T n_i, n_i = n0 rotated by 0, 120, 240
+   degrees (n0 a unit vector): its sides n_i . x <= n_i . p + T/2, its vertices T
+   from p, so it lies in the trust box, and it holds the disc of radius T/2 about p. */
+static void region_triangle(region *r, sk_vec2 p, double T, sk_vec2 n0)
+{
+    const double c120 = -0.5, s120 = 0.86602540378443864676;
+    int s;
+    r->nside = 3;
+    r->sa[0] = n0;
+    r->sa[1] = sk_v2(c120 * n0.x - s120 * n0.y, s120 * n0.x + c120 * n0.y);
+    r->sa[2] = sk_v2(c120 * n0.x + s120 * n0.y, -s120 * n0.x + c120 * n0.y);
+    r->P.n = 3;
+    for (s = 0; s < 3; s++) {
+        r->sb[s] = sk_v2_dot(r->sa[s], p) + 0.5 * T;
+        r->P.v[s] = sk_v2_sub(p, sk_v2_scale(r->sa[s], T));
+    }
+}
+
+static int on_line(const cor_poly *P, sk_vec2 a, double b)
+{
+    int i;
+    for (i = 0; i < P->n; i++)
+        if (sk_v2_dot(a, P->v[i]) >= b - SK_CORRIDOR_ACTIVE_M) return 1;
+    return 0;
+}
+
+/* Clips the region by the land halfspaces h0 .. c->nhs-1 and marks the facets. A
+   polygon that round-off left empty keeps every line (as if all were facets). */
+static void region_clip(region *r, const sk_corridor *c, int h0, cor_poly *t0, cor_poly *t1)
+{
+    int i, nl = c->nhs - h0;
+    cor_poly *cur = t0, *nxt = t1, *t;
+    *cur = r->P;
+    for (i = h0; i < c->nhs; i++) {
+        clip_poly(cur, sk_v2(c->a[2 * i], c->a[2 * i + 1]), c->b[i], nxt);
+        t = cur; cur = nxt; nxt = t;
+    }
+    r->P = *cur;
+    r->rows = 0;
+    for (i = 0; i < nl; i++) {
+        r->land_on[i] = (unsigned char)(r->P.n == 0 ||
+                                        on_line(&r->P, sk_v2(c->a[2 * (h0 + i)], c->a[2 * (h0 + i) + 1]),
+                                                c->b[h0 + i]));
+        r->rows += r->land_on[i];
+    }
+    for (i = 0; i < r->nside; i++) {
+        r->side_on[i] = (unsigned char)(r->P.n == 0 || on_line(&r->P, r->sa[i], r->sb[i]));
+        r->rows += r->side_on[i];
+    }
+}
+
+/* Keeps the land halfspaces that are facets (in their order) and appends the facet
+   sides. A bounded convex polygon is the intersection of its facet halfplanes, so the
+   corridor stays the same polygon. */
+static void region_emit(const region *r, sk_corridor *c, int h0)
+{
+    int i, keep = h0, nl = c->nhs - h0;
+    for (i = 0; i < nl; i++) {
+        if (!r->land_on[i]) continue;
+        c->a[2 * keep] = c->a[2 * (h0 + i)];
+        c->a[2 * keep + 1] = c->a[2 * (h0 + i) + 1];
+        c->b[keep] = c->b[h0 + i];
+        keep++;
+    }
+    c->nhs = keep;
+    for (i = 0; i < r->nside; i++) {
+        if (!r->side_on[i]) continue;
+        c->a[2 * c->nhs] = r->sa[i].x;
+        c->a[2 * c->nhs + 1] = r->sa[i].y;
+        c->b[c->nhs] = r->sb[i];
+        c->nhs++;
+    }
+}
+
 double sk_corridor_violation(const sk_corridor *c, int k, sk_vec2 p)
 {
     double worst = -1e300;
@@ -109,13 +210,21 @@ skerry_status sk_corridor_build(sk_corridor *c, sk_edge_index *ix, const sk_vec2
                                 int npts, double clearance_m, double trust_m,
                                 int max_hs_per_pt, sk_arena *a)
 {
+    return sk_corridor_build_ex(c, ix, pts, npts, clearance_m, trust_m, max_hs_per_pt, 0, a);
+}
+
+skerry_status sk_corridor_build_ex(sk_corridor *c, sk_edge_index *ix, const sk_vec2 *pts,
+                                   int npts, double clearance_m, double trust_m,
+                                   int max_hs_per_pt, int node_stride, sk_arena *a)
+{
     const sk_map *m;
     int *mark, *cand, k, cap_per;
     long cap;
     if (!c || !ix || !pts || !a || !ix->map) return SKERRY_E_ARG;
     memset(c, 0, sizeof *c);
     if (npts < 1 || !(clearance_m >= 0.0) || !isfinite(clearance_m) || !(trust_m > 0.0) ||
-        !isfinite(trust_m) || max_hs_per_pt < 1 || max_hs_per_pt > SK_CORRIDOR_MAX_HS)
+        !isfinite(trust_m) || max_hs_per_pt < 1 || max_hs_per_pt > SK_CORRIDOR_MAX_HS
+        || node_stride < 0)
         return SKERRY_E_ARG;
     for (k = 0; k < npts; k++)
         if (!isfinite(pts[k].x) || !isfinite(pts[k].y)) return SKERRY_E_ARG;
@@ -229,30 +338,23 @@ skerry_status sk_corridor_build(sk_corridor *c, sk_edge_index *ix, const sk_vec2
             hi = sk_v2(p.x + T, p.y + T);
         }
         c->trust[k] = T;
-        /* 4. trust box sides that are active on B n {land halfspaces} */
-        cur->n = 4;
-        cur->v[0] = lo; cur->v[1] = sk_v2(hi.x, lo.y); cur->v[2] = hi; cur->v[3] = sk_v2(lo.x, hi.y);
-        for (i = h0; i < c->nhs; i++) {
-            cor_poly *t;
-            clip_poly(cur, sk_v2(c->a[2 * i], c->a[2 * i + 1]), c->b[i], nxt);
-            t = cur; cur = nxt; nxt = t;
-        }
+        /* 4. the region (trust box, or at a substep point the inscribed triangle when
+           that needs fewer rows) clipped by the land halfspaces; only facets are kept */
         {
-            static const double sx[4] = { 1.0, -1.0, 0.0, 0.0 };
-            static const double sy[4] = { 0.0, 0.0, 1.0, -1.0 };
-            int s;
-            for (s = 0; s < 4; s++) {
-                sk_vec2 av = sk_v2(sx[s], sy[s]);
-                double b = sk_v2_dot(av, p) + T;
-                int active = cur->n == 0;  /* empty by round-off: keep everything */
-                for (i = 0; i < cur->n && !active; i++)
-                    if (sk_v2_dot(av, cur->v[i]) >= b - SK_CORRIDOR_ACTIVE_M) active = 1;
-                if (!active) continue;
-                c->a[2 * c->nhs] = av.x;
-                c->a[2 * c->nhs + 1] = av.y;
-                c->b[c->nhs] = b;
-                c->nhs++;
+            region best, cand;
+            int o, no = nland < 2 ? nland : 2, node = node_stride > 0 && k % node_stride == 0;
+            region_box(&best, p, T);
+            region_clip(&best, c, h0, cur, nxt);
+            if (!node) {
+                for (o = 0; o < (no > 0 ? no : 1); o++) {
+                    sk_vec2 n0 = no > 0 ? sk_v2(c->a[2 * (h0 + o)], c->a[2 * (h0 + o) + 1])
+                                        : sk_v2(1.0, 0.0);
+                    region_triangle(&cand, p, T, n0);
+                    region_clip(&cand, c, h0, cur, nxt);
+                    if (cand.rows < best.rows) best = cand;
+                }
             }
+            region_emit(&best, c, h0);
         }
         if (c->flag[k] & (SK_CORRIDOR_SHIFTED | SK_CORRIDOR_LAND)) c->n_shifted++;
     }

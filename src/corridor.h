@@ -16,11 +16,22 @@
      3. if candidates remain after max_hs_per_pt halfspaces, the trust box is shrunk
         to radius (d_min - clearance_m)/sqrt(2), d_min the distance from p to the
         nearest remaining candidate, so those are out of reach of the box;
-     4. the trust box is part of the corridor as up to 4 halfspaces (one per side):
-        a side is left out when it is redundant, i.e. not active at any vertex of the
-        polygon B n {land halfspaces} (which then equals the corridor without it).
+     4. the region is part of the corridor: the trust box B, or at a substep point
+        (not a node, see node_stride) the equilateral triangle inscribed in B (its
+        vertices T from p, so it lies in B and holds the disc of radius T/2 about p)
+        with one side normal to the first or second land halfspace, whichever of
+        these shapes gives the polygon region n {land halfspaces} the fewest facets
+        (the box on ties). Only facets become rows: a land halfspace or a region
+        side with no vertex of that polygon on its line is left out (a bounded
+        convex polygon is the intersection of its facet halfplanes, so the corridor
+        is the same polygon). The triangle needs 3 rows in open water where the box
+        needs 4, and 3 beside one straight shore (a side parallel to it is cut
+        away); at a node the box is kept, because the NLP turns the axis-parallel
+        rows of nodes into bounds of the node's position variables (src/nlp.c),
+        which cost the solver far less than rows.
    So a point has at most max_hs_per_pt + 4 halfspaces, and every point of its corridor
-   keeps at least clearance_m from every map edge. Together with the point being in
+   (a subset of the box's corridor of the original construction) keeps at least
+   clearance_m from every map edge. Together with the point being in
    water (checked by the caller on the warm start) the corridor is in water.
 
    Warm-start points closer than clearance_m to an edge (or on land) cannot satisfy
@@ -56,6 +67,14 @@ typedef struct sk_corridor {
 skerry_status sk_corridor_build(sk_corridor *c, sk_edge_index *ix, const sk_vec2 *pts,
                                 int npts, double clearance_m, double trust_m,
                                 int max_hs_per_pt, sk_arena *a);
+
+/* The same with the nodes named: point k is a shooting node when node_stride > 0 and
+   k % node_stride == 0 (the NLP's numbering with node_stride = S); nodes keep the
+   trust box. node_stride 0: no point is a node (sk_corridor_build). node_stride < 0
+   is SKERRY_E_ARG. */
+skerry_status sk_corridor_build_ex(sk_corridor *c, sk_edge_index *ix, const sk_vec2 *pts,
+                                   int npts, double clearance_m, double trust_m,
+                                   int max_hs_per_pt, int node_stride, sk_arena *a);
 
 /* Max over the halfspaces of point k of a.p - b (<= 0: p satisfies the corridor). */
 double sk_corridor_violation(const sk_corridor *c, int k, sk_vec2 p);

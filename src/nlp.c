@@ -392,10 +392,24 @@ static int all_finite(const double *v, int n)
 
 /* ---- layout helpers ---------------------------------------------------------------- */
 
-static int cor_nh(const sk_nlp *nlp, int pt)
+/* A halfspace of a shooting node (j = 0) whose normal is an axis (+-north, +-east, as
+   the corridor's trust-box sides are) is a bound of the node's position variable, not
+   a row: bounds cost Ipopt far less than rows (no slack, no row in the KKT system). */
+static int hs_is_bound(const sk_corridor *cor, int j, int hh)
 {
+    double ax = cor->a[2 * hh], ay = cor->a[2 * hh + 1];
+    if (j != 0) return 0;
+    return (ax == 0.0 && (ay == 1.0 || ay == -1.0)) || (ay == 0.0 && (ax == 1.0 || ax == -1.0));
+}
+
+/* rows of corridor point pt = k S + j */
+static int cor_nh(const sk_nlp *nlp, int pt, int j)
+{
+    int hh, n = 0;
     if (!nlp->cor) return 0;
-    return nlp->cor->hs_start[pt + 1] - nlp->cor->hs_start[pt];
+    for (hh = nlp->cor->hs_start[pt]; hh < nlp->cor->hs_start[pt + 1]; hh++)
+        n += !hs_is_bound(nlp->cor, j, hh);
+    return n;
 }
 
 /* defect Jacobian entries of interval k: rows r0..r0+5, emitted in a fixed order:
@@ -483,7 +497,8 @@ static int cb_g(void *ctx, const double *w, double *gv)
                     pe = nlp->pos[2 * (S - 1) * k + 2 * (j - 1) + 1];
                 }
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++)
-                    gv[r++] = cor->a[2 * hh] * pn + cor->a[2 * hh + 1] * pe;
+                    if (!hs_is_bound(cor, j, hh))
+                        gv[r++] = cor->a[2 * hh] * pn + cor->a[2 * hh + 1] * pe;
             }
         }
         for (a = 0; a < 6; a++) gv[r++] = xn[a] - nlp->xend[6 * k + a];
@@ -501,7 +516,7 @@ static int cb_jac_structure(void *ctx, int *ir, int *jc)
         int xk = SK_NLP_XI(k);
         r = nlp->row_start[k];
         for (j = (k == 0 ? 1 : 0); j < S; j++) {
-            int nh = cor_nh(nlp, k * S + j);
+            int nh = cor_nh(nlp, k * S + j, j);
             for (hh = 0; hh < nh; hh++, r++) {
                 ir[t] = r; jc[t] = xk; t++;
                 ir[t] = r; jc[t] = xk + 1; t++;
@@ -529,6 +544,7 @@ static int cb_jac_values(void *ctx, const double *w, double *v)
                 const double *Jp = nlp->Jpos + 12 * (S - 1) * k + 12 * (j - 1);
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++) {
                     double an = cor->a[2 * hh], ae = cor->a[2 * hh + 1];
+                    if (hs_is_bound(cor, j, hh)) continue;
                     v[t++] = an;
                     v[t++] = ae;
                     if (j > 0)
@@ -573,11 +589,13 @@ static int cb_hess_values(void *ctx, const double *w, double obj_factor,
         if (cor) {
             for (j = (k == 0 ? 1 : 0); j < S; j++) {
                 int pt = k * S + j;
-                for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++, r++) {
+                for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++) {
+                    if (hs_is_bound(cor, j, hh)) continue;
                     if (j > 0) {
                         nlp->seed[2 * (j - 1)] += lambda[r] * cor->a[2 * hh];
                         nlp->seed[2 * (j - 1) + 1] += lambda[r] * cor->a[2 * hh + 1];
                     }
+                    r++;
                 }
             }
         }
@@ -699,7 +717,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
         nlp->row_start[k] = r;
         nlp->jac_start[k] = t;
         for (j = (k == 0 ? 1 : 0); j < S; j++) {
-            int nh = cor_nh(nlp, k * S + j);
+            int nh = cor_nh(nlp, k * S + j, j);
             r += nh;
             t += nh * (j == 0 ? 2 : 8);
         }
@@ -777,9 +795,20 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
         for (j = (k == 0 ? 1 : 0); j < S; j++) {
             int pt = k * S + j, hh;
             if (!nlp->cor) continue;
-            for (hh = nlp->cor->hs_start[pt]; hh < nlp->cor->hs_start[pt + 1]; hh++, r++) {
+            for (hh = nlp->cor->hs_start[pt]; hh < nlp->cor->hs_start[pt + 1]; hh++) {
+                const double *ah = nlp->cor->a + 2 * hh;
+                double bh = nlp->cor->b[hh];
+                if (hs_is_bound(nlp->cor, j, hh)) {
+                    /* a . p <= b with a = +-e_i: p_i <= b or p_i >= -b */
+                    int v = SK_NLP_XI(k) + (ah[0] != 0.0 ? 0 : 1);
+                    double sgn = ah[0] != 0.0 ? ah[0] : ah[1];
+                    if (sgn > 0.0) { if (bh < nlp->w_u[v]) nlp->w_u[v] = bh; }
+                    else if (-bh > nlp->w_l[v]) nlp->w_l[v] = -bh;
+                    continue;
+                }
                 nlp->g_l[r] = -SK_NLP_INF;
-                nlp->g_u[r] = nlp->cor->b[hh];
+                nlp->g_u[r] = bh;
+                r++;
             }
         }
         for (i = 0; i < 6; i++, r++) nlp->g_l[r] = nlp->g_u[r] = 0.0;

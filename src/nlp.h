@@ -10,7 +10,8 @@
  * Boundary conditions are VARIABLE BOUNDS (Ipopt treats fixed variables as
  * parameters): x_0 = start; position(x_N) = goal; nu(x_N) = 0; psi_N = goal heading if
  * given, else free. State bounds at nodes 1..N-1: u in [u_min, u_max], |v| <= v_max,
- * |r| <= r_max; north, east, psi free. Input bounds from the vessel.
+ * |r| <= r_max; north, east, psi free (but see the
+ * corridor bounds below). Input bounds from the vessel.
  *
  * Constraints g(w), stage by stage; for k = 0 .. N-1:
  *   [corridor rows of point k*S      (node k; skipped for k = 0: x_0 is fixed)]
@@ -18,7 +19,10 @@
  *    boundaries inside interval k: nonlinear in x_k, u_k)]
  *   [6 defects x_{k+1} - Phi(x_k, u_k) = 0]
  * Corridor point N*S (node N) is not constrained: its position is fixed to the goal.
- * A corridor row is a . p <= b (g_l = -1e20, g_u = b).
+ * A corridor row is a . p <= b (g_l = -1e20, g_u = b). A halfspace of a node whose
+ * normal is an axis (a = +-e_north or +-e_east: the trust-box sides of corridor.c) is
+ * no row but a bound of that node's north or east variable (same set, cheaper for the
+ * solver); node positions are otherwise free.
  *
  * Corridor point numbering (sk_corridor.npts must be N*S + 1): point k*S + j is the
  * position after j substeps of interval k (j = 0: node k); point N*S is node N.

@@ -460,6 +460,89 @@ static void stavanger_corridors_keep_clearance(void **state)
 }
 
 
+/* Rows are facets, the triangle regions save rows and stay inside the box corridors,
+   and nodes (node_stride) keep the box: on Stavanger points anywhere in water and near
+   the coast, corridors built with no node (triangles allowed everywhere), with every
+   point a node (the box everywhere) and with every third point a node. */
+static void regions_are_facets_and_nodes_keep_the_box(void **state)
+{
+    static sup_map sm;
+    static sk_vec2 pts[300];
+    skerry_error err;
+    sk_corridor c0, c1, c3;
+    check_stats st;
+    unsigned s = 77;
+    long rows0 = 0, rows1 = 0;
+    int n, band, k, open3 = 0;
+    (void)state;
+    assert_int_equal(sup_map_load(&sm, "../maps/stavanger_north_osm_clean.geojson", &err), 0);
+    for (band = 0; band < 2; band++) {
+        memset(&st, 0, sizeof st);
+        st.min_margin = 1e300;
+        n = random_water_points_band(&sm.map, &s, sm.map.bmin, sm.map.bmax, 20.5,
+                                     band ? 80.0 : 1e300, pts, 150, &sm.ix);
+        assert_int_equal(n, 150);
+        assert_int_equal(sk_corridor_build_ex(&c0, &sm.ix, pts, n, 20.0, 300.0, 6, 0, &sm.arena), SKERRY_OK);
+        assert_int_equal(sk_corridor_build_ex(&c1, &sm.ix, pts, n, 20.0, 300.0, 6, 1, &sm.arena), SKERRY_OK);
+        assert_int_equal(sk_corridor_build_ex(&c3, &sm.ix, pts, n, 20.0, 300.0, 6, 3, &sm.arena), SKERRY_OK);
+        check_corridors(&sm.map, &c0, pts, n, 20.0, 300.0, 6, 4, &st);
+        check_corridors(&sm.map, &c1, pts, n, 20.0, 300.0, 6, 4, &st);
+        check_corridors(&sm.map, &c3, pts, n, 20.0, 300.0, 6, 0, &st);
+        assert_int_equal(st.flagged, 0);
+        for (k = 0; k < n; k++) {
+            int n0 = c0.hs_start[k + 1] - c0.hs_start[k], n1 = c1.hs_start[k + 1] - c1.hs_start[k];
+            int h, i, axis = 0;
+            poly P0, P1;
+            const sk_corridor *same = k % 3 == 0 ? &c1 : &c0;
+            rows0 += n0;
+            rows1 += n1;
+            assert_true(n0 <= n1);
+            assert_true(n0 >= 3 && n1 >= 3);
+            /* every row is a facet: a vertex of the polygon lies on its line */
+            corridor_poly(&c0, k, pts[k], &P0);
+            corridor_poly(&c1, k, pts[k], &P1);
+            for (h = c0.hs_start[k]; h < c0.hs_start[k + 1]; h++) {
+                int on = 0;
+                for (i = 0; i < P0.n; i++)
+                    on |= c0.a[2 * h] * P0.v[i].x + c0.a[2 * h + 1] * P0.v[i].y >= c0.b[h] - 1e-6;
+                assert_true(on);
+            }
+            for (h = c1.hs_start[k]; h < c1.hs_start[k + 1]; h++) {
+                int on = 0;
+                for (i = 0; i < P1.n; i++)
+                    on |= c1.a[2 * h] * P1.v[i].x + c1.a[2 * h + 1] * P1.v[i].y >= c1.b[h] - 1e-6;
+                assert_true(on);
+                /* a side of the box (the map boundary gives axis normals too) */
+                axis += (c1.a[2 * h] == 0.0 || c1.a[2 * h + 1] == 0.0)
+                        && fabs(c1.b[h] - (c1.a[2 * h] * pts[k].x + c1.a[2 * h + 1] * pts[k].y
+                                           + c1.trust[k])) < 1e-9;
+            }
+            /* the triangle's corridor lies inside the box's */
+            for (i = 0; i < P0.n; i++) assert_true(sk_corridor_violation(&c1, k, P0.v[i]) <= 1e-6);
+            /* open water (only box sides): 3 rows against the box's 4 */
+            if (axis == n1 && n1 == 4 && c1.trust[k] == 300.0) {
+                assert_int_equal(n0, 3);
+                open3++;
+            }
+            /* node_stride 3: nodes as with the box everywhere, the rest as with none */
+            assert_int_equal(c3.hs_start[k + 1] - c3.hs_start[k],
+                             same->hs_start[k + 1] - same->hs_start[k]);
+            for (h = 0; h < c3.hs_start[k + 1] - c3.hs_start[k]; h++) {
+                assert_true(c3.a[2 * (c3.hs_start[k] + h)] == same->a[2 * (same->hs_start[k] + h)]);
+                assert_true(c3.b[c3.hs_start[k] + h] == same->b[same->hs_start[k] + h]);
+            }
+        }
+    }
+    print_message("rows per point: %.2f with triangles, %.2f with boxes; %d open-water points "
+                  "at 3 rows\n", (double)rows0 / 300, (double)rows1 / 300, open3);
+    assert_true(rows0 < rows1);
+    assert_true(open3 > 0);
+    assert_int_equal(sk_corridor_build_ex(&c0, &sm.ix, pts, 1, 20.0, 300.0, 6, -1, &sm.arena),
+                     SKERRY_E_ARG);
+    sup_map_free(&sm);
+}
+
+
 /* Consecutive guess points 7.5 m apart (one 1.5 s substep at 5 m/s) on a chord that
    keeps 20.5 m from land: the next point should nearly always lie in the previous
    point's corridor (so the trajectory can move along). Not a guarantee at convex land
@@ -504,6 +587,7 @@ int main(void)
         cmocka_unit_test(bad_arguments_and_every_allocation_failure),
         cmocka_unit_test(stavanger_corridors_keep_clearance),
         cmocka_unit_test(consecutive_corridors_overlap),
+        cmocka_unit_test(regions_are_facets_and_nodes_keep_the_box),
     };
     int rc;
     pool = malloc(POOL_BYTES);

@@ -66,13 +66,19 @@ static void make_fixture(fixture *fx, int ferry, int N, int S, int with_cor, int
         sk_nlp_guess_points(&fx->vp, fx->xg, fx->ug, N, S, fx->st.t_max_s, fx->pts);
         fx->cor.npts = N * S + 1;
         for (p = 0; p < fx->cor.npts; p++) {
-            int nh = (p * 7 + 3) % (with_cor + 1), j;
+            int nh = (p * 7 + 3) % ((with_cor > 3 ? 3 : with_cor) + 1), j;
             fx->hs_start[p] = h;
             for (j = 0; j < nh; j++, h++) {
                 double ang = 6.2831853 * urand(&seed);
                 fx->a[2 * h] = cos(ang); fx->a[2 * h + 1] = sin(ang);
                 fx->b[h] = fx->a[2 * h] * fx->pts[p].x + fx->a[2 * h + 1] * fx->pts[p].y
                          + 5 + 20 * urand(&seed);
+            }
+            /* with_cor 4: also a box of half side 40 + p m (axis normals) */
+            for (j = 0; with_cor == 4 && j < 4; j++, h++) {
+                fx->a[2 * h] = j < 2 ? (j == 0 ? 1.0 : -1.0) : 0.0;
+                fx->a[2 * h + 1] = j < 2 ? 0.0 : (j == 2 ? 1.0 : -1.0);
+                fx->b[h] = fx->a[2 * h] * fx->pts[p].x + fx->a[2 * h + 1] * fx->pts[p].y + 40 + p;
             }
         }
         fx->hs_start[fx->cor.npts] = h;
@@ -393,6 +399,61 @@ static void layout_bounds_and_rows(void **state)
     free(g);
 }
 
+/* Axis-normal halfspaces of the nodes (trust-box sides) are bounds of the node's
+   north/east variables, not rows; those of substep points stay rows; derivatives
+   hold with the mixed layout. */
+static void node_axis_halfspaces_are_bounds(void **state)
+{
+    static fixture fx;
+    sk_arena ar;
+    sk_nlp *nlp;
+    skerry_nlp_problem pr;
+    double *g;
+    int N = 4, S = 3, k, r, expect_m = 6 * N, p, nb = 0;
+    (void)state;
+    make_fixture(&fx, 0, N, S, 4, 0);
+    sk_arena_init(&ar, pool, sizeof pool);
+    assert_int_equal(sk_nlp_build(&fx.st, &ar, &nlp, &pr), SKERRY_OK);
+    for (p = 1; p < N * S; p++) {
+        int hh;
+        for (hh = fx.hs_start[p]; hh < fx.hs_start[p + 1]; hh++) {
+            int axis = fx.a[2 * hh] == 0.0 || fx.a[2 * hh + 1] == 0.0;
+            if (p % S == 0 && axis) nb++; else expect_m++;
+        }
+    }
+    assert_int_equal(nb, 4 * (N - 1));
+    assert_int_equal(pr.m, expect_m);
+    /* node k's box: north in [p.x - 40 - pt, p.x + 40 + pt], east likewise */
+    for (k = 1; k < N; k++) {
+        int pt = k * S;
+        double d = 40.0 + pt;
+        assert_true(fabs(pr.w_u[8 * k] - (fx.pts[pt].x + d)) < 1e-9);
+        assert_true(fabs(pr.w_l[8 * k] - (fx.pts[pt].x - d)) < 1e-9);
+        assert_true(fabs(pr.w_u[8 * k + 1] - (fx.pts[pt].y + d)) < 1e-9);
+        assert_true(fabs(pr.w_l[8 * k + 1] - (fx.pts[pt].y - d)) < 1e-9);
+    }
+    /* the rows, in order: every halfspace but the nodes' axis ones */
+    g = malloc(sizeof(double) * pr.m);
+    assert_int_equal(pr.g(pr.ctx, pr.w0, g), 0);
+    r = 0;
+    for (k = 0; k < N; k++) {
+        int j, hh;
+        for (j = (k == 0 ? 1 : 0); j < S; j++)
+            for (hh = fx.hs_start[k * S + j]; hh < fx.hs_start[k * S + j + 1]; hh++) {
+                double ref;
+                if (j == 0 && (fx.a[2 * hh] == 0.0 || fx.a[2 * hh + 1] == 0.0)) continue;
+                ref = fx.a[2 * hh] * fx.pts[k * S + j].x + fx.a[2 * hh + 1] * fx.pts[k * S + j].y;
+                assert_true(fabs(g[r] - ref) < 1e-9);
+                assert_true(pr.g_u[r] == fx.b[hh] && pr.g_l[r] <= -1e19);
+                r++;
+            }
+        for (j = 0; j < 6; j++, r++) assert_true(pr.g_l[r] == 0 && pr.g_u[r] == 0);
+    }
+    assert_int_equal(r, pr.m);
+    free(g);
+    check_all_derivatives(0, N, S, 4, 0, -1);
+}
+
 /* A steady straight run: zero defects, energy = X u t_max (exact |.|), and the cost
    equals K_e (sqrt((Xu)^2+e^2) + e) t_max (closed form for r = 0). */
 static void report_matches_closed_form(void **state)
@@ -543,6 +604,7 @@ int main(void)
         cmocka_unit_test(derivatives_telemetron_open_water),
         cmocka_unit_test(derivatives_telemetron_corridor_at_substeps),
         cmocka_unit_test(derivatives_ferry_corridor),
+        cmocka_unit_test(node_axis_halfspaces_are_bounds),
         cmocka_unit_test(derivatives_single_substep),
         cmocka_unit_test(stage_cache_gives_identical_hessians),
         cmocka_unit_test(layout_bounds_and_rows),
