@@ -66,8 +66,9 @@ static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
         }
     pts[N * S] = c->goal;
     memset(&o->cor, 0, sizeof o->cor);
-    return sk_corridor_build(&o->cor, &p->ix, pts, o->npts, c->c_eff + SK_CORRIDOR_MARGIN_M,
-                             SK_CORRIDOR_TRUST_M, SK_CORRIDOR_MAX_HS, &p->arena);
+    /* the nodes (every S-th point) keep the trust box: the NLP makes its sides bounds */
+    return sk_corridor_build_ex(&o->cor, &p->ix, pts, o->npts, c->c_eff + SK_CORRIDOR_MARGIN_M,
+                                SK_CORRIDOR_TRUST_M, SK_CORRIDOR_MAX_HS, S, &p->arena);
 }
 
 /* The NLP's set-up: start pose, goal, grid, corridors, the warm start as guess,
