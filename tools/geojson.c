@@ -115,8 +115,8 @@ static skerry_status read_pos(gj_ctx *c, const cJSON *pos, int ring, long k, ll 
                        where, 0);
     if ((y->valuedouble < -90.0 || y->valuedouble > 90.0) && fabs(x->valuedouble) <= 90.0 &&
         fabs(y->valuedouble) <= 180.0)
-        return gj_fail(c, 0, c->feature, "%s: latitude beyond 90 degrees: latitude and "
-                       "longitude look swapped (GeoJSON positions are [lon, lat])", where, 0);
+        return gj_fail(c, 0, c->feature, "%s: latitude out of range [-90, 90]: latitude "
+                       "and longitude look swapped (GeoJSON positions are [lon, lat])", where, 0);
     if (y->valuedouble < -90.0 || y->valuedouble > 90.0)
         return gj_fail(c, 0, c->feature, "%s: latitude out of range [-90, 90]", where, 0);
     if (x->valuedouble < -180.0 || x->valuedouble > 180.0)
