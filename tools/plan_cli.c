@@ -55,7 +55,10 @@ static const char *const usage_text =
 "                        skerry text map (any other name)\n"
 "  --start N,E[,HDG]     start in the map's local NED frame, metres north and east of\n"
 "                        the origin, heading HDG in degrees from north (clockwise;\n"
-"                        default 0); the vessel starts at rest\n"
+"                        default 0); the vessel starts at rest unless --start-velocity\n"
+"  --start-velocity U,V,R  start surge and sway speed (m/s) and yaw rate (deg/s)\n"
+"  --goal-speed U        arrival surge speed at the goal, m/s (along the goal heading\n"
+"                        when one is given; default 0: at rest)\n"
 "  --goal N,E[,HDG]      goal position; HDG imposes a final heading (default: free)\n"
 "  --start-ll LAT,LON[,HDG]  start in WGS84 degrees (needs a map with an origin)\n"
 "  --goal-ll LAT,LON[,HDG]   goal in WGS84 degrees\n"
@@ -68,11 +71,19 @@ static const char *const usage_text =
 "  --roadmap voronoi|grid  step-1 roadmap (default voronoi)\n"
 "  --dd METRES           generator spacing / grid cell size (default 100)\n"
 "  --clearance METRES    safety clearance from land (default 20, or the scenario's)\n"
-"  --tmax S              fixed final time (default: refined length / 5 m/s)\n"
+"  --tmax S              fixed final time (default: refined length / --speed)\n"
+"  --speed U             nominal speed for t_max = L / U, m/s (default: 5 or the\n"
+"                        vessel's u_max if lower)\n"
 "  --intervals N         shooting intervals (default: about 5 s each)\n"
 "  --budget S            wall-clock budget of the plan, 0 = none (default 10)\n"
 "  --steps 1|2|3         run steps 1..N (default 3)\n"
-"\n"
+"  --replan-at T         plan, then replan from the trajectory's state at T s (warm,\n"
+"                        from the first plan's solution); --csv/--svg/--plot show the\n"
+"                        replanned trajectory from T, the JSON gets \"replan\"\n"
+"  --replan-offset DN,DE,DHDG  add a disturbance to that state: m, m, degrees\n"
+"\n";
+/* (two strings: C99 compilers need only support 4095 characters in one) */
+static const char *const usage_text2 =
 "outputs (each written to FILE.tmp and renamed when complete):\n"
 "  --csv FILE            trajectory samples: t,north,east,heading,u,v,r,X,N in s, m, m,\n"
 "                        rad (continuous), m/s, m/s, rad/s, N, N m (step 3; with\n"
@@ -344,6 +355,11 @@ typedef struct cli_opts {
     int intervals, steps;
     int quiet;
     int view_route;
+    /* the start and goal states, the nominal speed, replanning */
+    double start_vel[3];            /* u m/s, v m/s, r deg/s */
+    int has_start_vel;
+    double goal_speed, speed, replan_at, replan_off[3];
+    int has_goal_speed, has_speed, has_replan, has_replan_off;
 } cli_opts;
 
 /* Error lines quote input bytes (file contents, argument values): every byte that is
@@ -556,6 +572,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
         const char *a = argv[i], *val = NULL, *eq;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             fputs(usage_text, stdout);
+            fputs(usage_text2, stdout);
             return 1;
         }
         if (strcmp(a, "--version") == 0) {
@@ -586,7 +603,8 @@ static int parse_args(int argc, char **argv, cli_opts *o)
               IS("--dd") || IS("--clearance") || IS("--tmax") || IS("--intervals") ||
               IS("--vessel") || IS("--budget") || IS("--steps") || IS("--csv") ||
               IS("--geojson") || IS("--svg") || IS("--plot") || IS("--json") ||
-              IS("--svg-view"))) {
+              IS("--svg-view") || IS("--start-velocity") || IS("--goal-speed") ||
+              IS("--speed") || IS("--replan-at") || IS("--replan-offset"))) {
             fail_line("unknown option '%s' (see --help)", name);
             return -1;
         }
@@ -644,6 +662,25 @@ static int parse_args(int argc, char **argv, cli_opts *o)
                 fail_line("--svg-view: '%s' is not route or map", val);
                 return -1;
             }
+        } else if (IS("--start-velocity") || IS("--replan-offset")) {
+            int nf = 0, sv = IS("--start-velocity");
+            double *dst = sv ? o->start_vel : o->replan_off;
+            const char *form = sv ? "U,V,R (m/s, m/s, deg/s)" : "DN,DE,DHDG (m, m, deg)";
+            if (parse_tuple(name, val, form, dst, &nf)) return -1;
+            if (nf != 3) {
+                fail_line("%s: '%s' must be %s", name, val, form);
+                return -1;
+            }
+            if (sv) o->has_start_vel = 1; else o->has_replan_off = 1;
+        } else if (IS("--goal-speed")) {
+            if (parse_range(name, val, 0.0, 0, 100.0, &o->goal_speed)) return -1;
+            o->has_goal_speed = 1;
+        } else if (IS("--speed")) {
+            if (parse_range(name, val, 0.0, 1, 100.0, &o->speed)) return -1;
+            o->has_speed = 1;
+        } else if (IS("--replan-at")) {
+            if (parse_range(name, val, 0.0, 0, 1e6, &o->replan_at)) return -1;
+            o->has_replan = 1;
         } else if (IS("--dd")) {
             /* the planner's own limits (settings.dd_m in [1, 1e5] m) */
             if (parse_range(name, val, CLI_DD_MIN_M, 0, CLI_DD_MAX_M, &o->dd)) return -1;
@@ -674,6 +711,14 @@ static int parse_args(int argc, char **argv, cli_opts *o)
         return -1;
     }
     if (o->start_nf == 3 && !o->start_ll && !isfinite(o->start[2])) return -1;
+    if (o->has_replan_off && !o->has_replan) {
+        fail_line("--replan-offset needs --replan-at T");
+        return -1;
+    }
+    if (o->has_replan && o->steps != 3) {
+        fail_line("--replan-at needs step 3 (--steps 3)");
+        return -1;
+    }
     if ((o->csv || o->plot) && o->steps < 2) {
         fail_line("%s needs --steps 2 or 3 (step 1 makes no trajectory)",
                   o->csv ? "--csv" : "--plot");
@@ -1075,6 +1120,12 @@ int main(int argc, char **argv)
     if (o.has_budget) st.budget_s = o.budget;
     if (o.intervals > 0) st.intervals = o.intervals;
     st.steps = o.steps;
+    if (o.has_start_vel) {
+        start.u_mps = o.start_vel[0];
+        start.v_mps = o.start_vel[1];
+        start.r_radps = o.start_vel[2] * CLI_PI / 180.0;
+    }
+    if (o.has_goal_speed) goal.u_mps = o.goal_speed;
     if (o.vessel) {
         size_t len = 0;
         skerry_error verr;
@@ -1105,6 +1156,12 @@ int main(int argc, char **argv)
         st.vessel = &vessel;
         snprintf(vessel_label, sizeof vessel_label, "%s (%s)", vp.name, base_name(o.vessel));
         vessel_name = vessel_label;
+    }
+    {   /* nominal speed for t_max = L / U: --speed, default min(5 m/s, u_max) */
+        skerry_vessel_params tv;
+        if (o.vessel) tv = vp; else skerry_vessel_telemetron(&tv);
+        if (o.has_speed) st.u_nom_mps = o.speed;
+        else st.u_nom_mps = tv.u_max_mps < 5.0 ? tv.u_max_mps : 5.0;
     }
 
     /* Ipopt progress on stderr unless --quiet */
