@@ -244,11 +244,67 @@ typedef struct skerry_info {
                              planner struct + map region + plan work */
     char capacity_limit[48];  /* which limit ran out, for SKERRY_E_CAPACITY (for
                                  SKERRY_E_NOMEM: "pool (skerry_memsize)") */
+    /* --- appended: the start and goal states, replanning --- */
+    int start_manoeuvre;  /* how the warm start leaves the start state: 0 none needed
+                             (already along the route), 1 a turn on the spot (at rest),
+                             2 an arc within the yaw-rate limit (underway), 3 braking
+                             straight ahead to rest and a turn on the spot */
+    double t_min_s;       /* the shortest t_max the warm start flies within the
+                             vessel's limits (0: not computed) */
+    int t_max_raised;     /* 1: t_max = L / u_nom was too short for the vessel and was
+                             raised to 1.1 t_min_s */
+    char detail[256];     /* for SKERRY_E_START, SKERRY_E_GOAL and a too short t_max
+                             (SKERRY_E_ARG): the reason in words and numbers; "" else */
+    int replan;           /* skerry_replan_path of the call (0 for skerry_plan) */
+    char replan_reason[96];  /* SKERRY_REPLAN_FULL: why the previous plan did not apply */
+    double replan_t_s;    /* clock time the returned trajectory starts at (0 for
+                             skerry_plan; t_s for skerry_replan) */
+    double previous_tail_energy_J;  /* skerry_replan: the previous solution's energy
+                             from t_s to its end (-1: no previous plan) */
 } skerry_info;
 
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
                           const skerry_pose *goal, const skerry_settings *s,
                           skerry_result *res, skerry_info *info);
+
+/* ---- replanning --------------------------------------------------------------
+   An autopilot asks again while underway: skerry_replan plans from the vessel's
+   current state at clock time t_s on the previous plan's clock (the clock whose
+   0 is the start of the first skerry_plan of the chain; a replan's trajectory has
+   t_s from t_s on, and the next replan counts on the same clock).
+
+   The previous plan is the last call (plan or replan) that returned a verified
+   step-3 trajectory (SKERRY_OK or SKERRY_W_BUDGET); it lives in the pool in a slot
+   of its own (skerry_memsize counts two), so it survives the reset of the work area
+   and stays intact when a later call fails or gets bad input.
+
+   Warm path (info->replan = SKERRY_REPLAN_WARM): the previous solution from t_s to
+   its end time, time-shifted onto a new grid of about the same interval length, is
+   the initial point; corridors are built around it; x(0) is the current state; the
+   end time stays the previous one unless settings.t_max_s > 0 asks for
+   t_s + t_max_s; steps 1 and 2 do not run. It applies when there is a previous
+   plan on the same map, vessel, clearance, cost weights and goal (position, heading
+   mod 2 pi, arrival speed), t_s lies inside it with at least two of its intervals
+   left, and the current state is within 100 m, 60 deg and 2 m/s of the previous
+   solution's state at t_s. Otherwise, or when the warm solve does not verify, a full
+   plan from the current state (info->replan = SKERRY_REPLAN_FULL, the reason in
+   info->replan_reason). Bad input (SKERRY_E_ARG, a t_s that is not finite) changes
+   nothing. */
+typedef enum skerry_replan_path {
+    SKERRY_REPLAN_NONE = 0,   /* skerry_plan, or a replan that stopped on bad input */
+    SKERRY_REPLAN_WARM = 1,   /* from the previous plan's tail */
+    SKERRY_REPLAN_FULL = 2    /* a full plan (info->replan_reason says why) */
+} skerry_replan_path;
+
+skerry_status skerry_replan(skerry_planner *p, double t_s, const skerry_pose *current,
+                            const skerry_pose *goal, const skerry_settings *s,
+                            skerry_result *res, skerry_info *info);
+
+/* The state of the previous plan (see above) at clock time t_s, as its trajectory
+   flies it (the model driven by its inputs; t_s clamped to its span); *XN_N and
+   *N_Nm may be NULL. SKERRY_E_ARG without a previous plan. */
+skerry_status skerry_plan_state_at(const skerry_planner *p, double t_s, skerry_pose *out,
+                                   double *X_N, double *N_Nm);
 
 /* The roadmap of the last plan call (for pictures): nodes and undirected edges as
    node index pairs; pointers into the pool, valid until the next plan call. Before

@@ -452,6 +452,44 @@ int out_write_summary(FILE *f, const out_summary *s)
         jw_end(&w);
     }
     jw_int(&w, "trajectory_points", s->n_trajectory);
+    /* the start and goal states (appended) */
+    jw_obj(&w, "start_velocity");
+    jw_num(&w, "u_mps", s->start.u_mps);
+    jw_num(&w, "v_mps", s->start.v_mps);
+    jw_num(&w, "r_degps", s->start.r_radps * 180.0 / 3.14159265358979323846);
+    jw_end(&w);
+    jw_num(&w, "goal_speed_mps", s->goal.u_mps);
+    jw_str(&w, "start_manoeuvre", in->start_manoeuvre == 1 ? "turn"
+                                  : in->start_manoeuvre == 2 ? "arc"
+                                  : in->start_manoeuvre == 3 ? "brake_turn" : "none");
+    jw_num(&w, "t_min_s", in->t_min_s > 0 ? in->t_min_s : NAN);
+    jw_str(&w, "detail", in->detail);
+    if (s->replan) {
+        const out_replan *r = s->replan;
+        const skerry_info *ri = r->info;
+        jw_obj(&w, "replan");
+        jw_num(&w, "at_s", r->at_s);
+        jw_num(&w, "offset_north_m", r->offset[0]);
+        jw_num(&w, "offset_east_m", r->offset[1]);
+        jw_num(&w, "offset_heading_deg", r->offset[2]);
+        jw_str(&w, "status", r->status);
+        jw_bool(&w, "warm", ri->replan == 1);
+        jw_str(&w, "path", ri->replan == 1 ? "warm" : ri->replan == 2 ? "full" : "none");
+        jw_str(&w, "reason", ri->replan_reason);
+        jw_num(&w, "time_ms", ri->total_ms);
+        jw_num(&w, "ocp_ms", ri->ocp_ms);
+        jw_int(&w, "iterations", ri->iterations);
+        jw_bool(&w, "verified", ri->verified);
+        jw_num(&w, "energy_J", r->n_trajectory > 0 ? ri->energy_J : NAN);
+        jw_num(&w, "previous_tail_energy_J", ri->previous_tail_energy_J);
+        jw_num(&w, "t_end_s", ri->replan_t_s + ri->t_max_s);
+        jw_int(&w, "intervals", ri->intervals);
+        jw_num(&w, "min_clearance_m", r->n_trajectory > 0 ? ri->min_clearance_m : NAN);
+        jw_int(&w, "trajectory_points", r->n_trajectory);
+        jw_end(&w);
+    } else {
+        jw_null(&w, "replan");
+    }
     jw_end(&w);
     return (ferror(f) || w.error) ? -1 : 0;
 }

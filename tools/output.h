@@ -88,7 +88,18 @@ typedef struct out_summary {
     double limits_pool_bytes;    /* size of the pool given to skerry_create() */
     const skerry_limits *limits;
     int n_trajectory, n_warmstart, n_roadmap_path, n_refined_path;
+    /* --- appended: the replan of plan_cli --replan-at (NULL: none asked) --- */
+    const struct out_replan *replan;
 } out_summary;
+
+/* plan_cli --replan-at: the JSON "replan" object */
+typedef struct out_replan {
+    double at_s;                 /* clock time of the replan, s */
+    double offset[3];            /* disturbance added: m, m, deg */
+    const skerry_info *info;     /* the replan call's info */
+    const char *status;          /* its status token */
+    int n_trajectory;
+} out_replan;
 
 /* Writes the summary object documented in README ("## plan_cli"). "refine" and "ocp"
    are null when their step did not run (not asked for, or an earlier step failed).
