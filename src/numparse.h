@@ -12,4 +12,10 @@
    within a few ulp. The same text gives the same bits on every IEEE-754 target. */
 int sk_parse_double(const char *s, size_t n, double *out);
 
+/* Messages in words and numbers without printf (which may allocate on a bare-metal
+   libc): appends text to the NUL-terminated b of capacity cap (cut to fit), or x
+   with one decimal ("inf", ">1e12" beyond that). */
+void sk_text_add(char *b, size_t cap, const char *text);
+void sk_text_num(char *b, size_t cap, double x);
+
 #endif

@@ -127,6 +127,9 @@ size_t skerry_memsize(const skerry_limits *lim)
     if (!add_mul(&s, (size_t)lim->max_nodes, SK_MEM_PER_NODE)) return 0;
     if (!add_mul(&s, (size_t)lim->max_path, SK_MEM_PER_WAYPOINT)) return 0;
     if (!add_mul(&s, (size_t)lim->max_intervals, SK_MEM_PER_INTERVAL)) return 0;
+    /* the previous plan's two slots (replanning; src/replan.h), exact */
+    if (lim->max_intervals > 0 &&
+        !add_mul(&s, 2, sk_prev_slot_bytes(lim->max_intervals) + 2 * SK_ALIGN)) return 0;
     return s;
 }
 

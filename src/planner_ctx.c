@@ -2,6 +2,7 @@
    the limit that ran out, public samples. */
 #include "planner_steps.h"
 #include "vessel.h"
+#include "numparse.h"
 #include <math.h>
 
 double sk_plan_hull_radius(const skerry_vessel_params *v)
@@ -39,4 +40,66 @@ void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const do
     o->north_m = x[0]; o->east_m = x[1]; o->psi_rad = x[2];
     o->u_mps = x[3]; o->v_mps = x[4]; o->r_radps = x[5];
     o->X_N = XN[0]; o->N_Nm = XN[1];
+}
+
+void sk_plan_set_detail(skerry_info *info, const char *text)
+{
+    info->detail[0] = '\0';
+    sk_text_add(info->detail, sizeof info->detail, text);
+}
+
+void sk_plan_detail_tmax(skerry_info *info, double t_max_s, double t_min_s)
+{
+    char *b = info->detail;
+    const size_t cap = sizeof info->detail;
+    b[0] = '\0';
+    sk_text_add(b, cap, "t_max ");
+    sk_text_num(b, cap, t_max_s);
+    sk_text_add(b, cap, " s is too short for the vessel: the shortest feasible t_max is ");
+    sk_text_num(b, cap, t_min_s);
+    sk_text_add(b, cap, " s (leave t_max unset to get a feasible one)");
+}
+
+#define SK_PLAN_PI 3.14159265358979323846
+
+skerry_status sk_plan_check_states(sk_plan_ctx *c)
+{
+    const skerry_vessel_params *v = c->vessel;
+    const skerry_pose *a = c->start_pose, *g = c->goal_pose;
+    char *b = c->info->detail;
+    const size_t cap = sizeof c->info->detail;
+    if (a->u_mps < v->u_min_mps || a->u_mps > v->u_max_mps || fabs(a->v_mps) > v->v_max_mps ||
+        fabs(a->r_radps) > v->r_max_radps) {
+        b[0] = '\0';
+        sk_text_add(b, cap, "the start state is outside the vessel's limits: u ");
+        sk_text_num(b, cap, a->u_mps); sk_text_add(b, cap, " m/s (");
+        sk_text_num(b, cap, v->u_min_mps); sk_text_add(b, cap, "..");
+        sk_text_num(b, cap, v->u_max_mps); sk_text_add(b, cap, "), v ");
+        sk_text_num(b, cap, a->v_mps); sk_text_add(b, cap, " m/s (max ");
+        sk_text_num(b, cap, v->v_max_mps); sk_text_add(b, cap, "), r ");
+        sk_text_num(b, cap, a->r_radps * 180.0 / SK_PLAN_PI);
+        sk_text_add(b, cap, " deg/s (max ");
+        sk_text_num(b, cap, v->r_max_radps * 180.0 / SK_PLAN_PI); sk_text_add(b, cap, ")");
+        return SKERRY_E_START;
+    }
+    if (g->v_mps != 0.0 || g->r_radps != 0.0) {
+        b[0] = '\0';
+        sk_text_add(b, cap, "a goal sway (");
+        sk_text_num(b, cap, g->v_mps);
+        sk_text_add(b, cap, " m/s) or yaw rate (");
+        sk_text_num(b, cap, g->r_radps * 180.0 / SK_PLAN_PI);
+        sk_text_add(b, cap, " deg/s) cannot be imposed: the goal takes an arrival surge speed "
+                            "(goal.u_mps) along its heading, sway and yaw rate end at 0");
+        return SKERRY_E_GOAL;
+    }
+    if (g->u_mps < 0.0 || g->u_mps > v->u_max_mps || (g->u_mps > 0.0 && g->u_mps < v->u_min_mps)) {
+        b[0] = '\0';
+        sk_text_add(b, cap, "the arrival speed ");
+        sk_text_num(b, cap, g->u_mps);
+        sk_text_add(b, cap, " m/s is outside the vessel's surge range (u_max ");
+        sk_text_num(b, cap, v->u_max_mps);
+        sk_text_add(b, cap, " m/s)");
+        return SKERRY_E_GOAL;
+    }
+    return SKERRY_OK;
 }

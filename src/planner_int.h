@@ -17,6 +17,7 @@
 #include "arena.h"
 #include "map.h"
 #include "edge_index.h"
+#include "replan.h"
 
 #define SK_PLANNER_MAGIC 0x736b6572u   /* "sker" */
 /* edge capacity offered to a plug-in builder: this many undirected edges per node */
@@ -45,6 +46,12 @@ struct skerry_planner {
     int rm_nn, rm_ne;
     skerry_point *rm_node;
     int *rm_edge;
+    /* --- the previous plan for skerry_replan (src/replan.h): two slots reserved
+       after the map region when a map is loaded; plan work starts at work_mark --- */
+    sk_prev_plan prev[2];
+    int prev_cur;           /* the slot holding the previous plan (if its valid) */
+    unsigned map_gen;       /* counts map loads: a plan on another map does not apply */
+    size_t work_mark;       /* end of the map region and the slots */
 };
 
 /* Time from the port clock, 0 without a clock. */

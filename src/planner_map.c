@@ -53,6 +53,9 @@ static void unload(skerry_planner *p)
     p->rm_valid = 0;
     p->map_mark = 0;
     p->map_bytes = 0;
+    p->work_mark = 0;
+    memset(p->prev, 0, sizeof p->prev);   /* no previous plan on another map */
+    p->prev_cur = 0;
     p->map_pts = NULL;
     p->map_rings = NULL;
     p->map_source[0] = '\0';
@@ -122,6 +125,18 @@ static skerry_status build_from_desc(skerry_planner *p, const skerry_map_desc *d
     copy_source(p->map_source, sizeof p->map_source, d->source);
     p->map_mark = sk_arena_mark(&p->arena);
     p->map_bytes = p->map_mark;
+    /* the two slots of the previous plan (replanning), outside the plan work */
+    if (p->lim.max_intervals > 0 &&
+        (sk_prev_init(&p->prev[0], p->lim.max_intervals, &p->arena) != SKERRY_OK ||
+         sk_prev_init(&p->prev[1], p->lim.max_intervals, &p->arena) != SKERRY_OK)) {
+        sk_error_set(err, SKERRY_E_NOMEM, d->source, 0, -1, -1, -1,
+                     "the pool ran out while reserving the previous plan's slots");
+        unload(p);
+        return SKERRY_E_NOMEM;
+    }
+    p->prev_cur = 0;
+    p->map_gen++;
+    p->work_mark = sk_arena_mark(&p->arena);
     p->has_map = 1;
     if (err) skerry_error_clear(err);
     return SKERRY_OK;

@@ -46,11 +46,12 @@ static int usable(skerry_status st)
     return st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY;
 }
 
-/* The previous call's results die here: the arena back to the end of the map. */
+/* The previous call's results die here: the arena back to the end of the map and
+   the previous plan's slots (which survive: replanning). */
 static void reset_work(skerry_planner *p)
 {
     p->rm_valid = 0;
-    if (p->has_map) sk_arena_reset(&p->arena, p->map_mark);
+    if (p->has_map) sk_arena_reset(&p->arena, p->work_mark);
     p->arena.high = p->arena.used;
     p->arena.allocs = 0;
     p->arena.failed = 0;
@@ -92,16 +93,22 @@ static skerry_status prepare(sk_plan_ctx *c)
     c->goal = sk_v2(c->goal_pose->north_m, c->goal_pose->east_m);
     if (!sk_edge_index_point_free(&c->p->ix, c->start, c->c_eff)) return SKERRY_E_START;
     if (!sk_edge_index_point_free(&c->p->ix, c->goal, c->c_eff)) return SKERRY_E_GOAL;
-    return SKERRY_OK;
+    return sk_plan_check_states(c);
 }
 
-/* Steps 1..settings.steps, stopping at the first that does not succeed. */
-static skerry_status run_steps(sk_plan_ctx *c)
+/* Steps 1..settings.steps, stopping at the first that does not succeed; a warm
+   replan runs step 3 alone on the previous plan's tail. */
+static skerry_status run_steps(sk_plan_ctx *c, int warm)
 {
     skerry_status st = check_request(c);
     if (st != SKERRY_OK) return st;
     st = prepare(c);
     if (st != SKERRY_OK) return st;
+    if (warm) {
+        st = sk_plan_tail(c);
+        if (st != SKERRY_OK) return st;
+        return sk_plan_step3(c);
+    }
     st = sk_plan_step1(c);
     if (st != SKERRY_OK || c->s->steps == 1) return st;
     st = sk_plan_step2(c);
@@ -126,6 +133,23 @@ static skerry_status finish(sk_plan_ctx *c, skerry_status st)
     return st;
 }
 
+skerry_status sk_plan_run(skerry_planner *p, const skerry_pose *start,
+                          const skerry_pose *goal, const skerry_settings *s,
+                          skerry_result *res, skerry_info *info, double clock0_s, int warm)
+{
+    sk_plan_ctx c;
+    memset(&c, 0, sizeof c);
+    c.p = p; c.s = s; c.res = res; c.info = info; c.t0 = sk_planner_now(p);
+    c.start_pose = start; c.goal_pose = goal;
+    c.clock0_s = clock0_s;
+    info->replan_t_s = clock0_s;
+    skerry_status st;
+    reset_work(p);
+    st = finish(&c, run_steps(&c, warm));
+    sk_plan_keep_commit(p, &c, st);
+    return st;
+}
+
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
                           const skerry_pose *goal, const skerry_settings *s,
                           skerry_result *res, skerry_info *info)
@@ -133,7 +157,6 @@ skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
     skerry_settings defs;
     skerry_result rlocal;
     skerry_info ilocal;
-    sk_plan_ctx c;
     skerry_status st;
 
     if (!res) res = &rlocal;
@@ -148,11 +171,7 @@ skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
         st = SKERRY_E_ARG;
     } else {
         if (!s) { skerry_settings_default(&defs); s = &defs; }
-        memset(&c, 0, sizeof c);
-        c.p = p; c.s = s; c.res = res; c.info = info; c.t0 = sk_planner_now(p);
-        c.start_pose = start; c.goal_pose = goal;
-        reset_work(p);
-        st = finish(&c, run_steps(&c));
+        st = sk_plan_run(p, start, goal, s, res, info, 0.0, 0);
     }
     info->status = st;
     info->status_text = skerry_status_str(st);

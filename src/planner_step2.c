@@ -71,9 +71,16 @@ static skerry_status warmstart_params(const sk_plan_ctx *c, sk_ws_params *wp,
     wp->K_e = s->K_e;
     wp->K_t_W = s->K_t_W;
     wp->sigma_r_rad = s->sigma_r_rad;
+    /* the start state in full: the warm start opens with a manoeuvre from it */
     wp->u0_mps = c->start_pose->u_mps;
-    wp->psi0_set = 1;
+    wp->v0_mps = c->start_pose->v_mps;
+    wp->r0_radps = c->start_pose->r_radps;
+    wp->psi0_set = 2;
     wp->psi0_rad = c->start_pose->psi_rad;
+    /* the goal state: heading (any 2 pi branch) and arrival speed */
+    wp->goal_psi_set = s->goal_heading_set;
+    wp->goal_psi_rad = c->goal_pose->psi_rad;
+    wp->u_end_mps = c->goal_pose->u_mps;
     *cap = ws_cap(&c->p->lim, lim_name);
     if (s->intervals > 0) {
         if (s->intervals > *cap) return SKERRY_E_CAPACITY;
@@ -103,7 +110,16 @@ static skerry_status build_warmstart(sk_plan_ctx *c)
     st = warmstart_params(c, &wp, &cap, &lim_name);
     if (st == SKERRY_E_CAPACITY) { sk_plan_set_limit(info, lim_name); return st; }
     st = sk_warmstart_build(c->refined, c->nrefined, &p->ix, &wp, &p->arena, ws);
+    if (st == SKERRY_E_START || st == SKERRY_E_GOAL) sk_plan_set_detail(info, ws->reason);
     if (st != SKERRY_OK) return st;
+    info->start_manoeuvre = ws->lead_kind;
+    info->t_min_s = ws->t_min_s;
+    info->t_max_raised = ws->t_max_raised;
+    if (c->s->t_max_s > 0.0 && wp.ramps && ws->t_min_s > c->s->t_max_s) {
+        /* a t_max set too short for the vessel: no trajectory that breaks its limits */
+        sk_plan_detail_tmax(info, c->s->t_max_s, ws->t_min_s);
+        return SKERRY_E_ARG;
+    }
     if (ws->N > cap) { sk_plan_set_limit(info, lim_name); return SKERRY_E_CAPACITY; }
     info->warmstart_cost = ws->cost;
     info->t_max_s = ws->t_max_s;
@@ -111,7 +127,7 @@ static skerry_status build_warmstart(sk_plan_ctx *c)
     smp = SK_NEW(&p->arena, skerry_sample, (size_t)ws->N + 1);
     if (!smp) return SKERRY_E_NOMEM;
     for (i = 0; i <= ws->N; i++)
-        sk_plan_fill_sample(&smp[i], ws->t[i], ws->x + 6 * i, ws->XN + 2 * i);
+        sk_plan_fill_sample(&smp[i], c->clock0_s + ws->t[i], ws->x + 6 * i, ws->XN + 2 * i);
     c->res->warmstart = smp;
     c->res->n_warmstart = ws->N + 1;
     return SKERRY_OK;

@@ -25,11 +25,18 @@
 #define SK_CORRIDOR_MAX_HS 6        /* land halfspaces per constrained point */
 #define SK_VERIFY_DEFECT 1e-3       /* max NLP defect accepted (any component) */
 #define SK_NLP_TOL 1e-6             /* back end tolerance */
+/* A warm replan starts at (nearly) the optimum of its problem: a small initial
+   barrier parameter and no push away from the bounds keep Ipopt there (headline
+   replan at 300 s from the exact state: 22 iterations with the defaults, 11 with
+   these). Lines for the back end's extra options (Ipopt names). */
+#define SK_WARM_REPLAN_OPTIONS "mu_init 1e-6\nbound_push 1e-8\nbound_frac 1e-8\nslack_bound_push 1e-8\nslack_bound_frac 1e-8\n"
 
 /* The step's working state, shared by its phases. */
 typedef struct sk_ocp {
     const skerry_vessel_params *v;
-    const sk_warmstart *ws;
+    const sk_warmstart *ws;    /* the warm start (NULL: a warm replan's tail) */
+    const double *xg, *ug;     /* the guess: node states, interval inputs */
+    double t_max;              /* duration of the problem, s */
     int N, S, npts;            /* intervals, RK4 substeps each, constrained points */
     double h;                  /* substep length, s */
     double t0;                 /* port clock at the start of the step */
@@ -41,7 +48,8 @@ typedef struct sk_ocp {
     double *w_ws;              /* the warm start as an NLP point (for the fallback) */
 } sk_ocp;
 
-/* Phase: corridors at every node and RK4 substep point of the warm start. */
+/* Phase: corridors at every node and RK4 substep point of the warm start (or of a
+   replan's tail, each interval simulated from its node with its input). */
 static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
 {
     skerry_planner *p = c->p;
@@ -49,21 +57,23 @@ static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
     sk_vec2 *pts;
     int k, j, N = o->N, S;
 
-    S = o->S = sk_nlp_default_substeps(ws->t_max_s, N);
+    S = o->S = sk_nlp_default_substeps(o->t_max, N);
     if ((long)N * S > (long)SK_SUBSTEPS_PER_INTERVAL_BUDGET * p->lim.max_intervals) {
         sk_plan_set_limit(c->info, "max_intervals");
         return SKERRY_E_CAPACITY;
     }
     o->npts = N * S + 1;
-    o->h = ws->t_max_s / ((double)N * (double)S);
+    o->h = o->t_max / ((double)N * (double)S);
     pts = SK_NEW(&p->arena, sk_vec2, o->npts);
     if (!pts) return SKERRY_E_NOMEM;
-    for (k = 0; k < N; k++)
-        for (j = 0; j < S; j++) {
-            double x[6], XN[2];
-            (void)sk_warmstart_sample(ws, ((double)k * S + j) * o->h, x, XN);
-            pts[k * S + j] = sk_v2(x[0], x[1]);
-        }
+    if (!ws) sk_nlp_guess_points(o->v, o->xg, o->ug, N, S, o->t_max, pts);
+    else
+        for (k = 0; k < N; k++)
+            for (j = 0; j < S; j++) {
+                double x[6], XN[2];
+                (void)sk_warmstart_sample(ws, ((double)k * S + j) * o->h, x, XN);
+                pts[k * S + j] = sk_v2(x[0], x[1]);
+            }
     pts[N * S] = c->goal;
     memset(&o->cor, 0, sizeof o->cor);
     return sk_corridor_build(&o->cor, &p->ix, pts, o->npts, c->c_eff + SK_CORRIDOR_MARGIN_M,
@@ -80,18 +90,19 @@ static void ocp_setup(const sk_plan_ctx *c, sk_ocp *o)
     sk_nlp_setup_default(su);
     su->vessel = o->v;
     su->x_start[0] = c->start_pose->north_m; su->x_start[1] = c->start_pose->east_m;
-    su->x_start[2] = o->ws->x[2];   /* the warm start's unwrapped start heading */
+    su->x_start[2] = c->start_pose->psi_rad;   /* x(0) is the requested state */
     su->x_start[3] = c->start_pose->u_mps; su->x_start[4] = c->start_pose->v_mps;
     su->x_start[5] = c->start_pose->r_radps;
     su->goal_north_m = c->goal.x; su->goal_east_m = c->goal.y;
     su->goal_heading_set = s->goal_heading_set;
-    su->goal_psi_rad = c->goal_pose->psi_rad;
-    su->t_max_s = o->ws->t_max_s;
+    su->goal_psi_rad = c->goal_pose->psi_rad;   /* nlp.c takes the guess's branch */
+    su->goal_u_mps = c->goal_pose->u_mps;
+    su->t_max_s = o->t_max;
     su->N = o->N;
     su->substeps = o->S;
     su->corridor = &o->cor;
-    su->x_guess = o->ws->x;
-    su->u_guess = o->ws->XN;         /* rows 0..N-1 are the interval inputs */
+    su->x_guess = o->xg;
+    su->u_guess = o->ug;             /* rows 0..N-1 are the interval inputs */
     su->weights.K_e = s->K_e;
     su->weights.K_t_W = s->K_t_W;
     su->weights.sigma_r_rad = s->sigma_r_rad;
@@ -133,7 +144,7 @@ static skerry_status ocp_nlp(sk_plan_ctx *c, sk_ocp *o)
     o->w_ws = SK_NEW(&p->arena, double, o->prob.n);
     if (!o->w_ws) return SKERRY_E_NOMEM;
     memcpy(o->w_ws, o->prob.w0, (size_t)o->prob.n * sizeof *o->w_ws);
-    if (c->s->initial_guess == 1) return ocp_straight_guess(c, o);
+    if (c->s->initial_guess == 1 && o->ws) return ocp_straight_guess(c, o);
     return SKERRY_OK;
 }
 
@@ -237,6 +248,7 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
     }
     opt.print_level = s->verbose > 0 ? s->verbose : 0;
     opt.lbfgs = s->lbfgs;
+    if (c->tail_x) opt.extra_options = SK_WARM_REPLAN_OPTIONS;
     memset(&o->nres, 0, sizeof o->nres);
     sk_nlp_reset_timer(o->nlp);
     st = be->solve(be->ctx, &o->prob, &opt, &o->nres);
@@ -258,7 +270,7 @@ static skerry_status fill_trajectory(sk_plan_ctx *c, const sk_ocp *o, const doub
 {
     skerry_sample *out;
     int N = o->N, S = o->S;
-    double t_max = o->ws->t_max_s, h = t_max / ((double)N * (double)S), x[6];
+    double t_max = o->t_max, h = t_max / ((double)N * (double)S), x[6], t0 = c->clock0_s;
     int k, j, n = 0;
     out = SK_NEW(&c->p->arena, skerry_sample, (size_t)N * (size_t)S + 1);
     if (!out) return SKERRY_E_NOMEM;
@@ -266,12 +278,12 @@ static skerry_status fill_trajectory(sk_plan_ctx *c, const sk_ocp *o, const doub
         const double *XN = w + SK_NLP_UI(k);
         memcpy(x, w + SK_NLP_XI(k), sizeof x);
         for (j = 0; j < S; j++) {
-            sk_plan_fill_sample(&out[n], ((double)k * S + j) * h, x, XN);
+            sk_plan_fill_sample(&out[n], t0 + ((double)k * S + j) * h, x, XN);
             n++;
             sk_vessel_rk4(o->v, x, XN, h, 1, x);
         }
     }
-    sk_plan_fill_sample(&out[n], t_max, w + SK_NLP_XI(N), w + SK_NLP_UI(N - 1));
+    sk_plan_fill_sample(&out[n], t0 + t_max, w + SK_NLP_XI(N), w + SK_NLP_UI(N - 1));
     n++;
     c->res->trajectory = out;
     c->res->n_trajectory = n;
@@ -289,7 +301,7 @@ static skerry_status ocp_accept(sk_plan_ctx *c, sk_ocp *o, sk_verify_out *vo, in
     memset(&rep, 0, sizeof rep);
     memset(vo, 0, sizeof *vo);
     if (sk_nlp_evaluate(o->nlp, o->prob.w0, &rep) == 0) {
-        st = sk_plan_verify_solution(c, o->v, o->prob.w0, o->N, o->ws->t_max_s, vo);
+        st = sk_plan_verify_solution(c, o->v, o->prob.w0, o->N, o->t_max, vo);
         if (st == SKERRY_E_NOMEM) return st;
     } else {
         vo->ok = 0;
@@ -306,6 +318,7 @@ static skerry_status ocp_accept(sk_plan_ctx *c, sk_ocp *o, sk_verify_out *vo, in
     info->energy_J = rep.energy_J;
     info->objective = rep.cost;
     info->ocp_ms = sk_planner_ms_since(c->p, o->t0);
+    sk_plan_keep(c, o->prob.w0, o->N, o->S, o->t_max);   /* for replanning */
     *done = 1;
     return o->nres.status == SKERRY_OK ? SKERRY_OK : SKERRY_W_BUDGET;
 }
@@ -321,13 +334,22 @@ static skerry_status ocp_fallback(sk_plan_ctx *c, sk_ocp *o, const sk_verify_out
     sk_nlp_report rep;
     skerry_status st;
     int k;
+    if (!o->ws) {
+        /* a warm replan has no warm start to fall back on (the caller plans afresh) */
+        info->ocp_ms = sk_planner_ms_since(c->p, o->t0);
+        info->verified = 0;
+        info->min_clearance_m = vo->min_clearance_m;
+        info->goal_error_m = vo->goal_error_m;
+        return SKERRY_E_VERIFY;
+    }
     wsmp = SK_NEW(&c->p->arena, skerry_sample, o->npts);
     if (!wsmp) return SKERRY_E_NOMEM;
     for (k = 0; k < o->npts; k++) {
         double x[6], XN[2], t = (double)k * o->h;
         if (k == o->npts - 1) t = o->ws->t_max_s;
         (void)sk_warmstart_sample(o->ws, t, x, XN);
-        sk_plan_fill_sample(&wsmp[k], t, x, XN);
+        if (k == 0) memcpy(x, o->ws->x, sizeof x);   /* node 0: the start state as given */
+        sk_plan_fill_sample(&wsmp[k], c->clock0_s + t, x, XN);
     }
     memset(&vws, 0, sizeof vws);
     st = sk_plan_verify_samples(c, o->v, wsmp, o->npts, &vws);
@@ -366,8 +388,17 @@ skerry_status sk_plan_step3(sk_plan_ctx *c)
     memset(&o, 0, sizeof o);
     o.t0 = sk_planner_now(c->p);
     o.v = c->vessel;
-    o.ws = c->ws;
-    o.N = c->ws->N;
+    if (c->tail_x) {
+        o.ws = NULL;
+        o.xg = c->tail_x; o.ug = c->tail_u;
+        o.N = c->tail_N;
+        o.t_max = c->tail_t_max_s;
+    } else {
+        o.ws = c->ws;
+        o.xg = c->ws->x; o.ug = c->ws->XN;
+        o.N = c->ws->N;
+        o.t_max = c->ws->t_max_s;
+    }
     if (o.N < 1) return SKERRY_E_INTERNAL;
 
     st = ocp_corridors(c, &o);

@@ -8,8 +8,8 @@
      step 2  sk_plan_step2  refinement + warm start  planner_step2.c   refined, ws
      step 3  sk_plan_step3  the optimal control      planner_step3.c   trajectory
 
-   Link order (no cycles): planner_plan -> planner_step{1,2,3} -> planner_verify ->
-   planner_ctx -> planner (lifecycle). */
+   Link order (no cycles): planner_replan -> planner_plan -> planner_step{1,2,3} ->
+   planner_prev -> planner_verify -> planner_ctx -> planner (lifecycle). */
 #ifndef SK_PLANNER_STEPS_H
 #define SK_PLANNER_STEPS_H
 #include "planner_int.h"
@@ -34,6 +34,16 @@ typedef struct sk_plan_ctx {
     /* step 2 */
     int nrefined; sk_vec2 *refined;
     sk_warmstart *ws;          /* the warm start on the shooting grid (in the arena) */
+    /* replanning (planner_replan.c) */
+    double clock0_s;           /* clock time of the start: sample times are offset by
+                                  it (0 for skerry_plan, t_s for skerry_replan) */
+    const double *tail_x, *tail_u;  /* warm replan: the previous plan's tail as the
+                                  step-3 guess on tail_N intervals over tail_t_max_s
+                                  (steps 1-2 do not run; no warm-start fallback) */
+    int tail_N;
+    double tail_t_max_s;
+    int kept;                  /* 1: step 3 stored its solution in the slot that is not
+                                  current (made current if the call succeeds) */
 } sk_plan_ctx;
 
 /* Step 1: roadmap + search. Fills c->path, res->roadmap_path, the planner's public
@@ -46,6 +56,26 @@ skerry_status sk_plan_step2(sk_plan_ctx *c);
    res->trajectory and the step-3 and verification fields of info. */
 skerry_status sk_plan_step3(sk_plan_ctx *c);
 
+/* ---- replanning (planner_replan.c) ---- */
+/* Keeps a verified step-3 solution w (N intervals of S substeps over t_max) as the
+   previous plan: into the slot that is not current, which then becomes current. */
+void sk_plan_keep(sk_plan_ctx *c, const double *w, int N, int S, double t_max);
+/* Makes the kept solution the previous plan when the call's status st is SKERRY_OK
+   or SKERRY_W_BUDGET. */
+void sk_plan_keep_commit(skerry_planner *p, const sk_plan_ctx *c, skerry_status st);
+/* skerry_plan's body with the clock of the start at clock0_s; warm = 1: the warm
+   replan (the previous plan's tail from clock0_s as step 3's guess, no steps 1-2);
+   res and info are filled (not cleared), the status is returned. */
+skerry_status sk_plan_run(skerry_planner *p, const skerry_pose *start,
+                          const skerry_pose *goal, const skerry_settings *s,
+                          skerry_result *res, skerry_info *info, double clock0_s, int warm);
+/* Warm replan: the tail of the previous plan from c->clock0_s into c->tail_* (in the
+   arena). */
+skerry_status sk_plan_tail(sk_plan_ctx *c);
+/* The start state within the vessel's limits, goal velocities that can be honoured:
+   SKERRY_E_START / SKERRY_E_GOAL with info->detail otherwise. */
+skerry_status sk_plan_check_states(sk_plan_ctx *c);
+
 /* ---- context helpers (planner_ctx.c) ---- */
 /* The vessel of the settings (or the built-in Telemetron), copied into the arena and
    prepared; SKERRY_E_ARG if its parameters are unusable. */
@@ -53,6 +83,10 @@ skerry_status sk_plan_vessel(sk_plan_ctx *c, skerry_vessel_params **out);
 double sk_plan_hull_radius(const skerry_vessel_params *v);
 /* Names the limit in info->capacity_limit. */
 void sk_plan_set_limit(skerry_info *info, const char *name);
+/* info->detail = text (cut to fit). */
+void sk_plan_set_detail(skerry_info *info, const char *text);
+/* info->detail for a t_max set shorter than the shortest feasible one. */
+void sk_plan_detail_tmax(skerry_info *info, double t_max_s, double t_min_s);
 /* One public sample from a state x = (north, east, psi, u, v, r) and inputs (X, N). */
 void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const double XN[2]);
 

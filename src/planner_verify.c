@@ -113,7 +113,8 @@ skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params
     if (!u || !xn) { sk_arena_reset(&p->arena, mark); return SKERRY_E_NOMEM; }
     for (k = 0; k < N; k++) { u[2 * k] = w[SK_NLP_UI(k)]; u[2 * k + 1] = w[SK_NLP_UI(k) + 1]; }
     for (k = 0; k <= N; k++) memcpy(xn + 6 * k, w + SK_NLP_XI(k), 6 * sizeof *xn);
-    x0[0] = c->start_pose->north_m; x0[1] = c->start_pose->east_m; x0[2] = w[SK_NLP_XI(0) + 2];
+    /* from the requested start state, heading included (x(0) is fixed to it) */
+    x0[0] = c->start_pose->north_m; x0[1] = c->start_pose->east_m; x0[2] = c->start_pose->psi_rad;
     x0[3] = c->start_pose->u_mps; x0[4] = c->start_pose->v_mps; x0[5] = c->start_pose->r_radps;
     goal[0] = c->goal.x; goal[1] = c->goal.y;
     memset(&vr, 0, sizeof vr);

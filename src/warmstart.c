@@ -2,6 +2,7 @@
    See warmstart.h. */
 #include "warmstart.h"
 #include "vessel.h"
+#include "numparse.h"
 #include <math.h>
 #include <string.h>
 
@@ -53,38 +54,6 @@ static double wrap_pi(double a)
     return a - 2.0 * SK_WS_PI * floor((a + SK_WS_PI) / (2.0 * SK_WS_PI));
 }
 
-/* ---- reasons in words and numbers (no printf in the core: a bare-metal libc may
-   allocate inside it) ------------------------------------------------------------ */
-static void msg_add(char *b, size_t cap, const char *t)
-{
-    size_t n = strlen(b);
-    while (*t && n + 1 < cap) b[n++] = *t++;
-    b[n] = '\0';
-}
-
-/* x with one decimal */
-static void msg_num(char *b, size_t cap, double x)
-{
-    char t[24];
-    int n = 0, i, fr;
-    double ip;
-    if (!finite(x)) { msg_add(b, cap, "inf"); return; }
-    if (x < 0.0) { msg_add(b, cap, "-"); x = -x; }
-    if (x >= 1e12) { msg_add(b, cap, ">1e12"); return; }
-    x = floor(x * 10.0 + 0.5);
-    ip = floor(x / 10.0);
-    fr = (int)(x - 10.0 * ip);
-    do {
-        double q = floor(ip / 10.0);
-        t[n++] = (char)('0' + (int)(ip - 10.0 * q));
-        ip = q;
-    } while (ip > 0.0 && n < 14);
-    for (i = 0; i < n / 2; i++) { char c = t[i]; t[i] = t[n - 1 - i]; t[n - 1 - i] = c; }
-    t[n++] = '.';
-    t[n++] = (char)('0' + fr);
-    t[n] = '\0';
-    msg_add(b, cap, t);
-}
 
 /* s * sin(x)/x with x = kappa s / 2, robust for small x: the chord length factor. */
 static double chord_len(double s, double kappa)
@@ -262,13 +231,13 @@ static skerry_status start_manoeuvre(const sk_ws_params *prm, sk_edge_index *ix,
     *nl = 0;
     if (u0 > vp->u_max_mps || fabs(prm->v0_mps) > vp->v_max_mps ||
         fabs(prm->r0_radps) > vp->r_max_radps) {
-        msg_add(msg, cap, "the start state is outside the vessel's limits: u ");
-        msg_num(msg, cap, u0); msg_add(msg, cap, " m/s (max "); msg_num(msg, cap, vp->u_max_mps);
-        msg_add(msg, cap, "), v "); msg_num(msg, cap, prm->v0_mps);
-        msg_add(msg, cap, " m/s (max "); msg_num(msg, cap, vp->v_max_mps);
-        msg_add(msg, cap, "), r "); msg_num(msg, cap, prm->r0_radps * 180.0 / SK_WS_PI);
-        msg_add(msg, cap, " deg/s (max "); msg_num(msg, cap, vp->r_max_radps * 180.0 / SK_WS_PI);
-        msg_add(msg, cap, ")");
+        sk_text_add(msg, cap, "the start state is outside the vessel's limits: u ");
+        sk_text_num(msg, cap, u0); sk_text_add(msg, cap, " m/s (max "); sk_text_num(msg, cap, vp->u_max_mps);
+        sk_text_add(msg, cap, "), v "); sk_text_num(msg, cap, prm->v0_mps);
+        sk_text_add(msg, cap, " m/s (max "); sk_text_num(msg, cap, vp->v_max_mps);
+        sk_text_add(msg, cap, "), r "); sk_text_num(msg, cap, prm->r0_radps * 180.0 / SK_WS_PI);
+        sk_text_add(msg, cap, " deg/s (max "); sk_text_num(msg, cap, vp->r_max_radps * 180.0 / SK_WS_PI);
+        sk_text_add(msg, cap, ")");
         return SKERRY_E_START;
     }
     a_dec = prm->accel_frac * (vp->X_min_N < 0.0 ? -vp->X_min_N : vp->X_max_N) / vp->M[0];
@@ -332,17 +301,17 @@ static skerry_status start_manoeuvre(const sk_ws_params *prm, sk_edge_index *ix,
             if (sk_edge_index_segment_clear(ix, S, sk_v2_add(S, sk_v2_scale(t0, mid)), c)) lo = mid;
             else hi = mid;
         }
-        msg_add(msg, cap, "no manoeuvre from the start state keeps the clearance: heading ");
-        msg_num(msg, cap, wrap_pi(psi0) * 180.0 / SK_WS_PI);
-        msg_add(msg, cap, " deg at "); msg_num(msg, cap, u0);
-        msg_add(msg, cap, " m/s, the clearance band (");
-        msg_num(msg, cap, c); msg_add(msg, cap, " m from land) is ");
-        msg_num(msg, cap, lo); msg_add(msg, cap, " m ahead (");
-        msg_num(msg, cap, lo / u0); msg_add(msg, cap, " s), stopping needs ");
-        msg_num(msg, cap, Lb / SK_WS_BRAKE_MARGIN); msg_add(msg, cap, " m");
+        sk_text_add(msg, cap, "no manoeuvre from the start state keeps the clearance: heading ");
+        sk_text_num(msg, cap, wrap_pi(psi0) * 180.0 / SK_WS_PI);
+        sk_text_add(msg, cap, " deg at "); sk_text_num(msg, cap, u0);
+        sk_text_add(msg, cap, " m/s, the clearance band (");
+        sk_text_num(msg, cap, c); sk_text_add(msg, cap, " m from land) is ");
+        sk_text_num(msg, cap, lo); sk_text_add(msg, cap, " m ahead (");
+        sk_text_num(msg, cap, lo / u0); sk_text_add(msg, cap, " s), stopping needs ");
+        sk_text_num(msg, cap, Lb / SK_WS_BRAKE_MARGIN); sk_text_add(msg, cap, " m");
         if (arc_tried) {
-            msg_add(msg, cap, ", and no turn of radius "); msg_num(msg, cap, R);
-            msg_add(msg, cap, " m to either side keeps it");
+            sk_text_add(msg, cap, ", and no turn of radius "); sk_text_num(msg, cap, R);
+            sk_text_add(msg, cap, " m to either side keeps it");
         }
         return SKERRY_E_START;
     }
@@ -385,15 +354,15 @@ static skerry_status goal_approach(const sk_ws_params *prm, sk_edge_index *ix, s
     Gp = sk_v2_sub(G, sk_v2_scale(sk_v2(cos(prm->goal_psi_rad), sin(prm->goal_psi_rad)), La));
     if (!sk_edge_index_segment_clear(ix, Gp, G, prm->clearance_m) ||
         !sk_edge_index_segment_clear(ix, p[m - 2], Gp, prm->clearance_m)) {
-        msg_add(out->reason, sizeof out->reason, "an arrival at ");
-        msg_num(out->reason, sizeof out->reason, prm->u_end_mps);
-        msg_add(out->reason, sizeof out->reason, " m/s along the goal heading ");
-        msg_num(out->reason, sizeof out->reason, wrap_pi(prm->goal_psi_rad) * 180.0 / SK_WS_PI);
-        msg_add(out->reason, sizeof out->reason, " deg needs a straight approach of ");
-        msg_num(out->reason, sizeof out->reason, La);
-        msg_add(out->reason, sizeof out->reason, " m that does not keep the clearance of ");
-        msg_num(out->reason, sizeof out->reason, prm->clearance_m);
-        msg_add(out->reason, sizeof out->reason, " m");
+        sk_text_add(out->reason, sizeof out->reason, "an arrival at ");
+        sk_text_num(out->reason, sizeof out->reason, prm->u_end_mps);
+        sk_text_add(out->reason, sizeof out->reason, " m/s along the goal heading ");
+        sk_text_num(out->reason, sizeof out->reason, wrap_pi(prm->goal_psi_rad) * 180.0 / SK_WS_PI);
+        sk_text_add(out->reason, sizeof out->reason, " deg needs a straight approach of ");
+        sk_text_num(out->reason, sizeof out->reason, La);
+        sk_text_add(out->reason, sizeof out->reason, " m that does not keep the clearance of ");
+        sk_text_num(out->reason, sizeof out->reason, prm->clearance_m);
+        sk_text_add(out->reason, sizeof out->reason, " m");
         return SKERRY_E_GOAL;
     }
     p[m] = G;

@@ -781,7 +781,7 @@ static void check_trajectory(tplanner *t, const skerry_result *res, const skerry
     assert_true(fabs(tr[n - 1].t_s - info->t_max_s) < 1e-9);
     assert_true(fabs(tr[0].north_m - a->north_m) < 1e-9 && fabs(tr[0].east_m - a->east_m) < 1e-9);
     assert_true(hypot(tr[n - 1].north_m - g->north_m, tr[n - 1].east_m - g->east_m) < 0.1);
-    x[0] = a->north_m; x[1] = a->east_m; x[2] = tr[0].psi_rad;
+    x[0] = a->north_m; x[1] = a->east_m; x[2] = a->psi_rad;   /* the requested start */
     x[3] = a->u_mps; x[4] = a->v_mps; x[5] = a->r_radps;
     for (i = 0; i + 1 < n; i++) {
         double h = tr[i + 1].t_s - tr[i].t_s, XN[2];

@@ -1031,7 +1031,12 @@ int main(int argc, char **argv)
     const char *vessel_name = "telemetron (built-in)";
     char vessel_label[64];
     out_job jobs[5];
-    int njobs = 0, k;
+    int njobs = 0, k, have_replan = 0, first_counts[4];
+    skerry_result rres;
+    skerry_info rinfo;
+    skerry_status rs = SKERRY_OK;
+    skerry_pose rstart;
+    out_replan orp;
     cli_backend progress_be;
     struct skerry_nlp_backend progress_backend;
 
@@ -1288,10 +1293,48 @@ int main(int argc, char **argv)
              info.memory_bytes / 1048576.0, pool_size / 1048576.0);
 
     code = exit_for_status(s);
+    /* --replan-at: replan from the trajectory's state at T (plus the offset); the
+       outputs then show the replanned trajectory */
+    if (o.has_replan && code == EXIT_OK && st.steps == 3) {
+        skerry_pose cur;
+        if (skerry_plan_state_at(pl, o.replan_at, &cur, NULL, NULL) != SKERRY_OK) {
+            fail_line("--replan-at: no verified plan to replan from");
+            code = EXIT_PLAN;
+        } else {
+            cur.north_m += o.replan_off[0];
+            cur.east_m += o.replan_off[1];
+            cur.psi_rad += o.replan_off[2] * CLI_PI / 180.0;
+            memset(&rres, 0, sizeof rres);
+            rs = skerry_replan(pl, o.replan_at, &cur, &goal, &st, &rres, &rinfo);
+            have_replan = 1;
+            rstart = cur;
+            progress("replan at %.1f s from %.1f N %.1f E heading %.1f deg, %.2f m/s: %s, %s%s%s; "
+                     "%d Ipopt iterations, step 3 %.1f ms, total %.1f ms; energy %.4g J (the "
+                     "previous plan's from there: %.4g J)", o.replan_at, cur.north_m, cur.east_m,
+                     cur.psi_rad * 180.0 / CLI_PI, cur.u_mps, skerry_status_str(rs),
+                     rinfo.replan == SKERRY_REPLAN_WARM ? "warm (from the previous plan)"
+                                                        : "full plan",
+                     rinfo.replan_reason[0] ? ": " : "", rinfo.replan_reason, rinfo.iterations,
+                     rinfo.ocp_ms, rinfo.total_ms, rinfo.energy_J, rinfo.previous_tail_energy_J);
+            if (rs != SKERRY_OK && rs != SKERRY_W_BUDGET && rs != SKERRY_W_WARMSTART_ONLY) {
+                fail_line("replan failed: %s%s%s", skerry_status_str(rs),
+                          rinfo.detail[0] ? ": " : "", rinfo.detail);
+                code = EXIT_PLAN;
+            } else if (rs != SKERRY_OK) {
+                code = EXIT_PARTIAL;
+            }
+        }
+    }
+    {   /* the first plan's counts for the summary; the results the outputs show (the
+           first plan's are gone from the pool once the replan ran) */
+        first_counts[0] = res.n_trajectory; first_counts[1] = res.n_warmstart;
+        first_counts[2] = res.n_roadmap_path; first_counts[3] = res.n_refined_path;
+        if (have_replan) res = rres;
+    }
     if (s == SKERRY_E_START) explain_end(pl, "start", &start, st.clearance_m, ends_msg, sizeof ends_msg);
     if (s == SKERRY_E_GOAL) explain_end(pl, "goal", &goal, st.clearance_m, ends_msg, sizeof ends_msg);
     if (code == EXIT_ENDS) {
-        fail_line("%s", ends_msg[0] ? ends_msg : skerry_status_str(s));
+        fail_line("%s", info.detail[0] ? info.detail : ends_msg[0] ? ends_msg : skerry_status_str(s));
     } else if (code != EXIT_OK && code != EXIT_PARTIAL) {
         if (info.capacity_limit[0])
             fail_line("planning failed: %s (limit %s)", skerry_status_str(s),
@@ -1308,8 +1351,9 @@ int main(int argc, char **argv)
                       "t_max %.0f s, %d intervals)", skerry_status_str(s),
                       info.solver_status_text, info.iterations, info.t_max_s, info.intervals);
         else
-            fail_line("planning failed: %s", skerry_status_str(s));
-    } else if (code == EXIT_PARTIAL) {
+            fail_line("planning failed: %s%s%s", skerry_status_str(s),
+                      info.detail[0] ? ": " : "", info.detail);
+    } else if (code == EXIT_PARTIAL && !have_replan) {
         progress("note: %s", skerry_status_str(s));
     }
 
@@ -1345,10 +1389,16 @@ int main(int argc, char **argv)
             if (info.t_max_s > 0 && L < sizeof sub)
                 snprintf(sub + L, sizeof sub - L, "; t_max %.0f s", info.t_max_s);
             L = strlen(sub);
-            if (res.n_trajectory > 0 && L < sizeof sub)
+            if (first_counts[0] > 0 && L < sizeof sub)
                 snprintf(sub + L, sizeof sub - L, "; energy %.3g J, %d iterations, "
                          "min clearance %.1f m", info.energy_J, info.iterations,
                          info.min_clearance_m);
+            L = strlen(sub);
+            if (have_replan && L < sizeof sub)
+                snprintf(sub + L, sizeof sub - L, "; shown: the replan from %.0f s (%s, "
+                         "%d iterations, energy %.3g J)", o.replan_at,
+                         rinfo.replan == SKERRY_REPLAN_WARM ? "warm" : "full",
+                         rinfo.iterations, rinfo.energy_J);
         }
 
         for (k = 0; k < 5 && !werr; k++) {
@@ -1380,10 +1430,10 @@ int main(int argc, char **argv)
             } else if (k == 1) {
                 out_geo_input gi;
                 gi.res = &res;
-                gi.start = start;
+                gi.start = have_replan ? rstart : start;
                 gi.goal = goal;
                 gi.status = tok;
-                gi.energy_J = res.n_trajectory > 0 ? info.energy_J : NAN;
+                gi.energy_J = res.n_trajectory > 0 ? (have_replan ? rinfo.energy_J : info.energy_J) : NAN;
                 gi.t_max_s = info.t_max_s;
                 gi.inv = inv_proj;
                 gi.inv_ctx = &map;
@@ -1394,7 +1444,7 @@ int main(int argc, char **argv)
                 sc.map = &md;
                 sc.rm_nodes = rn; sc.rm_n = rnn; sc.rm_edges = re; sc.rm_ne = rne;
                 sc.res = &res;
-                sc.start = start; sc.goal = goal;
+                sc.start = have_replan ? rstart : start; sc.goal = goal;
                 sc.has_start = sc.has_goal = 1;
                 sc.goal_heading_set = st.goal_heading_set;
                 sc.clearance_m = st.clearance_m;
@@ -1424,10 +1474,20 @@ int main(int argc, char **argv)
                 sm.vessel_name = vessel_name;
                 sm.limits_pool_bytes = (double)pool_size;
                 sm.limits = &lim;
-                sm.n_trajectory = res.n_trajectory;
-                sm.n_warmstart = res.n_warmstart;
-                sm.n_roadmap_path = res.n_roadmap_path;
-                sm.n_refined_path = res.n_refined_path;
+                sm.n_trajectory = first_counts[0];
+                sm.n_warmstart = first_counts[1];
+                sm.n_roadmap_path = first_counts[2];
+                sm.n_refined_path = first_counts[3];
+                if (have_replan) {
+                    orp.at_s = o.replan_at;
+                    orp.offset[0] = o.replan_off[0];
+                    orp.offset[1] = o.replan_off[1];
+                    orp.offset[2] = o.replan_off[2];
+                    orp.info = &rinfo;
+                    orp.status = out_status_token(rs);
+                    orp.n_trajectory = rres.n_trajectory;
+                    sm.replan = &orp;
+                }
                 wr = out_write_summary(j->f.f, &sm);
             }
             if (wr != 0) {
