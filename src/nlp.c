@@ -398,11 +398,31 @@ static int all_finite(const double *v, int n)
 /* A halfspace of a shooting node (j = 0) whose normal is an axis (+-north, +-east, as
    the corridor's trust-box sides are) is a bound of the node's position variable, not
    a row: bounds cost Ipopt far less than rows (no slack, no row in the KKT system). */
-static int hs_is_bound(const sk_corridor *cor, int j, int hh)
+static int hs_axis(const sk_corridor *cor, int hh)
 {
     double ax = cor->a[2 * hh], ay = cor->a[2 * hh + 1];
-    if (j != 0) return 0;
     return (ax == 0.0 && (ay == 1.0 || ay == -1.0)) || (ay == 0.0 && (ax == 1.0 || ax == -1.0));
+}
+
+/* 1 if the axis halfspaces of point pt leave a nonempty box (an empty one stays rows,
+   so that a contradictory corridor is an infeasible NLP, not inverted bounds) */
+static int axis_box_nonempty(const sk_corridor *cor, int pt)
+{
+    double lo[2] = { -SK_NLP_INF, -SK_NLP_INF }, hi[2] = { SK_NLP_INF, SK_NLP_INF };
+    int hh;
+    for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++) {
+        int v = cor->a[2 * hh] != 0.0 ? 0 : 1;
+        double sgn = cor->a[2 * hh + v];
+        if (!hs_axis(cor, hh)) continue;
+        if (sgn > 0.0) { if (cor->b[hh] < hi[v]) hi[v] = cor->b[hh]; }
+        else if (-cor->b[hh] > lo[v]) lo[v] = -cor->b[hh];
+    }
+    return lo[0] <= hi[0] && lo[1] <= hi[1];
+}
+
+static int hs_is_bound(const sk_corridor *cor, int pt, int j, int hh)
+{
+    return j == 0 && hs_axis(cor, hh) && axis_box_nonempty(cor, pt);
 }
 
 /* rows of corridor point pt = k S + j */
@@ -411,7 +431,7 @@ static int cor_nh(const sk_nlp *nlp, int pt, int j)
     int hh, n = 0;
     if (!nlp->cor) return 0;
     for (hh = nlp->cor->hs_start[pt]; hh < nlp->cor->hs_start[pt + 1]; hh++)
-        n += !hs_is_bound(nlp->cor, j, hh);
+        n += !hs_is_bound(nlp->cor, pt, j, hh);
     return n;
 }
 
@@ -500,7 +520,7 @@ static int cb_g(void *ctx, const double *w, double *gv)
                     pe = nlp->pos[2 * (S - 1) * k + 2 * (j - 1) + 1];
                 }
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++)
-                    if (!hs_is_bound(cor, j, hh))
+                    if (!hs_is_bound(cor, pt, j, hh))
                         gv[r++] = cor->a[2 * hh] * pn + cor->a[2 * hh + 1] * pe;
             }
         }
@@ -547,7 +567,7 @@ static int cb_jac_values(void *ctx, const double *w, double *v)
                 const double *Jp = nlp->Jpos + 12 * (S - 1) * k + 12 * (j - 1);
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++) {
                     double an = cor->a[2 * hh], ae = cor->a[2 * hh + 1];
-                    if (hs_is_bound(cor, j, hh)) continue;
+                    if (hs_is_bound(cor, pt, j, hh)) continue;
                     v[t++] = an;
                     v[t++] = ae;
                     if (j > 0)
@@ -593,7 +613,7 @@ static int cb_hess_values(void *ctx, const double *w, double obj_factor,
             for (j = (k == 0 ? 1 : 0); j < S; j++) {
                 int pt = k * S + j;
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++) {
-                    if (hs_is_bound(cor, j, hh)) continue;
+                    if (hs_is_bound(cor, pt, j, hh)) continue;
                     if (j > 0) {
                         nlp->seed[2 * (j - 1)] += lambda[r] * cor->a[2 * hh];
                         nlp->seed[2 * (j - 1) + 1] += lambda[r] * cor->a[2 * hh + 1];
@@ -819,7 +839,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
             for (hh = nlp->cor->hs_start[pt]; hh < nlp->cor->hs_start[pt + 1]; hh++) {
                 const double *ah = nlp->cor->a + 2 * hh;
                 double bh = nlp->cor->b[hh];
-                if (hs_is_bound(nlp->cor, j, hh)) {
+                if (hs_is_bound(nlp->cor, pt, j, hh)) {
                     /* a . p <= b with a = +-e_i: p_i <= b or p_i >= -b */
                     int v = SK_NLP_XI(k) + (ah[0] != 0.0 ? 0 : 1);
                     double sgn = ah[0] != 0.0 ? ah[0] : ah[1];

@@ -23,7 +23,9 @@
  * A corridor row is a . p <= b (g_l = -1e20, g_u = b). A halfspace of a node whose
  * normal is an axis (a = +-e_north or +-e_east: the trust-box sides of corridor.c) is
  * no row but a bound of that node's north or east variable (same set, cheaper for the
- * solver); node positions are otherwise free.
+ * solver), unless those halfspaces of the node leave an empty box (then they stay rows:
+ * a contradictory corridor is an infeasible NLP, not inverted bounds); node positions
+ * are otherwise free.
  *
  * Corridor point numbering (sk_corridor.npts must be N*S + 1): point k*S + j is the
  * position after j substeps of interval k (j = 0: node k); point N*S is node N.

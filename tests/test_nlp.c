@@ -452,6 +452,17 @@ static void node_axis_halfspaces_are_bounds(void **state)
     assert_int_equal(r, pr.m);
     free(g);
     check_all_derivatives(0, N, S, 4, 0, -1);
+    /* an empty box at a node (north <= 0 and north >= 200) stays two rows */
+    for (p = 0; p <= N * S; p++) fx.hs_start[p] = 0;
+    fx.a[0] = 1; fx.a[1] = 0; fx.b[0] = 0;
+    fx.a[2] = -1; fx.a[3] = 0; fx.b[1] = -200;
+    for (p = S + 1; p <= N * S + 1; p++) fx.hs_start[p] = 2;   /* both at node 1 */
+    fx.cor.nhs = 2;
+    sk_arena_init(&ar, pool, sizeof pool);
+    assert_int_equal(sk_nlp_build(&fx.st, &ar, &nlp, &pr), SKERRY_OK);
+    assert_int_equal(pr.m, 6 * N + 2);
+    assert_true(pr.w_l[8] <= -1e19 && pr.w_u[8] >= 1e19);
+    assert_true(pr.g_u[6] == 0.0 && pr.g_u[7] == -200.0);   /* after interval 0 defects */
 }
 
 /* A steady straight run: zero defects, energy = X u t_max (exact |.|), and the cost
