@@ -19,7 +19,8 @@
  * during a solve (MUMPS's "MPI_ABORT called"), the process ends with status
  * SKERRY_IPOPT_EXIT_STATUS (skerry_stage.h) instead of the library's, never 0.
  *
- * Errors: every fallible function returns a skerry_status; 0 is success.
+ * Errors: every fallible function returns a skerry_status; 0 is success, > 0 a usable
+ * but not fully optimised plan, < 0 no result (see skerry_status below).
  * skerry_status_str() gives a sentence. Map errors also fill a skerry_error that
  * names the source, the line or feature and the reason.
  */
@@ -41,30 +42,44 @@ extern "C" {
 const char *skerry_version(void);
 
 /* ---- status ----------------------------------------------------------- */
+/* Three kinds of value, told apart by sign:
+     0      SKERRY_OK: done as asked
+     > 0    usable outcomes of a plan: a verified trajectory is returned, but not the
+            fully optimised one
+     < 0    no result. -1 .. -99: API errors, the call was not carried out (bad
+            argument, memory, capacity, map, set-up); <= -100: plan outcomes, the
+            request was sound and the answer is no (start, goal, route, verification)
+   skerry_status_usable() and skerry_status_plan_failure() say which. */
 typedef enum skerry_status {
     SKERRY_OK = 0,
-    SKERRY_E_NOMEM,         /* the pool given to skerry_create() ran out */
-    SKERRY_E_CAPACITY,      /* a limit in skerry_limits was exceeded (info names which) */
-    SKERRY_E_ARG,           /* a NULL pointer, a bad setting or a non-finite number */
-    SKERRY_E_PARSE,         /* a map text could not be read (skerry_error says where) */
-    SKERRY_E_MAP,           /* a map is invalid (skerry_error says which ring and why) */
-    SKERRY_E_START,         /* start on land, outside the boundary or within clearance */
-    SKERRY_E_GOAL,          /* goal on land, outside the boundary or within clearance */
-    SKERRY_E_NOPATH,        /* no route from start to goal in the roadmap */
-    SKERRY_E_NOMAP,         /* plan called before a map was loaded */
-    SKERRY_E_BACKEND,       /* the NLP back end is missing or failed to set up */
-    SKERRY_E_INTERNAL,      /* an internal iteration cap or invariant failed */
-    /* outcomes of a plan that produced a usable (verified) trajectory, but not the
-       fully optimised one: */
-    SKERRY_W_WARMSTART_ONLY,/* step 3 failed or ran out of budget; the returned
-                               trajectory is the step-2 warm start, not dynamically
-                               optimised */
-    SKERRY_W_BUDGET,        /* the budget ran out in step 3; the returned trajectory is
-                               the best verified Ipopt iterate */
-    SKERRY_E_VERIFY,        /* no trajectory passed verification */
-    SKERRY_STATUS_COUNT
+    /* usable outcomes (> 0) */
+    SKERRY_W_BUDGET = 1,         /* the budget ran out in step 3; the returned trajectory
+                                    is the best verified iterate of the back end */
+    SKERRY_W_WARMSTART_ONLY = 2, /* step 3 failed or ran out of budget; the returned
+                                    trajectory is the step-2 warm start, not dynamically
+                                    optimised (it keeps the clearance) */
+    /* API errors (-1 .. -99) */
+    SKERRY_E_ARG = -1,           /* a NULL pointer, a bad setting or a non-finite number */
+    SKERRY_E_NOMEM = -2,         /* the pool given to skerry_create() ran out */
+    SKERRY_E_CAPACITY = -3,      /* a limit in skerry_limits was exceeded (info names which) */
+    SKERRY_E_PARSE = -4,         /* a map text could not be read (skerry_error says where) */
+    SKERRY_E_MAP = -5,           /* a map is invalid (skerry_error says which ring and why) */
+    SKERRY_E_NOMAP = -6,         /* plan called before a map was loaded */
+    SKERRY_E_BACKEND = -7,       /* the NLP back end is missing or failed to set up */
+    SKERRY_E_INTERNAL = -8,      /* an internal iteration cap or invariant failed */
+    /* plan outcomes without a trajectory (<= -100) */
+    SKERRY_E_START = -100,       /* start on land, outside the boundary or within clearance */
+    SKERRY_E_GOAL = -101,        /* goal on land, outside the boundary or within clearance */
+    SKERRY_E_NOPATH = -102,      /* no route from start to goal in the roadmap */
+    SKERRY_E_VERIFY = -103       /* no trajectory passed verification */
 } skerry_status;
 
+/* 1 for SKERRY_OK, SKERRY_W_BUDGET and SKERRY_W_WARMSTART_ONLY: the result holds what
+   was asked for (a trajectory with steps = 3); 0 otherwise. */
+int skerry_status_usable(skerry_status s);
+/* 1 for the plan outcomes without a trajectory (SKERRY_E_START, _GOAL, _NOPATH,
+   _VERIFY); 0 for success, usable outcomes and API errors. */
+int skerry_status_plan_failure(skerry_status s);
 const char *skerry_status_str(skerry_status s);
 
 /* ---- errors with a location ------------------------------------------- */
@@ -94,6 +109,21 @@ typedef struct skerry_limits {
                                gets longer intervals, an explicit settings.intervals
                                above the cap is SKERRY_E_CAPACITY naming "max_path" */
 } skerry_limits;
+
+/* Which limit ran out (skerry_info.limit, with SKERRY_E_CAPACITY or SKERRY_E_NOMEM). */
+typedef enum skerry_limit {
+    SKERRY_LIMIT_NONE = 0,
+    SKERRY_LIMIT_MAP_VERTICES,   /* skerry_limits.max_map_vertices */
+    SKERRY_LIMIT_MAP_RINGS,      /* skerry_limits.max_map_rings */
+    SKERRY_LIMIT_GENERATORS,     /* skerry_limits.max_generators */
+    SKERRY_LIMIT_NODES,          /* skerry_limits.max_nodes */
+    SKERRY_LIMIT_PATH,           /* skerry_limits.max_path */
+    SKERRY_LIMIT_INTERVALS,      /* skerry_limits.max_intervals */
+    SKERRY_LIMIT_POOL            /* the buffer itself (skerry_memsize) */
+} skerry_limit;
+/* The limit's name as in skerry_info.capacity_limit ("max_nodes", ..., "pool
+   (skerry_memsize)"; "" for SKERRY_LIMIT_NONE). */
+const char *skerry_limit_name(skerry_limit l);
 
 void skerry_limits_default(skerry_limits *lim);
 /* Bytes skerry_create() needs for these limits; 0 if the limits are invalid. */
@@ -179,11 +209,15 @@ skerry_status skerry_map_geo_from_ned(const skerry_map_info *mi, skerry_point p,
 int skerry_point_is_free(const skerry_planner *p, skerry_point q, double clearance_m);
 
 /* ---- settings ----------------------------------------------------------- */
-typedef enum skerry_roadmap_kind { SKERRY_ROADMAP_VORONOI = 0, SKERRY_ROADMAP_GRID = 1 }
-    skerry_roadmap_kind;
+typedef enum skerry_roadmap_kind {
+    SKERRY_ROADMAP_VORONOI = 0,
+    SKERRY_ROADMAP_GRID = 1,
+    SKERRY_ROADMAP_PLUGIN = 2    /* settings.roadmap_builder (skerry_stage.h); in
+                                    settings.roadmap only together with a builder */
+} skerry_roadmap_kind;
 
 typedef struct skerry_settings {
-    skerry_roadmap_kind roadmap;  /* default VORONOI */
+    skerry_roadmap_kind roadmap;  /* default VORONOI; a roadmap_builder overrides it */
     double dd_m;                  /* generator spacing / grid cell (default 100 m) */
     double clearance_m;           /* safety clearance between the hull footprint and land
                                      (default 20 m); the reference point keeps
@@ -241,7 +275,7 @@ typedef struct skerry_info {
     skerry_status status;
     const char *status_text;
     /* step 1 */
-    int roadmap_kind;   /* skerry_roadmap_kind, or 2 for a plug-in builder */
+    int roadmap_kind;   /* skerry_roadmap_kind (SKERRY_ROADMAP_PLUGIN for a builder) */
     int roadmap_nodes; int roadmap_edges; int generators;
     double roadmap_ms; double roadmap_length_m;
     /* step 2 */
@@ -263,7 +297,9 @@ typedef struct skerry_info {
     size_t memory_bytes;  /* high-water of the caller's buffer during this call:
                              planner struct + map region + plan work */
     char capacity_limit[48];  /* which limit ran out, for SKERRY_E_CAPACITY (for
-                                 SKERRY_E_NOMEM: "pool (skerry_memsize)") */
+                                 SKERRY_E_NOMEM: "pool (skerry_memsize)"): the name
+                                 of info.limit, skerry_limit_name() */
+    skerry_limit limit;       /* the same limit as an enum (SKERRY_LIMIT_NONE if none) */
 } skerry_info;
 
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,

@@ -222,7 +222,7 @@ skerry_status sk_roadmap_assemble(sk_roadmap *rm, sk_edge_index *ix,
     skerry_status st;
     int N = nn + 2;
 
-    if (nn > prm->max_nodes - 2) { rm->capacity_limit = "max_nodes"; return SKERRY_E_CAPACITY; }
+    if (nn > prm->max_nodes - 2) { rm->capacity_limit = SKERRY_LIMIT_NODES; return SKERRY_E_CAPACITY; }
     /* connection edges: K per end point plus the direct one */
     xu = SK_NEW(a, int, 2 * SK_ROADMAP_CONNECT_K + 1);
     xv = SK_NEW(a, int, 2 * SK_ROADMAP_CONNECT_K + 1);
@@ -332,7 +332,7 @@ skerry_status sk_roadmap_grid(sk_roadmap *rm, sk_edge_index *ix,
     H = m->bmax.y - m->bmin.y;
     if (!(W > 0.0) || !(H > 0.0)) return SKERRY_E_ARG;
     if (W / dd > 1e6 || H / dd > 1e6 || (W / dd) * (H / dd) > 2e8) {
-        rm->capacity_limit = "max_nodes";
+        rm->capacity_limit = SKERRY_LIMIT_NODES;
         return SKERRY_E_CAPACITY;
     }
     nx = (int)ceil(W / dd);
@@ -407,7 +407,7 @@ skerry_status sk_roadmap_grid(sk_roadmap *rm, sk_edge_index *ix,
         }
         if (comp[r] == 1) cellnode[c] = nn++;
     }
-    if (nn > prm->max_nodes - 2) { rm->capacity_limit = "max_nodes"; st = SKERRY_E_CAPACITY; goto fail; }
+    if (nn > prm->max_nodes - 2) { rm->capacity_limit = SKERRY_LIMIT_NODES; st = SKERRY_E_CAPACITY; goto fail; }
     nodes = SK_NEW(a, sk_vec2, nn > 0 ? nn : 1);
     if (!nodes) { st = SKERRY_E_NOMEM; goto fail; }
     for (c = 0; c < ncell; c++)
@@ -432,7 +432,7 @@ skerry_status sk_roadmap_grid(sk_roadmap *rm, sk_edge_index *ix,
 fail:
     sk_arena_reset(a, mark);
     {
-        const char *cap = rm->capacity_limit;
+        skerry_limit cap = rm->capacity_limit;
         int cand = rm->candidates;
         memset(rm, 0, sizeof *rm);
         rm->capacity_limit = cap;

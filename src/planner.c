@@ -14,28 +14,56 @@
 #include <stdint.h>
 #include <string.h>
 
-static const char *const status_text[SKERRY_STATUS_COUNT] = {
-    "success",
-    "the memory pool given to skerry_create() ran out",
-    "a capacity limit in skerry_limits was exceeded",
-    "invalid argument (NULL pointer, bad setting or non-finite number)",
-    "the map text could not be parsed",
-    "the map is invalid",
-    "the start is on land, outside the boundary or within the clearance of land",
-    "the goal is on land, outside the boundary or within the clearance of land",
-    "no route from start to goal in the roadmap",
-    "no map has been loaded",
-    "the NLP back end is missing or failed to set up",
-    "an internal iteration cap or invariant failed",
-    "warm start only: step 3 failed or ran out of budget, the trajectory is not dynamically optimised",
-    "budget exhausted in step 3: the trajectory is the best verified iterate, not converged",
-    "no trajectory passed verification",
-};
-
 const char *skerry_status_str(skerry_status s)
 {
-    if ((unsigned)s >= (unsigned)SKERRY_STATUS_COUNT) return "unknown status";
-    return status_text[s];
+    switch (s) {
+    case SKERRY_OK: return "success";
+    case SKERRY_W_BUDGET:
+        return "budget exhausted in step 3: the trajectory is the best verified iterate, not converged";
+    case SKERRY_W_WARMSTART_ONLY:
+        return "warm start only: step 3 failed or ran out of budget, the trajectory is not dynamically optimised";
+    case SKERRY_E_ARG: return "invalid argument (NULL pointer, bad setting or non-finite number)";
+    case SKERRY_E_NOMEM: return "the memory pool given to skerry_create() ran out";
+    case SKERRY_E_CAPACITY: return "a capacity limit in skerry_limits was exceeded";
+    case SKERRY_E_PARSE: return "the map text could not be parsed";
+    case SKERRY_E_MAP: return "the map is invalid";
+    case SKERRY_E_NOMAP: return "no map has been loaded";
+    case SKERRY_E_BACKEND: return "the NLP back end is missing or failed to set up";
+    case SKERRY_E_INTERNAL: return "an internal iteration cap or invariant failed";
+    case SKERRY_E_START:
+        return "the start is on land, outside the boundary or within the clearance of land";
+    case SKERRY_E_GOAL:
+        return "the goal is on land, outside the boundary or within the clearance of land";
+    case SKERRY_E_NOPATH: return "no route from start to goal in the roadmap";
+    case SKERRY_E_VERIFY: return "no trajectory passed verification";
+    }
+    return "unknown status";
+}
+
+int skerry_status_usable(skerry_status s)
+{
+    return s == SKERRY_OK || s == SKERRY_W_BUDGET || s == SKERRY_W_WARMSTART_ONLY;
+}
+
+int skerry_status_plan_failure(skerry_status s)
+{
+    return s == SKERRY_E_START || s == SKERRY_E_GOAL || s == SKERRY_E_NOPATH ||
+           s == SKERRY_E_VERIFY;
+}
+
+const char *skerry_limit_name(skerry_limit l)
+{
+    switch (l) {
+    case SKERRY_LIMIT_NONE: return "";
+    case SKERRY_LIMIT_MAP_VERTICES: return "max_map_vertices";
+    case SKERRY_LIMIT_MAP_RINGS: return "max_map_rings";
+    case SKERRY_LIMIT_GENERATORS: return "max_generators";
+    case SKERRY_LIMIT_NODES: return "max_nodes";
+    case SKERRY_LIMIT_PATH: return "max_path";
+    case SKERRY_LIMIT_INTERVALS: return "max_intervals";
+    case SKERRY_LIMIT_POOL: return "pool (skerry_memsize)";
+    }
+    return "";
 }
 
 void skerry_error_clear(skerry_error *e)

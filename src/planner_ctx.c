@@ -23,9 +23,11 @@ skerry_status sk_plan_vessel(sk_plan_ctx *c, skerry_vessel_params **out)
     return SKERRY_OK;
 }
 
-void sk_plan_set_limit(skerry_info *info, const char *name)
+void sk_plan_set_limit(skerry_info *info, skerry_limit l)
 {
+    const char *name = skerry_limit_name(l);
     size_t k = 0;
+    info->limit = l;
     while (name[k] && k + 1 < sizeof info->capacity_limit) {
         info->capacity_limit[k] = name[k];
         k++;

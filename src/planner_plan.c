@@ -19,7 +19,8 @@ static int pose_finite(const skerry_pose *q)
 
 static int settings_valid(const skerry_settings *s)
 {
-    if (s->roadmap != SKERRY_ROADMAP_VORONOI && s->roadmap != SKERRY_ROADMAP_GRID) return 0;
+    if (s->roadmap != SKERRY_ROADMAP_VORONOI && s->roadmap != SKERRY_ROADMAP_GRID &&
+        !(s->roadmap == SKERRY_ROADMAP_PLUGIN && s->roadmap_builder)) return 0;
     if (!finite(s->dd_m) || s->dd_m < 1.0 || s->dd_m > 1.0e5) return 0;
     if (!finite(s->clearance_m) || s->clearance_m < 0.0 || s->clearance_m > 1.0e4) return 0;
     if (s->steps < 1 || s->steps > 3) return 0;
@@ -41,11 +42,6 @@ static int settings_valid(const skerry_settings *s)
     return 1;
 }
 
-static int usable(skerry_status st)
-{
-    return st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY;
-}
-
 /* The previous call's results die here: the arena back to the end of the map. */
 static void reset_work(skerry_planner *p)
 {
@@ -65,16 +61,16 @@ static skerry_status check_request(sk_plan_ctx *c)
         !pose_finite(c->start_pose) || !pose_finite(c->goal_pose))
         return SKERRY_E_ARG;
     if (s->intervals > lim->max_intervals && (s->steps == 3 || lim->max_intervals > 0)) {
-        sk_plan_set_limit(c->info, "max_intervals");
+        sk_plan_set_limit(c->info, SKERRY_LIMIT_INTERVALS);
         return SKERRY_E_CAPACITY;
     }
     if (s->steps >= 2 && lim->max_intervals == 0 && s->intervals > lim->max_path) {
         /* steps 1-2 limits: the warm-start grid is capped by max_path */
-        sk_plan_set_limit(c->info, "max_path");
+        sk_plan_set_limit(c->info, SKERRY_LIMIT_PATH);
         return SKERRY_E_CAPACITY;
     }
     if (s->steps == 3 && lim->max_intervals < 1) {
-        sk_plan_set_limit(c->info, "max_intervals");
+        sk_plan_set_limit(c->info, SKERRY_LIMIT_INTERVALS);
         return SKERRY_E_CAPACITY;
     }
     if (!c->p->has_map) return SKERRY_E_NOMAP;
@@ -115,11 +111,11 @@ static skerry_status finish(sk_plan_ctx *c, skerry_status st)
 {
     skerry_planner *p = c->p;
     skerry_info *info = c->info;
-    if (p->arena.failed && st != SKERRY_E_NOMEM && usable(st)) st = SKERRY_E_NOMEM;
-    if (st == SKERRY_E_NOMEM && !info->capacity_limit[0]) sk_plan_set_limit(info, "pool (skerry_memsize)");
+    if (p->arena.failed && skerry_status_usable(st)) st = SKERRY_E_NOMEM;
+    if (st == SKERRY_E_NOMEM && info->limit == SKERRY_LIMIT_NONE) sk_plan_set_limit(info, SKERRY_LIMIT_POOL);
     info->total_ms = sk_planner_ms_since(p, c->t0);
     info->memory_bytes = sizeof(skerry_planner) + p->arena.high;
-    if (!usable(st)) {
+    if (!skerry_status_usable(st)) {
         c->res->n_trajectory = 0;
         c->res->trajectory = NULL;
     }

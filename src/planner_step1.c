@@ -133,16 +133,16 @@ static skerry_status build_roadmap(sk_plan_ctx *c, sk_roadmap *rm)
     prm.max_nodes = p->lim.max_nodes;
     prm.max_generators = p->lim.max_generators;
     if (s->roadmap_builder) {
-        info->roadmap_kind = SK_ROADMAP_KIND_PLUGIN;
+        info->roadmap_kind = SKERRY_ROADMAP_PLUGIN;
         st = plugin_roadmap(p, s, c->start, c->goal, rm);
-        if (st == SKERRY_E_CAPACITY) sk_plan_set_limit(info, "max_nodes");
+        if (st == SKERRY_E_CAPACITY) sk_plan_set_limit(info, SKERRY_LIMIT_NODES);
     } else if (s->roadmap == SKERRY_ROADMAP_GRID) {
         /* the grid's memory grows with its cells, water or not: at most max_nodes */
         double nx = ceil((p->map.bmax.x - p->map.bmin.x) / s->dd_m);
         double ny = ceil((p->map.bmax.y - p->map.bmin.y) / s->dd_m);
         info->roadmap_kind = SKERRY_ROADMAP_GRID;
         if (nx * ny > (double)p->lim.max_nodes) {
-            sk_plan_set_limit(info, "max_nodes");
+            sk_plan_set_limit(info, SKERRY_LIMIT_NODES);
             return SKERRY_E_CAPACITY;
         }
         st = sk_roadmap_grid(rm, &p->ix, &prm, &p->arena);
@@ -150,8 +150,8 @@ static skerry_status build_roadmap(sk_plan_ctx *c, sk_roadmap *rm)
         info->roadmap_kind = SKERRY_ROADMAP_VORONOI;
         st = sk_roadmap_voronoi(rm, &p->ix, &prm, &p->arena);
     }
-    if (st == SKERRY_E_CAPACITY && !info->capacity_limit[0]) {
-        sk_plan_set_limit(info, rm->capacity_limit ? rm->capacity_limit : "max_nodes");
+    if (st == SKERRY_E_CAPACITY && info->limit == SKERRY_LIMIT_NONE) {
+        sk_plan_set_limit(info, rm->capacity_limit != SKERRY_LIMIT_NONE ? rm->capacity_limit : SKERRY_LIMIT_NODES);
     }
     return st;
 }
@@ -170,7 +170,7 @@ static skerry_status search_path(sk_plan_ctx *c, const sk_roadmap *rm, double t0
     info->roadmap_ms = sk_planner_ms_since(p, t0);
     if (st != SKERRY_OK) return st;
     if (n < 1 || !idx) return SKERRY_E_INTERNAL;
-    if (n > p->lim.max_path) { sk_plan_set_limit(info, "max_path"); return SKERRY_E_CAPACITY; }
+    if (n > p->lim.max_path) { sk_plan_set_limit(info, SKERRY_LIMIT_PATH); return SKERRY_E_CAPACITY; }
     rp = SK_NEW(&p->arena, skerry_point, n);
     c->path = SK_NEW(&p->arena, sk_vec2, n);
     if (!rp || !c->path) return SKERRY_E_NOMEM;

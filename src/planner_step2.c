@@ -18,10 +18,10 @@
    72 B of public sample, so max_path intervals fit the waypoint allowance (checked
    in tests/test_planner.c: a route of exactly max_path intervals plans in a pool of
    skerry_memsize()). *name gets the limit to report. */
-static int ws_cap(const skerry_limits *lim, const char **name)
+static int ws_cap(const skerry_limits *lim, skerry_limit *name)
 {
-    if (lim->max_intervals > 0) { *name = "max_intervals"; return lim->max_intervals; }
-    *name = "max_path";
+    if (lim->max_intervals > 0) { *name = SKERRY_LIMIT_INTERVALS; return lim->max_intervals; }
+    *name = SKERRY_LIMIT_PATH;
     return lim->max_path;
 }
 
@@ -44,7 +44,7 @@ static skerry_status refine_path(sk_plan_ctx *c)
         sk_planner_log(p, SKERRY_LOG_WARN, "refinement hit its pass cap; path kept as is");
         st = SKERRY_OK;
     }
-    if (st == SKERRY_E_CAPACITY) { sk_plan_set_limit(c->info, "max_path"); return st; }
+    if (st == SKERRY_E_CAPACITY) { sk_plan_set_limit(c->info, SKERRY_LIMIT_PATH); return st; }
     if (st != SKERRY_OK) return st;
     c->refined = rr.pt;
     c->nrefined = rr.n;
@@ -60,7 +60,7 @@ static skerry_status refine_path(sk_plan_ctx *c)
 /* The warm start's parameters from the settings and the start pose; the number of
    intervals (or the nominal interval) within the cap. */
 static skerry_status warmstart_params(const sk_plan_ctx *c, sk_ws_params *wp,
-                                      int *cap, const char **lim_name)
+                                      int *cap, skerry_limit *lim_name)
 {
     const skerry_settings *s = c->s;
     double t_est;
@@ -96,7 +96,7 @@ static skerry_status build_warmstart(sk_plan_ctx *c)
     sk_ws_params wp;
     skerry_status st;
     skerry_sample *smp;
-    const char *lim_name = "max_intervals";
+    skerry_limit lim_name = SKERRY_LIMIT_INTERVALS;
     sk_warmstart *ws = c->ws;
     int i, cap;
 

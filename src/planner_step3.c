@@ -51,7 +51,7 @@ static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
 
     S = o->S = sk_nlp_default_substeps(ws->t_max_s, N);
     if ((long)N * S > (long)SK_SUBSTEPS_PER_INTERVAL_BUDGET * p->lim.max_intervals) {
-        sk_plan_set_limit(c->info, "max_intervals");
+        sk_plan_set_limit(c->info, SKERRY_LIMIT_INTERVALS);
         return SKERRY_E_CAPACITY;
     }
     o->npts = N * S + 1;

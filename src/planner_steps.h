@@ -15,9 +15,6 @@
 #include "planner_int.h"
 #include "warmstart.h"
 
-/* info.roadmap_kind of a plug-in roadmap builder (the built-ins use skerry_roadmap_kind) */
-#define SK_ROADMAP_KIND_PLUGIN 2
-
 typedef struct sk_plan_ctx {
     skerry_planner *p;
     const skerry_settings *s;
@@ -51,8 +48,8 @@ skerry_status sk_plan_step3(sk_plan_ctx *c);
    prepared; SKERRY_E_ARG if its parameters are unusable. */
 skerry_status sk_plan_vessel(sk_plan_ctx *c, skerry_vessel_params **out);
 double sk_plan_hull_radius(const skerry_vessel_params *v);
-/* Names the limit in info->capacity_limit. */
-void sk_plan_set_limit(skerry_info *info, const char *name);
+/* Names the limit that ran out: info->limit and info->capacity_limit. */
+void sk_plan_set_limit(skerry_info *info, skerry_limit l);
 /* One public sample from a state x = (north, east, psi, u, v, r) and inputs (X, N). */
 void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const double XN[2]);
 

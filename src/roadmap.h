@@ -13,7 +13,7 @@ typedef struct sk_roadmap {
     int start_node, goal_node;   /* the nodes added for start and goal */
     int generators;      /* Voronoi: sites used; grid: 0 */
     /* added by the roadmap module (additive): */
-    const char *capacity_limit;  /* on SKERRY_E_CAPACITY: "max_nodes" or "max_generators" */
+    skerry_limit capacity_limit; /* on SKERRY_E_CAPACITY: SKERRY_LIMIT_NODES or _GENERATORS */
     int candidates;      /* Voronoi: Delaunay triangles; grid: cells */
 } sk_roadmap;
 

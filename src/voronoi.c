@@ -447,7 +447,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     if (!gcache.elen || !gcache.ring_i0 || !gcache.ring_nc) { st = SKERRY_E_NOMEM; goto fail; }
     ngen_l = place_generators(m, dd, o, NULL, NULL, &gcache, (long)prm->max_generators, NULL);
     if (ngen_l < 0) {               /* the options were checked: over capacity */
-        rm->capacity_limit = "max_generators";
+        rm->capacity_limit = SKERRY_LIMIT_GENERATORS;
         st = SKERRY_E_CAPACITY;
         goto fail;
     }
@@ -619,7 +619,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         if (ufm[t] == t) { nodes[nn] = cc[t]; nodeof[t] = nn++; }
         else nodeof[t] = nodeof[ufm[t]];
     }
-    if (nn > prm->max_nodes - 2) { rm->capacity_limit = "max_nodes"; st = SKERRY_E_CAPACITY; goto fail; }
+    if (nn > prm->max_nodes - 2) { rm->capacity_limit = SKERRY_LIMIT_NODES; st = SKERRY_E_CAPACITY; goto fail; }
     {
         int kept = 0;
         for (k = 0; k < ne; k++) {
@@ -637,7 +637,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
 fail:
     sk_arena_reset(a, mark);
     {
-        const char *cap = rm->capacity_limit;
+        skerry_limit cap = rm->capacity_limit;
         int g = rm->generators, cand = rm->candidates;
         memset(rm, 0, sizeof *rm);
         rm->capacity_limit = cap;

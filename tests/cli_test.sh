@@ -198,6 +198,12 @@ if [ "$rc" -eq 1 ] && grep -q '"status": "no_path"' "$T/o/l.json" 2>/dev/null &&
 else
   bad "goal unreachable with --json" "exit $rc, files: $(leftovers)"
 fi
+# status_code keeps the numbers of skerry 0.1 (no_path was 8); status_value is the enum
+if grep -q '"status_code": 8,' "$T/o/l.json" 2>/dev/null && grep -q '"status_value": -102,' "$T/o/l.json"; then
+  ok "no_path: status_code 8 as in 0.1, status_value -102"
+else
+  bad "no_path status numbers" "$(grep status_ "$T/o/l.json" 2>/dev/null | tr -d '\n')"
+fi
 
 # without --quiet the progress lines come first and the error is the last line
 rm -rf "$T/o"; mkdir -p "$T/o"

@@ -125,6 +125,7 @@ static void check_failed_plan(const tp *t, skerry_status st, const skerry_result
     assert_true(st == SKERRY_E_NOMEM || st == SKERRY_E_CAPACITY);
     assert_int_equal(in->status, st);
     assert_true(in->capacity_limit[0] != '\0');
+    assert_string_equal(in->capacity_limit, skerry_limit_name(in->limit));
     assert_int_equal(r->n_trajectory, 0);
     assert_int_equal(skerry_get_map_info(t->p, &mi), SKERRY_OK);
     assert_int_equal(mi.vertices, t->p->map.nv);

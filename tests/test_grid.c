@@ -193,7 +193,7 @@ static void capacity_is_reported(void **state)
     used = F.a.used;
     p.max_nodes = 500;
     assert_int_equal(sk_roadmap_grid(&rm, &F.ix, &p, &F.a), SKERRY_E_CAPACITY);
-    assert_string_equal(rm.capacity_limit, "max_nodes");
+    assert_int_equal(rm.capacity_limit, SKERRY_LIMIT_NODES);
     assert_int_equal(F.a.used, used);          /* nothing left behind */
 }
 

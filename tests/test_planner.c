@@ -128,18 +128,67 @@ static void settings_defaults_match_the_header(void **state)
     assert_int_equal(s.initial_guess, 0);
 }
 
+static const skerry_status all_status[] = {
+    SKERRY_OK, SKERRY_W_BUDGET, SKERRY_W_WARMSTART_ONLY,
+    SKERRY_E_ARG, SKERRY_E_NOMEM, SKERRY_E_CAPACITY, SKERRY_E_PARSE, SKERRY_E_MAP,
+    SKERRY_E_NOMAP, SKERRY_E_BACKEND, SKERRY_E_INTERNAL,
+    SKERRY_E_START, SKERRY_E_GOAL, SKERRY_E_NOPATH, SKERRY_E_VERIFY
+};
+#define N_STATUS ((int)(sizeof all_status / sizeof all_status[0]))
+
 static void every_status_has_its_own_sentence(void **state)
 {
     int i, j;
     (void)state;
-    for (i = 0; i < SKERRY_STATUS_COUNT; i++) {
-        const char *a = skerry_status_str((skerry_status)i);
+    for (i = 0; i < N_STATUS; i++) {
+        const char *a = skerry_status_str(all_status[i]);
         assert_non_null(a);
         assert_true(strlen(a) > 5);
-        for (j = 0; j < i; j++) assert_string_not_equal(a, skerry_status_str((skerry_status)j));
+        assert_string_not_equal(a, "unknown status");
+        for (j = 0; j < i; j++) {
+            assert_true(all_status[i] != all_status[j]);
+            assert_string_not_equal(a, skerry_status_str(all_status[j]));
+        }
     }
-    assert_string_equal(skerry_status_str(SKERRY_STATUS_COUNT), "unknown status");
-    assert_string_equal(skerry_status_str((skerry_status)-1), "unknown status");
+    assert_string_equal(skerry_status_str((skerry_status)3), "unknown status");
+    assert_string_equal(skerry_status_str((skerry_status)-9), "unknown status");
+    assert_string_equal(skerry_status_str((skerry_status)-99), "unknown status");
+    assert_string_equal(skerry_status_str((skerry_status)-104), "unknown status");
+}
+
+/* The result model: 0 success, > 0 usable, -1..-99 API errors, <= -100 plan outcomes
+   without a trajectory; the two helpers agree with the signs. */
+static void status_signs_and_helpers_tell_the_kinds_apart(void **state)
+{
+    int i;
+    (void)state;
+    for (i = 0; i < N_STATUS; i++) {
+        skerry_status st = all_status[i];
+        int usable = st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY;
+        int failure = st == SKERRY_E_START || st == SKERRY_E_GOAL || st == SKERRY_E_NOPATH ||
+                      st == SKERRY_E_VERIFY;
+        assert_int_equal(skerry_status_usable(st), usable);
+        assert_int_equal(skerry_status_plan_failure(st), failure);
+        assert_int_equal(usable, (int)st >= 0);
+        assert_int_equal(failure, (int)st <= -100);
+        assert_int_equal(!usable && !failure, (int)st < 0 && (int)st > -100);
+    }
+    assert_int_equal(skerry_status_usable((skerry_status)3), 0);
+    assert_int_equal(skerry_status_plan_failure((skerry_status)-104), 0);
+}
+
+static void limit_names_match_the_limits_fields(void **state)
+{
+    (void)state;
+    assert_string_equal(skerry_limit_name(SKERRY_LIMIT_NONE), "");
+    assert_string_equal(skerry_limit_name(SKERRY_LIMIT_MAP_VERTICES), "max_map_vertices");
+    assert_string_equal(skerry_limit_name(SKERRY_LIMIT_MAP_RINGS), "max_map_rings");
+    assert_string_equal(skerry_limit_name(SKERRY_LIMIT_GENERATORS), "max_generators");
+    assert_string_equal(skerry_limit_name(SKERRY_LIMIT_NODES), "max_nodes");
+    assert_string_equal(skerry_limit_name(SKERRY_LIMIT_PATH), "max_path");
+    assert_string_equal(skerry_limit_name(SKERRY_LIMIT_INTERVALS), "max_intervals");
+    assert_string_equal(skerry_limit_name(SKERRY_LIMIT_POOL), "pool (skerry_memsize)");
+    assert_string_equal(skerry_limit_name((skerry_limit)99), "");
 }
 
 static void error_clear_resets_every_field(void **state)
@@ -397,9 +446,11 @@ static void plan_rejects_bad_input_with_the_right_status(void **state)
     s.intervals = lim.max_intervals + 1;
     assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_CAPACITY);
     assert_string_equal(info.capacity_limit, "max_intervals");
+    assert_int_equal(info.limit, SKERRY_LIMIT_INTERVALS);
     s.intervals = 0;
     assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
     assert_int_equal(info.capacity_limit[0], 0);
+    assert_int_equal(info.limit, SKERRY_LIMIT_NONE);
     tp_close(&t);
 }
 
@@ -600,6 +651,7 @@ static void plugin_roadmap_builder_is_used(void **state)
     c = s.clearance_m + hull_r();
     assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
     assert_int_equal(info.roadmap_kind, 2);
+    assert_int_equal(info.roadmap_kind, SKERRY_ROADMAP_PLUGIN);
     /* lattice: 41 x 41 points minus the ones near land */
     assert_true(info.roadmap_nodes > 1000 && info.roadmap_nodes < 41 * 41 + 2);
     check_clear_path(&t, res.roadmap_path, res.n_roadmap_path, c, pa, pg);
@@ -616,6 +668,7 @@ static void plugin_roadmap_builder_is_used(void **state)
     lc.corrupt = 0; lc.step = 10.0;
     assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_CAPACITY);
     assert_string_equal(info.capacity_limit, "max_nodes");
+    assert_int_equal(info.limit, SKERRY_LIMIT_NODES);
     tp_close(&t);
 }
 
@@ -1199,6 +1252,7 @@ static void steps2_grid_is_capped_by_max_path(void **state)
     st = skerry_plan(t.p, &a, &g, &s, &res, &info);
     assert_int_equal(st, SKERRY_E_CAPACITY);
     assert_string_equal(info.capacity_limit, "max_path");
+    assert_int_equal(info.limit, SKERRY_LIMIT_PATH);
     assert_int_equal(res.n_trajectory, 0);
     tp_close(&t);
     /* a bigger max_path: the per-waypoint allowance still pays for a full grid */
@@ -1220,6 +1274,8 @@ int main(void)
         cmocka_unit_test(create_rejects_small_buffers_and_accepts_any_alignment),
         cmocka_unit_test(settings_defaults_match_the_header),
         cmocka_unit_test(every_status_has_its_own_sentence),
+        cmocka_unit_test(status_signs_and_helpers_tell_the_kinds_apart),
+        cmocka_unit_test(limit_names_match_the_limits_fields),
         cmocka_unit_test(error_clear_resets_every_field),
         cmocka_unit_test(map_loads_and_reports_info),
         cmocka_unit_test(failed_load_leaves_no_map),

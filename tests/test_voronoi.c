@@ -467,11 +467,11 @@ static void errors_and_capacities(void **state)
     ngen = arc_generators(&F.m, 100.0, NULL, 0);
     p.max_generators = ngen - 1;
     assert_int_equal(sk_roadmap_voronoi(&rm, &F.ix, &p, &F.a), SKERRY_E_CAPACITY);
-    assert_string_equal(rm.capacity_limit, "max_generators");
+    assert_int_equal(rm.capacity_limit, SKERRY_LIMIT_GENERATORS);
     p.max_generators = ngen;
     p.max_nodes = 10;
     assert_int_equal(sk_roadmap_voronoi(&rm, &F.ix, &p, &F.a), SKERRY_E_CAPACITY);
-    assert_string_equal(rm.capacity_limit, "max_nodes");
+    assert_int_equal(rm.capacity_limit, SKERRY_LIMIT_NODES);
     assert_int_equal(F.a.used, used);
     p.max_nodes = 1 << 20;
     assert_int_equal(sk_roadmap_voronoi(&rm, &F.ix, &p, &F.a), SKERRY_OK);
@@ -719,7 +719,7 @@ static void bad_placement_options(void **state)
     /* a spacing that would need ~1e13 generators fails at once on the capacity */
     p.dd_m = 1e-9;
     assert_int_equal(sk_roadmap_voronoi(&rm, &F.ix, &p, &F.a), SKERRY_E_CAPACITY);
-    assert_string_equal(rm.capacity_limit, "max_generators");
+    assert_int_equal(rm.capacity_limit, SKERRY_LIMIT_GENERATORS);
     assert_int_equal(F.a.used, used);
 }
 

@@ -123,7 +123,7 @@ static double run(loaded *L, const char *label, int grid, double dd, const scen_
         t1 = bench_now_ms();
         if (st != SKERRY_OK) {
             printf("  %-28s roadmap failed: %s%s%s\n", label, skerry_status_str(st),
-                   rm.capacity_limit ? " " : "", rm.capacity_limit ? rm.capacity_limit : "");
+                   rm.capacity_limit ? " " : "", skerry_limit_name(rm.capacity_limit));
             return -1.0;
         }
         st = sk_astar(&rm, rm.start_node, rm.goal_node, &L->a, &path, &np, &len);

@@ -339,13 +339,48 @@ int out_write_geojson(FILE *f, const out_geo_input *in)
 /* ---- summary ------------------------------------------------------------------------ */
 const char *out_status_token(skerry_status s)
 {
-    static const char *const tok[SKERRY_STATUS_COUNT] = {
-        "ok", "nomem", "capacity", "bad_argument", "map_parse", "map_invalid",
-        "start_invalid", "goal_invalid", "no_path", "no_map", "backend", "internal",
-        "warmstart_only", "budget", "verify_failed"
-    };
-    if ((int)s < 0 || s >= SKERRY_STATUS_COUNT) return "unknown";
-    return tok[s];
+    switch (s) {
+    case SKERRY_OK: return "ok";
+    case SKERRY_W_BUDGET: return "budget";
+    case SKERRY_W_WARMSTART_ONLY: return "warmstart_only";
+    case SKERRY_E_ARG: return "bad_argument";
+    case SKERRY_E_NOMEM: return "nomem";
+    case SKERRY_E_CAPACITY: return "capacity";
+    case SKERRY_E_PARSE: return "map_parse";
+    case SKERRY_E_MAP: return "map_invalid";
+    case SKERRY_E_NOMAP: return "no_map";
+    case SKERRY_E_BACKEND: return "backend";
+    case SKERRY_E_INTERNAL: return "internal";
+    case SKERRY_E_START: return "start_invalid";
+    case SKERRY_E_GOAL: return "goal_invalid";
+    case SKERRY_E_NOPATH: return "no_path";
+    case SKERRY_E_VERIFY: return "verify_failed";
+    }
+    return "unknown";
+}
+
+/* The JSON summary's status_code: the status numbers of skerry 0.1 (0 ok, 1 nomem,
+   ... 14 verify_failed), kept as they were when the enum took signed values. */
+long out_status_code(skerry_status s)
+{
+    switch (s) {
+    case SKERRY_OK: return 0;
+    case SKERRY_E_NOMEM: return 1;
+    case SKERRY_E_CAPACITY: return 2;
+    case SKERRY_E_ARG: return 3;
+    case SKERRY_E_PARSE: return 4;
+    case SKERRY_E_MAP: return 5;
+    case SKERRY_E_START: return 6;
+    case SKERRY_E_GOAL: return 7;
+    case SKERRY_E_NOPATH: return 8;
+    case SKERRY_E_NOMAP: return 9;
+    case SKERRY_E_BACKEND: return 10;
+    case SKERRY_E_INTERNAL: return 11;
+    case SKERRY_W_WARMSTART_ONLY: return 12;
+    case SKERRY_W_BUDGET: return 13;
+    case SKERRY_E_VERIFY: return 14;
+    }
+    return -1;
 }
 
 static void jw_pose(json_w *w, const char *key, const skerry_pose *p, int heading)
@@ -372,7 +407,8 @@ int out_write_summary(FILE *f, const out_summary *s)
     jw_obj(&w, NULL);
     jw_str(&w, "status", s->status);
     jw_str(&w, "status_text", s->status_text);
-    jw_int(&w, "status_code", (long)in->status);
+    jw_int(&w, "status_code", out_status_code(in->status));
+    jw_int(&w, "status_value", (long)in->status);
     jw_int(&w, "exit_code", s->exit_code);
     jw_str(&w, "skerry_version", SKERRY_VERSION_STRING);
     jw_str(&w, "map_file", s->map_file);
@@ -404,7 +440,8 @@ int out_write_summary(FILE *f, const out_summary *s)
     jw_end(&w);
 
     jw_obj(&w, "roadmap");
-    jw_str(&w, "kind", in->roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi");
+    jw_str(&w, "kind", in->roadmap_kind == SKERRY_ROADMAP_GRID ? "grid"
+                       : in->roadmap_kind == SKERRY_ROADMAP_PLUGIN ? "plugin" : "voronoi");
     jw_int(&w, "nodes", in->roadmap_nodes);
     jw_int(&w, "edges", in->roadmap_edges);
     jw_int(&w, "generators", in->generators);

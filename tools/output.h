@@ -104,5 +104,7 @@ int out_write_summary(FILE *f, const out_summary *s);
 
 /* The short token for a status ("ok", "no_path", "warmstart_only", ...). */
 const char *out_status_token(skerry_status s);
+/* status_code of the JSON summary: the status numbers of skerry 0.1 (0..14). */
+long out_status_code(skerry_status s);
 
 #endif

@@ -957,9 +957,9 @@ typedef struct out_job {
 
 static int exit_for_status(skerry_status s)
 {
+    if (s == SKERRY_OK) return EXIT_OK;
+    if (skerry_status_usable(s)) return EXIT_PARTIAL;   /* warm start only, budget */
     switch (s) {
-    case SKERRY_OK: return EXIT_OK;
-    case SKERRY_W_WARMSTART_ONLY: case SKERRY_W_BUDGET: return EXIT_PARTIAL;
     case SKERRY_E_START: case SKERRY_E_GOAL: return EXIT_ENDS;
     case SKERRY_E_PARSE: case SKERRY_E_MAP: return EXIT_INPUT;
     case SKERRY_E_ARG: return EXIT_USAGE;
@@ -1220,15 +1220,17 @@ int main(int argc, char **argv)
         memset(&info, 0, sizeof info);
         s = skerry_plan(pl, &start, &goal, &st, &res, &info);
         if (s == SKERRY_E_CAPACITY && attempt < 4) {
-            const char *c = info.capacity_limit;
             int grown = 1;
-            if (strstr(c, "interval")) lim.max_intervals = clamp_limit(lim.max_intervals * 2.0);
-            else if (strstr(c, "generator")) lim.max_generators = clamp_limit(lim.max_generators * 2.0);
-            else if (strstr(c, "node")) lim.max_nodes = clamp_limit(lim.max_nodes * 2.0);
-            else if (strstr(c, "path")) lim.max_path = clamp_limit(lim.max_path * 4.0);
-            else grown = 0;
+            switch (info.limit) {
+            case SKERRY_LIMIT_INTERVALS: lim.max_intervals = clamp_limit(lim.max_intervals * 2.0); break;
+            case SKERRY_LIMIT_GENERATORS: lim.max_generators = clamp_limit(lim.max_generators * 2.0); break;
+            case SKERRY_LIMIT_NODES: lim.max_nodes = clamp_limit(lim.max_nodes * 2.0); break;
+            case SKERRY_LIMIT_PATH: lim.max_path = clamp_limit(lim.max_path * 4.0); break;
+            default: grown = 0; break;
+            }
             if (grown) {
-                progress("limit %s too small, retrying with a larger pool", c);
+                progress("limit %s too small, retrying with a larger pool",
+                         skerry_limit_name(info.limit));
                 continue;
             }
         }
