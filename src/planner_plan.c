@@ -19,7 +19,8 @@ static int pose_finite(const skerry_pose *q)
 
 static int settings_valid(const skerry_settings *s)
 {
-    if (s->roadmap != SKERRY_ROADMAP_VORONOI && s->roadmap != SKERRY_ROADMAP_GRID) return 0;
+    if (s->roadmap != SKERRY_ROADMAP_VORONOI && s->roadmap != SKERRY_ROADMAP_GRID &&
+        !(s->roadmap == SKERRY_ROADMAP_PLUGIN && s->roadmap_builder)) return 0;
     if (!finite(s->dd_m) || s->dd_m < 1.0 || s->dd_m > 1.0e5) return 0;
     if (!finite(s->clearance_m) || s->clearance_m < 0.0 || s->clearance_m > 1.0e4) return 0;
     if (s->steps < 1 || s->steps > 3) return 0;
@@ -41,16 +42,12 @@ static int settings_valid(const skerry_settings *s)
     return 1;
 }
 
-static int usable(skerry_status st)
-{
-    return st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY;
-}
-
-/* The previous call's results die here: the arena back to the end of the map. */
+/* The previous call's results die here: the arena back to the end of the map and
+   the previous plan's slots (which survive: replanning). */
 static void reset_work(skerry_planner *p)
 {
     p->rm_valid = 0;
-    if (p->has_map) sk_arena_reset(&p->arena, p->map_mark);
+    if (p->has_map) sk_arena_reset(&p->arena, p->work_mark);
     p->arena.high = p->arena.used;
     p->arena.allocs = 0;
     p->arena.failed = 0;
@@ -65,16 +62,16 @@ static skerry_status check_request(sk_plan_ctx *c)
         !pose_finite(c->start_pose) || !pose_finite(c->goal_pose))
         return SKERRY_E_ARG;
     if (s->intervals > lim->max_intervals && (s->steps == 3 || lim->max_intervals > 0)) {
-        sk_plan_set_limit(c->info, "max_intervals");
+        sk_plan_set_limit(c->info, SKERRY_LIMIT_INTERVALS);
         return SKERRY_E_CAPACITY;
     }
     if (s->steps >= 2 && lim->max_intervals == 0 && s->intervals > lim->max_path) {
         /* steps 1-2 limits: the warm-start grid is capped by max_path */
-        sk_plan_set_limit(c->info, "max_path");
+        sk_plan_set_limit(c->info, SKERRY_LIMIT_PATH);
         return SKERRY_E_CAPACITY;
     }
     if (s->steps == 3 && lim->max_intervals < 1) {
-        sk_plan_set_limit(c->info, "max_intervals");
+        sk_plan_set_limit(c->info, SKERRY_LIMIT_INTERVALS);
         return SKERRY_E_CAPACITY;
     }
     if (!c->p->has_map) return SKERRY_E_NOMAP;
@@ -92,13 +89,12 @@ static skerry_status prepare(sk_plan_ctx *c)
     c->goal = sk_v2(c->goal_pose->north_m, c->goal_pose->east_m);
     if (!sk_edge_index_point_free(&c->p->ix, c->start, c->c_eff)) return SKERRY_E_START;
     if (!sk_edge_index_point_free(&c->p->ix, c->goal, c->c_eff)) return SKERRY_E_GOAL;
-    return SKERRY_OK;
+    return sk_plan_check_states(c);
 }
 
-/* Steps 1..settings.steps, stopping at the first that does not succeed, and between
-   steps when the budget has run out or the cancel hook says stop (a step that
-   finished keeps its results; the call has no trajectory then). */
-static skerry_status run_steps(sk_plan_ctx *c)
+/* Steps 1..settings.steps, stopping at the first that does not succeed; a warm
+   replan runs step 3 alone on the previous plan's tail. */
+static skerry_status run_steps(sk_plan_ctx *c, int warm)
 {
     const skerry_planner *p = c->p;
     skerry_status st = check_request(c);
@@ -107,6 +103,11 @@ static skerry_status run_steps(sk_plan_ctx *c)
     st = prepare(c);
     if (st != SKERRY_OK) return st;
     if (sk_budget_check(&c->budget, "the request checks")) return sk_plan_budget_status(c);
+    if (warm) {
+        st = sk_plan_tail(c);
+        if (st != SKERRY_OK) return st;
+        return sk_plan_step3(c);
+    }
     st = sk_plan_step1(c);
     if (st != SKERRY_OK || c->s->steps == 1) return st;
     if (sk_budget_check(&c->budget, "step 1 (roadmap and search)"))
@@ -124,8 +125,8 @@ static skerry_status finish(sk_plan_ctx *c, skerry_status st)
 {
     skerry_planner *p = c->p;
     skerry_info *info = c->info;
-    if (p->arena.failed && st != SKERRY_E_NOMEM && usable(st)) st = SKERRY_E_NOMEM;
-    if (st == SKERRY_E_NOMEM && !info->capacity_limit[0]) sk_plan_set_limit(info, "pool (skerry_memsize)");
+    if (p->arena.failed && skerry_status_usable(st)) st = SKERRY_E_NOMEM;
+    if (st == SKERRY_E_NOMEM && info->limit == SKERRY_LIMIT_NONE) sk_plan_set_limit(info, SKERRY_LIMIT_POOL);
     if (c->budget.note[0]) {
         size_t k;
         for (k = 0; c->budget.note[k] && k + 1 < sizeof info->budget_note; k++)
@@ -134,10 +135,27 @@ static skerry_status finish(sk_plan_ctx *c, skerry_status st)
     }
     info->total_ms = sk_planner_ms_since(p, c->t0);
     info->memory_bytes = sizeof(skerry_planner) + p->arena.high;
-    if (!usable(st)) {
+    if (!skerry_status_usable(st)) {
         c->res->n_trajectory = 0;
         c->res->trajectory = NULL;
     }
+    return st;
+}
+
+skerry_status sk_plan_run(skerry_planner *p, const skerry_pose *start,
+                          const skerry_pose *goal, const skerry_settings *s,
+                          skerry_result *res, skerry_info *info, double clock0_s, int warm)
+{
+    sk_plan_ctx c;
+    memset(&c, 0, sizeof c);
+    c.p = p; c.s = s; c.res = res; c.info = info; c.t0 = sk_planner_now(p);
+    c.start_pose = start; c.goal_pose = goal;
+    c.clock0_s = clock0_s;
+    info->replan_t_s = clock0_s;
+    skerry_status st;
+    reset_work(p);
+    st = finish(&c, run_steps(&c, warm));
+    sk_plan_keep_commit(p, &c, st);
     return st;
 }
 
@@ -148,7 +166,6 @@ skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
     skerry_settings defs;
     skerry_result rlocal;
     skerry_info ilocal;
-    sk_plan_ctx c;
     skerry_status st;
 
     if (!res) res = &rlocal;
@@ -164,11 +181,7 @@ skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
         st = SKERRY_E_ARG;
     } else {
         if (!s) { skerry_settings_default(&defs); s = &defs; }
-        memset(&c, 0, sizeof c);
-        c.p = p; c.s = s; c.res = res; c.info = info; c.t0 = sk_planner_now(p);
-        c.start_pose = start; c.goal_pose = goal;
-        reset_work(p);
-        st = finish(&c, run_steps(&c));
+        st = sk_plan_run(p, start, goal, s, res, info, 0.0, 0);
     }
     info->status = st;
     info->status_text = skerry_status_str(st);

@@ -23,7 +23,6 @@
 
 #define SK_CORRIDOR_MARGIN_M 1.0    /* extra corridor shrink, m */
 #define SK_CORRIDOR_TRUST_M 300.0   /* trust box half side around each warm-start point */
-#define SK_CORRIDOR_MAX_HS 6        /* land halfspaces per constrained point */
 #define SK_VERIFY_DEFECT 1e-3       /* max NLP defect accepted (any component) */
 #define SK_NLP_TOL 1e-6             /* back end tolerance */
 
@@ -39,11 +38,18 @@
 #define SK_COST_IPOPT_EXP 1.5       /* ... growing as (rows + columns)^1.5 (MUMPS) */
 #define SK_COST_VERIFY_S 2.0e-6     /* verification, per fine step of 0.05 s */
 #define SK_COST_FALLBACK_S 1.5e-6   /* warm-start check, per metre of path and per sample */
+/* A warm replan starts at (nearly) the optimum of its problem: a small initial
+   barrier parameter and no push away from the bounds keep Ipopt there (headline
+   replan at 300 s from the exact state: 22 iterations with the defaults, 11 with
+   these). Lines for the back end's extra options (Ipopt names). */
+#define SK_WARM_REPLAN_OPTIONS "mu_init 1e-6\nbound_push 1e-8\nbound_frac 1e-8\nslack_bound_push 1e-8\nslack_bound_frac 1e-8\n"
 
 /* The step's working state, shared by its phases. */
 typedef struct sk_ocp {
     const skerry_vessel_params *v;
-    const sk_warmstart *ws;
+    const sk_warmstart *ws;    /* the warm start (NULL: a warm replan's tail) */
+    const double *xg, *ug;     /* the guess: node states, interval inputs */
+    double t_max;              /* duration of the problem, s */
     int N, S, npts;            /* intervals, RK4 substeps each, constrained points */
     double h;                  /* substep length, s */
     double t0;                 /* port clock at the start of the step */
@@ -55,7 +61,7 @@ typedef struct sk_ocp {
     double *w_ws;              /* the warm start as an NLP point (for the fallback) */
 } sk_ocp;
 
-/* ---- predictions (seconds) ---- */
+/* ---- predictions of the phases' costs (seconds) ---- */
 static double predict_solve_start(const sk_plan_ctx *c, const sk_ocp *o)
 {
     /* corridors, NLP, projection and one solver iteration; rows + columns of the KKT
@@ -70,30 +76,30 @@ static double predict_solve_start(const sk_plan_ctx *c, const sk_ocp *o)
 
 static double predict_verify(const sk_ocp *o)
 {
-    return SK_COST_SAFETY * SK_COST_VERIFY_S * (o->ws->t_max_s / 0.05 + (double)o->N);
+    return SK_COST_SAFETY * SK_COST_VERIFY_S * (o->t_max / 0.05 + (double)o->N);
 }
 
 static double predict_fallback(const sk_ocp *o)
 {
-    return SK_COST_SAFETY * SK_COST_FALLBACK_S * (o->ws->L_m + (double)o->npts);
+    return SK_COST_SAFETY * SK_COST_FALLBACK_S * ((o->ws ? o->ws->L_m : 0.0) + (double)o->npts);
 }
 
-/* Phase: corridors at every node and RK4 substep point of the warm start. */
 /* The grid: RK4 substeps per interval, constrained points, substep length. */
 static skerry_status ocp_grid(sk_plan_ctx *c, sk_ocp *o)
 {
-    const sk_warmstart *ws = o->ws;
     int N = o->N, S;
-    S = o->S = sk_nlp_default_substeps(ws->t_max_s, N);
+    S = o->S = sk_nlp_default_substeps(o->t_max, N);
     if ((long)N * S > (long)SK_SUBSTEPS_PER_INTERVAL_BUDGET * c->p->lim.max_intervals) {
-        sk_plan_set_limit(c->info, "max_intervals");
+        sk_plan_set_limit(c->info, SKERRY_LIMIT_INTERVALS);
         return SKERRY_E_CAPACITY;
     }
     o->npts = N * S + 1;
-    o->h = ws->t_max_s / ((double)N * (double)S);
+    o->h = o->t_max / ((double)N * (double)S);
     return SKERRY_OK;
 }
 
+/* Phase: corridors at every node and RK4 substep point of the warm start (or of a
+   replan's tail, each interval simulated from its node with its input). */
 static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
 {
     skerry_planner *p = c->p;
@@ -103,16 +109,19 @@ static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
 
     pts = SK_NEW(&p->arena, sk_vec2, o->npts);
     if (!pts) return SKERRY_E_NOMEM;
-    for (k = 0; k < N; k++)
-        for (j = 0; j < S; j++) {
-            double x[6], XN[2];
-            (void)sk_warmstart_sample(ws, ((double)k * S + j) * o->h, x, XN);
-            pts[k * S + j] = sk_v2(x[0], x[1]);
-        }
+    if (!ws) sk_nlp_guess_points(o->v, o->xg, o->ug, N, S, o->t_max, pts);
+    else
+        for (k = 0; k < N; k++)
+            for (j = 0; j < S; j++) {
+                double x[6], XN[2];
+                (void)sk_warmstart_sample(ws, ((double)k * S + j) * o->h, x, XN);
+                pts[k * S + j] = sk_v2(x[0], x[1]);
+            }
     pts[N * S] = c->goal;
     memset(&o->cor, 0, sizeof o->cor);
-    return sk_corridor_build(&o->cor, &p->ix, pts, o->npts, c->c_eff + SK_CORRIDOR_MARGIN_M,
-                             SK_CORRIDOR_TRUST_M, SK_CORRIDOR_MAX_HS, &p->arena);
+    /* the nodes (every S-th point) keep the trust box: the NLP makes its sides bounds */
+    return sk_corridor_build_ex(&o->cor, &p->ix, pts, o->npts, c->c_eff + SK_CORRIDOR_MARGIN_M,
+                                SK_CORRIDOR_TRUST_M, SK_CORRIDOR_MAX_HS, S, &p->arena);
 }
 
 /* The NLP's set-up: start pose, goal, grid, corridors, the warm start as guess,
@@ -125,22 +134,19 @@ static void ocp_setup(const sk_plan_ctx *c, sk_ocp *o)
     sk_nlp_setup_default(su);
     su->vessel = o->v;
     su->x_start[0] = c->start_pose->north_m; su->x_start[1] = c->start_pose->east_m;
-    /* the requested start heading, on the warm start's branch of the angle (psi is
-       continuous in the NLP): x(0) is the vessel's real state */
-    su->x_start[2] = c->start_pose->psi_rad +
-                     6.283185307179586 * floor((o->ws->x[2] - c->start_pose->psi_rad) /
-                                               6.283185307179586 + 0.5);
+    su->x_start[2] = c->start_pose->psi_rad;   /* x(0) is the requested state */
     su->x_start[3] = c->start_pose->u_mps; su->x_start[4] = c->start_pose->v_mps;
     su->x_start[5] = c->start_pose->r_radps;
     su->goal_north_m = c->goal.x; su->goal_east_m = c->goal.y;
     su->goal_heading_set = s->goal_heading_set;
-    su->goal_psi_rad = c->goal_pose->psi_rad;
-    su->t_max_s = o->ws->t_max_s;
+    su->goal_psi_rad = c->goal_pose->psi_rad;   /* nlp.c takes the guess's branch */
+    su->goal_u_mps = c->goal_pose->u_mps;
+    su->t_max_s = o->t_max;
     su->N = o->N;
     su->substeps = o->S;
     su->corridor = &o->cor;
-    su->x_guess = o->ws->x;
-    su->u_guess = o->ws->XN;         /* rows 0..N-1 are the interval inputs */
+    su->x_guess = o->xg;
+    su->u_guess = o->ug;             /* rows 0..N-1 are the interval inputs */
     su->weights.K_e = s->K_e;
     su->weights.K_t_W = s->K_t_W;
     su->weights.sigma_r_rad = s->sigma_r_rad;
@@ -182,7 +188,7 @@ static skerry_status ocp_nlp(sk_plan_ctx *c, sk_ocp *o)
     o->w_ws = SK_NEW(&p->arena, double, o->prob.n);
     if (!o->w_ws) return SKERRY_E_NOMEM;
     memcpy(o->w_ws, o->prob.w0, (size_t)o->prob.n * sizeof *o->w_ws);
-    if (c->s->initial_guess == 1) return ocp_straight_guess(c, o);
+    if (c->s->initial_guess == 1 && o->ws) return ocp_straight_guess(c, o);
     return SKERRY_OK;
 }
 
@@ -366,6 +372,15 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
     }
     opt.print_level = s->verbose > 0 ? s->verbose : 0;
     opt.lbfgs = s->lbfgs;
+    /* back ends that take caller memory (the native one) get the pool's free part;
+       nothing else of the pool is allocated until they return */
+    {
+        sk_arena *ar = &p->arena;
+        opt.work = ar->base + ar->used;
+        opt.work_bytes = ar->cap - ar->used;
+        if (p->has_port && p->port.now_s) { opt.now_s = p->port.now_s; opt.now_ctx = p->port.ctx; }
+    }
+    if (c->tail_x) opt.extra_options = SK_WARM_REPLAN_OPTIONS;
     memset(&o->nres, 0, sizeof o->nres);
     sk_nlp_reset_timer(o->nlp);
     bn.orig = &o->prob;
@@ -378,6 +393,15 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
         opt.budget_s > 0.0)
         /* the back end's own clock test (or its wait for the solver lock) ended it */
         (void)sk_budget_would_fit(&c->budget, 1e300, "step 3: solver (the back end's clock)");
+    info->nlp_backend = be == skerry_nlp_backend_native() ? "native"
+#ifndef SKERRY_NO_HOST
+                      : be == skerry_nlp_backend_ipopt() ? "ipopt"
+#endif
+                      : "plug-in";
+    info->nlp_work_bytes = o->nres.work_used_bytes;
+    if (o->nres.work_used_bytes > 0 && o->nres.work_used_bytes <= p->arena.cap - p->arena.used
+        && p->arena.used + o->nres.work_used_bytes > p->arena.high)
+        p->arena.high = p->arena.used + o->nres.work_used_bytes;
     info->iterations = o->nres.iterations;
     info->solver_status = o->nres.raw_status;
     info->solver_status_text = o->nres.text ? o->nres.text : "";
@@ -396,7 +420,7 @@ static skerry_status fill_trajectory(sk_plan_ctx *c, const sk_ocp *o, const doub
 {
     skerry_sample *out;
     int N = o->N, S = o->S;
-    double t_max = o->ws->t_max_s, h = t_max / ((double)N * (double)S), x[6];
+    double t_max = o->t_max, h = t_max / ((double)N * (double)S), x[6], t0 = c->clock0_s;
     int k, j, n = 0;
     out = SK_NEW(&c->p->arena, skerry_sample, (size_t)N * (size_t)S + 1);
     if (!out) return SKERRY_E_NOMEM;
@@ -404,12 +428,12 @@ static skerry_status fill_trajectory(sk_plan_ctx *c, const sk_ocp *o, const doub
         const double *XN = w + SK_NLP_UI(k);
         memcpy(x, w + SK_NLP_XI(k), sizeof x);
         for (j = 0; j < S; j++) {
-            sk_plan_fill_sample(&out[n], ((double)k * S + j) * h, x, XN);
+            sk_plan_fill_sample(&out[n], t0 + ((double)k * S + j) * h, x, XN);
             n++;
             sk_vessel_rk4(o->v, x, XN, h, 1, x);
         }
     }
-    sk_plan_fill_sample(&out[n], t_max, w + SK_NLP_XI(N), w + SK_NLP_UI(N - 1));
+    sk_plan_fill_sample(&out[n], t0 + t_max, w + SK_NLP_XI(N), w + SK_NLP_UI(N - 1));
     n++;
     c->res->trajectory = out;
     c->res->n_trajectory = n;
@@ -430,16 +454,14 @@ static skerry_status ocp_accept(sk_plan_ctx *c, sk_ocp *o, sk_verify_out *vo, in
     vo->why = "";
     if (sk_nlp_evaluate(o->nlp, o->prob.w0, &rep) == 0 &&
         sk_budget_would_fit(&c->budget, predict_verify(o), "step 3: verification")) {
-        st = sk_plan_verify_solution(c, o->v, o->prob.w0, o->N, o->ws->t_max_s, vo);
+        st = sk_plan_verify_solution(c, o->v, o->prob.w0, o->N, o->t_max, vo);
         info->verify_ms += sk_planner_ms_since(c->p, tv);
         if (st == SKERRY_E_NOMEM) return st;
     } else {
         vo->ok = 0;
     }
     info->max_defect = rep.max_defect;
-    if (rep.max_defect > SK_VERIFY_DEFECT || !(rep.energy_J == rep.energy_J) ||
-        rep.energy_J - rep.energy_J != 0.0)
-        vo->ok = 0;
+    if (rep.max_defect > SK_VERIFY_DEFECT || !(rep.energy_J - rep.energy_J == 0.0)) vo->ok = 0;
     if (!vo->ok || (o->nres.status != SKERRY_OK && o->nres.status != SKERRY_W_BUDGET))
         return SKERRY_OK;
     st = fill_trajectory(c, o, o->prob.w0);
@@ -450,6 +472,7 @@ static skerry_status ocp_accept(sk_plan_ctx *c, sk_ocp *o, sk_verify_out *vo, in
     info->energy_J = rep.energy_J;
     info->objective = rep.cost;
     info->ocp_ms = sk_planner_ms_since(c->p, o->t0);
+    sk_plan_keep(c, o->prob.w0, o->N, o->S, o->t_max);   /* for replanning */
     *done = 1;
     return o->nres.status == SKERRY_OK ? SKERRY_OK : SKERRY_W_BUDGET;
 }
@@ -502,6 +525,12 @@ static skerry_status ocp_fallback(sk_plan_ctx *c, sk_ocp *o, const sk_verify_out
     info->min_clearance_m = vo->min_clearance_m;
     info->goal_error_m = vo->goal_error_m;
     info->ocp_ms = sk_planner_ms_since(c->p, o->t0);
+    if (!o->ws) {
+        /* a warm replan has no warm start to fall back on (the caller plans afresh) */
+        info->fallback_text = "a warm replan has no warm start to fall back on";
+        if (c->budget.state != SK_BUDGET_RUNNING) return sk_plan_budget_status(c);
+        return SKERRY_E_VERIFY;
+    }
     if (!sk_budget_affords(&c->budget, predict_fallback(o), "step 3: warm-start check")) {
         info->fallback_text = "the budget left no time to check the warm start";
         return sk_plan_budget_status(c);
@@ -513,7 +542,8 @@ static skerry_status ocp_fallback(sk_plan_ctx *c, sk_ocp *o, const sk_verify_out
         double x[6], XN[2], t = (double)k * o->h;
         if (k == o->npts - 1) t = o->ws->t_max_s;
         (void)sk_warmstart_sample(o->ws, t, x, XN);
-        sk_plan_fill_sample(&wsmp[k], t, x, XN);
+        if (k == 0) memcpy(x, o->ws->x, sizeof x);   /* node 0: the start state as given */
+        sk_plan_fill_sample(&wsmp[k], c->clock0_s + t, x, XN);
     }
     if (!starts_at_start(c, &wsmp[0])) {
         info->fallback_text = "the warm start does not start at the start state";
@@ -565,17 +595,29 @@ skerry_status sk_plan_step3(sk_plan_ctx *c)
 
 #ifndef SKERRY_NO_HOST
     if (!be) be = skerry_nlp_backend_ipopt();
+#else
+    if (!be) be = skerry_nlp_backend_native();   /* step 3 on bare metal */
 #endif
     if (!be || !be->solve) return SKERRY_E_BACKEND;
     memset(&o, 0, sizeof o);
+    o.t0 = sk_planner_now(c->p);
+    o.v = c->vessel;
+    if (c->tail_x) {
+        o.ws = NULL;
+        o.xg = c->tail_x; o.ug = c->tail_u;
+        o.N = c->tail_N;
+        o.t_max = c->tail_t_max_s;
+    } else {
+        o.ws = c->ws;
+        o.xg = c->ws->x; o.ug = c->ws->XN;
+        o.N = c->ws->N;
+        o.t_max = c->ws->t_max_s;
+    }
+    if (o.N < 1) return SKERRY_E_INTERNAL;
     memset(&vo, 0, sizeof vo);
     vo.min_clearance_m = -1.0;
     vo.goal_error_m = -1.0;
-    o.t0 = sk_planner_now(c->p);
-    o.v = c->vessel;
-    o.ws = c->ws;
-    o.N = c->ws->N;
-    if (o.N < 1) return SKERRY_E_INTERNAL;
+    vo.why = "";
     st = ocp_grid(c, &o);
     if (st != SKERRY_OK) return st;
 

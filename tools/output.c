@@ -298,6 +298,9 @@ static void geo_samples(FILE *f, int *nfeat, const out_geo_input *in, const char
         jw_string(f, in->status ? in->status : "unknown");
         if (isfinite(in->energy_J)) fprintf(f, ",\"energy_J\":%.6g", in->energy_J);
     }
+    fputs(",\"times_s\":[", f);   /* the time of each vertex, s from the start */
+    for (i = 0; i < n; i++) fprintf(f, "%s%.3f", i ? "," : "", s[i].t_s);
+    fprintf(f, "],\"start_heading_deg\":%.3f", s[0].psi_rad * 180.0 / 3.14159265358979323846);
     fputs("},\"geometry\":{\"type\":\"LineString\",\"coordinates\":[", f);
     for (i = 0; i < n; i++) {
         if (i) fputc(',', f);
@@ -310,9 +313,9 @@ static void geo_pose(FILE *f, int *nfeat, const out_geo_input *in, const char *n
                      const char *desc, const skerry_pose *p)
 {
     geo_begin(f, nfeat, name, desc);
-    fprintf(f, ",\"north_m\":%.3f,\"east_m\":%.3f},"
+    fprintf(f, ",\"north_m\":%.3f,\"east_m\":%.3f,\"heading_deg\":%.3f},"
                "\"geometry\":{\"type\":\"Point\",\"coordinates\":",
-            p->north_m, p->east_m);
+            p->north_m, p->east_m, p->psi_rad * 180.0 / 3.14159265358979323846);
     geo_coord(f, in, p->north_m, p->east_m);
     fputs("}}", f);
 }
@@ -339,13 +342,52 @@ int out_write_geojson(FILE *f, const out_geo_input *in)
 /* ---- summary ------------------------------------------------------------------------ */
 const char *out_status_token(skerry_status s)
 {
-    static const char *const tok[SKERRY_STATUS_COUNT] = {
-        "ok", "nomem", "capacity", "bad_argument", "map_parse", "map_invalid",
-        "start_invalid", "goal_invalid", "no_path", "no_map", "backend", "internal",
-        "warmstart_only", "budget", "verify_failed", "budget_exhausted", "cancelled"
-    };
-    if ((int)s < 0 || s >= SKERRY_STATUS_COUNT) return "unknown";
-    return tok[s];
+    switch (s) {
+    case SKERRY_OK: return "ok";
+    case SKERRY_W_BUDGET: return "budget";
+    case SKERRY_W_WARMSTART_ONLY: return "warmstart_only";
+    case SKERRY_E_ARG: return "bad_argument";
+    case SKERRY_E_NOMEM: return "nomem";
+    case SKERRY_E_CAPACITY: return "capacity";
+    case SKERRY_E_PARSE: return "map_parse";
+    case SKERRY_E_MAP: return "map_invalid";
+    case SKERRY_E_NOMAP: return "no_map";
+    case SKERRY_E_BACKEND: return "backend";
+    case SKERRY_E_INTERNAL: return "internal";
+    case SKERRY_E_START: return "start_invalid";
+    case SKERRY_E_GOAL: return "goal_invalid";
+    case SKERRY_E_NOPATH: return "no_path";
+    case SKERRY_E_VERIFY: return "verify_failed";
+    case SKERRY_E_BUDGET: return "budget_exhausted";
+    case SKERRY_E_CANCELLED: return "cancelled";
+    }
+    return "unknown";
+}
+
+/* The JSON summary's status_code: the status numbers of skerry 0.1 (0 ok, 1 nomem,
+   ... 14 verify_failed), kept as they were when the enum took signed values. */
+long out_status_code(skerry_status s)
+{
+    switch (s) {
+    case SKERRY_OK: return 0;
+    case SKERRY_E_NOMEM: return 1;
+    case SKERRY_E_CAPACITY: return 2;
+    case SKERRY_E_ARG: return 3;
+    case SKERRY_E_PARSE: return 4;
+    case SKERRY_E_MAP: return 5;
+    case SKERRY_E_START: return 6;
+    case SKERRY_E_GOAL: return 7;
+    case SKERRY_E_NOPATH: return 8;
+    case SKERRY_E_NOMAP: return 9;
+    case SKERRY_E_BACKEND: return 10;
+    case SKERRY_E_INTERNAL: return 11;
+    case SKERRY_W_WARMSTART_ONLY: return 12;
+    case SKERRY_W_BUDGET: return 13;
+    case SKERRY_E_VERIFY: return 14;
+    case SKERRY_E_BUDGET: return 15;
+    case SKERRY_E_CANCELLED: return 16;
+    }
+    return -1;
 }
 
 static void jw_pose(json_w *w, const char *key, const skerry_pose *p, int heading)
@@ -372,7 +414,8 @@ int out_write_summary(FILE *f, const out_summary *s)
     jw_obj(&w, NULL);
     jw_str(&w, "status", s->status);
     jw_str(&w, "status_text", s->status_text);
-    jw_int(&w, "status_code", (long)in->status);
+    jw_int(&w, "status_code", out_status_code(in->status));
+    jw_int(&w, "status_value", (long)in->status);
     jw_int(&w, "exit_code", s->exit_code);
     jw_str(&w, "skerry_version", SKERRY_VERSION_STRING);
     jw_str(&w, "map_file", s->map_file);
@@ -404,7 +447,8 @@ int out_write_summary(FILE *f, const out_summary *s)
     jw_end(&w);
 
     jw_obj(&w, "roadmap");
-    jw_str(&w, "kind", in->roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi");
+    jw_str(&w, "kind", in->roadmap_kind == SKERRY_ROADMAP_GRID ? "grid"
+                       : in->roadmap_kind == SKERRY_ROADMAP_PLUGIN ? "plugin" : "voronoi");
     jw_int(&w, "nodes", in->roadmap_nodes);
     jw_int(&w, "edges", in->roadmap_edges);
     jw_int(&w, "generators", in->generators);
@@ -468,6 +512,44 @@ int out_write_summary(FILE *f, const out_summary *s)
         jw_end(&w);
     }
     jw_int(&w, "trajectory_points", s->n_trajectory);
+    /* the start and goal states (appended) */
+    jw_obj(&w, "start_velocity");
+    jw_num(&w, "u_mps", s->start.u_mps);
+    jw_num(&w, "v_mps", s->start.v_mps);
+    jw_num(&w, "r_degps", s->start.r_radps * 180.0 / 3.14159265358979323846);
+    jw_end(&w);
+    jw_num(&w, "goal_speed_mps", s->goal.u_mps);
+    jw_str(&w, "start_manoeuvre", in->start_manoeuvre == 1 ? "turn"
+                                  : in->start_manoeuvre == 2 ? "arc"
+                                  : in->start_manoeuvre == 3 ? "brake_turn" : "none");
+    jw_num(&w, "t_min_s", in->t_min_s > 0 ? in->t_min_s : NAN);
+    jw_str(&w, "detail", in->detail);
+    if (s->replan) {
+        const out_replan *r = s->replan;
+        const skerry_info *ri = r->info;
+        jw_obj(&w, "replan");
+        jw_num(&w, "at_s", r->at_s);
+        jw_num(&w, "offset_north_m", r->offset[0]);
+        jw_num(&w, "offset_east_m", r->offset[1]);
+        jw_num(&w, "offset_heading_deg", r->offset[2]);
+        jw_str(&w, "status", r->status);
+        jw_bool(&w, "warm", ri->replan == 1);
+        jw_str(&w, "path", ri->replan == 1 ? "warm" : ri->replan == 2 ? "full" : "none");
+        jw_str(&w, "reason", ri->replan_reason);
+        jw_num(&w, "time_ms", ri->total_ms);
+        jw_num(&w, "ocp_ms", ri->ocp_ms);
+        jw_int(&w, "iterations", ri->iterations);
+        jw_bool(&w, "verified", ri->verified);
+        jw_num(&w, "energy_J", r->n_trajectory > 0 ? ri->energy_J : NAN);
+        jw_num(&w, "previous_tail_energy_J", ri->previous_tail_energy_J);
+        jw_num(&w, "t_end_s", ri->replan_t_s + ri->t_max_s);
+        jw_int(&w, "intervals", ri->intervals);
+        jw_num(&w, "min_clearance_m", r->n_trajectory > 0 ? ri->min_clearance_m : NAN);
+        jw_int(&w, "trajectory_points", r->n_trajectory);
+        jw_end(&w);
+    } else {
+        jw_null(&w, "replan");
+    }
     if (s->extra) s->extra(&w, s->extra_ctx);
     jw_end(&w);
     return (ferror(f) || w.error) ? -1 : 0;

@@ -51,7 +51,9 @@ typedef struct out_geo_input {
 
 /* A FeatureCollection: LineStrings "trajectory", "roadmap_path", "refined_path",
    "warm_start" (each only when present) and Points "start", "goal", coordinates
-   [lon, lat] (RFC 7946). Returns 0, or -1 on a write error. */
+   [lon, lat] (RFC 7946). The two trajectories carry "times_s" (the time of each vertex,
+   s) and "start_heading_deg"; start and goal carry "heading_deg". Returns 0, or -1 on
+   a write error. */
 int out_write_geojson(FILE *f, const out_geo_input *in);
 
 /* ---- a minimal JSON writer -------------------------------------------------
@@ -92,10 +94,21 @@ typedef struct out_summary {
     double limits_pool_bytes;    /* size of the pool given to skerry_create() */
     const skerry_limits *limits;
     int n_trajectory, n_warmstart, n_roadmap_path, n_refined_path;
+    /* --- appended: the replan of plan_cli --replan-at (NULL: none asked) --- */
+    const struct out_replan *replan;
     /* optional: writes more members into the top-level object before it is closed
        (NULL: none) */
     void (*extra)(json_w *w, const void *ctx); const void *extra_ctx;
 } out_summary;
+
+/* plan_cli --replan-at: the JSON "replan" object */
+typedef struct out_replan {
+    double at_s;                 /* clock time of the replan, s */
+    double offset[3];            /* disturbance added: m, m, deg */
+    const skerry_info *info;     /* the replan call's info */
+    const char *status;          /* its status token */
+    int n_trajectory;
+} out_replan;
 
 /* Writes the summary object documented in README ("## plan_cli"). "refine" and "ocp"
    are null when their step did not run (not asked for, or an earlier step failed).
@@ -104,5 +117,7 @@ int out_write_summary(FILE *f, const out_summary *s);
 
 /* The short token for a status ("ok", "no_path", "warmstart_only", ...). */
 const char *out_status_token(skerry_status s);
+/* status_code of the JSON summary: the status numbers of skerry 0.1 (0..14). */
+long out_status_code(skerry_status s);
 
 #endif
