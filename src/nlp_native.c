@@ -8,7 +8,6 @@
 #define NXM SK_NATIVE_NX_MAX
 #define NUM SK_NATIVE_NU_MAX
 #define NZM (SK_NATIVE_NX_MAX + SK_NATIVE_NU_MAX)
-#define FXM SK_NATIVE_FIX_MAX
 #define BIG 1e19              /* |bound| >= BIG: no bound (Ipopt's nlp_*_bound_inf) */
 
 /* algorithm constants (Ipopt's defaults, Wachter & Biegler 2006) */
@@ -45,6 +44,14 @@
 #define F_FIX 4
 #define F_DYN 8
 
+/* stage storage (dimensions at their maxima; RM = 2 nx rows of C) */
+typedef struct rstage {
+    int rp, rho, pk;          /* rows of C, pivots, pending rows on x_k */
+    int perm[NUM + NXM];      /* u (or x_0 for the last problem) columns: pivots first */
+} rstage;
+
+#define RM (2 * NXM)
+
 typedef struct nat {
     skerry_nlp_problem *p;
     const skerry_nlp_options *o;
@@ -66,12 +73,12 @@ typedef struct nat {
     double *dw, *ds, *dy, *dzl, *dzu, *dvl, *dvu;
     double *rw, *rc, *rs, *sw, *ss, *ctmp;
     /* stage QP and its factorisation */
-    double *H, *h, *Jd, *e, *P, *pv, *Luu, *Qux, *K, *kk, *L0, *h2;
-    int *fr0, nfr0;
-    int fixv[FXM], nfix;
-    double M[FXM * FXM]; int Mp[FXM];
+    double *H, *h, *Jd, *e, *P, *pv, *h2;
+    double *rQ, *rT, *rUi, *rSx, *rSf, *rLf, *rQfx, *rKf, *rG, *rg, *rs0, *rkf;
+    double Plast[NXM * NXM], Glast[2 * NXM * NXM], rlam[2 * NXM];
+    rstage *stg, rlast;
+    double dreg;                          /* regularisation of the last factorisation */
     double delta_w, delta_last;
-    int neg;                              /* negative eigenvalues of Z'HZ */
     /* filter */
     double *fth, *fph; int nfil, fcap;
     double mu, tau, th_min, th_max;
@@ -93,85 +100,43 @@ static int finite_all(const double *v, int n)
 
 /* ---- small dense kernels (row-major, leading dimension given) --------------------- */
 
-/* LU with partial pivoting of the r x r matrix A (in place). 0 ok, -1 singular. */
-static int lu(double *A, int r, int *piv)
+/* Cholesky factor (lower) of the n x n matrix A in place. 0 ok, -1 not positive
+   definite (a pivot not above 1e-14 of the largest diagonal entry). */
+static int chol(double *A, int n)
 {
     int i, j, k;
     double mx = 0.0;
-    for (i = 0; i < r * r; i++) if (fabs(A[i]) > mx) mx = fabs(A[i]);
-    for (k = 0; k < r; k++) {
-        int pr = k;
-        for (i = k + 1; i < r; i++) if (fabs(A[i * r + k]) > fabs(A[pr * r + k])) pr = i;
-        piv[k] = pr;
-        if (!(fabs(A[pr * r + k]) > 1e-300 * mx) || !isfinite(A[pr * r + k])) return -1;
-        if (pr != k)
-            for (j = 0; j < r; j++) { double t = A[k * r + j]; A[k * r + j] = A[pr * r + j]; A[pr * r + j] = t; }
-        for (i = k + 1; i < r; i++) {
-            double l = A[i * r + k] / A[k * r + k];
-            A[i * r + k] = l;
-            for (j = k + 1; j < r; j++) A[i * r + j] -= l * A[k * r + j];
+    for (i = 0; i < n; i++) if (fabs(A[i * n + i]) > mx) mx = fabs(A[i * n + i]);
+    for (j = 0; j < n; j++) {
+        double d = A[j * n + j];
+        for (k = 0; k < j; k++) d -= A[j * n + k] * A[j * n + k];
+        if (!(d > 1e-14 * mx) || !isfinite(d)) return -1;
+        d = sqrt(d);
+        A[j * n + j] = d;
+        for (i = j + 1; i < n; i++) {
+            double s = A[i * n + j];
+            for (k = 0; k < j; k++) s -= A[i * n + k] * A[j * n + k];
+            A[i * n + j] = s / d;
         }
+        for (i = 0; i < j; i++) A[i * n + j] = 0.0;
     }
     return 0;
 }
 
-static void lu_solve(const double *A, int r, const int *piv, double *b)
+/* solve L L' x = b in place */
+static void chol_solve(const double *L, int n, double *x)
 {
     int i, k;
-    for (k = 0; k < r; k++) {
-        if (piv[k] != k) { double t = b[k]; b[k] = b[piv[k]]; b[piv[k]] = t; }
-        for (i = k + 1; i < r; i++) b[i] -= A[i * r + k] * b[k];
-    }
-    for (i = r - 1; i >= 0; i--) {
-        double s = b[i];
-        for (k = i + 1; k < r; k++) s -= A[i * r + k] * b[k];
-        b[i] = s / A[i * r + i];
-    }
-}
-
-/* Inertia of the symmetric n x n matrix A (ld lda; n <= 16) by cyclic Jacobi
-   rotations: the number of negative eigenvalues, and -1 if one is zero or not
-   finite (relative to the largest). Deterministic (fixed sweep order). */
-static int sym_neg(const double *A, int lda, int n)
-{
-    double a[16 * 16], mx = 0.0;
-    int i, j, p, q, sweep, neg = 0;
-    for (i = 0; i < n; i++)
-        for (j = 0; j < n; j++) a[i * n + j] = 0.5 * (A[i * lda + j] + A[j * lda + i]);
-    for (sweep = 0; sweep < 60; sweep++) {
-        double off = 0.0, dia = 0.0;
-        for (i = 0; i < n; i++) {
-            dia += a[i * n + i] * a[i * n + i];
-            for (j = i + 1; j < n; j++) off += a[i * n + j] * a[i * n + j];
-        }
-        if (off <= 1e-30 * dia) break;   /* diagonal to working precision */
-        for (p = 0; p < n; p++)
-            for (q = p + 1; q < n; q++) {
-                double apq = a[p * n + q], th, t, c, sn;
-                if (apq == 0.0) continue;
-                th = (a[q * n + q] - a[p * n + p]) / (2.0 * apq);
-                t = (th >= 0.0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
-                c = 1.0 / sqrt(t * t + 1.0);
-                sn = t * c;
-                for (i = 0; i < n; i++) {   /* columns p, q */
-                    double aip = a[i * n + p], aiq = a[i * n + q];
-                    a[i * n + p] = c * aip - sn * aiq;
-                    a[i * n + q] = sn * aip + c * aiq;
-                }
-                for (i = 0; i < n; i++) {   /* rows p, q */
-                    double api = a[p * n + i], aqi = a[q * n + i];
-                    a[p * n + i] = c * api - sn * aqi;
-                    a[q * n + i] = sn * api + c * aqi;
-                }
-            }
-    }
-    for (i = 0; i < n; i++) if (fabs(a[i * n + i]) > mx) mx = fabs(a[i * n + i]);
     for (i = 0; i < n; i++) {
-        double d = a[i * n + i];
-        if (!isfinite(d) || !(fabs(d) > 1e-15 * mx)) return -1;
-        if (d < 0.0) neg++;
+        double s = x[i];
+        for (k = 0; k < i; k++) s -= L[i * n + k] * x[k];
+        x[i] = s / L[i * n + i];
     }
-    return neg;
+    for (i = n - 1; i >= 0; i--) {
+        double s = x[i];
+        for (k = i + 1; k < n; k++) s -= L[k * n + i] * x[k];
+        x[i] = s / L[i * n + i];
+    }
 }
 
 /* inverse of the n x n matrix A (ld lda) by Gauss-Jordan with partial pivoting into
@@ -205,16 +170,6 @@ static int inv_gj(const double *A, int lda, int n, double *X)
     return 0;
 }
 
-static void matvec(const double *A, int n, const double *x, double *y)
-{
-    int i, j;
-    for (i = 0; i < n; i++) {
-        double s = 0.0;
-        for (j = 0; j < n; j++) s += A[i * n + j] * x[j];
-        y[i] = s;
-    }
-}
-
 /* ---- set-up: structure from the descriptor and the sparsity ------------------------ */
 
 static const char *setup(nat *S, skerry_nlp_problem *p)
@@ -241,25 +196,17 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
             S->vst[x0 + a] = k; S->vloc[x0 + a] = (unsigned char)a;
         }
     }
-    S->nfix = 0; S->nfr0 = 0;
-    NEW(S->fr0, int, nx);
     for (i = 0; i < n; i++) {
         double l = p->w_l[i], u = p->w_u[i];
         if (isnan(l) || isnan(u) || l > u) return "bad variable bounds";
         if (l == u) {
             S->vf[i] = F_FIX;
-            if (S->vst[i] > 0) {
-                if (S->vloc[i] >= nx) return "fixed input variable";
-                if (S->nfix >= FXM) return "too many fixed state variables";
-                S->fixv[S->nfix++] = i;
-            } else if (S->vloc[i] >= nx) return "fixed input variable";
+            if (S->vloc[i] >= nx) return "fixed input variable";
         } else {
             if (l > -BIG) S->vf[i] |= F_LO;
             if (u < BIG) S->vf[i] |= F_UP;
         }
     }
-    for (a = 0; a < nx; a++)
-        if (!(S->vf[S->xs[0] + a] & F_FIX)) S->fr0[S->nfr0++] = S->xs[0] + a;
     NEW(S->rdyn, int, m); NEWZ(S->rf, unsigned char, m); NEW(S->rst, int, m);
     for (i = 0; i < m; i++) { S->rdyn[i] = -1; S->rst[i] = -1; }
     for (k = 0; k < N; k++)
@@ -334,9 +281,17 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
     NEW(S->rs, double, m); NEW(S->ss, double, m); NEW(S->e, double, m); NEW(S->ctmp, double, m);
     NEW(S->H, double, (N + 1) * nz * nz); NEW(S->Jd, double, N * nx * nz);
     NEW(S->P, double, (N + 1) * nx * nx); NEW(S->pv, double, (N + 1) * nx);
-    NEW(S->Luu, double, N * (nu > 0 ? nu * nu : 1)); NEW(S->Qux, double, N * (nu > 0 ? nu * nx : 1));
-    NEW(S->K, double, N * (nu > 0 ? nu * nx : 1)); NEW(S->kk, double, N * (nu > 0 ? nu : 1));
-    NEW(S->L0, double, nx * nx);
+    {
+        const int nv = nu > nx ? nu : nx, rm = 2 * NXM;
+        NEW(S->rQ, double, N * nz * nz); NEW(S->rT, double, (N + 1) * rm * rm);
+        NEW(S->rUi, double, (N + 1) * nv * nv); NEW(S->rSx, double, (N + 1) * nv * nx);
+        NEW(S->rSf, double, (N + 1) * nv * nv); NEW(S->rLf, double, (N + 1) * nv * nv);
+        NEW(S->rQfx, double, (N + 1) * nv * nx); NEW(S->rKf, double, (N + 1) * nv * nx);
+        NEW(S->rG, double, (N + 1) * nx * nx); NEW(S->rg, double, (N + 1) * rm);
+        NEW(S->rs0, double, N * (NUM + NXM)); NEW(S->rkf, double, N * (NUM + NXM));
+        S->stg = SK_NEWZ(A, rstage, N + 1);
+        if (!S->stg) return NULL;
+    }
     S->fcap = 0;
     S->fth = S->fph = NULL;
 #undef NEW
@@ -344,211 +299,470 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
     return "";
 }
 
-/* ---- the Riccati recursion ---------------------------------------------------------- */
+/* ---- the Riccati recursion with stage-wise equality constraints ----------------------
+ *
+ * The QP: min sum_k 1/2 z_k'H_k z_k + h_k'z_k (z_k = (x_k, u_k), z_N = x_N) subject to
+ * x_{k+1} = J_k z_k + e_k (J_k = [A_k B_k]) and zero steps of the fixed states.
+ * Backward, stage k receives the cost-to-go 1/2 x'P x + p'x of x_{k+1} valid on the
+ * constraints G x_{k+1} = g that later stages could not meet themselves (pending
+ * rows). Substituting the dynamics gives rows C z_k = c: [G J_k] and the fixed states
+ * of x_k. Gaussian elimination with full pivoting over the input columns of C
+ * (transformation T, T C = [U; C2]) lets rho <= nu inputs (the pivots) meet rho rows;
+ * the others (C2, no input part left) are constraints on x_k, pending for stage k - 1.
+ * The remaining free inputs u_f enter an ordinary Riccati step (Cholesky of Q_ff).
+ * After stage 0, the pending rows fix (part of) x_0 in a last small problem of the
+ * same form. The Q_ff are the pivots of a block elimination of the Hessian reduced to
+ * the null space of all constraints, so every Cholesky succeeding means exactly the
+ * inertia Ipopt asks for of the KKT matrix.
+ * Multipliers: the rows' multipliers come forward from the pivot columns of the
+ * input stationarity (U_pi' mu_1 = -(Q z + q)_pi), and the dynamics multiplier is
+ * y_k = -(P_{k+1} x_{k+1} + p_{k+1} + G_{k+1}' lambda_{k+1}). */
 
-/* Factorise the stage QP with regularisation dlt on the non-fixed variables. The
-   Riccati recursion is a block elimination of the reduced Hessian on the null space
-   of the dynamics, so that matrix has as many negative eigenvalues as all Q_uu and
-   the free block of P_0 together (S->neg); Q_uu need not be definite, only
-   nonsingular (the fixed states' constraints can make an indefinite one right, see
-   fix_factor). 0 ok; 1 a singular block. */
-static int ric_factor(nat *S, double dlt)
+
+/* Full-pivoting elimination of the columns [c0, c0 + nc) of C (r rows, ld ldc);
+   T (r x r, ld RM) gets the row operations, perm the column order (pivots first).
+   Returns the rank rho; rows rho.. have those columns set to exactly zero. */
+static int eliminate(double *C, int ldc, int r, int c0, int nc, double *T, int *perm)
 {
-    const int N = S->N, nx = S->nx, nu = S->nu, nz = S->nz;
-    int k, i, j, l, ng;
-    double PA[NXM * NZM], Q[NZM * NZM];
-    S->neg = 0;
-    /* P_N = H_N + dlt */
-    {
-        const double *HN = S->H + N * nz * nz;
-        double *PN = S->P + N * nx * nx;
-        for (i = 0; i < nx; i++)
-            for (j = 0; j < nx; j++) PN[i * nx + j] = HN[i * nz + j];
-        for (i = 0; i < nx; i++)
-            if (!(S->vf[S->xs[N] + i] & F_FIX)) PN[i * nx + i] += dlt;
+    int i, j, t, rho = 0;
+    double mx = 0.0, tol;
+    for (i = 0; i < r; i++)
+        for (j = 0; j < r; j++) T[i * RM + j] = i == j ? 1.0 : 0.0;
+    for (j = 0; j < nc; j++) perm[j] = j;
+    for (i = 0; i < r; i++)
+        for (j = 0; j < nc; j++) if (fabs(C[i * ldc + c0 + j]) > mx) mx = fabs(C[i * ldc + c0 + j]);
+    tol = 1e-10 * mx;
+    for (t = 0; t < r && t < nc; t++) {
+        int bi = -1, bj = -1;
+        double best = tol;
+        for (i = t; i < r; i++)
+            for (j = t; j < nc; j++) {
+                double v = fabs(C[i * ldc + c0 + perm[j]]);
+                if (v > best) { best = v; bi = i; bj = j; }
+            }
+        if (bi < 0) break;
+        if (bi != t) {
+            for (j = 0; j < ldc; j++) { double x = C[t * ldc + j]; C[t * ldc + j] = C[bi * ldc + j]; C[bi * ldc + j] = x; }
+            for (j = 0; j < r; j++) { double x = T[t * RM + j]; T[t * RM + j] = T[bi * RM + j]; T[bi * RM + j] = x; }
+        }
+        if (bj != t) { int x = perm[t]; perm[t] = perm[bj]; perm[bj] = x; }
+        {
+            const int pc = c0 + perm[t];
+            const double piv = C[t * ldc + pc];
+            for (i = t + 1; i < r; i++) {
+                double l = C[i * ldc + pc] / piv;
+                if (l == 0.0) continue;
+                for (j = 0; j < ldc; j++) C[i * ldc + j] -= l * C[t * ldc + j];
+                for (j = 0; j < r; j++) T[i * RM + j] -= l * T[t * RM + j];
+                C[i * ldc + pc] = 0.0;
+            }
+        }
+        rho++;
     }
-    for (k = N - 1; k >= 0; k--) {
-        const double *Hk = S->H + k * nz * nz, *J = S->Jd + k * nx * nz;
-        const double *Pn = S->P + (k + 1) * nx * nx;
-        double *Pk = S->P + k * nx * nx, *L = S->Luu + k * nu * nu;
-        double *Qux = S->Qux + k * nu * nx, *K = S->K + k * nu * nx;
-        /* PA = P_{k+1} [A B] (nx x nz), Q = H + [A B]^T P [A B] */
-        for (i = 0; i < nx; i++)
-            for (j = 0; j < nz; j++) {
+    for (i = rho; i < r; i++)
+        for (j = 0; j < nc; j++) C[i * ldc + c0 + j] = 0.0;
+    return rho;
+}
+
+/* One elimination step on a stage with nxs state and nus input columns (the last
+   problem: nxs = 0, nus = nx). In: Q (nz x nz, ld nz = nxs + nus), C (rp x nz).
+   Out (into the stage's arrays): perm, rho, Ui (rho x rho inverse of the pivot block),
+   Sx (rho x nxs) and Sf (rho x nf) of u_pi = Sx x + Sf u_f + Ui c1, the Cholesky
+   factor Lf of Q_ff, Qfx, Kf = -Q_ff^-1 Q_fx, P (nxs x nxs), G (pending rows on x).
+   0 ok, 1 Q_ff not positive definite, -1 too many pending rows. */
+typedef struct rout {
+    double *Ui, *Sx, *Sf, *Lf, *Qfx, *Kf, *P, *G, *T;
+} rout;
+
+static int stage_elim(const double *Q, double *C, int rp, int nxs, int nus, int maxpend,
+                      rstage *rs, const rout *o)
+{
+    const int nz = nxs + nus;
+    int rho, nf, i, j, l, a, b;
+    double Tx[NZM * NXM], Tf[NZM * NUM + NZM * NXM], QT[NZM * NZM];
+    double Qff[NZM * NZM];
+    rho = eliminate(C, nz, rp, nxs, nus, o->T, rs->perm);
+    rs->rp = rp; rs->rho = rho; rs->pk = rp - rho;
+    if (rs->pk > maxpend) return -1;
+    nf = nus - rho;
+    /* pivot block U_pi (rho x rho) and its inverse */
+    if (rho > 0) {
+        double U[NZM * NZM];
+        for (i = 0; i < rho; i++)
+            for (j = 0; j < rho; j++) U[i * rho + j] = C[i * nz + nxs + rs->perm[j]];
+        if (inv_gj(U, rho, rho, o->Ui) != 0) return -1;
+        /* Sx = -Ui C1x, Sf = -Ui U_f */
+        for (i = 0; i < rho; i++) {
+            for (j = 0; j < nxs; j++) {
                 double s = 0.0;
-                for (l = 0; l < nx; l++) s += Pn[i * nx + l] * J[l * nz + j];
-                PA[i * nz + j] = s;
+                for (l = 0; l < rho; l++) s += o->Ui[i * rho + l] * C[l * nz + j];
+                o->Sx[i * nxs + j] = -s;
             }
-        for (i = 0; i < nz; i++)
-            for (j = 0; j <= i; j++) {
-                double s = Hk[i * nz + j];
-                for (l = 0; l < nx; l++) s += J[l * nz + i] * PA[l * nz + j];
-                Q[i * nz + j] = s;
-                Q[j * nz + i] = s;
-            }
-        for (i = 0; i < nz; i++) {
-            int v = S->xs[k] + i;
-            if (S->vf[v] & F_FIX) {
-                if (i >= nx) Q[i * nz + i] = 1.0;   /* (fixed inputs are rejected) */
-            } else {
-                Q[i * nz + i] += dlt;
+            for (j = 0; j < nf; j++) {
+                double s = 0.0;
+                for (l = 0; l < rho; l++) s += o->Ui[i * rho + l] * C[l * nz + nxs + rs->perm[rho + j]];
+                o->Sf[i * nf + j] = -s;
             }
         }
-        if (nu > 0) {
-            double Quu[NUM * NUM];
-            for (i = 0; i < nu; i++)
-                for (j = 0; j < nu; j++) Quu[i * nu + j] = Q[(nx + i) * nz + nx + j];
-            ng = sym_neg(Quu, nu, nu);
-            if (ng < 0 || inv_gj(Quu, nu, nu, L) != 0) return 1;
-            S->neg += ng;
-            for (i = 0; i < nu; i++)
-                for (j = 0; j < nx; j++) Qux[i * nx + j] = Q[(nx + i) * nz + j];
-            for (j = 0; j < nx; j++) {
-                double col[NUM], kc[NUM];
-                for (i = 0; i < nu; i++) col[i] = Qux[i * nx + j];
-                matvec(L, nu, col, kc);
-                for (i = 0; i < nu; i++) K[i * nx + j] = -kc[i];
-            }
-        }
-        for (i = 0; i < nx; i++)
-            for (j = 0; j <= i; j++) {
-                double s = Q[i * nz + j];
-                for (l = 0; l < nu; l++) s += Qux[l * nx + i] * K[l * nx + j];
-                Pk[i * nx + j] = s;
-                Pk[j * nx + i] = s;
-            }
     }
-    if (S->nfr0 > 0) {
-        double B0[NXM * NXM];
-        const double *P0 = S->P;
-        for (i = 0; i < S->nfr0; i++)
-            for (j = 0; j < S->nfr0; j++)
-                B0[i * S->nfr0 + j] = P0[S->vloc[S->fr0[i]] * nx + S->vloc[S->fr0[j]]];
-        ng = sym_neg(B0, S->nfr0, S->nfr0);
-        if (ng < 0 || inv_gj(B0, S->nfr0, S->nfr0, S->L0) != 0) return 1;
-        S->neg += ng;
+    for (i = 0; i < rs->pk; i++)
+        for (j = 0; j < nxs; j++) o->G[i * nxs + j] = C[(rho + i) * nz + j];
+    /* z = Tx x + Tf u_f (+ t0 from the right-hand side) */
+    for (i = 0; i < nz * nxs; i++) Tx[i] = 0.0;
+    for (i = 0; i < nz * nf; i++) Tf[i] = 0.0;
+    for (i = 0; i < nxs; i++) Tx[i * nxs + i] = 1.0;
+    for (i = 0; i < rho; i++) {
+        int row = nxs + rs->perm[i];
+        for (j = 0; j < nxs; j++) Tx[row * nxs + j] = o->Sx[i * nxs + j];
+        for (j = 0; j < nf; j++) Tf[row * nf + j] = o->Sf[i * nf + j];
+    }
+    for (j = 0; j < nf; j++) Tf[(nxs + rs->perm[rho + j]) * nf + j] = 1.0;
+    /* Q_ff = Tf'Q Tf, Q_fx = Tf'Q Tx, P = Tx'Q Tx + Q_fx'K_f */
+    for (a = 0; a < nz; a++)
+        for (j = 0; j < nf; j++) {
+            double s = 0.0;
+            for (b = 0; b < nz; b++) s += Q[a * nz + b] * Tf[b * nf + j];
+            QT[a * nf + j] = s;
+        }
+    for (i = 0; i < nf; i++)
+        for (j = 0; j < nf; j++) {
+            double s = 0.0;
+            for (a = 0; a < nz; a++) s += Tf[a * nf + i] * QT[a * nf + j];
+            Qff[i * nf + j] = s;
+        }
+    for (i = 0; i < nf; i++)
+        for (j = 0; j < nxs; j++) {
+            double s = 0.0;
+            for (a = 0; a < nz; a++) s += QT[a * nf + i] * Tx[a * nxs + j];
+            o->Qfx[i * nxs + j] = s;
+        }
+    if (nf > 0) {
+        for (i = 0; i < nf * nf; i++) o->Lf[i] = Qff[i];
+        if (chol(o->Lf, nf) != 0) return 1;
+        for (j = 0; j < nxs; j++) {
+            double col[NZM];
+            for (i = 0; i < nf; i++) col[i] = o->Qfx[i * nxs + j];
+            chol_solve(o->Lf, nf, col);
+            for (i = 0; i < nf; i++) o->Kf[i * nxs + j] = -col[i];
+        }
+    }
+    if (nxs > 0) {
+        double QX[NZM * NXM];
+        for (a = 0; a < nz; a++)
+            for (j = 0; j < nxs; j++) {
+                double s = 0.0;
+                for (b = 0; b < nz; b++) s += Q[a * nz + b] * Tx[b * nxs + j];
+                QX[a * nxs + j] = s;
+            }
+        for (i = 0; i < nxs; i++)
+            for (j = 0; j <= i; j++) {
+                double s = 0.0;
+                for (a = 0; a < nz; a++) s += Tx[a * nxs + i] * QX[a * nxs + j];
+                for (l = 0; l < nf; l++) s += o->Qfx[l * nxs + i] * o->Kf[l * nxs + j];
+                o->P[i * nxs + j] = s;
+                o->P[j * nxs + i] = s;
+            }
     }
     return 0;
 }
 
-/* One back-solve of the factorised QP: gradient hq (n, indexed like w), dynamics
-   right-hand sides eq (indexed by row; dx_{k+1} = A dx_k + B du_k + eq), out dw (n)
-   and the dynamics multipliers dy (rows of the dynamics only). */
-static void ric_solve1(nat *S, const double *hq, const double *eq, double *dw, double *dy)
+/* per-stage array views (k = 0..N-1, k = N for the last problem on x_0) */
+static rout stage_out(const nat *S, int k)
+{
+    rout o;
+    const int nx = S->nx, nu = S->nu;
+    const int nv = nu > nx ? nu : nx;    /* the last problem eliminates over x_0 */
+    o.Ui = S->rUi + (size_t)k * nv * nv;
+    o.Sx = S->rSx + (size_t)k * nv * nx;
+    o.Sf = S->rSf + (size_t)k * nv * nv;
+    o.Lf = S->rLf + (size_t)k * nv * nv;
+    o.Qfx = S->rQfx + (size_t)k * nv * nx;
+    o.Kf = S->rKf + (size_t)k * nv * nx;
+    o.P = S->P + (size_t)k * nx * nx;
+    o.G = S->rG + (size_t)k * nx * nx;
+    o.T = S->rT + (size_t)k * RM * RM;
+    return o;
+}
+
+/* Factorise the stage QP with regularisation dlt on the non-fixed variables.
+   0 ok; 1 wrong inertia (some Q_ff not positive definite); -1 constraints that the
+   inputs cannot meet (rank-deficient rows). */
+static int ric_factor(nat *S, double dlt)
 {
     const int N = S->N, nx = S->nx, nu = S->nu, nz = S->nz;
-    int k, i, j;
-    double b[NXM];
+    int k, i, j, l, rc;
+    double PJ[NXM * NZM], C[RM * NZM];
+    /* stage N: P_N = H_N + dlt, pending rows = the fixed states of x_N */
     {
-        double *pN = S->pv + N * nx;
-        for (i = 0; i < nx; i++) pN[i] = hq[S->xs[N] + i];
+        const double *HN = S->H + N * nz * nz;
+        double *PN = S->P + N * nx * nx, *GN = S->rG + (size_t)N * nx * nx;
+        int pk = 0;
+        for (i = 0; i < nx; i++)
+            for (j = 0; j < nx; j++) PN[i * nx + j] = HN[i * nz + j];
+        for (i = 0; i < nx; i++) {
+            if (!(S->vf[S->xs[N] + i] & F_FIX)) { PN[i * nx + i] += dlt; continue; }
+            for (j = 0; j < nx; j++) GN[pk * nx + j] = i == j ? 1.0 : 0.0;
+            pk++;
+        }
+        S->stg[N].pk = pk;
     }
+    for (k = N - 1; k >= 0; k--) {
+        const double *Hk = S->H + k * nz * nz, *J = S->Jd + k * nx * nz;
+        const double *Pn = S->P + (k + 1) * nx * nx, *Gn = S->rG + (size_t)(k + 1) * nx * nx;
+        double *Q = S->rQ + (size_t)k * nz * nz;
+        const int pn = S->stg[k + 1].pk;
+        int rp = 0;
+        rout o = stage_out(S, k);
+        for (i = 0; i < nx; i++)
+            for (j = 0; j < nz; j++) {
+                double s = 0.0;
+                for (l = 0; l < nx; l++) s += Pn[i * nx + l] * J[l * nz + j];
+                PJ[i * nz + j] = s;
+            }
+        for (i = 0; i < nz; i++)
+            for (j = 0; j <= i; j++) {
+                double s = Hk[i * nz + j];
+                for (l = 0; l < nx; l++) s += J[l * nz + i] * PJ[l * nz + j];
+                Q[i * nz + j] = s;
+                Q[j * nz + i] = s;
+            }
+        for (i = 0; i < nz; i++)
+            if (!(S->vf[S->xs[k] + i] & F_FIX)) Q[i * nz + i] += dlt;
+        /* rows: pending G J, then the fixed states of x_k */
+        for (i = 0; i < pn; i++, rp++)
+            for (j = 0; j < nz; j++) {
+                double s = 0.0;
+                for (l = 0; l < nx; l++) s += Gn[i * nx + l] * J[l * nz + j];
+                C[rp * nz + j] = s;
+            }
+        for (i = 0; i < nz; i++) {
+            if (!(S->vf[S->xs[k] + i] & F_FIX)) continue;
+            if (i >= nx) return -1;   /* fixed inputs are rejected by setup() */
+            for (j = 0; j < nz; j++) C[rp * nz + j] = i == j ? 1.0 : 0.0;
+            rp++;
+        }
+        rc = stage_elim(Q, C, rp, nx, nu, nx, &S->stg[k], &o);
+        if (rc != 0) return rc;
+    }
+    /* the last problem: x_0 with the pending rows of stage 0 */
+    {
+        rout o = stage_out(S, N);
+        const int p0 = S->stg[0].pk;
+        const double *G0 = S->rG;
+        double P0[NXM * NXM];
+        for (i = 0; i < p0; i++)
+            for (j = 0; j < nx; j++) C[i * nx + j] = G0[i * nx + j];
+        for (i = 0; i < nx * nx; i++) P0[i] = S->P[i];
+        o.P = S->Plast;
+        o.G = S->Glast;
+        rc = stage_elim(P0, C, p0, 0, nx, RM, &S->rlast, &o);
+        if (rc != 0) return rc;
+    }
+    return 0;
+}
+
+/* One back-solve: gradient hq (n, indexed like w), dynamics right-hand sides eq (by
+   row; dx_{k+1} = J_k z_k + eq), out dw (n) and the dynamics multipliers dy (the
+   dynamics rows of dy). */
+static void ric_solve(nat *S, const double *hq, const double *eq, double *dw, double *dy)
+{
+    const int N = S->N, nx = S->nx, nu = S->nu, nz = S->nz;
+    int k, i, j, l;
+    double b[NXM], c[RM], cp[RM], t0[NZM], qq[NZM], mu[RM];
+    for (i = 0; i < nx; i++) S->pv[N * nx + i] = hq[S->xs[N] + i];
+    for (i = 0; i < S->stg[N].pk; i++) S->rg[N * RM + i] = 0.0;   /* fixed: zero step */
     for (k = N - 1; k >= 0; k--) {
         const double *J = S->Jd + k * nx * nz, *Pn = S->P + (k + 1) * nx * nx;
         const double *pn = S->pv + (k + 1) * nx, *ek = eq + S->dr[k];
-        const double *hk = hq + S->xs[k];
-        double *pk = S->pv + k * nx, *kk = S->kk + k * nu, q[NZM];
+        const double *Gn = S->rG + (size_t)(k + 1) * nx * nx, *gn = S->rg + (k + 1) * RM;
+        const double *Q = S->rQ + (size_t)k * nz * nz;
+        const rstage *rs = &S->stg[k];
+        const int pnr = S->stg[k + 1].pk, rho = rs->rho, nf = nu - rho;
+        rout o = stage_out(S, k);
+        double *s0 = S->rs0 + k * (NUM + NXM), *kf = S->rkf + k * (NUM + NXM);
+        double *pk = S->pv + k * nx, *gk = S->rg + k * RM;
         for (i = 0; i < nx; i++) {
             double s = pn[i];
             for (j = 0; j < nx; j++) s += Pn[i * nx + j] * ek[j];
             b[i] = s;
         }
         for (j = 0; j < nz; j++) {
-            double s = hk[j];
+            double s = hq[S->xs[k] + j];
             for (i = 0; i < nx; i++) s += J[i * nz + j] * b[i];
-            q[j] = s;
+            qq[j] = s;
         }
-        if (nu > 0) {
-            const double *Qux = S->Qux + k * nu * nx;
-            double mq[NUM];
-            for (i = 0; i < nu; i++) mq[i] = -q[nx + i];
-            matvec(S->Luu + k * nu * nu, nu, mq, kk);
+        /* rows' right-hand side: g - G e for the pending rows, 0 for fixed states */
+        for (i = 0; i < rs->rp; i++) c[i] = 0.0;
+        for (i = 0; i < pnr; i++) {
+            double s = gn[i];
+            for (j = 0; j < nx; j++) s -= Gn[i * nx + j] * ek[j];
+            c[i] = s;
+        }
+        for (i = 0; i < rs->rp; i++) {
+            double s = 0.0;
+            for (j = 0; j < rs->rp; j++) s += o.T[i * RM + j] * c[j];
+            cp[i] = s;
+        }
+        for (i = 0; i < rs->pk; i++) gk[i] = cp[rho + i];
+        for (i = 0; i < rho; i++) {
+            double s = 0.0;
+            for (j = 0; j < rho; j++) s += o.Ui[i * rho + j] * cp[j];
+            s0[i] = s;
+        }
+        for (i = 0; i < nz; i++) t0[i] = 0.0;
+        for (i = 0; i < rho; i++) t0[nx + rs->perm[i]] = s0[i];
+        for (i = 0; i < nz; i++) {
+            double s = qq[i];
+            for (j = 0; j < nz; j++) s += Q[i * nz + j] * t0[j];
+            qq[i] = s;
+        }
+        /* q_f = Tf' qq, q_x' = Tx' qq */
+        {
+            double qf[NZM], qx[NXM];
+            for (j = 0; j < nf; j++) {
+                double s = qq[nx + rs->perm[rho + j]];
+                for (i = 0; i < rho; i++) s += o.Sf[i * nf + j] * qq[nx + rs->perm[i]];
+                qf[j] = s;
+            }
+            for (j = 0; j < nx; j++) {
+                double s = qq[j];
+                for (i = 0; i < rho; i++) s += o.Sx[i * nx + j] * qq[nx + rs->perm[i]];
+                qx[j] = s;
+            }
+            for (j = 0; j < nf; j++) kf[j] = -qf[j];
+            if (nf > 0) chol_solve(o.Lf, nf, kf);
             for (i = 0; i < nx; i++) {
-                double s = q[i];
-                for (j = 0; j < nu; j++) s += Qux[j * nx + i] * kk[j];
+                double s = qx[i];
+                for (l = 0; l < nf; l++) s += o.Qfx[l * nx + i] * kf[l];
                 pk[i] = s;
             }
-        } else {
-            for (i = 0; i < nx; i++) pk[i] = q[i];
         }
     }
-    /* forward */
-    for (i = 0; i < nx; i++) dw[S->xs[0] + i] = 0.0;
-    if (S->nfr0 > 0) {
-        double x[NXM], mp[NXM];
-        for (i = 0; i < S->nfr0; i++) mp[i] = -S->pv[S->vloc[S->fr0[i]]];
-        matvec(S->L0, S->nfr0, mp, x);
-        for (i = 0; i < S->nfr0; i++) dw[S->fr0[i]] = x[i];
+    /* the last problem on x_0 */
+    {
+        const rstage *rs = &S->rlast;
+        const int rho = rs->rho, nf = nx - rho;
+        rout o = stage_out(S, N);
+        double *x0 = dw + S->xs[0], xf[NXM], g0[NXM + 1];
+        for (i = 0; i < rs->rp; i++) {
+            double s = 0.0;
+            for (j = 0; j < rs->rp; j++) s += o.T[i * RM + j] * S->rg[j];
+            cp[i] = s;
+        }
+        for (i = 0; i < nx; i++) x0[i] = 0.0;
+        for (i = 0; i < rho; i++) {
+            double s = 0.0;
+            for (j = 0; j < rho; j++) s += o.Ui[i * rho + j] * cp[j];
+            t0[i] = s;
+        }
+        /* qq = p_0 + P_0 t0 (t0 in x_0 coordinates) */
+        for (i = 0; i < nx; i++) b[i] = 0.0;
+        for (i = 0; i < rho; i++) b[rs->perm[i]] = t0[i];
+        for (i = 0; i < nx; i++) {
+            double s = S->pv[i];
+            for (j = 0; j < nx; j++) s += S->P[i * nx + j] * b[j];
+            qq[i] = s;
+        }
+        for (j = 0; j < nf; j++) {
+            double s = qq[rs->perm[rho + j]];
+            for (i = 0; i < rho; i++) s += o.Sf[i * nf + j] * qq[rs->perm[i]];
+            xf[j] = -s;
+        }
+        if (nf > 0) chol_solve(o.Lf, nf, xf);
+        for (j = 0; j < nf; j++) x0[rs->perm[rho + j]] = xf[j];
+        for (i = 0; i < rho; i++) {
+            double s = t0[i];
+            for (j = 0; j < nf; j++) s += o.Sf[i * nf + j] * xf[j];
+            x0[rs->perm[i]] = s;
+        }
+        /* multipliers of stage 0's pending rows: U_pi' mu_1 = -(P_0 x_0 + p_0)_pi */
+        for (i = 0; i < nx; i++) {
+            double s = S->pv[i];
+            for (j = 0; j < nx; j++) s += S->P[i * nx + j] * x0[j];
+            g0[i] = -s;
+        }
+        for (i = 0; i < rs->rp; i++) cp[i] = 0.0;
+        for (i = 0; i < rho; i++) {
+            double s = 0.0;
+            for (j = 0; j < rho; j++) s += o.Ui[j * rho + i] * g0[rs->perm[j]];
+            cp[i] = s;
+        }
+        for (i = 0; i < rs->rp; i++) {   /* lambda_0 = T' mu' */
+            double s = 0.0;
+            for (j = 0; j < rs->rp; j++) s += o.T[j * RM + i] * cp[j];
+            S->rlam[i] = s;
+        }
     }
+    /* forward: inputs, states, row multipliers, dynamics multipliers */
     for (k = 0; k < N; k++) {
-        const double *J = S->Jd + k * nx * nz, *K = S->K + k * nu * nx, *kk = S->kk + k * nu;
-        const double *Pn = S->P + (k + 1) * nx * nx, *pn = S->pv + (k + 1) * nx;
-        const double *ek = eq + S->dr[k];
-        double *z = dw + S->xs[k], *xn = dw + S->xs[k + 1];
-        for (i = 0; i < nu; i++) {
-            double s = kk[i];
-            for (j = 0; j < nx; j++) s += K[i * nx + j] * z[j];
-            z[nx + i] = s;
+        const double *J = S->Jd + k * nx * nz, *Pn = S->P + (k + 1) * nx * nx;
+        const double *pn = S->pv + (k + 1) * nx, *ek = eq + S->dr[k];
+        const double *Gn = S->rG + (size_t)(k + 1) * nx * nx;
+        const rstage *rs = &S->stg[k];
+        const int rho = rs->rho, nf = nu - rho, pnr = S->stg[k + 1].pk;
+        rout o = stage_out(S, k);
+        const double *s0 = S->rs0 + k * (NUM + NXM), *kf = S->rkf + k * (NUM + NXM);
+        double *z = dw + S->xs[k], *xn = dw + S->xs[k + 1], uf[NZM], r[NZM];
+        for (j = 0; j < nf; j++) {
+            double s = kf[j];
+            for (i = 0; i < nx; i++) s += o.Kf[j * nx + i] * z[i];
+            uf[j] = s;
+            z[nx + rs->perm[rho + j]] = s;
+        }
+        for (i = 0; i < rho; i++) {
+            double s = s0[i];
+            for (j = 0; j < nx; j++) s += o.Sx[i * nx + j] * z[j];
+            for (j = 0; j < nf; j++) s += o.Sf[i * nf + j] * uf[j];
+            z[nx + rs->perm[i]] = s;
         }
         for (i = 0; i < nx; i++) {
             double s = ek[i];
             for (j = 0; j < nz; j++) s += J[i * nz + j] * z[j];
             xn[i] = s;
         }
+        /* mu' = [mu_1; lambda_k], mu_1 from the pivot columns of (Q z + q)_u with
+           q = h + J'(P_{k+1} e + p_{k+1}) */
         for (i = 0; i < nx; i++) {
             double s = pn[i];
-            for (j = 0; j < nx; j++) s += Pn[i * nx + j] * xn[j];
+            for (j = 0; j < nx; j++) s += Pn[i * nx + j] * (xn[j]);
+            b[i] = s;   /* P x+ + p */
+        }
+        for (i = 0; i < rho; i++) {
+            int col = nx + rs->perm[i];
+            double s = 0.0;
+            for (j = 0; j < nz; j++) s += S->H[k * nz * nz + col * nz + j] * z[j];
+            r[i] = s;
+        }
+        /* the gradient part of the input stationarity: h_u + B'(P x+ + p) and the
+           regularisation on the inputs (the same as in Q) */
+        for (i = 0; i < rho; i++) {
+            int col = nx + rs->perm[i];
+            double s = hq[S->xs[k] + col] + S->dreg * z[col];
+            for (l = 0; l < nx; l++) s += J[l * nz + col] * b[l];
+            r[i] = -(r[i] + s);
+        }
+        for (i = 0; i < rs->rp; i++) cp[i] = 0.0;
+        for (i = 0; i < rho; i++) {
+            double s = 0.0;
+            for (j = 0; j < rho; j++) s += o.Ui[j * rho + i] * r[j];
+            cp[i] = s;
+        }
+        for (i = 0; i < rs->pk; i++) cp[rho + i] = S->rlam[i];
+        for (i = 0; i < rs->rp; i++) {
+            double s = 0.0;
+            for (j = 0; j < rs->rp; j++) s += o.T[j * RM + i] * cp[j];
+            mu[i] = s;
+        }
+        /* y_k = -(P x+ + p + G' lambda_{k+1}); lambda_{k+1} = mu[0 .. pnr) */
+        for (i = 0; i < nx; i++) {
+            double s = b[i];
+            for (j = 0; j < pnr; j++) s += Gn[j * nx + i] * mu[j];
             dy[S->dr[k] + i] = -s;
         }
+        for (i = 0; i < pnr; i++) S->rlam[i] = mu[i];
     }
-}
-
-/* After ric_factor: the r x r matrix M = -E Z (Z'HZ)^-1 Z'E' of the fixed-state
-   multipliers (E selects the fixed states, Z spans the null space of the dynamics).
-   The KKT matrix has the inertia Ipopt asks for (the Hessian positive definite on the
-   null space of dynamics and fixed states) iff the negative eigenvalues of Z'HZ
-   (S->neg) and of M add up to r and M is nonsingular (Haynsworth's inertia
-   additivity applied twice). 0 ok, 1 wrong inertia, -1 singular. */
-static int fix_factor(nat *S)
-{
-    int j, i, r = S->nfix, ng;
-    if (r == 0) return S->neg == 0 ? 0 : 1;
-    for (j = 0; j < r; j++) {
-        for (i = 0; i < S->n; i++) S->h2[i] = 0.0;
-        for (i = 0; i < S->m; i++) S->ctmp[i] = 0.0;
-        S->h2[S->fixv[j]] = 1.0;
-        ric_solve1(S, S->h2, S->ctmp, S->wt, S->gt);
-        for (i = 0; i < r; i++) S->M[i * r + j] = S->wt[S->fixv[i]];
-    }
-    ng = sym_neg(S->M, r, r);
-    if (ng < 0) return -1;
-    if (ng + S->neg != r) return 1;
-    return lu(S->M, r, S->Mp) == 0 ? 0 : -1;
-}
-
-/* Full KKT solve of the stage QP with the fixed states held: dw, dy (dynamics rows).
-   The step is affine in the multipliers nu of the fixed states: solve with nu = 0,
-   correct nu by M, solve again; the fixed states' residual is then refined (M can be
-   ill-conditioned when a fixed state is weakly controllable, e.g. the final sway). */
-static void ric_solve(nat *S, const double *hq, const double *eq, double *dw, double *dy)
-{
-    int i, it, r = S->nfix;
-    double nu[FXM], d[FXM], r0 = 0.0;
-    ric_solve1(S, hq, eq, dw, dy);
-    if (r == 0) return;
-    for (i = 0; i < S->n; i++) S->h2[i] = hq[i];
-    for (i = 0; i < r; i++) nu[i] = 0.0;
-    for (it = 0; it < 4; it++) {
-        double rn = 0.0;
-        for (i = 0; i < r; i++) { d[i] = -dw[S->fixv[i]]; if (fabs(d[i]) > rn) rn = fabs(d[i]); }
-        if (it > 0 && !(rn < 0.5 * r0)) break;   /* no more progress */
-        r0 = rn;
-        if (rn == 0.0) break;
-        lu_solve(S->M, r, S->Mp, d);
-        for (i = 0; i < r; i++) { nu[i] += d[i]; S->h2[S->fixv[i]] = hq[S->fixv[i]] + nu[i]; }
-        ric_solve1(S, S->h2, eq, dw, dy);
-    }
-    for (i = 0; i < r; i++) dw[S->fixv[i]] = 0.0;
+    /* the fixed states' steps are zero up to rounding in the recursion: make it exact */
+    for (i = 0; i < S->n; i++) if (S->vf[i] & F_FIX) dw[i] = 0.0;
 }
 
 /* ---- evaluations --------------------------------------------------------------------- */
@@ -686,13 +900,13 @@ static int build_qp(nat *S)
 /* Factorise with inertia correction (Ipopt's rules for delta_w). 0 ok, -1 failed. */
 static int factor(nat *S)
 {
-    double d = 0.0;
-    int tries = 0;
-    if (ric_factor(S, 0.0) == 0 && fix_factor(S) == 0) { S->delta_w = 0.0; return 0; }
+    double d;
+    int tries;
+    if (ric_factor(S, 0.0) == 0) { S->delta_w = 0.0; S->dreg = 0.0; return 0; }
     d = S->delta_last == 0.0 ? DELTA_W0 : fmax(DELTA_WMIN, KAPPA_WM * S->delta_last);
     for (tries = 0; tries < 80; tries++) {
-        if (ric_factor(S, d) == 0 && fix_factor(S) == 0) {
-            S->delta_w = d; S->delta_last = d;
+        if (ric_factor(S, d) == 0) {
+            S->delta_w = d; S->delta_last = d; S->dreg = d;
             return 0;
         }
         d *= S->delta_last == 0.0 ? KAPPA_WPB : KAPPA_WP;
@@ -985,7 +1199,8 @@ static int init_mult(nat *S)
         }
         S->rs[r] = rs;
     }
-    if (ric_factor(S, 0.0) != 0 || fix_factor(S) != 0) {
+    S->dreg = 0.0;
+    if (ric_factor(S, 0.0) != 0) {
         for (i = 0; i < S->m; i++) S->y[i] = 0.0;
         return 0;
     }
@@ -1316,15 +1531,20 @@ size_t skerry_nlp_native_work_bytes(const skerry_nlp_problem *p)
     n = (size_t)p->n; m = (size_t)p->m; N = (size_t)p->stages->N;
     nx = (size_t)p->stages->nx; nu = (size_t)p->stages->nu; nz = nx + nu;
     /* every array of setup() and run() with its alignment slack (upper bound) */
-    b += 2 * n * in + 2 * n + nx * in;             /* vst, vloc, vf, fr0 */
+    b += 2 * n * in + 2 * n;                       /* vst, vloc, vf */
     b += 2 * m * in + m + m * in;                  /* rdyn, rf, rst, ineq */
     b += 3 * (size_t)p->nnz_jac * in + (size_t)p->nnz_jac * d + (m + 1) * in + (size_t)p->nnz_jac * in + m * in;
     b += 4 * (size_t)p->nnz_hess * in + (size_t)p->nnz_hess * d;
     b += 12 * n * d + 15 * m * d;
     b += (N + 1) * nz * nz * d + N * nx * nz * d + (N + 1) * nx * nx * d + (N + 1) * nx * d;
-    b += N * (nu * nu + 2 * nu * nx + nu + 4) * d + nx * nx * d;
+    {
+        size_t nv = nu > nx ? nu : nx, rm = 2 * SK_NATIVE_NX_MAX;
+        b += N * nz * nz * d + (N + 1) * rm * rm * d + 3 * (N + 1) * nv * nv * d
+           + 3 * (N + 1) * nv * nx * d + (N + 1) * nx * nx * d + (N + 1) * rm * d
+           + 2 * N * (SK_NATIVE_NU_MAX + SK_NATIVE_NX_MAX) * d + (N + 1) * sizeof(rstage);
+    }
     b += 2 * (3000 + 2) * d + n * d + m * d;       /* filter (default iteration cap), saves */
-    b += 60 * al;
+    b += 80 * al;
     return b;
 }
 
@@ -1378,7 +1598,8 @@ int sk_native_probe_step(skerry_nlp_problem *prob, const skerry_nlp_options *opt
     if (init_point(&S) != 0 || eval_hess(&S, 1.0, S.y) != 0) return -1;
     residuals(&S, MU_INIT);
     if (build_qp(&S) != 0) return -1;
-    if (ric_factor(&S, delta_w) != 0 || fix_factor(&S) != 0) return -1;
+    if (ric_factor(&S, delta_w) != 0) return -1;
+    S.dreg = delta_w;
     ric_solve(&S, S.h, S.e, S.dw, S.dy);
     memcpy(w, S.w, sizeof(double) * (size_t)S.n);
     memcpy(y, S.y, sizeof(double) * (size_t)S.m);

@@ -213,7 +213,7 @@ static void riccati_vs_dense(int ferry, int heading, double delta_w)
 static void test_riccati_step_equals_dense_kkt_solve(void **state)
 {
     (void)state;
-    riccati_vs_dense(0, 0, 1.0);
+    riccati_vs_dense(0, 0, 0.0);
     riccati_vs_dense(0, 1, 1e-3);
     riccati_vs_dense(1, 0, 0.5);
 }
@@ -272,7 +272,7 @@ static void test_same_optimum_as_ipopt_corridors(void **state)
 {
     (void)state;
     against_ipopt(0, 16, 3, 2, 0);
-    against_ipopt(0, 10, 2, 3, 0);
+    against_ipopt(0, 10, 2, 3, 1);
 }
 
 static void test_same_optimum_as_ipopt_ferry(void **state)
