@@ -70,8 +70,9 @@ typedef struct nat {
     /* iterate */
     double *w, *s, *y, *zl, *zu, *vl, *vu;
     double *wt, *stt, *g, *gt, *gf, f, ft;
+    double *jvt, *gft;                    /* derivatives at the first trial point */
     double *dw, *ds, *dy, *dzl, *dzu, *dvl, *dvu;
-    double *rw, *rc, *rs, *sw, *ss, *ctmp;
+    double *rw, *rc, *rs, *sw, *ss, *ctmp, *jty;
     /* stage QP and its factorisation */
     double *H, *h, *Jd, *e, *P, *pv, *h2;
     double *rQ, *rT, *rUi, *rSx, *rSf, *rLf, *rQfx, *rKf, *rG, *rg, *rs0, *rkf;
@@ -229,7 +230,7 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
     for (i = 0, t = 0; i < m; i++) if (S->rdyn[i] < 0) S->ineq[t++] = i;
     /* Jacobian */
     NEW(S->jr, int, S->nnzj); NEW(S->jc, int, S->nnzj); NEW(S->jd, int, S->nnzj);
-    NEW(S->jv, double, S->nnzj);
+    NEW(S->jv, double, S->nnzj); NEW(S->jvt, double, S->nnzj);
     if (m > 0 && p->jac_structure(p->ctx, S->jr, S->jc) != 0) return "Jacobian structure callback failed";
     NEWZ(S->ip, int, m + 1);
     for (t = 0; t < S->nnzj; t++) {
@@ -258,6 +259,13 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
         for (t = 0; t < S->nnzj; t++) if (S->rdyn[S->jr[t]] < 0) S->ie[fill[S->jr[t]]++] = t;
         sk_arena_reset(A, mk);
     }
+    for (i = 0; i < m; i++) {
+        int a2;
+        if (S->ip[i + 1] - S->ip[i] > nz) return "repeated Jacobian entries in a row";
+        for (a = S->ip[i]; a < S->ip[i + 1]; a++)
+            for (a2 = a + 1; a2 < S->ip[i + 1]; a2++)
+                if (S->jc[S->ie[a]] == S->jc[S->ie[a2]]) return "repeated Jacobian entries in a row";
+    }
     /* Hessian */
     NEW(S->hr, int, S->nnzh); NEW(S->hc, int, S->nnzh); NEW(S->hd, int, S->nnzh);
     NEW(S->hd2, int, S->nnzh); NEW(S->hv, double, S->nnzh);
@@ -273,8 +281,8 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
     /* iterate and work vectors */
     NEW(S->w, double, n); NEW(S->wt, double, n); NEW(S->dw, double, n);
     NEW(S->zl, double, n); NEW(S->zu, double, n); NEW(S->dzl, double, n); NEW(S->dzu, double, n);
-    NEW(S->gf, double, n); NEW(S->rw, double, n); NEW(S->sw, double, n); NEW(S->h, double, n);
-    NEW(S->h2, double, n);
+    NEW(S->gf, double, n); NEW(S->gft, double, n); NEW(S->rw, double, n); NEW(S->sw, double, n); NEW(S->h, double, n);
+    NEW(S->h2, double, n); NEW(S->jty, double, n);
     NEW(S->s, double, m); NEW(S->stt, double, m); NEW(S->ds, double, m); NEW(S->y, double, m);
     NEW(S->dy, double, m); NEW(S->vl, double, m); NEW(S->vu, double, m); NEW(S->dvl, double, m);
     NEW(S->dvu, double, m); NEW(S->g, double, m); NEW(S->gt, double, m); NEW(S->rc, double, m);
@@ -381,6 +389,30 @@ static int stage_elim(const double *Q, double *C, int rp, int nxs, int nus, int 
     int rho, nf, i, j, l, a, b;
     double Tx[NZM * NXM], Tf[NZM * NUM + NZM * NXM], QT[NZM * NZM];
     double Qff[NZM * NZM];
+    if (rp == 0) {
+        /* no rows: the plain Riccati step, u_f = u */
+        rs->rp = rs->rho = rs->pk = 0;
+        for (j = 0; j < nus; j++) rs->perm[j] = j;
+        for (i = 0; i < nus; i++) {
+            for (j = 0; j < nus; j++) o->Lf[i * nus + j] = Q[(nxs + i) * nz + nxs + j];
+            for (j = 0; j < nxs; j++) o->Qfx[i * nxs + j] = Q[(nxs + i) * nz + j];
+        }
+        if (nus > 0 && chol(o->Lf, nus) != 0) return 1;
+        for (j = 0; j < nxs; j++) {
+            double col[NZM];
+            for (i = 0; i < nus; i++) col[i] = o->Qfx[i * nxs + j];
+            chol_solve(o->Lf, nus, col);
+            for (i = 0; i < nus; i++) o->Kf[i * nxs + j] = -col[i];
+        }
+        for (i = 0; i < nxs; i++)
+            for (j = 0; j <= i; j++) {
+                double s = Q[i * nz + j];
+                for (l = 0; l < nus; l++) s += o->Qfx[l * nxs + i] * o->Kf[l * nxs + j];
+                o->P[i * nxs + j] = s;
+                o->P[j * nxs + i] = s;
+            }
+        return 0;
+    }
     rho = eliminate(C, nz, rp, nxs, nus, o->T, rs->perm);
     rs->rp = rp; rs->rho = rho; rs->pk = rp - rho;
     if (rs->pk > maxpend) return -1;
@@ -785,6 +817,16 @@ static int eval_grad_jac(nat *S)
     return 0;
 }
 
+/* Jacobian and gradient at the trial point into jvt, gft: 1 if both are finite */
+static int eval_trial_derivs(nat *S)
+{
+    skerry_nlp_problem *p = S->p;
+    if (S->m > 0 && (p->jac_values(p->ctx, S->wt, S->jvt) != 0 || !finite_all(S->jvt, S->nnzj)))
+        return 0;
+    if (p->grad_f(p->ctx, S->wt, S->gft) != 0 || !finite_all(S->gft, S->n)) return 0;
+    return 1;
+}
+
 static int eval_hess(nat *S, double obj_factor, const double *y)
 {
     skerry_nlp_problem *p = S->p;
@@ -802,9 +844,8 @@ static double lo_gap(double x, double l) { return x - l; }
 static void residuals(nat *S, double mu)
 {
     const skerry_nlp_problem *p = S->p;
-    int i, t, n = S->n, m = S->m;
-    for (i = 0; i < n; i++) { S->rw[i] = S->gf[i]; S->sw[i] = 0.0; }
-    for (t = 0; t < S->nnzj; t++) S->rw[S->jc[t]] += S->jv[t] * S->y[S->jr[t]];
+    int i, n = S->n, m = S->m;
+    for (i = 0; i < n; i++) { S->rw[i] = S->gf[i] + S->jty[i]; S->sw[i] = 0.0; }
     for (i = 0; i < n; i++) {
         unsigned f = S->vf[i];
         if (f & F_FIX) { S->rw[i] = 0.0; continue; }
@@ -878,18 +919,21 @@ static int build_qp(nat *S)
         else if (S->jv[t] != 1.0) return -1;
     }
     for (q = 0; q < S->ni; q++) {
-        int r = S->ineq[q], st = S->rst[r];
-        double sg = S->ss[r];
+        int r = S->ineq[q], st = S->rst[r], ne = S->ip[r + 1] - S->ip[r];
+        double sg = S->ss[r], v[NZM];
+        int lc[NZM];
         double *Hk;
-        if (st < 0) continue;
+        if (st < 0 || sg == 0.0) continue;
         Hk = S->H + st * nz * nz;
-        for (a = S->ip[r]; a < S->ip[r + 1]; a++) {
-            int ta = S->ie[a], la = S->jd[ta];
-            double va = S->jv[ta];
-            for (b = S->ip[r]; b < S->ip[r + 1]; b++) {
-                int tb = S->ie[b];
-                Hk[la * nz + S->jd[tb]] += sg * va * S->jv[tb];
-            }
+        for (a = 0; a < ne; a++) {
+            int t = S->ie[S->ip[r] + a];
+            lc[a] = S->jd[t];
+            v[a] = S->jv[t];
+        }
+        for (a = 0; a < ne; a++) {
+            double sa = sg * v[a];
+            double *row = Hk + lc[a] * nz;
+            for (b = 0; b < ne; b++) row[lc[b]] += sa * v[b];
         }
     }
     rhs(S, S->rc);
@@ -1089,59 +1133,70 @@ static double frac_dual(const nat *S, double tau)
     return a;
 }
 
-/* Optimality error (Ipopt's scaled form) for barrier mu; also inf_pr, inf_du. */
-static double opt_error(nat *S, double mu, double *inf_pr, double *inf_du)
+/* J'y (n) at the current Jacobian and multipliers: used by the optimality error and
+   the residuals (call after y or the Jacobian changed). */
+static void update_jty(nat *S)
+{
+    int i, t;
+    for (i = 0; i < S->n; i++) S->jty[i] = 0.0;
+    for (t = 0; t < S->nnzj; t++) S->jty[S->jc[t]] += S->jv[t] * S->y[S->jr[t]];
+}
+
+/* The parts of Ipopt's scaled optimality error that do not depend on mu: dual and
+   primal infeasibility (max norms) and the scalings s_d, s_c. */
+typedef struct err_parts { double du, pr, sd, sc; } err_parts;
+
+static err_parts opt_parts(const nat *S)
 {
     const skerry_nlp_problem *p = S->p;
-    double du = 0.0, pr = 0.0, co = 0.0, sy = 0.0, sz = 0.0, sd, sc;
-    int i, t, nz = 0;
-    for (i = 0; i < S->n; i++) S->h2[i] = S->gf[i];
-    for (t = 0; t < S->nnzj; t++) S->h2[S->jc[t]] += S->jv[t] * S->y[S->jr[t]];
+    double du = 0.0, pr = 0.0, sy = 0.0, sz = 0.0, sd, sc;
+    int i, nz = 0;
+    err_parts e;
     for (i = 0; i < S->n; i++) {
         unsigned fl = S->vf[i];
         double r;
         if (fl & F_FIX) continue;
-        r = S->h2[i] - (fl & F_LO ? S->zl[i] : 0.0) + (fl & F_UP ? S->zu[i] : 0.0);
+        r = S->gf[i] + S->jty[i];
+        if (fl & F_LO) { r -= S->zl[i]; sz += S->zl[i]; nz++; }
+        if (fl & F_UP) { r += S->zu[i]; sz += S->zu[i]; nz++; }
         if (fabs(r) > du) du = fabs(r);
-        if (fl & F_LO) {
-            double c = fabs((S->w[i] - p->w_l[i]) * S->zl[i] - mu);
-            if (c > co) co = c;
-            sz += S->zl[i]; nz++;
-        }
-        if (fl & F_UP) {
-            double c = fabs((p->w_u[i] - S->w[i]) * S->zu[i] - mu);
-            if (c > co) co = c;
-            sz += S->zu[i]; nz++;
-        }
     }
     for (i = 0; i < S->m; i++) {
         unsigned fl = S->rf[i];
-        double c = fabs(fl & F_DYN ? S->g[i] - p->g_l[i] : S->g[i] - S->s[i]);
+        double c = fabs(fl & F_DYN ? S->g[i] - p->g_l[i] : S->g[i] - S->s[i]), r;
         if (c > pr) pr = c;
         sy += fabs(S->y[i]);
         if (fl & F_DYN) continue;
-        {
-            double r = -S->y[i] - (fl & F_LO ? S->vl[i] : 0.0) + (fl & F_UP ? S->vu[i] : 0.0);
-            if (fabs(r) > du) du = fabs(r);
-        }
-        if (fl & F_LO) {
-            double cc = fabs((S->s[i] - p->g_l[i]) * S->vl[i] - mu);
-            if (cc > co) co = cc;
-            sz += S->vl[i]; nz++;
-        }
-        if (fl & F_UP) {
-            double cc = fabs((p->g_u[i] - S->s[i]) * S->vu[i] - mu);
-            if (cc > co) co = cc;
-            sz += S->vu[i]; nz++;
-        }
+        r = -S->y[i];
+        if (fl & F_LO) { r -= S->vl[i]; sz += S->vl[i]; nz++; }
+        if (fl & F_UP) { r += S->vu[i]; sz += S->vu[i]; nz++; }
+        if (fabs(r) > du) du = fabs(r);
     }
     sd = (sy + sz) / (double)(S->m + nz > 0 ? S->m + nz : 1);
-    sd = sd > S_MAX ? sd / S_MAX : 1.0;
     sc = nz > 0 ? sz / nz : 0.0;
-    sc = sc > S_MAX ? sc / S_MAX : 1.0;
-    if (inf_pr) *inf_pr = pr;
-    if (inf_du) *inf_du = du;
-    return fmax(du / sd, fmax(pr, co / sc));
+    e.du = du; e.pr = pr;
+    e.sd = sd > S_MAX ? sd / S_MAX : 1.0;
+    e.sc = sc > S_MAX ? sc / S_MAX : 1.0;
+    return e;
+}
+
+/* Ipopt's scaled optimality error for barrier mu from its mu-free parts. */
+static double opt_error(const nat *S, const err_parts *e, double mu)
+{
+    const skerry_nlp_problem *p = S->p;
+    double co = 0.0;
+    int i;
+    for (i = 0; i < S->n; i++) {
+        unsigned fl = S->vf[i];
+        if (fl & F_LO) { double c = fabs((S->w[i] - p->w_l[i]) * S->zl[i] - mu); if (c > co) co = c; }
+        if (fl & F_UP) { double c = fabs((p->w_u[i] - S->w[i]) * S->zu[i] - mu); if (c > co) co = c; }
+    }
+    for (i = 0; i < S->m; i++) {
+        unsigned fl = S->rf[i];
+        if (fl & F_LO) { double c = fabs((S->s[i] - p->g_l[i]) * S->vl[i] - mu); if (c > co) co = c; }
+        if (fl & F_UP) { double c = fabs((p->g_u[i] - S->s[i]) * S->vu[i] - mu); if (c > co) co = c; }
+    }
+    return fmax(e->du / e->sd, fmax(e->pr, co / e->sc));
 }
 
 /* ---- initial point --------------------------------------------------------------------- */
@@ -1325,7 +1380,8 @@ static int run(nat *S, skerry_nlp_result *res)
 {
     skerry_nlp_problem *p = S->p;
     const skerry_nlp_options *o = S->o;
-    int iter = 0, max_iter = o->max_iter > 0 ? o->max_iter : 3000, i, rc;
+    err_parts ep;
+    int tder = 0, iter = 0, max_iter = o->max_iter > 0 ? o->max_iter : 3000, i, rc;
     double tol = o->tol > 0.0 ? o->tol : 1e-8, mu = MU_INIT, tau, th, ph, err, ipr, idu;
     double mu_min = tol / 10.0;
     double *csoc;
@@ -1340,6 +1396,7 @@ static int run(nat *S, skerry_nlp_result *res)
     if (rc == -1) return SK_NATIVE_NAN;
     if (rc == -2) return SK_NATIVE_BAD_PROBLEM;
     if (eval_hess(S, 1.0, S->y) != 0) return SK_NATIVE_NAN;
+    update_jty(S);
     tau = fmax(TAU_MIN, 1.0 - mu);
     th = theta_of(S, S->g, S->s);
     S->th_max = 1e4 * fmax(1.0, th);
@@ -1349,7 +1406,9 @@ static int run(nat *S, skerry_nlp_result *res)
     for (;;) {
         double amax, az, a, gd, amin, th0, ph0;
         int accepted = 0, ftype = 0, nsoc;
-        err = opt_error(S, 0.0, &ipr, &idu);
+        ep = opt_parts(S);
+        ipr = ep.pr; idu = ep.du;
+        err = opt_error(S, &ep, 0.0);
         res->iterations = iter;
         res->objective = S->f;
         memcpy(p->w0, S->w, sizeof(double) * (size_t)S->n);
@@ -1359,7 +1418,7 @@ static int run(nat *S, skerry_nlp_result *res)
         if (o->budget_s > 0.0 && o->now_s && now(S) - S->t0 > o->budget_s) return SK_NATIVE_BUDGET;
         /* monotone barrier update (possibly several decreases at once) */
         for (i = 0; i < 50; i++) {
-            double emu = opt_error(S, mu, NULL, NULL);
+            double emu = opt_error(S, &ep, mu);
             double nmu;
             if (!(emu <= KAPPA_EPS * mu) || mu <= mu_min) break;
             nmu = fmax(mu_min, fmin(KAPPA_MU * mu, pow(mu, THETA_MU)));
@@ -1386,10 +1445,16 @@ static int run(nat *S, skerry_nlp_result *res)
         a = amax;
         th0 = th; ph0 = ph;
         nsoc = 0;
+        tder = 0;
         while (!accepted) {
             double tht, pht;
             int ok = 0;
             trial_point(S, a);
+            /* the first trial is usually accepted: its Jacobian and gradient are taken
+               with the values (one pass of the transcription with sensitivities
+               instead of a value pass now and a sensitivity pass after acceptance) */
+            if (a == amax && nsoc == 0) tder = eval_trial_derivs(S);
+            else tder = 0;
             if (eval_fg(S, S->wt, &S->ft, S->gt) == 0) {
                 tht = theta_of(S, S->gt, S->stt);
                 pht = phi_of(S, S->ft, S->wt, S->stt, mu);
@@ -1415,6 +1480,7 @@ static int run(nat *S, skerry_nlp_result *res)
                                 csoc[i] = asoc * csoc[i]
                                         + (S->rf[i] & F_DYN ? S->gt[i] - p->g_l[i] : S->gt[i] - S->stt[i]);
                             soc_direction(S, mu, csoc);
+                            tder = 0;
                             amx = frac_primal(S, tau);
                             trial_point(S, amx);
                             if (eval_fg(S, S->wt, &S->ft, S->gt) != 0) break;
@@ -1480,7 +1546,14 @@ static int run(nat *S, skerry_nlp_result *res)
         }
         iter++;
         res->iterations = iter;
-        if (eval_grad_jac(S) != 0 || eval_hess(S, 1.0, S->y) != 0) return SK_NATIVE_NAN;
+        if (tder) {
+            double *t = S->jv; S->jv = S->jvt; S->jvt = t;
+            t = S->gf; S->gf = S->gft; S->gft = t;
+        } else if (eval_grad_jac(S) != 0) {
+            return SK_NATIVE_NAN;
+        }
+        if (eval_hess(S, 1.0, S->y) != 0) return SK_NATIVE_NAN;
+        update_jty(S);
     }
 }
 
@@ -1535,7 +1608,7 @@ size_t skerry_nlp_native_work_bytes(const skerry_nlp_problem *p)
     b += 2 * m * in + m + m * in;                  /* rdyn, rf, rst, ineq */
     b += 3 * (size_t)p->nnz_jac * in + (size_t)p->nnz_jac * d + (m + 1) * in + (size_t)p->nnz_jac * in + m * in;
     b += 4 * (size_t)p->nnz_hess * in + (size_t)p->nnz_hess * d;
-    b += 12 * n * d + 15 * m * d;
+    b += 14 * n * d + 15 * m * d + (size_t)p->nnz_jac * d;
     b += (N + 1) * nz * nz * d + N * nx * nz * d + (N + 1) * nx * nx * d + (N + 1) * nx * d;
     {
         size_t nv = nu > nx ? nu : nx, rm = 2 * SK_NATIVE_NX_MAX;
@@ -1596,6 +1669,7 @@ int sk_native_probe_step(skerry_nlp_problem *prob, const skerry_nlp_options *opt
     why = setup(&S, prob);
     if (!why || why[0]) return -1;
     if (init_point(&S) != 0 || eval_hess(&S, 1.0, S.y) != 0) return -1;
+    update_jty(&S);
     residuals(&S, MU_INIT);
     if (build_qp(&S) != 0) return -1;
     if (ric_factor(&S, delta_w) != 0) return -1;

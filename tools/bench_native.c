@@ -13,7 +13,7 @@
  *
  * usage: bench_native [quick | MAP SCENARIO [v|n]]   (run from the repository root)
  *   quick: the headline only, 3 pairs. MAP SCENARIO: one scenario, v: per-iteration log,
- *   n: the native back end only (for profiling).
+ *   n: the native back end only, its solve repeated 20 times (for profiling).
  */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
@@ -26,10 +26,18 @@
 #include "skerry_port.h"
 #include "geojson.h"
 #include "scenarios.h"
+#include "nlp.h"
 
 #define SCEN_FILE "maps/scenarios.json"
 #define HEAD_RUNS 5
 #define PI 3.14159265358979323846
+
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static double mono_s(void *ctx)
 {
@@ -43,8 +51,8 @@ typedef struct rec_be {
     struct skerry_nlp_backend be;
     const struct skerry_nlp_backend *inner;
     skerry_nlp_result last;
-    double obj_native;
-    int calls, verbose;
+    double cpu_ms;           /* process CPU time of the last solve */
+    int calls, verbose, repeat;   /* repeat > 1: solve that many times (profiling) */
     skerry_nlp_problem *prob;
     int (*user_iter)(void *, int, double, double, double, const double *);
 } rec_be;
@@ -61,8 +69,25 @@ static skerry_status rec_solve(void *ctx, skerry_nlp_problem *prob,
 {
     rec_be *r = ctx;
     skerry_status st;
+    double c0;
     if (r->verbose) prob->iterate = log_iter;
+    if (r->repeat > 1) {
+        printf("NLP: n %d, m %d, nnz_jac %d, nnz_hess %d, Hessian stage cache %d\n", prob->n,
+               prob->m, prob->nnz_jac, prob->nnz_hess,
+               sk_nlp_has_stage_cache((const sk_nlp *)prob->ctx));
+        double *w0 = malloc(sizeof(double) * (size_t)prob->n);
+        int k;
+        if (!w0) return SKERRY_E_NOMEM;
+        memcpy(w0, prob->w0, sizeof(double) * (size_t)prob->n);
+        for (k = 1; k < r->repeat; k++) {
+            (void)r->inner->solve(r->inner->ctx, prob, opt, res);
+            memcpy(prob->w0, w0, sizeof(double) * (size_t)prob->n);
+        }
+        free(w0);
+    }
+    c0 = cpu_s();
     st = r->inner->solve(r->inner->ctx, prob, opt, res);
+    r->cpu_ms = 1e3 * (cpu_s() - c0);
     r->last = *res;
     r->calls++;
     return st;
@@ -72,6 +97,7 @@ typedef struct run_t {
     skerry_status st;
     skerry_info info;
     skerry_nlp_result nr;
+    double cpu_ms;       /* the back end's solve, process CPU time */
     int ok;              /* SKERRY_OK and verified */
 } run_t;
 
@@ -128,6 +154,7 @@ static run_t plan_with(bench_t *b, const scen_t *sc, rec_be *r)
     memset(&r->last, 0, sizeof r->last);
     o.st = skerry_plan(b->p, &a, &g, &s, &res, &o.info);
     o.nr = r->last;
+    o.cpu_ms = r->cpu_ms;
     o.ok = o.st == SKERRY_OK && o.info.verified && r->calls == 1;
     return o;
 }
@@ -149,24 +176,25 @@ static void print_pair(const char *name, const run_t *ri, const run_t *rn)
 {
     double rel = ri->info.objective != 0.0
                ? (rn->info.objective - ri->info.objective) / fabs(ri->info.objective) : NAN;
-    printf("| %s | %s %d | %d | %.1f | %.1f | %.2f | %s %d | %d | %.1f | %.1f | %.2f | %+.2e | %.3f |\n", name,
-           skerry_status_str(ri->st), ri->info.verified, ri->nr.iterations, ri->nr.solver_ms,
-           ri->info.callback_ms, ri->nr.iterations > 0 ? ri->nr.solver_ms / ri->nr.iterations : 0.0,
-           skerry_status_str(rn->st), rn->info.verified, rn->nr.iterations, rn->nr.solver_ms,
-           rn->info.callback_ms, rn->nr.iterations > 0 ? rn->nr.solver_ms / rn->nr.iterations : 0.0, rel,
+    printf("| %s | %s %d | %d | %.1f | %.2f | %.1f | %s %d | %d | %.1f | %.2f | %.1f | %+.2e | %.3f | %.3f |\n",
+           name, skerry_status_str(ri->st), ri->info.verified, ri->nr.iterations, ri->cpu_ms,
+           ri->nr.iterations > 0 ? ri->cpu_ms / ri->nr.iterations : 0.0, ri->nr.solver_ms,
+           skerry_status_str(rn->st), rn->info.verified, rn->nr.iterations, rn->cpu_ms,
+           rn->nr.iterations > 0 ? rn->cpu_ms / rn->nr.iterations : 0.0, rn->nr.solver_ms, rel,
+           ri->cpu_ms > 0 ? rn->cpu_ms / ri->cpu_ms : NAN,
            ri->nr.solver_ms > 0 ? rn->nr.solver_ms / ri->nr.solver_ms : NAN);
 }
 
 static const char *HDR =
-    "| scenario | Ipopt status, verified | it | solve ms | callbacks ms | ms/it | native status, "
-    "verified | it | solve ms | callbacks ms | ms/it | objective rel. diff | step-3 ratio |\n"
-    "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n";
+    "| scenario | Ipopt status, verified | it | CPU ms | CPU ms/it | wall ms | native status, "
+    "verified | it | CPU ms | CPU ms/it | wall ms | objective rel. diff | step-3 ratio CPU | wall |\n"
+    "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|\n";
 
 static int one(bench_t *b, const char *map, const char *name, int runs, int verbose)
 {
     scen_t sc;
     char err[256];
-    double rat[32];
+    double rat[32], ratw[32];
     int i, nr = 0;
     run_t ri, rn;
     if (scen_find(SCEN_FILE, map, name, &sc, err, sizeof err) != 0) {
@@ -178,7 +206,7 @@ static int one(bench_t *b, const char *map, const char *name, int runs, int verb
     for (i = 0; i < runs && i < 32; i++) {
         b->ri.verbose = b->rn.verbose = verbose;
         if (verbose) printf("Ipopt:\n");
-        if (verbose == 2) memset(&ri, 0, sizeof ri);   /* native only (profiling) */
+        if (verbose == 2) { memset(&ri, 0, sizeof ri); b->rn.repeat = 20; b->rn.verbose = 0; }
         else ri = plan_with(b, &sc, &b->ri);
         if (verbose) printf("native:\n");
         rn = plan_with(b, &sc, &b->rn);
@@ -186,11 +214,15 @@ static int one(bench_t *b, const char *map, const char *name, int runs, int verb
         if (rn.nr.status != SKERRY_OK || ri.nr.status != SKERRY_OK)
             printf("  (Ipopt: %s; native: %s)\n", ri.nr.text ? ri.nr.text : "",
                    rn.nr.text ? rn.nr.text : "");
-        if (ri.nr.solver_ms > 0) rat[nr++] = rn.nr.solver_ms / ri.nr.solver_ms;
+        if (ri.cpu_ms > 0 && ri.nr.solver_ms > 0) {
+            rat[nr] = rn.cpu_ms / ri.cpu_ms;
+            ratw[nr++] = rn.nr.solver_ms / ri.nr.solver_ms;
+        }
     }
-    printf("\n%s / %s: median step-3 ratio native / Ipopt over %d pairs: %.3f "
-           "(target <= 0.15); native KKT solves %.1f ms of %.1f ms; work %zu bytes\n",
-           map, name, nr, median(rat, nr), rn.nr.kkt_ms, rn.nr.solver_ms, rn.nr.work_used_bytes);
+    printf("\n%s / %s: median step-3 ratio native / Ipopt over %d pairs: CPU %.3f, wall %.3f "
+           "(target <= 0.15); native: KKT steps %.1f ms of %.1f ms wall; work %zu bytes\n",
+           map, name, nr, median(rat, nr), median(ratw, nr), rn.nr.kkt_ms, rn.nr.solver_ms,
+           rn.nr.work_used_bytes);
     return 0;
 }
 
@@ -230,10 +262,10 @@ static int all_scenarios(bench_t *b)
                 tot_only_i++;
                 printf("  native failed where Ipopt did not: %s\n", rn.nr.text ? rn.nr.text : "");
             }
-            if (ri.ok && rn.ok && ri.nr.solver_ms > 0) rat[nr++] = rn.nr.solver_ms / ri.nr.solver_ms;
+            if (ri.ok && rn.ok && ri.cpu_ms > 0) rat[nr++] = rn.cpu_ms / ri.cpu_ms;
             tot_s++;
         }
-        printf("\n%s: converged+verified Ipopt %d/%d, native %d/%d; median step-3 ratio "
+        printf("\n%s: converged+verified Ipopt %d/%d, native %d/%d; median step-3 CPU ratio "
                "native/Ipopt %.3f over %d scenarios both solved\n", maps[mi], oki, count, okn,
                count, median(rat, nr), nr);
         tot_i += oki; tot_n += okn;
