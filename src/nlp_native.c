@@ -48,7 +48,17 @@
 typedef struct rstage {
     int rp, rho, pk;          /* rows of C, pivots, pending rows on x_k */
     int perm[NUM + NXM];      /* u (or x_0 for the last problem) columns: pivots first */
+    int ts;                   /* slot of its transformation T (only stages with rows) */
 } rstage;
+
+/* Stages with rows (fixed states, rows pending from later stages) at most: every
+   such stage needs a T of RM x RM. A stage-wise OCP has them near its ends only
+   (x_0; x_N and the few stages before it that absorb its rows, nu per stage). */
+#define T_SLOTS 48
+
+/* Filter entries kept (Ipopt's filter is reset at every barrier update and holds a
+   few tens of entries); when full, the oldest is dropped. */
+#define FILTER_CAP 256
 
 #define RM (2 * NXM)
 
@@ -72,12 +82,14 @@ typedef struct nat {
     double *wt, *stt, *g, *gt, *gf, f, ft;
     double *jvt, *gft;                    /* derivatives at the first trial point */
     double *dw, *ds, *dy, *dzl, *dzu, *dvl, *dvu;
-    double *rw, *rc, *rs, *sw, *ss, *ctmp, *jty;
+    double *rw, *rc, *rs, *sw, *ss, *ctmp, *jty, *csoc;
+    int *fill;
     /* stage QP and its factorisation */
     double *H, *h, *Jd, *e, *P, *pv, *h2;
     double *rQ, *rT, *rUi, *rSx, *rSf, *rLf, *rQfx, *rKf, *rG, *rg, *rs0, *rkf;
     double Plast[NXM * NXM], Glast[2 * NXM * NXM], rlam[2 * NXM];
     rstage *stg, rlast;
+    int tslots, tused;                    /* T slots allocated, used by a factorisation */
     double dreg;                          /* regularisation of the last factorisation */
     double delta_w, delta_last;
     /* filter */
@@ -171,6 +183,57 @@ static int inv_gj(const double *A, int lda, int n, double *X)
     return 0;
 }
 
+/* Every array of a solve, in one list: with count == NULL allocated from A (-1 when
+   the work memory is out), else only their sizes added to *count with the arena's
+   rounding, so that skerry_nlp_native_work_bytes is exact by construction. The sizes
+   depend on the dimensions and the iteration cap only. */
+#define ALLOC(ptr, T, cnt) do { \
+        size_t c_ = (size_t)((cnt) > 0 ? (cnt) : 1); \
+        if (count) { size_t b_ = sk_arena_bytes(sizeof(T), c_); \
+                     if (b_ > (size_t)-1 / 2) return -1; \
+                     *count += (b_ + (SK_ALIGN - 1)) & ~(size_t)(SK_ALIGN - 1); } \
+        else if (!((ptr) = SK_NEW(A, T, c_))) return -1; \
+    } while (0)
+
+static int layout(nat *S, sk_arena *A, size_t *count)
+{
+    const int n = S->n, m = S->m, N = S->N, nx = S->nx, nu = S->nu, nz = S->nz;
+    const int nv = nu > nx ? nu : nx, ts = N + 1 < T_SLOTS ? N + 1 : T_SLOTS;
+    ALLOC(S->vst, int, n); ALLOC(S->vloc, unsigned char, n); ALLOC(S->vf, unsigned char, n);
+    ALLOC(S->rdyn, int, m); ALLOC(S->rf, unsigned char, m); ALLOC(S->rst, int, m);
+    ALLOC(S->ineq, int, m); ALLOC(S->fill, int, m);
+    ALLOC(S->jr, int, S->nnzj); ALLOC(S->jc, int, S->nnzj); ALLOC(S->jd, int, S->nnzj);
+    ALLOC(S->jv, double, S->nnzj); ALLOC(S->jvt, double, S->nnzj);
+    ALLOC(S->ip, int, m + 1); ALLOC(S->ie, int, S->nnzj);
+    ALLOC(S->hr, int, S->nnzh); ALLOC(S->hc, int, S->nnzh); ALLOC(S->hd, int, S->nnzh);
+    ALLOC(S->hd2, int, S->nnzh); ALLOC(S->hv, double, S->nnzh);
+    ALLOC(S->w, double, n); ALLOC(S->wt, double, n); ALLOC(S->dw, double, n);
+    ALLOC(S->zl, double, n); ALLOC(S->zu, double, n); ALLOC(S->dzl, double, n);
+    ALLOC(S->dzu, double, n); ALLOC(S->gf, double, n); ALLOC(S->gft, double, n);
+    ALLOC(S->rw, double, n); ALLOC(S->sw, double, n); ALLOC(S->h, double, n);
+    ALLOC(S->h2, double, n); ALLOC(S->jty, double, n);
+    ALLOC(S->s, double, m); ALLOC(S->stt, double, m); ALLOC(S->ds, double, m);
+    ALLOC(S->y, double, m); ALLOC(S->dy, double, m); ALLOC(S->vl, double, m);
+    ALLOC(S->vu, double, m); ALLOC(S->dvl, double, m); ALLOC(S->dvu, double, m);
+    ALLOC(S->g, double, m); ALLOC(S->gt, double, m); ALLOC(S->rc, double, m);
+    ALLOC(S->rs, double, m); ALLOC(S->ss, double, m); ALLOC(S->e, double, m);
+    ALLOC(S->ctmp, double, m); ALLOC(S->csoc, double, m);
+    ALLOC(S->H, double, (N + 1) * nz * nz); ALLOC(S->Jd, double, N * nx * nz);
+    ALLOC(S->P, double, (N + 1) * nx * nx); ALLOC(S->pv, double, (N + 1) * nx);
+    /* Riccati: stage k < N at k nu^2 (k nu nx); the last problem (over x_0) at N */
+    ALLOC(S->rQ, double, N * nz * nz); ALLOC(S->rT, double, ts * RM * RM);
+    ALLOC(S->rUi, double, N * nu * nu + nv * nv); ALLOC(S->rSx, double, N * nu * nx + nv * nx);
+    ALLOC(S->rSf, double, N * nu * nu + nv * nv); ALLOC(S->rLf, double, N * nu * nu + nv * nv);
+    ALLOC(S->rQfx, double, N * nu * nx + nv * nx); ALLOC(S->rKf, double, N * nu * nx + nv * nx);
+    ALLOC(S->rG, double, (N + 1) * nx * nx); ALLOC(S->rg, double, (N + 1) * RM);
+    ALLOC(S->rs0, double, N * (NUM + NXM)); ALLOC(S->rkf, double, N * (NUM + NXM));
+    ALLOC(S->stg, rstage, N + 1);
+    ALLOC(S->fth, double, S->fcap); ALLOC(S->fph, double, S->fcap);
+    S->tslots = ts;
+    return 0;
+}
+#undef ALLOC
+
 /* ---- set-up: structure from the descriptor and the sparsity ------------------------ */
 
 static const char *setup(nat *S, skerry_nlp_problem *p)
@@ -185,9 +248,12 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
     S->N = N; S->nx = nx; S->nu = nu; S->nz = nz;
     S->n = n; S->m = m; S->nnzj = p->nnz_jac; S->nnzh = p->nnz_hess;
     S->xs = sg->x_start; S->dr = sg->dyn_row;
-#define NEW(ptr, T, cnt) do { (ptr) = SK_NEW(A, T, (cnt) > 0 ? (cnt) : 1); if (!(ptr)) return NULL; } while (0)
-#define NEWZ(ptr, T, cnt) do { (ptr) = SK_NEWZ(A, T, (cnt) > 0 ? (cnt) : 1); if (!(ptr)) return NULL; } while (0)
-    NEW(S->vst, int, n); NEW(S->vloc, unsigned char, n); NEWZ(S->vf, unsigned char, n);
+    S->fcap = FILTER_CAP;
+    if (layout(S, A, NULL) != 0) return NULL;
+    memset(S->ip, 0, sizeof(int) * (size_t)(m + 1));
+    memset(S->vf, 0, (size_t)n);
+    memset(S->rf, 0, (size_t)(m > 0 ? m : 1));
+    memset(S->stg, 0, sizeof(rstage) * (size_t)(N + 1));
     for (i = 0; i < n; i++) S->vst[i] = -1;
     for (k = 0; k <= N; k++) {
         int nk = k < N ? nz : nx, x0 = S->xs[k];
@@ -208,7 +274,6 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
             if (u < BIG) S->vf[i] |= F_UP;
         }
     }
-    NEW(S->rdyn, int, m); NEWZ(S->rf, unsigned char, m); NEW(S->rst, int, m);
     for (i = 0; i < m; i++) { S->rdyn[i] = -1; S->rst[i] = -1; }
     for (k = 0; k < N; k++)
         for (a = 0; a < nx; a++) {
@@ -226,13 +291,9 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
         if (p->g_u[i] < BIG) S->rf[i] |= F_UP;
         S->ni++;
     }
-    NEW(S->ineq, int, S->ni);
     for (i = 0, t = 0; i < m; i++) if (S->rdyn[i] < 0) S->ineq[t++] = i;
     /* Jacobian */
-    NEW(S->jr, int, S->nnzj); NEW(S->jc, int, S->nnzj); NEW(S->jd, int, S->nnzj);
-    NEW(S->jv, double, S->nnzj); NEW(S->jvt, double, S->nnzj);
     if (m > 0 && p->jac_structure(p->ctx, S->jr, S->jc) != 0) return "Jacobian structure callback failed";
-    NEWZ(S->ip, int, m + 1);
     for (t = 0; t < S->nnzj; t++) {
         int r = S->jr[t], c = S->jc[t], kr;
         if (r < 0 || r >= m || c < 0 || c >= n) return "Jacobian entry out of range";
@@ -250,14 +311,10 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
         }
     }
     for (i = 0; i < m; i++) S->ip[i + 1] += S->ip[i];
-    NEW(S->ie, int, S->ip[m]);
     {
-        int *fill;
-        size_t mk = sk_arena_mark(A);
-        NEW(fill, int, m);
+        int *fill = S->fill;
         for (i = 0; i < m; i++) fill[i] = S->ip[i];
         for (t = 0; t < S->nnzj; t++) if (S->rdyn[S->jr[t]] < 0) S->ie[fill[S->jr[t]]++] = t;
-        sk_arena_reset(A, mk);
     }
     for (i = 0; i < m; i++) {
         int a2;
@@ -267,8 +324,6 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
                 if (S->jc[S->ie[a]] == S->jc[S->ie[a2]]) return "repeated Jacobian entries in a row";
     }
     /* Hessian */
-    NEW(S->hr, int, S->nnzh); NEW(S->hc, int, S->nnzh); NEW(S->hd, int, S->nnzh);
-    NEW(S->hd2, int, S->nnzh); NEW(S->hv, double, S->nnzh);
     if (S->nnzh > 0 && p->hess_structure(p->ctx, S->hr, S->hc) != 0) return "Hessian structure callback failed";
     for (t = 0; t < S->nnzh; t++) {
         int r = S->hr[t], c = S->hc[t], kk;
@@ -278,32 +333,6 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
         S->hd[t] = kk * nz * nz + S->vloc[r] * nz + S->vloc[c];
         S->hd2[t] = r == c ? -1 : kk * nz * nz + S->vloc[c] * nz + S->vloc[r];
     }
-    /* iterate and work vectors */
-    NEW(S->w, double, n); NEW(S->wt, double, n); NEW(S->dw, double, n);
-    NEW(S->zl, double, n); NEW(S->zu, double, n); NEW(S->dzl, double, n); NEW(S->dzu, double, n);
-    NEW(S->gf, double, n); NEW(S->gft, double, n); NEW(S->rw, double, n); NEW(S->sw, double, n); NEW(S->h, double, n);
-    NEW(S->h2, double, n); NEW(S->jty, double, n);
-    NEW(S->s, double, m); NEW(S->stt, double, m); NEW(S->ds, double, m); NEW(S->y, double, m);
-    NEW(S->dy, double, m); NEW(S->vl, double, m); NEW(S->vu, double, m); NEW(S->dvl, double, m);
-    NEW(S->dvu, double, m); NEW(S->g, double, m); NEW(S->gt, double, m); NEW(S->rc, double, m);
-    NEW(S->rs, double, m); NEW(S->ss, double, m); NEW(S->e, double, m); NEW(S->ctmp, double, m);
-    NEW(S->H, double, (N + 1) * nz * nz); NEW(S->Jd, double, N * nx * nz);
-    NEW(S->P, double, (N + 1) * nx * nx); NEW(S->pv, double, (N + 1) * nx);
-    {
-        const int nv = nu > nx ? nu : nx, rm = 2 * NXM;
-        NEW(S->rQ, double, N * nz * nz); NEW(S->rT, double, (N + 1) * rm * rm);
-        NEW(S->rUi, double, (N + 1) * nv * nv); NEW(S->rSx, double, (N + 1) * nv * nx);
-        NEW(S->rSf, double, (N + 1) * nv * nv); NEW(S->rLf, double, (N + 1) * nv * nv);
-        NEW(S->rQfx, double, (N + 1) * nv * nx); NEW(S->rKf, double, (N + 1) * nv * nx);
-        NEW(S->rG, double, (N + 1) * nx * nx); NEW(S->rg, double, (N + 1) * rm);
-        NEW(S->rs0, double, N * (NUM + NXM)); NEW(S->rkf, double, N * (NUM + NXM));
-        S->stg = SK_NEWZ(A, rstage, N + 1);
-        if (!S->stg) return NULL;
-    }
-    S->fcap = 0;
-    S->fth = S->fph = NULL;
-#undef NEW
-#undef NEWZ
     return "";
 }
 
@@ -503,16 +532,16 @@ static rout stage_out(const nat *S, int k)
 {
     rout o;
     const int nx = S->nx, nu = S->nu;
-    const int nv = nu > nx ? nu : nx;    /* the last problem eliminates over x_0 */
-    o.Ui = S->rUi + (size_t)k * nv * nv;
-    o.Sx = S->rSx + (size_t)k * nv * nx;
-    o.Sf = S->rSf + (size_t)k * nv * nv;
-    o.Lf = S->rLf + (size_t)k * nv * nv;
-    o.Qfx = S->rQfx + (size_t)k * nv * nx;
-    o.Kf = S->rKf + (size_t)k * nv * nx;
+    const rstage *rs = k < S->N ? &S->stg[k] : &S->rlast;
+    o.Ui = S->rUi + (size_t)k * nu * nu;
+    o.Sx = S->rSx + (size_t)k * nu * nx;
+    o.Sf = S->rSf + (size_t)k * nu * nu;
+    o.Lf = S->rLf + (size_t)k * nu * nu;
+    o.Qfx = S->rQfx + (size_t)k * nu * nx;
+    o.Kf = S->rKf + (size_t)k * nu * nx;
     o.P = S->P + (size_t)k * nx * nx;
     o.G = S->rG + (size_t)k * nx * nx;
-    o.T = S->rT + (size_t)k * RM * RM;
+    o.T = rs->ts >= 0 ? S->rT + (size_t)rs->ts * RM * RM : NULL;
     return o;
 }
 
@@ -524,6 +553,7 @@ static int ric_factor(nat *S, double dlt)
     const int N = S->N, nx = S->nx, nu = S->nu, nz = S->nz;
     int k, i, j, l, rc;
     double PJ[NXM * NZM], C[RM * NZM];
+    S->tused = 0;
     /* stage N: P_N = H_N + dlt, pending rows = the fixed states of x_N */
     {
         const double *HN = S->H + N * nz * nz;
@@ -544,7 +574,7 @@ static int ric_factor(nat *S, double dlt)
         double *Q = S->rQ + (size_t)k * nz * nz;
         const int pn = S->stg[k + 1].pk;
         int rp = 0;
-        rout o = stage_out(S, k);
+        rout o;
         for (i = 0; i < nx; i++)
             for (j = 0; j < nz; j++) {
                 double s = 0.0;
@@ -573,12 +603,24 @@ static int ric_factor(nat *S, double dlt)
             for (j = 0; j < nz; j++) C[rp * nz + j] = i == j ? 1.0 : 0.0;
             rp++;
         }
+        S->stg[k].ts = -1;
+        if (rp > 0) {
+            if (S->tused >= S->tslots) return -1;
+            S->stg[k].ts = S->tused++;
+        }
+        o = stage_out(S, k);
         rc = stage_elim(Q, C, rp, nx, nu, nx, &S->stg[k], &o);
         if (rc != 0) return rc;
     }
     /* the last problem: x_0 with the pending rows of stage 0 */
     {
-        rout o = stage_out(S, N);
+        rout o;
+        S->rlast.ts = -1;
+        if (S->stg[0].pk > 0) {
+            if (S->tused >= S->tslots) return -1;
+            S->rlast.ts = S->tused++;
+        }
+        o = stage_out(S, N);
         const int p0 = S->stg[0].pk;
         const double *G0 = S->rG;
         double P0[NXM * NXM];
@@ -1319,7 +1361,11 @@ static void filter_add(nat *S, double th, double ph)
     for (i = 0; i < S->nfil; i++)
         if (!(S->fth[i] >= a && S->fph[i] >= b)) { S->fth[j] = S->fth[i]; S->fph[j] = S->fph[i]; j++; }
     S->nfil = j;
-    if (S->nfil < S->fcap) { S->fth[S->nfil] = a; S->fph[S->nfil] = b; S->nfil++; }
+    if (S->nfil == S->fcap) {   /* full: drop the oldest */
+        for (i = 1; i < S->nfil; i++) { S->fth[i - 1] = S->fth[i]; S->fph[i - 1] = S->fph[i]; }
+        S->nfil--;
+    }
+    S->fth[S->nfil] = a; S->fph[S->nfil] = b; S->nfil++;
 }
 
 /* ---- the solve ------------------------------------------------------------------------------ */
@@ -1384,13 +1430,8 @@ static int run(nat *S, skerry_nlp_result *res)
     int tder = 0, iter = 0, max_iter = o->max_iter > 0 ? o->max_iter : 3000, i, rc;
     double tol = o->tol > 0.0 ? o->tol : 1e-8, mu = MU_INIT, tau, th, ph, err, ipr, idu;
     double mu_min = tol / 10.0;
-    double *csoc;
+    double *csoc = S->csoc;
 
-    S->fcap = max_iter + 2;
-    S->fth = SK_NEW(&S->ar, double, S->fcap);
-    S->fph = SK_NEW(&S->ar, double, S->fcap);
-    csoc = SK_NEW(&S->ar, double, S->m > 0 ? S->m : 1);
-    if (!S->fth || !S->fph || !csoc) return SK_NATIVE_NOMEM;
     S->nfil = 0;
     rc = init_point(S);
     if (rc == -1) return SK_NATIVE_NAN;
@@ -1598,27 +1639,19 @@ skerry_status sk_native_solve(skerry_nlp_problem *prob, const skerry_nlp_options
 
 size_t skerry_nlp_native_work_bytes(const skerry_nlp_problem *p)
 {
-    size_t n, m, N, nx, nz, nu, b = 0, d = sizeof(double), in = sizeof(int);
-    const size_t al = SK_ALIGN;
-    if (!p || !p->stages) return 0;
-    n = (size_t)p->n; m = (size_t)p->m; N = (size_t)p->stages->N;
-    nx = (size_t)p->stages->nx; nu = (size_t)p->stages->nu; nz = nx + nu;
-    /* every array of setup() and run() with its alignment slack (upper bound) */
-    b += 2 * n * in + 2 * n;                       /* vst, vloc, vf */
-    b += 2 * m * in + m + m * in;                  /* rdyn, rf, rst, ineq */
-    b += 3 * (size_t)p->nnz_jac * in + (size_t)p->nnz_jac * d + (m + 1) * in + (size_t)p->nnz_jac * in + m * in;
-    b += 4 * (size_t)p->nnz_hess * in + (size_t)p->nnz_hess * d;
-    b += 14 * n * d + 15 * m * d + (size_t)p->nnz_jac * d;
-    b += (N + 1) * nz * nz * d + N * nx * nz * d + (N + 1) * nx * nx * d + (N + 1) * nx * d;
-    {
-        size_t nv = nu > nx ? nu : nx, rm = 2 * SK_NATIVE_NX_MAX;
-        b += N * nz * nz * d + (N + 1) * rm * rm * d + 3 * (N + 1) * nv * nv * d
-           + 3 * (N + 1) * nv * nx * d + (N + 1) * nx * nx * d + (N + 1) * rm * d
-           + 2 * N * (SK_NATIVE_NU_MAX + SK_NATIVE_NX_MAX) * d + (N + 1) * sizeof(rstage);
-    }
-    b += 2 * (3000 + 2) * d + n * d + m * d;       /* filter (default iteration cap), saves */
-    b += 80 * al;
-    return b;
+    nat S;
+    size_t count = 0;
+    const skerry_nlp_stages *sg;
+    if (!p || !p->stages || p->stages->N < 1) return 0;
+    sg = p->stages;
+    if (sg->nx < 1 || sg->nx > NXM || sg->nu < 0 || sg->nu > NUM || p->n < 1 || p->m < 0
+        || p->nnz_jac < 0 || p->nnz_hess < 0)
+        return 0;
+    memset(&S, 0, sizeof S);
+    S.n = p->n; S.m = p->m; S.N = sg->N; S.nx = sg->nx; S.nu = sg->nu; S.nz = sg->nx + sg->nu;
+    S.nnzj = p->nnz_jac; S.nnzh = p->nnz_hess; S.fcap = FILTER_CAP;
+    if (layout(&S, NULL, &count) != 0) return 0;
+    return count + SK_ALIGN;   /* the arena's alignment of the buffer start */
 }
 
 static skerry_status native_backend_solve(void *ctx, skerry_nlp_problem *prob,

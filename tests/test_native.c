@@ -552,7 +552,7 @@ static void test_work_memory_exhaustion(void **state)
     o.work_bytes = need;
     assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r), SKERRY_OK);
     used = r.work_used_bytes;
-    assert_true(used <= need);
+    assert_true(used <= need && need - used <= 16);   /* exact up to the buffer's alignment */
     for (sz = 0; sz < used; sz += (sz < 4096 ? 16 : 997)) {
         memcpy(fx->prob.w0, w0, sizeof(double) * n);
         o.work_bytes = sz;
