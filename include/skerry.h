@@ -93,6 +93,11 @@ typedef struct skerry_limits {
                                waypoint allowance pays for it): a longer default grid
                                gets longer intervals, an explicit settings.intervals
                                above the cap is SKERRY_E_CAPACITY naming "max_path" */
+    int native_nlp;         /* 1: the pool also holds the work memory of the native NLP
+                               back end (skerry_nlp_backend_native) for max_intervals
+                               (about 14 KB more per interval); default 0 on hosts
+                               (Ipopt), 1 in bare-metal builds (SKERRY_NO_HOST). Without
+                               it the native back end gets what the pool has left. */
 } skerry_limits;
 
 void skerry_limits_default(skerry_limits *lim);
@@ -205,7 +210,9 @@ typedef struct skerry_settings {
     const struct skerry_vessel *vessel;   /* NULL: the built-in Telemetron class */
     const struct skerry_roadmap_builder *roadmap_builder; /* NULL: built-in by kind */
     const struct skerry_nlp_backend *backend; /* NULL: the default back end (Ipopt
-                                                  on hosts, none on bare metal) */
+                                                  on hosts, the native one on bare
+                                                  metal); skerry_nlp_backend_native()
+                                                  or _ipopt() select one */
     int initial_guess;            /* step-3 initial point: 0 the step-2 warm start
                                      (default), 1 a naive straight line from start to
                                      goal at constant speed L/t_max (for comparison;
@@ -258,6 +265,8 @@ typedef struct skerry_info {
     double min_clearance_m; /* hull footprint to land, m (-1: not measured) */
     double goal_error_m;    /* simulated end position to goal, m (-1: not measured) */
     double max_defect;      /* max NLP dynamics defect of the returned point */
+    const char *nlp_backend;  /* step 3's back end: "ipopt", "native" or "plug-in" */
+    size_t nlp_work_bytes;    /* pool bytes the back end used as work memory (native) */
     /* totals */
     double total_ms;
     size_t memory_bytes;  /* high-water of the caller's buffer during this call:

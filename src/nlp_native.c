@@ -1654,6 +1654,24 @@ size_t skerry_nlp_native_work_bytes(const skerry_nlp_problem *p)
     return count + SK_ALIGN;   /* the arena's alignment of the buffer start */
 }
 
+size_t sk_native_work_bound(int N, int nx, int nu, int rows_per_interval,
+                            int jac_per_interval)
+{
+    nat S;
+    size_t count = 0;
+    const int nz = nx + nu;
+    if (N < 1 || nx < 1 || nx > NXM || nu < 0 || nu > NUM || rows_per_interval < nx
+        || jac_per_interval < 0 || N > (1 << 30) / (jac_per_interval + nz * nz + 64))
+        return 0;
+    memset(&S, 0, sizeof S);
+    S.N = N; S.nx = nx; S.nu = nu; S.nz = nz;
+    S.n = N * nz + nx; S.m = N * rows_per_interval;
+    S.nnzj = N * jac_per_interval; S.nnzh = N * (nz * (nz + 1) / 2);
+    S.fcap = FILTER_CAP;
+    if (layout(&S, NULL, &count) != 0) return 0;
+    return count + SK_ALIGN;
+}
+
 static skerry_status native_backend_solve(void *ctx, skerry_nlp_problem *prob,
                                           const skerry_nlp_options *opt, skerry_nlp_result *res)
 {

@@ -44,6 +44,13 @@ enum {
     SK_NATIVE_NOMEM = -102
 };
 
+/* Work bytes for the largest stage-wise NLP of N intervals with nx states, nu inputs,
+   at most rows_per_interval rows and jac_per_interval Jacobian entries per interval
+   (and a full lower triangle of each stage's Hessian): the same layout as a solve.
+   0 if the sizes overflow. */
+size_t sk_native_work_bound(int N, int nx, int nu, int rows_per_interval,
+                            int jac_per_interval);
+
 /* The solve itself (what the back end's solve calls). */
 skerry_status sk_native_solve(skerry_nlp_problem *prob, const skerry_nlp_options *opt,
                               skerry_nlp_result *res);

@@ -11,6 +11,8 @@
      planner_step3.c  step 3: corridors, NLP, projection, back end, fallback
      planner_verify.c verification of step 3's answers (host or portable) */
 #include "planner_int.h"
+#include "nlp.h"
+#include "nlp_native.h"
 #include <stdint.h>
 #include <string.h>
 
@@ -95,6 +97,11 @@ void skerry_limits_default(skerry_limits *lim)
     lim->max_nodes = 131072;
     lim->max_path = 4096;
     lim->max_intervals = 2048;
+#ifdef SKERRY_NO_HOST
+    lim->native_nlp = 1;
+#else
+    lim->native_nlp = 0;
+#endif
 }
 
 static int limits_valid(const skerry_limits *lim)
@@ -127,6 +134,16 @@ size_t skerry_memsize(const skerry_limits *lim)
     if (!add_mul(&s, (size_t)lim->max_nodes, SK_MEM_PER_NODE)) return 0;
     if (!add_mul(&s, (size_t)lim->max_path, SK_MEM_PER_WAYPOINT)) return 0;
     if (!add_mul(&s, (size_t)lim->max_intervals, SK_MEM_PER_INTERVAL)) return 0;
+    if (lim->native_nlp && lim->max_intervals > 0) {
+        /* the native back end's work memory for the largest NLP step 3 builds:
+           derived from its own layout (sk_native_work_bound) */
+        const int rows = SK_SUBSTEPS_PER_INTERVAL_BUDGET * (SK_CORRIDOR_MAX_HS + 4);
+        size_t w = sk_native_work_bound(lim->max_intervals, SK_NLP_NX, SK_NLP_NU,
+                                        rows + SK_NLP_NX, rows * (SK_NLP_NX + SK_NLP_NU)
+                                        + SK_NLP_NX * (SK_NLP_NX + SK_NLP_NU + 1));
+        if (w == 0 || w > (size_t)-1 - s) return 0;
+        s += w;
+    }
     return s;
 }
 

@@ -24,6 +24,8 @@
 /* step 3 may use at most this many RK4 substep points per allowed interval
    (N * S <= 4 * max_intervals): the memory formula budgets for it */
 #define SK_SUBSTEPS_PER_INTERVAL_BUDGET 4
+#define SK_CORRIDOR_MAX_HS 6        /* land halfspaces per constrained point (step 3; a
+                                       point has at most 4 trust-box sides more) */
 
 struct skerry_planner {
     unsigned magic;

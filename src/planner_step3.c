@@ -22,7 +22,6 @@
 
 #define SK_CORRIDOR_MARGIN_M 1.0    /* extra corridor shrink, m */
 #define SK_CORRIDOR_TRUST_M 300.0   /* trust box half side around each warm-start point */
-#define SK_CORRIDOR_MAX_HS 6        /* land halfspaces per constrained point */
 #define SK_VERIFY_DEFECT 1e-3       /* max NLP defect accepted (any component) */
 #define SK_NLP_TOL 1e-6             /* back end tolerance */
 
@@ -238,9 +237,26 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
     }
     opt.print_level = s->verbose > 0 ? s->verbose : 0;
     opt.lbfgs = s->lbfgs;
+    /* back ends that take caller memory (the native one) get the pool's free part;
+       nothing else of the pool is allocated until they return */
+    {
+        sk_arena *ar = &p->arena;
+        opt.work = ar->base + ar->used;
+        opt.work_bytes = ar->cap - ar->used;
+        if (p->has_port && p->port.now_s) { opt.now_s = p->port.now_s; opt.now_ctx = p->port.ctx; }
+    }
     memset(&o->nres, 0, sizeof o->nres);
     sk_nlp_reset_timer(o->nlp);
     st = be->solve(be->ctx, &o->prob, &opt, &o->nres);
+    info->nlp_backend = be == skerry_nlp_backend_native() ? "native"
+#ifndef SKERRY_NO_HOST
+                      : be == skerry_nlp_backend_ipopt() ? "ipopt"
+#endif
+                      : "plug-in";
+    info->nlp_work_bytes = o->nres.work_used_bytes;
+    if (o->nres.work_used_bytes > 0 && o->nres.work_used_bytes <= p->arena.cap - p->arena.used
+        && p->arena.used + o->nres.work_used_bytes > p->arena.high)
+        p->arena.high = p->arena.used + o->nres.work_used_bytes;
     info->iterations = o->nres.iterations;
     info->solver_status = o->nres.raw_status;
     info->solver_status_text = o->nres.text ? o->nres.text : "";
@@ -362,6 +378,8 @@ skerry_status sk_plan_step3(sk_plan_ctx *c)
 
 #ifndef SKERRY_NO_HOST
     if (!be) be = skerry_nlp_backend_ipopt();
+#else
+    if (!be) be = skerry_nlp_backend_native();   /* step 3 on bare metal */
 #endif
     if (!be || !be->solve) return SKERRY_E_BACKEND;
     memset(&o, 0, sizeof o);

@@ -287,10 +287,24 @@ if [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; then
   ok "--scenario paper (steps 3): exit $rc"
   check_json "--steps 3" "$T/o/s3.json" $TOP kind nodes time_ms length_m iterations solver_status callback_ms
   grep -q '"verified": true' "$T/o/s3.json" && ok "--steps 3: verified" || bad "--steps 3" "not verified"
+  grep -q '"backend": "ipopt"' "$T/o/s3.json" && ok "--steps 3: ocp.backend ipopt" || bad "--steps 3" "no ocp.backend ipopt"
   printf '%s' "$err" | grep -q 'step 3' && ok "--steps 3: progress names step 3" || bad "--steps 3" "no step 3 progress"
 else
   bad "--scenario paper (steps 3)" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
 fi
+
+# the native NLP back end: same scenario, verified, the JSON names it; a bad value fails
+rm -rf "$T/o"; mkdir -p "$T/o"
+run --map "$MAP" --scenario paper --backend native --json "$T/o/n3.json"
+if [ "$rc" -eq 0 ] && grep -q '"verified": true' "$T/o/n3.json" &&
+   grep -q '"backend": "native"' "$T/o/n3.json" &&
+   printf '%s' "$err" | grep -q 'native iterations (native: optimal solution found)'; then
+  ok "--backend native: exit 0, converged, verified, ocp.backend native"
+else
+  bad "--backend native" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+expect_fail "bad --backend" 2 "--backend: 'mumps' is not ipopt or native" \
+  --map "$MAP" --scenario paper --backend mumps
 
 rm -rf "$T/o"; mkdir -p "$T/o"
 run --map "$T/square.map" --start -800,-800,45 --goal 800,800 --quiet --json "$T/o/sq.json" \

@@ -435,6 +435,9 @@ int out_write_summary(FILE *f, const out_summary *s)
         jw_num(&w, "project_ms", in->project_ms);
         jw_int(&w, "project_iterations", in->project_iterations);
         jw_num(&w, "max_defect", in->max_defect);
+        if (in->nlp_backend) jw_str(&w, "backend", in->nlp_backend);
+        else jw_null(&w, "backend");
+        jw_num(&w, "backend_work_bytes", (double)in->nlp_work_bytes);
         jw_end(&w);
     } else {
         jw_null(&w, "ocp");

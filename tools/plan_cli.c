@@ -72,6 +72,8 @@ static const char *const usage_text =
 "  --tmax S              fixed final time (default: refined length / 5 m/s)\n"
 "  --intervals N         shooting intervals (default: about 5 s each)\n"
 "  --budget S            wall-clock budget of the plan, 0 = none (default 10)\n"
+"  --backend ipopt|native  step-3 NLP back end (default ipopt; native: our stage-wise\n"
+"                        interior-point method, no heap, memory from the planner pool)\n"
 "  --steps 1|2|3         run steps 1..N (default 3)\n"
 "\n"
 "outputs (each written to FILE.tmp and renamed when complete):\n"
@@ -359,6 +361,7 @@ typedef struct cli_opts {
     double dd, clearance, tmax, budget;
     int has_dd, has_clearance, has_tmax, has_budget;
     int intervals, steps;
+    int backend;                    /* step-3 NLP back end: 0 Ipopt, 1 native */
     int quiet;
     int view_route;
     cx_opts cx;                     /* chart, geo and autopilot options (cli_charts.h) */
@@ -615,7 +618,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
               IS("--dd") || IS("--clearance") || IS("--tmax") || IS("--intervals") ||
               IS("--vessel") || IS("--budget") || IS("--steps") || IS("--csv") ||
               IS("--geojson") || IS("--svg") || IS("--plot") || IS("--json") ||
-              IS("--svg-view"))) {
+              IS("--svg-view") || IS("--backend"))) {
             fail_line("unknown option '%s' (see --help)", name);
             return -1;
         }
@@ -664,6 +667,13 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             else if (strcmp(val, "grid") == 0) o->roadmap = SKERRY_ROADMAP_GRID;
             else {
                 fail_line("--roadmap: '%s' is not voronoi or grid", val);
+                return -1;
+            }
+        } else if (IS("--backend")) {
+            if (strcmp(val, "ipopt") == 0) o->backend = 0;
+            else if (strcmp(val, "native") == 0) o->backend = 1;
+            else {
+                fail_line("--backend: '%s' is not ipopt or native", val);
                 return -1;
             }
         } else if (IS("--svg-view")) {
@@ -757,6 +767,7 @@ static void cli_port_log(void *ctx, skerry_log_level level, const char *line)
  * objective and the infeasibilities, at most every 0.5 s (so short solves stay quiet). */
 typedef struct cli_backend {
     const struct skerry_nlp_backend *inner;
+    const char *name;               /* "Ipopt" or "native" (progress lines) */
     skerry_nlp_problem *orig;
     double t0, last;
     int printed;
@@ -805,8 +816,8 @@ static int wb_iterate(void *c, int iter, double obj, double inf_pr, double inf_d
     skerry_nlp_problem *o = b->orig;
     double now = cli_now_s();
     if (now - b->last >= 0.5) {
-        progress("step 3: Ipopt iteration %3d: NLP objective %.6e, infeasibility %.2e (primal) "
-                 "%.2e (dual), %.1f s", iter, obj, inf_pr, inf_du, now - b->t0);
+        progress("step 3: %s iteration %3d: NLP objective %.6e, infeasibility %.2e (primal) "
+                 "%.2e (dual), %.1f s", b->name, iter, obj, inf_pr, inf_du, now - b->t0);
         b->last = now;
         b->printed++;
     }
@@ -1150,9 +1161,11 @@ int main(int argc, char **argv)
         vessel_name = vessel_label;
     }
 
-    /* Ipopt progress on stderr unless --quiet */
+    /* step 3's back end; its progress on stderr unless --quiet */
+    if (o.backend == 1) st.backend = skerry_nlp_backend_native();
     if (!o.quiet && st.steps >= 3 && skerry_nlp_backend_ipopt()) {
-        progress_be.inner = skerry_nlp_backend_ipopt();
+        progress_be.inner = o.backend == 1 ? skerry_nlp_backend_native() : skerry_nlp_backend_ipopt();
+        progress_be.name = o.backend == 1 ? "native" : "Ipopt";
         progress_backend.solve = wb_solve;
         progress_backend.ctx = &progress_be;
         st.backend = &progress_backend;
@@ -1168,6 +1181,7 @@ int main(int argc, char **argv)
         if (straight > diag) straight = diag;
     }
     size_limits(&lim, &map.desc, &st, straight);
+    lim.native_nlp = o.backend == 1;   /* the pool holds the native back end's work */
     for (attempt = 0;; attempt++) {
         skerry_error merr;
         free(pool);
@@ -1219,6 +1233,9 @@ int main(int argc, char **argv)
         memset(&res, 0, sizeof res);
         memset(&info, 0, sizeof info);
         s = skerry_plan(pl, &start, &goal, &st, &res, &info);
+        /* behind the progress wrapper the planner sees a plug-in: name the real one */
+        if (info.nlp_backend && st.backend == &progress_backend)
+            info.nlp_backend = o.backend == 1 ? "native" : "ipopt";
         if (s == SKERRY_E_CAPACITY && attempt < 4) {
             const char *c = info.capacity_limit;
             int grown = 1;
@@ -1259,9 +1276,9 @@ int main(int argc, char **argv)
         char objtxt[48] = "";
         if (s == SKERRY_OK || s == SKERRY_W_BUDGET)
             snprintf(objtxt, sizeof objtxt, ", objective %.6g", info.objective);
-        progress("step 3: %d intervals, t_max %.1f s; %d Ipopt iterations (%s)%s; %.1f ms "
+        progress("step 3: %d intervals, t_max %.1f s; %d %s iterations (%s)%s; %.1f ms "
                  "(callbacks %.1f ms, projection %.1f ms)", info.intervals, info.t_max_s,
-                 info.iterations, info.solver_status_text ? info.solver_status_text : "?",
+                 info.iterations, o.backend == 1 ? "native" : "Ipopt", info.solver_status_text ? info.solver_status_text : "?",
                  objtxt, info.ocp_ms, info.callback_ms, info.project_ms);
     }
     if (res.n_trajectory > 0)
