@@ -144,6 +144,9 @@ size_t skerry_memsize(const skerry_limits *lim)
         if (w == 0 || w > (size_t)-1 - s) return 0;
         s += w;
     }
+    /* the previous plan's two slots (replanning; src/replan.h), exact */
+    if (lim->max_intervals > 0 &&
+        !add_mul(&s, 2, sk_prev_slot_bytes(lim->max_intervals) + 2 * SK_ALIGN)) return 0;
     return s;
 }
 

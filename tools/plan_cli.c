@@ -56,7 +56,10 @@ static const char *const usage_text =
 "                        skerry text map (any other name)\n"
 "  --start N,E[,HDG]     start in the map's local NED frame, metres north and east of\n"
 "                        the origin, heading HDG in degrees from north (clockwise;\n"
-"                        default 0); the vessel starts at rest\n"
+"                        default 0); the vessel starts at rest unless --start-velocity\n"
+"  --start-velocity U,V,R  start surge and sway speed (m/s) and yaw rate (deg/s)\n"
+"  --goal-speed U        arrival surge speed at the goal, m/s (along the goal heading\n"
+"                        when one is given; default 0: at rest)\n"
 "  --goal N,E[,HDG]      goal position; HDG imposes a final heading (default: free)\n"
 "  --start-ll LAT,LON[,HDG]  start in WGS84 degrees (needs a map with an origin)\n"
 "  --goal-ll LAT,LON[,HDG]   goal in WGS84 degrees\n"
@@ -69,13 +72,21 @@ static const char *const usage_text =
 "  --roadmap voronoi|grid  step-1 roadmap (default voronoi)\n"
 "  --dd METRES           generator spacing / grid cell size (default 100)\n"
 "  --clearance METRES    safety clearance from land (default 20, or the scenario's)\n"
-"  --tmax S              fixed final time (default: refined length / 5 m/s)\n"
+"  --tmax S              fixed final time (default: refined length / --speed)\n"
+"  --speed U             nominal speed for t_max = L / U, m/s (default: 5 or the\n"
+"                        vessel's u_max if lower)\n"
 "  --intervals N         shooting intervals (default: about 5 s each)\n"
 "  --budget S            wall-clock budget of the plan, 0 = none (default 10)\n"
 "  --backend ipopt|native  step-3 NLP back end (default ipopt; native: our stage-wise\n"
 "                        interior-point method, no heap, memory from the planner pool)\n"
 "  --steps 1|2|3         run steps 1..N (default 3)\n"
-"\n"
+"  --replan-at T         plan, then replan from the trajectory's state at T s (warm,\n"
+"                        from the first plan's solution); --csv/--svg/--plot show the\n"
+"                        replanned trajectory from T, the JSON gets \"replan\"\n"
+"  --replan-offset DN,DE,DHDG  add a disturbance to that state: m, m, degrees\n"
+"\n";
+/* (two strings: C99 compilers need only support 4095 characters in one) */
+static const char *const usage_text2 =
 "outputs (each written to FILE.tmp and renamed when complete):\n"
 "  --csv FILE            trajectory samples: t,north,east,heading,u,v,r,X,N in s, m, m,\n"
 "                        rad (continuous), m/s, m/s, rad/s, N, N m (step 3; with\n"
@@ -364,6 +375,11 @@ typedef struct cli_opts {
     int backend;                    /* step-3 NLP back end: 0 Ipopt, 1 native */
     int quiet;
     int view_route;
+    /* the start and goal states, the nominal speed, replanning */
+    double start_vel[3];            /* u m/s, v m/s, r deg/s */
+    int has_start_vel;
+    double goal_speed, speed, replan_at, replan_off[3];
+    int has_goal_speed, has_speed, has_replan, has_replan_off;
     cx_opts cx;                     /* chart, geo and autopilot options (cli_charts.h) */
 } cli_opts;
 
@@ -578,6 +594,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
         const char *a = argv[i], *val = NULL, *eq;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             fputs(usage_text, stdout);
+            fputs(usage_text2, stdout);
             fputs(cx_usage_text, stdout);   /* chart, geo and autopilot options */
             return 1;
         }
@@ -618,7 +635,9 @@ static int parse_args(int argc, char **argv, cli_opts *o)
               IS("--dd") || IS("--clearance") || IS("--tmax") || IS("--intervals") ||
               IS("--vessel") || IS("--budget") || IS("--steps") || IS("--csv") ||
               IS("--geojson") || IS("--svg") || IS("--plot") || IS("--json") ||
-              IS("--svg-view") || IS("--backend"))) {
+              IS("--svg-view") || IS("--start-velocity") || IS("--goal-speed") ||
+              IS("--speed") || IS("--replan-at") || IS("--replan-offset") ||
+              IS("--backend"))) {
             fail_line("unknown option '%s' (see --help)", name);
             return -1;
         }
@@ -683,6 +702,25 @@ static int parse_args(int argc, char **argv, cli_opts *o)
                 fail_line("--svg-view: '%s' is not route or map", val);
                 return -1;
             }
+        } else if (IS("--start-velocity") || IS("--replan-offset")) {
+            int nf = 0, sv = IS("--start-velocity");
+            double *dst = sv ? o->start_vel : o->replan_off;
+            const char *form = sv ? "U,V,R (m/s, m/s, deg/s)" : "DN,DE,DHDG (m, m, deg)";
+            if (parse_tuple(name, val, form, dst, &nf)) return -1;
+            if (nf != 3) {
+                fail_line("%s: '%s' must be %s", name, val, form);
+                return -1;
+            }
+            if (sv) o->has_start_vel = 1; else o->has_replan_off = 1;
+        } else if (IS("--goal-speed")) {
+            if (parse_range(name, val, 0.0, 0, 100.0, &o->goal_speed)) return -1;
+            o->has_goal_speed = 1;
+        } else if (IS("--speed")) {
+            if (parse_range(name, val, 0.0, 1, 100.0, &o->speed)) return -1;
+            o->has_speed = 1;
+        } else if (IS("--replan-at")) {
+            if (parse_range(name, val, 0.0, 0, 1e6, &o->replan_at)) return -1;
+            o->has_replan = 1;
         } else if (IS("--dd")) {
             /* the planner's own limits (settings.dd_m in [1, 1e5] m) */
             if (parse_range(name, val, CLI_DD_MIN_M, 0, CLI_DD_MAX_M, &o->dd)) return -1;
@@ -716,6 +754,14 @@ static int parse_args(int argc, char **argv, cli_opts *o)
         return -1;
     }
     if (o->start_nf == 3 && !o->start_ll && !isfinite(o->start[2])) return -1;
+    if (o->has_replan_off && !o->has_replan) {
+        fail_line("--replan-offset needs --replan-at T");
+        return -1;
+    }
+    if (o->has_replan && o->steps != 3) {
+        fail_line("--replan-at needs step 3 (--steps 3)");
+        return -1;
+    }
     if ((o->csv || o->plot) && o->steps < 2) {
         fail_line("%s needs --steps 2 or 3 (step 1 makes no trajectory)",
                   o->csv ? "--csv" : "--plot");
@@ -1029,7 +1075,12 @@ int main(int argc, char **argv)
     const char *vessel_name = "telemetron (built-in)";
     char vessel_label[64];
     out_job jobs[5];
-    int njobs = 0, k;
+    int njobs = 0, k, have_replan = 0, first_counts[4];
+    skerry_result rres;
+    skerry_info rinfo;
+    skerry_status rs = SKERRY_OK;
+    skerry_pose rstart;
+    out_replan orp;
     cli_backend progress_be;
     struct skerry_nlp_backend progress_backend;
     chart_map chart;                /* a map read through GDAL (empty otherwise) */
@@ -1129,6 +1180,12 @@ int main(int argc, char **argv)
     if (o.has_budget) st.budget_s = o.budget;
     if (o.intervals > 0) st.intervals = o.intervals;
     st.steps = o.steps;
+    if (o.has_start_vel) {
+        start.u_mps = o.start_vel[0];
+        start.v_mps = o.start_vel[1];
+        start.r_radps = o.start_vel[2] * CLI_PI / 180.0;
+    }
+    if (o.has_goal_speed) goal.u_mps = o.goal_speed;
     if (o.vessel) {
         size_t len = 0;
         skerry_error verr;
@@ -1159,6 +1216,12 @@ int main(int argc, char **argv)
         st.vessel = &vessel;
         snprintf(vessel_label, sizeof vessel_label, "%s (%s)", vp.name, base_name(o.vessel));
         vessel_name = vessel_label;
+    }
+    {   /* nominal speed for t_max = L / U: --speed, default min(5 m/s, u_max) */
+        skerry_vessel_params tv;
+        if (o.vessel) tv = vp; else skerry_vessel_telemetron(&tv);
+        if (o.has_speed) st.u_nom_mps = o.speed;
+        else st.u_nom_mps = tv.u_max_mps < 5.0 ? tv.u_max_mps : 5.0;
     }
 
     /* step 3's back end; its progress on stderr unless --quiet */
@@ -1291,10 +1354,48 @@ int main(int argc, char **argv)
              info.memory_bytes / 1048576.0, pool_size / 1048576.0);
 
     code = exit_for_status(s);
+    /* --replan-at: replan from the trajectory's state at T (plus the offset); the
+       outputs then show the replanned trajectory */
+    if (o.has_replan && code == EXIT_OK && st.steps == 3) {
+        skerry_pose cur;
+        if (skerry_plan_state_at(pl, o.replan_at, &cur, NULL, NULL) != SKERRY_OK) {
+            fail_line("--replan-at: no verified plan to replan from");
+            code = EXIT_PLAN;
+        } else {
+            cur.north_m += o.replan_off[0];
+            cur.east_m += o.replan_off[1];
+            cur.psi_rad += o.replan_off[2] * CLI_PI / 180.0;
+            memset(&rres, 0, sizeof rres);
+            rs = skerry_replan(pl, o.replan_at, &cur, &goal, &st, &rres, &rinfo);
+            have_replan = 1;
+            rstart = cur;
+            progress("replan at %.1f s from %.1f N %.1f E heading %.1f deg, %.2f m/s: %s, %s%s%s; "
+                     "%d Ipopt iterations, step 3 %.1f ms, total %.1f ms; energy %.4g J (the "
+                     "previous plan's from there: %.4g J)", o.replan_at, cur.north_m, cur.east_m,
+                     cur.psi_rad * 180.0 / CLI_PI, cur.u_mps, skerry_status_str(rs),
+                     rinfo.replan == SKERRY_REPLAN_WARM ? "warm (from the previous plan)"
+                                                        : "full plan",
+                     rinfo.replan_reason[0] ? ": " : "", rinfo.replan_reason, rinfo.iterations,
+                     rinfo.ocp_ms, rinfo.total_ms, rinfo.energy_J, rinfo.previous_tail_energy_J);
+            if (rs != SKERRY_OK && rs != SKERRY_W_BUDGET && rs != SKERRY_W_WARMSTART_ONLY) {
+                fail_line("replan failed: %s%s%s", skerry_status_str(rs),
+                          rinfo.detail[0] ? ": " : "", rinfo.detail);
+                code = EXIT_PLAN;
+            } else if (rs != SKERRY_OK) {
+                code = EXIT_PARTIAL;
+            }
+        }
+    }
+    {   /* the first plan's counts for the summary; the results the outputs show (the
+           first plan's are gone from the pool once the replan ran) */
+        first_counts[0] = res.n_trajectory; first_counts[1] = res.n_warmstart;
+        first_counts[2] = res.n_roadmap_path; first_counts[3] = res.n_refined_path;
+        if (have_replan) res = rres;
+    }
     if (s == SKERRY_E_START) explain_end(pl, "start", &start, st.clearance_m, ends_msg, sizeof ends_msg);
     if (s == SKERRY_E_GOAL) explain_end(pl, "goal", &goal, st.clearance_m, ends_msg, sizeof ends_msg);
     if (code == EXIT_ENDS) {
-        fail_line("%s", ends_msg[0] ? ends_msg : skerry_status_str(s));
+        fail_line("%s", info.detail[0] ? info.detail : ends_msg[0] ? ends_msg : skerry_status_str(s));
     } else if (code != EXIT_OK && code != EXIT_PARTIAL) {
         if (info.capacity_limit[0])
             fail_line("planning failed: %s (limit %s)", skerry_status_str(s),
@@ -1311,8 +1412,9 @@ int main(int argc, char **argv)
                       "t_max %.0f s, %d intervals)", skerry_status_str(s),
                       info.solver_status_text, info.iterations, info.t_max_s, info.intervals);
         else
-            fail_line("planning failed: %s", skerry_status_str(s));
-    } else if (code == EXIT_PARTIAL) {
+            fail_line("planning failed: %s%s%s", skerry_status_str(s),
+                      info.detail[0] ? ": " : "", info.detail);
+    } else if (code == EXIT_PARTIAL && !have_replan) {
         progress("note: %s", skerry_status_str(s));
     }
 
@@ -1348,10 +1450,16 @@ int main(int argc, char **argv)
             if (info.t_max_s > 0 && L < sizeof sub)
                 snprintf(sub + L, sizeof sub - L, "; t_max %.0f s", info.t_max_s);
             L = strlen(sub);
-            if (res.n_trajectory > 0 && L < sizeof sub)
+            if (first_counts[0] > 0 && L < sizeof sub)
                 snprintf(sub + L, sizeof sub - L, "; energy %.3g J, %d iterations, "
                          "min clearance %.1f m", info.energy_J, info.iterations,
                          info.min_clearance_m);
+            L = strlen(sub);
+            if (have_replan && L < sizeof sub)
+                snprintf(sub + L, sizeof sub - L, "; shown: the replan from %.0f s (%s, "
+                         "%d iterations, energy %.3g J)", o.replan_at,
+                         rinfo.replan == SKERRY_REPLAN_WARM ? "warm" : "full",
+                         rinfo.iterations, rinfo.energy_J);
         }
 
         for (k = 0; k < 5 && !werr; k++) {
@@ -1384,10 +1492,10 @@ int main(int argc, char **argv)
             } else if (k == 1) {
                 out_geo_input gi;
                 gi.res = &res;
-                gi.start = start;
+                gi.start = have_replan ? rstart : start;
                 gi.goal = goal;
                 gi.status = tok;
-                gi.energy_J = res.n_trajectory > 0 ? info.energy_J : NAN;
+                gi.energy_J = res.n_trajectory > 0 ? (have_replan ? rinfo.energy_J : info.energy_J) : NAN;
                 gi.t_max_s = info.t_max_s;
                 gi.inv = inv_proj;
                 gi.inv_ctx = &map;
@@ -1398,7 +1506,7 @@ int main(int argc, char **argv)
                 sc.map = &md;
                 sc.rm_nodes = rn; sc.rm_n = rnn; sc.rm_edges = re; sc.rm_ne = rne;
                 sc.res = &res;
-                sc.start = start; sc.goal = goal;
+                sc.start = have_replan ? rstart : start; sc.goal = goal;
                 sc.has_start = sc.has_goal = 1;
                 sc.goal_heading_set = st.goal_heading_set;
                 sc.clearance_m = st.clearance_m;
@@ -1428,10 +1536,20 @@ int main(int argc, char **argv)
                 sm.vessel_name = vessel_name;
                 sm.limits_pool_bytes = (double)pool_size;
                 sm.limits = &lim;
-                sm.n_trajectory = res.n_trajectory;
-                sm.n_warmstart = res.n_warmstart;
-                sm.n_roadmap_path = res.n_roadmap_path;
-                sm.n_refined_path = res.n_refined_path;
+                sm.n_trajectory = first_counts[0];
+                sm.n_warmstart = first_counts[1];
+                sm.n_roadmap_path = first_counts[2];
+                sm.n_refined_path = first_counts[3];
+                if (have_replan) {
+                    orp.at_s = o.replan_at;
+                    orp.offset[0] = o.replan_off[0];
+                    orp.offset[1] = o.replan_off[1];
+                    orp.offset[2] = o.replan_off[2];
+                    orp.info = &rinfo;
+                    orp.status = out_status_token(rs);
+                    orp.n_trajectory = rres.n_trajectory;
+                    sm.replan = &orp;
+                }
                 memset(&cxs, 0, sizeof cxs);   /* origin, start/goal lat/lon, chart */
                 cxs.chart = chart.desc.npts > 0 ? &chart : NULL;
                 cxs.has_origin = map.desc.has_origin;
