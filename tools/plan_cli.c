@@ -1014,9 +1014,9 @@ typedef struct out_job {
 
 static int exit_for_status(skerry_status s)
 {
+    if (s == SKERRY_OK) return EXIT_OK;
+    if (skerry_status_usable(s)) return EXIT_PARTIAL;   /* warm start only, budget */
     switch (s) {
-    case SKERRY_OK: return EXIT_OK;
-    case SKERRY_W_WARMSTART_ONLY: case SKERRY_W_BUDGET: return EXIT_PARTIAL;
     case SKERRY_E_START: case SKERRY_E_GOAL: return EXIT_ENDS;
     case SKERRY_E_PARSE: case SKERRY_E_MAP: return EXIT_INPUT;
     case SKERRY_E_ARG: return EXIT_USAGE;
@@ -1090,6 +1090,7 @@ int main(int argc, char **argv)
     if (rc > 0) return EXIT_OK;
     if (rc < 0) return EXIT_USAGE;
     quiet_flag = o.quiet;
+    o.cx.quiet = o.quiet;
 
     memset(&map, 0, sizeof map);
     memset(&res, 0, sizeof res);
@@ -1115,6 +1116,12 @@ int main(int argc, char **argv)
     }
     progress("map %s: %d rings, %d vertices%s (%.0f ms)", base_name(o.map), map.desc.nrings,
              map.desc.npts, map.desc.has_origin ? "" : ", no WGS84 origin", map.load_ms);
+    if ((o.cx.mission || o.cx.gpx) && !map.desc.has_origin) {
+        fail_line("%s needs a map with a WGS84 origin; %s has none (give --origin LAT,LON)",
+                  o.cx.mission ? "--mission" : "--gpx", o.map);
+        cli_map_free(&map);
+        return EXIT_USAGE;
+    }
     if ((o.start_ll || o.goal_ll || o.geojson) && !map.desc.has_origin) {
         fail_line("%s needs a map with a WGS84 origin; %s has none",
                   o.geojson ? "--geojson" : o.start_ll ? "--start-ll" : "--goal-ll", o.map);
@@ -1300,15 +1307,17 @@ int main(int argc, char **argv)
         if (info.nlp_backend && st.backend == &progress_backend)
             info.nlp_backend = o.backend == 1 ? "native" : "ipopt";
         if (s == SKERRY_E_CAPACITY && attempt < 4) {
-            const char *c = info.capacity_limit;
             int grown = 1;
-            if (strstr(c, "interval")) lim.max_intervals = clamp_limit(lim.max_intervals * 2.0);
-            else if (strstr(c, "generator")) lim.max_generators = clamp_limit(lim.max_generators * 2.0);
-            else if (strstr(c, "node")) lim.max_nodes = clamp_limit(lim.max_nodes * 2.0);
-            else if (strstr(c, "path")) lim.max_path = clamp_limit(lim.max_path * 4.0);
-            else grown = 0;
+            switch (info.limit) {
+            case SKERRY_LIMIT_INTERVALS: lim.max_intervals = clamp_limit(lim.max_intervals * 2.0); break;
+            case SKERRY_LIMIT_GENERATORS: lim.max_generators = clamp_limit(lim.max_generators * 2.0); break;
+            case SKERRY_LIMIT_NODES: lim.max_nodes = clamp_limit(lim.max_nodes * 2.0); break;
+            case SKERRY_LIMIT_PATH: lim.max_path = clamp_limit(lim.max_path * 4.0); break;
+            default: grown = 0; break;
+            }
             if (grown) {
-                progress("limit %s too small, retrying with a larger pool", c);
+                progress("limit %s too small, retrying with a larger pool",
+                         skerry_limit_name(info.limit));
                 continue;
             }
         }
@@ -1579,6 +1588,9 @@ int main(int argc, char **argv)
             }
             jobs[k].open = 0;
         }
+        if (!werr && cx_write_outputs(&o.cx, &md, map.chart, map.name, &res, ok_plan,
+                                      map.desc.lat0_deg, map.desc.lon0_deg) != 0)
+            werr = 1;   /* --export-map, --mission, --gpx (cli_charts.c) */
         if (werr) {
             /* remove the outputs already renamed: all or nothing */
             for (k = 0; k < njobs; k++)
