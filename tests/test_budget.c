@@ -247,10 +247,9 @@ static void budget_cut_anywhere_gives_an_honest_status(void **state)
     skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
     fake_clock fc;
     skerry_status st;
-    int reads, k, seen[SKERRY_STATUS_COUNT];
+    int reads, k, seen_ok = 0, seen_budget = 0;
     (void)state;
     tp_open(&t, 512);
-    memset(seen, 0, sizeof seen);
     /* a clock that advances 1 ms per read: the budget is a count of clock reads, the
        same on every machine */
     t.port.now_s = fake_now;
@@ -279,7 +278,8 @@ static void budget_cut_anywhere_gives_an_honest_status(void **state)
         fc.t = 0.0;
         s.budget_s = (k + 0.5) * fc.dt;
         st = skerry_plan(t.p, &a, &g, &s, &r, &in);
-        seen[st]++;
+        seen_ok += st == SKERRY_OK;
+        seen_budget += st == SKERRY_E_BUDGET;
         assert_true(st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY ||
                     st == SKERRY_E_BUDGET || st == SKERRY_E_VERIFY);
         if (st == SKERRY_E_VERIFY) assert_true(in.fallback_text[0] != '\0');
@@ -290,8 +290,8 @@ static void budget_cut_anywhere_gives_an_honest_status(void **state)
         if (st != SKERRY_OK) assert_true(in.budget_note[0] != '\0');
         check_honest(st, &r, &in, &a);
     }
-    assert_true(seen[SKERRY_E_BUDGET] > 0);   /* small budgets end the plan */
-    assert_true(seen[SKERRY_OK] > 0);         /* and a large one does not */
+    assert_true(seen_budget > 0);   /* small budgets end the plan */
+    assert_true(seen_ok > 0);         /* and a large one does not */
     tp_close(&t);
 }
 

@@ -132,7 +132,8 @@ static const skerry_status all_status[] = {
     SKERRY_OK, SKERRY_W_BUDGET, SKERRY_W_WARMSTART_ONLY,
     SKERRY_E_ARG, SKERRY_E_NOMEM, SKERRY_E_CAPACITY, SKERRY_E_PARSE, SKERRY_E_MAP,
     SKERRY_E_NOMAP, SKERRY_E_BACKEND, SKERRY_E_INTERNAL,
-    SKERRY_E_START, SKERRY_E_GOAL, SKERRY_E_NOPATH, SKERRY_E_VERIFY
+    SKERRY_E_START, SKERRY_E_GOAL, SKERRY_E_NOPATH, SKERRY_E_VERIFY,
+    SKERRY_E_BUDGET, SKERRY_E_CANCELLED
 };
 #define N_STATUS ((int)(sizeof all_status / sizeof all_status[0]))
 
@@ -153,7 +154,7 @@ static void every_status_has_its_own_sentence(void **state)
     assert_string_equal(skerry_status_str((skerry_status)3), "unknown status");
     assert_string_equal(skerry_status_str((skerry_status)-9), "unknown status");
     assert_string_equal(skerry_status_str((skerry_status)-99), "unknown status");
-    assert_string_equal(skerry_status_str((skerry_status)-104), "unknown status");
+    assert_string_equal(skerry_status_str((skerry_status)-106), "unknown status");
 }
 
 /* The result model: 0 success, > 0 usable, -1..-99 API errors, <= -100 plan outcomes
@@ -166,7 +167,7 @@ static void status_signs_and_helpers_tell_the_kinds_apart(void **state)
         skerry_status st = all_status[i];
         int usable = st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY;
         int failure = st == SKERRY_E_START || st == SKERRY_E_GOAL || st == SKERRY_E_NOPATH ||
-                      st == SKERRY_E_VERIFY;
+                      st == SKERRY_E_VERIFY || st == SKERRY_E_BUDGET || st == SKERRY_E_CANCELLED;
         assert_int_equal(skerry_status_usable(st), usable);
         assert_int_equal(skerry_status_plan_failure(st), failure);
         assert_int_equal(usable, (int)st >= 0);
@@ -174,7 +175,7 @@ static void status_signs_and_helpers_tell_the_kinds_apart(void **state)
         assert_int_equal(!usable && !failure, (int)st < 0 && (int)st > -100);
     }
     assert_int_equal(skerry_status_usable((skerry_status)3), 0);
-    assert_int_equal(skerry_status_plan_failure((skerry_status)-104), 0);
+    assert_int_equal(skerry_status_plan_failure((skerry_status)-106), 0);
 }
 
 static void limit_names_match_the_limits_fields(void **state)
