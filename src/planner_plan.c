@@ -92,6 +92,33 @@ static skerry_status prepare(sk_plan_ctx *c)
     return sk_plan_check_states(c);
 }
 
+/* Cost model of step 1 for the budget (never start what cannot finish): the
+   built-in roadmaps cost about SK_COST_STEP1_S per Voronoi generator (one per dd of
+   ring perimeter, plus the ring vertices) or per grid cell, times 2; measured on
+   stavanger_north, dd 1 to 100 (docs/benchmarks.md): 0.5 us per unit on the idle
+   host, 2.5-4 us at load 13. Plug-in builders are not predicted. */
+#define SK_COST_STEP1_S 1.5e-6
+
+static double predict_step1(const sk_plan_ctx *c)
+{
+    const sk_map *m = &c->p->map;
+    const skerry_settings *s = c->s;
+    double units = 0.0;
+    int r, k;
+    if (s->roadmap_builder) return 0.0;
+    if (s->roadmap == SKERRY_ROADMAP_GRID) {
+        units = ((m->bmax.x - m->bmin.x) / s->dd_m + 1.0) * ((m->bmax.y - m->bmin.y) / s->dd_m + 1.0);
+    } else {
+        for (r = 0; r < m->nring; r++) {
+            const sk_ring *g = &m->ring[r];
+            for (k = 0; k < g->n; k++)
+                units += sk_v2_dist(m->v[g->first + k], m->v[g->first + (k + 1) % g->n]);
+        }
+        units = units / s->dd_m + (double)m->nv;
+    }
+    return 2.0 * SK_COST_STEP1_S * units;
+}
+
 /* Steps 1..settings.steps, stopping at the first that does not succeed; a warm
    replan runs step 3 alone on the previous plan's tail. */
 static skerry_status run_steps(sk_plan_ctx *c, int warm)
@@ -108,6 +135,9 @@ static skerry_status run_steps(sk_plan_ctx *c, int warm)
         if (st != SKERRY_OK) return st;
         return sk_plan_step3(c);
     }
+    if (c->budget.limit_s > 0.0 &&
+        !sk_budget_affords(&c->budget, predict_step1(c), "step 1 (roadmap and search)"))
+        return sk_plan_budget_status(c);
     st = sk_plan_step1(c);
     if (st != SKERRY_OK || c->s->steps == 1) return st;
     if (sk_budget_check(&c->budget, "step 1 (roadmap and search)"))
