@@ -213,6 +213,14 @@ typedef struct skerry_settings {
                                      warm start, so the NLP is the same; the
                                      projection follows project_warmstart; a failed
                                      solve still falls back to the warm start) */
+    const char *ipopt_options;    /* extra options of the built-in Ipopt back end in step
+                                     3: "name value" lines ('#' starts a comment), set
+                                     after skerry's own warm-start defaults
+                                     (docs/benchmarks.md, "Step 3 on Ipopt"), so they
+                                     override them; NULL (default):
+                                     none. skerry_ipopt_check_options() checks them;
+                                     an option Ipopt rejects makes the plan
+                                     SKERRY_E_BACKEND. Must outlive the plan call. */
 } skerry_settings;
 
 void skerry_settings_default(skerry_settings *s);

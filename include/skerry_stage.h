@@ -161,6 +161,12 @@ typedef struct skerry_nlp_native {
 void skerry_nlp_native_init(skerry_nlp_native *nb, void *work, size_t work_bytes,
                             double (*now_s)(void *ctx), void *now_ctx);
 
+/* Checks Ipopt option lines ("name value", as skerry_nlp_options.extra_options and
+   skerry_settings.ipopt_options) against Ipopt without solving anything: 0 if Ipopt
+   accepts every one, else -1 with a sentence naming the first rejected line in err
+   (errcap bytes; err may be NULL). lines NULL: 0. Host builds only. */
+int skerry_ipopt_check_options(const char *lines, char *err, size_t errcap);
+
 #ifdef __cplusplus
 }
 #endif

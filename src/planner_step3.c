@@ -22,6 +22,10 @@
 
 #define SK_CORRIDOR_MARGIN_M 1.0    /* extra corridor shrink, m */
 #define SK_CORRIDOR_TRUST_M 300.0   /* trust box half side around each warm-start point */
+/* Ipopt options for a solve from the step-2 warm start (measured over the bench
+   scenarios: docs/benchmarks.md, "Step 3 on Ipopt"); settings.ipopt_options come
+   after them and override them. Not used with settings.initial_guess = 1. */
+#define SK_IPOPT_WARM_OPTIONS ""
 #define SK_CORRIDOR_MAX_HS 6        /* land halfspaces per constrained point */
 #define SK_VERIFY_DEFECT 1e-3       /* max NLP defect accepted (any component) */
 #define SK_NLP_TOL 1e-6             /* back end tolerance */
@@ -238,6 +242,18 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
     }
     opt.print_level = s->verbose > 0 ? s->verbose : 0;
     opt.lbfgs = s->lbfgs;
+    /* skerry's Ipopt defaults, then the caller's options (later lines override) */
+    {
+        const char *def = s->initial_guess == 0 ? SK_IPOPT_WARM_OPTIONS : "";
+        size_t l0 = strlen(def), l1 = s->ipopt_options ? strlen(s->ipopt_options) : 0;
+        char *lines = SK_NEW(&p->arena, char, l0 + l1 + 2);
+        if (!lines) return SKERRY_E_NOMEM;
+        memcpy(lines, def, l0);
+        lines[l0] = '\n';
+        if (l1) memcpy(lines + l0 + 1, s->ipopt_options, l1);
+        lines[l0 + 1 + l1] = '\0';
+        opt.extra_options = lines;
+    }
     memset(&o->nres, 0, sizeof o->nres);
     sk_nlp_reset_timer(o->nlp);
     st = be->solve(be->ctx, &o->prob, &opt, &o->nres);

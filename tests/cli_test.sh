@@ -70,7 +70,7 @@ else
 fi
 for opt in --map --start --goal --start-ll --goal-ll --scenario --roadmap --dd --clearance \
            --tmax --intervals --vessel --budget --steps --quiet --version --csv --geojson \
-           --svg --plot --json; do
+           --svg --plot --json --ipopt-option; do
   if ! printf '%s' "$out" | grep -q -- "$opt"; then bad "--help lists $opt" "missing"; fi
 done
 run --version
@@ -105,6 +105,12 @@ expect_fail "non-integer intervals" 2 "--intervals: '2.5' is not an integer" \
   --map "$MAP" --start "$START" --goal "$GOAL" --intervals 2.5
 expect_fail "unknown roadmap" 2 "--roadmap: 'hex' is not voronoi or grid" \
   --map "$MAP" --start "$START" --goal "$GOAL" --roadmap hex
+expect_fail "unknown Ipopt option" 2 "^plan_cli: --ipopt-option: Ipopt rejected the option 'no_such_option 1'" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option no_such_option=1
+expect_fail "Ipopt option out of range" 2 "Ipopt rejected the option 'mu_init -1'" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option mu_init=-1
+expect_fail "Ipopt option without a value" 2 "^plan_cli: --ipopt-option: 'mu_init' is not NAME=VALUE" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option mu_init
 expect_fail "unknown option" 2 "unknown option '--frobnicate'" \
   --map "$MAP" --start "$START" --goal "$GOAL" --frobnicate 3
 expect_fail "stray argument" 2 "unexpected argument 'extra'" \
@@ -274,6 +280,16 @@ else
   bad "--steps 2 run" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
 fi
 
+# --ipopt-option reaches Ipopt: an iteration cap of 2 stops step 3 after 2 iterations
+# (exit 5 if the iterate verifies, 1 if not), and the JSON echoes the option
+run --quiet --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option max_iter=2 \
+  --ipopt-option=tol=1e-7 --json -
+if { [ "$rc" -eq 5 ] || [ "$rc" -eq 1 ]; } && printf '%s' "$out" | grep -q '"iterations": 2,' &&
+   printf '%s' "$out" | grep -q '"ipopt_options": "max_iter 2\\ntol 1e-7\\n"'; then
+  ok "--ipopt-option max_iter=2: 2 iterations (exit $rc), options in the JSON"
+else
+  bad "--ipopt-option max_iter=2" "exit $rc; $(printf '%s' "$out" | grep -E '"iterations"|ipopt_options')"
+fi
 run --map "$MAP" --start "$START" --goal "$GOAL" --steps 1 --json -
 if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -q '"roadmap": {' && printf '%s' "$err" | grep -q 'step 1'; then
   ok "--steps 1 --json -: JSON on stdout, progress on stderr"

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
+#include <stdio.h>
 #include <cmocka.h>
 #include "skerry.h"
 #include "skerry_port.h"
@@ -126,6 +127,7 @@ static void settings_defaults_match_the_header(void **state)
     assert_null(s.roadmap_builder);
     assert_null(s.backend);
     assert_int_equal(s.initial_guess, 0);
+    assert_null(s.ipopt_options);
 }
 
 static void every_status_has_its_own_sentence(void **state)
@@ -838,6 +840,64 @@ static void full_plan_on_a_synthetic_map_is_verified(void **state)
     tp_close(&t);
 }
 
+/* settings.ipopt_options reach Ipopt after skerry's own options, and Ipopt's answer
+   counts: an iteration cap of 2 is obeyed, an unknown option fails the back end. */
+typedef struct opt_capture { char lines[512]; } opt_capture;
+static skerry_status capture_solve(void *ctx, skerry_nlp_problem *prob,
+                                   const skerry_nlp_options *opt, skerry_nlp_result *res)
+{
+    opt_capture *oc = (opt_capture *)ctx;
+    const struct skerry_nlp_backend *ip = skerry_nlp_backend_ipopt();
+    snprintf(oc->lines, sizeof oc->lines, "%s", opt->extra_options ? opt->extra_options : "(null)");
+    return ip->solve(ip->ctx, prob, opt, res);
+}
+
+static void ipopt_options_setting_reaches_ipopt(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    opt_capture oc;
+    struct skerry_nlp_backend be;
+    char err[300];
+    size_t n;
+    (void)state;
+    small_limits(&lim);
+    tp_open(&t, &lim, island_map);
+    skerry_settings_default(&s);
+    s.ipopt_options = "max_iter 2\n";
+    (void)skerry_plan(t.p, &a, &g, &s, &res, &info);
+    assert_int_equal(info.iterations, 2);
+    assert_int_equal(info.solver_status, -1);   /* Ipopt: maximum number of iterations */
+    s.ipopt_options = "no_such_option 1\n";
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_BACKEND);
+    /* the caller's lines come last (Ipopt: a later value replaces an earlier one) */
+    memset(&oc, 0, sizeof oc);
+    be.solve = capture_solve;
+    be.ctx = &oc;
+    s.backend = &be;
+    s.ipopt_options = "mu_init 0.1\n";
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_int_equal(info.verified, 1);
+    n = strlen(oc.lines);
+    assert_true(n >= 12 && strcmp(oc.lines + n - 12, "mu_init 0.1\n") == 0);
+    s.ipopt_options = NULL;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_null(strstr(oc.lines, "mu_init 0.1"));
+    tp_close(&t);
+    /* the check without a solve */
+    assert_int_equal(skerry_ipopt_check_options("# comment\nmu_init 1e-3\nmumps_mem_percent 100\n"
+                                                "mu_strategy monotone\n", err, sizeof err), 0);
+    assert_int_equal(skerry_ipopt_check_options(NULL, err, sizeof err), 0);
+    assert_int_equal(skerry_ipopt_check_options("mu_init 1e-3\nmu_init -1\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "'mu_init -1'"));
+    assert_int_equal(skerry_ipopt_check_options("mu_init\n", err, sizeof err), -1);
+    assert_int_equal(skerry_ipopt_check_options("no_such_option 2\n", NULL, 0), -1);
+}
+
 /* fake back ends for the fallback rules */
 typedef struct fake_be { int mode; } fake_be;
 enum { FAKE_SETUP_FAIL, FAKE_SOLVER_FAIL, FAKE_OK_UNTOUCHED, FAKE_BUDGET_GOOD, FAKE_BUDGET_BAD };
@@ -1233,6 +1293,7 @@ int main(void)
         cmocka_unit_test(oom_loop_steps2),
         cmocka_unit_test(full_plan_on_a_synthetic_map_is_verified),
         cmocka_unit_test(fallback_rules_follow_the_verification),
+        cmocka_unit_test(ipopt_options_setting_reaches_ipopt),
         cmocka_unit_test(two_planners_do_not_interfere_steps3),
         cmocka_unit_test(oom_loop_steps3),
         cmocka_unit_test(stavanger_headline_scenario_is_optimised_and_verified),

@@ -6,8 +6,9 @@
  *               [--variant 'LABEL=name value;name value'] ...
  *   bench_ipopt --worker MAP SCENARIO [--timing] [--opt 'name value'] ...
  *
- * Configurations: "base" (BIN, another build of this program: see `make bench-ipopt`)
- * if given, "this" (this build, default options) and one per --variant (this build
+ * Configurations: "base" (BIN, another build of this program: see `make bench-ipopt`;
+ * without any argument, as in make bench, the one `make bench-ipopt-base` builds, if
+ * present, with --timing), "this" (this build, default options) and one per --variant (this build
  * with extra Ipopt options). Ratios are against the first configuration. Every
  * configuration runs every scenario R times (default 1), as a separate worker
  * process; the configurations take turns scenario by scenario, in an order that
@@ -47,6 +48,7 @@
 #define MAX_CONF 16
 #define MAX_REPS 16
 #define MAX_OPTS 32
+#define DEFAULT_BASE "build/ipopt-base/c7ca609/build/bench_ipopt"
 
 static const char *const MAPS[] = {
     "maps/stavanger_north_osm_clean.geojson",
@@ -81,6 +83,21 @@ static skerry_status wrap_solve(void *ctx, skerry_nlp_problem *prob,
         if (l0) { strcat(lines, opt->extra_options); strcat(lines, "\n"); }
         if (l1) strcat(lines, w->extra);
         o.extra_options = lines;
+    }
+    if (w->stats && getenv("BENCH_IPOPT_W0") && prob->m > 0) {
+        double *g = malloc(sizeof(double) * (size_t)prob->m), vd = 0, vc = 0, vb = 0;
+        if (g && prob->g(prob->ctx, prob->w0, g) == 0) {
+            for (i = 0; i < prob->m; i++) {
+                double v = g[i] > prob->g_u[i] ? g[i] - prob->g_u[i] : (g[i] < prob->g_l[i] ? prob->g_l[i] - g[i] : 0);
+                if (prob->g_l[i] == prob->g_u[i]) { if (v > vd) vd = v; } else if (v > vc) vc = v;
+            }
+            for (i = 0; i < prob->n; i++) {
+                double v = prob->w0[i] > prob->w_u[i] ? prob->w0[i] - prob->w_u[i] : (prob->w0[i] < prob->w_l[i] ? prob->w_l[i] - prob->w0[i] : 0);
+                if (v > vb) vb = v;
+            }
+            fprintf(stderr, "w0: defect %.3g corridor %.3g bounds %.3g\n", vd, vc, vb);
+        }
+        free(g);
     }
     st = w->inner->solve(w->inner->ctx, prob, &o, res);
     free(lines);
@@ -317,6 +334,16 @@ int main(int argc, char **argv)
             snprintf(cf->label, sizeof cf->label, "base");
             snprintf(cf->bin, sizeof cf->bin, "%s", argv[++i]);
         }
+    }
+    /* without arguments (make bench): the baseline of make bench-ipopt-base if built */
+    if (argc == 1 && access(DEFAULT_BASE, X_OK) == 0) {
+        snprintf(conf[0].label, sizeof conf[0].label, "base");
+        snprintf(conf[0].bin, sizeof conf[0].bin, "%s", DEFAULT_BASE);
+        nconf = 1;
+        timing = 1;
+    } else if (argc == 1) {
+        printf("bench_ipopt: no baseline (%s; make bench-ipopt-base builds it): this build "
+               "only\n", DEFAULT_BASE);
     }
     snprintf(conf[nconf].label, sizeof conf[nconf].label, "this");
     snprintf(conf[nconf].bin, sizeof conf[nconf].bin, "%s", self);

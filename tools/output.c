@@ -401,6 +401,7 @@ int out_write_summary(FILE *f, const out_summary *s)
     jw_num(&w, "budget_s", st->budget_s);
     jw_num(&w, "u_nom_mps", st->u_nom_mps);
     jw_str(&w, "vessel", s->vessel_name);
+    jw_str(&w, "ipopt_options", st->ipopt_options);   /* null: none */
     jw_end(&w);
 
     jw_obj(&w, "roadmap");

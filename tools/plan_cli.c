@@ -73,6 +73,9 @@ static const char *const usage_text =
 "  --intervals N         shooting intervals (default: about 5 s each)\n"
 "  --budget S            wall-clock budget of the plan, 0 = none (default 10)\n"
 "  --steps 1|2|3         run steps 1..N (default 3)\n"
+"  --ipopt-option NAME=VALUE  an Ipopt option for step 3 (repeatable); it overrides\n"
+"                        skerry's own Ipopt defaults (e.g. mu_init=0.1); an option\n"
+"                        Ipopt does not accept is a usage error\n"
 "\n"
 "outputs (each written to FILE.tmp and renamed when complete):\n"
 "  --csv FILE            trajectory samples: t,north,east,heading,u,v,r,X,N in s, m, m,\n"
@@ -358,6 +361,7 @@ typedef struct cli_opts {
     int roadmap;                    /* -1 unset */
     double dd, clearance, tmax, budget;
     int has_dd, has_clearance, has_tmax, has_budget;
+    char ipopt_opts[4096];   /* --ipopt-option NAME=VALUE, as "NAME VALUE" lines */
     int intervals, steps;
     int quiet;
     int view_route;
@@ -615,7 +619,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
               IS("--dd") || IS("--clearance") || IS("--tmax") || IS("--intervals") ||
               IS("--vessel") || IS("--budget") || IS("--steps") || IS("--csv") ||
               IS("--geojson") || IS("--svg") || IS("--plot") || IS("--json") ||
-              IS("--svg-view"))) {
+              IS("--svg-view") || IS("--ipopt-option"))) {
             fail_line("unknown option '%s' (see --help)", name);
             return -1;
         }
@@ -690,6 +694,27 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             if (parse_int(name, val, 1, 1000000, &o->intervals)) return -1;
         } else if (IS("--steps")) {
             if (parse_int(name, val, 1, 3, &o->steps)) return -1;
+        } else if (IS("--ipopt-option")) {
+            const char *q = strchr(val, '='), *c;
+            size_t used = strlen(o->ipopt_opts), need = strlen(val) + 2;
+            for (c = val; *c; c++)
+                if (isspace((unsigned char)*c) || *c == '#') break;
+            if (!q || q == val || q[1] == '\0' || *c) {
+                fail_line("--ipopt-option: '%s' is not NAME=VALUE (no spaces or '#')", val);
+                return -1;
+            }
+            if (used + need > sizeof o->ipopt_opts) {
+                fail_line("--ipopt-option: more than %u bytes of options",
+                          (unsigned)sizeof o->ipopt_opts - 1);
+                return -1;
+            }
+            memcpy(o->ipopt_opts + used, val, (size_t)(q - val));
+            used += (size_t)(q - val);
+            o->ipopt_opts[used++] = ' ';
+            memcpy(o->ipopt_opts + used, q + 1, strlen(q + 1));
+            used += strlen(q + 1);
+            o->ipopt_opts[used++] = '\n';
+            o->ipopt_opts[used] = '\0';
         }
 #undef IS
     }
@@ -1028,6 +1053,10 @@ int main(int argc, char **argv)
     if (rc > 0) return EXIT_OK;
     if (rc < 0) return EXIT_USAGE;
     quiet_flag = o.quiet;
+    if (o.ipopt_opts[0] && skerry_ipopt_check_options(o.ipopt_opts, err, sizeof err) != 0) {
+        fail_line("--ipopt-option: %s", err);
+        return EXIT_USAGE;
+    }
 
     memset(&map, 0, sizeof map);
     memset(&res, 0, sizeof res);
@@ -1117,6 +1146,7 @@ int main(int argc, char **argv)
     if (o.has_tmax) st.t_max_s = o.tmax;
     if (o.has_budget) st.budget_s = o.budget;
     if (o.intervals > 0) st.intervals = o.intervals;
+    if (o.ipopt_opts[0]) st.ipopt_options = o.ipopt_opts;
     st.steps = o.steps;
     if (o.vessel) {
         size_t len = 0;

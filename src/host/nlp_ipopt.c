@@ -177,10 +177,33 @@ static skerry_status sk_ipopt_status(int raw, int budget_hit, int user_stop, con
     }
 }
 
-/* "name value" lines; '#' starts a comment. Integer-looking values are tried as
-   integer options first, then as numbers; numeric ones as numbers; else strings.
-   Returns 0, or -1 if Ipopt rejected an option. */
-static int add_extra(IpoptProblem ip, const char *s)
+/* Ipopt 3.11's integer-valued options among those a caller may want to set: an
+   integer-looking value of any other option is tried as a number first (a failed try
+   makes Ipopt print a complaint on stdout, so the right type goes first). */
+static int int_option(const char *name)
+{
+    static const char *const ints[] = {
+        "max_iter", "print_level", "file_print_level", "print_frequency_iter",
+        "max_soc", "acceptable_iter", "watchdog_shortened_iter_trigger",
+        "watchdog_trial_iter_max", "max_refinement_steps", "min_refinement_steps",
+        "mumps_mem_percent", "mumps_permuting_scaling", "mumps_pivot_order",
+        "mumps_scaling", "limited_memory_max_history", "limited_memory_max_skipping",
+        "max_resto_iter", "accept_after_max_steps", "derivative_test_first_index",
+        "soc_method", "adaptive_mu_kkterror_red_iters", "quality_function_max_section_steps",
+        "num_linear_variables", "max_filter_resets", "filter_reset_trigger"
+    };
+    size_t i;
+    for (i = 0; i < sizeof ints / sizeof ints[0]; i++)
+        if (strcmp(name, ints[i]) == 0) return 1;
+    return 0;
+}
+
+/* "name value" lines; '#' starts a comment. A value that reads fully as an integer
+   is an integer option for the names in int_option() and a number otherwise (each
+   falling back to the other type), one that reads fully as a number is a number,
+   anything else a string. Returns 0, or -1 if Ipopt rejected an option; then the
+   rejected line (trimmed) is in bad[0..badcap-1] when bad is not NULL. */
+static int add_extra(IpoptProblem ip, const char *s, char *bad, size_t badcap)
 {
     char name[96], val[160];
     int lines = 0;
@@ -201,20 +224,60 @@ static int add_extra(IpoptProblem ip, const char *s)
             long iv;
             double dv;
             int ok;
-            if (vl == 0) return -1;
-            iv = strtol(val, &end, 10);
-            if (*end == '\0') {
-                ok = AddIpoptIntOption(ip, name, (int)iv)
-                  || AddIpoptNumOption(ip, name, (double)iv);
-            } else {
-                dv = strtod(val, &end);
-                ok = *end == '\0' ? AddIpoptNumOption(ip, name, dv) : AddIpoptStrOption(ip, name, val);
+            if (vl == 0) ok = 0;
+            else {
+                iv = strtol(val, &end, 10);
+                if (*end == '\0') {
+                    ok = int_option(name)
+                       ? (AddIpoptIntOption(ip, name, (int)iv) || AddIpoptNumOption(ip, name, (double)iv))
+                       : (AddIpoptNumOption(ip, name, (double)iv) || AddIpoptIntOption(ip, name, (int)iv));
+                } else {
+                    dv = strtod(val, &end);
+                    ok = *end == '\0' ? AddIpoptNumOption(ip, name, dv) : AddIpoptStrOption(ip, name, val);
+                }
             }
-            if (!ok) return -1;
+            if (!ok) {
+                if (bad && badcap > 0) snprintf(bad, badcap, "%s %s", name, val);
+                return -1;
+            }
         }
         s = *e ? e + 1 : e;
     }
     return 0;
+}
+
+/* ---- option check without a solve ---------------------------------------------- */
+static sk_ipbool chk_f(sk_ipidx n, sk_ipnum *x, sk_ipbool nx, sk_ipnum *o, UserDataPtr u)
+{ (void)n; (void)x; (void)nx; (void)u; *o = 0.0; return SK_IP_TRUE; }
+static sk_ipbool chk_grad(sk_ipidx n, sk_ipnum *x, sk_ipbool nx, sk_ipnum *g, UserDataPtr u)
+{ (void)n; (void)x; (void)nx; (void)u; g[0] = 0.0; return SK_IP_TRUE; }
+static sk_ipbool chk_g(sk_ipidx n, sk_ipnum *x, sk_ipbool nx, sk_ipidx m, sk_ipnum *g, UserDataPtr u)
+{ (void)n; (void)x; (void)nx; (void)m; (void)g; (void)u; return SK_IP_TRUE; }
+static sk_ipbool chk_jac(sk_ipidx n, sk_ipnum *x, sk_ipbool nx, sk_ipidx m, sk_ipidx ne,
+                         sk_ipidx *ir, sk_ipidx *jc, sk_ipnum *v, UserDataPtr u)
+{ (void)n; (void)x; (void)nx; (void)m; (void)ne; (void)ir; (void)jc; (void)v; (void)u; return SK_IP_TRUE; }
+
+int skerry_ipopt_check_options(const char *lines, char *err, size_t errcap)
+{
+    sk_ipnum lo = -1.0, hi = 1.0;
+    IpoptProblem ip;
+    char bad[260];
+    int rc;
+    if (err && errcap > 0) err[0] = '\0';
+    if (!lines) return 0;
+    ip = CreateIpoptProblem(1, &lo, &hi, 0, NULL, NULL, 0, 0, 0, chk_f, chk_g, chk_grad,
+                            chk_jac, NULL);
+    if (!ip) {
+        if (err && errcap > 0) snprintf(err, errcap, "Ipopt back end: CreateIpoptProblem failed");
+        return -1;
+    }
+    bad[0] = '\0';
+    rc = add_extra(ip, lines, bad, sizeof bad);
+    FreeIpoptProblem(ip);
+    if (rc != 0 && err && errcap > 0)
+        snprintf(err, errcap, "Ipopt rejected the option '%s' (unknown name, wrong type or "
+                 "value out of range)", bad);
+    return rc;
 }
 
 static skerry_status ipopt_solve_unlocked(void *bctx, skerry_nlp_problem *prob,
@@ -272,7 +335,7 @@ static skerry_status ipopt_solve_unlocked(void *bctx, skerry_nlp_problem *prob,
             ok &= AddIpoptStrOption(ip, "derivative_test", "second-order") != 0;
         else if (opt->derivative_test >= 3)
             ok &= AddIpoptStrOption(ip, "derivative_test", "only-second-order") != 0;
-        if (ok && opt->extra_options && add_extra(ip, opt->extra_options) != 0) ok = 0;
+        if (ok && opt->extra_options && add_extra(ip, opt->extra_options, NULL, 0) != 0) ok = 0;
         if (!ok) {
             free(c.last_x);
             FreeIpoptProblem(ip);
