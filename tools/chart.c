@@ -123,6 +123,14 @@ static int vx_bbox(void *ctx, double *x, double *y)
 
 typedef struct ned_ctx { double lat0, lon0; } ned_ctx;
 
+static int vx_count(void *ctx, double *x, double *y)
+{
+    (void)x;
+    (void)y;
+    (*(long *)ctx)++;
+    return 0;
+}
+
 /* lon/lat -> (x east, y north) metres through the library's projection */
 static int vx_ned(void *ctx, double *x, double *y)
 {
@@ -640,6 +648,7 @@ int chart_load(const char *path, const chart_options *opt, chart_map *out, char 
             } else if (!OGR_G_IsValid(g)) {
                 v = OGR_G_MakeValid(g);
             }
+            geom_walk(g, vx_count, &out->raw_nogo_vertices);
             if (v) {
                 add_polygons(nogo, v);
                 OGR_G_DestroyGeometry(v);

@@ -81,6 +81,8 @@ typedef struct chart_map {
     int nlayers;
     int npolygons, nholes, nland_vertices;
     int boundary_vertices;
+    long raw_nogo_vertices;  /* charts: vertices of the no-go features as read (points
+                                count 1), before growing, merging and clipping */
     int slivers[2];          /* charts: holes < CHART_MIN_HOLE_M2 filled; land polygons
                                 < CHART_MIN_HOLE_M2 (those < 1e-3 m^2 left out) */
     int coverage_parts_ignored; /* M_COVR parts apart from the largest (reported) */

@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static void out_xml_text(FILE *f, const char *s)
@@ -68,12 +69,67 @@ static void deg_label(char *buf, size_t cap, double v, int lat)
                                                         : (v < 0 ? 'W' : 'E'));
 }
 
+/* a track from a plan_cli CSV (lat, lon columns), in the map's frame */
+typedef struct track { skerry_point *p; int n; char label[96]; } track;
+
+static int read_track(const char *spec, const skerry_map_desc *d, track *t)
+{
+    char path[1024], line[1024];
+    const char *eq = strchr(spec, '=');
+    FILE *f;
+    int ilat = -1, ilon = -1, cap = 0;
+    size_t n = eq ? (size_t)(eq - spec) : strlen(spec);
+    memset(t, 0, sizeof *t);
+    snprintf(path, sizeof path, "%.*s", (int)(n < sizeof path ? n : sizeof path - 1), spec);
+    snprintf(t->label, sizeof t->label, "%.95s", eq ? eq + 1 : path);
+    f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "plan_cli: --overlay: cannot open %s\n", path);
+        return -1;
+    }
+    if (fgets(line, sizeof line, f)) {
+        char *tok, *save = NULL;
+        int k = 0;
+        for (tok = strtok_r(line, ",\r\n", &save); tok; tok = strtok_r(NULL, ",\r\n", &save), k++) {
+            if (!strcmp(tok, "lat")) ilat = k;
+            if (!strcmp(tok, "lon")) ilon = k;
+        }
+    }
+    if (ilat < 0 || ilon < 0 || !d->has_origin) {
+        fprintf(stderr, "plan_cli: --overlay: %s has no lat,lon columns (a plan_cli CSV of a "
+                "map with an origin) or the map has no origin\n", path);
+        fclose(f);
+        return -1;
+    }
+    while (fgets(line, sizeof line, f)) {
+        char *tok, *save = NULL;
+        double lat = NAN, lon = NAN;
+        int k = 0;
+        skerry_point q;
+        for (tok = strtok_r(line, ",\r\n", &save); tok; tok = strtok_r(NULL, ",\r\n", &save), k++) {
+            if (k == ilat) lat = strtod(tok, NULL);
+            if (k == ilon) lon = strtod(tok, NULL);
+        }
+        if (skerry_geo_to_ned(d->lat0_deg, d->lon0_deg, lat, lon, &q) != SKERRY_OK) continue;
+        if (t->n == cap) {
+            skerry_point *np;
+            cap = cap ? 2 * cap : 1024;
+            np = realloc(t->p, sizeof *np * (size_t)cap);
+            if (!np) break;
+            t->p = np;
+        }
+        t->p[t->n++] = q;
+    }
+    fclose(f);
+    return t->n >= 2 ? 0 : -1;
+}
+
 static int write_svg(FILE *f, const skerry_map_desc *d, const chart_map *cm,
-                     const char *name, const char *credit)
+                     const char *name, const char *credit, const track *tr, int ntr)
 {
     double b[4] = { 1e300, -1e300, 1e300, -1e300 }, W = 1000.0, lat0 = d->lat0_deg,
            lon0 = d->lon0_deg;
-    double top = 50.0, bottom = 70.0, left = 84.0, right = 20.0, H;
+    double top = 50.0, bottom = 70.0 + 20.0 * ntr, left = 84.0, right = 20.0, H;
     cv v;
     int i, j, bnd = 0;
     for (i = 0; i < d->nrings; i++)
@@ -86,6 +142,20 @@ static int write_svg(FILE *f, const skerry_map_desc *d, const chart_map *cm,
         if (p->east_m > b[3]) b[3] = p->east_m;
     }
     if (!(b[1] > b[0] && b[3] > b[2])) return -1;
+    if (ntr > 0) {   /* zoom to the tracks */
+        double t4[4] = { 1e300, -1e300, 1e300, -1e300 }, pad;
+        int k;
+        for (i = 0; i < ntr; i++)
+            for (k = 0; k < tr[i].n; k++) {
+                if (tr[i].p[k].north_m < t4[0]) t4[0] = tr[i].p[k].north_m;
+                if (tr[i].p[k].north_m > t4[1]) t4[1] = tr[i].p[k].north_m;
+                if (tr[i].p[k].east_m < t4[2]) t4[2] = tr[i].p[k].east_m;
+                if (tr[i].p[k].east_m > t4[3]) t4[3] = tr[i].p[k].east_m;
+            }
+        pad = 0.12 * fmax(t4[1] - t4[0], t4[3] - t4[2]) + 500.0;
+        b[0] = fmax(b[0], t4[0] - pad); b[1] = fmin(b[1], t4[1] + pad);
+        b[2] = fmax(b[2], t4[2] - pad); b[3] = fmin(b[3], t4[3] + pad);
+    }
     v.nmin = b[0]; v.nmax = b[1]; v.emin = b[2]; v.emax = b[3];
     v.s = W / (b[3] - b[2]);
     if ((b[1] - b[0]) * v.s > 1.4 * W) v.s = 1.4 * W / (b[1] - b[0]);
@@ -95,18 +165,21 @@ static int write_svg(FILE *f, const skerry_map_desc *d, const chart_map *cm,
     fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/"
             "2000/svg\" width=\"%.0f\" height=\"%.0f\" font-family=\"DejaVu Sans, Helvetica, "
             "Arial, sans-serif\">\n", left + (b[3] - b[2]) * v.s + right, top + H + bottom);
+    fprintf(f, "<clipPath id=\"mapclip\"><rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
+            "height=\"%.1f\"/></clipPath>\n", left, top, (b[3] - b[2]) * v.s, H);
     fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"#f4f1ea\"/>\n");
     fprintf(f, "<text x=\"%.0f\" y=\"22\" font-size=\"16\" font-weight=\"bold\">skerry map: ",
             left);
     out_xml_text(f, name);
     fprintf(f, "</text>\n<text x=\"%.0f\" y=\"40\" font-size=\"12\">", left);
     if (cm && cm->is_chart)
-        fprintf(f, "S-57 chart, updates applied; no-go: land, depths and soundings under "
-                "%.2f m, unsurveyed areas (%d polygons, %d holes, %d vertices)",
+        fprintf(f, "S-57, updates applied; no-go under %.2f m: land, shallows, hazards, "
+                "unsurveyed (%d polygons, %d holes, %d vertices)",
                 cm->safety_depth_m, cm->npolygons, cm->nholes, cm->nland_vertices);
     else
         fprintf(f, "%d rings, %d vertices; origin %.6f, %.6f", d->nrings, d->npts, lat0, lon0);
     fprintf(f, "</text>\n");
+    fprintf(f, "<g clip-path=\"url(#mapclip)\">\n");
     /* water inside the boundary */
     fprintf(f, "<path fill=\"#ffffff\" stroke=\"#333\" stroke-width=\"1\" d=\"");
     ring_path(f, &v, d->pts, d->rings[bnd].first, d->rings[bnd].count);
@@ -133,6 +206,22 @@ static int write_svg(FILE *f, const skerry_map_desc *d, const chart_map *cm,
         ring_path(f, &v, d->pts, r->first, r->count);
     }
     fprintf(f, "\"/>\n");
+    {   /* tracks */
+        static const char *const col[4] = { "#c0392b", "#7d3c98", "#117a65", "#b9770e" };
+        for (i = 0; i < ntr; i++) {
+            fprintf(f, "<path fill=\"none\" stroke=\"%s\" stroke-width=\"2.2\"%s d=\"",
+                    col[i], i ? " stroke-dasharray=\"7 4\"" : "");
+            for (j = 0; j < tr[i].n; j++)
+                fprintf(f, "%s%.1f %.1f", j ? "L" : "M", cx_x(&v, tr[i].p[j].east_m),
+                        cx_y(&v, tr[i].p[j].north_m));
+            fprintf(f, "\"/>\n<circle cx=\"%.1f\" cy=\"%.1f\" r=\"4\" fill=\"#1e8449\"/>"
+                    "<rect x=\"%.1f\" y=\"%.1f\" width=\"8\" height=\"8\" fill=\"#922b21\"/>\n",
+                    cx_x(&v, tr[i].p[0].east_m), cx_y(&v, tr[i].p[0].north_m),
+                    cx_x(&v, tr[i].p[tr[i].n - 1].east_m) - 4,
+                    cx_y(&v, tr[i].p[tr[i].n - 1].north_m) - 4);
+        }
+    }
+    fprintf(f, "</g>\n");
     /* graticule: meridians and parallels are straight lines in the local frame */
     if (d->has_origin) {
         skerry_point p0 = { b[0], b[2] }, p1 = { b[1], b[3] };
@@ -186,6 +275,17 @@ static int write_svg(FILE *f, const skerry_map_desc *d, const chart_map *cm,
         out_xml_text(f, credit);
         fprintf(f, "</text>\n");
     }
+    {   /* track legend */
+        static const char *const col[4] = { "#c0392b", "#7d3c98", "#117a65", "#b9770e" };
+        for (i = 0; i < ntr; i++) {
+            fprintf(f, "<line x1=\"%.0f\" y1=\"%.0f\" x2=\"%.0f\" y2=\"%.0f\" stroke=\"%s\" "
+                    "stroke-width=\"2.2\"%s/><text x=\"%.0f\" y=\"%.0f\" font-size=\"11\">",
+                    left, top + H + 68 + 20.0 * i, left + 24, top + H + 68 + 20.0 * i, col[i],
+                    i ? " stroke-dasharray=\"7 4\"" : "", left + 30, top + H + 72 + 20.0 * i);
+            out_xml_text(f, tr[i].label);
+            fprintf(f, "</text>\n");
+        }
+    }
     fprintf(f, "</svg>\n");
     return ferror(f) ? -1 : 0;
 }
@@ -228,11 +328,23 @@ int cx_map_only(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
             fprintf(stderr, "plan_cli: --svg: %s\n", err);
             return 6;
         }
-        if (write_svg(of.f, d, chart, name, credit) != 0) {
+        track tr[4];
+        int nt = 0, bad = 0;
+        for (i = 0; i < c->n_overlay; i++) {
+            if (read_track(c->overlay[i], d, &tr[nt]) != 0) {
+                free(tr[nt].p);
+                bad = 1;
+                break;
+            }
+            nt++;
+        }
+        if (bad || write_svg(of.f, d, chart, name, credit, tr, nt) != 0) {
+            for (i = 0; i < nt; i++) free(tr[i].p);
             out_abort(&of);
             fprintf(stderr, "plan_cli: --svg: could not write %s\n", svg_path);
-            return 6;
+            return bad ? 3 : 6;
         }
+        for (i = 0; i < nt; i++) free(tr[i].p);
         if (out_commit(&of, err, sizeof err) != 0) {
             fprintf(stderr, "plan_cli: --svg: %s\n", err);
             return 6;

@@ -42,6 +42,8 @@ const char *const cx_usage_text =
 "  --margin M            grow the land box by M for maps without a stated boundary\n"
 "  --map FILE --svg F    without a start and goal: draw the map (depth shaded for\n"
 "                        charts, lat/lon graticule) and print its extent\n"
+"  --overlay CSV[=LABEL] with a map-only --svg: draw a plan_cli CSV track (its lat,lon\n"
+"                        columns) over the map and zoom to the tracks (up to 4)\n"
 "  --departure TIME      GPX start time, UTC, YYYY-MM-DDTHH:MM:SSZ (default: now)\n";
 
 void cx_init(cx_opts *c)
@@ -54,7 +56,7 @@ void cx_init(cx_opts *c)
 
 static const char *const cx_names[] = { "--draft", "--under-keel", "--hazard-radius",
     "--origin", "--margin", "--map-reader", "--export-map", "--mission",
-    "--mission-tolerance", "--gpx", "--departure" };
+    "--mission-tolerance", "--gpx", "--departure", "--overlay" };
 
 int cx_is_option(const char *name)
 {
@@ -140,6 +142,12 @@ int cx_parse_option(cx_opts *c, const char *name, const char *val)
         c->mission = val;
     } else if (strcmp(name, "--gpx") == 0) {
         c->gpx = val;
+    } else if (strcmp(name, "--overlay") == 0) {
+        if (c->n_overlay >= 4) {
+            cx_fail("--overlay: at most 4 tracks");
+            return -1;
+        }
+        c->overlay[c->n_overlay++] = val;
     } else if (strcmp(name, "--departure") == 0) {
         if (mission_parse_utc(val, &c->departure_unix_s) != 0) {
             cx_fail("--departure: '%s' is not a UTC time YYYY-MM-DDTHH:MM:SS[.sss]Z", val);

@@ -28,6 +28,8 @@ typedef struct cx_opts {
     double mission_tol_m;       /* default 2 m */
     int has_departure; double departure_unix_s;   /* --departure (GPX times) */
     int quiet;                  /* --quiet: no progress lines */
+    const char *overlay[4];     /* --overlay CSV[=LABEL]: tracks drawn on a map-only SVG */
+    int n_overlay;
 } cx_opts;
 
 extern const char *const cx_usage_text;   /* appended to plan_cli --help */
