@@ -308,5 +308,46 @@ else
   bad "text map, steps 3" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
 fi
 
+# ---- charts, geo and autopilot outputs (tools/cli_charts.c; docs/charts.md) ----------
+rm -rf "$T/o"; mkdir -p "$T/o"
+run --map "$MAP" --svg "$T/o/map.svg" --export-map "$T/o/map.txt" --quiet
+if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -q 'extent north' && printf '%s' "$out" | grep -q 'lat 58.95' &&
+   grep -q '</svg>' "$T/o/map.svg" && grep -q "59°00.000'N" "$T/o/map.svg" && head -5 "$T/o/map.txt" | grep -q '^skerry-map 1'; then
+  ok "map only: extent printed, SVG with graticule, --export-map text"
+else
+  bad "map only" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+run --map "$T/o/map.txt" --start "$START" --goal "$GOAL" --steps 2 --quiet --json "$T/o/x.json"
+if [ "$rc" -eq 0 ] && grep -q '"origin": {' "$T/o/x.json"; then
+  ok "--export-map: the exported text map plans, origin kept"
+else
+  bad "--export-map" "the exported map does not plan: exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+run --map "$MAP" --start "$START" --goal "$GOAL" --steps 2 --quiet --json "$T/o/ll.json" \
+  --mission "$T/o/m.waypoints" --gpx "$T/o/t.gpx" --departure 2026-12-18T12:00:00Z --geojson "$T/o/t.geojson"
+if [ "$rc" -eq 0 ] && [ "$(head -1 "$T/o/m.waypoints")" = "QGC WPL 110" ] && grep -q '	178	' "$T/o/m.waypoints" &&
+   grep -q '<time>2026-12-18T12:00:00.000Z</time>' "$T/o/t.gpx" && grep -q '"times_s":\[' "$T/o/t.geojson" &&
+   grep -q '"start_ll": \[' "$T/o/ll.json" && grep -q '"goal_ll": \[' "$T/o/ll.json"; then
+  ok "--mission, --gpx, GeoJSON times, start_ll/goal_ll in the JSON"
+else
+  bad "--mission/--gpx" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+run --map "$MAP" --start-ll 5.6,59.06 --goal "$GOAL" --steps 1
+[ "$rc" -eq 2 ] && printf '%s' "$err" | grep -q 'look swapped' && ok "--start-ll swapped: exit 2, says so" ||
+  bad "--start-ll swapped" "exit $rc: $err"
+printf '{"type":"FeatureCollection","features":[{"type":"Feature","properties":{},"geometry":{"type":"LineString","coordinates":[[5.7,59.0],[5.8,59.0]]}}]}' >"$T/line.geojson"
+printf '{"type":"FeatureCollection","features":[{"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[310000,6540000],[311000,6540000],[311000,6541000],[310000,6540000]]]}}]}' >"$T/proj.geojson"
+for r in builtin gdal; do
+  run --map "$T/line.geojson" --map-reader $r --svg "$T/o/e.svg"
+  [ "$rc" -eq 3 ] && printf '%s' "$err" | grep -q 'coastline' && ok "$r: a LineString map says coastline" ||
+    bad "$r LineString" "exit $rc: $err"
+  run --map "$T/proj.geojson" --map-reader $r --svg "$T/o/e.svg"
+  [ "$rc" -eq 3 ] && printf '%s' "$err" | grep -q 'projected' && ok "$r: projected coordinates say so" ||
+    bad "$r projected" "exit $rc: $err"
+done
+run --map "$MAP" --map-reader gdal --origin 59.025,5.7 --start "$START" --goal "$GOAL" --steps 2 --quiet --json "$T/o/g.json"
+[ "$rc" -eq 0 ] && grep -q '"driver": "GeoJSON"' "$T/o/g.json" && ok "--map-reader gdal --origin: plans, chart summary" ||
+  bad "--map-reader gdal" "exit $rc: $err"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

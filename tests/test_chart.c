@@ -433,10 +433,12 @@ static void updates_are_applied(void **state)
     GDALClose(b);
 }
 
+/* SKERRY_CHART_FULL=1: every scenario through step 3 (minutes; the default make test
+   runs steps 1-2 and the headline through step 3 below). */
 static void scenarios_keep_clear_of_raw_nogo(void **state)
 {
     scen sc[32];
-    int ns, i;
+    int ns, i, full = getenv("SKERRY_CHART_FULL") != NULL;
     const oracle *o;
     tplan t;
     (void)state;
@@ -453,20 +455,31 @@ static void scenarios_keep_clear_of_raw_nogo(void **state)
         skerry_status s;
         int feat = -1, bad;
         ends_of(&sc[i], &g_chart.desc, &st, &gl);
+        const skerry_sample *smp;
+        int n;
         skerry_settings_default(&set);
-        set.steps = 2;
+        set.steps = full ? 3 : 2;
+        set.budget_s = 120.0;
         set.clearance_m = T_CLEAR;
         s = skerry_plan(t.p, &st, &gl, &set, &res, &info);
         if (s != SKERRY_OK) fprintf(stderr, "scenario %s: %s\n", sc[i].name, skerry_status_str(s));
         assert_int_equal(s, SKERRY_OK);
         assert_true(res.n_warmstart > 2);
+        if (full) {
+            assert_true(info.verified);
+            assert_true(res.n_trajectory > 2);
+        }
+        smp = full ? res.trajectory : res.warmstart;
+        n = full ? res.n_trajectory : res.n_warmstart;
         /* the request: it starts at the start asked for and ends at the goal */
-        assert_true(hypot(res.warmstart[0].north_m - st.north_m,
-                          res.warmstart[0].east_m - st.east_m) < 1e-6);
-        assert_true(hypot(res.warmstart[res.n_warmstart - 1].north_m - gl.north_m,
-                          res.warmstart[res.n_warmstart - 1].east_m - gl.east_m) < 1.0);
-        bad = oracle_first_violation(o, res.warmstart, res.n_warmstart, g_chart.desc.lat0_deg,
-                                     g_chart.desc.lon0_deg, &feat);
+        assert_true(hypot(smp[0].north_m - st.north_m, smp[0].east_m - st.east_m) < 1e-6);
+        assert_true(hypot(smp[n - 1].north_m - gl.north_m, smp[n - 1].east_m - gl.east_m) < 1.0);
+        bad = oracle_first_violation(o, smp, n, g_chart.desc.lat0_deg, g_chart.desc.lon0_deg,
+                                     &feat);
+        if (full)
+            fprintf(stderr, "scenario %s: step 3 verified, %d samples clear of the raw no-go "
+                    "by %g m, min clearance %.1f m\n", sc[i].name, n, T_CLEAR,
+                    info.min_clearance_m);
         if (bad >= 0)
             fprintf(stderr, "scenario %s: warm-start sample %d within %g m of raw no-go "
                     "feature %d\n", sc[i].name, bad, T_CLEAR, feat);

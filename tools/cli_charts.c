@@ -365,3 +365,100 @@ fail:
     if (c->export_map) remove(c->export_map);
     return -1;
 }
+
+/* ---- why a chart blocks a plan -------------------------------------------------------- */
+static int in_ring(const skerry_point *p, const skerry_ring *r, double n, double e)
+{
+    int i, j, c = 0;
+    for (i = 0, j = r->count - 1; i < r->count; j = i++) {
+        const skerry_point *a = &p[r->first + i], *b = &p[r->first + j];
+        if ((a->north_m > n) != (b->north_m > n) &&
+            e < (b->east_m - a->east_m) * (n - a->north_m) / (b->north_m - a->north_m) +
+                a->east_m)
+            c = !c;
+    }
+    return c;
+}
+
+/* DRVAL1 of the depth area holding (n, e); 1 if found */
+static int depth_at(const chart_map *cm, double n, double e, double *d, int *dredged)
+{
+    int i, j;
+    for (i = 0; i < cm->nareas; i++) {
+        const chart_area *a = &cm->areas[i];
+        int in;
+        if (a->nrings < 1) continue;
+        in = in_ring(cm->shade_pts, &cm->shade_rings[a->first_ring], n, e);
+        for (j = 1; in && j < a->nrings; j++)
+            if (in_ring(cm->shade_pts, &cm->shade_rings[a->first_ring + j], n, e)) in = 0;
+        if (in) {
+            *d = a->drval1_m;
+            *dredged = a->dredged;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+void cx_explain_chart(const chart_map *cm, const char *what, const skerry_pose *start,
+                      const skerry_pose *goal)
+{
+    double d;
+    int dr, k, crossed = 0;
+    double deepest = -1e300, shallowest = 1e300;
+    if (!cm || !cm->is_chart) return;
+    if (strcmp(what, "route") != 0) {
+        const skerry_pose *q = strcmp(what, "start") == 0 ? start : goal;
+        if (depth_at(cm, q->north_m, q->east_m, &d, &dr) && d < cm->safety_depth_m)
+            cx_fail("on the chart the %s lies in a %s area of %.1f m (DRVAL1), shallower "
+                    "than the no-go depth %.2f m (draft + under-keel clearance)", what,
+                    dr ? "dredged" : "depth", d, cm->safety_depth_m);
+        return;
+    }
+    /* along the straight line: the shallow depth areas it crosses */
+    for (k = 0; k <= 400; k++) {
+        double n = start->north_m + (goal->north_m - start->north_m) * k / 400.0;
+        double e = start->east_m + (goal->east_m - start->east_m) * k / 400.0;
+        if (depth_at(cm, n, e, &d, &dr) && d < cm->safety_depth_m) {
+            crossed++;
+            if (d > deepest) deepest = d;
+            if (d < shallowest) shallowest = d;
+        }
+    }
+    if (crossed)
+        cx_fail("on the chart the straight line crosses water of %.1f to %.1f m (DRVAL1), "
+                "shallower than the no-go depth %.2f m (draft + under-keel clearance); a "
+                "route around it may not exist at this clearance: try a smaller "
+                "--under-keel, --clearance or --dd", shallowest, deepest, cm->safety_depth_m);
+    else
+        cx_fail("on the chart the straight line crosses no depth area shallower than "
+                "%.2f m: land, a hazard or the coverage boundary blocks the route",
+                cm->safety_depth_m);
+}
+
+static int in_box(const skerry_map_desc *d, double lat, double lon)
+{
+    double b[4] = { 1e300, -1e300, 1e300, -1e300 };
+    skerry_point q;
+    int i;
+    for (i = 0; i < d->npts; i++) {
+        if (d->pts[i].north_m < b[0]) b[0] = d->pts[i].north_m;
+        if (d->pts[i].north_m > b[1]) b[1] = d->pts[i].north_m;
+        if (d->pts[i].east_m < b[2]) b[2] = d->pts[i].east_m;
+        if (d->pts[i].east_m > b[3]) b[3] = d->pts[i].east_m;
+    }
+    if (skerry_geo_to_ned(d->lat0_deg, d->lon0_deg, lat, lon, &q) != SKERRY_OK) return 0;
+    return q.north_m >= b[0] && q.north_m <= b[1] && q.east_m >= b[2] && q.east_m <= b[3];
+}
+
+int cx_check_ll(const skerry_map_desc *d, const char *opt, const double *ll)
+{
+    if (!d->has_origin || in_box(d, ll[0], ll[1])) return 0;
+    if (fabs(ll[1]) <= 90.0 && in_box(d, ll[1], ll[0])) {
+        cx_fail("%s: %.7g,%.7g lies outside the map, but %.7g,%.7g lies inside it: latitude "
+                "and longitude look swapped (the order is LAT,LON)", opt, ll[0], ll[1], ll[1],
+                ll[0]);
+        return -1;
+    }
+    return 0;   /* outside: the planner reports it with the map's own words */
+}

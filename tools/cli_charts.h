@@ -69,6 +69,13 @@ int cx_map_only(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
 int cx_write_outputs(const cx_opts *c, const skerry_map_desc *md, const chart_map *cm,
                      const char *name, const skerry_result *res, int ok_plan,
                      double lat0_deg, double lon0_deg);
+/* After a failed plan on a chart: one line naming the depth that blocks it. what is
+   "start" or "goal" (the end lies in water shallower than the no-go depth) or "route"
+   (the shallow depths the straight line crosses). Nothing for other maps. */
+void cx_explain_chart(const chart_map *cm, const char *what, const skerry_pose *start,
+                      const skerry_pose *goal);
+/* --start-ll / --goal-ll outside the map whose swap lies inside: -1 after saying so. */
+int cx_check_ll(const skerry_map_desc *d, const char *opt, const double *ll);
 /* Writes --export-map (the map d as skerry text, a note on its source first). */
 int cx_export_map(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
                   const char *name);

@@ -1140,6 +1140,11 @@ int main(int argc, char **argv)
                  scen.goal[0], scen.goal[1],
                  scen.reprojected ? " (moved from the scenario file's origin)" : "");
     }
+    if ((o.start_ll && cx_check_ll(&map.desc, "--start-ll", o.start)) ||
+        (o.goal_ll && cx_check_ll(&map.desc, "--goal-ll", o.goal))) {   /* cli_charts.c */
+        cli_map_free(&map);
+        return EXIT_USAGE;
+    }
     if (o.has_start) {
         double n = o.start[0], e = o.start[1];
         if (o.start_ll) cli_map_forward(&map, o.start[0], o.start[1], &n, &e);
@@ -1387,7 +1392,9 @@ int main(int argc, char **argv)
     if (s == SKERRY_E_GOAL) explain_end(pl, "goal", &goal, st.clearance_m, ends_msg, sizeof ends_msg);
     if (code == EXIT_ENDS) {
         fail_line("%s", info.detail[0] ? info.detail : ends_msg[0] ? ends_msg : skerry_status_str(s));
+        cx_explain_chart(map.chart, s == SKERRY_E_START ? "start" : "goal", &start, &goal);
     } else if (code != EXIT_OK && code != EXIT_PARTIAL) {
+        if (s == SKERRY_E_NOPATH) cx_explain_chart(map.chart, "route", &start, &goal);
         if (info.capacity_limit[0])
             fail_line("planning failed: %s (limit %s)", skerry_status_str(s),
                       info.capacity_limit);
