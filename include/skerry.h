@@ -71,14 +71,18 @@ typedef enum skerry_status {
     SKERRY_E_START = -100,       /* start on land, outside the boundary or within clearance */
     SKERRY_E_GOAL = -101,        /* goal on land, outside the boundary or within clearance */
     SKERRY_E_NOPATH = -102,      /* no route from start to goal in the roadmap */
-    SKERRY_E_VERIFY = -103       /* no trajectory passed verification */
+    SKERRY_E_VERIFY = -103,      /* no trajectory passed verification */
+    SKERRY_E_BUDGET = -104,      /* the budget ran out before a usable trajectory: none
+                                    is returned (info.budget_note says where) */
+    SKERRY_E_CANCELLED = -105    /* the port's cancel hook stopped the plan before a
+                                    usable trajectory: none is returned */
 } skerry_status;
 
 /* 1 for SKERRY_OK, SKERRY_W_BUDGET and SKERRY_W_WARMSTART_ONLY: the result holds what
    was asked for (a trajectory with steps = 3); 0 otherwise. */
 int skerry_status_usable(skerry_status s);
 /* 1 for the plan outcomes without a trajectory (SKERRY_E_START, _GOAL, _NOPATH,
-   _VERIFY); 0 for success, usable outcomes and API errors. */
+   _VERIFY, _BUDGET, _CANCELLED); 0 for success, usable outcomes and API errors. */
 int skerry_status_plan_failure(skerry_status s);
 const char *skerry_status_str(skerry_status s);
 
@@ -229,7 +233,9 @@ typedef struct skerry_settings {
                                      clearance_m + half the hull diagonal, also for the
                                      start/goal checks */
     int steps;                    /* run steps 1..steps (1, 2 or 3; default 3) */
-    double u_nom_mps;             /* nominal speed for t_max = L/U (default 5 m/s) */
+    double u_nom_mps;             /* nominal speed for t_max = L/U (default 5 m/s;
+                                     at most 0.8 of the vessel's u_max_mps, so that a
+                                     slower vessel's default t_max is reachable) */
     double t_max_s;               /* fixed final time; <= 0: L/u_nom (default 0) */
     int intervals;                /* shooting intervals; <= 0: about 5 s each (default 0) */
     double budget_s;              /* wall-clock budget of a plan call; <= 0: none (default 10) */
@@ -326,6 +332,22 @@ typedef struct skerry_info {
                              skerry_plan; t_s for skerry_replan) */
     double previous_tail_energy_J;  /* skerry_replan: the previous solution's energy
                              from t_s to its end (-1: no previous plan) */
+    /* the budget (settings.budget_s) covers the whole call: steps 1-2, the corridors,
+       the NLP set-up, the projection, the solve, the verification and the fallback.
+       It is checked between them, inside their long loops, and before each against
+       a prediction of its cost, so a phase that cannot finish in what is left is not
+       started. When the budget or the cancel hook ends a plan, budget_note says in
+       which phase and why (e.g. "budget ended in step 3: solver (predicted 1200 ms,
+       left 31 ms)"); "" otherwise. The per-phase times above (roadmap_ms,
+       refine_ms, project_ms, ocp_ms, callback_ms, verify_ms) say where it went. */
+    char budget_note[96];
+    double verify_ms;     /* verification and fallback checks of step 3, ms */
+    /* Step 3's fallback: any returned trajectory, whatever the status, starts at the
+       start state, keeps the vessel's state and input bounds and the clearance, and
+       has a finite energy. When the solver's point is not usable and the warm start
+       fails one of these, no trajectory is returned and fallback_text says which
+       (e.g. "the warm start breaks the vessel's input bounds"); "" otherwise. */
+    const char *fallback_text;
 } skerry_info;
 
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,

@@ -44,6 +44,11 @@ void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const do
     o->X_N = XN[0]; o->N_Nm = XN[1];
 }
 
+skerry_status sk_plan_budget_status(const sk_plan_ctx *c)
+{
+    return c->budget.state == SK_BUDGET_CANCELLED ? SKERRY_E_CANCELLED : SKERRY_E_BUDGET;
+}
+
 void sk_plan_set_detail(skerry_info *info, const char *text)
 {
     info->detail[0] = '\0';

@@ -132,7 +132,8 @@ static const skerry_status all_status[] = {
     SKERRY_OK, SKERRY_W_BUDGET, SKERRY_W_WARMSTART_ONLY,
     SKERRY_E_ARG, SKERRY_E_NOMEM, SKERRY_E_CAPACITY, SKERRY_E_PARSE, SKERRY_E_MAP,
     SKERRY_E_NOMAP, SKERRY_E_BACKEND, SKERRY_E_INTERNAL,
-    SKERRY_E_START, SKERRY_E_GOAL, SKERRY_E_NOPATH, SKERRY_E_VERIFY
+    SKERRY_E_START, SKERRY_E_GOAL, SKERRY_E_NOPATH, SKERRY_E_VERIFY,
+    SKERRY_E_BUDGET, SKERRY_E_CANCELLED
 };
 #define N_STATUS ((int)(sizeof all_status / sizeof all_status[0]))
 
@@ -153,7 +154,7 @@ static void every_status_has_its_own_sentence(void **state)
     assert_string_equal(skerry_status_str((skerry_status)3), "unknown status");
     assert_string_equal(skerry_status_str((skerry_status)-9), "unknown status");
     assert_string_equal(skerry_status_str((skerry_status)-99), "unknown status");
-    assert_string_equal(skerry_status_str((skerry_status)-104), "unknown status");
+    assert_string_equal(skerry_status_str((skerry_status)-106), "unknown status");
 }
 
 /* The result model: 0 success, > 0 usable, -1..-99 API errors, <= -100 plan outcomes
@@ -166,7 +167,7 @@ static void status_signs_and_helpers_tell_the_kinds_apart(void **state)
         skerry_status st = all_status[i];
         int usable = st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY;
         int failure = st == SKERRY_E_START || st == SKERRY_E_GOAL || st == SKERRY_E_NOPATH ||
-                      st == SKERRY_E_VERIFY;
+                      st == SKERRY_E_VERIFY || st == SKERRY_E_BUDGET || st == SKERRY_E_CANCELLED;
         assert_int_equal(skerry_status_usable(st), usable);
         assert_int_equal(skerry_status_plan_failure(st), failure);
         assert_int_equal(usable, (int)st >= 0);
@@ -174,7 +175,7 @@ static void status_signs_and_helpers_tell_the_kinds_apart(void **state)
         assert_int_equal(!usable && !failure, (int)st < 0 && (int)st > -100);
     }
     assert_int_equal(skerry_status_usable((skerry_status)3), 0);
-    assert_int_equal(skerry_status_plan_failure((skerry_status)-104), 0);
+    assert_int_equal(skerry_status_plan_failure((skerry_status)-106), 0);
 }
 
 static void limit_names_match_the_limits_fields(void **state)
@@ -925,6 +926,34 @@ static skerry_status fake_solve(void *ctx, skerry_nlp_problem *prob, const skerr
     }
 }
 
+/* 1 if the warm start's first sample is the requested start state (within the
+   verification's node-gap bounds: 0.5 m, 0.01 rad modulo 2 pi, 0.05 m/s, 0.005 rad/s) */
+static int warmstart_starts_at(const skerry_result *r, const skerry_pose *a)
+{
+    const skerry_sample *q = r->warmstart;
+    double d = q->psi_rad - a->psi_rad;
+    d -= 6.283185307179586 * floor(d / 6.283185307179586 + 0.5);
+    return hypot(q->north_m - a->north_m, q->east_m - a->east_m) <= 0.5 && fabs(d) <= 0.01 &&
+           fabs(q->u_mps - a->u_mps) <= 0.05 && fabs(q->v_mps - a->v_mps) <= 0.05 &&
+           fabs(q->r_radps - a->r_radps) <= 0.005;
+}
+
+/* The warm-start fallback keeps its word: it is returned (W_WARMSTART_ONLY) only when
+   it starts at the requested start state; otherwise no trajectory, E_VERIFY, and the
+   reason. */
+static void expect_warmstart_fallback(skerry_status st, const skerry_result *r,
+                                      const skerry_info *in, const skerry_pose *a)
+{
+    if (warmstart_starts_at(r, a)) {
+        assert_int_equal(st, SKERRY_W_WARMSTART_ONLY);
+        assert_true(r->n_trajectory > 0);
+    } else {
+        assert_int_equal(st, SKERRY_E_VERIFY);
+        assert_int_equal(r->n_trajectory, 0);
+        assert_non_null(strstr(in->fallback_text, "start state"));
+    }
+}
+
 static void fallback_rules_follow_the_verification(void **state)
 {
     skerry_limits lim;
@@ -947,15 +976,15 @@ static void fallback_rules_follow_the_verification(void **state)
     assert_true(res.n_warmstart > 0);   /* steps 1-2 results stay for inspection */
     /* solver failure: the warm start, which keeps the clearance, flagged as such */
     fb.mode = FAKE_SOLVER_FAIL;
-    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    expect_warmstart_fallback(skerry_plan(t.p, &a, &g, &s, &res, &info), &res, &info, &a);
     assert_int_equal(info.verified, 0);
-    assert_true(res.n_trajectory > res.n_warmstart);
-    assert_true(info.min_clearance_m >= s.clearance_m - 0.5);
+    assert_true(res.n_trajectory == 0 || res.n_trajectory > res.n_warmstart);
+    if (res.n_trajectory > 0) assert_true(info.min_clearance_m >= s.clearance_m - 0.5);
     assert_int_equal(info.iterations, 7);
     /* success claimed on an undynamic point: never reported OK */
     fb.mode = FAKE_OK_UNTOUCHED;
     s.project_warmstart = 0;
-    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    expect_warmstart_fallback(skerry_plan(t.p, &a, &g, &s, &res, &info), &res, &info, &a);
     s.project_warmstart = 1;
     /* budget stop with a good iterate: that iterate, verified */
     fb.mode = FAKE_BUDGET_GOOD;
@@ -964,16 +993,23 @@ static void fallback_rules_follow_the_verification(void **state)
     check_trajectory(&t, &res, &info, &a, &g, s.clearance_m);
     /* budget stop with an iterate that crosses land: the warm start */
     fb.mode = FAKE_BUDGET_BAD;
-    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    expect_warmstart_fallback(skerry_plan(t.p, &a, &g, &s, &res, &info), &res, &info, &a);
     assert_int_equal(info.verified, 0);
-    /* the real back end with a budget too small to converge */
+    /* the real back end with a budget too small for anything: the budget's status or
+       a usable result, never a trajectory without a usable status */
     s.backend = NULL;
     s.budget_s = 1e-6;
     {
         skerry_status st = skerry_plan(t.p, &a, &g, &s, &res, &info);
-        assert_true(st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY);
+        assert_true(st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY ||
+                    st == SKERRY_E_BUDGET);
         if (st == SKERRY_W_BUDGET) assert_int_equal(info.verified, 1);
-        assert_true(res.n_trajectory > 0);
+        if (st == SKERRY_E_BUDGET) {
+            assert_int_equal(res.n_trajectory, 0);
+            assert_non_null(strstr(info.budget_note, "budget"));
+        } else {
+            assert_true(res.n_trajectory > 0);
+        }
     }
     tp_close(&t);
 }
