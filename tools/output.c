@@ -358,6 +358,8 @@ const char *out_status_token(skerry_status s)
     case SKERRY_E_GOAL: return "goal_invalid";
     case SKERRY_E_NOPATH: return "no_path";
     case SKERRY_E_VERIFY: return "verify_failed";
+    case SKERRY_E_BUDGET: return "budget_exhausted";
+    case SKERRY_E_CANCELLED: return "cancelled";
     }
     return "unknown";
 }
@@ -382,6 +384,8 @@ long out_status_code(skerry_status s)
     case SKERRY_W_WARMSTART_ONLY: return 12;
     case SKERRY_W_BUDGET: return 13;
     case SKERRY_E_VERIFY: return 14;
+    case SKERRY_E_BUDGET: return 15;
+    case SKERRY_E_CANCELLED: return 16;
     }
     return -1;
 }
@@ -476,6 +480,7 @@ int out_write_summary(FILE *f, const out_summary *s)
         jw_num(&w, "project_ms", in->project_ms);
         jw_int(&w, "project_iterations", in->project_iterations);
         jw_num(&w, "max_defect", in->max_defect);
+        jw_num(&w, "verify_ms", in->verify_ms);
         if (in->nlp_backend) jw_str(&w, "backend", in->nlp_backend);
         else jw_null(&w, "backend");
         jw_num(&w, "backend_work_bytes", (double)in->nlp_work_bytes);
@@ -483,6 +488,10 @@ int out_write_summary(FILE *f, const out_summary *s)
     } else {
         jw_null(&w, "ocp");
     }
+    /* where the budget (or the cancel hook) ended the plan; "" when it did not */
+    jw_str(&w, "budget_note", in->budget_note);
+    /* why the warm start was not returned when step 3 fell back on it; "" otherwise */
+    jw_str(&w, "fallback_text", in->fallback_text ? in->fallback_text : "");
 
     jw_num(&w, "total_ms", in->total_ms);
     jw_num(&w, "energy_J", s->n_trajectory > 0 ? in->energy_J : NAN);
