@@ -41,14 +41,21 @@ fr_base() {
   rm -rf "$r"
 }
 
+# Each root lives in its own tmpfs (SKERRY_CI_ROOT_SIZE, default 8g; a root with the
+# packages and a build takes about 2.5 GB): unpacking and dpkg skip the disk, and
+# dropping a root is an umount instead of deleting some 100,000 files (minutes on a
+# loaded disk).
 FR_ROOTS=()
+fr_drop() {  # fr_drop ROOT
+  umount "$1/var/cache/apt/archives" 2>/dev/null || true
+  umount "$1/proc" 2>/dev/null || true
+  umount "$1" 2>/dev/null || rm -rf --one-file-system "$1"
+  rmdir "$1" 2>/dev/null || true
+}
 fr_cleanup() {
   local r
-  for r in "${FR_ROOTS[@]}"; do
-    umount "$r/var/cache/apt/archives" 2>/dev/null || true
-    umount "$r/proc" 2>/dev/null || true
-    rm -rf --one-file-system "$r"
-  done
+  for r in "${FR_ROOTS[@]}"; do [ -d "$r" ] && fr_drop "$r"; done
+  FR_ROOTS=()
 }
 
 # fr_new NAME: a fresh root with the project cloned; its path in FR_ROOT (not printed:
@@ -57,6 +64,7 @@ fr_new() {
   local r
   r=$(mktemp -d "/tmp/skerry-ci-$1.XXXXXX")
   FR_ROOTS+=("$r")
+  mount -t tmpfs -o "size=${SKERRY_CI_ROOT_SIZE:-8g},mode=755" tmpfs "$r"
   tar -C "$r" -xzf "$FR_BASE"
   cp /etc/resolv.conf "$r/etc/"
   git clone -q "$FR_REPO" "$r/root/project"
