@@ -72,10 +72,10 @@ HOST_CFLAGS = $(IPOPT_CFLAGS) $(SS_CFLAGS) $(CCD_CFLAGS)
 HOST_LIBS   = $(IPOPT_LIBS) $(CCD_LIBS) $(SS_LIBS) -lm
 
 # ---- sources ----------------------------------------------------------------
-# Host files of the library (Ipopt adapter, projection with SuiteSparse, verification
-# with libccd): left out of the OS-free core, which defines SKERRY_NO_HOST instead.
-HOST_SRC := $(sort $(wildcard src/host/*.c) $(wildcard src/nlp_ipopt.c src/project.c src/verify.c))
-CORE_SRC := $(filter-out $(HOST_SRC),$(wildcard src/*.c))
+# src/host/: the host files of the library (Ipopt adapter, projection with SuiteSparse,
+# verification with libccd), left out of the OS-free core (src/*.c, -DSKERRY_NO_HOST).
+HOST_SRC := $(sort $(wildcard src/host/*.c))
+CORE_SRC := $(wildcard src/*.c)
 LIB_SRC  := $(CORE_SRC) $(HOST_SRC)
 TOOL_MAINS := tools/plan_cli.c $(wildcard tools/bench_*.c)
 TOOL_SRC := $(filter-out $(TOOL_MAINS),$(wildcard tools/*.c))
@@ -106,7 +106,7 @@ CORE_LIB := $(CORE_DIR)/libskerry.a
 CORE_OBJ := $(patsubst %.c,$(CORE_DIR)/%.o,$(CORE_SRC))
 
 .PHONY: all deps demo test check bench benches install install-check clean help \
-        nomalloc-check lib tests plan_cli derivative-test FORCE
+        nomalloc-check link-cycle-check lib tests plan_cli derivative-test FORCE
 
 CLI_TARGETS := $(if $(wildcard tools/plan_cli.c),$(CLI) plan_cli)
 
@@ -174,10 +174,13 @@ demo: $(CLI_TARGETS) ## build the library and plan_cli, plan on the bundled Stav
 ##@ Test
 # ---- tests ----------------------------------------------------------------
 # Every CMocka binary, the heap check on the core objects, and the CLI tests.
-test: all nomalloc-check ## build, then every test: CMocka programs, heap check, CLI tests
+test: all nomalloc-check link-cycle-check ## build, then every test: CMocka programs, heap check, CLI tests
 	@fail=0; for t in $(TESTS); do echo "== $$t"; ( cd tests && ../$$t ) || fail=1; done; \
 	if [ -f tests/cli_test.sh ]; then echo "== tests/cli_test.sh"; bash tests/cli_test.sh $(CLI) || fail=1; fi; \
 	if [ $$fail = 0 ]; then echo "make test: all test programs passed"; else echo "make test: FAILED"; exit 1; fi
+
+link-cycle-check: $(LIB_OBJ) ## no link cycle among the library objects (tests/link_cycles.sh over nm)
+	@sh tests/link_cycles.sh $(LIB_OBJ)
 
 # No malloc/calloc/realloc/free in the core objects; the Ipopt adapter is the one
 # documented exception (Ipopt's C interface owns its heap).
@@ -261,6 +264,7 @@ FORCE:
 
 -include ports/cross.mk
 -include tools/extra.mk
+-include tools/chart.mk
 .SECONDARY:
 -include tests/fuzz/fuzz.mk
 # header dependencies written by -MMD (absent before the first build)
