@@ -5,8 +5,9 @@
 #                                          HEAD into /root/project, run CMD there
 # The base is `debootstrap --variant=minbase bookworm` + build-essential + git, nothing
 # else, built once and kept as $SKERRY_CI_CACHE/base.tgz (default ~/.cache/skerry-ci).
-# Downloaded .deb files are kept in $SKERRY_CI_CACHE/apt (bind-mounted as the root's
-# /var/cache/apt/archives) so later runs do not fetch them again; what a root has
+# Downloaded .deb files are kept in $SKERRY_CI_CACHE/apt-NAME, one per root name (roots
+# run side by side and apt locks its archive folder), bind-mounted as the root's
+# /var/cache/apt/archives, so later runs do not fetch them again; what a root has
 # installed is still only what its own commands installed.
 set -euo pipefail
 
@@ -22,7 +23,7 @@ fr_mirror() {
 }
 
 fr_base() {
-  mkdir -p "$FR_CACHE/apt/partial"
+  mkdir -p "$FR_CACHE"
   [ -f "$FR_BASE" ] && return 0
   command -v debootstrap >/dev/null || {
     apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends debootstrap; }
@@ -69,7 +70,8 @@ fr_new() {
   cp /etc/resolv.conf "$r/etc/"
   git clone -q "$FR_REPO" "$r/root/project"
   mount -t proc proc "$r/proc"
-  mount --bind "$FR_CACHE/apt" "$r/var/cache/apt/archives"
+  mkdir -p "$FR_CACHE/apt-$1/partial"
+  mount --bind "$FR_CACHE/apt-$1" "$r/var/cache/apt/archives"
   FR_ROOT=$r
 }
 
