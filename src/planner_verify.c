@@ -6,7 +6,11 @@
    check below: RK4 steps of at most SK_VERIFY_DT_S and the clearance of the hull
    bounded from below by the disc of radius r_hull: clearance >= d(p) - r_hull - ds/2
    along each step of length ds (every point of a step lies within ds/2 of one of its
-   ends, arc sagitta included for the tiny steps used). Points must be in water. */
+   ends, arc sagitta included for the tiny steps used). Points must be in water.
+   Like the host's per-interval mode, each interval is simulated from its node x_k of
+   the solution, and the gap between where the previous simulation ended (the
+   requested start for k = 0) and x_k must be within the host's default bounds: one
+   open-loop simulation over the whole horizon drifts by metres on a long plan. */
 #include "planner_steps.h"
 #include "nlp.h"
 #ifndef SKERRY_NO_HOST
@@ -21,16 +25,50 @@
 #define SK_VERIFY_DT_S 0.05         /* fine simulation step of the verification */
 #define SK_VERIFY_TOL_M 0.05        /* clearance tolerance of the verification */
 #define SK_VERIFY_GOAL_M 1.0        /* goal position error accepted */
+#define SK_VERIFY_GAP_POS_M 0.5     /* node gaps (the host verifier's defaults) */
+#define SK_VERIFY_GAP_PSI_RAD 0.01
+#define SK_VERIFY_GAP_VEL_MPS 0.05
+#define SK_VERIFY_GAP_R_RADPS 0.005
+
+/* 1 if the hull rectangle (length x beam about the body origin) at pose x keeps
+   clearance_m from every map edge: its four sides as segment queries. Used where the
+   disc bound (radius r_hull) is too coarse: every point of a step's footprint lies
+   within ds/2 + r_hull |dpsi|/2 of one end's footprint, which the caller adds. */
+static int footprint_clear(skerry_planner *p, const skerry_vessel_params *v, const double x[6],
+                           double clearance_m)
+{
+    double c = cos(x[2]), s = sin(x[2]), a = 0.5 * v->length_m, b = 0.5 * v->beam_m;
+    sk_vec2 q[4];
+    int i;
+    q[0] = sk_v2(x[0] + a * c - b * s, x[1] + a * s + b * c);
+    q[1] = sk_v2(x[0] + a * c + b * s, x[1] + a * s - b * c);
+    q[2] = sk_v2(x[0] - a * c + b * s, x[1] - a * s - b * c);
+    q[3] = sk_v2(x[0] - a * c - b * s, x[1] - a * s + b * c);
+    for (i = 0; i < 4; i++)
+        if (!sk_edge_index_segment_clear(&p->ix, q[i], q[(i + 1) % 4], clearance_m)) return 0;
+    return 1;
+}
+
+/* 0 if the simulated end x of an interval (or the start) is too far from node */
+static int node_gap_ok(const double x[6], const double node[6])
+{
+    double dp = hypot(x[0] - node[0], x[1] - node[1]);
+    return dp <= SK_VERIFY_GAP_POS_M && fabs(x[2] - node[2]) <= SK_VERIFY_GAP_PSI_RAD &&
+           fabs(x[3] - node[3]) <= SK_VERIFY_GAP_VEL_MPS &&
+           fabs(x[4] - node[4]) <= SK_VERIFY_GAP_VEL_MPS &&
+           fabs(x[5] - node[5]) <= SK_VERIFY_GAP_R_RADPS;
+}
 
 static void verify_inputs(sk_plan_ctx *c, const skerry_vessel_params *v, double r_hull,
                           const double *w, int N, double t_max, sk_verify_out *vo)
 {
     skerry_planner *p = c->p;
-    double dt = t_max / (double)N, x[6], xp[6], dmin = 1e300, E = 0.0, h, clr;
+    double dt = t_max / (double)N, x[6], xp[6], dmin = 1e300, E = 0.0, h, clr, need;
     int k, j, m;
     sk_vec2 q, qp;
     x[0] = c->start_pose->north_m; x[1] = c->start_pose->east_m; x[2] = c->start_pose->psi_rad;
     x[3] = c->start_pose->u_mps; x[4] = c->start_pose->v_mps; x[5] = c->start_pose->r_radps;
+    need = c->s->clearance_m - SK_VERIFY_TOL_M;
     m = (int)ceil(dt / SK_VERIFY_DT_S);
     if (m < 1) m = 1;
     h = dt / (double)m;
@@ -39,6 +77,8 @@ static void verify_inputs(sk_plan_ctx *c, const skerry_vessel_params *v, double 
     if (!sk_map_in_water(&p->map, q)) vo->ok = 0;
     for (k = 0; k < N; k++) {
         const double *XN = w + SK_NLP_UI(k);
+        if (!node_gap_ok(x, w + SK_NLP_XI(k))) vo->ok = 0;
+        memcpy(x, w + SK_NLP_XI(k), sizeof x);
         for (j = 0; j < m; j++) {
             double P0 = fabs(XN[0] * x[3]) + fabs(XN[1] * x[5]), P1, d, ds;
             memcpy(xp, x, sizeof x);
@@ -52,6 +92,8 @@ static void verify_inputs(sk_plan_ctx *c, const skerry_vessel_params *v, double 
             if (!sk_map_in_water(&p->map, q)) vo->ok = 0;
             d = sk_edge_index_point_dist(&p->ix, q, c->s->clearance_m + r_hull + 10.0);
             clr = d - r_hull - 0.5 * ds;
+            if (clr < need && footprint_clear(p, v, x, need + 0.5 * ds + 0.5 * r_hull * fabs(x[2] - xp[2])))
+                clr = need;   /* the hull rectangle itself keeps the clearance */
             if (clr < dmin) dmin = clr;
         }
     }

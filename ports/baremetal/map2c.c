@@ -2,7 +2,8 @@
  * map2c (host build tool of the Cortex-M example): converts a GeoJSON map and one of
  * its scenarios into C arrays for ports/baremetal/firmware_example.c, and sizes the
  * planner's limits and pool for that scenario by planning it once on the host
- * (steps 1-2) and keeping 25 % headroom over the counts it used. The pool size written
+ * (steps 1-3 as the firmware does: native NLP back end, no projection) and keeping
+ * 25 % headroom over the counts it used. The pool size written
  * is skerry_memsize() of those limits on the host; on a 32-bit target the same limits
  * need no more (pointers and size_t are smaller), so it is an upper bound there.
  *
@@ -11,6 +12,7 @@
 #include "geojson.h"
 #include "scenarios.h"
 #include "skerry.h"
+#include "skerry_stage.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,7 +43,11 @@ static int plan_on_host(const geojson_map *gm, const scen_t *sc, const skerry_li
     if (skerry_create(lim, buf, need, NULL, &pl) != SKERRY_OK ||
         skerry_set_map(pl, &gm->desc, &err) != SKERRY_OK) { free(buf); return -1; }
     skerry_settings_default(&set);
-    set.steps = 2;
+    /* as the firmware plans: steps 1-3, the native back end, no projection (the
+       Gauss-Newton projection needs SuiteSparse, a host library), no budget */
+    set.backend = skerry_nlp_backend_native();
+    set.project_warmstart = 0;
+    set.budget_s = 0.0;
     set.clearance_m = sc->clearance_m > 0 ? sc->clearance_m : 20.0;
     start.north_m = sc->start_north_m; start.east_m = sc->start_east_m;
     start.psi_rad = sc->start_heading_deg * PI / 180.0;
@@ -75,7 +81,7 @@ int main(int argc, char **argv)
         return 3;
     }
     skerry_limits_default(&lim);
-    lim.max_intervals = 0;
+    lim.native_nlp = 1;
     if (plan_on_host(&gm, &sc, &lim, &info) != 0) {
         fprintf(stderr, "map2c: planning %s on the host failed: %s\n", argv[3],
                 info.status_text ? info.status_text : "?");
@@ -87,7 +93,10 @@ int main(int argc, char **argv)
     tight.max_generators = headroom(info.generators, 3);
     tight.max_nodes = headroom(info.roadmap_nodes, 2);
     tight.max_path = 512;
-    tight.max_intervals = 0;
+    /* intervals: the host's count + 16 (not + 25 %: the pool must fit the board's
+       16 MB PSRAM, and step 3 is the part of it that grows per interval) */
+    tight.max_intervals = info.intervals + 16;
+    tight.native_nlp = 1;
     if (plan_on_host(&gm, &sc, &tight, &info) != 0) {
         fprintf(stderr, "map2c: the sized limits do not fit the scenario: %s\n",
                 info.status_text ? info.status_text : "?");
@@ -104,11 +113,12 @@ int main(int argc, char **argv)
     fprintf(fh, "#ifndef FIRMWARE_MAP_H\n#define FIRMWARE_MAP_H\n#include \"skerry.h\"\n");
     fprintf(fh, "#define FW_POOL_BYTES %luu\n", (unsigned long)skerry_memsize(&tight));
     fprintf(fh, "/* FW_NOTE pool: skerry_memsize() = %lu bytes for limits V=%d R=%d G=%d "
-                "N=%d P=%d I=0 (host high-water of the plan: %lu bytes; %d generators, "
-                "%d nodes) */\n",
+                "N=%d P=%d I=%d, native NLP work included (host high-water of the plan: "
+                "%lu bytes; %d generators, %d nodes, %d intervals) */\n",
             (unsigned long)skerry_memsize(&tight), tight.max_map_vertices,
             tight.max_map_rings, tight.max_generators, tight.max_nodes, tight.max_path,
-            (unsigned long)info.memory_bytes, info.generators, info.roadmap_nodes);
+            tight.max_intervals, (unsigned long)info.memory_bytes, info.generators,
+            info.roadmap_nodes, info.intervals);
     fprintf(fh, "#define FW_START_N %.17g\n#define FW_START_E %.17g\n#define FW_START_PSI %.17g\n",
             sc.start_north_m, sc.start_east_m, sc.start_heading_deg * PI / 180.0);
     fprintf(fh, "#define FW_GOAL_N %.17g\n#define FW_GOAL_E %.17g\n",
@@ -128,9 +138,9 @@ int main(int argc, char **argv)
     fprintf(fc, "};\nvoid fw_map_limits(skerry_limits *lim)\n{\n"
                 "    lim->max_map_vertices = %d; lim->max_map_rings = %d;\n"
                 "    lim->max_generators = %d; lim->max_nodes = %d;\n"
-                "    lim->max_path = %d; lim->max_intervals = 0;\n}\n",
+                "    lim->max_path = %d; lim->max_intervals = %d; lim->native_nlp = 1;\n}\n",
             tight.max_map_vertices, tight.max_map_rings, tight.max_generators,
-            tight.max_nodes, tight.max_path);
+            tight.max_nodes, tight.max_path, tight.max_intervals);
     fprintf(fc, "void fw_map_desc(skerry_map_desc *d)\n{\n"
                 "    d->pts = pts; d->npts = %d; d->rings = rings; d->nrings = %d;\n"
                 "    d->has_origin = 1; d->lat0_deg = %.17g; d->lon0_deg = %.17g;\n"
