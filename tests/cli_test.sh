@@ -363,5 +363,13 @@ run --map "$MAP" --map-reader gdal --origin 59.025,5.7 --start "$START" --goal "
 [ "$rc" -eq 0 ] && grep -q '"driver": "GeoJSON"' "$T/o/g.json" && ok "--map-reader gdal --origin: plans, chart summary" ||
   bad "--map-reader gdal" "exit $rc: $err"
 
+printf '{"chart":"x","draft_m":1.0,"under_keel_m":0.5,"scenarios":[{"name":"llp","start_ll":[59.060613,5.619357,129],"goal_ll":[59.030935,5.725163]}]}' >"$T/llscen.json"
+run --map "$MAP" --scenarios "$T/llscen.json" --scenario llp --steps 2 --quiet --json "$T/o/lls.json"
+if [ "$rc" -eq 0 ] && grep -A1 '"start_ll": \[' "$T/o/lls.json" | grep -q '59.0606'; then
+  ok "--scenario from a lat/lon (chart) scenarios file"
+else
+  bad "lat/lon scenarios file" "exit $rc: $err"
+fi
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

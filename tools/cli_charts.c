@@ -462,3 +462,14 @@ int cx_check_ll(const skerry_map_desc *d, const char *opt, const double *ll)
     }
     return 0;   /* outside: the planner reports it with the map's own words */
 }
+
+void cx_note_scenario_draft(const chart_map *cm, double draft_m, double under_keel_m, int quiet)
+{
+    double want;
+    if (quiet || !cm || !cm->is_chart || draft_m < 0) return;
+    want = draft_m + (under_keel_m >= 0 ? under_keel_m : 0.0);
+    if (fabs(want - cm->safety_depth_m) > 1e-9)
+        cx_fail("note: the scenarios file states draft %.2f m + under-keel %.2f m (no-go "
+                "below %.2f m); the chart was read for %.2f m (--draft, --under-keel)",
+                draft_m, under_keel_m >= 0 ? under_keel_m : 0.0, want, cm->safety_depth_m);
+}

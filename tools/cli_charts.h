@@ -76,6 +76,10 @@ void cx_explain_chart(const chart_map *cm, const char *what, const skerry_pose *
                       const skerry_pose *goal);
 /* --start-ll / --goal-ll outside the map whose swap lies inside: -1 after saying so. */
 int cx_check_ll(const skerry_map_desc *d, const char *opt, const double *ll);
+/* A chart scenarios file's draft and under-keel clearance (-1: not stated) against
+   the depth the chart was read for: a note on stderr when they differ. */
+void cx_note_scenario_draft(const chart_map *cm, double draft_m, double under_keel_m,
+                            int quiet);
 /* Writes --export-map (the map d as skerry text, a note on its source first). */
 int cx_export_map(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
                   const char *name);

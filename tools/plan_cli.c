@@ -264,6 +264,7 @@ typedef struct cli_scenario {
     int goal_heading_set;
     double clearance_m;   /* < 0: not given */
     int reprojected;      /* 1: the file's origin differed from the map's */
+    double draft_m, under_keel_m;  /* a chart scenarios file's, or -1 */
 } cli_scenario;
 
 /* Scenario `name` for the map file, from `file` or scenarios.json next to the map
@@ -301,6 +302,22 @@ static int cli_scenario_find(cli_scenario *sc, const cli_map *m, const char *map
             snprintf(err + len, cap - len, "%s)", count > n ? " ..." : "");
         }
         return -1;
+    }
+    if (t.ll) {   /* a chart scenarios file: lat/lon ends, projected about the map's origin */
+        if (!m->desc.has_origin) {
+            snprintf(err, cap, "%.300s: scenario %.60s is in lat/lon but the map has no WGS84 "
+                     "origin (give --origin LAT,LON)", path, name);
+            return -1;
+        }
+        geojson_project(m->desc.lat0_deg, m->desc.lon0_deg, t.start_lat_deg, t.start_lon_deg,
+                        &t.start_north_m, &t.start_east_m);
+        geojson_project(m->desc.lat0_deg, m->desc.lon0_deg, t.goal_lat_deg, t.goal_lon_deg,
+                        &t.goal_north_m, &t.goal_east_m);
+        t.has_origin = 0;
+        sc->draft_m = t.draft_m;
+        sc->under_keel_m = t.under_keel_m;
+    } else {
+        sc->draft_m = sc->under_keel_m = -1.0;
     }
     sc->start[0] = t.start_north_m;
     sc->start[1] = t.start_east_m;
@@ -1137,6 +1154,7 @@ int main(int argc, char **argv)
             return EXIT_INPUT;
         }
         has_scen = 1;
+        cx_note_scenario_draft(map.chart, scen.draft_m, scen.under_keel_m, o.quiet);
         start.north_m = scen.start[0];
         start.east_m = scen.start[1];
         start.psi_rad = scen.start_heading_deg * CLI_PI / 180.0;

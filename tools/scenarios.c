@@ -91,7 +91,17 @@ static const cJSON *find_scenarios(const cJSON *root, const char *path, const ch
                                    char *err, size_t errcap, const cJSON **map_out,
                                    const char **key_out)
 {
-    const cJSON *m = find_map(root, path, map_file, err, errcap, key_out), *list;
+    const cJSON *m, *list;
+    if (!cJSON_GetObjectItemCaseSensitive(root, "maps") &&
+        cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(root, "scenarios"))) {
+        /* a chart scenarios file: {"chart": F, "draft_m", "under_keel_m", "scenarios": [
+           {"name", "start_ll": [lat, lon, hdg], "goal_ll": [lat, lon(, hdg)]}]} */
+        const cJSON *ch = cJSON_GetObjectItemCaseSensitive(root, "chart");
+        *map_out = root;
+        *key_out = cJSON_IsString(ch) ? ch->valuestring : "chart";
+        return cJSON_GetObjectItemCaseSensitive(root, "scenarios");
+    }
+    m = find_map(root, path, map_file, err, errcap, key_out);
     *map_out = m;
     if (!m) return NULL;
     list = cJSON_GetObjectItemCaseSensitive(m, "scenarios");
@@ -131,6 +141,40 @@ int scen_find(const char *scenarios_json_path, const char *map_file, const char 
         double st[3], gl[3];
         int ng;
         if (!cJSON_IsString(nm) || strcmp(nm->valuestring, name)) continue;
+        if (cJSON_GetObjectItemCaseSensitive(s, "start_ll")) {   /* lat/lon scenario */
+            const cJSON *dr = cJSON_GetObjectItemCaseSensitive(root, "draft_m");
+            const cJSON *uk = cJSON_GetObjectItemCaseSensitive(root, "under_keel_m");
+            if (num_array(cJSON_GetObjectItemCaseSensitive(s, "start_ll"), st, 2, 3) < 2 ||
+                fabs(st[0]) > 90.0 || fabs(st[1]) > 180.0) {
+                set_err(err, errcap, scenarios_json_path, "\"start_ll\" must be [lat_deg, "
+                        "lon_deg(, heading_deg)] in scenario", name);
+                goto done;
+            }
+            ng = num_array(cJSON_GetObjectItemCaseSensitive(s, "goal_ll"), gl, 2, 3);
+            if (ng < 0 || fabs(gl[0]) > 90.0 || fabs(gl[1]) > 180.0) {
+                set_err(err, errcap, scenarios_json_path, "\"goal_ll\" must be [lat_deg, "
+                        "lon_deg(, heading_deg)] in scenario", name);
+                goto done;
+            }
+            if (num_array(cJSON_GetObjectItemCaseSensitive(s, "start_ll"), st, 3, 3) != 3)
+                st[2] = 0.0;
+            snprintf(out->map, sizeof out->map, "%s", key ? key : "");
+            snprintf(out->name, sizeof out->name, "%s", name);
+            out->ll = 1;
+            out->start_lat_deg = st[0];
+            out->start_lon_deg = st[1];
+            out->start_heading_deg = st[2];
+            out->goal_lat_deg = gl[0];
+            out->goal_lon_deg = gl[1];
+            out->goal_heading_set = ng == 3;
+            out->goal_heading_deg = ng == 3 ? gl[2] : 0.0;
+            out->draft_m = cJSON_IsNumber(dr) ? dr->valuedouble : -1.0;
+            out->under_keel_m = cJSON_IsNumber(uk) ? uk->valuedouble : -1.0;
+            cl = cJSON_GetObjectItemCaseSensitive(root, "clearance_m");
+            out->clearance_m = cJSON_IsNumber(cl) ? cl->valuedouble : -1.0;
+            rc = 0;
+            goto done;
+        }
         if (num_array(cJSON_GetObjectItemCaseSensitive(s, "start"), st, 3, 3) != 3) {
             set_err(err, errcap, scenarios_json_path, "\"start\" must be [north_m, east_m, heading_deg] in scenario", name);
             goto done;
@@ -163,6 +207,7 @@ int scen_find(const char *scenarios_json_path, const char *map_file, const char 
         out->goal_east_m = gl[1];
         out->goal_heading_set = ng == 3;
         out->goal_heading_deg = ng == 3 ? gl[2] : 0.0;
+        out->draft_m = out->under_keel_m = -1.0;
         cl = cJSON_GetObjectItemCaseSensitive(root, "clearance_m");
         out->clearance_m = cJSON_IsNumber(cl) ? cl->valuedouble : -1.0;
         rc = 0;

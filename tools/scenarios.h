@@ -29,6 +29,14 @@ typedef struct scen_t {
     int goal_heading_set;      /* 1 if "goal" has a third number */
     double goal_heading_deg;
     double clearance_m;        /* the file's "clearance_m", or -1 if absent */
+    /* A chart scenarios file (../shared/charts/scenarios.json: top-level "scenarios"
+       with "start_ll": [lat, lon, heading_deg], "goal_ll": [lat, lon(, heading_deg)],
+       any map file): ll = 1 and the ends in WGS84 degrees below (the caller projects
+       them about its map's origin; start_/goal_north/east are 0); draft_m and
+       under_keel_m from the file, or -1. */
+    int ll;
+    double start_lat_deg, start_lon_deg, goal_lat_deg, goal_lon_deg;
+    double draft_m, under_keel_m;
 } scen_t;
 
 /* Reduces a map file name to its map key ("maps/x_osm_clean.geojson" -> "x"). */

@@ -7,6 +7,10 @@
  * need no more (pointers and size_t are smaller), so it is an upper bound there.
  *
  * usage: map2c MAP.geojson SCENARIOS.json SCENARIO OUTBASE  (writes OUTBASE.c, OUTBASE.h)
+ *
+ * MAP may also be skerry map text (any name not ending in .geojson/.json), e.g. a chart
+ * written by plan_cli --export-map; SCENARIOS may then be a chart scenarios file with
+ * lat/lon ends ("start_ll", "goal_ll"), projected about the map's origin.
  */
 #include "geojson.h"
 #include "scenarios.h"
@@ -17,6 +21,73 @@
 #include <string.h>
 
 #define PI 3.14159265358979323846
+
+static int ends_with(const char *s, const char *e)
+{
+    size_t n = strlen(s), m = strlen(e);
+    return n >= m && strcmp(s + n - m, e) == 0;
+}
+
+/* A skerry text map into gm (pts/rings malloc'd, freed by geojson_free). */
+static int load_text(const char *path, geojson_map *gm, char *msg, size_t cap)
+{
+    FILE *f = fopen(path, "rb");
+    char *txt = NULL;
+    long n;
+    size_t sz, lines = 1, i;
+    skerry_limits lim;
+    skerry_planner *p;
+    skerry_error e;
+    skerry_map_desc d;
+    void *buf = NULL;
+    int rc = -1;
+    memset(gm, 0, sizeof *gm);
+    if (!f) { snprintf(msg, cap, "%.200s: cannot open", path); return -1; }
+    fseek(f, 0, SEEK_END);
+    n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    txt = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (!txt || fread(txt, 1, (size_t)n, f) != (size_t)n) {
+        snprintf(msg, cap, "%.200s: cannot read", path);
+        fclose(f);
+        free(txt);
+        return -1;
+    }
+    fclose(f);
+    for (i = 0; i < (size_t)n; i++) lines += txt[i] == '\n';
+    memset(&lim, 0, sizeof lim);
+    lim.max_map_vertices = (int)lines + 16;
+    lim.max_map_rings = (int)lines + 4;
+    lim.max_generators = 3;
+    lim.max_nodes = 2;
+    lim.max_path = 2;
+    sz = skerry_memsize(&lim);
+    buf = sz ? malloc(sz) : NULL;
+    skerry_error_clear(&e);
+    if (buf && skerry_create(&lim, buf, sz, NULL, &p) == SKERRY_OK &&
+        skerry_load_map_text(p, txt, (size_t)n, path, &e) == SKERRY_OK &&
+        skerry_get_map(p, &d) == SKERRY_OK) {
+        gm->pts = malloc(sizeof *gm->pts * (size_t)d.npts);
+        gm->rings = malloc(sizeof *gm->rings * (size_t)d.nrings);
+        if (gm->pts && gm->rings) {
+            memcpy(gm->pts, d.pts, sizeof *gm->pts * (size_t)d.npts);
+            memcpy(gm->rings, d.rings, sizeof *gm->rings * (size_t)d.nrings);
+            gm->desc = d;
+            gm->desc.pts = gm->pts;
+            gm->desc.rings = gm->rings;
+            snprintf(gm->source, sizeof gm->source, "%s", path);
+            gm->desc.source = gm->source;
+            rc = 0;
+        } else {
+            snprintf(msg, cap, "out of memory");
+        }
+    } else {
+        snprintf(msg, cap, "%s", e.msg[0] ? e.msg : "cannot parse the map text");
+    }
+    free(buf);
+    free(txt);
+    return rc;
+}
 
 static int headroom(int used, int floor_)
 {
@@ -57,6 +128,7 @@ int main(int argc, char **argv)
     skerry_error err;
     scen_t sc;
     char msg[256], path[1024];
+    const char *credit = "Map data (c) OpenStreetMap contributors, ODbL 1.0.";
     skerry_limits lim, tight;
     skerry_info info;
     FILE *fc, *fh;
@@ -66,13 +138,39 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: map2c MAP.geojson SCENARIOS.json SCENARIO OUTBASE\n");
         return 2;
     }
-    if (geojson_load_file(argv[1], NULL, &gm, &err) != SKERRY_OK) {
-        fprintf(stderr, "map2c: %s\n", err.msg);
+    if (ends_with(argv[1], ".geojson") || ends_with(argv[1], ".json")) {
+        if (geojson_load_file(argv[1], NULL, &gm, &err) != SKERRY_OK) {
+            fprintf(stderr, "map2c: %s\n", err.msg);
+            return 3;
+        }
+    } else if (load_text(argv[1], &gm, msg, sizeof msg) != 0) {
+        fprintf(stderr, "map2c: %s\n", msg);
         return 3;
     }
     if (scen_find(argv[2], argv[1], argv[3], &sc, msg, sizeof msg) != 0) {
         fprintf(stderr, "map2c: %s\n", msg);
+        geojson_free(&gm);
         return 3;
+    }
+    if (!gm.osm_credit && !(ends_with(argv[1], ".geojson") || ends_with(argv[1], ".json")))
+        credit = "Map data: as stated in the comment lines of that map file (e.g. NOAA ENC "
+                 "data, not an official NOAA ENC; not for navigation).";
+    if (sc.ll) {   /* lat/lon ends about the map's origin */
+        skerry_point q;
+        if (!gm.desc.has_origin ||
+            skerry_geo_to_ned(gm.desc.lat0_deg, gm.desc.lon0_deg, sc.start_lat_deg,
+                              sc.start_lon_deg, &q) != SKERRY_OK) {
+            fprintf(stderr, "map2c: scenario %s is in lat/lon; the map needs an origin\n",
+                    argv[3]);
+            geojson_free(&gm);
+            return 3;
+        }
+        sc.start_north_m = q.north_m;
+        sc.start_east_m = q.east_m;
+        skerry_geo_to_ned(gm.desc.lat0_deg, gm.desc.lon0_deg, sc.goal_lat_deg,
+                          sc.goal_lon_deg, &q);
+        sc.goal_north_m = q.north_m;
+        sc.goal_east_m = q.east_m;
     }
     skerry_limits_default(&lim);
     lim.max_intervals = 0;
@@ -99,8 +197,8 @@ int main(int argc, char **argv)
     snprintf(path, sizeof path, "%s.c", argv[4]);
     fc = fopen(path, "w");
     if (!fh || !fc) { fprintf(stderr, "map2c: cannot write %s\n", argv[4]); return 1; }
-    fprintf(fh, "/* generated by ports/baremetal/map2c from %s, scenario %s. Map data (c) "
-                "OpenStreetMap contributors, ODbL 1.0. */\n", argv[1], argv[3]);
+    fprintf(fh, "/* generated by ports/baremetal/map2c from %s, scenario %s. %s */\n", argv[1],
+            argv[3], credit);
     fprintf(fh, "#ifndef FIRMWARE_MAP_H\n#define FIRMWARE_MAP_H\n#include \"skerry.h\"\n");
     fprintf(fh, "#define FW_POOL_BYTES %luu\n", (unsigned long)skerry_memsize(&tight));
     fprintf(fh, "/* FW_NOTE pool: skerry_memsize() = %lu bytes for limits V=%d R=%d G=%d "
@@ -115,8 +213,8 @@ int main(int argc, char **argv)
             sc.goal_north_m, sc.goal_east_m);
     fprintf(fh, "void fw_map_limits(skerry_limits *lim);\nvoid fw_map_desc(skerry_map_desc *d);\n#endif\n");
 
-    fprintf(fc, "/* generated by ports/baremetal/map2c from %s. Map data (c) OpenStreetMap "
-                "contributors, ODbL 1.0. */\n#include \"firmware_map.h\"\n", argv[1]);
+    fprintf(fc, "/* generated by ports/baremetal/map2c from %s. %s */\n"
+                "#include \"firmware_map.h\"\n", argv[1], credit);
     fprintf(fc, "static const skerry_point pts[%d] = {\n", gm.desc.npts);
     for (i = 0; i < gm.desc.npts; i++)
         fprintf(fc, "{%.17g,%.17g},\n", gm.desc.pts[i].north_m, gm.desc.pts[i].east_m);
