@@ -38,6 +38,10 @@ const char *skerry_status_str(skerry_status s)
         return "the goal is on land, outside the boundary or within the clearance of land";
     case SKERRY_E_NOPATH: return "no route from start to goal in the roadmap";
     case SKERRY_E_VERIFY: return "no trajectory passed verification";
+    case SKERRY_E_BUDGET:
+        return "the budget ran out before a usable trajectory was found (no trajectory)";
+    case SKERRY_E_CANCELLED:
+        return "the plan was cancelled through the port's cancel hook (no trajectory)";
     }
     return "unknown status";
 }
@@ -50,7 +54,7 @@ int skerry_status_usable(skerry_status s)
 int skerry_status_plan_failure(skerry_status s)
 {
     return s == SKERRY_E_START || s == SKERRY_E_GOAL || s == SKERRY_E_NOPATH ||
-           s == SKERRY_E_VERIFY;
+           s == SKERRY_E_VERIFY || s == SKERRY_E_BUDGET || s == SKERRY_E_CANCELLED;
 }
 
 const char *skerry_limit_name(skerry_limit l)

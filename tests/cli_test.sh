@@ -70,7 +70,7 @@ else
 fi
 for opt in --map --start --goal --start-ll --goal-ll --scenario --roadmap --dd --clearance \
            --tmax --intervals --vessel --budget --steps --quiet --version --csv --geojson \
-           --svg --plot --json; do
+           --svg --plot --json --ipopt-option; do
   if ! printf '%s' "$out" | grep -q -- "$opt"; then bad "--help lists $opt" "missing"; fi
 done
 run --version
@@ -105,6 +105,12 @@ expect_fail "non-integer intervals" 2 "--intervals: '2.5' is not an integer" \
   --map "$MAP" --start "$START" --goal "$GOAL" --intervals 2.5
 expect_fail "unknown roadmap" 2 "--roadmap: 'hex' is not voronoi or grid" \
   --map "$MAP" --start "$START" --goal "$GOAL" --roadmap hex
+expect_fail "unknown Ipopt option" 2 "^plan_cli: --ipopt-option: Ipopt rejected the option 'no_such_option 1'" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option no_such_option=1
+expect_fail "Ipopt option out of range" 2 "Ipopt rejected the option 'mu_init -1'" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option mu_init=-1
+expect_fail "Ipopt option without a value" 2 "^plan_cli: --ipopt-option: 'mu_init' is not NAME=VALUE" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option mu_init
 expect_fail "unknown option" 2 "unknown option '--frobnicate'" \
   --map "$MAP" --start "$START" --goal "$GOAL" --frobnicate 3
 expect_fail "stray argument" 2 "unexpected argument 'extra'" \
@@ -280,6 +286,16 @@ else
   bad "--steps 2 run" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
 fi
 
+# --ipopt-option reaches Ipopt: an iteration cap of 2 stops step 3 after 2 iterations
+# (exit 5 if the iterate verifies, 1 if not), and the JSON echoes the option
+run --quiet --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option max_iter=2 \
+  --ipopt-option=tol=1e-7 --json -
+if { [ "$rc" -eq 5 ] || [ "$rc" -eq 1 ]; } && printf '%s' "$out" | grep -q '"iterations": 2,' &&
+   printf '%s' "$out" | grep -q '"ipopt_options": "max_iter 2\\ntol 1e-7\\n"'; then
+  ok "--ipopt-option max_iter=2: 2 iterations (exit $rc), options in the JSON"
+else
+  bad "--ipopt-option max_iter=2" "exit $rc; $(printf '%s' "$out" | grep -E '"iterations"|ipopt_options')"
+fi
 run --map "$MAP" --start "$START" --goal "$GOAL" --steps 1 --json -
 if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -q '"roadmap": {' && printf '%s' "$err" | grep -q 'step 1'; then
   ok "--steps 1 --json -: JSON on stdout, progress on stderr"
@@ -320,6 +336,55 @@ if { [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; } && grep -q '"verified": true' "$T/o/s
   ok "text map, steps 3: exit $rc, verified, no OSM credit on a non-OSM map"
 else
   bad "text map, steps 3" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+
+# ---- charts, geo and autopilot outputs (tools/cli_charts.c; docs/charts.md) ----------
+rm -rf "$T/o"; mkdir -p "$T/o"
+run --map "$MAP" --svg "$T/o/map.svg" --export-map "$T/o/map.txt" --quiet
+if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -q 'extent north' && printf '%s' "$out" | grep -q 'lat 58.95' &&
+   grep -q '</svg>' "$T/o/map.svg" && grep -q "59°00.000'N" "$T/o/map.svg" && head -5 "$T/o/map.txt" | grep -q '^skerry-map 1'; then
+  ok "map only: extent printed, SVG with graticule, --export-map text"
+else
+  bad "map only" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+run --map "$T/o/map.txt" --start "$START" --goal "$GOAL" --steps 2 --quiet --json "$T/o/x.json"
+if [ "$rc" -eq 0 ] && grep -q '"origin": {' "$T/o/x.json"; then
+  ok "--export-map: the exported text map plans, origin kept"
+else
+  bad "--export-map" "the exported map does not plan: exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+run --map "$MAP" --start "$START" --goal "$GOAL" --steps 2 --quiet --json "$T/o/ll.json" \
+  --mission "$T/o/m.waypoints" --gpx "$T/o/t.gpx" --departure 2026-12-18T12:00:00Z --geojson "$T/o/t.geojson"
+if [ "$rc" -eq 0 ] && [ "$(head -1 "$T/o/m.waypoints")" = "QGC WPL 110" ] && grep -q '	178	' "$T/o/m.waypoints" &&
+   grep -q '<time>2026-12-18T12:00:00.000Z</time>' "$T/o/t.gpx" && grep -q '"times_s":\[' "$T/o/t.geojson" &&
+   grep -q '"start_ll": \[' "$T/o/ll.json" && grep -q '"goal_ll": \[' "$T/o/ll.json"; then
+  ok "--mission, --gpx, GeoJSON times, start_ll/goal_ll in the JSON"
+else
+  bad "--mission/--gpx" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+run --map "$MAP" --start-ll 5.6,59.06 --goal "$GOAL" --steps 1
+[ "$rc" -eq 2 ] && printf '%s' "$err" | grep -q 'look swapped' && ok "--start-ll swapped: exit 2, says so" ||
+  bad "--start-ll swapped" "exit $rc: $err"
+printf '{"type":"FeatureCollection","features":[{"type":"Feature","properties":{},"geometry":{"type":"LineString","coordinates":[[5.7,59.0],[5.8,59.0]]}}]}' >"$T/line.geojson"
+printf '{"type":"FeatureCollection","features":[{"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[310000,6540000],[311000,6540000],[311000,6541000],[310000,6540000]]]}}]}' >"$T/proj.geojson"
+for r in builtin gdal; do
+  run --map "$T/line.geojson" --map-reader $r --svg "$T/o/e.svg"
+  [ "$rc" -eq 3 ] && printf '%s' "$err" | grep -q 'coastline' && ok "$r: a LineString map says coastline" ||
+    bad "$r LineString" "exit $rc: $err"
+  run --map "$T/proj.geojson" --map-reader $r --svg "$T/o/e.svg"
+  [ "$rc" -eq 3 ] && printf '%s' "$err" | grep -q 'projected' && ok "$r: projected coordinates say so" ||
+    bad "$r projected" "exit $rc: $err"
+done
+run --map "$MAP" --map-reader gdal --origin 59.025,5.7 --start "$START" --goal "$GOAL" --steps 2 --quiet --json "$T/o/g.json"
+[ "$rc" -eq 0 ] && grep -q '"driver": "GeoJSON"' "$T/o/g.json" && ok "--map-reader gdal --origin: plans, chart summary" ||
+  bad "--map-reader gdal" "exit $rc: $err"
+
+printf '{"chart":"x","draft_m":1.0,"under_keel_m":0.5,"scenarios":[{"name":"llp","start_ll":[59.060613,5.619357,129],"goal_ll":[59.030935,5.725163]}]}' >"$T/llscen.json"
+run --map "$MAP" --scenarios "$T/llscen.json" --scenario llp --steps 2 --quiet --json "$T/o/lls.json"
+if [ "$rc" -eq 0 ] && grep -A1 '"start_ll": \[' "$T/o/lls.json" | grep -q '59.0606'; then
+  ok "--scenario from a lat/lon (chart) scenarios file"
+else
+  bad "lat/lon scenarios file" "exit $rc: $err"
 fi
 
 echo "$pass passed, $fail failed"

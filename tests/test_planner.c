@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
+#include <stdio.h>
 #include <cmocka.h>
 #include "skerry.h"
 #include "skerry_port.h"
@@ -126,13 +127,15 @@ static void settings_defaults_match_the_header(void **state)
     assert_null(s.roadmap_builder);
     assert_null(s.backend);
     assert_int_equal(s.initial_guess, 0);
+    assert_null(s.ipopt_options);
 }
 
 static const skerry_status all_status[] = {
     SKERRY_OK, SKERRY_W_BUDGET, SKERRY_W_WARMSTART_ONLY,
     SKERRY_E_ARG, SKERRY_E_NOMEM, SKERRY_E_CAPACITY, SKERRY_E_PARSE, SKERRY_E_MAP,
     SKERRY_E_NOMAP, SKERRY_E_BACKEND, SKERRY_E_INTERNAL,
-    SKERRY_E_START, SKERRY_E_GOAL, SKERRY_E_NOPATH, SKERRY_E_VERIFY
+    SKERRY_E_START, SKERRY_E_GOAL, SKERRY_E_NOPATH, SKERRY_E_VERIFY,
+    SKERRY_E_BUDGET, SKERRY_E_CANCELLED
 };
 #define N_STATUS ((int)(sizeof all_status / sizeof all_status[0]))
 
@@ -153,7 +156,7 @@ static void every_status_has_its_own_sentence(void **state)
     assert_string_equal(skerry_status_str((skerry_status)3), "unknown status");
     assert_string_equal(skerry_status_str((skerry_status)-9), "unknown status");
     assert_string_equal(skerry_status_str((skerry_status)-99), "unknown status");
-    assert_string_equal(skerry_status_str((skerry_status)-104), "unknown status");
+    assert_string_equal(skerry_status_str((skerry_status)-106), "unknown status");
 }
 
 /* The result model: 0 success, > 0 usable, -1..-99 API errors, <= -100 plan outcomes
@@ -166,7 +169,7 @@ static void status_signs_and_helpers_tell_the_kinds_apart(void **state)
         skerry_status st = all_status[i];
         int usable = st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY;
         int failure = st == SKERRY_E_START || st == SKERRY_E_GOAL || st == SKERRY_E_NOPATH ||
-                      st == SKERRY_E_VERIFY;
+                      st == SKERRY_E_VERIFY || st == SKERRY_E_BUDGET || st == SKERRY_E_CANCELLED;
         assert_int_equal(skerry_status_usable(st), usable);
         assert_int_equal(skerry_status_plan_failure(st), failure);
         assert_int_equal(usable, (int)st >= 0);
@@ -174,7 +177,7 @@ static void status_signs_and_helpers_tell_the_kinds_apart(void **state)
         assert_int_equal(!usable && !failure, (int)st < 0 && (int)st > -100);
     }
     assert_int_equal(skerry_status_usable((skerry_status)3), 0);
-    assert_int_equal(skerry_status_plan_failure((skerry_status)-104), 0);
+    assert_int_equal(skerry_status_plan_failure((skerry_status)-106), 0);
 }
 
 static void limit_names_match_the_limits_fields(void **state)
@@ -891,6 +894,64 @@ static void full_plan_on_a_synthetic_map_is_verified(void **state)
     tp_close(&t);
 }
 
+/* settings.ipopt_options reach Ipopt after skerry's own options, and Ipopt's answer
+   counts: an iteration cap of 2 is obeyed, an unknown option fails the back end. */
+typedef struct opt_capture { char lines[512]; } opt_capture;
+static skerry_status capture_solve(void *ctx, skerry_nlp_problem *prob,
+                                   const skerry_nlp_options *opt, skerry_nlp_result *res)
+{
+    opt_capture *oc = (opt_capture *)ctx;
+    const struct skerry_nlp_backend *ip = skerry_nlp_backend_ipopt();
+    snprintf(oc->lines, sizeof oc->lines, "%s", opt->extra_options ? opt->extra_options : "(null)");
+    return ip->solve(ip->ctx, prob, opt, res);
+}
+
+static void ipopt_options_setting_reaches_ipopt(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    opt_capture oc;
+    struct skerry_nlp_backend be;
+    char err[300];
+    size_t n;
+    (void)state;
+    small_limits(&lim);
+    tp_open(&t, &lim, island_map);
+    skerry_settings_default(&s);
+    s.ipopt_options = "max_iter 2\n";
+    (void)skerry_plan(t.p, &a, &g, &s, &res, &info);
+    assert_int_equal(info.iterations, 2);
+    assert_int_equal(info.solver_status, -1);   /* Ipopt: maximum number of iterations */
+    s.ipopt_options = "no_such_option 1\n";
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_BACKEND);
+    /* the caller's lines come last (Ipopt: a later value replaces an earlier one) */
+    memset(&oc, 0, sizeof oc);
+    be.solve = capture_solve;
+    be.ctx = &oc;
+    s.backend = &be;
+    s.ipopt_options = "mu_init 0.1\n";
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_int_equal(info.verified, 1);
+    n = strlen(oc.lines);
+    assert_true(n >= 12 && strcmp(oc.lines + n - 12, "mu_init 0.1\n") == 0);
+    s.ipopt_options = NULL;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_null(strstr(oc.lines, "mu_init 0.1"));
+    tp_close(&t);
+    /* the check without a solve */
+    assert_int_equal(skerry_ipopt_check_options("# comment\nmu_init 1e-3\nmumps_mem_percent 100\n"
+                                                "mu_strategy monotone\n", err, sizeof err), 0);
+    assert_int_equal(skerry_ipopt_check_options(NULL, err, sizeof err), 0);
+    assert_int_equal(skerry_ipopt_check_options("mu_init 1e-3\nmu_init -1\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "'mu_init -1'"));
+    assert_int_equal(skerry_ipopt_check_options("mu_init\n", err, sizeof err), -1);
+    assert_int_equal(skerry_ipopt_check_options("no_such_option 2\n", NULL, 0), -1);
+}
+
 /* fake back ends for the fallback rules */
 typedef struct fake_be { int mode; } fake_be;
 enum { FAKE_SETUP_FAIL, FAKE_SOLVER_FAIL, FAKE_OK_UNTOUCHED, FAKE_BUDGET_GOOD, FAKE_BUDGET_BAD };
@@ -925,6 +986,34 @@ static skerry_status fake_solve(void *ctx, skerry_nlp_problem *prob, const skerr
     }
 }
 
+/* 1 if the warm start's first sample is the requested start state (within the
+   verification's node-gap bounds: 0.5 m, 0.01 rad modulo 2 pi, 0.05 m/s, 0.005 rad/s) */
+static int warmstart_starts_at(const skerry_result *r, const skerry_pose *a)
+{
+    const skerry_sample *q = r->warmstart;
+    double d = q->psi_rad - a->psi_rad;
+    d -= 6.283185307179586 * floor(d / 6.283185307179586 + 0.5);
+    return hypot(q->north_m - a->north_m, q->east_m - a->east_m) <= 0.5 && fabs(d) <= 0.01 &&
+           fabs(q->u_mps - a->u_mps) <= 0.05 && fabs(q->v_mps - a->v_mps) <= 0.05 &&
+           fabs(q->r_radps - a->r_radps) <= 0.005;
+}
+
+/* The warm-start fallback keeps its word: it is returned (W_WARMSTART_ONLY) only when
+   it starts at the requested start state; otherwise no trajectory, E_VERIFY, and the
+   reason. */
+static void expect_warmstart_fallback(skerry_status st, const skerry_result *r,
+                                      const skerry_info *in, const skerry_pose *a)
+{
+    if (warmstart_starts_at(r, a)) {
+        assert_int_equal(st, SKERRY_W_WARMSTART_ONLY);
+        assert_true(r->n_trajectory > 0);
+    } else {
+        assert_int_equal(st, SKERRY_E_VERIFY);
+        assert_int_equal(r->n_trajectory, 0);
+        assert_non_null(strstr(in->fallback_text, "start state"));
+    }
+}
+
 static void fallback_rules_follow_the_verification(void **state)
 {
     skerry_limits lim;
@@ -947,15 +1036,15 @@ static void fallback_rules_follow_the_verification(void **state)
     assert_true(res.n_warmstart > 0);   /* steps 1-2 results stay for inspection */
     /* solver failure: the warm start, which keeps the clearance, flagged as such */
     fb.mode = FAKE_SOLVER_FAIL;
-    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    expect_warmstart_fallback(skerry_plan(t.p, &a, &g, &s, &res, &info), &res, &info, &a);
     assert_int_equal(info.verified, 0);
-    assert_true(res.n_trajectory > res.n_warmstart);
-    assert_true(info.min_clearance_m >= s.clearance_m - 0.5);
+    assert_true(res.n_trajectory == 0 || res.n_trajectory > res.n_warmstart);
+    if (res.n_trajectory > 0) assert_true(info.min_clearance_m >= s.clearance_m - 0.5);
     assert_int_equal(info.iterations, 7);
     /* success claimed on an undynamic point: never reported OK */
     fb.mode = FAKE_OK_UNTOUCHED;
     s.project_warmstart = 0;
-    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    expect_warmstart_fallback(skerry_plan(t.p, &a, &g, &s, &res, &info), &res, &info, &a);
     s.project_warmstart = 1;
     /* budget stop with a good iterate: that iterate, verified */
     fb.mode = FAKE_BUDGET_GOOD;
@@ -964,16 +1053,23 @@ static void fallback_rules_follow_the_verification(void **state)
     check_trajectory(&t, &res, &info, &a, &g, s.clearance_m);
     /* budget stop with an iterate that crosses land: the warm start */
     fb.mode = FAKE_BUDGET_BAD;
-    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_W_WARMSTART_ONLY);
+    expect_warmstart_fallback(skerry_plan(t.p, &a, &g, &s, &res, &info), &res, &info, &a);
     assert_int_equal(info.verified, 0);
-    /* the real back end with a budget too small to converge */
+    /* the real back end with a budget too small for anything: the budget's status or
+       a usable result, never a trajectory without a usable status */
     s.backend = NULL;
     s.budget_s = 1e-6;
     {
         skerry_status st = skerry_plan(t.p, &a, &g, &s, &res, &info);
-        assert_true(st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY);
+        assert_true(st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY ||
+                    st == SKERRY_E_BUDGET);
         if (st == SKERRY_W_BUDGET) assert_int_equal(info.verified, 1);
-        assert_true(res.n_trajectory > 0);
+        if (st == SKERRY_E_BUDGET) {
+            assert_int_equal(res.n_trajectory, 0);
+            assert_non_null(strstr(info.budget_note, "budget"));
+        } else {
+            assert_true(res.n_trajectory > 0);
+        }
     }
     tp_close(&t);
 }
@@ -1289,6 +1385,7 @@ int main(void)
         cmocka_unit_test(oom_loop_steps2),
         cmocka_unit_test(full_plan_on_a_synthetic_map_is_verified),
         cmocka_unit_test(fallback_rules_follow_the_verification),
+        cmocka_unit_test(ipopt_options_setting_reaches_ipopt),
         cmocka_unit_test(two_planners_do_not_interfere_steps3),
         cmocka_unit_test(oom_loop_steps3),
         cmocka_unit_test(stavanger_headline_scenario_is_optimised_and_verified),

@@ -42,6 +42,8 @@ const char *const cx_usage_text =
 "  --margin M            grow the land box by M for maps without a stated boundary\n"
 "  --map FILE --svg F    without a start and goal: draw the map (depth shaded for\n"
 "                        charts, lat/lon graticule) and print its extent\n"
+"  --overlay CSV[=LABEL] with a map-only --svg: draw a plan_cli CSV track (its lat,lon\n"
+"                        columns) over the map and zoom to the tracks (up to 4)\n"
 "  --departure TIME      GPX start time, UTC, YYYY-MM-DDTHH:MM:SSZ (default: now)\n";
 
 void cx_init(cx_opts *c)
@@ -54,7 +56,7 @@ void cx_init(cx_opts *c)
 
 static const char *const cx_names[] = { "--draft", "--under-keel", "--hazard-radius",
     "--origin", "--margin", "--map-reader", "--export-map", "--mission",
-    "--mission-tolerance", "--gpx", "--departure" };
+    "--mission-tolerance", "--gpx", "--departure", "--overlay" };
 
 int cx_is_option(const char *name)
 {
@@ -140,6 +142,12 @@ int cx_parse_option(cx_opts *c, const char *name, const char *val)
         c->mission = val;
     } else if (strcmp(name, "--gpx") == 0) {
         c->gpx = val;
+    } else if (strcmp(name, "--overlay") == 0) {
+        if (c->n_overlay >= 4) {
+            cx_fail("--overlay: at most 4 tracks");
+            return -1;
+        }
+        c->overlay[c->n_overlay++] = val;
     } else if (strcmp(name, "--departure") == 0) {
         if (mission_parse_utc(val, &c->departure_unix_s) != 0) {
             cx_fail("--departure: '%s' is not a UTC time YYYY-MM-DDTHH:MM:SS[.sss]Z", val);
@@ -356,4 +364,112 @@ fail:
         if (written[k]) remove(written[k]);
     if (c->export_map) remove(c->export_map);
     return -1;
+}
+
+/* ---- why a chart blocks a plan -------------------------------------------------------- */
+static int in_ring(const skerry_point *p, const skerry_ring *r, double n, double e)
+{
+    int i, j, c = 0;
+    for (i = 0, j = r->count - 1; i < r->count; j = i++) {
+        const skerry_point *a = &p[r->first + i], *b = &p[r->first + j];
+        if ((a->north_m > n) != (b->north_m > n) &&
+            e < (b->east_m - a->east_m) * (n - a->north_m) / (b->north_m - a->north_m) +
+                a->east_m)
+            c = !c;
+    }
+    return c;
+}
+
+/* DRVAL1 of the depth area holding (n, e); 1 if found */
+static int depth_at(const chart_map *cm, double n, double e, double *d, int *dredged)
+{
+    int i, j;
+    for (i = 0; i < cm->nareas; i++) {
+        const chart_area *a = &cm->areas[i];
+        int in;
+        if (a->nrings < 1) continue;
+        in = in_ring(cm->shade_pts, &cm->shade_rings[a->first_ring], n, e);
+        for (j = 1; in && j < a->nrings; j++)
+            if (in_ring(cm->shade_pts, &cm->shade_rings[a->first_ring + j], n, e)) in = 0;
+        if (in) {
+            *d = a->drval1_m;
+            *dredged = a->dredged;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+void cx_explain_chart(const chart_map *cm, const char *what, const skerry_pose *start,
+                      const skerry_pose *goal)
+{
+    double d;
+    int dr, k, crossed = 0;
+    double deepest = -1e300, shallowest = 1e300;
+    if (!cm || !cm->is_chart) return;
+    if (strcmp(what, "route") != 0) {
+        const skerry_pose *q = strcmp(what, "start") == 0 ? start : goal;
+        if (depth_at(cm, q->north_m, q->east_m, &d, &dr) && d < cm->safety_depth_m)
+            cx_fail("on the chart the %s lies in a %s area of %.1f m (DRVAL1), shallower "
+                    "than the no-go depth %.2f m (draft + under-keel clearance)", what,
+                    dr ? "dredged" : "depth", d, cm->safety_depth_m);
+        return;
+    }
+    /* along the straight line: the shallow depth areas it crosses */
+    for (k = 0; k <= 400; k++) {
+        double n = start->north_m + (goal->north_m - start->north_m) * k / 400.0;
+        double e = start->east_m + (goal->east_m - start->east_m) * k / 400.0;
+        if (depth_at(cm, n, e, &d, &dr) && d < cm->safety_depth_m) {
+            crossed++;
+            if (d > deepest) deepest = d;
+            if (d < shallowest) shallowest = d;
+        }
+    }
+    if (crossed)
+        cx_fail("on the chart the straight line crosses water of %.1f to %.1f m (DRVAL1), "
+                "shallower than the no-go depth %.2f m (draft + under-keel clearance); a "
+                "route around it may not exist at this clearance: try a smaller "
+                "--under-keel, --clearance or --dd", shallowest, deepest, cm->safety_depth_m);
+    else
+        cx_fail("on the chart the straight line crosses no depth area shallower than "
+                "%.2f m: land, a hazard or the coverage boundary blocks the route",
+                cm->safety_depth_m);
+}
+
+static int in_box(const skerry_map_desc *d, double lat, double lon)
+{
+    double b[4] = { 1e300, -1e300, 1e300, -1e300 };
+    skerry_point q;
+    int i;
+    for (i = 0; i < d->npts; i++) {
+        if (d->pts[i].north_m < b[0]) b[0] = d->pts[i].north_m;
+        if (d->pts[i].north_m > b[1]) b[1] = d->pts[i].north_m;
+        if (d->pts[i].east_m < b[2]) b[2] = d->pts[i].east_m;
+        if (d->pts[i].east_m > b[3]) b[3] = d->pts[i].east_m;
+    }
+    if (skerry_geo_to_ned(d->lat0_deg, d->lon0_deg, lat, lon, &q) != SKERRY_OK) return 0;
+    return q.north_m >= b[0] && q.north_m <= b[1] && q.east_m >= b[2] && q.east_m <= b[3];
+}
+
+int cx_check_ll(const skerry_map_desc *d, const char *opt, const double *ll)
+{
+    if (!d->has_origin || in_box(d, ll[0], ll[1])) return 0;
+    if (fabs(ll[1]) <= 90.0 && in_box(d, ll[1], ll[0])) {
+        cx_fail("%s: %.7g,%.7g lies outside the map, but %.7g,%.7g lies inside it: latitude "
+                "and longitude look swapped (the order is LAT,LON)", opt, ll[0], ll[1], ll[1],
+                ll[0]);
+        return -1;
+    }
+    return 0;   /* outside: the planner reports it with the map's own words */
+}
+
+void cx_note_scenario_draft(const chart_map *cm, double draft_m, double under_keel_m, int quiet)
+{
+    double want;
+    if (quiet || !cm || !cm->is_chart || draft_m < 0) return;
+    want = draft_m + (under_keel_m >= 0 ? under_keel_m : 0.0);
+    if (fabs(want - cm->safety_depth_m) > 1e-9)
+        cx_fail("note: the scenarios file states draft %.2f m + under-keel %.2f m (no-go "
+                "below %.2f m); the chart was read for %.2f m (--draft, --under-keel)",
+                draft_m, under_keel_m >= 0 ? under_keel_m : 0.0, want, cm->safety_depth_m);
 }

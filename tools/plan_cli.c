@@ -80,6 +80,9 @@ static const char *const usage_text =
 "  --backend ipopt|native  step-3 NLP back end (default ipopt; native: our stage-wise\n"
 "                        interior-point method, no heap, memory from the planner pool)\n"
 "  --steps 1|2|3         run steps 1..N (default 3)\n"
+"  --ipopt-option NAME=VALUE  an Ipopt option for step 3 (repeatable); it overrides\n"
+"                        skerry's own Ipopt defaults (e.g. mu_init=0.1); an option\n"
+"                        Ipopt does not accept is a usage error\n"
 "  --replan-at T         plan, then replan from the trajectory's state at T s (warm,\n"
 "                        from the first plan's solution); --csv/--svg/--plot show the\n"
 "                        replanned trajectory from T, the JSON gets \"replan\"\n"
@@ -264,6 +267,7 @@ typedef struct cli_scenario {
     int goal_heading_set;
     double clearance_m;   /* < 0: not given */
     int reprojected;      /* 1: the file's origin differed from the map's */
+    double draft_m, under_keel_m;  /* a chart scenarios file's, or -1 */
 } cli_scenario;
 
 /* Scenario `name` for the map file, from `file` or scenarios.json next to the map
@@ -301,6 +305,22 @@ static int cli_scenario_find(cli_scenario *sc, const cli_map *m, const char *map
             snprintf(err + len, cap - len, "%s)", count > n ? " ..." : "");
         }
         return -1;
+    }
+    if (t.ll) {   /* a chart scenarios file: lat/lon ends, projected about the map's origin */
+        if (!m->desc.has_origin) {
+            snprintf(err, cap, "%.300s: scenario %.60s is in lat/lon but the map has no WGS84 "
+                     "origin (give --origin LAT,LON)", path, name);
+            return -1;
+        }
+        geojson_project(m->desc.lat0_deg, m->desc.lon0_deg, t.start_lat_deg, t.start_lon_deg,
+                        &t.start_north_m, &t.start_east_m);
+        geojson_project(m->desc.lat0_deg, m->desc.lon0_deg, t.goal_lat_deg, t.goal_lon_deg,
+                        &t.goal_north_m, &t.goal_east_m);
+        t.has_origin = 0;
+        sc->draft_m = t.draft_m;
+        sc->under_keel_m = t.under_keel_m;
+    } else {
+        sc->draft_m = sc->under_keel_m = -1.0;
     }
     sc->start[0] = t.start_north_m;
     sc->start[1] = t.start_east_m;
@@ -371,6 +391,7 @@ typedef struct cli_opts {
     int roadmap;                    /* -1 unset */
     double dd, clearance, tmax, budget;
     int has_dd, has_clearance, has_tmax, has_budget;
+    char ipopt_opts[4096];   /* --ipopt-option NAME=VALUE, as "NAME VALUE" lines */
     int intervals, steps;
     int backend;                    /* step-3 NLP back end: 0 Ipopt, 1 native */
     int quiet;
@@ -637,7 +658,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
               IS("--geojson") || IS("--svg") || IS("--plot") || IS("--json") ||
               IS("--svg-view") || IS("--start-velocity") || IS("--goal-speed") ||
               IS("--speed") || IS("--replan-at") || IS("--replan-offset") ||
-              IS("--backend"))) {
+              IS("--backend") || IS("--ipopt-option"))) {
             fail_line("unknown option '%s' (see --help)", name);
             return -1;
         }
@@ -738,6 +759,27 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             if (parse_int(name, val, 1, 1000000, &o->intervals)) return -1;
         } else if (IS("--steps")) {
             if (parse_int(name, val, 1, 3, &o->steps)) return -1;
+        } else if (IS("--ipopt-option")) {
+            const char *q = strchr(val, '='), *c;
+            size_t used = strlen(o->ipopt_opts), need = strlen(val) + 2;
+            for (c = val; *c; c++)
+                if (isspace((unsigned char)*c) || *c == '#') break;
+            if (!q || q == val || q[1] == '\0' || *c) {
+                fail_line("--ipopt-option: '%s' is not NAME=VALUE (no spaces or '#')", val);
+                return -1;
+            }
+            if (used + need > sizeof o->ipopt_opts) {
+                fail_line("--ipopt-option: more than %u bytes of options",
+                          (unsigned)sizeof o->ipopt_opts - 1);
+                return -1;
+            }
+            memcpy(o->ipopt_opts + used, val, (size_t)(q - val));
+            used += (size_t)(q - val);
+            o->ipopt_opts[used++] = ' ';
+            memcpy(o->ipopt_opts + used, q + 1, strlen(q + 1));
+            used += strlen(q + 1);
+            o->ipopt_opts[used++] = '\n';
+            o->ipopt_opts[used] = '\0';
         }
 #undef IS
     }
@@ -1091,6 +1133,10 @@ int main(int argc, char **argv)
     if (rc < 0) return EXIT_USAGE;
     quiet_flag = o.quiet;
     o.cx.quiet = o.quiet;
+    if (o.ipopt_opts[0] && skerry_ipopt_check_options(o.ipopt_opts, err, sizeof err) != 0) {
+        fail_line("--ipopt-option: %s", err);
+        return EXIT_USAGE;
+    }
 
     memset(&map, 0, sizeof map);
     memset(&res, 0, sizeof res);
@@ -1137,6 +1183,7 @@ int main(int argc, char **argv)
             return EXIT_INPUT;
         }
         has_scen = 1;
+        cx_note_scenario_draft(map.chart, scen.draft_m, scen.under_keel_m, o.quiet);
         start.north_m = scen.start[0];
         start.east_m = scen.start[1];
         start.psi_rad = scen.start_heading_deg * CLI_PI / 180.0;
@@ -1151,6 +1198,11 @@ int main(int argc, char **argv)
                  o.scenario, scen.start[0], scen.start[1], scen.start_heading_deg,
                  scen.goal[0], scen.goal[1],
                  scen.reprojected ? " (moved from the scenario file's origin)" : "");
+    }
+    if ((o.start_ll && cx_check_ll(&map.desc, "--start-ll", o.start)) ||
+        (o.goal_ll && cx_check_ll(&map.desc, "--goal-ll", o.goal))) {   /* cli_charts.c */
+        cli_map_free(&map);
+        return EXIT_USAGE;
     }
     if (o.has_start) {
         double n = o.start[0], e = o.start[1];
@@ -1186,6 +1238,7 @@ int main(int argc, char **argv)
     if (o.has_tmax) st.t_max_s = o.tmax;
     if (o.has_budget) st.budget_s = o.budget;
     if (o.intervals > 0) st.intervals = o.intervals;
+    if (o.ipopt_opts[0]) st.ipopt_options = o.ipopt_opts;
     st.steps = o.steps;
     if (o.has_start_vel) {
         start.u_mps = o.start_vel[0];
@@ -1405,7 +1458,9 @@ int main(int argc, char **argv)
     if (s == SKERRY_E_GOAL) explain_end(pl, "goal", &goal, st.clearance_m, ends_msg, sizeof ends_msg);
     if (code == EXIT_ENDS) {
         fail_line("%s", info.detail[0] ? info.detail : ends_msg[0] ? ends_msg : skerry_status_str(s));
+        cx_explain_chart(map.chart, s == SKERRY_E_START ? "start" : "goal", &start, &goal);
     } else if (code != EXIT_OK && code != EXIT_PARTIAL) {
+        if (s == SKERRY_E_NOPATH) cx_explain_chart(map.chart, "route", &start, &goal);
         if (info.capacity_limit[0])
             fail_line("planning failed: %s (limit %s)", skerry_status_str(s),
                       info.capacity_limit);
@@ -1420,6 +1475,11 @@ int main(int argc, char **argv)
             fail_line("planning failed: %s (step 3 ended with \"%s\" after %d iterations; "
                       "t_max %.0f s, %d intervals)", skerry_status_str(s),
                       info.solver_status_text, info.iterations, info.t_max_s, info.intervals);
+        else if (info.budget_note[0])
+            fail_line("planning failed: %s (%s)", skerry_status_str(s), info.budget_note);
+        else if (info.fallback_text && info.fallback_text[0])
+            fail_line("planning failed: %s (the warm start is not returned: %s)",
+                      skerry_status_str(s), info.fallback_text);
         else
             fail_line("planning failed: %s%s%s", skerry_status_str(s),
                       info.detail[0] ? ": " : "", info.detail);
