@@ -3,7 +3,7 @@
 
      corridors   land halfspaces at every node and RK4 substep point of the warm start
      NLP         the multiple-shooting problem (warm start or straight-line guess)
-     projection  Gauss-Newton projection of the guess onto the dynamics (host only)
+     projection  Gauss-Newton projection of the guess onto the dynamics (none on bare metal)
      back end    the settings' NLP back end (default Ipopt on the host)
      accept      the solver's point if it passes verification
      fallback    else the warm start if its poses keep the clearance
@@ -15,9 +15,6 @@
 #include "vessel.h"
 #include "corridor.h"
 #include "nlp.h"
-#ifndef SKERRY_NO_HOST
-#include "project.h"   /* host only: SuiteSparse AMD + LDL */
-#endif
 #include <string.h>
 
 #define SK_CORRIDOR_MARGIN_M 1.0    /* extra corridor shrink, m */
@@ -149,7 +146,6 @@ static skerry_status ocp_nlp(sk_plan_ctx *c, sk_ocp *o)
     return SKERRY_OK;
 }
 
-#ifndef SKERRY_NO_HOST
 /* projection callbacks: the NLP's dynamics + boundary conditions */
 typedef struct proj_ctx { sk_nlp *nlp; const int *irow, *jcol; int nnz; } proj_ctx;
 static int proj_c(void *ctx, const double *w, double *cval)
@@ -175,13 +171,12 @@ static void proj_weights(double *wt, int N)
         if (k < N) { wt[SK_NLP_UI(k)] = 0.01; wt[SK_NLP_UI(k) + 1] = 0.02; }
     }
 }
-#endif
 
-/* Phase: Gauss-Newton projection of the guess onto the dynamics (host only; without
-   progress the solver starts from the unprojected guess). */
-static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
+/* Phase: Gauss-Newton projection of the guess onto the dynamics by the projection
+   stage (none on bare metal); without progress the solver starts from the
+   unprojected guess. */
+static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o, const sk_projector *pj)
 {
-#ifndef SKERRY_NO_HOST
     skerry_planner *p = c->p;
     skerry_nlp_problem *prob = &o->prob;
     sk_project_problem pb;
@@ -192,6 +187,7 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
     int *irow, *jcol, nnz = sk_nlp_dyn_nnz(o->nlp);
     size_t mark;
     skerry_status st;
+    if (!pj) return SKERRY_OK;
     irow = SK_NEW(&p->arena, int, nnz);
     jcol = SK_NEW(&p->arena, int, nnz);
     wt = SK_NEW(&p->arena, double, prob->n);
@@ -209,7 +205,7 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
     if (p->has_port && p->port.now_s) { po.now_s = p->port.now_s; po.now_ctx = p->port.ctx; }
     memcpy(wsave, prob->w0, (size_t)prob->n * sizeof *wsave);
     memset(&pr, 0, sizeof pr);
-    st = sk_project_run(&pb, &po, prob->w0, &p->arena, &pr);
+    st = pj->run(&pb, &po, prob->w0, &p->arena, &pr);
     sk_arena_reset(&p->arena, mark);
     c->info->project_iterations = pr.iterations;
     c->info->project_ms = pr.ms;
@@ -218,9 +214,6 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
         /* no progress: start the solver from the guess itself */
         memcpy(prob->w0, wsave, (size_t)prob->n * sizeof *wsave);
     }
-#else
-    (void)c; (void)o;
-#endif
     return SKERRY_OK;
 }
 
@@ -376,15 +369,12 @@ static skerry_status ocp_fallback(sk_plan_ctx *c, sk_ocp *o, const sk_verify_out
 
 skerry_status sk_plan_step3(sk_plan_ctx *c)
 {
-    const struct skerry_nlp_backend *be = c->s->backend;
+    const struct skerry_nlp_backend *be = sk_plan_backend(c->s);
     sk_ocp o;
     sk_verify_out vo;
     skerry_status st;
     int done;
 
-#ifndef SKERRY_NO_HOST
-    if (!be) be = skerry_nlp_backend_ipopt();
-#endif
     if (!be || !be->solve) return SKERRY_E_BACKEND;
     memset(&o, 0, sizeof o);
     o.t0 = sk_planner_now(c->p);
@@ -407,7 +397,7 @@ skerry_status sk_plan_step3(sk_plan_ctx *c)
     st = ocp_nlp(c, &o);
     if (st != SKERRY_OK) return st;
     if (c->s->project_warmstart) {
-        st = ocp_project(c, &o);
+        st = ocp_project(c, &o, sk_plan_projector());
         if (st != SKERRY_OK) return st;
     }
     st = ocp_solve(c, &o, be);

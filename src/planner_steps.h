@@ -14,6 +14,8 @@
 #define SK_PLANNER_STEPS_H
 #include "planner_int.h"
 #include "warmstart.h"
+#include "verifier.h"
+#include "project.h"
 
 typedef struct sk_plan_ctx {
     skerry_planner *p;
@@ -87,14 +89,14 @@ void sk_plan_detail_tmax(skerry_info *info, double t_max_s, double t_min_s);
 /* One public sample from a state x = (north, east, psi, u, v, r) and inputs (X, N). */
 void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const double XN[2]);
 
-/* ---- verification of step 3's answers (planner_verify.c) ----
-   Host builds use src/host/verify.c (fine RK4 + analytic footprint distance + swept
-   libccd tests); bare-metal builds a portable conservative disc check. */
-typedef struct sk_verify_out {
-    int ok;
-    double min_clearance_m, goal_error_m, energy_J;
-} sk_verify_out;
+/* ---- the built-in stages (planner_stages.c: host or bare metal) ---- */
+/* The settings' back end, else the built-in (Ipopt on hosts, NULL on bare metal). */
+const struct skerry_nlp_backend *sk_plan_backend(const skerry_settings *s);
+/* The projection (NULL on bare metal) and the verification of step 3. */
+const sk_projector *sk_plan_projector(void);
+const sk_verifier *sk_plan_verifier(void);
 
+/* ---- verification of step 3's answers (planner_verify.c) ---- */
 /* The NLP point w (N intervals, final time t_max) simulated from the start pose. */
 skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params *v,
                                       const double *w, int N, double t_max,

@@ -1,146 +1,36 @@
-/* Verification of step 3's answers: the solver's inputs simulated from the start
-   pose, or (for the warm-start fallback) the poses alone.
-
-   Host builds use src/host/verify.c (fine RK4 + analytic footprint distance + swept
-   libccd tests). Bare-metal builds (SKERRY_NO_HOST) use the portable conservative
-   check below: RK4 steps of at most SK_VERIFY_DT_S and the clearance of the hull
-   bounded from below by the disc of radius r_hull: clearance >= d(p) - r_hull - ds/2
-   along each step of length ds (every point of a step lies within ds/2 of one of its
-   ends, arc sagitta included for the tiny steps used). Points must be in water. */
+/* Verification of step 3's answers through the verification stage (verifier.h):
+   the job is the plan's vessel, map, start state, goal and clearance. */
 #include "planner_steps.h"
-#include "nlp.h"
-#ifndef SKERRY_NO_HOST
-#include "verify.h"    /* host only: libccd */
-#else
-#include "vessel.h"
-#include <math.h>
-#endif
 #include <string.h>
 
-#ifdef SKERRY_NO_HOST
-#define SK_VERIFY_DT_S 0.05         /* fine simulation step of the verification */
-#define SK_VERIFY_TOL_M 0.05        /* clearance tolerance of the verification */
-#define SK_VERIFY_GOAL_M 1.0        /* goal position error accepted */
-
-static void verify_inputs(sk_plan_ctx *c, const skerry_vessel_params *v, double r_hull,
-                          const double *w, int N, double t_max, sk_verify_out *vo)
+static void make_job(const sk_plan_ctx *c, const skerry_vessel_params *v, sk_verify_job *j)
 {
-    skerry_planner *p = c->p;
-    double dt = t_max / (double)N, x[6], xp[6], dmin = 1e300, E = 0.0, h, clr;
-    int k, j, m;
-    sk_vec2 q, qp;
-    x[0] = c->start_pose->north_m; x[1] = c->start_pose->east_m; x[2] = c->start_pose->psi_rad;
-    x[3] = c->start_pose->u_mps; x[4] = c->start_pose->v_mps; x[5] = c->start_pose->r_radps;
-    m = (int)ceil(dt / SK_VERIFY_DT_S);
-    if (m < 1) m = 1;
-    h = dt / (double)m;
-    vo->ok = 1;
-    q = sk_v2(x[0], x[1]);
-    if (!sk_map_in_water(&p->map, q)) vo->ok = 0;
-    for (k = 0; k < N; k++) {
-        const double *XN = w + SK_NLP_UI(k);
-        for (j = 0; j < m; j++) {
-            double P0 = fabs(XN[0] * x[3]) + fabs(XN[1] * x[5]), P1, d, ds;
-            memcpy(xp, x, sizeof x);
-            sk_vessel_rk4(v, x, XN, h, 1, x);
-            if (!(x[0] == x[0]) || !(x[1] == x[1])) { vo->ok = 0; vo->min_clearance_m = -1.0; return; }
-            P1 = fabs(XN[0] * x[3]) + fabs(XN[1] * x[5]);
-            E += 0.5 * h * (P0 + P1);
-            qp = sk_v2(xp[0], xp[1]);
-            q = sk_v2(x[0], x[1]);
-            ds = sk_v2_dist(q, qp);
-            if (!sk_map_in_water(&p->map, q)) vo->ok = 0;
-            d = sk_edge_index_point_dist(&p->ix, q, c->s->clearance_m + r_hull + 10.0);
-            clr = d - r_hull - 0.5 * ds;
-            if (clr < dmin) dmin = clr;
-        }
-    }
-    vo->min_clearance_m = dmin;
-    vo->goal_error_m = sk_v2_dist(sk_v2(x[0], x[1]), c->goal);
-    vo->energy_J = E;
-    if (dmin < c->s->clearance_m - SK_VERIFY_TOL_M) vo->ok = 0;
-    if (vo->goal_error_m > SK_VERIFY_GOAL_M) vo->ok = 0;
-}
-
-/* Portable geometric check of poses (warm-start fallback): disc bound at each sample;
-   in between, the warm start's arcs keep c_eff by construction. */
-static void check_samples_disc(sk_plan_ctx *c, double r_hull, const skerry_sample *smp,
-                               int n, sk_verify_out *vo)
-{
-    int k;
-    vo->ok = 1;
-    vo->min_clearance_m = 1e300;
-    for (k = 0; k < n; k++) {
-        sk_vec2 q = sk_v2(smp[k].north_m, smp[k].east_m);
-        double d = sk_edge_index_point_dist(&c->p->ix, q, c->s->clearance_m + r_hull + 10.0);
-        if (!sk_map_in_water(&c->p->map, q)) vo->ok = 0;
-        if (d - r_hull < vo->min_clearance_m) vo->min_clearance_m = d - r_hull;
-    }
-    vo->goal_error_m = n > 0 ? sk_v2_dist(sk_v2(smp[n - 1].north_m, smp[n - 1].east_m), c->goal) : -1.0;
-    if (vo->min_clearance_m < c->s->clearance_m - SK_VERIFY_TOL_M) vo->ok = 0;
-}
-
-skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params *v,
-                                      const double *w, int N, double t_max,
-                                      sk_verify_out *vo)
-{
-    verify_inputs(c, v, c->r_hull, w, N, t_max, vo);
-    return SKERRY_OK;
-}
-
-skerry_status sk_plan_verify_samples(sk_plan_ctx *c, const skerry_vessel_params *v,
-                                     const skerry_sample *smp, int n, sk_verify_out *vo)
-{
-    (void)v;
-    check_samples_disc(c, c->r_hull, smp, n, vo);
-    return SKERRY_OK;
-}
-
-#else /* host */
-
-skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params *v,
-                                      const double *w, int N, double t_max,
-                                      sk_verify_out *vo)
-{
-    skerry_planner *p = c->p;
-    size_t mark = sk_arena_mark(&p->arena);
-    double *u = SK_NEW(&p->arena, double, 2 * (size_t)N);
-    double *xn = SK_NEW(&p->arena, double, 6 * ((size_t)N + 1));
-    double x0[6], goal[2];
-    sk_verify_report vr;
-    skerry_status st;
-    int k;
-    if (!u || !xn) { sk_arena_reset(&p->arena, mark); return SKERRY_E_NOMEM; }
-    for (k = 0; k < N; k++) { u[2 * k] = w[SK_NLP_UI(k)]; u[2 * k + 1] = w[SK_NLP_UI(k) + 1]; }
-    for (k = 0; k <= N; k++) memcpy(xn + 6 * k, w + SK_NLP_XI(k), 6 * sizeof *xn);
+    memset(j, 0, sizeof *j);
+    j->vessel = v;
+    j->map = &c->p->map;
+    j->ix = &c->p->ix;
     /* from the requested start state, heading included (x(0) is fixed to it) */
-    x0[0] = c->start_pose->north_m; x0[1] = c->start_pose->east_m; x0[2] = c->start_pose->psi_rad;
-    x0[3] = c->start_pose->u_mps; x0[4] = c->start_pose->v_mps; x0[5] = c->start_pose->r_radps;
-    goal[0] = c->goal.x; goal[1] = c->goal.y;
-    memset(&vr, 0, sizeof vr);
-    st = sk_verify_run(v, &p->ix, x0, u, N, t_max, xn, goal, c->s->clearance_m, NULL,
-                       &p->arena, &vr, NULL);
-    sk_arena_reset(&p->arena, mark);
-    vo->ok = st == SKERRY_OK && vr.verified;
-    vo->min_clearance_m = vr.min_clearance_m;
-    vo->goal_error_m = vr.goal_error_m;
-    return st == SKERRY_E_NOMEM ? st : SKERRY_OK;
+    j->x0[0] = c->start_pose->north_m; j->x0[1] = c->start_pose->east_m;
+    j->x0[2] = c->start_pose->psi_rad; j->x0[3] = c->start_pose->u_mps;
+    j->x0[4] = c->start_pose->v_mps; j->x0[5] = c->start_pose->r_radps;
+    j->goal[0] = c->goal.x; j->goal[1] = c->goal.y;
+    j->clearance_m = c->s->clearance_m;
+    j->r_hull = c->r_hull;
+}
+
+skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params *v,
+                                      const double *w, int N, double t_max,
+                                      sk_verify_out *vo)
+{
+    sk_verify_job j;
+    make_job(c, v, &j);
+    return sk_plan_verifier()->solution(&j, w, N, t_max, &c->p->arena, vo);
 }
 
 skerry_status sk_plan_verify_samples(sk_plan_ctx *c, const skerry_vessel_params *v,
                                      const skerry_sample *smp, int n, sk_verify_out *vo)
 {
-    skerry_planner *p = c->p;
-    sk_verify_report vr;
-    skerry_status st;
-    double goal[2];
-    goal[0] = c->goal.x; goal[1] = c->goal.y;
-    memset(&vr, 0, sizeof vr);
-    st = sk_verify_samples(v, &p->ix, smp, n, goal, c->s->clearance_m, NULL, &p->arena, &vr);
-    vo->ok = st == SKERRY_OK && vr.clearance_ok && vr.swept_hits == 0 && vr.in_water;
-    vo->min_clearance_m = vr.min_clearance_m;
-    vo->goal_error_m = vr.goal_error_m;
-    return st == SKERRY_E_NOMEM ? st : SKERRY_OK;
+    sk_verify_job j;
+    make_job(c, v, &j);
+    return sk_plan_verifier()->samples(&j, smp, n, &c->p->arena, vo);
 }
-
-#endif

@@ -65,4 +65,17 @@ void sk_project_options_default(sk_project_options *o);
    Arena memory used is released before returning (mark/reset). */
 skerry_status sk_project_run(const sk_project_problem *pb, const sk_project_options *opt,
                              double *w, sk_arena *a, sk_project_report *rep);
+
+/* The projection stage, behind a struct as the other stages: sk_projector_ldl() is
+   sk_project_run (host: SuiteSparse AMD + LDL, src/host/project.c). Bare-metal builds
+   have none (the planner then starts the solver from the unprojected guess). */
+typedef struct sk_projector {
+    const char *name;
+    skerry_status (*run)(const sk_project_problem *pb, const sk_project_options *opt,
+                         double *w, sk_arena *a, sk_project_report *rep);
+} sk_projector;
+
+#ifndef SKERRY_NO_HOST
+const sk_projector *sk_projector_ldl(void);
+#endif
 #endif

@@ -367,3 +367,9 @@ skerry_status sk_project_run(const sk_project_problem *pb, const sk_project_opti
     if (opt->now_s) rep->ms = 1e3 * (opt->now_s(opt->now_ctx) - t0);
     return st;
 }
+
+const sk_projector *sk_projector_ldl(void)
+{
+    static const sk_projector pj = { "ldl", sk_project_run };
+    return &pj;
+}
