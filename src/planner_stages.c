@@ -2,7 +2,7 @@
    where host and bare-metal builds differ in the planner.
 
                  host                        bare metal (SKERRY_NO_HOST)
-   back end      Ipopt                       none (SKERRY_E_BACKEND without a plug-in)
+   back end      Ipopt                       the native interior-point back end
    projection    Gauss-Newton with LDL       none (the solver starts from the guess)
    verification  hull footprint + libccd     disc bound (src/verify_disc.c) */
 #include "planner_steps.h"
@@ -13,7 +13,7 @@ const struct skerry_nlp_backend *sk_plan_backend(const skerry_settings *s)
 #ifndef SKERRY_NO_HOST
     return skerry_nlp_backend_ipopt();
 #else
-    return NULL;
+    return skerry_nlp_backend_native();   /* step 3 on bare metal */
 #endif
 }
 

@@ -90,7 +90,7 @@ void sk_plan_detail_tmax(skerry_info *info, double t_max_s, double t_min_s);
 void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const double XN[2]);
 
 /* ---- the built-in stages (planner_stages.c: host or bare metal) ---- */
-/* The settings' back end, else the built-in (Ipopt on hosts, NULL on bare metal). */
+/* The settings' back end, else the built-in (Ipopt on hosts, the native one on bare metal). */
 const struct skerry_nlp_backend *sk_plan_backend(const skerry_settings *s);
 /* The projection (NULL on bare metal) and the verification of step 3. */
 const sk_projector *sk_plan_projector(void);

@@ -213,7 +213,7 @@ static void riccati_vs_dense(int ferry, int heading, double delta_w)
 static void test_riccati_step_equals_dense_kkt_solve(void **state)
 {
     (void)state;
-    riccati_vs_dense(0, 0, 1.0);
+    riccati_vs_dense(0, 0, 0.0);
     riccati_vs_dense(0, 1, 1e-3);
     riccati_vs_dense(1, 0, 0.5);
 }
@@ -272,7 +272,7 @@ static void test_same_optimum_as_ipopt_corridors(void **state)
 {
     (void)state;
     against_ipopt(0, 16, 3, 2, 0);
-    against_ipopt(0, 10, 2, 3, 0);
+    against_ipopt(0, 10, 2, 3, 1);
 }
 
 static void test_same_optimum_as_ipopt_ferry(void **state)
@@ -552,7 +552,7 @@ static void test_work_memory_exhaustion(void **state)
     o.work_bytes = need;
     assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r), SKERRY_OK);
     used = r.work_used_bytes;
-    assert_true(used <= need);
+    assert_true(used <= need && need - used <= 16);   /* exact up to the buffer's alignment */
     for (sz = 0; sz < used; sz += (sz < 4096 ? 16 : 997)) {
         memcpy(fx->prob.w0, w0, sizeof(double) * n);
         o.work_bytes = sz;
