@@ -17,6 +17,15 @@ const struct skerry_nlp_backend *sk_plan_backend(const skerry_settings *s)
 #endif
 }
 
+const char *sk_plan_backend_name(const struct skerry_nlp_backend *be)
+{
+    if (be == skerry_nlp_backend_native()) return "native";
+#ifndef SKERRY_NO_HOST
+    if (be == skerry_nlp_backend_ipopt()) return "ipopt";
+#endif
+    return "plug-in";
+}
+
 const sk_projector *sk_plan_projector(void)
 {
 #ifndef SKERRY_NO_HOST

@@ -16,6 +16,7 @@
 #include "warmstart.h"
 #include "verifier.h"
 #include "project.h"
+#include "budget.h"
 
 typedef struct sk_plan_ctx {
     skerry_planner *p;
@@ -43,7 +44,13 @@ typedef struct sk_plan_ctx {
     double tail_t_max_s;
     int kept;                  /* 1: step 3 stored its solution in the slot that is not
                                   current (made current if the call succeeds) */
+    /* the call's budget and cancel hook (budget.h): every step and phase checks it */
+    sk_budget budget;
 } sk_plan_ctx;
+
+/* The status of a plan that the budget or the cancel hook stopped before a usable
+   trajectory: SKERRY_E_CANCELLED or SKERRY_E_BUDGET. */
+skerry_status sk_plan_budget_status(const sk_plan_ctx *c);
 
 /* Step 1: roadmap + search. Fills c->path, res->roadmap_path, the planner's public
    roadmap and the step-1 fields of info. */
@@ -92,16 +99,21 @@ void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const do
 /* ---- the built-in stages (planner_stages.c: host or bare metal) ---- */
 /* The settings' back end, else the built-in (Ipopt on hosts, the native one on bare metal). */
 const struct skerry_nlp_backend *sk_plan_backend(const skerry_settings *s);
+/* info.nlp_backend: "ipopt", "native" or "plug-in". */
+const char *sk_plan_backend_name(const struct skerry_nlp_backend *be);
 /* The projection (NULL on bare metal) and the verification of step 3. */
 const sk_projector *sk_plan_projector(void);
 const sk_verifier *sk_plan_verifier(void);
 
 /* ---- verification of step 3's answers (planner_verify.c) ---- */
-/* The NLP point w (N intervals, final time t_max) simulated from the start pose. */
+/* The NLP point w (N intervals, final time t_max), each interval flown from its node
+   (the first from the start pose), the node gaps bounded (verify.h). Polls the
+   call's budget: when it ends the check, vo->ok = 0 and the budget says so. */
 skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params *v,
                                       const double *w, int N, double t_max,
                                       sk_verify_out *vo);
-/* Poses only (the warm-start fallback): clearance and goal error of n samples. */
+/* Poses only (the warm-start fallback): clearance, goal error and the vessel's state
+   and input bounds at n samples; vo->why names the first failed check. */
 skerry_status sk_plan_verify_samples(sk_plan_ctx *c, const skerry_vessel_params *v,
                                      const skerry_sample *smp, int n, sk_verify_out *vo);
 

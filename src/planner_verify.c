@@ -3,7 +3,7 @@
 #include "planner_steps.h"
 #include <string.h>
 
-static void make_job(const sk_plan_ctx *c, const skerry_vessel_params *v, sk_verify_job *j)
+static void make_job(sk_plan_ctx *c, const skerry_vessel_params *v, sk_verify_job *j)
 {
     memset(j, 0, sizeof *j);
     j->vessel = v;
@@ -16,6 +16,7 @@ static void make_job(const sk_plan_ctx *c, const skerry_vessel_params *v, sk_ver
     j->goal[0] = c->goal.x; j->goal[1] = c->goal.y;
     j->clearance_m = c->s->clearance_m;
     j->r_hull = c->r_hull;
+    j->budget = &c->budget;
 }
 
 skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params *v,

@@ -14,6 +14,7 @@
 #include "arena.h"
 #include "map.h"
 #include "edge_index.h"
+#include "budget.h"
 
 /* What is verified against. */
 typedef struct sk_verify_job {
@@ -24,12 +25,15 @@ typedef struct sk_verify_job {
     double goal[2];            /* north, east */
     double clearance_m;        /* required clearance of the hull footprint */
     double r_hull;             /* half the hull footprint diagonal */
+    sk_budget *budget;         /* polled during the check (NULL: none); when it stops
+                                  the check, ok = 0 and the budget says why */
 } sk_verify_job;
 
 /* The verdict: ok, the clearance found and the goal error (-1: not measured). */
 typedef struct sk_verify_out {
     int ok;
     double min_clearance_m, goal_error_m, energy_J;
+    const char *why;           /* the first failed check, or "" */
 } sk_verify_out;
 
 typedef struct sk_verifier {

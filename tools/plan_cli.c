@@ -1152,6 +1152,11 @@ int main(int argc, char **argv)
                  scen.goal[0], scen.goal[1],
                  scen.reprojected ? " (moved from the scenario file's origin)" : "");
     }
+    if ((o.start_ll && cx_check_ll(&map.desc, "--start-ll", o.start)) ||
+        (o.goal_ll && cx_check_ll(&map.desc, "--goal-ll", o.goal))) {   /* cli_charts.c */
+        cli_map_free(&map);
+        return EXIT_USAGE;
+    }
     if (o.has_start) {
         double n = o.start[0], e = o.start[1];
         if (o.start_ll) cli_map_forward(&map, o.start[0], o.start[1], &n, &e);
@@ -1405,7 +1410,9 @@ int main(int argc, char **argv)
     if (s == SKERRY_E_GOAL) explain_end(pl, "goal", &goal, st.clearance_m, ends_msg, sizeof ends_msg);
     if (code == EXIT_ENDS) {
         fail_line("%s", info.detail[0] ? info.detail : ends_msg[0] ? ends_msg : skerry_status_str(s));
+        cx_explain_chart(map.chart, s == SKERRY_E_START ? "start" : "goal", &start, &goal);
     } else if (code != EXIT_OK && code != EXIT_PARTIAL) {
+        if (s == SKERRY_E_NOPATH) cx_explain_chart(map.chart, "route", &start, &goal);
         if (info.capacity_limit[0])
             fail_line("planning failed: %s (limit %s)", skerry_status_str(s),
                       info.capacity_limit);
@@ -1420,6 +1427,11 @@ int main(int argc, char **argv)
             fail_line("planning failed: %s (step 3 ended with \"%s\" after %d iterations; "
                       "t_max %.0f s, %d intervals)", skerry_status_str(s),
                       info.solver_status_text, info.iterations, info.t_max_s, info.intervals);
+        else if (info.budget_note[0])
+            fail_line("planning failed: %s (%s)", skerry_status_str(s), info.budget_note);
+        else if (info.fallback_text && info.fallback_text[0])
+            fail_line("planning failed: %s (the warm start is not returned: %s)",
+                      skerry_status_str(s), info.fallback_text);
         else
             fail_line("planning failed: %s%s%s", skerry_status_str(s),
                       info.detail[0] ? ": " : "", info.detail);
