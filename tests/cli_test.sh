@@ -387,5 +387,9 @@ else
   bad "lat/lon scenarios file" "exit $rc: $err"
 fi
 
+run --map "$MAP" --scenario paper --steps 2 --quiet --svg "$T/o/gr.svg" --graticule yes
+[ "$rc" -eq 0 ] && grep -q "59.0500°N" "$T/o/gr.svg" && ok "--graticule yes: plan SVG with lat/lon lines" ||
+  bad "--graticule" "exit $rc: $err"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

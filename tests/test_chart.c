@@ -640,6 +640,33 @@ static void chart_needs_a_draft(void **state)
     assert_non_null(strstr(err, "--draft"));
 }
 
+/* An S-57 cell without M_COVR (written here by ogr2ogr from two layers of the cell):
+   an error that says what is missing and what to do. */
+static void chart_without_coverage_says_so(void **state)
+{
+    char dir[] = "/tmp/skerry_nocov_XXXXXX", cmd[4096], out[1200], src[1200], err[512];
+    chart_options o;
+    chart_map m;
+    (void)state;
+    NEED_CHART();
+    if (system("ogr2ogr --version >/dev/null 2>&1") != 0) {
+        skip();
+        return;
+    }
+    assert_non_null(mkdtemp(dir));
+    snprintf(src, sizeof src, "%s/US4MD81M/US4MD81M.000", g_dir);
+    snprintf(out, sizeof out, "%s/NOCOVER.000", dir);
+    snprintf(cmd, sizeof cmd, "ogr2ogr -f S57 %s %s LNDARE DEPARE >/dev/null 2>&1", out, src);
+    assert_int_equal(system(cmd), 0);
+    chart_options_default(&o);
+    o.draft_m = T_DRAFT;
+    assert_int_equal(chart_load(out, &o, &m, err, sizeof err), -1);
+    assert_non_null(strstr(err, "without coverage"));
+    assert_non_null(strstr(err, "M_COVR"));
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 /* GeoJSON, Shapefile and GeoPackage of one map (made here with ogr2ogr) read through
    GDAL give the same map and the same plan. */
 static void formats_give_identical_plans(void **state)
@@ -713,6 +740,7 @@ int main(void)
         cmocka_unit_test(layer_rules_match_raw_counts),
         cmocka_unit_test(updates_are_applied),
         cmocka_unit_test(chart_needs_a_draft),
+        cmocka_unit_test(chart_without_coverage_says_so),
         cmocka_unit_test(oracle_catches_the_straight_line),
         cmocka_unit_test(scenarios_keep_clear_of_raw_nogo),
         cmocka_unit_test(headline_step3_verifies_clear_and_exports),

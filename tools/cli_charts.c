@@ -44,6 +44,8 @@ const char *const cx_usage_text =
 "                        charts, lat/lon graticule) and print its extent\n"
 "  --overlay CSV[=LABEL] with a map-only --svg: draw a plan_cli CSV track (its lat,lon\n"
 "                        columns) over the map and zoom to the tracks (up to 4)\n"
+"  --graticule yes|no    lat/lon graticule on the plan --svg (default no; map-only\n"
+"                        pictures always have one)\n"
 "  --departure TIME      GPX start time, UTC, YYYY-MM-DDTHH:MM:SSZ (default: now)\n";
 
 void cx_init(cx_opts *c)
@@ -56,7 +58,7 @@ void cx_init(cx_opts *c)
 
 static const char *const cx_names[] = { "--draft", "--under-keel", "--hazard-radius",
     "--origin", "--margin", "--map-reader", "--export-map", "--mission",
-    "--mission-tolerance", "--gpx", "--departure", "--overlay" };
+    "--mission-tolerance", "--gpx", "--departure", "--overlay", "--graticule" };
 
 int cx_is_option(const char *name)
 {
@@ -142,6 +144,13 @@ int cx_parse_option(cx_opts *c, const char *name, const char *val)
         c->mission = val;
     } else if (strcmp(name, "--gpx") == 0) {
         c->gpx = val;
+    } else if (strcmp(name, "--graticule") == 0) {
+        if (strcmp(val, "yes") == 0) c->graticule = 1;
+        else if (strcmp(val, "no") == 0) c->graticule = 0;
+        else {
+            cx_fail("--graticule: '%s' is not yes or no", val);
+            return -1;
+        }
     } else if (strcmp(name, "--overlay") == 0) {
         if (c->n_overlay >= 4) {
             cx_fail("--overlay: at most 4 tracks");

@@ -30,6 +30,7 @@ typedef struct cx_opts {
     int quiet;                  /* --quiet: no progress lines */
     const char *overlay[4];     /* --overlay CSV[=LABEL]: tracks drawn on a map-only SVG */
     int n_overlay;
+    int graticule;              /* --graticule yes: on the plan SVG too */
 } cx_opts;
 
 extern const char *const cx_usage_text;   /* appended to plan_cli --help */

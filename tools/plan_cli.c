@@ -1584,6 +1584,7 @@ int main(int argc, char **argv)
                 sc.subtitle = sub;
                 sc.credit = map.osm_credit ? "\xc2\xa9 OpenStreetMap contributors" : NULL;
                 sc.traj_label = traj_label;
+                sc.graticule = o.cx.graticule;   /* --graticule yes */
                 wr = svg_write_map(j->f.f, &sc);
             } else if (k == 3) {
                 wr = svg_write_plot(j->f.f, &res, title, sub, traj_label);

@@ -66,6 +66,44 @@ typedef struct view {
 static double vx(const view *v, double e) { return v->x0 + (e - v->emin) * v->s; }
 static double vy(const view *v, double n) { return v->y0 + (v->nmax - n) * v->s; }
 
+/* lat/lon graticule over the map area (sc->graticule and a map with an origin):
+   meridians and parallels are straight in the local frame; labels inside the edges. */
+static void graticule(FILE *f, const view *v, double lat0, double lon0)
+{
+    static const double steps[] = { 1, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001,
+                                    0.0005, 0.0002, 0.0001 };
+    skerry_point p0, p1, q;
+    double la0, lo0, la1, lo1, step = 0.0001, x;
+    size_t i;
+    p0.north_m = v->nmin; p0.east_m = v->emin;
+    p1.north_m = v->nmax; p1.east_m = v->emax;
+    if (skerry_geo_from_ned(lat0, lon0, p0, &la0, &lo0) != SKERRY_OK ||
+        skerry_geo_from_ned(lat0, lon0, p1, &la1, &lo1) != SKERRY_OK)
+        return;
+    for (i = 0; i < sizeof steps / sizeof steps[0]; i++)
+        if ((la1 - la0 < lo1 - lo0 ? la1 - la0 : lo1 - lo0) / steps[i] >= 3.0) {
+            step = steps[i];
+            break;
+        }
+    fprintf(f, "<g stroke=\"#444\" stroke-width=\"0.5\" stroke-dasharray=\"4 3\" "
+               "font-size=\"9\" fill=\"#333\">\n");
+    for (x = ceil(la0 / step) * step; x <= la1; x += step) {
+        if (skerry_geo_to_ned(lat0, lon0, x, lon0, &q) != SKERRY_OK) continue;
+        fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"/><text x=\"%.1f\" "
+                   "y=\"%.1f\" stroke=\"none\">%.4f\xc2\xb0%c</text>\n", v->x0, vy(v, q.north_m),
+                v->x0 + v->w, vy(v, q.north_m), v->x0 + 3, vy(v, q.north_m) - 2, fabs(x),
+                x < 0 ? 'S' : 'N');
+    }
+    for (x = ceil(lo0 / step) * step; x <= lo1; x += step) {
+        if (skerry_geo_to_ned(lat0, lon0, lat0, x, &q) != SKERRY_OK) continue;
+        fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"/><text x=\"%.1f\" "
+                   "y=\"%.1f\" stroke=\"none\">%.4f\xc2\xb0%c</text>\n", vx(v, q.east_m), v->y0,
+                vx(v, q.east_m), v->y0 + v->h, vx(v, q.east_m) + 2, v->y0 + v->h - 3, fabs(x),
+                x < 0 ? 'W' : 'E');
+    }
+    fputs("</g>\n", f);
+}
+
 static void grow(double *b, double n, double e)
 {
     if (n < b[0]) b[0] = n;
@@ -283,6 +321,7 @@ int svg_write_map(FILE *f, const svg_scene *sc)
     fputs("</g>\n", f);
     fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
                "stroke=\"#333\" stroke-width=\"1\"/>\n", v.x0, v.y0, v.w, v.h);
+    if (sc->graticule && m->has_origin) graticule(f, &v, m->lat0_deg, m->lon0_deg);
 
     /* north arrow (north is up) */
     {

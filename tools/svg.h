@@ -22,6 +22,7 @@ typedef struct svg_scene {
     const char *credit;  /* e.g. "© OpenStreetMap contributors" (NULL: none) */
     double width_px;     /* drawing width (default 1000 when <= 0) */
     const char *traj_label; /* legend of the trajectory (NULL: "trajectory (step 3)") */
+    int graticule;       /* 1: lat/lon graticule when the map has an origin (default 0) */
 } svg_scene;
 
 /* Returns 0, or -1 on a write error or an empty map. */
