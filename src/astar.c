@@ -83,24 +83,16 @@ static double euclid(sk_vec2 a, sk_vec2 b)
     return sqrt(dx * dx + dy * dy);
 }
 
-skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
-                       int **path, int *npath, double *length_m)
+/* Checks the graph and the end nodes; *scale = the heuristic scale s (see the top). */
+static skerry_status check_graph(const sk_roadmap *rm, int from, int to, double *scale)
 {
-    astar_ws w;
-    size_t mark;
-    int nn, i, k, pops, *out;
+    int nn, i;
     double s = 1.0;
-    sk_vec2 goal;
-
-    if (!rm || !a || !path || !npath || !length_m) return SKERRY_E_ARG;
-    *path = NULL; *npath = 0; *length_m = 0.0;
     nn = rm->nn;
     if (nn <= 0 || from < 0 || from >= nn || to < 0 || to >= nn) return SKERRY_E_ARG;
     if (!rm->node || !rm->adj_start || (rm->nhalf > 0 && (!rm->adj || !rm->w)))
         return SKERRY_E_ARG;
     if (rm->adj_start[0] != 0 || rm->adj_start[nn] != rm->nhalf) return SKERRY_E_ARG;
-
-    /* validate the graph and find the heuristic scale */
     for (i = 0; i < nn; i++) {
         int e;
         if (rm->adj_start[i + 1] < rm->adj_start[i]) return SKERRY_E_ARG;
@@ -111,6 +103,7 @@ skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
             dx = rm->node[i].x - rm->node[j].x;
             dy = rm->node[i].y - rm->node[j].y;
             d2 = dx * dx + dy * dy;
+            if (!isfinite(d2)) return SKERRY_E_ARG;
             if (we * we < d2) {
                 double r = we / sqrt(d2);
                 if (r < s) s = r;
@@ -119,32 +112,95 @@ skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
     }
     /* guard against rounding: an edge exactly as long as its chord must not make the
        heuristic overestimate by an ulp */
-    s *= 1.0 - 1e-12;
+    *scale = s * (1.0 - 1e-12);
+    return SKERRY_OK;
+}
 
-    mark = sk_arena_mark(a);
-    w.parent = SK_NEW(a, int, nn);
-    w.heap = SK_NEW(a, int, nn);
-    w.pos = SK_NEW(a, int, nn);
-    w.g = SK_NEW(a, double, nn);
-    w.f = SK_NEW(a, double, nn);
-    w.h = SK_NEW(a, double, nn);
-    w.closed = SK_NEWZ(a, unsigned char, nn);
-    if (!w.parent || !w.heap || !w.pos || !w.g || !w.f || !w.h || !w.closed) {
+/* Workspace in the arena (released by the caller at its mark on failure), the start
+   in the heap. */
+static skerry_status ws_init(astar_ws *w, const sk_roadmap *rm, int from, int to, double s,
+                             sk_arena *a)
+{
+    int nn = rm->nn, i;
+    size_t mark = sk_arena_mark(a);
+    w->parent = SK_NEW(a, int, nn);
+    w->heap = SK_NEW(a, int, nn);
+    w->pos = SK_NEW(a, int, nn);
+    w->g = SK_NEW(a, double, nn);
+    w->f = SK_NEW(a, double, nn);
+    w->h = SK_NEW(a, double, nn);
+    w->closed = SK_NEWZ(a, unsigned char, nn);
+    if (!w->parent || !w->heap || !w->pos || !w->g || !w->f || !w->h || !w->closed) {
         sk_arena_reset(a, mark);
         return SKERRY_E_NOMEM;
     }
-    goal = rm->node[to];
     for (i = 0; i < nn; i++) {
-        w.pos[i] = -1;
-        w.parent[i] = -1;
-        w.g[i] = HUGE_VAL;
-        w.h[i] = -1.0;        /* computed lazily */
+        w->pos[i] = -1;
+        w->parent[i] = -1;
+        w->g[i] = HUGE_VAL;
+        w->h[i] = -1.0;        /* computed lazily */
     }
-    w.n = 0;
-    w.g[from] = 0.0;
-    w.h[from] = s * euclid(rm->node[from], goal);
-    w.f[from] = w.h[from];
-    w.heap[0] = from; w.pos[from] = 0; w.n = 1;
+    w->n = 0;
+    w->g[from] = 0.0;
+    w->h[from] = s * euclid(rm->node[from], rm->node[to]);
+    w->f[from] = w->h[from];
+    w->heap[0] = from; w->pos[from] = 0; w->n = 1;
+    return SKERRY_OK;
+}
+
+/* v's key went down (or v is new): insert it or move it up */
+static void push_or_decrease(astar_ws *w, int v)
+{
+    if (w->pos[v] < 0) {
+        w->heap[w->n] = v;
+        w->pos[v] = w->n;
+        w->n++;
+    }
+    sift_up(w, w->pos[v]);
+}
+
+/* The parent chain to -> from as the path from -> to, allocated at mark (the scratch
+   above mark is released first). */
+static skerry_status take_path(astar_ws *w, int to, sk_arena *a, size_t mark, int nn,
+                               int **path, int *npath, double *length_m)
+{
+    int i, k = 0, *out;
+    /* the chain goal -> start, written reversed into the (now unused) heap array */
+    for (i = to; i >= 0; i = w->parent[i]) {
+        if (k >= nn) { sk_arena_reset(a, mark); return SKERRY_E_INTERNAL; }
+        w->heap[k++] = i;
+    }
+    *length_m = w->g[to];
+    /* Release the scratch and allocate the path at the mark: the path (k ints) ends
+       before w->heap starts (parent[nn] lies in between), so copying is safe. */
+    sk_arena_reset(a, mark);
+    out = SK_NEW(a, int, k);
+    if (!out) { *length_m = 0.0; return SKERRY_E_NOMEM; }
+    for (i = 0; i < k; i++) out[i] = w->heap[k - 1 - i];
+    *path = out;
+    *npath = k;
+    return SKERRY_OK;
+}
+
+skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
+                       int **path, int *npath, double *length_m)
+{
+    astar_ws w;
+    size_t mark;
+    int nn, pops;
+    double s;
+    sk_vec2 goal;
+    skerry_status st;
+
+    if (!rm || !a || !path || !npath || !length_m) return SKERRY_E_ARG;
+    *path = NULL; *npath = 0; *length_m = 0.0;
+    st = check_graph(rm, from, to, &s);
+    if (st != SKERRY_OK) return st;
+    nn = rm->nn;
+    mark = sk_arena_mark(a);
+    st = ws_init(&w, rm, from, to, s, a);
+    if (st != SKERRY_OK) return st;
+    goal = rm->node[to];
 
     pops = 0;
     while (w.n > 0) {
@@ -161,30 +217,91 @@ skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
             w.g[v] = gv;
             w.f[v] = gv + w.h[v];
             w.parent[v] = u;
-            if (w.pos[v] < 0) {
-                w.heap[w.n] = v;
-                w.pos[v] = w.n;
-                w.n++;
-            }
-            sift_up(&w, w.pos[v]);   /* decrease-key or insert */
+            push_or_decrease(&w, v);
         }
     }
     if (!w.closed[to]) { sk_arena_reset(a, mark); return SKERRY_E_NOPATH; }
+    return take_path(&w, to, a, mark, nn, path, npath, length_m);
+}
 
-    /* the chain goal -> start, written reversed into the (now unused) heap array */
-    k = 0;
-    for (i = to; i >= 0; i = w.parent[i]) {
-        if (k >= nn) { sk_arena_reset(a, mark); return SKERRY_E_INTERNAL; }
-        w.heap[k++] = i;
+/* ---- any-angle search (Lazy Theta*) ----------------------------------------------- */
+/* 1 if p is a roadmap neighbour of u (then the segment p-u is a roadmap edge, clear by
+   the roadmap's construction) */
+static int adjacent(const sk_roadmap *rm, int p, int u)
+{
+    int e;
+    for (e = rm->adj_start[u]; e < rm->adj_start[u + 1]; e++)
+        if (rm->adj[e] == p) return 1;
+    return 0;
+}
+
+skerry_status sk_theta(const sk_roadmap *rm, int from, int to, sk_edge_index *ix,
+                       double clearance_m, sk_arena *a, int **path, int *npath,
+                       double *length_m)
+{
+    astar_ws w;
+    size_t mark;
+    int nn, pops;
+    double s;
+    sk_vec2 goal;
+    skerry_status st;
+
+    if (!rm || !ix || !a || !path || !npath || !length_m) return SKERRY_E_ARG;
+    *path = NULL; *npath = 0; *length_m = 0.0;
+    if (!(clearance_m >= 0.0) || !isfinite(clearance_m)) return SKERRY_E_ARG;
+    st = check_graph(rm, from, to, &s);
+    if (st != SKERRY_OK) return st;
+    nn = rm->nn;
+    mark = sk_arena_mark(a);
+    st = ws_init(&w, rm, from, to, s, a);
+    if (st != SKERRY_OK) return st;
+    goal = rm->node[to];
+    w.parent[from] = from;
+
+    pops = 0;
+    while (w.n > 0) {
+        int u = pop_min(&w), e, pu;
+        if (++pops > nn) { sk_arena_reset(a, mark); return SKERRY_E_INTERNAL; }
+        w.closed[u] = 1;
+        pu = w.parent[u];
+        /* The straight segment parent -> u was assumed clear when u was reached; it is
+           checked now, once per expansion. When it is not clear, u takes the best
+           closed roadmap neighbour as parent (Theta*'s path 1): there is one, the node
+           whose expansion reached u. */
+        if (pu != u && !adjacent(rm, pu, u) &&
+            !sk_edge_index_segment_clear(ix, rm->node[pu], rm->node[u], clearance_m)) {
+            int best = -1;
+            double bg = HUGE_VAL;
+            for (e = rm->adj_start[u]; e < rm->adj_start[u + 1]; e++) {
+                int v = rm->adj[e];
+                double gv;
+                if (!w.closed[v] || v == u) continue;
+                gv = w.g[v] + rm->w[e];
+                if (gv < bg || (gv == bg && v < best)) { bg = gv; best = v; }
+            }
+            if (best < 0) { sk_arena_reset(a, mark); return SKERRY_E_INTERNAL; }
+            w.parent[u] = best;
+            w.g[u] = bg;
+            pu = best;
+        }
+        if (u == to) break;
+        for (e = rm->adj_start[u]; e < rm->adj_start[u + 1]; e++) {
+            int v = rm->adj[e];
+            double gv;
+            if (w.closed[v]) continue;
+            /* Theta*'s path 2: straight from u's parent (checked when v is expanded);
+               from the start, the roadmap edge */
+            gv = pu == u ? w.g[u] + rm->w[e] : w.g[pu] + euclid(rm->node[pu], rm->node[v]);
+            if (!(gv < w.g[v])) continue;
+            if (w.h[v] < 0.0)
+                w.h[v] = s * euclid(rm->node[v], goal);
+            w.g[v] = gv;
+            w.f[v] = gv + w.h[v];
+            w.parent[v] = pu;
+            push_or_decrease(&w, v);
+        }
     }
-    *length_m = w.g[to];
-    /* Release the scratch and allocate the path at the mark: the path (k ints) ends
-       before w.heap starts (parent[nn] lies in between), so copying is safe. */
-    sk_arena_reset(a, mark);
-    out = SK_NEW(a, int, k);
-    if (!out) { *length_m = 0.0; return SKERRY_E_NOMEM; }
-    for (i = 0; i < k; i++) out[i] = w.heap[k - 1 - i];
-    *path = out;
-    *npath = k;
-    return SKERRY_OK;
+    if (!w.closed[to]) { sk_arena_reset(a, mark); return SKERRY_E_NOPATH; }
+    w.parent[from] = -1;
+    return take_path(&w, to, a, mark, nn, path, npath, length_m);
 }

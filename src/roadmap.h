@@ -83,6 +83,18 @@ skerry_status sk_roadmap_grid(sk_roadmap *rm, sk_edge_index *ix,
    indices in *path (allocated in the arena), *npath nodes, *length_m. */
 skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
                        int **path, int *npath, double *length_m);
+/* Any-angle search on the roadmap (Lazy Theta*): like sk_astar, but a node may take
+   its parent's parent (or any earlier node of its chain) as parent when the straight
+   segment between them keeps clearance_m (sk_edge_index_segment_clear, checked once
+   when the node is expanded), so the search minimises the length of straight
+   segments between roadmap nodes rather than the walk along roadmap edges. The path
+   (node indices, start first) has consecutive nodes joined by a roadmap edge or by a
+   checked clear segment; *length_m is its length (chords, or the edge weight where it
+   follows an edge). Statuses as sk_astar, and SKERRY_E_ARG for a NULL index or a
+   negative or non-finite clearance. */
+skerry_status sk_theta(const sk_roadmap *rm, int from, int to, sk_edge_index *ix,
+                       double clearance_m, sk_arena *a, int **path, int *npath,
+                       double *length_m);
 
 
 /* ---- internal: shared by voronoi.c and grid.c (defined in grid.c) -------------- */
