@@ -95,6 +95,18 @@ skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
 skerry_status sk_theta(const sk_roadmap *rm, int from, int to, sk_edge_index *ix,
                        double clearance_m, sk_arena *a, int **path, int *npath,
                        double *length_m);
+/* Bridges over breaks of the roadmap (src/bridge.c): from every node of degree <= 1,
+   straight edges (weight = length) to at most max_per_node nodes within radius_m that
+   are more than a few edges away in the graph, nearest first, when the segment keeps
+   clearance_m. The CSR arrays are replaced by new ones in the arena; nodes keep their
+   indices. *added (optional) = bridges added. SKERRY_E_ARG on NULL pointers or a
+   negative or non-finite clearance or radius; SKERRY_E_NOMEM (rm unchanged). */
+/* defaults of the planner: radius SK_BRIDGE_RADIUS_DD x dd, SK_BRIDGE_PER_NODE bridges */
+#define SK_BRIDGE_RADIUS_DD 2.0
+#define SK_BRIDGE_PER_NODE 3
+skerry_status sk_roadmap_bridge(sk_roadmap *rm, sk_edge_index *ix, double clearance_m,
+                                double radius_m, int max_per_node, sk_arena *a,
+                                int *added);
 
 
 /* ---- internal: shared by voronoi.c and grid.c (defined in grid.c) -------------- */

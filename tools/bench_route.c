@@ -5,21 +5,31 @@
  * hull clearances, 15.56 m (the reference point keeps 20 m: r_hull of the Telemetron
  * footprint is 4.44 m) and the default 20 m (24.44 m), as the planner does it: Voronoi
  * roadmap dd = 100 m at the reference-point clearance c_eff = clearance + r_hull, then
- * each step-1 search (plain A*, and the any-angle search), then the refinement
- * (sk_refine, defaults); lengths over the exact clearance-aware shortest path for
- * c_eff (tests/support/oracle.c, compiled in here). Per route: A* / exact, the
- * search's path / exact and refined / exact for each search; per search the max and
- * median of refined / exact (targets: <= 1.01 on every route, <= 1.003 median).
+ * each step-1 configuration, then the refinement (sk_refine, defaults); lengths over
+ * the exact clearance-aware shortest path for c_eff (tests/support/oracle.c, compiled
+ * in here). Configurations:
+ *   astar         plain A* on the roadmap (the seed's step 1)
+ *   astar+br      A* on the roadmap with bridges over its breaks (sk_roadmap_bridge)
+ *   theta+br      Lazy Theta* (sk_theta) on the bridged roadmap
+ * Per route: search length / exact and refined / exact for each; per configuration
+ * the max and median of refined / exact (targets: <= 1.01 on every route, <= 1.003
+ * median). Every refined route's clearance is measured by brute force.
  *
- * Times (medians, interleaved A, B, A, B ...): step 1 (roadmap + search) and step 2
- * (refinement + warm start) on the headline (stavanger_north "paper", default
- * clearance), step 1 on Frøya rand00 (default clearance). Targets: headline step 1 <=
- * 5 ms, step 2 <= 2 ms, Frøya step 1 <= 50 ms (for the default search).
+ * Times (medians of TIME_RUNS, the configurations interleaved A, B, C, A, B, C ...):
+ * step 1 (roadmap + bridges + search) and step 2 (refinement + warm start) on the
+ * headline (stavanger_north "paper", default clearance), step 1 on Frøya rand00
+ * (default clearance). Targets: headline step 1 <= 5 ms, step 2 <= 2 ms, Frøya step
+ * 1 <= 50 ms.
  *
- *   bench_route [--quick]     --quick: the first clearance only, no timing
+ *   bench_route [--quick] [--map SUBSTRING] [--clearance M] [--bridge RADIUS_M]
+ *     --quick      no timing
+ *     --map        only the maps whose file name contains SUBSTRING
+ *     --clearance  only this hull clearance (m) instead of 15.56 and 20
+ *     --bridge     bridge radius (default SK_BRIDGE_RADIUS_DD * dd)
  *
  * Run from the project root. Exit status 1 on errors (a step failing, a clearance
- * violated); a missed target is printed as MISSED. */
+ * violated); a missed target is printed as MISSED. The oracle is quadratic in the
+ * convex vertices: Frøya's takes about a minute per clearance. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,15 +49,19 @@
 #define POOL_BYTES ((size_t)512 << 20)
 #define MAXSCEN 64
 #define MAXROUTES 256
-#define NSEARCH 2
+#define NCONF 3
 #define TIME_RUNS 15
+#define DD_M 100.0
 
 static const char *map_files[] = {
     "maps/stavanger_north_osm_clean.geojson",
     "maps/stockholm_vaxholm_osm_clean.geojson",
     "maps/froya_skerries_osm_clean.geojson",
 };
-static const char *search_name[NSEARCH] = { "astar", "theta" };
+static const char *conf_name[NCONF] = { "astar", "astar+br", "theta+br" };
+static const int conf_theta[NCONF] = { 0, 0, 1 };
+static const int conf_bridge[NCONF] = { 0, 1, 1 };
+static double bridge_radius = SK_BRIDGE_RADIUS_DD * DD_M;
 
 typedef struct loaded {
     geojson_map gj;
@@ -87,7 +101,7 @@ static int load(loaded *L, const char *path, unsigned char *pool)
     return 1;
 }
 
-/* step 1 with search k: roadmap + search; path points in the arena */
+/* step 1 in configuration k: roadmap (+ bridges) + search; path points in the arena */
 static skerry_status step1(loaded *L, sk_vec2 s, sk_vec2 g, double c, int k, sk_vec2 **pts,
                            int *np, double *len)
 {
@@ -96,11 +110,15 @@ static skerry_status step1(loaded *L, sk_vec2 s, sk_vec2 g, double c, int k, sk_
     int *idx = NULL, n = 0, j;
     skerry_status st;
     memset(&prm, 0, sizeof prm);
-    prm.dd_m = 100.0; prm.clearance_m = c; prm.start = s; prm.goal = g;
+    prm.dd_m = DD_M; prm.clearance_m = c; prm.start = s; prm.goal = g;
     prm.max_nodes = 400000; prm.max_generators = 400000;
     st = sk_roadmap_voronoi(&rm, &L->ix, &prm, &L->a);
     if (st != SKERRY_OK) return st;
-    if (k == 0) st = sk_astar(&rm, rm.start_node, rm.goal_node, &L->a, &idx, &n, len);
+    if (conf_bridge[k]) {
+        st = sk_roadmap_bridge(&rm, &L->ix, c, bridge_radius, SK_BRIDGE_PER_NODE, &L->a, NULL);
+        if (st != SKERRY_OK) return st;
+    }
+    if (!conf_theta[k]) st = sk_astar(&rm, rm.start_node, rm.goal_node, &L->a, &idx, &n, len);
     else st = sk_theta(&rm, rm.start_node, rm.goal_node, &L->ix, c, &L->a, &idx, &n, len);
     if (st != SKERRY_OK) return st;
     *pts = SK_NEW(&L->a, sk_vec2, n);
@@ -125,14 +143,14 @@ static skerry_status step2(loaded *L, const sk_vec2 *pts, int n, double c,
     return sk_warmstart_build(rr->pt, rr->n, &L->ix, &wp, &L->a, &ws);
 }
 
-/* median step-1 and step-2 times of each search on one route, interleaved */
+/* median step-1 and step-2 times of each configuration on one route, interleaved */
 static int time_route(loaded *L, sk_vec2 s, sk_vec2 g, double c,
                       const skerry_vessel_params *vp, double *t1, double *t2)
 {
-    double tt1[NSEARCH][TIME_RUNS], tt2[NSEARCH][TIME_RUNS];
+    double tt1[NCONF][TIME_RUNS], tt2[NCONF][TIME_RUNS];
     int r, k;
     for (r = 0; r < TIME_RUNS; r++) {
-        for (k = 0; k < NSEARCH; k++) {
+        for (k = 0; k < NCONF; k++) {
             sk_vec2 *pts;
             int np;
             double len, t;
@@ -146,36 +164,72 @@ static int time_route(loaded *L, sk_vec2 s, sk_vec2 g, double c,
             tt2[k][r] = bench_now_ms() - t;
         }
     }
-    for (k = 0; k < NSEARCH; k++) {
+    for (k = 0; k < NCONF; k++) {
         t1[k] = bench_median(tt1[k], TIME_RUNS);
         t2[k] = bench_median(tt2[k], TIME_RUNS);
     }
     return 1;
 }
 
+static int timed(loaded *L, const char *file, const char *scen, double c,
+                 const skerry_vessel_params *vp, double *t1, double *t2)
+{
+    scen_t sc;
+    char err[256];
+    if (scen_find(SCEN_FILE, file, scen, &sc, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_route: %s\n", err);
+        return 0;
+    }
+    if (!time_route(L, sk_v2(sc.start_north_m, sc.start_east_m),
+                    sk_v2(sc.goal_north_m, sc.goal_east_m), c, vp, t1, t2)) {
+        fprintf(stderr, "bench_route: %s %s: timing run failed\n", file, scen);
+        return 0;
+    }
+    return 1;
+}
+
 int main(int argc, char **argv)
 {
-    static const double hull_cl[2] = { 15.56, 20.0 };
-    static double ratio[2][NSEARCH][MAXROUTES];
+    static double ratio[2][NCONF][MAXROUTES];
     static char names[MAXSCEN][64];
-    unsigned char *pool = malloc(POOL_BYTES);
+    double hull_cl[2] = { 15.56, 20.0 };
+    unsigned char *pool;
     skerry_vessel_params vp;
+    const char *only_map = NULL;
     double r_hull;
-    int quick = argc > 1 && !strcmp(argv[1], "--quick");
-    int ncl = quick ? 1 : 2, ci, mi, fails = 0, nroute[2] = { 0, 0 };
-    double head_t1[NSEARCH] = { -1, -1 }, head_t2[NSEARCH] = { -1, -1 };
-    double froya_t1[NSEARCH] = { -1, -1 }, froya_t2[NSEARCH];
+    int quick = 0, ncl = 2, ci, mi, k, fails = 0, nroute[2] = { 0, 0 }, ai;
+    double head_t1[NCONF], head_t2[NCONF], froya_t1[NCONF], froya_t2[NCONF];
 
+    for (k = 0; k < NCONF; k++) head_t1[k] = head_t2[k] = froya_t1[k] = froya_t2[k] = -1.0;
+    for (ai = 1; ai < argc; ai++) {
+        if (!strcmp(argv[ai], "--quick")) quick = 1;
+        else if (!strcmp(argv[ai], "--map") && ai + 1 < argc) only_map = argv[++ai];
+        else if (!strcmp(argv[ai], "--clearance") && ai + 1 < argc) {
+            hull_cl[0] = atof(argv[++ai]);
+            ncl = 1;
+            if (!(hull_cl[0] >= 0.0)) { fprintf(stderr, "bench_route: bad --clearance\n"); return 2; }
+        } else if (!strcmp(argv[ai], "--bridge") && ai + 1 < argc) {
+            bridge_radius = atof(argv[++ai]);
+            if (!(bridge_radius > 0.0)) { fprintf(stderr, "bench_route: bad --bridge\n"); return 2; }
+        } else {
+            fprintf(stderr, "usage: bench_route [--quick] [--map SUBSTRING] [--clearance M] "
+                    "[--bridge RADIUS_M]\n");
+            return 2;
+        }
+    }
+    pool = malloc(POOL_BYTES);
     if (!pool) return 1;
     skerry_vessel_telemetron(&vp);
     r_hull = 0.5 * sqrt(vp.length_m * vp.length_m + vp.beam_m * vp.beam_m);
-    printf("bench_route: r_hull %.3f m; Voronoi dd 100 m; searches:", r_hull);
-    for (mi = 0; mi < NSEARCH; mi++) printf(" %s", search_name[mi]);
+    printf("bench_route: r_hull %.3f m; Voronoi dd %.0f m; bridge radius %.0f m, %d a chain "
+           "end; configurations:", r_hull, DD_M, bridge_radius, SK_BRIDGE_PER_NODE);
+    for (k = 0; k < NCONF; k++) printf(" %s", conf_name[k]);
     printf("\n");
     for (mi = 0; mi < (int)(sizeof map_files / sizeof *map_files); mi++) {
         loaded L;
         int count = 0, i;
         char err[256];
+        if (only_map && !strstr(map_files[mi], only_map)) continue;
         if (!load(&L, map_files[mi], pool)) return 1;
         if (scen_list(SCEN_FILE, map_files[mi], names, MAXSCEN, &count, err, sizeof err) != 0) {
             fprintf(stderr, "bench_route: %s\n", err);
@@ -190,13 +244,12 @@ int main(int argc, char **argv)
                    "circles, %d tangents, %.0f ms\n", map_files[mi], hull_cl[ci], c, L.m.nv,
                    sk_oracle_circles(o), sk_oracle_tangents(o), bench_now_ms() - t);
             printf("%-8s %9s", "scen", "exact_m");
-            for (i = 0; i < NSEARCH; i++) printf("  %5s/ex ref/ex  ", search_name[i]);
+            for (k = 0; k < NCONF; k++) printf(" %9s/ex ref/ex ", conf_name[k]);
             printf("\n");
             for (i = 0; i < count; i++) {
                 scen_t sc;
                 sk_vec2 s, g;
                 double Lo;
-                int k;
                 if (scen_find(SCEN_FILE, map_files[mi], names[i], &sc, err, sizeof err) != 0) {
                     fprintf(stderr, "bench_route: %s\n", err);
                     return 1;
@@ -205,7 +258,7 @@ int main(int argc, char **argv)
                 g = sk_v2(sc.goal_north_m, sc.goal_east_m);
                 Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
                 printf("%-8s %9.1f", names[i], Lo);
-                for (k = 0; k < NSEARCH; k++) {
+                for (k = 0; k < NCONF; k++) {
                     sk_vec2 *pts;
                     int np;
                     double len, clr;
@@ -215,7 +268,7 @@ int main(int argc, char **argv)
                     st = step1(&L, s, g, c, k, &pts, &np, &len);
                     if (st == SKERRY_OK) st = step2(&L, pts, np, c, NULL, &rr);
                     if (st != SKERRY_OK || !(Lo > 0.0)) {
-                        printf("  %s failed (status %d, exact %.1f)", search_name[k], st, Lo);
+                        printf("  %s failed (status %d, exact %.1f)", conf_name[k], st, Lo);
                         fails++;
                         continue;
                     }
@@ -225,34 +278,26 @@ int main(int argc, char **argv)
                         fails++;
                     }
                     ratio[ci][k][nroute[ci]] = rr.length_m / Lo;
-                    printf("  %8.4f %8.5f%s", len / Lo, rr.length_m / Lo,
+                    printf("   %9.4f %8.5f%s", len / Lo, rr.length_m / Lo,
                            rr.length_m / Lo > 1.01 ? "*" : " ");
                 }
                 printf("\n");
                 if (nroute[ci] < MAXROUTES - 1) nroute[ci]++;
             }
             sk_oracle_free(o);
-            if (!quick && ci == 1 && mi == 0) {
-                scen_t sc;
-                if (scen_find(SCEN_FILE, map_files[mi], "paper", &sc, err, sizeof err) == 0 &&
-                    !time_route(&L, sk_v2(sc.start_north_m, sc.start_east_m),
-                                sk_v2(sc.goal_north_m, sc.goal_east_m), c, &vp, head_t1, head_t2))
-                    fails++;
-            }
-            if (!quick && ci == 1 && mi == 2) {
-                scen_t sc;
-                if (scen_find(SCEN_FILE, map_files[mi], "rand00", &sc, err, sizeof err) == 0 &&
-                    !time_route(&L, sk_v2(sc.start_north_m, sc.start_east_m),
-                                sk_v2(sc.goal_north_m, sc.goal_east_m), c, &vp, froya_t1, froya_t2))
-                    fails++;
-            }
+            /* the default clearance (or the only one given) times the headline and Frøya */
+            if (!quick && ci == ncl - 1 && mi == 0 &&
+                !timed(&L, map_files[mi], "paper", c, &vp, head_t1, head_t2))
+                fails++;
+            if (!quick && ci == ncl - 1 && mi == 2 &&
+                !timed(&L, map_files[mi], "rand00", c, &vp, froya_t1, froya_t2))
+                fails++;
         }
         geojson_free(&L.gj);
     }
     printf("\nrefined / exact over every route (target: max <= 1.01, median <= 1.003):\n");
     for (ci = 0; ci < ncl; ci++) {
-        int k;
-        for (k = 0; k < NSEARCH; k++) {
+        for (k = 0; k < NCONF; k++) {
             double v[MAXROUTES], mx = 0.0, med;
             int j, over = 0;
             for (j = 0; j < nroute[ci]; j++) {
@@ -261,17 +306,17 @@ int main(int argc, char **argv)
                 if (v[j] > 1.01) over++;
             }
             med = nroute[ci] ? bench_median(v, nroute[ci]) : -1.0;
-            printf("  clearance %5.2f m, %-5s: %d routes, max %.5f, median %.5f, %d above 1.01: %s\n",
-                   hull_cl[ci], search_name[k], nroute[ci], mx, med, over,
+            printf("  clearance %5.2f m, %-8s: %d routes, max %.5f, median %.5f, %d above 1.01: "
+                   "%s\n", hull_cl[ci], conf_name[k], nroute[ci], mx, med, over,
                    mx <= 1.01 && med <= 1.003 ? "met" : "MISSED");
         }
     }
     if (!quick) {
-        int k;
-        printf("\ntimes (medians of %d, interleaved), default clearance:\n", TIME_RUNS);
-        for (k = 0; k < NSEARCH; k++)
-            printf("  %-5s: headline step 1 %.3f ms (<= 5 %s), step 2 %.3f ms (<= 2 %s); "
-                   "Frøya rand00 step 1 %.3f ms (<= 50 %s)\n", search_name[k],
+        printf("\ntimes (medians of %d, interleaved), clearance %.2f m; -1: not run:\n", TIME_RUNS,
+               hull_cl[ncl - 1]);
+        for (k = 0; k < NCONF; k++)
+            printf("  %-8s: headline step 1 %.3f ms (<= 5 %s), step 2 %.3f ms (<= 2 %s); "
+                   "Frøya rand00 step 1 %.3f ms (<= 50 %s)\n", conf_name[k],
                    head_t1[k], head_t1[k] >= 0 && head_t1[k] <= 5.0 ? "met" : "MISSED",
                    head_t2[k], head_t2[k] >= 0 && head_t2[k] <= 2.0 ? "met" : "MISSED",
                    froya_t1[k], froya_t1[k] >= 0 && froya_t1[k] <= 50.0 ? "met" : "MISSED");
