@@ -24,8 +24,8 @@
 #include "roadmap.h"
 
 #define SK_BRIDGE_HOPS 3        /* candidates this close in the graph are skipped */
-#define SK_BRIDGE_TRIES 8       /* segment queries per chain end at most */
-#define SK_BRIDGE_MAX_CAND 64   /* nearest candidates kept per chain end */
+#define SK_BRIDGE_TRIES 4       /* segment queries per chain end at most */
+#define SK_BRIDGE_MAX_CAND 8   /* nearest candidates kept per chain end */
 
 typedef struct bgrid {
     double x0, y0, inv;         /* origin, 1 / cell size */
@@ -134,9 +134,16 @@ skerry_status sk_roadmap_bridge(sk_roadmap *rm, sk_edge_index *ix, double cleara
     r2 = radius_m * radius_m;
 
     for (i = 0; i < nn; i++) {
-        int cx0, cx1, cy0, cy1, cx, cy, nc = 0, tries, got = 0;
-        sk_vec2 p = rm->node[i];
-        if (rm->adj_start[i + 1] - rm->adj_start[i] > 1) continue;
+        int cx0, cx1, cy0, cy1, cx, cy, nc = 0, tries, got = 0, deg;
+        sk_vec2 p = rm->node[i], back = sk_v2(0.0, 0.0);
+        deg = rm->adj_start[i + 1] - rm->adj_start[i];
+        if (deg > 1) continue;
+        /* a chain end looks on along its chain: candidates ahead of it (away from its
+           one neighbour) only */
+        if (deg == 1) {
+            sk_vec2 q = rm->node[rm->adj[rm->adj_start[i]]];
+            back = sk_v2(q.x - p.x, q.y - p.y);
+        }
         mark_near(rm, i, i, mark, queue);
         cx0 = cell_of(&g, p.x - radius_m, g.x0, g.nx);
         cx1 = cell_of(&g, p.x + radius_m, g.x0, g.nx);
@@ -155,6 +162,7 @@ skerry_status sk_roadmap_bridge(sk_roadmap *rm, sk_edge_index *ix, double cleara
                     dy = rm->node[v].y - p.y;
                     d2 = dx * dx + dy * dy;
                     if (!(d2 <= r2)) continue;
+                    if (dx * back.x + dy * back.y >= 0.0) continue;
                     if (nc == SK_BRIDGE_MAX_CAND &&
                         (d2 > cd[nc - 1] || (d2 == cd[nc - 1] && v > cid[nc - 1])))
                         continue;
