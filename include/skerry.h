@@ -213,7 +213,23 @@ typedef struct skerry_settings {
                                      warm start, so the NLP is the same; the
                                      projection follows project_warmstart; a failed
                                      solve still falls back to the warm start) */
+    /* --- appended: the step-1 search (src/astar.c, src/bridge.c) --- */
+    int search;                   /* skerry_search_kind (default SKERRY_SEARCH_BEST) */
+    int roadmap_bridges;          /* Voronoi roadmap: 1 bridges over its breaks (chain
+                                     ends linked by clear segments within 2 dd;
+                                     default), 0 the roadmap as built (the seed's) */
 } skerry_settings;
+
+/* Step-1 search on the roadmap. ASTAR: shortest walk along roadmap edges (the
+   seed's). THETA: any-angle (Lazy Theta*: a node may take its parent's parent as
+   parent when the straight segment keeps the clearance). BEST: A* and Theta* on the
+   roadmap, and with roadmap_bridges also on the bridged roadmap; each distinct path
+   refined as step 2 does, the one with the shortest refined route kept (step 1 then
+   costs up to four refinements more). Grid and plug-in roadmaps: as on Voronoi,
+   without bridges. */
+typedef enum skerry_search_kind {
+    SKERRY_SEARCH_ASTAR = 0, SKERRY_SEARCH_THETA = 1, SKERRY_SEARCH_BEST = 2
+} skerry_search_kind;
 
 void skerry_settings_default(skerry_settings *s);
 
@@ -264,6 +280,13 @@ typedef struct skerry_info {
                              planner struct + map region + plan work */
     char capacity_limit[48];  /* which limit ran out, for SKERRY_E_CAPACITY (for
                                  SKERRY_E_NOMEM: "pool (skerry_memsize)") */
+    /* --- appended: step-1 search --- */
+    int roadmap_bridges;  /* bridges added to the Voronoi roadmap (settings
+                             roadmap_bridges), 0 when none */
+    int search_used;      /* the search whose path was kept: SKERRY_SEARCH_ASTAR or
+                             SKERRY_SEARCH_THETA (BEST picks one of them) */
+    int search_bridged;   /* 1: that path uses the bridged roadmap */
+    int search_candidates;  /* BEST: distinct candidate paths refined in step 1 */
 } skerry_info;
 
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,

@@ -203,4 +203,6 @@ void skerry_settings_default(skerry_settings *s)
     s->vessel = NULL;
     s->roadmap_builder = NULL;
     s->backend = NULL;
+    s->search = SKERRY_SEARCH_BEST;
+    s->roadmap_bridges = 1;
 }

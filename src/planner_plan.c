@@ -30,6 +30,10 @@ static int settings_valid(const skerry_settings *s)
     if (s->project_warmstart != 0 && s->project_warmstart != 1) return 0;
     if (s->lbfgs != 0 && s->lbfgs != 1) return 0;
     if (s->initial_guess != 0 && s->initial_guess != 1) return 0;
+    if (s->search != SKERRY_SEARCH_ASTAR && s->search != SKERRY_SEARCH_THETA &&
+        s->search != SKERRY_SEARCH_BEST)
+        return 0;
+    if (s->roadmap_bridges != 0 && s->roadmap_bridges != 1) return 0;
     if (!finite(s->K_e) || s->K_e < 0.0) return 0;
     if (!finite(s->K_t_W) || s->K_t_W < 0.0) return 0;
     if (!finite(s->sigma_r_rad) || s->sigma_r_rad <= 0.0) return 0;

@@ -2,6 +2,7 @@
    plug-in builder) and the search on it. */
 #include "planner_steps.h"
 #include "roadmap.h"
+#include "refine.h"
 #include <math.h>
 #include <string.h>
 
@@ -156,8 +157,109 @@ static skerry_status build_roadmap(sk_plan_ctx *c, sk_roadmap *rm)
     return st;
 }
 
-/* Phase 1b: the shortest path on the roadmap into c->path and res->roadmap_path. */
-static skerry_status search_path(sk_plan_ctx *c, const sk_roadmap *rm, double t0)
+/* One search (kind SKERRY_SEARCH_ASTAR or _THETA) on rm; path in the arena. */
+static skerry_status search_one(sk_plan_ctx *c, const sk_roadmap *rm, int kind, int **idx,
+                                int *n, double *len)
+{
+    skerry_planner *p = c->p;
+    if (kind == SKERRY_SEARCH_THETA)
+        return sk_theta(rm, rm->start_node, rm->goal_node, &p->ix, c->c_eff, &p->arena, idx,
+                        n, len);
+    return sk_astar(rm, rm->start_node, rm->goal_node, &p->arena, idx, n, len);
+}
+
+/* Length of the route step 2 would make of the path idx[0..n-1] (the same
+   refinement parameters); the refinement's scratch is released. HUGE_VAL when the
+   refinement fails on it (the candidate is then not taken). */
+static double refined_length(sk_plan_ctx *c, const sk_roadmap *rm, const int *idx, int n)
+{
+    skerry_planner *p = c->p;
+    size_t mark = sk_arena_mark(&p->arena);
+    sk_refine_params rp;
+    sk_refine_result rr;
+    sk_vec2 *pts;
+    double L = HUGE_VAL;
+    int i;
+    if (n > p->lim.max_path) return HUGE_VAL;
+    pts = SK_NEW(&p->arena, sk_vec2, n);
+    if (pts) {
+        for (i = 0; i < n; i++) pts[i] = rm->node[idx[i]];
+        sk_refine_params_default(&rp, c->c_eff);
+        rp.max_points = p->lim.max_path;
+        if (sk_refine(pts, n, &p->ix, &rp, &p->arena, &rr) == SKERRY_OK) L = rr.length_m;
+    }
+    sk_arena_reset(&p->arena, mark);
+    return L;
+}
+
+static int same_path(const int *a, int na, const int *b, int nb)
+{
+    int i;
+    if (na != nb) return 0;
+    for (i = 0; i < na; i++)
+        if (a[i] != b[i]) return 0;
+    return 1;
+}
+
+/* Phase 1b: the search of the settings on the roadmap (plain) and, when bridged is
+   not NULL, on the bridged roadmap; *best_rm = the graph of the kept path. BEST: every
+   distinct candidate path is refined and the shortest refined route wins (ties: the
+   earlier candidate, A* on the plain roadmap first). */
+static skerry_status search_best(sk_plan_ctx *c, const sk_roadmap *plain,
+                                 const sk_roadmap *bridged, int **idx, int *n, double *len,
+                                 const sk_roadmap **best_rm)
+{
+    const skerry_settings *s = c->s;
+    skerry_info *info = c->info;
+    const sk_roadmap *g[4];
+    int kind[4], nc = 0, k, *ci[4], cn[4], best = -1;
+    double cl[4], best_L = HUGE_VAL;
+    skerry_status st, first_err = SKERRY_OK;
+
+    if (s->search != SKERRY_SEARCH_BEST) {
+        const sk_roadmap *rm = bridged ? bridged : plain;
+        st = search_one(c, rm, s->search, idx, n, len);
+        info->search_used = s->search;
+        info->search_bridged = bridged != NULL;
+        *best_rm = rm;
+        return st;
+    }
+    g[nc] = plain; kind[nc++] = SKERRY_SEARCH_ASTAR;
+    g[nc] = plain; kind[nc++] = SKERRY_SEARCH_THETA;
+    if (bridged) {
+        g[nc] = bridged; kind[nc++] = SKERRY_SEARCH_ASTAR;
+        g[nc] = bridged; kind[nc++] = SKERRY_SEARCH_THETA;
+    }
+    for (k = 0; k < nc; k++) {
+        int j, dup = 0;
+        ci[k] = NULL; cn[k] = 0; cl[k] = HUGE_VAL;
+        st = search_one(c, g[k], kind[k], &ci[k], &cn[k], &cl[k]);
+        if (st != SKERRY_OK) {
+            if (first_err == SKERRY_OK) first_err = st;
+            cn[k] = 0;
+            continue;
+        }
+        for (j = 0; j < k && !dup; j++) dup = cn[j] > 0 && same_path(ci[j], cn[j], ci[k], cn[k]);
+        if (dup) continue;
+        info->search_candidates++;
+        {
+            double L = refined_length(c, g[k], ci[k], cn[k]);
+            if (best < 0 || L < best_L) { best = k; best_L = L; }
+        }
+    }
+    if (best < 0) return first_err != SKERRY_OK ? first_err : SKERRY_E_INTERNAL;
+    *idx = ci[best];
+    *n = cn[best];
+    *len = cl[best];
+    *best_rm = g[best];
+    info->search_used = kind[best];
+    info->search_bridged = g[best] == bridged;
+    return SKERRY_OK;
+}
+
+/* Phase 1c: the kept path into c->path and res->roadmap_path. */
+static skerry_status search_path(sk_plan_ctx *c, const sk_roadmap *plain,
+                                 const sk_roadmap *bridged, double t0)
 {
     skerry_planner *p = c->p;
     skerry_info *info = c->info;
@@ -165,8 +267,9 @@ static skerry_status search_path(sk_plan_ctx *c, const sk_roadmap *rm, double t0
     int *idx = NULL, n = 0, i;
     double len = 0.0;
     skerry_point *rp;
+    const sk_roadmap *rm = plain;
 
-    st = sk_astar(rm, rm->start_node, rm->goal_node, &p->arena, &idx, &n, &len);
+    st = search_best(c, plain, bridged, &idx, &n, &len, &rm);
     info->roadmap_ms = sk_planner_ms_since(p, t0);
     if (st != SKERRY_OK) return st;
     if (n < 1 || !idx) return SKERRY_E_INTERNAL;
@@ -191,7 +294,7 @@ skerry_status sk_plan_step1(sk_plan_ctx *c)
 {
     skerry_planner *p = c->p;
     skerry_info *info = c->info;
-    sk_roadmap rm;
+    sk_roadmap rm, bridged;
     skerry_status st;
     double t0 = sk_planner_now(p);
 
@@ -201,7 +304,15 @@ skerry_status sk_plan_step1(sk_plan_ctx *c)
     info->roadmap_nodes = rm.nn;
     info->roadmap_edges = rm.nhalf / 2;
     info->generators = rm.generators;
-    st = keep_roadmap(p, &rm);
+    /* bridges over the Voronoi roadmap's breaks: the bridged graph gets new CSR
+       arrays and the plain one stays valid beside it (roadmap.h) */
+    bridged = rm;
+    if (c->s->roadmap_bridges && info->roadmap_kind == SKERRY_ROADMAP_VORONOI) {
+        st = sk_roadmap_bridge(&bridged, &p->ix, c->c_eff, SK_BRIDGE_RADIUS_DD * c->s->dd_m,
+                               SK_BRIDGE_PER_NODE, &p->arena, &info->roadmap_bridges);
+        if (st != SKERRY_OK) { info->roadmap_ms = sk_planner_ms_since(p, t0); return st; }
+    }
+    st = keep_roadmap(p, &bridged);
     if (st != SKERRY_OK) return st;
-    return search_path(c, &rm, t0);
+    return search_path(c, &rm, info->roadmap_bridges > 0 ? &bridged : NULL, t0);
 }

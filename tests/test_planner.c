@@ -985,8 +985,11 @@ static void stavanger_headline_scenario_is_optimised_and_verified(void **state)
     assert_true(info.memory_bytes <= skerry_memsize(&lim));
     {
         /* the memory formula suffices: limits cut down to what this plan needs
-           (paths with 2x room for the refinement's working path) give a buffer in
-           which the same plan succeeds with the same result */
+           (paths with 8x room for the refinement's working path: the default search
+           may keep a Theta* path of a few points, which grows by a point per corner
+           cut before the line-of-sight passes thin it; 2x was enough for A*'s long
+           paths, 4x is not for the 8-point Theta* path here) give a buffer in which
+           the same plan succeeds with the same result */
         skerry_limits tight;
         skerry_result r2;
         skerry_info i2;
@@ -996,7 +999,7 @@ static void stavanger_headline_scenario_is_optimised_and_verified(void **state)
         tight.max_map_rings = gm.desc.nrings;
         tight.max_generators = info.generators;
         tight.max_nodes = info.roadmap_nodes;
-        tight.max_path = 2 * np;
+        tight.max_path = 8 * np;
         tight.max_intervals = info.intervals;
         tp_open(&t2, &tight, NULL);
         assert_int_equal(skerry_set_map(t2.p, &gm.desc, &err), SKERRY_OK);

@@ -9,17 +9,20 @@
  * the exact clearance-aware shortest path for c_eff (tests/support/oracle.c, compiled
  * in here). Configurations:
  *   astar         plain A* on the roadmap (the seed's step 1)
+ *   theta         Lazy Theta* (sk_theta) on the roadmap
  *   astar+br      A* on the roadmap with bridges over its breaks (sk_roadmap_bridge)
- *   theta+br      Lazy Theta* (sk_theta) on the bridged roadmap
+ *   theta+br      Lazy Theta* on the bridged roadmap
+ *   best          the shortest refined route of the four (what SKERRY_SEARCH_BEST
+ *                 does in the planner)
  * Per route: search length / exact and refined / exact for each; per configuration
  * the max and median of refined / exact (targets: <= 1.01 on every route, <= 1.003
  * median). Every refined route's clearance is measured by brute force.
  *
- * Times (medians of TIME_RUNS, the configurations interleaved A, B, C, A, B, C ...):
- * step 1 (roadmap + bridges + search) and step 2 (refinement + warm start) on the
- * headline (stavanger_north "paper", default clearance), step 1 on Frøya rand00
- * (default clearance). Targets: headline step 1 <= 5 ms, step 2 <= 2 ms, Frøya step
- * 1 <= 50 ms.
+ * Times: skerry_plan steps 1-2 through the public API (info roadmap_ms = step 1,
+ * refine_ms = step 2), the seed's step 1 (plain A*, no bridges) and the default
+ * settings interleaved, medians of TIME_RUNS, on the headline (stavanger_north
+ * "paper") and Frøya rand00, at the default clearance (or the one given). Targets:
+ * headline step 1 <= 5 ms, step 2 <= 2 ms, Frøya step 1 <= 50 ms.
  *
  *   bench_route [--quick] [--map SUBSTRING] [--clearance M] [--bridge RADIUS_M]
  *     --quick      no timing
@@ -40,8 +43,8 @@
 #include "edge_index.h"
 #include "roadmap.h"
 #include "refine.h"
-#include "warmstart.h"
 #include "vessel.h"
+#include "skerry_port.h"
 #include "../tests/support/oracle.c"
 #include "bench_util.h"
 
@@ -49,7 +52,7 @@
 #define POOL_BYTES ((size_t)512 << 20)
 #define MAXSCEN 64
 #define MAXROUTES 256
-#define NCONF 3
+#define NCONF 4
 #define TIME_RUNS 15
 #define DD_M 100.0
 
@@ -58,9 +61,9 @@ static const char *map_files[] = {
     "maps/stockholm_vaxholm_osm_clean.geojson",
     "maps/froya_skerries_osm_clean.geojson",
 };
-static const char *conf_name[NCONF] = { "astar", "astar+br", "theta+br" };
-static const int conf_theta[NCONF] = { 0, 0, 1 };
-static const int conf_bridge[NCONF] = { 0, 1, 1 };
+static const char *conf_name[NCONF + 1] = { "astar", "theta", "astar+br", "theta+br", "best" };
+static const int conf_theta[NCONF] = { 0, 1, 0, 1 };
+static const int conf_bridge[NCONF] = { 0, 0, 1, 1 };
 static double bridge_radius = SK_BRIDGE_RADIUS_DD * DD_M;
 
 typedef struct loaded {
@@ -128,69 +131,92 @@ static skerry_status step1(loaded *L, sk_vec2 s, sk_vec2 g, double c, int k, sk_
     return SKERRY_OK;
 }
 
-static skerry_status step2(loaded *L, const sk_vec2 *pts, int n, double c,
-                           const skerry_vessel_params *vp, sk_refine_result *rr)
+/* step 2a as the planner does it: the refinement with default parameters */
+static skerry_status refine(loaded *L, const sk_vec2 *pts, int n, double c,
+                            sk_refine_result *rr)
 {
     sk_refine_params rp;
-    sk_ws_params wp;
-    sk_warmstart ws;
-    skerry_status st;
     sk_refine_params_default(&rp, c);
-    st = sk_refine(pts, n, &L->ix, &rp, &L->a, rr);
-    if (st != SKERRY_OK) return st;
-    if (!vp) return SKERRY_OK;
-    sk_ws_params_default(&wp, vp, c);
-    return sk_warmstart_build(rr->pt, rr->n, &L->ix, &wp, &L->a, &ws);
+    return sk_refine(pts, n, &L->ix, &rp, &L->a, rr);
 }
 
-/* median step-1 and step-2 times of each configuration on one route, interleaved */
-static int time_route(loaded *L, sk_vec2 s, sk_vec2 g, double c,
-                      const skerry_vessel_params *vp, double *t1, double *t2)
+/* ---- timing through the public API ------------------------------------------------
+   Steps 1-2 of skerry_plan (info->roadmap_ms, info->refine_ms) with the seed's step 1
+   (plain A*, no bridges) and with the default settings (SKERRY_SEARCH_BEST, bridges),
+   interleaved seed, default, seed, ... TIME_RUNS times; medians. */
+#define NTIME 2
+static const char *time_name[NTIME] = { "seed (astar, no bridges)", "default (best, bridges)" };
+
+static int time_api(const char *file, const char *scen, double hull_cl, double *t1,
+                    double *t2, int *cand)
 {
-    double tt1[NCONF][TIME_RUNS], tt2[NCONF][TIME_RUNS];
-    int r, k;
-    for (r = 0; r < TIME_RUNS; r++) {
-        for (k = 0; k < NCONF; k++) {
-            sk_vec2 *pts;
-            int np;
-            double len, t;
-            sk_refine_result rr;
-            sk_arena_reset(&L->a, L->mark);
-            t = bench_now_ms();
-            if (step1(L, s, g, c, k, &pts, &np, &len) != SKERRY_OK) return 0;
-            tt1[k][r] = bench_now_ms() - t;
-            t = bench_now_ms();
-            if (step2(L, pts, np, c, vp, &rr) != SKERRY_OK) return 0;
-            tt2[k][r] = bench_now_ms() - t;
+    skerry_limits lim;
+    skerry_port port;
+    skerry_planner *p;
+    skerry_error err;
+    geojson_map gm;
+    geojson_options go;
+    scen_t sc;
+    char emsg[256];
+    void *buf;
+    size_t size;
+    double v1[NTIME][TIME_RUNS], v2[NTIME][TIME_RUNS];
+    int r, k, ok = 1;
+    if (scen_find(SCEN_FILE, file, scen, &sc, emsg, sizeof emsg) != 0) {
+        fprintf(stderr, "bench_route: %s\n", emsg);
+        return 0;
+    }
+    skerry_limits_default(&lim);
+    size = skerry_memsize(&lim);
+    buf = malloc(size);
+    if (!buf) return 0;
+    skerry_port_posix(&port, SKERRY_LOG_ERROR);
+    memset(&go, 0, sizeof go);
+    go.has_origin = sc.has_origin; go.lat0_deg = sc.lat0_deg; go.lon0_deg = sc.lon0_deg;
+    if (skerry_create(&lim, buf, size, &port, &p) != SKERRY_OK ||
+        geojson_load_file(file, &go, &gm, &err) != SKERRY_OK) {
+        free(buf);
+        return 0;
+    }
+    if (skerry_set_map(p, &gm.desc, &err) != SKERRY_OK) ok = 0;
+    for (r = 0; r < TIME_RUNS && ok; r++) {
+        for (k = 0; k < NTIME && ok; k++) {
+            skerry_settings s;
+            skerry_pose a, g;
+            skerry_result res;
+            skerry_info info;
+            skerry_settings_default(&s);
+            s.clearance_m = hull_cl;
+            s.steps = 2;
+            if (k == 0) { s.search = SKERRY_SEARCH_ASTAR; s.roadmap_bridges = 0; }
+            memset(&a, 0, sizeof a);
+            memset(&g, 0, sizeof g);
+            a.north_m = sc.start_north_m; a.east_m = sc.start_east_m;
+            a.psi_rad = sc.start_heading_deg * 3.14159265358979323846 / 180.0;
+            g.north_m = sc.goal_north_m; g.east_m = sc.goal_east_m;
+            if (skerry_plan(p, &a, &g, &s, &res, &info) != SKERRY_OK) {
+                fprintf(stderr, "bench_route: %s %s: plan failed: %s\n", file, scen,
+                        info.status_text);
+                ok = 0;
+                break;
+            }
+            v1[k][r] = info.roadmap_ms;
+            v2[k][r] = info.refine_ms;
+            cand[k] = info.search_candidates;
         }
     }
-    for (k = 0; k < NCONF; k++) {
-        t1[k] = bench_median(tt1[k], TIME_RUNS);
-        t2[k] = bench_median(tt2[k], TIME_RUNS);
+    for (k = 0; k < NTIME && ok; k++) {
+        t1[k] = bench_median(v1[k], TIME_RUNS);
+        t2[k] = bench_median(v2[k], TIME_RUNS);
     }
-    return 1;
-}
-
-static int timed(loaded *L, const char *file, const char *scen, double c,
-                 const skerry_vessel_params *vp, double *t1, double *t2)
-{
-    scen_t sc;
-    char err[256];
-    if (scen_find(SCEN_FILE, file, scen, &sc, err, sizeof err) != 0) {
-        fprintf(stderr, "bench_route: %s\n", err);
-        return 0;
-    }
-    if (!time_route(L, sk_v2(sc.start_north_m, sc.start_east_m),
-                    sk_v2(sc.goal_north_m, sc.goal_east_m), c, vp, t1, t2)) {
-        fprintf(stderr, "bench_route: %s %s: timing run failed\n", file, scen);
-        return 0;
-    }
-    return 1;
+    geojson_free(&gm);
+    free(buf);
+    return ok;
 }
 
 int main(int argc, char **argv)
 {
-    static double ratio[2][NCONF][MAXROUTES];
+    static double ratio[2][NCONF + 1][MAXROUTES];
     static char names[MAXSCEN][64];
     double hull_cl[2] = { 15.56, 20.0 };
     unsigned char *pool;
@@ -198,9 +224,10 @@ int main(int argc, char **argv)
     const char *only_map = NULL;
     double r_hull;
     int quick = 0, ncl = 2, ci, mi, k, fails = 0, nroute[2] = { 0, 0 }, ai;
-    double head_t1[NCONF], head_t2[NCONF], froya_t1[NCONF], froya_t2[NCONF];
+    double head_t1[NTIME], head_t2[NTIME], froya_t1[NTIME], froya_t2[NTIME];
+    int head_c[NTIME] = { 0, 0 }, froya_c[NTIME] = { 0, 0 };
 
-    for (k = 0; k < NCONF; k++) head_t1[k] = head_t2[k] = froya_t1[k] = froya_t2[k] = -1.0;
+    for (k = 0; k < NTIME; k++) head_t1[k] = head_t2[k] = froya_t1[k] = froya_t2[k] = -1.0;
     for (ai = 1; ai < argc; ai++) {
         if (!strcmp(argv[ai], "--quick")) quick = 1;
         else if (!strcmp(argv[ai], "--map") && ai + 1 < argc) only_map = argv[++ai];
@@ -245,7 +272,7 @@ int main(int argc, char **argv)
                    sk_oracle_circles(o), sk_oracle_tangents(o), bench_now_ms() - t);
             printf("%-8s %9s", "scen", "exact_m");
             for (k = 0; k < NCONF; k++) printf(" %9s/ex ref/ex ", conf_name[k]);
-            printf("\n");
+            printf("  best/ex\n");
             for (i = 0; i < count; i++) {
                 scen_t sc;
                 sk_vec2 s, g;
@@ -258,6 +285,7 @@ int main(int argc, char **argv)
                 g = sk_v2(sc.goal_north_m, sc.goal_east_m);
                 Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
                 printf("%-8s %9.1f", names[i], Lo);
+                ratio[ci][NCONF][nroute[ci]] = HUGE_VAL;
                 for (k = 0; k < NCONF; k++) {
                     sk_vec2 *pts;
                     int np;
@@ -266,7 +294,7 @@ int main(int argc, char **argv)
                     skerry_status st;
                     sk_arena_reset(&L.a, L.mark);
                     st = step1(&L, s, g, c, k, &pts, &np, &len);
-                    if (st == SKERRY_OK) st = step2(&L, pts, np, c, NULL, &rr);
+                    if (st == SKERRY_OK) st = refine(&L, pts, np, c, &rr);
                     if (st != SKERRY_OK || !(Lo > 0.0)) {
                         printf("  %s failed (status %d, exact %.1f)", conf_name[k], st, Lo);
                         fails++;
@@ -278,26 +306,29 @@ int main(int argc, char **argv)
                         fails++;
                     }
                     ratio[ci][k][nroute[ci]] = rr.length_m / Lo;
+                    if (rr.length_m / Lo < ratio[ci][NCONF][nroute[ci]])
+                        ratio[ci][NCONF][nroute[ci]] = rr.length_m / Lo;
                     printf("   %9.4f %8.5f%s", len / Lo, rr.length_m / Lo,
                            rr.length_m / Lo > 1.01 ? "*" : " ");
                 }
-                printf("\n");
+                printf("  %8.5f%s\n", ratio[ci][NCONF][nroute[ci]],
+                       ratio[ci][NCONF][nroute[ci]] > 1.01 ? "*" : " ");
                 if (nroute[ci] < MAXROUTES - 1) nroute[ci]++;
             }
             sk_oracle_free(o);
             /* the default clearance (or the only one given) times the headline and Frøya */
             if (!quick && ci == ncl - 1 && mi == 0 &&
-                !timed(&L, map_files[mi], "paper", c, &vp, head_t1, head_t2))
+                !time_api(map_files[mi], "paper", hull_cl[ci], head_t1, head_t2, head_c))
                 fails++;
             if (!quick && ci == ncl - 1 && mi == 2 &&
-                !timed(&L, map_files[mi], "rand00", c, &vp, froya_t1, froya_t2))
+                !time_api(map_files[mi], "rand00", hull_cl[ci], froya_t1, froya_t2, froya_c))
                 fails++;
         }
         geojson_free(&L.gj);
     }
     printf("\nrefined / exact over every route (target: max <= 1.01, median <= 1.003):\n");
     for (ci = 0; ci < ncl; ci++) {
-        for (k = 0; k < NCONF; k++) {
+        for (k = 0; k <= NCONF; k++) {
             double v[MAXROUTES], mx = 0.0, med;
             int j, over = 0;
             for (j = 0; j < nroute[ci]; j++) {
@@ -312,14 +343,16 @@ int main(int argc, char **argv)
         }
     }
     if (!quick) {
-        printf("\ntimes (medians of %d, interleaved), clearance %.2f m; -1: not run:\n", TIME_RUNS,
-               hull_cl[ncl - 1]);
-        for (k = 0; k < NCONF; k++)
-            printf("  %-8s: headline step 1 %.3f ms (<= 5 %s), step 2 %.3f ms (<= 2 %s); "
-                   "Frøya rand00 step 1 %.3f ms (<= 50 %s)\n", conf_name[k],
+        printf("\nskerry_plan steps 1-2, info roadmap_ms / refine_ms (medians of %d, "
+               "interleaved), clearance %.2f m; -1: not run:\n", TIME_RUNS, hull_cl[ncl - 1]);
+        for (k = 0; k < NTIME; k++)
+            printf("  %-24s: headline step 1 %.3f ms (<= 5 %s), step 2 %.3f ms (<= 2 %s); "
+                   "Frøya rand00 step 1 %.3f ms (<= 50 %s); candidates refined in step 1: "
+                   "%d / %d\n", time_name[k],
                    head_t1[k], head_t1[k] >= 0 && head_t1[k] <= 5.0 ? "met" : "MISSED",
                    head_t2[k], head_t2[k] >= 0 && head_t2[k] <= 2.0 ? "met" : "MISSED",
-                   froya_t1[k], froya_t1[k] >= 0 && froya_t1[k] <= 50.0 ? "met" : "MISSED");
+                   froya_t1[k], froya_t1[k] >= 0 && froya_t1[k] <= 50.0 ? "met" : "MISSED",
+                   head_c[k], froya_c[k]);
     }
     free(pool);
     return fails ? 1 : 0;

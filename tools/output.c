@@ -411,6 +411,10 @@ int out_write_summary(FILE *f, const out_summary *s)
     jw_num(&w, "time_ms", in->roadmap_ms);
     jw_num(&w, "length_m", s->n_roadmap_path >= 2 ? in->roadmap_length_m : NAN);
     jw_int(&w, "path_points", s->n_roadmap_path);
+    jw_str(&w, "search", in->search_used == SKERRY_SEARCH_THETA ? "theta" : "astar");
+    jw_int(&w, "search_bridged", in->search_bridged);
+    jw_int(&w, "search_candidates", in->search_candidates);
+    jw_int(&w, "bridges", in->roadmap_bridges);
     jw_end(&w);
 
     if (ran2) {

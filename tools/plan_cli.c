@@ -67,6 +67,10 @@ static const char *const usage_text =
 "\n"
 "planning:\n"
 "  --roadmap voronoi|grid  step-1 roadmap (default voronoi)\n"
+"  --search astar|theta|best  step-1 search: A* along roadmap edges (the seed's),\n"
+"                        any-angle Lazy Theta*, or best: both, also on the bridged\n"
+"                        roadmap, the path with the shortest refined route (default)\n"
+"  --bridges on|off      bridges over breaks of the Voronoi roadmap (default on)\n"
 "  --dd METRES           generator spacing / grid cell size (default 100)\n"
 "  --clearance METRES    safety clearance from land (default 20, or the scenario's)\n"
 "  --tmax S              fixed final time (default: refined length / 5 m/s)\n"
@@ -356,6 +360,7 @@ typedef struct cli_opts {
     double start[3], goal[3];
     int start_nf, goal_nf;          /* fields given: 2 or 3 */
     int roadmap;                    /* -1 unset */
+    int search, bridges;            /* -1 unset */
     double dd, clearance, tmax, budget;
     int has_dd, has_clearance, has_tmax, has_budget;
     int intervals, steps;
@@ -567,6 +572,8 @@ static int parse_args(int argc, char **argv, cli_opts *o)
     int i;
     memset(o, 0, sizeof *o);
     o->roadmap = -1;
+    o->search = -1;
+    o->bridges = -1;
     o->steps = 3;
     o->view_route = 1;
     cx_init(&o->cx);
@@ -615,7 +622,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
               IS("--dd") || IS("--clearance") || IS("--tmax") || IS("--intervals") ||
               IS("--vessel") || IS("--budget") || IS("--steps") || IS("--csv") ||
               IS("--geojson") || IS("--svg") || IS("--plot") || IS("--json") ||
-              IS("--svg-view"))) {
+              IS("--svg-view") || IS("--search") || IS("--bridges"))) {
             fail_line("unknown option '%s' (see --help)", name);
             return -1;
         }
@@ -664,6 +671,21 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             else if (strcmp(val, "grid") == 0) o->roadmap = SKERRY_ROADMAP_GRID;
             else {
                 fail_line("--roadmap: '%s' is not voronoi or grid", val);
+                return -1;
+            }
+        } else if (IS("--search")) {
+            if (strcmp(val, "astar") == 0) o->search = SKERRY_SEARCH_ASTAR;
+            else if (strcmp(val, "theta") == 0) o->search = SKERRY_SEARCH_THETA;
+            else if (strcmp(val, "best") == 0) o->search = SKERRY_SEARCH_BEST;
+            else {
+                fail_line("--search: '%s' is not astar, theta or best", val);
+                return -1;
+            }
+        } else if (IS("--bridges")) {
+            if (strcmp(val, "on") == 0) o->bridges = 1;
+            else if (strcmp(val, "off") == 0) o->bridges = 0;
+            else {
+                fail_line("--bridges: '%s' is not on or off", val);
                 return -1;
             }
         } else if (IS("--svg-view")) {
@@ -1112,6 +1134,8 @@ int main(int argc, char **argv)
 
     /* settings */
     if (o.roadmap >= 0) st.roadmap = (skerry_roadmap_kind)o.roadmap;
+    if (o.search >= 0) st.search = o.search;
+    if (o.bridges >= 0) st.roadmap_bridges = o.bridges;
     if (o.has_dd) st.dd_m = o.dd;
     if (o.has_clearance) st.clearance_m = o.clearance;
     if (o.has_tmax) st.t_max_s = o.tmax;
@@ -1247,6 +1271,11 @@ int main(int argc, char **argv)
                  info.roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
                  info.generators, info.roadmap_nodes, info.roadmap_edges,
                  info.roadmap_length_m, res.n_roadmap_path, info.roadmap_ms);
+    if (info.roadmap_nodes > 0 && res.n_roadmap_path > 0)
+        progress("step 1: path of %s%s (%d candidates refined), %d roadmap bridges",
+                 info.search_used == SKERRY_SEARCH_THETA ? "Theta*" : "A*",
+                 info.search_bridged ? " on the bridged roadmap" : "",
+                 info.search_candidates, info.roadmap_bridges);
     else if (info.roadmap_nodes > 0)
         progress("step 1: %s roadmap, %d generators, %d nodes, %d edges; no A* path; %.1f ms",
                  info.roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
