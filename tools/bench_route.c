@@ -148,7 +148,7 @@ static skerry_status refine(loaded *L, const sk_vec2 *pts, int n, double c,
 static const char *time_name[NTIME] = { "seed (astar, no bridges)", "default (best, bridges)" };
 
 static int time_api(const char *file, const char *scen, double hull_cl, double *t1,
-                    double *t2, int *cand)
+                    double *t2, double *t3, int *cand)
 {
     skerry_limits lim;
     skerry_port port;
@@ -160,7 +160,7 @@ static int time_api(const char *file, const char *scen, double hull_cl, double *
     char emsg[256];
     void *buf;
     size_t size;
-    double v1[NTIME][TIME_RUNS], v2[NTIME][TIME_RUNS];
+    double v1[NTIME][TIME_RUNS], v2[NTIME][TIME_RUNS], v3[NTIME][TIME_RUNS];
     int r, k, ok = 1;
     if (scen_find(SCEN_FILE, file, scen, &sc, emsg, sizeof emsg) != 0) {
         fprintf(stderr, "bench_route: %s\n", emsg);
@@ -194,12 +194,14 @@ static int time_api(const char *file, const char *scen, double hull_cl, double *
             a.north_m = sc.start_north_m; a.east_m = sc.start_east_m;
             a.psi_rad = sc.start_heading_deg * 3.14159265358979323846 / 180.0;
             g.north_m = sc.goal_north_m; g.east_m = sc.goal_east_m;
+            v3[k][r] = bench_cpu_ms();
             if (skerry_plan(p, &a, &g, &s, &res, &info) != SKERRY_OK) {
                 fprintf(stderr, "bench_route: %s %s: plan failed: %s\n", file, scen,
                         info.status_text);
                 ok = 0;
                 break;
             }
+            v3[k][r] = bench_cpu_ms() - v3[k][r];
             v1[k][r] = info.roadmap_ms;
             v2[k][r] = info.refine_ms;
             cand[k] = info.search_candidates;
@@ -208,6 +210,7 @@ static int time_api(const char *file, const char *scen, double hull_cl, double *
     for (k = 0; k < NTIME && ok; k++) {
         t1[k] = bench_median(v1[k], TIME_RUNS);
         t2[k] = bench_median(v2[k], TIME_RUNS);
+        t3[k] = bench_median(v3[k], TIME_RUNS);
     }
     geojson_free(&gm);
     free(buf);
@@ -225,9 +228,11 @@ int main(int argc, char **argv)
     double r_hull;
     int quick = 0, ncl = 2, ci, mi, k, fails = 0, nroute[2] = { 0, 0 }, ai;
     double head_t1[NTIME], head_t2[NTIME], froya_t1[NTIME], froya_t2[NTIME];
+    double head_t3[NTIME], froya_t3[NTIME];
     int head_c[NTIME] = { 0, 0 }, froya_c[NTIME] = { 0, 0 };
 
-    for (k = 0; k < NTIME; k++) head_t1[k] = head_t2[k] = froya_t1[k] = froya_t2[k] = -1.0;
+    for (k = 0; k < NTIME; k++)
+        head_t1[k] = head_t2[k] = head_t3[k] = froya_t1[k] = froya_t2[k] = froya_t3[k] = -1.0;
     for (ai = 1; ai < argc; ai++) {
         if (!strcmp(argv[ai], "--quick")) quick = 1;
         else if (!strcmp(argv[ai], "--map") && ai + 1 < argc) only_map = argv[++ai];
@@ -318,10 +323,10 @@ int main(int argc, char **argv)
             sk_oracle_free(o);
             /* the default clearance (or the only one given) times the headline and Frøya */
             if (!quick && ci == ncl - 1 && mi == 0 &&
-                !time_api(map_files[mi], "paper", hull_cl[ci], head_t1, head_t2, head_c))
+                !time_api(map_files[mi], "paper", hull_cl[ci], head_t1, head_t2, head_t3, head_c))
                 fails++;
             if (!quick && ci == ncl - 1 && mi == 2 &&
-                !time_api(map_files[mi], "rand00", hull_cl[ci], froya_t1, froya_t2, froya_c))
+                !time_api(map_files[mi], "rand00", hull_cl[ci], froya_t1, froya_t2, froya_t3, froya_c))
                 fails++;
         }
         geojson_free(&L.gj);
@@ -353,6 +358,10 @@ int main(int argc, char **argv)
                    head_t2[k], head_t2[k] >= 0 && head_t2[k] <= 2.0 ? "met" : "MISSED",
                    froya_t1[k], froya_t1[k] >= 0 && froya_t1[k] <= 50.0 ? "met" : "MISSED",
                    head_c[k], froya_c[k]);
+        printf("  CPU of the whole steps-1-2 call (medians): headline seed %.3f / default %.3f ms "
+               "(%+.1f %%), Frøya seed %.3f / default %.3f ms\n", head_t3[0], head_t3[1],
+               head_t3[0] > 0 ? 100.0 * (head_t3[1] / head_t3[0] - 1.0) : 0.0, froya_t3[0],
+               froya_t3[1]);
     }
     free(pool);
     return fails ? 1 : 0;
