@@ -11,6 +11,8 @@
      planner_step3.c  step 3: corridors, NLP, projection, back end, fallback
      planner_verify.c verification of step 3's answers (host or portable) */
 #include "planner_int.h"
+#include "nlp.h"
+#include "nlp_native.h"
 #include <stdint.h>
 #include <string.h>
 
@@ -36,6 +38,10 @@ const char *skerry_status_str(skerry_status s)
         return "the goal is on land, outside the boundary or within the clearance of land";
     case SKERRY_E_NOPATH: return "no route from start to goal in the roadmap";
     case SKERRY_E_VERIFY: return "no trajectory passed verification";
+    case SKERRY_E_BUDGET:
+        return "the budget ran out before a usable trajectory was found (no trajectory)";
+    case SKERRY_E_CANCELLED:
+        return "the plan was cancelled through the port's cancel hook (no trajectory)";
     }
     return "unknown status";
 }
@@ -48,7 +54,7 @@ int skerry_status_usable(skerry_status s)
 int skerry_status_plan_failure(skerry_status s)
 {
     return s == SKERRY_E_START || s == SKERRY_E_GOAL || s == SKERRY_E_NOPATH ||
-           s == SKERRY_E_VERIFY;
+           s == SKERRY_E_VERIFY || s == SKERRY_E_BUDGET || s == SKERRY_E_CANCELLED;
 }
 
 const char *skerry_limit_name(skerry_limit l)
@@ -123,6 +129,11 @@ void skerry_limits_default(skerry_limits *lim)
     lim->max_nodes = 131072;
     lim->max_path = 4096;
     lim->max_intervals = 2048;
+#ifdef SKERRY_NO_HOST
+    lim->native_nlp = 1;
+#else
+    lim->native_nlp = 0;
+#endif
 }
 
 static int limits_valid(const skerry_limits *lim)
@@ -155,6 +166,16 @@ size_t skerry_memsize(const skerry_limits *lim)
     if (!add_mul(&s, (size_t)lim->max_nodes, SK_MEM_PER_NODE)) return 0;
     if (!add_mul(&s, (size_t)lim->max_path, SK_MEM_PER_WAYPOINT)) return 0;
     if (!add_mul(&s, (size_t)lim->max_intervals, SK_MEM_PER_INTERVAL)) return 0;
+    if (lim->native_nlp && lim->max_intervals > 0) {
+        /* the native back end's work memory for the largest NLP step 3 builds:
+           derived from its own layout (sk_native_work_bound) */
+        const int rows = SK_SUBSTEPS_PER_INTERVAL_BUDGET * (SK_CORRIDOR_MAX_HS + 4);
+        size_t w = sk_native_work_bound(lim->max_intervals, SK_NLP_NX, SK_NLP_NU,
+                                        rows + SK_NLP_NX, rows * (SK_NLP_NX + SK_NLP_NU)
+                                        + SK_NLP_NX * (SK_NLP_NX + SK_NLP_NU + 1));
+        if (w == 0 || w > (size_t)-1 - s) return 0;
+        s += w;
+    }
     /* the previous plan's two slots (replanning; src/replan.h), exact */
     if (lim->max_intervals > 0 &&
         !add_mul(&s, 2, sk_prev_slot_bytes(lim->max_intervals) + 2 * SK_ALIGN)) return 0;

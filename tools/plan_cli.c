@@ -81,6 +81,8 @@ static const char *const usage_text =
 "                        vessel's u_max if lower)\n"
 "  --intervals N         shooting intervals (default: about 5 s each)\n"
 "  --budget S            wall-clock budget of the plan, 0 = none (default 10)\n"
+"  --backend ipopt|native  step-3 NLP back end (default ipopt; native: our stage-wise\n"
+"                        interior-point method, no heap, memory from the planner pool)\n"
 "  --steps 1|2|3         run steps 1..N (default 3)\n"
 "  --replan-at T         plan, then replan from the trajectory's state at T s (warm,\n"
 "                        from the first plan's solution); --csv/--svg/--plot show the\n"
@@ -375,6 +377,7 @@ typedef struct cli_opts {
     double dd, clearance, tmax, budget;
     int has_dd, has_clearance, has_tmax, has_budget;
     int intervals, steps;
+    int backend;                    /* step-3 NLP back end: 0 Ipopt, 1 native */
     int quiet;
     int view_route;
     /* the start and goal states, the nominal speed, replanning */
@@ -641,7 +644,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
               IS("--geojson") || IS("--svg") || IS("--plot") || IS("--json") ||
               IS("--svg-view") || IS("--start-velocity") || IS("--goal-speed") ||
               IS("--speed") || IS("--replan-at") || IS("--replan-offset") ||
-              IS("--search") || IS("--bridges"))) {
+              IS("--backend") || IS("--search") || IS("--bridges"))) {
             fail_line("unknown option '%s' (see --help)", name);
             return -1;
         }
@@ -705,6 +708,13 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             else if (strcmp(val, "off") == 0) o->bridges = 0;
             else {
                 fail_line("--bridges: '%s' is not on or off", val);
+                return -1;
+            }
+        } else if (IS("--backend")) {
+            if (strcmp(val, "ipopt") == 0) o->backend = 0;
+            else if (strcmp(val, "native") == 0) o->backend = 1;
+            else {
+                fail_line("--backend: '%s' is not ipopt or native", val);
                 return -1;
             }
         } else if (IS("--svg-view")) {
@@ -825,6 +835,7 @@ static void cli_port_log(void *ctx, skerry_log_level level, const char *line)
  * objective and the infeasibilities, at most every 0.5 s (so short solves stay quiet). */
 typedef struct cli_backend {
     const struct skerry_nlp_backend *inner;
+    const char *name;               /* "Ipopt" or "native" (progress lines) */
     skerry_nlp_problem *orig;
     double t0, last;
     int printed;
@@ -873,8 +884,8 @@ static int wb_iterate(void *c, int iter, double obj, double inf_pr, double inf_d
     skerry_nlp_problem *o = b->orig;
     double now = cli_now_s();
     if (now - b->last >= 0.5) {
-        progress("step 3: Ipopt iteration %3d: NLP objective %.6e, infeasibility %.2e (primal) "
-                 "%.2e (dual), %.1f s", iter, obj, inf_pr, inf_du, now - b->t0);
+        progress("step 3: %s iteration %3d: NLP objective %.6e, infeasibility %.2e (primal) "
+                 "%.2e (dual), %.1f s", b->name, iter, obj, inf_pr, inf_du, now - b->t0);
         b->last = now;
         b->printed++;
     }
@@ -1163,6 +1174,11 @@ int main(int argc, char **argv)
                  scen.goal[0], scen.goal[1],
                  scen.reprojected ? " (moved from the scenario file's origin)" : "");
     }
+    if ((o.start_ll && cx_check_ll(&map.desc, "--start-ll", o.start)) ||
+        (o.goal_ll && cx_check_ll(&map.desc, "--goal-ll", o.goal))) {   /* cli_charts.c */
+        cli_map_free(&map);
+        return EXIT_USAGE;
+    }
     if (o.has_start) {
         double n = o.start[0], e = o.start[1];
         if (o.start_ll) cli_map_forward(&map, o.start[0], o.start[1], &n, &e);
@@ -1244,9 +1260,11 @@ int main(int argc, char **argv)
         else st.u_nom_mps = tv.u_max_mps < 5.0 ? tv.u_max_mps : 5.0;
     }
 
-    /* Ipopt progress on stderr unless --quiet */
+    /* step 3's back end; its progress on stderr unless --quiet */
+    if (o.backend == 1) st.backend = skerry_nlp_backend_native();
     if (!o.quiet && st.steps >= 3 && skerry_nlp_backend_ipopt()) {
-        progress_be.inner = skerry_nlp_backend_ipopt();
+        progress_be.inner = o.backend == 1 ? skerry_nlp_backend_native() : skerry_nlp_backend_ipopt();
+        progress_be.name = o.backend == 1 ? "native" : "Ipopt";
         progress_backend.solve = wb_solve;
         progress_backend.ctx = &progress_be;
         st.backend = &progress_backend;
@@ -1262,6 +1280,7 @@ int main(int argc, char **argv)
         if (straight > diag) straight = diag;
     }
     size_limits(&lim, &map.desc, &st, straight);
+    lim.native_nlp = o.backend == 1;   /* the pool holds the native back end's work */
     for (attempt = 0;; attempt++) {
         skerry_error merr;
         free(pool);
@@ -1313,6 +1332,9 @@ int main(int argc, char **argv)
         memset(&res, 0, sizeof res);
         memset(&info, 0, sizeof info);
         s = skerry_plan(pl, &start, &goal, &st, &res, &info);
+        /* behind the progress wrapper the planner sees a plug-in: name the real one */
+        if (info.nlp_backend && st.backend == &progress_backend)
+            info.nlp_backend = o.backend == 1 ? "native" : "ipopt";
         if (s == SKERRY_E_CAPACITY && attempt < 4) {
             int grown = 1;
             switch (info.limit) {
@@ -1360,9 +1382,9 @@ int main(int argc, char **argv)
         char objtxt[48] = "";
         if (s == SKERRY_OK || s == SKERRY_W_BUDGET)
             snprintf(objtxt, sizeof objtxt, ", objective %.6g", info.objective);
-        progress("step 3: %d intervals, t_max %.1f s; %d Ipopt iterations (%s)%s; %.1f ms "
+        progress("step 3: %d intervals, t_max %.1f s; %d %s iterations (%s)%s; %.1f ms "
                  "(callbacks %.1f ms, projection %.1f ms)", info.intervals, info.t_max_s,
-                 info.iterations, info.solver_status_text ? info.solver_status_text : "?",
+                 info.iterations, o.backend == 1 ? "native" : "Ipopt", info.solver_status_text ? info.solver_status_text : "?",
                  objtxt, info.ocp_ms, info.callback_ms, info.project_ms);
     }
     if (res.n_trajectory > 0)
@@ -1417,7 +1439,9 @@ int main(int argc, char **argv)
     if (s == SKERRY_E_GOAL) explain_end(pl, "goal", &goal, st.clearance_m, ends_msg, sizeof ends_msg);
     if (code == EXIT_ENDS) {
         fail_line("%s", info.detail[0] ? info.detail : ends_msg[0] ? ends_msg : skerry_status_str(s));
+        cx_explain_chart(map.chart, s == SKERRY_E_START ? "start" : "goal", &start, &goal);
     } else if (code != EXIT_OK && code != EXIT_PARTIAL) {
+        if (s == SKERRY_E_NOPATH) cx_explain_chart(map.chart, "route", &start, &goal);
         if (info.capacity_limit[0])
             fail_line("planning failed: %s (limit %s)", skerry_status_str(s),
                       info.capacity_limit);
@@ -1432,6 +1456,11 @@ int main(int argc, char **argv)
             fail_line("planning failed: %s (step 3 ended with \"%s\" after %d iterations; "
                       "t_max %.0f s, %d intervals)", skerry_status_str(s),
                       info.solver_status_text, info.iterations, info.t_max_s, info.intervals);
+        else if (info.budget_note[0])
+            fail_line("planning failed: %s (%s)", skerry_status_str(s), info.budget_note);
+        else if (info.fallback_text && info.fallback_text[0])
+            fail_line("planning failed: %s (the warm start is not returned: %s)",
+                      skerry_status_str(s), info.fallback_text);
         else
             fail_line("planning failed: %s%s%s", skerry_status_str(s),
                       info.detail[0] ? ": " : "", info.detail);
