@@ -260,6 +260,14 @@ typedef struct skerry_settings {
                                      warm start, so the NLP is the same; the
                                      projection follows project_warmstart; a failed
                                      solve still falls back to the warm start) */
+    const char *ipopt_options;    /* extra options of the built-in Ipopt back end in step
+                                     3: "name value" lines ('#' starts a comment), set
+                                     after skerry's own warm-start defaults
+                                     (docs/benchmarks.md, "Step 3 on Ipopt"), so they
+                                     override them; NULL (default):
+                                     none. skerry_ipopt_check_options() checks them;
+                                     an option Ipopt rejects makes the plan
+                                     SKERRY_E_BACKEND. Must outlive the plan call. */
     /* --- appended: the step-1 search (src/astar.c, src/bridge.c) --- */
     int search;                   /* skerry_search_kind (default SKERRY_SEARCH_BEST) */
     int roadmap_bridges;          /* Voronoi roadmap: 1 bridges over its breaks (chain
