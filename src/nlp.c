@@ -435,6 +435,12 @@ static int cor_nh(const sk_nlp *nlp, int pt, int j)
     return n;
 }
 
+int sk_nlp_point_rows(const sk_nlp *nlp, int pt)
+{
+    if (!nlp || pt <= 0 || pt >= nlp->N * nlp->S) return 0;
+    return cor_nh(nlp, pt, pt % nlp->S);
+}
+
 /* defect Jacobian entries of interval k: rows r0..r0+5, emitted in a fixed order:
    north: n_k, z'(6), n_{k+1};  east: e_k, z'(6), e_{k+1};  psi: z'(6), psi_{k+1};
    u, v, r: z'[1..5], nu_{k+1}.  41 entries. */

@@ -123,6 +123,9 @@ int sk_nlp_substeps(const sk_nlp *nlp);
 int sk_nlp_has_stage_cache(const sk_nlp *nlp);
 size_t sk_nlp_stage_cache_bytes(int N, int S);
 int sk_nlp_N(const sk_nlp *nlp);
+/* Rows of g for corridor point pt = k S + j (those of its halfspaces that are not
+   turned into variable bounds); 0 for the unconstrained points 0 and N S. */
+int sk_nlp_point_rows(const sk_nlp *nlp, int pt);
 
 /* Naive guess: straight line from start to goal at constant speed L/t_max, heading
    along the line, v = r = 0, steady-state surge force; the last node at rest at the

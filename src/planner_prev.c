@@ -16,7 +16,157 @@
 
 static int finite(double x) { return (x - x) == 0.0; }
 
-void sk_plan_keep(sk_plan_ctx *c, const double *w, int N, int S, double t_max)
+/* the previous interval new interval 0 starts in (nearest node) */
+static int tail_shift(const sk_prev_plan *pp, double t_s)
+{
+    int shift = (int)floor((t_s - pp->t0_s) / (pp->t_max_s / pp->N) + 0.5);
+    return shift < 0 ? 0 : shift;
+}
+
+
+/* The NLP's rows (nlp.h): interval k has the corridor rows of its points k S + j
+   (j >= 1 for k = 0: x_0 is fixed), then its 6 dynamics rows. */
+static void keep_mult(sk_prev_plan *pp, const skerry_nlp_problem *prob, const sk_nlp *nlp,
+                      int N, int S)
+{
+    int k, j, i, r = 0;
+    pp->has_mult = 0;
+    if (!prob || !prob->mult_g || !prob->mult_w_l || !prob->mult_w_u || !nlp ||
+        N * S > SK_PREV_PTS_PER_INTERVAL * pp->cap)
+        return;
+    for (k = 0; k <= N; k++)
+        for (i = 0; i < 8; i++) {
+            int v = 8 * k + i, ok = k < N || i < 6;
+            pp->z_l[v] = ok ? prob->mult_w_l[v] : 0.0;
+            pp->z_u[v] = ok ? prob->mult_w_u[v] : 0.0;
+        }
+    memset(pp->n_cor, 0, (size_t)(N * S + 1));
+    for (k = 0; k < N; k++) {
+        for (j = (k == 0 ? 1 : 0); j < S; j++) {
+            int q = k * S + j, nh = sk_nlp_point_rows(nlp, q), h;
+            if (nh > SK_PREV_HS_MAX) return;
+            pp->n_cor[q] = (unsigned char)nh;
+            for (h = 0; h < nh; h++) pp->lam_cor[SK_PREV_HS_MAX * q + h] = prob->mult_g[r + h];
+            r += nh;
+        }
+        for (i = 0; i < 6; i++) pp->lam_dyn[6 * k + i] = prob->mult_g[r + i];
+        r += 6;
+    }
+    if (r != prob->m) return;
+    pp->npts = N * S + 1;
+    pp->has_mult = 1;
+}
+
+void sk_plan_tail_mult(const sk_plan_ctx *c, skerry_nlp_problem *prob, const sk_nlp *nlp,
+                       int N2, int S2)
+{
+    const skerry_planner *p = c->p;
+    const sk_prev_plan *pp = &p->prev[p->prev_cur];
+    double dt;
+    int k, j, i, r = 0, shift, any = 0;
+    prob->warm_start = 0;
+    if (!pp->valid || !pp->has_mult || !prob->mult_g || !nlp) return;
+    dt = pp->t_max_s / pp->N;
+    (void)dt;
+    shift = tail_shift(pp, c->clock0_s);
+    for (k = 0; k <= N2 && k + shift <= pp->N; k++)
+        for (i = 0; i < 8; i++) {
+            int v = 8 * k + i, vo = 8 * (k + shift) + i;
+            if (v >= prob->n || (k + shift == pp->N && i >= 6)) continue;
+            prob->mult_w_l[v] = pp->z_l[vo];
+            prob->mult_w_u[v] = pp->z_u[vo];
+            any = 1;
+        }
+    for (k = 0; k < N2; k++) {
+        int ko = k + shift;
+        for (j = (k == 0 ? 1 : 0); j < S2; j++) {
+            int q = k * S2 + j, nh = sk_nlp_point_rows(nlp, q), h;
+            int qo = ko * pp->S + j;
+            if (S2 == pp->S && ko < pp->N && pp->n_cor[qo] == nh)
+                for (h = 0; h < nh; h++) prob->mult_g[r + h] = pp->lam_cor[SK_PREV_HS_MAX * qo + h];
+            r += nh;
+        }
+        if (ko < pp->N)
+            for (i = 0; i < 6; i++) prob->mult_g[r + i] = pp->lam_dyn[6 * ko + i];
+        r += 6;
+    }
+    prob->warm_start = any && r == prob->m;
+}
+
+static void keep_corridor(sk_prev_plan *pp, const sk_corridor *cor)
+{
+    int q, h;
+    pp->has_cor = 0;
+    if (!cor || cor->npts > SK_PREV_PTS_PER_INTERVAL * pp->cap + 1) return;
+    for (q = 0; q < cor->npts; q++) {
+        int n = cor->hs_start[q + 1] - cor->hs_start[q];
+        if (n > SK_PREV_HS_MAX) return;
+        pp->hs_n[q] = (unsigned char)n;
+        for (h = 0; h < n; h++) {
+            int hh = cor->hs_start[q] + h, o = SK_PREV_HS_MAX * q + h;
+            pp->hs_a[2 * o] = cor->a[2 * hh];
+            pp->hs_a[2 * o + 1] = cor->a[2 * hh + 1];
+            pp->hs_b[o] = cor->b[hh];
+        }
+    }
+    pp->has_cor = 1;
+}
+
+skerry_status sk_plan_tail_corridor(const sk_plan_ctx *c, sk_corridor *cor, const sk_vec2 *pts,
+                                    int N2, int S2, int *kept)
+{
+    const skerry_planner *p = c->p;
+    const sk_prev_plan *pp = &p->prev[p->prev_cur];
+    sk_arena *a = (sk_arena *)&c->p->arena;
+    sk_corridor m;
+    int q, h, shift, nhs = 0, npts = N2 * S2 + 1, *use;
+    *kept = 0;
+    if (!pp->valid || !pp->has_cor || S2 != pp->S) return SKERRY_OK;
+    shift = tail_shift(pp, c->clock0_s);
+    use = SK_NEW(a, int, npts);
+    if (!use) return SKERRY_E_NOMEM;
+    for (q = 0; q < npts; q++) {
+        int qo = shift * pp->S + q, ok = qo < pp->npts && pp->hs_n[qo] > 0 && q > 0 && q < npts - 1;
+        for (h = 0; ok && h < pp->hs_n[qo]; h++) {
+            int o = SK_PREV_HS_MAX * qo + h;
+            if (pp->hs_a[2 * o] * pts[q].x + pp->hs_a[2 * o + 1] * pts[q].y > pp->hs_b[o]) ok = 0;
+        }
+        use[q] = ok ? qo : -1;
+        nhs += ok ? pp->hs_n[qo] : cor->hs_start[q + 1] - cor->hs_start[q];
+        *kept += ok;
+    }
+    memset(&m, 0, sizeof m);
+    m.npts = npts;
+    m.nhs = nhs;
+    m.hs_start = SK_NEW(a, int, (size_t)npts + 1);
+    m.a = SK_NEW(a, double, 2 * (size_t)(nhs > 0 ? nhs : 1));
+    m.b = SK_NEW(a, double, (size_t)(nhs > 0 ? nhs : 1));
+    if (!m.hs_start || !m.a || !m.b) return SKERRY_E_NOMEM;
+    m.hs_start[0] = 0;
+    for (q = 0; q < npts; q++) {
+        int k = m.hs_start[q];
+        if (use[q] >= 0) {
+            for (h = 0; h < pp->hs_n[use[q]]; h++, k++) {
+                int o = SK_PREV_HS_MAX * use[q] + h;
+                m.a[2 * k] = pp->hs_a[2 * o]; m.a[2 * k + 1] = pp->hs_a[2 * o + 1];
+                m.b[k] = pp->hs_b[o];
+            }
+        } else {
+            for (h = cor->hs_start[q]; h < cor->hs_start[q + 1]; h++, k++) {
+                m.a[2 * k] = cor->a[2 * h]; m.a[2 * k + 1] = cor->a[2 * h + 1];
+                m.b[k] = cor->b[h];
+            }
+        }
+        m.hs_start[q + 1] = k;
+    }
+    m.flag = cor->flag; m.trust = cor->trust;
+    m.n_shifted = cor->n_shifted; m.n_shrunk = cor->n_shrunk;
+    *cor = m;
+    return SKERRY_OK;
+}
+
+void sk_plan_keep(sk_plan_ctx *c, const double *w, int N, int S, double t_max,
+                  const skerry_nlp_problem *prob, const sk_nlp *nlp, const sk_corridor *cor)
 {
     skerry_planner *p = c->p;
     sk_prev_plan *pp = &p->prev[1 - p->prev_cur];
@@ -33,6 +183,8 @@ void sk_plan_keep(sk_plan_ctx *c, const double *w, int N, int S, double t_max)
     pp->map_gen = p->map_gen;
     pp->vessel = *c->vessel;
     pp->energy_J = c->info->energy_J;
+    keep_mult(pp, prob, nlp, N, S);
+    keep_corridor(pp, cor);
     c->kept = 1;
 }
 

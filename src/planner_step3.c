@@ -25,11 +25,19 @@
 #define SK_CORRIDOR_MAX_HS 6        /* land halfspaces per constrained point */
 #define SK_VERIFY_DEFECT 1e-3       /* max NLP defect accepted (any component) */
 #define SK_NLP_TOL 1e-6             /* back end tolerance */
-/* A warm replan starts at (nearly) the optimum of its problem: a small initial
-   barrier parameter and no push away from the bounds keep Ipopt there (headline
-   replan at 300 s from the exact state: 22 iterations with the defaults, 11 with
-   these). Lines for the back end's extra options (Ipopt names). */
-#define SK_WARM_REPLAN_OPTIONS "mu_init 1e-6\nbound_push 1e-8\nbound_frac 1e-8\nslack_bound_push 1e-8\nslack_bound_frac 1e-8\n"
+/* A warm replan starts at (nearly) the optimum of its problem, with the previous
+   solution's multipliers (warm_start_init_point, set by the Ipopt back end when
+   prob.warm_start): a barrier parameter near the previous solution's final one and
+   no push away from the bounds keep Ipopt there. Headline replan at 300 s from the
+   exact state (plan_cli, this machine): 22 iterations with Ipopt's defaults and
+   without multipliers or kept corridors, 11 with mu_init 1e-6 and no bound push, 3
+   with the multipliers, the kept corridors and mu_init 1e-8 (5 with 1e-6 or 1e-9 on
+   a grid aligned with the previous one). Lines for the back end's extra options
+   (Ipopt names; the other back ends ignore what they do not know). */
+#define SK_WARM_REPLAN_OPTIONS "mu_init 1e-8\nbound_push 1e-8\nbound_frac 1e-8\n" \
+    "slack_bound_push 1e-8\nslack_bound_frac 1e-8\nwarm_start_bound_push 1e-9\n" \
+    "warm_start_bound_frac 1e-9\nwarm_start_slack_bound_push 1e-9\n" \
+    "warm_start_slack_bound_frac 1e-9\nwarm_start_mult_bound_push 1e-9\n"
 
 /* The step's working state, shared by its phases. */
 typedef struct sk_ocp {
@@ -77,8 +85,16 @@ static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
     pts[N * S] = c->goal;
     memset(&o->cor, 0, sizeof o->cor);
     /* the nodes (every S-th point) keep the trust box: the NLP makes its sides bounds */
-    return sk_corridor_build_ex(&o->cor, &p->ix, pts, o->npts, c->c_eff + SK_CORRIDOR_MARGIN_M,
-                                SK_CORRIDOR_TRUST_M, SK_CORRIDOR_MAX_HS, S, &p->arena);
+    {
+        skerry_status st = sk_corridor_build_ex(&o->cor, &p->ix, pts, o->npts,
+                                                c->c_eff + SK_CORRIDOR_MARGIN_M,
+                                                SK_CORRIDOR_TRUST_M, SK_CORRIDOR_MAX_HS, S,
+                                                &p->arena);
+        int kept = 0;
+        /* a warm replan keeps the previous plan's corridors where they still hold */
+        if (st == SKERRY_OK && !ws) st = sk_plan_tail_corridor(c, &o->cor, pts, N, S, &kept);
+        return st;
+    }
 }
 
 /* The NLP's set-up: start pose, goal, grid, corridors, the warm start as guess,
@@ -144,6 +160,13 @@ static skerry_status ocp_nlp(sk_plan_ctx *c, sk_ocp *o)
     if (sk_nlp_substeps(o->nlp) != o->S) return SKERRY_E_INTERNAL;
     o->w_ws = SK_NEW(&p->arena, double, o->prob.n);
     if (!o->w_ws) return SKERRY_E_NOMEM;
+    /* the solution's multipliers (kept for replanning; a warm replan starts from the
+       previous ones) */
+    o->prob.mult_g = SK_NEWZ(&p->arena, double, o->prob.m > 0 ? o->prob.m : 1);
+    o->prob.mult_w_l = SK_NEWZ(&p->arena, double, o->prob.n);
+    o->prob.mult_w_u = SK_NEWZ(&p->arena, double, o->prob.n);
+    if (!o->prob.mult_g || !o->prob.mult_w_l || !o->prob.mult_w_u) return SKERRY_E_NOMEM;
+    if (c->tail_x) sk_plan_tail_mult(c, &o->prob, o->nlp, o->N, o->S);
     memcpy(o->w_ws, o->prob.w0, (size_t)o->prob.n * sizeof *o->w_ws);
     if (c->s->initial_guess == 1 && o->ws) return ocp_straight_guess(c, o);
     return SKERRY_OK;
@@ -319,7 +342,7 @@ static skerry_status ocp_accept(sk_plan_ctx *c, sk_ocp *o, sk_verify_out *vo, in
     info->energy_J = rep.energy_J;
     info->objective = rep.cost;
     info->ocp_ms = sk_planner_ms_since(c->p, o->t0);
-    sk_plan_keep(c, o->prob.w0, o->N, o->S, o->t_max);   /* for replanning */
+    sk_plan_keep(c, o->prob.w0, o->N, o->S, o->t_max, &o->prob, o->nlp, &o->cor);
     *done = 1;
     return o->nres.status == SKERRY_OK ? SKERRY_OK : SKERRY_W_BUDGET;
 }

@@ -14,6 +14,8 @@
 #define SK_PLANNER_STEPS_H
 #include "planner_int.h"
 #include "warmstart.h"
+#include "nlp.h"
+#include "corridor.h"
 
 /* info.roadmap_kind of a plug-in roadmap builder (the built-ins use skerry_roadmap_kind) */
 #define SK_ROADMAP_KIND_PLUGIN 2
@@ -59,7 +61,20 @@ skerry_status sk_plan_step3(sk_plan_ctx *c);
 /* ---- replanning (planner_replan.c) ---- */
 /* Keeps a verified step-3 solution w (N intervals of S substeps over t_max) as the
    previous plan: into the slot that is not current, which then becomes current. */
-void sk_plan_keep(sk_plan_ctx *c, const double *w, int N, int S, double t_max);
+void sk_plan_keep(sk_plan_ctx *c, const double *w, int N, int S, double t_max,
+                  const skerry_nlp_problem *prob, const struct sk_nlp *nlp,
+                  const sk_corridor *cor);
+/* Warm replan: the corridors of the previous plan where they still hold (the new
+   guess point pts[q] satisfies every halfspace the previous plan had at the same
+   time), the freshly built ones (*cor) elsewhere; *cor is replaced by the merge (in
+   the arena). *kept = points that kept the previous corridor. */
+skerry_status sk_plan_tail_corridor(const sk_plan_ctx *c, sk_corridor *cor, const sk_vec2 *pts,
+                                    int N2, int S2, int *kept);
+/* Warm replan: the previous solution's multipliers moved onto the tail problem
+   (prob's mult arrays, zero where nothing maps; prob->warm_start = 1 when there
+   were any). */
+void sk_plan_tail_mult(const sk_plan_ctx *c, skerry_nlp_problem *prob,
+                       const struct sk_nlp *nlp, int N2, int S2);
 /* Makes the kept solution the previous plan when the call's status st is SKERRY_OK
    or SKERRY_W_BUDGET. */
 void sk_plan_keep_commit(skerry_planner *p, const sk_plan_ctx *c, skerry_status st);

@@ -5,23 +5,40 @@
 #include <math.h>
 #include <string.h>
 
+static size_t round_up(size_t b) { return (b + SK_ALIGN - 1) / SK_ALIGN * SK_ALIGN; }
+
 size_t sk_prev_slot_bytes(int max_intervals)
 {
     size_t n = max_intervals > 0 ? (size_t)max_intervals : 1;
-    /* x: (n + 1) * 6 doubles, u: n * 2 doubles, each rounded up to the alignment */
-    size_t bx = sizeof(double) * 6 * (n + 1), bu = sizeof(double) * 2 * n;
-    bx = (bx + SK_ALIGN - 1) / SK_ALIGN * SK_ALIGN;
-    bu = (bu + SK_ALIGN - 1) / SK_ALIGN * SK_ALIGN;
-    return bx + bu;
+    size_t q = SK_PREV_PTS_PER_INTERVAL * n + 1, d = sizeof(double);
+    /* x, u; z_l, z_u, lam_dyn, lam_cor (doubles); n_cor (bytes); each rounded up to
+       the alignment the arena gives */
+    return round_up(d * 6 * (n + 1)) + round_up(d * 2 * n) + 2 * round_up(d * 8 * (n + 1)) +
+           round_up(d * 6 * n) + round_up(d * SK_PREV_HS_MAX * q) + round_up(q) +
+           round_up(q) + round_up(d * 2 * SK_PREV_HS_MAX * q) + round_up(d * SK_PREV_HS_MAX * q);
 }
 
 skerry_status sk_prev_init(sk_prev_plan *pp, int cap, sk_arena *a)
 {
+    size_t q;
     if (!pp || !a || cap < 1) return SKERRY_E_ARG;
     memset(pp, 0, sizeof *pp);
+    q = SK_PREV_PTS_PER_INTERVAL * (size_t)cap + 1;
     pp->x = SK_NEW(a, double, 6 * ((size_t)cap + 1));
     pp->u = SK_NEW(a, double, 2 * (size_t)cap);
-    if (!pp->x || !pp->u) { pp->x = pp->u = NULL; return SKERRY_E_NOMEM; }
+    pp->z_l = SK_NEW(a, double, 8 * ((size_t)cap + 1));
+    pp->z_u = SK_NEW(a, double, 8 * ((size_t)cap + 1));
+    pp->lam_dyn = SK_NEW(a, double, 6 * (size_t)cap);
+    pp->lam_cor = SK_NEW(a, double, SK_PREV_HS_MAX * q);
+    pp->n_cor = SK_NEW(a, unsigned char, q);
+    pp->hs_n = SK_NEW(a, unsigned char, q);
+    pp->hs_a = SK_NEW(a, double, 2 * SK_PREV_HS_MAX * q);
+    pp->hs_b = SK_NEW(a, double, SK_PREV_HS_MAX * q);
+    if (!pp->x || !pp->u || !pp->z_l || !pp->z_u || !pp->lam_dyn || !pp->lam_cor ||
+        !pp->n_cor || !pp->hs_n || !pp->hs_a || !pp->hs_b) {
+        memset(pp, 0, sizeof *pp);
+        return SKERRY_E_NOMEM;
+    }
     pp->cap = cap;
     return SKERRY_OK;
 }
@@ -32,6 +49,8 @@ skerry_status sk_prev_store(sk_prev_plan *pp, const double *w, int N, int S, dou
     int k;
     if (!pp || !w || !pp->x) return SKERRY_E_ARG;
     pp->valid = 0;
+    pp->has_mult = 0;
+    pp->has_cor = 0;
     if (N < 1 || S < 1 || !(t_max_s > 0.0)) return SKERRY_E_ARG;
     if (N > pp->cap) return SKERRY_E_CAPACITY;
     for (k = 0; k <= N; k++) {

@@ -42,9 +42,28 @@ typedef struct sk_prev_plan {
     unsigned map_gen;       /* generation of the map it was planned on */
     skerry_vessel_params vessel;   /* copy (compared field by field with the next) */
     double energy_J;        /* its energy, J */
+    /* the solution's multipliers (for a warm replan's warm-started back end) */
+    int has_mult;           /* 1: the arrays below hold the solution's */
+    double *z_l, *z_u;      /* (cap + 1) * 8: bound multipliers of node k's x_k, u_k */
+    double *lam_dyn;        /* cap * 6: dynamics rows of interval k */
+    double *lam_cor;        /* (SK_PREV_PTS_PER_INTERVAL cap + 1) * SK_PREV_HS_MAX:
+                               corridor rows of constrained point q (q = k S + j) */
+    unsigned char *n_cor;   /* rows of point q (0..SK_PREV_HS_MAX) */
+    int npts;               /* N S + 1 */
+    /* its corridors (a warm replan keeps those its guess points still satisfy) */
+    int has_cor;
+    unsigned char *hs_n;    /* halfspaces of point q */
+    double *hs_a, *hs_b;    /* 2 and 1 per halfspace, SK_PREV_HS_MAX per point */
 } sk_prev_plan;
 
-/* Bytes of one slot's arrays for max_intervals (alignment included). */
+/* corridor points per interval and rows per point the slot keeps multipliers for
+   (the planner's budgets: N S <= 4 max_intervals, at most 6 + 4 halfspaces a point) */
+#define SK_PREV_PTS_PER_INTERVAL 4
+#define SK_PREV_HS_MAX 10   /* 6 land halfspaces + 4 trust-box sides */
+
+/* Bytes of one slot's arrays for max_intervals (alignment included): 64 B per
+   interval of nodes and inputs, 496 B of multipliers, 960 B of corridors, 8 B of
+   counts. */
 size_t sk_prev_slot_bytes(int max_intervals);
 /* Empty slot with arrays for cap intervals from the arena; SKERRY_E_NOMEM. */
 skerry_status sk_prev_init(sk_prev_plan *pp, int cap, sk_arena *a);

@@ -15,6 +15,9 @@
 #include "replan.h"
 #include "vessel.h"
 #include "nlp.h"
+#include "skerry.h"
+#include "skerry_port.h"
+#include "planner_int.h"
 
 static skerry_vessel_params VP;
 static unsigned char pool[1 << 20];
@@ -197,12 +200,204 @@ static void storage_limits_and_vessel_identity(void **st)
     assert_int_equal(sk_prev_same_vessel(&VP, &f), 0);
 }
 
+/* ---- skerry_replan through the public API ------------------------------------------ */
+/* A 2 km square of water with a 400 m square island in the middle. */
+static const char island_map[] =
+    "skerry-map 1\n"
+    "boundary 4\n0 0\n2000 0\n2000 2000\n0 2000\n"
+    "land 4\n800 800\n1200 800\n1200 1200\n800 1200\n";
+
+typedef struct tplanner { unsigned char *buf; skerry_planner *p; skerry_port port; } tplanner;
+
+static void tp_open(tplanner *t)
+{
+    skerry_limits lim;
+    skerry_error err;
+    size_t n;
+    skerry_limits_default(&lim);
+    lim.max_map_vertices = 64; lim.max_map_rings = 8; lim.max_generators = 4096;
+    lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 512;
+    n = skerry_memsize(&lim);
+    t->buf = malloc(n);
+    assert_non_null(t->buf);
+    skerry_port_posix(&t->port, SKERRY_LOG_ERROR);
+    assert_int_equal(skerry_create(&lim, t->buf, n, &t->port, &t->p), SKERRY_OK);
+    assert_int_equal(skerry_load_map_text(t->p, island_map, strlen(island_map), "island", &err),
+                     SKERRY_OK);
+}
+
+static skerry_pose pz(double n, double e, double psi)
+{
+    skerry_pose q;
+    memset(&q, 0, sizeof q);
+    q.north_m = n; q.east_m = e; q.psi_rad = psi;
+    return q;
+}
+
+static void same_pose(const skerry_pose *a, const skerry_pose *b)
+{
+    assert_memory_equal(a, b, sizeof *a);
+}
+
+/* the first plan: round the island's south-west corner, about 2.3 km */
+static void first_plan(tplanner *t, skerry_settings *s, skerry_info *in)
+{
+    skerry_pose a = pz(200, 200, 0.0), g = pz(1700, 1400, 0.0);
+    skerry_result r;
+    skerry_settings_default(s);
+    s->budget_s = 0.0;
+    assert_int_equal(skerry_plan(t->p, &a, &g, s, &r, in), SKERRY_OK);
+    assert_int_equal(in->verified, 1);
+}
+
+static void warm_replan_from_the_exact_state(void **st)
+{
+    tplanner t;
+    skerry_settings s;
+    skerry_info in, ri;
+    skerry_result r;
+    skerry_pose cur, g = pz(1700, 1400, 0.0), before, after;
+    double T_end, ts = 100.0;
+    (void)st;
+    tp_open(&t);
+    first_plan(&t, &s, &in);
+    T_end = in.t_max_s;
+    assert_int_equal(skerry_plan_state_at(t.p, ts, &cur, NULL, NULL), SKERRY_OK);
+    assert_int_equal(skerry_plan_state_at(t.p, ts + 60.0, &before, NULL, NULL), SKERRY_OK);
+    assert_int_equal(skerry_replan(t.p, ts, &cur, &g, &s, &r, &ri), SKERRY_OK);
+    fprintf(stderr, "warm replan at %.0f s: %d iterations (first plan %d), step 3 %.1f ms (%.1f), "
+            "energy %.6g J vs previous tail %.6g J\n", ts, ri.iterations, in.iterations,
+            ri.ocp_ms, in.ocp_ms, ri.energy_J, ri.previous_tail_energy_J);
+    assert_int_equal(ri.replan, SKERRY_REPLAN_WARM);
+    assert_int_equal(ri.verified, 1);
+    assert_true(ri.iterations <= 8);
+    /* on the previous plan's clock, from the requested state, to the same end */
+    assert_true(fabs(r.trajectory[0].t_s - ts) < 1e-9);
+    assert_true(r.trajectory[0].north_m == cur.north_m && r.trajectory[0].east_m == cur.east_m);
+    assert_true(r.trajectory[0].psi_rad == cur.psi_rad && r.trajectory[0].u_mps == cur.u_mps);
+    assert_true(r.trajectory[0].v_mps == cur.v_mps && r.trajectory[0].r_radps == cur.r_radps);
+    assert_true(fabs(r.trajectory[r.n_trajectory - 1].t_s - T_end) < 1e-6);
+    assert_true(hypot(r.trajectory[r.n_trajectory - 1].north_m - g.north_m,
+                      r.trajectory[r.n_trajectory - 1].east_m - g.east_m) < 1e-6);
+    /* the tail of an optimum is optimal: the same energy and nearly the same path */
+    assert_true(ri.previous_tail_energy_J > 0.0);
+    assert_true(fabs(ri.energy_J / ri.previous_tail_energy_J - 1.0) < 5e-3);
+    assert_int_equal(skerry_plan_state_at(t.p, ts + 60.0, &after, NULL, NULL), SKERRY_OK);
+    assert_true(hypot(after.north_m - before.north_m, after.east_m - before.east_m) < 1.0);
+    /* and a replan of the replan, on the same clock */
+    assert_int_equal(skerry_plan_state_at(t.p, ts + 60.0, &cur, NULL, NULL), SKERRY_OK);
+    assert_int_equal(skerry_replan(t.p, ts + 60.0, &cur, &g, &s, &r, &ri), SKERRY_OK);
+    assert_int_equal(ri.replan, SKERRY_REPLAN_WARM);
+    assert_true(fabs(r.trajectory[0].t_s - (ts + 60.0)) < 1e-9);
+    assert_true(fabs(r.trajectory[r.n_trajectory - 1].t_s - T_end) < 1e-6);
+    free(t.buf);
+}
+
+static void replans_that_must_fall_back_do(void **st)
+{
+    tplanner t;
+    skerry_settings s;
+    skerry_info in, ri;
+    skerry_result r;
+    skerry_pose cur, g = pz(1700, 1400, 0.0), g2 = pz(1700, 300, 0.0);
+    (void)st;
+    tp_open(&t);
+    first_plan(&t, &s, &in);
+    /* a new goal */
+    assert_int_equal(skerry_plan_state_at(t.p, 100.0, &cur, NULL, NULL), SKERRY_OK);
+    assert_int_equal(skerry_replan(t.p, 100.0, &cur, &g2, &s, &r, &ri), SKERRY_OK);
+    assert_int_equal(ri.replan, SKERRY_REPLAN_FULL);
+    assert_string_equal(ri.replan_reason, "a new goal");
+    assert_int_equal(ri.verified, 1);
+    assert_true(fabs(r.trajectory[0].t_s - 100.0) < 1e-9);
+    /* that plan is now the previous one: a state 300 m off it */
+    assert_int_equal(skerry_plan_state_at(t.p, 150.0, &cur, NULL, NULL), SKERRY_OK);
+    cur.east_m += cur.east_m < 1000.0 ? 300.0 : -300.0;
+    if (!skerry_point_is_free(t.p, (skerry_point){ cur.north_m, cur.east_m }, 40.0))
+        cur.north_m = 300.0;
+    assert_int_equal(skerry_replan(t.p, 150.0, &cur, &g2, &s, &r, &ri), SKERRY_OK);
+    assert_int_equal(ri.replan, SKERRY_REPLAN_FULL);
+    assert_non_null(strstr(ri.replan_reason, "far off the previous plan"));
+    /* outside the previous plan's time */
+    assert_int_equal(skerry_plan_state_at(t.p, 160.0, &cur, NULL, NULL), SKERRY_OK);
+    assert_int_equal(skerry_replan(t.p, 1e5, &cur, &g2, &s, &r, &ri), SKERRY_OK);
+    assert_int_equal(ri.replan, SKERRY_REPLAN_FULL);
+    assert_non_null(strstr(ri.replan_reason, "outside the previous plan"));
+    /* another clearance */
+    assert_int_equal(skerry_plan_state_at(t.p, 1e5 + 10.0, &cur, NULL, NULL), SKERRY_OK);
+    s.clearance_m = 25.0;
+    assert_int_equal(skerry_replan(t.p, 1e5 + 10.0, &cur, &g2, &s, &r, &ri), SKERRY_OK);
+    assert_int_equal(ri.replan, SKERRY_REPLAN_FULL);
+    (void)g;
+    /* a new map: no previous plan */
+    {
+        skerry_error err;
+        assert_int_equal(skerry_load_map_text(t.p, island_map, strlen(island_map), "island", &err),
+                         SKERRY_OK);
+        assert_int_equal(skerry_plan_state_at(t.p, 0.0, &cur, NULL, NULL), SKERRY_E_ARG);
+        cur = pz(200, 200, 0.0);
+        assert_int_equal(skerry_replan(t.p, 0.0, &cur, &g2, &s, &r, &ri), SKERRY_OK);
+        assert_int_equal(ri.replan, SKERRY_REPLAN_FULL);
+        assert_string_equal(ri.replan_reason, "no previous plan");
+    }
+    free(t.buf);
+}
+
+static void bad_input_and_failures_leave_the_previous_plan(void **st)
+{
+    tplanner t;
+    skerry_settings s;
+    skerry_info in, ri;
+    skerry_result r;
+    skerry_pose cur, g = pz(1700, 1400, 0.0), x0, x1;
+    long k, nomem = 0;
+    skerry_status rs;
+    (void)st;
+    tp_open(&t);
+    first_plan(&t, &s, &in);
+    assert_int_equal(skerry_plan_state_at(t.p, 100.0, &cur, NULL, NULL), SKERRY_OK);
+    assert_int_equal(skerry_plan_state_at(t.p, 150.0, &x0, NULL, NULL), SKERRY_OK);
+    assert_int_equal(skerry_replan(t.p, NAN, &cur, &g, &s, &r, &ri), SKERRY_E_ARG);
+    assert_int_equal(skerry_replan(t.p, 100.0, NULL, &g, &s, &r, &ri), SKERRY_E_ARG);
+    cur.psi_rad = INFINITY;
+    assert_int_equal(skerry_replan(t.p, 100.0, &cur, &g, &s, &r, &ri), SKERRY_E_ARG);
+    assert_int_equal(r.n_trajectory, 0);
+    /* a current state on the island */
+    cur = pz(1000, 1000, 0.0);
+    assert_int_equal(skerry_replan(t.p, 100.0, &cur, &g, &s, &r, &ri), SKERRY_E_START);
+    assert_int_equal(skerry_plan_state_at(t.p, 150.0, &x1, NULL, NULL), SKERRY_OK);
+    same_pose(&x0, &x1);
+    /* fail the k-th allocation of a warm replan for every k until it completes: each
+       failure is SKERRY_E_NOMEM without a trajectory and leaves the previous plan */
+    assert_int_equal(skerry_plan_state_at(t.p, 100.0, &cur, NULL, NULL), SKERRY_OK);
+    for (k = 1; k < 100000; k++) {
+        t.p->arena.fail_at = k;
+        rs = skerry_replan(t.p, 100.0, &cur, &g, &s, &r, &ri);
+        if (rs == SKERRY_OK) break;
+        if (rs != SKERRY_E_NOMEM) print_error("allocation %ld: status %d\n", k, (int)rs);
+        assert_int_equal(rs, SKERRY_E_NOMEM);
+        assert_int_equal(r.n_trajectory, 0);
+        assert_int_equal(skerry_plan_state_at(t.p, 150.0, &x1, NULL, NULL), SKERRY_OK);
+        same_pose(&x0, &x1);
+        nomem++;
+    }
+    t.p->arena.fail_at = 0;
+    assert_int_equal(rs, SKERRY_OK);
+    assert_int_equal(ri.replan, SKERRY_REPLAN_WARM);
+    assert_true(nomem > 20);
+    fprintf(stderr, "replan allocation loop: %ld allocations failed one by one\n", nomem);
+    free(t.buf);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(states_tail_and_energy_match_a_fine_simulation),
         cmocka_unit_test(tail_nodes_lie_on_the_solution_and_keep_the_impulse),
         cmocka_unit_test(storage_limits_and_vessel_identity),
+        cmocka_unit_test(warm_replan_from_the_exact_state),
+        cmocka_unit_test(replans_that_must_fall_back_do),
+        cmocka_unit_test(bad_input_and_failures_leave_the_previous_plan),
     };
     skerry_vessel_telemetron(&VP);
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -214,8 +214,9 @@ static int replans(planner_box *b)
 {
     scen_t sc;
     char emsg[256];
-    double ratio_x[3], ratio_o[3];
-    int round, bad = 0, it_max = 0, ver_o = 1, warm_all = 1;
+    double ratio_x[3], ratio_o[3], ratio_m[3];
+    int round, bad = 0, it_max = 0, ver_o = 1, ver_m = 1, warm_all = 1;
+    skerry_status st_o = SKERRY_OK;
     double tail_worst = 0.0;
     if (scen_find(SCEN, HEADLINE, "paper", &sc, emsg, sizeof emsg) != 0) return 1;
     printf("\n3./4. replan at T = 300 s on the headline (cold plan, replan; interleaved x3)\n");
@@ -223,7 +224,7 @@ static int replans(planner_box *b)
            "it", "ocp_ms", "cold_ms", "energy_J", "prev_tail_J", "d_tail%");
     for (round = 0; round < 3; round++) {
         int kind;
-        for (kind = 0; kind < 2; kind++) {
+        for (kind = 0; kind < 3; kind++) {
             skerry_pose a, g, cur;
             skerry_settings s;
             skerry_result r;
@@ -234,15 +235,16 @@ static int replans(planner_box *b)
             st = skerry_plan(b->p, &a, &g, &s, &r, &in);
             if (st != SKERRY_OK) { printf("cold plan: %s\n", skerry_status_str(st)); return 1; }
             if (skerry_plan_state_at(b->p, 300.0, &cur, NULL, NULL) != SKERRY_OK) return 1;
-            if (kind == 1) {
-                cur.north_m += 30.0;
+            if (kind >= 1) {
+                /* the disturbance of the issue (30 m north), and its mirror image */
+                cur.north_m += kind == 1 ? 30.0 : -30.0;
                 cur.psi_rad += 20.0 * PI / 180.0;
             }
             st = skerry_replan(b->p, 300.0, &cur, &g, &s, &r, &ri);
             dtail = ri.previous_tail_energy_J > 0
                         ? 100.0 * (ri.energy_J / ri.previous_tail_energy_J - 1.0) : NAN;
             printf("%-6d %-5s %-8s %3d %4d %8.1f %8.1f %11.5g %11.5g %8.3f %s\n", round,
-                   kind ? "30,0,20" : "exact", st == SKERRY_OK ? "ok" : skerry_status_str(st),
+                   kind == 1 ? "30,0,20" : kind == 2 ? "-30,0,20" : "exact", st == SKERRY_OK ? "ok" : skerry_status_str(st),
                    ri.verified, ri.iterations, ri.ocp_ms, in.ocp_ms, ri.energy_J,
                    ri.previous_tail_energy_J, dtail,
                    ri.replan == SKERRY_REPLAN_WARM ? "warm" : ri.replan_reason);
@@ -252,19 +254,25 @@ static int replans(planner_box *b)
                 if (ri.iterations > it_max) it_max = ri.iterations;
                 if (!(st == SKERRY_OK && ri.verified)) it_max = 1000;
                 if (!(fabs(dtail) <= tail_worst)) tail_worst = fabs(dtail);
-            } else {
+            } else if (kind == 1) {
                 ratio_o[round] = ri.ocp_ms / in.ocp_ms;
-                if (!(st == SKERRY_OK && ri.verified)) ver_o = 0;
+                if (!(st == SKERRY_OK && ri.verified)) { ver_o = 0; st_o = st; }
+            } else {
+                ratio_m[round] = ri.ocp_ms / in.ocp_ms;
+                if (!(st == SKERRY_OK && ri.verified)) ver_m = 0;
             }
         }
     }
     {
         double mx = bench_median(ratio_x, 3), mo = bench_median(ratio_o, 3);
+        double mm = bench_median(ratio_m, 3);
         printf("exact state: at most %d Ipopt iterations (target <= 5), step 3 median %.1f %% of "
                "the cold plan's (target <= 25 %%), tail energy within %.3f %% (target <= 0.5 %%)\n",
                it_max, 100.0 * mx, tail_worst);
-        printf("offset 30,0,20: %s, step 3 median %.1f %% of the cold plan's (target <= 50 %%)%s\n",
-               ver_o ? "verified" : "NOT verified", 100.0 * mo,
+        printf("offset 30,0,20: %s, step 3 median %.1f %% of the cold plan's (target <= 50 %%)\n",
+               ver_o ? "verified" : skerry_status_str(st_o), ver_o ? 100.0 * mo : NAN);
+        printf("offset -30,0,20 (the mirror image): %s, step 3 median %.1f %% of the cold "
+               "plan's%s\n", ver_m ? "verified" : "NOT verified", 100.0 * mm,
                warm_all ? "" : "; some replans fell back to a full plan");
         if (it_max > 5 || mx > 0.25 || !(tail_worst <= 0.5) || !ver_o || mo > 0.5) bad = 1;
     }

@@ -1362,6 +1362,7 @@ int main(int argc, char **argv)
             if (rs != SKERRY_OK && rs != SKERRY_W_BUDGET && rs != SKERRY_W_WARMSTART_ONLY) {
                 fail_line("replan failed: %s%s%s", skerry_status_str(rs),
                           rinfo.detail[0] ? ": " : "", rinfo.detail);
+                if (rs == SKERRY_E_START) code = EXIT_ENDS;
                 code = EXIT_PLAN;
             } else if (rs != SKERRY_OK) {
                 code = EXIT_PARTIAL;
@@ -1378,7 +1379,7 @@ int main(int argc, char **argv)
     if (s == SKERRY_E_GOAL) explain_end(pl, "goal", &goal, st.clearance_m, ends_msg, sizeof ends_msg);
     if (code == EXIT_ENDS) {
         fail_line("%s", info.detail[0] ? info.detail : ends_msg[0] ? ends_msg : skerry_status_str(s));
-    } else if (code != EXIT_OK && code != EXIT_PARTIAL) {
+    } else if (code != EXIT_OK && code != EXIT_PARTIAL && !have_replan) {
         if (info.capacity_limit[0])
             fail_line("planning failed: %s (limit %s)", skerry_status_str(s),
                       info.capacity_limit);

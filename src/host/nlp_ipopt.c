@@ -272,6 +272,8 @@ static skerry_status ipopt_solve_unlocked(void *bctx, skerry_nlp_problem *prob,
             ok &= AddIpoptStrOption(ip, "derivative_test", "second-order") != 0;
         else if (opt->derivative_test >= 3)
             ok &= AddIpoptStrOption(ip, "derivative_test", "only-second-order") != 0;
+        if (prob->warm_start && prob->mult_g && prob->mult_w_l && prob->mult_w_u)
+            ok &= AddIpoptStrOption(ip, "warm_start_init_point", "yes") != 0;
         if (ok && opt->extra_options && add_extra(ip, opt->extra_options) != 0) ok = 0;
         if (!ok) {
             free(c.last_x);
@@ -285,7 +287,8 @@ static skerry_status ipopt_solve_unlocked(void *bctx, skerry_nlp_problem *prob,
     SetIntermediateCallback(ip, ip_iter);
     t0 = mono_s();
     c.t0 = t_entry;   /* the budget counts from the call, waiting for the lock included */
-    raw = (int)IpoptSolve(ip, prob->w0, NULL, &obj, NULL, NULL, NULL, &c);
+    raw = (int)IpoptSolve(ip, prob->w0, NULL, &obj, prob->mult_g, prob->mult_w_l,
+                          prob->mult_w_u, &c);
     res->solver_ms = 1e3 * (mono_s() - t0);
     FreeIpoptProblem(ip);
     free(c.last_x);
