@@ -19,7 +19,8 @@
  * during a solve (MUMPS's "MPI_ABORT called"), the process ends with status
  * SKERRY_IPOPT_EXIT_STATUS (skerry_stage.h) instead of the library's, never 0.
  *
- * Errors: every fallible function returns a skerry_status; 0 is success.
+ * Errors: every fallible function returns a skerry_status; 0 is success, > 0 a usable
+ * but not fully optimised plan, < 0 no result (see skerry_status below).
  * skerry_status_str() gives a sentence. Map errors also fill a skerry_error that
  * names the source, the line or feature and the reason.
  */
@@ -41,30 +42,48 @@ extern "C" {
 const char *skerry_version(void);
 
 /* ---- status ----------------------------------------------------------- */
+/* Three kinds of value, told apart by sign:
+     0      SKERRY_OK: done as asked
+     > 0    usable outcomes of a plan: a verified trajectory is returned, but not the
+            fully optimised one
+     < 0    no result. -1 .. -99: API errors, the call was not carried out (bad
+            argument, memory, capacity, map, set-up); <= -100: plan outcomes, the
+            request was sound and the answer is no (start, goal, route, verification)
+   skerry_status_usable() and skerry_status_plan_failure() say which. */
 typedef enum skerry_status {
     SKERRY_OK = 0,
-    SKERRY_E_NOMEM,         /* the pool given to skerry_create() ran out */
-    SKERRY_E_CAPACITY,      /* a limit in skerry_limits was exceeded (info names which) */
-    SKERRY_E_ARG,           /* a NULL pointer, a bad setting or a non-finite number */
-    SKERRY_E_PARSE,         /* a map text could not be read (skerry_error says where) */
-    SKERRY_E_MAP,           /* a map is invalid (skerry_error says which ring and why) */
-    SKERRY_E_START,         /* start on land, outside the boundary or within clearance */
-    SKERRY_E_GOAL,          /* goal on land, outside the boundary or within clearance */
-    SKERRY_E_NOPATH,        /* no route from start to goal in the roadmap */
-    SKERRY_E_NOMAP,         /* plan called before a map was loaded */
-    SKERRY_E_BACKEND,       /* the NLP back end is missing or failed to set up */
-    SKERRY_E_INTERNAL,      /* an internal iteration cap or invariant failed */
-    /* outcomes of a plan that produced a usable (verified) trajectory, but not the
-       fully optimised one: */
-    SKERRY_W_WARMSTART_ONLY,/* step 3 failed or ran out of budget; the returned
-                               trajectory is the step-2 warm start, not dynamically
-                               optimised */
-    SKERRY_W_BUDGET,        /* the budget ran out in step 3; the returned trajectory is
-                               the best verified Ipopt iterate */
-    SKERRY_E_VERIFY,        /* no trajectory passed verification */
-    SKERRY_STATUS_COUNT
+    /* usable outcomes (> 0) */
+    SKERRY_W_BUDGET = 1,         /* the budget ran out in step 3; the returned trajectory
+                                    is the best verified iterate of the back end */
+    SKERRY_W_WARMSTART_ONLY = 2, /* step 3 failed or ran out of budget; the returned
+                                    trajectory is the step-2 warm start, not dynamically
+                                    optimised (it keeps the clearance) */
+    /* API errors (-1 .. -99) */
+    SKERRY_E_ARG = -1,           /* a NULL pointer, a bad setting or a non-finite number */
+    SKERRY_E_NOMEM = -2,         /* the pool given to skerry_create() ran out */
+    SKERRY_E_CAPACITY = -3,      /* a limit in skerry_limits was exceeded (info names which) */
+    SKERRY_E_PARSE = -4,         /* a map text could not be read (skerry_error says where) */
+    SKERRY_E_MAP = -5,           /* a map is invalid (skerry_error says which ring and why) */
+    SKERRY_E_NOMAP = -6,         /* plan called before a map was loaded */
+    SKERRY_E_BACKEND = -7,       /* the NLP back end is missing or failed to set up */
+    SKERRY_E_INTERNAL = -8,      /* an internal iteration cap or invariant failed */
+    /* plan outcomes without a trajectory (<= -100) */
+    SKERRY_E_START = -100,       /* start on land, outside the boundary or within clearance */
+    SKERRY_E_GOAL = -101,        /* goal on land, outside the boundary or within clearance */
+    SKERRY_E_NOPATH = -102,      /* no route from start to goal in the roadmap */
+    SKERRY_E_VERIFY = -103,      /* no trajectory passed verification */
+    SKERRY_E_BUDGET = -104,      /* the budget ran out before a usable trajectory: none
+                                    is returned (info.budget_note says where) */
+    SKERRY_E_CANCELLED = -105    /* the port's cancel hook stopped the plan before a
+                                    usable trajectory: none is returned */
 } skerry_status;
 
+/* 1 for SKERRY_OK, SKERRY_W_BUDGET and SKERRY_W_WARMSTART_ONLY: the result holds what
+   was asked for (a trajectory with steps = 3); 0 otherwise. */
+int skerry_status_usable(skerry_status s);
+/* 1 for the plan outcomes without a trajectory (SKERRY_E_START, _GOAL, _NOPATH,
+   _VERIFY, _BUDGET, _CANCELLED); 0 for success, usable outcomes and API errors. */
+int skerry_status_plan_failure(skerry_status s);
 const char *skerry_status_str(skerry_status s);
 
 /* ---- errors with a location ------------------------------------------- */
@@ -93,7 +112,27 @@ typedef struct skerry_limits {
                                waypoint allowance pays for it): a longer default grid
                                gets longer intervals, an explicit settings.intervals
                                above the cap is SKERRY_E_CAPACITY naming "max_path" */
+    int native_nlp;         /* 1: the pool also holds the work memory of the native NLP
+                               back end (skerry_nlp_backend_native) for max_intervals
+                               (about 14 KB more per interval); default 0 on hosts
+                               (Ipopt), 1 in bare-metal builds (SKERRY_NO_HOST). Without
+                               it the native back end gets what the pool has left. */
 } skerry_limits;
+
+/* Which limit ran out (skerry_info.limit, with SKERRY_E_CAPACITY or SKERRY_E_NOMEM). */
+typedef enum skerry_limit {
+    SKERRY_LIMIT_NONE = 0,
+    SKERRY_LIMIT_MAP_VERTICES,   /* skerry_limits.max_map_vertices */
+    SKERRY_LIMIT_MAP_RINGS,      /* skerry_limits.max_map_rings */
+    SKERRY_LIMIT_GENERATORS,     /* skerry_limits.max_generators */
+    SKERRY_LIMIT_NODES,          /* skerry_limits.max_nodes */
+    SKERRY_LIMIT_PATH,           /* skerry_limits.max_path */
+    SKERRY_LIMIT_INTERVALS,      /* skerry_limits.max_intervals */
+    SKERRY_LIMIT_POOL            /* the buffer itself (skerry_memsize) */
+} skerry_limit;
+/* The limit's name as in skerry_info.capacity_limit ("max_nodes", ..., "pool
+   (skerry_memsize)"; "" for SKERRY_LIMIT_NONE). */
+const char *skerry_limit_name(skerry_limit l);
 
 void skerry_limits_default(skerry_limits *lim);
 /* Bytes skerry_create() needs for these limits; 0 if the limits are invalid. */
@@ -179,18 +218,24 @@ skerry_status skerry_map_geo_from_ned(const skerry_map_info *mi, skerry_point p,
 int skerry_point_is_free(const skerry_planner *p, skerry_point q, double clearance_m);
 
 /* ---- settings ----------------------------------------------------------- */
-typedef enum skerry_roadmap_kind { SKERRY_ROADMAP_VORONOI = 0, SKERRY_ROADMAP_GRID = 1 }
-    skerry_roadmap_kind;
+typedef enum skerry_roadmap_kind {
+    SKERRY_ROADMAP_VORONOI = 0,
+    SKERRY_ROADMAP_GRID = 1,
+    SKERRY_ROADMAP_PLUGIN = 2    /* settings.roadmap_builder (skerry_stage.h); in
+                                    settings.roadmap only together with a builder */
+} skerry_roadmap_kind;
 
 typedef struct skerry_settings {
-    skerry_roadmap_kind roadmap;  /* default VORONOI */
+    skerry_roadmap_kind roadmap;  /* default VORONOI; a roadmap_builder overrides it */
     double dd_m;                  /* generator spacing / grid cell (default 100 m) */
     double clearance_m;           /* safety clearance between the hull footprint and land
                                      (default 20 m); the reference point keeps
                                      clearance_m + half the hull diagonal, also for the
                                      start/goal checks */
     int steps;                    /* run steps 1..steps (1, 2 or 3; default 3) */
-    double u_nom_mps;             /* nominal speed for t_max = L/U (default 5 m/s) */
+    double u_nom_mps;             /* nominal speed for t_max = L/U (default 5 m/s;
+                                     at most 0.8 of the vessel's u_max_mps, so that a
+                                     slower vessel's default t_max is reachable) */
     double t_max_s;               /* fixed final time; <= 0: L/u_nom (default 0) */
     int intervals;                /* shooting intervals; <= 0: about 5 s each (default 0) */
     double budget_s;              /* wall-clock budget of a plan call; <= 0: none (default 10) */
@@ -205,7 +250,9 @@ typedef struct skerry_settings {
     const struct skerry_vessel *vessel;   /* NULL: the built-in Telemetron class */
     const struct skerry_roadmap_builder *roadmap_builder; /* NULL: built-in by kind */
     const struct skerry_nlp_backend *backend; /* NULL: the default back end (Ipopt
-                                                  on hosts, none on bare metal) */
+                                                  on hosts, the native one on bare
+                                                  metal); skerry_nlp_backend_native()
+                                                  or _ipopt() select one */
     int initial_guess;            /* step-3 initial point: 0 the step-2 warm start
                                      (default), 1 a naive straight line from start to
                                      goal at constant speed L/t_max (for comparison;
@@ -241,7 +288,7 @@ typedef struct skerry_info {
     skerry_status status;
     const char *status_text;
     /* step 1 */
-    int roadmap_kind;   /* skerry_roadmap_kind, or 2 for a plug-in builder */
+    int roadmap_kind;   /* skerry_roadmap_kind (SKERRY_ROADMAP_PLUGIN for a builder) */
     int roadmap_nodes; int roadmap_edges; int generators;
     double roadmap_ms; double roadmap_length_m;
     /* step 2 */
@@ -258,12 +305,16 @@ typedef struct skerry_info {
     double min_clearance_m; /* hull footprint to land, m (-1: not measured) */
     double goal_error_m;    /* simulated end position to goal, m (-1: not measured) */
     double max_defect;      /* max NLP dynamics defect of the returned point */
+    const char *nlp_backend;  /* step 3's back end: "ipopt", "native" or "plug-in" */
+    size_t nlp_work_bytes;    /* pool bytes the back end used as work memory (native) */
     /* totals */
     double total_ms;
     size_t memory_bytes;  /* high-water of the caller's buffer during this call:
                              planner struct + map region + plan work */
     char capacity_limit[48];  /* which limit ran out, for SKERRY_E_CAPACITY (for
-                                 SKERRY_E_NOMEM: "pool (skerry_memsize)") */
+                                 SKERRY_E_NOMEM: "pool (skerry_memsize)"): the name
+                                 of info.limit, skerry_limit_name() */
+    skerry_limit limit;       /* the same limit as an enum (SKERRY_LIMIT_NONE if none) */
     /* --- appended: the start and goal states, replanning --- */
     int start_manoeuvre;  /* how the warm start leaves the start state: 0 none needed
                              (already along the route), 1 a turn on the spot (at rest),
@@ -281,6 +332,22 @@ typedef struct skerry_info {
                              skerry_plan; t_s for skerry_replan) */
     double previous_tail_energy_J;  /* skerry_replan: the previous solution's energy
                              from t_s to its end (-1: no previous plan) */
+    /* the budget (settings.budget_s) covers the whole call: steps 1-2, the corridors,
+       the NLP set-up, the projection, the solve, the verification and the fallback.
+       It is checked between them, inside their long loops, and before each against
+       a prediction of its cost, so a phase that cannot finish in what is left is not
+       started. When the budget or the cancel hook ends a plan, budget_note says in
+       which phase and why (e.g. "budget ended in step 3: solver (predicted 1200 ms,
+       left 31 ms)"); "" otherwise. The per-phase times above (roadmap_ms,
+       refine_ms, project_ms, ocp_ms, callback_ms, verify_ms) say where it went. */
+    char budget_note[96];
+    double verify_ms;     /* verification and fallback checks of step 3, ms */
+    /* Step 3's fallback: any returned trajectory, whatever the status, starts at the
+       start state, keeps the vessel's state and input bounds and the clearance, and
+       has a finite energy. When the solver's point is not usable and the warm start
+       fails one of these, no trajectory is returned and fallback_text says which
+       (e.g. "the warm start breaks the vessel's input bounds"); "" otherwise. */
+    const char *fallback_text;
 } skerry_info;
 
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,

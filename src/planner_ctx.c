@@ -24,9 +24,11 @@ skerry_status sk_plan_vessel(sk_plan_ctx *c, skerry_vessel_params **out)
     return SKERRY_OK;
 }
 
-void sk_plan_set_limit(skerry_info *info, const char *name)
+void sk_plan_set_limit(skerry_info *info, skerry_limit l)
 {
+    const char *name = skerry_limit_name(l);
     size_t k = 0;
+    info->limit = l;
     while (name[k] && k + 1 < sizeof info->capacity_limit) {
         info->capacity_limit[k] = name[k];
         k++;
@@ -40,6 +42,11 @@ void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const do
     o->north_m = x[0]; o->east_m = x[1]; o->psi_rad = x[2];
     o->u_mps = x[3]; o->v_mps = x[4]; o->r_radps = x[5];
     o->X_N = XN[0]; o->N_Nm = XN[1];
+}
+
+skerry_status sk_plan_budget_status(const sk_plan_ctx *c)
+{
+    return c->budget.state == SK_BUDGET_CANCELLED ? SKERRY_E_CANCELLED : SKERRY_E_BUDGET;
 }
 
 void sk_plan_set_detail(skerry_info *info, const char *text)

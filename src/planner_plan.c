@@ -19,7 +19,8 @@ static int pose_finite(const skerry_pose *q)
 
 static int settings_valid(const skerry_settings *s)
 {
-    if (s->roadmap != SKERRY_ROADMAP_VORONOI && s->roadmap != SKERRY_ROADMAP_GRID) return 0;
+    if (s->roadmap != SKERRY_ROADMAP_VORONOI && s->roadmap != SKERRY_ROADMAP_GRID &&
+        !(s->roadmap == SKERRY_ROADMAP_PLUGIN && s->roadmap_builder)) return 0;
     if (!finite(s->dd_m) || s->dd_m < 1.0 || s->dd_m > 1.0e5) return 0;
     if (!finite(s->clearance_m) || s->clearance_m < 0.0 || s->clearance_m > 1.0e4) return 0;
     if (s->steps < 1 || s->steps > 3) return 0;
@@ -39,11 +40,6 @@ static int settings_valid(const skerry_settings *s)
     if (s->backend && !s->backend->solve) return 0;
     if (s->vessel && !s->vessel->params) return 0;
     return 1;
-}
-
-static int usable(skerry_status st)
-{
-    return st == SKERRY_OK || st == SKERRY_W_BUDGET || st == SKERRY_W_WARMSTART_ONLY;
 }
 
 /* The previous call's results die here: the arena back to the end of the map and
@@ -66,16 +62,16 @@ static skerry_status check_request(sk_plan_ctx *c)
         !pose_finite(c->start_pose) || !pose_finite(c->goal_pose))
         return SKERRY_E_ARG;
     if (s->intervals > lim->max_intervals && (s->steps == 3 || lim->max_intervals > 0)) {
-        sk_plan_set_limit(c->info, "max_intervals");
+        sk_plan_set_limit(c->info, SKERRY_LIMIT_INTERVALS);
         return SKERRY_E_CAPACITY;
     }
     if (s->steps >= 2 && lim->max_intervals == 0 && s->intervals > lim->max_path) {
         /* steps 1-2 limits: the warm-start grid is capped by max_path */
-        sk_plan_set_limit(c->info, "max_path");
+        sk_plan_set_limit(c->info, SKERRY_LIMIT_PATH);
         return SKERRY_E_CAPACITY;
     }
     if (s->steps == 3 && lim->max_intervals < 1) {
-        sk_plan_set_limit(c->info, "max_intervals");
+        sk_plan_set_limit(c->info, SKERRY_LIMIT_INTERVALS);
         return SKERRY_E_CAPACITY;
     }
     if (!c->p->has_map) return SKERRY_E_NOMAP;
@@ -100,10 +96,13 @@ static skerry_status prepare(sk_plan_ctx *c)
    replan runs step 3 alone on the previous plan's tail. */
 static skerry_status run_steps(sk_plan_ctx *c, int warm)
 {
+    const skerry_planner *p = c->p;
     skerry_status st = check_request(c);
     if (st != SKERRY_OK) return st;
+    sk_budget_init(&c->budget, p->has_port ? &p->port : NULL, c->t0, c->s->budget_s);
     st = prepare(c);
     if (st != SKERRY_OK) return st;
+    if (sk_budget_check(&c->budget, "the request checks")) return sk_plan_budget_status(c);
     if (warm) {
         st = sk_plan_tail(c);
         if (st != SKERRY_OK) return st;
@@ -111,8 +110,12 @@ static skerry_status run_steps(sk_plan_ctx *c, int warm)
     }
     st = sk_plan_step1(c);
     if (st != SKERRY_OK || c->s->steps == 1) return st;
+    if (sk_budget_check(&c->budget, "step 1 (roadmap and search)"))
+        return sk_plan_budget_status(c);
     st = sk_plan_step2(c);
     if (st != SKERRY_OK || c->s->steps == 2) return st;
+    if (sk_budget_check(&c->budget, "step 2 (refinement and warm start)"))
+        return sk_plan_budget_status(c);
     return sk_plan_step3(c);
 }
 
@@ -122,11 +125,17 @@ static skerry_status finish(sk_plan_ctx *c, skerry_status st)
 {
     skerry_planner *p = c->p;
     skerry_info *info = c->info;
-    if (p->arena.failed && st != SKERRY_E_NOMEM && usable(st)) st = SKERRY_E_NOMEM;
-    if (st == SKERRY_E_NOMEM && !info->capacity_limit[0]) sk_plan_set_limit(info, "pool (skerry_memsize)");
+    if (p->arena.failed && skerry_status_usable(st)) st = SKERRY_E_NOMEM;
+    if (st == SKERRY_E_NOMEM && info->limit == SKERRY_LIMIT_NONE) sk_plan_set_limit(info, SKERRY_LIMIT_POOL);
+    if (c->budget.note[0]) {
+        size_t k;
+        for (k = 0; c->budget.note[k] && k + 1 < sizeof info->budget_note; k++)
+            info->budget_note[k] = c->budget.note[k];
+        info->budget_note[k] = '\0';
+    }
     info->total_ms = sk_planner_ms_since(p, c->t0);
     info->memory_bytes = sizeof(skerry_planner) + p->arena.high;
-    if (!usable(st)) {
+    if (!skerry_status_usable(st)) {
         c->res->n_trajectory = 0;
         c->res->trajectory = NULL;
     }
@@ -165,6 +174,7 @@ skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
     memset(info, 0, sizeof *info);
     info->solver_status = -1;
     info->solver_status_text = "";
+    info->fallback_text = "";
     info->min_clearance_m = -1.0;
     info->goal_error_m = -1.0;
     if (!sk_planner_valid(p)) {

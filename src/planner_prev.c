@@ -204,7 +204,7 @@ skerry_status sk_plan_tail(sk_plan_ctx *c)
     if (!pp->valid) return SKERRY_E_INTERNAL;
     N2 = (int)floor((t_end - t_s) / dt + 0.5);
     if (N2 < 1) N2 = 1;
-    if (N2 > p->lim.max_intervals) { sk_plan_set_limit(c->info, "max_intervals"); return SKERRY_E_CAPACITY; }
+    if (N2 > p->lim.max_intervals) { sk_plan_set_limit(c->info, SKERRY_LIMIT_INTERVALS); return SKERRY_E_CAPACITY; }
     xg = SK_NEW(&p->arena, double, 6 * ((size_t)N2 + 1));
     ug = SK_NEW(&p->arena, double, 2 * ((size_t)N2 + 1));
     if (!xg || !ug) return SKERRY_E_NOMEM;

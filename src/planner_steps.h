@@ -19,6 +19,7 @@
 
 /* info.roadmap_kind of a plug-in roadmap builder (the built-ins use skerry_roadmap_kind) */
 #define SK_ROADMAP_KIND_PLUGIN 2
+#include "budget.h"
 
 typedef struct sk_plan_ctx {
     skerry_planner *p;
@@ -46,7 +47,13 @@ typedef struct sk_plan_ctx {
     double tail_t_max_s;
     int kept;                  /* 1: step 3 stored its solution in the slot that is not
                                   current (made current if the call succeeds) */
+    /* the call's budget and cancel hook (budget.h): every step and phase checks it */
+    sk_budget budget;
 } sk_plan_ctx;
+
+/* The status of a plan that the budget or the cancel hook stopped before a usable
+   trajectory: SKERRY_E_CANCELLED or SKERRY_E_BUDGET. */
+skerry_status sk_plan_budget_status(const sk_plan_ctx *c);
 
 /* Step 1: roadmap + search. Fills c->path, res->roadmap_path, the planner's public
    roadmap and the step-1 fields of info. */
@@ -96,8 +103,8 @@ skerry_status sk_plan_check_states(sk_plan_ctx *c);
    prepared; SKERRY_E_ARG if its parameters are unusable. */
 skerry_status sk_plan_vessel(sk_plan_ctx *c, skerry_vessel_params **out);
 double sk_plan_hull_radius(const skerry_vessel_params *v);
-/* Names the limit in info->capacity_limit. */
-void sk_plan_set_limit(skerry_info *info, const char *name);
+/* Names the limit that ran out: info->limit and info->capacity_limit. */
+void sk_plan_set_limit(skerry_info *info, skerry_limit l);
 /* info->detail = text (cut to fit). */
 void sk_plan_set_detail(skerry_info *info, const char *text);
 /* info->detail for a t_max set shorter than the shortest feasible one. */
@@ -111,13 +118,17 @@ void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const do
 typedef struct sk_verify_out {
     int ok;
     double min_clearance_m, goal_error_m, energy_J;
+    const char *why;           /* the first failed check, or "" */
 } sk_verify_out;
 
-/* The NLP point w (N intervals, final time t_max) simulated from the start pose. */
+/* The NLP point w (N intervals, final time t_max), each interval flown from its node
+   (the first from the start pose), the node gaps bounded (verify.h). Polls the
+   call's budget: when it ends the check, vo->ok = 0 and the budget says so. */
 skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params *v,
                                       const double *w, int N, double t_max,
                                       sk_verify_out *vo);
-/* Poses only (the warm-start fallback): clearance and goal error of n samples. */
+/* Poses only (the warm-start fallback): clearance, goal error and the vessel's state
+   and input bounds at n samples; vo->why names the first failed check. */
 skerry_status sk_plan_verify_samples(sk_plan_ctx *c, const skerry_vessel_params *v,
                                      const skerry_sample *smp, int n, sk_verify_out *vo);
 

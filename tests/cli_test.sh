@@ -198,6 +198,12 @@ if [ "$rc" -eq 1 ] && grep -q '"status": "no_path"' "$T/o/l.json" 2>/dev/null &&
 else
   bad "goal unreachable with --json" "exit $rc, files: $(leftovers)"
 fi
+# status_code keeps the numbers of skerry 0.1 (no_path was 8); status_value is the enum
+if grep -q '"status_code": 8,' "$T/o/l.json" 2>/dev/null && grep -q '"status_value": -102,' "$T/o/l.json"; then
+  ok "no_path: status_code 8 as in 0.1, status_value -102"
+else
+  bad "no_path status numbers" "$(grep status_ "$T/o/l.json" 2>/dev/null | tr -d '\n')"
+fi
 
 # without --quiet the progress lines come first and the error is the last line
 rm -rf "$T/o"; mkdir -p "$T/o"
@@ -287,10 +293,24 @@ if [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; then
   ok "--scenario paper (steps 3): exit $rc"
   check_json "--steps 3" "$T/o/s3.json" $TOP kind nodes time_ms length_m iterations solver_status callback_ms
   grep -q '"verified": true' "$T/o/s3.json" && ok "--steps 3: verified" || bad "--steps 3" "not verified"
+  grep -q '"backend": "ipopt"' "$T/o/s3.json" && ok "--steps 3: ocp.backend ipopt" || bad "--steps 3" "no ocp.backend ipopt"
   printf '%s' "$err" | grep -q 'step 3' && ok "--steps 3: progress names step 3" || bad "--steps 3" "no step 3 progress"
 else
   bad "--scenario paper (steps 3)" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
 fi
+
+# the native NLP back end: same scenario, verified, the JSON names it; a bad value fails
+rm -rf "$T/o"; mkdir -p "$T/o"
+run --map "$MAP" --scenario paper --backend native --json "$T/o/n3.json"
+if [ "$rc" -eq 0 ] && grep -q '"verified": true' "$T/o/n3.json" &&
+   grep -q '"backend": "native"' "$T/o/n3.json" &&
+   printf '%s' "$err" | grep -q 'native iterations (native: optimal solution found)'; then
+  ok "--backend native: exit 0, converged, verified, ocp.backend native"
+else
+  bad "--backend native" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+expect_fail "bad --backend" 2 "--backend: 'mumps' is not ipopt or native" \
+  --map "$MAP" --scenario paper --backend mumps
 
 rm -rf "$T/o"; mkdir -p "$T/o"
 run --map "$T/square.map" --start -800,-800,45 --goal 800,800 --quiet --json "$T/o/sq.json" \
@@ -301,6 +321,47 @@ if { [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; } && grep -q '"verified": true' "$T/o/s
 else
   bad "text map, steps 3" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
 fi
+
+# ---- charts, geo and autopilot outputs (tools/cli_charts.c; docs/charts.md) ----------
+rm -rf "$T/o"; mkdir -p "$T/o"
+run --map "$MAP" --svg "$T/o/map.svg" --export-map "$T/o/map.txt" --quiet
+if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -q 'extent north' && printf '%s' "$out" | grep -q 'lat 58.95' &&
+   grep -q '</svg>' "$T/o/map.svg" && grep -q "59°00.000'N" "$T/o/map.svg" && head -5 "$T/o/map.txt" | grep -q '^skerry-map 1'; then
+  ok "map only: extent printed, SVG with graticule, --export-map text"
+else
+  bad "map only" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+run --map "$T/o/map.txt" --start "$START" --goal "$GOAL" --steps 2 --quiet --json "$T/o/x.json"
+if [ "$rc" -eq 0 ] && grep -q '"origin": {' "$T/o/x.json"; then
+  ok "--export-map: the exported text map plans, origin kept"
+else
+  bad "--export-map" "the exported map does not plan: exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+run --map "$MAP" --start "$START" --goal "$GOAL" --steps 2 --quiet --json "$T/o/ll.json" \
+  --mission "$T/o/m.waypoints" --gpx "$T/o/t.gpx" --departure 2026-12-18T12:00:00Z --geojson "$T/o/t.geojson"
+if [ "$rc" -eq 0 ] && [ "$(head -1 "$T/o/m.waypoints")" = "QGC WPL 110" ] && grep -q '	178	' "$T/o/m.waypoints" &&
+   grep -q '<time>2026-12-18T12:00:00.000Z</time>' "$T/o/t.gpx" && grep -q '"times_s":\[' "$T/o/t.geojson" &&
+   grep -q '"start_ll": \[' "$T/o/ll.json" && grep -q '"goal_ll": \[' "$T/o/ll.json"; then
+  ok "--mission, --gpx, GeoJSON times, start_ll/goal_ll in the JSON"
+else
+  bad "--mission/--gpx" "exit $rc: $(printf '%s' "$err" | tail -c 300)"
+fi
+run --map "$MAP" --start-ll 5.6,59.06 --goal "$GOAL" --steps 1
+[ "$rc" -eq 2 ] && printf '%s' "$err" | grep -q 'look swapped' && ok "--start-ll swapped: exit 2, says so" ||
+  bad "--start-ll swapped" "exit $rc: $err"
+printf '{"type":"FeatureCollection","features":[{"type":"Feature","properties":{},"geometry":{"type":"LineString","coordinates":[[5.7,59.0],[5.8,59.0]]}}]}' >"$T/line.geojson"
+printf '{"type":"FeatureCollection","features":[{"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[310000,6540000],[311000,6540000],[311000,6541000],[310000,6540000]]]}}]}' >"$T/proj.geojson"
+for r in builtin gdal; do
+  run --map "$T/line.geojson" --map-reader $r --svg "$T/o/e.svg"
+  [ "$rc" -eq 3 ] && printf '%s' "$err" | grep -q 'coastline' && ok "$r: a LineString map says coastline" ||
+    bad "$r LineString" "exit $rc: $err"
+  run --map "$T/proj.geojson" --map-reader $r --svg "$T/o/e.svg"
+  [ "$rc" -eq 3 ] && printf '%s' "$err" | grep -q 'projected' && ok "$r: projected coordinates say so" ||
+    bad "$r projected" "exit $rc: $err"
+done
+run --map "$MAP" --map-reader gdal --origin 59.025,5.7 --start "$START" --goal "$GOAL" --steps 2 --quiet --json "$T/o/g.json"
+[ "$rc" -eq 0 ] && grep -q '"driver": "GeoJSON"' "$T/o/g.json" && ok "--map-reader gdal --origin: plans, chart summary" ||
+  bad "--map-reader gdal" "exit $rc: $err"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -26,6 +26,10 @@ typedef struct cx_opts {
     int reader;                 /* 0 auto, 1 gdal, 2 built-in */
     const char *export_map, *mission, *gpx;
     double mission_tol_m;       /* default 2 m */
+    int has_departure; double departure_unix_s;   /* --departure (GPX times) */
+    int quiet;                  /* --quiet: no progress lines */
+    const char *overlay[4];     /* --overlay CSV[=LABEL]: tracks drawn on a map-only SVG */
+    int n_overlay;
 } cx_opts;
 
 extern const char *const cx_usage_text;   /* appended to plan_cli --help */
@@ -59,6 +63,19 @@ void cx_write_json(json_w *w, const void *cx_summary_ptr);
    graticule) and --export-map. Returns a plan_cli exit code (0, 3 or 6). */
 int cx_map_only(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
                 const char *name, const char *svg_path, const char *credit);
+/* After planning: --export-map (md: the map as the planner checked it) and, for a
+   usable plan, --mission and --gpx of the trajectory (or the warm start with steps
+   2). All or nothing: on an error the files already written are removed. 0 or -1. */
+int cx_write_outputs(const cx_opts *c, const skerry_map_desc *md, const chart_map *cm,
+                     const char *name, const skerry_result *res, int ok_plan,
+                     double lat0_deg, double lon0_deg);
+/* After a failed plan on a chart: one line naming the depth that blocks it. what is
+   "start" or "goal" (the end lies in water shallower than the no-go depth) or "route"
+   (the shallow depths the straight line crosses). Nothing for other maps. */
+void cx_explain_chart(const chart_map *cm, const char *what, const skerry_pose *start,
+                      const skerry_pose *goal);
+/* --start-ll / --goal-ll outside the map whose swap lies inside: -1 after saying so. */
+int cx_check_ll(const skerry_map_desc *d, const char *opt, const double *ll);
 /* Writes --export-map (the map d as skerry text, a note on its source first). */
 int cx_export_map(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
                   const char *name);

@@ -51,7 +51,9 @@ typedef struct out_geo_input {
 
 /* A FeatureCollection: LineStrings "trajectory", "roadmap_path", "refined_path",
    "warm_start" (each only when present) and Points "start", "goal", coordinates
-   [lon, lat] (RFC 7946). Returns 0, or -1 on a write error. */
+   [lon, lat] (RFC 7946). The two trajectories carry "times_s" (the time of each vertex,
+   s) and "start_heading_deg"; start and goal carry "heading_deg". Returns 0, or -1 on
+   a write error. */
 int out_write_geojson(FILE *f, const out_geo_input *in);
 
 /* ---- a minimal JSON writer -------------------------------------------------
@@ -115,5 +117,7 @@ int out_write_summary(FILE *f, const out_summary *s);
 
 /* The short token for a status ("ok", "no_path", "warmstart_only", ...). */
 const char *out_status_token(skerry_status s);
+/* status_code of the JSON summary: the status numbers of skerry 0.1 (0..14). */
+long out_status_code(skerry_status s);
 
 #endif
