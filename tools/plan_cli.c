@@ -1472,6 +1472,7 @@ int main(int argc, char **argv)
             if (rs != SKERRY_OK && rs != SKERRY_W_BUDGET && rs != SKERRY_W_WARMSTART_ONLY) {
                 fail_line("replan failed: %s%s%s", skerry_status_str(rs),
                           rinfo.detail[0] ? ": " : "", rinfo.detail);
+                if (rs == SKERRY_E_START) code = EXIT_ENDS;
                 code = EXIT_PLAN;
             } else if (rs != SKERRY_OK) {
                 code = EXIT_PARTIAL;
@@ -1489,7 +1490,7 @@ int main(int argc, char **argv)
     if (code == EXIT_ENDS) {
         fail_line("%s", info.detail[0] ? info.detail : ends_msg[0] ? ends_msg : skerry_status_str(s));
         cx_explain_chart(map.chart, s == SKERRY_E_START ? "start" : "goal", &start, &goal);
-    } else if (code != EXIT_OK && code != EXIT_PARTIAL) {
+    } else if (code != EXIT_OK && code != EXIT_PARTIAL && !have_replan) {
         if (s == SKERRY_E_NOPATH) cx_explain_chart(map.chart, "route", &start, &goal);
         if (info.capacity_limit[0])
             fail_line("planning failed: %s (limit %s)", skerry_status_str(s),
