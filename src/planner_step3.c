@@ -24,9 +24,13 @@
 #define SK_CORRIDOR_MARGIN_M 1.0    /* extra corridor shrink, m */
 #define SK_CORRIDOR_TRUST_M 300.0   /* trust box half side around each warm-start point */
 /* Ipopt options for a solve from the step-2 warm start (measured over the bench
-   scenarios: docs/benchmarks.md, "Step 3 on Ipopt"); settings.ipopt_options come
-   after them and override them. Not used with settings.initial_guess = 1. */
-#define SK_IPOPT_WARM_OPTIONS ""
+   scenarios: docs/benchmarks.md, "Step 3 on Ipopt"): the warm start is close to the
+   optimum, so the barrier starts at 1e-3 instead of 0.1 (headline: 14 iterations
+   instead of 20, same objective), and a linear solve is refined only when its
+   residual asks for it (one MUMPS back solve less per iteration).
+   settings.ipopt_options come after them and override them. Not used with
+   settings.initial_guess = 1 (Ipopt's defaults from the naive guess). */
+#define SK_IPOPT_WARM_OPTIONS "mu_init 1e-3\nmin_refinement_steps 0\n"
 #define SK_VERIFY_DEFECT 1e-3       /* max NLP defect accepted (any component) */
 #define SK_NLP_TOL 1e-6             /* back end tolerance */
 
