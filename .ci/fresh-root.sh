@@ -5,8 +5,9 @@
 #                                          HEAD into /root/project, run CMD there
 # The base is `debootstrap --variant=minbase bookworm` + build-essential + git, nothing
 # else, built once and kept as $SKERRY_CI_CACHE/base.tgz (default ~/.cache/skerry-ci).
-# Downloaded .deb files are kept in $SKERRY_CI_CACHE/apt (bind-mounted as the root's
-# /var/cache/apt/archives) so later runs do not fetch them again; what a root has
+# Downloaded .deb files are kept in $SKERRY_CI_CACHE/apt-NAME, one per root name (roots
+# run side by side and apt locks its archive folder), bind-mounted as the root's
+# /var/cache/apt/archives, so later runs do not fetch them again; what a root has
 # installed is still only what its own commands installed.
 set -euo pipefail
 
@@ -22,7 +23,7 @@ fr_mirror() {
 }
 
 fr_base() {
-  mkdir -p "$FR_CACHE/apt/partial"
+  mkdir -p "$FR_CACHE"
   [ -f "$FR_BASE" ] && return 0
   command -v debootstrap >/dev/null || {
     apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends debootstrap; }
@@ -41,14 +42,21 @@ fr_base() {
   rm -rf "$r"
 }
 
+# Each root lives in its own tmpfs (SKERRY_CI_ROOT_SIZE, default 8g; a root with the
+# packages and a build takes about 2.5 GB): unpacking and dpkg skip the disk, and
+# dropping a root is an umount instead of deleting some 100,000 files (minutes on a
+# loaded disk).
 FR_ROOTS=()
+fr_drop() {  # fr_drop ROOT
+  umount "$1/var/cache/apt/archives" 2>/dev/null || true
+  umount "$1/proc" 2>/dev/null || true
+  umount "$1" 2>/dev/null || rm -rf --one-file-system "$1"
+  rmdir "$1" 2>/dev/null || true
+}
 fr_cleanup() {
   local r
-  for r in "${FR_ROOTS[@]}"; do
-    umount "$r/var/cache/apt/archives" 2>/dev/null || true
-    umount "$r/proc" 2>/dev/null || true
-    rm -rf --one-file-system "$r"
-  done
+  for r in "${FR_ROOTS[@]}"; do [ -d "$r" ] && fr_drop "$r"; done
+  FR_ROOTS=()
 }
 
 # fr_new NAME: a fresh root with the project cloned; its path in FR_ROOT (not printed:
@@ -57,11 +65,13 @@ fr_new() {
   local r
   r=$(mktemp -d "/tmp/skerry-ci-$1.XXXXXX")
   FR_ROOTS+=("$r")
+  mount -t tmpfs -o "size=${SKERRY_CI_ROOT_SIZE:-8g},mode=755" tmpfs "$r"
   tar -C "$r" -xzf "$FR_BASE"
   cp /etc/resolv.conf "$r/etc/"
   git clone -q "$FR_REPO" "$r/root/project"
   mount -t proc proc "$r/proc"
-  mount --bind "$FR_CACHE/apt" "$r/var/cache/apt/archives"
+  mkdir -p "$FR_CACHE/apt-$1/partial"
+  mount --bind "$FR_CACHE/apt-$1" "$r/var/cache/apt/archives"
   FR_ROOT=$r
 }
 

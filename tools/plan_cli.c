@@ -70,6 +70,10 @@ static const char *const usage_text =
 "\n"
 "planning:\n"
 "  --roadmap voronoi|grid  step-1 roadmap (default voronoi)\n"
+"  --search astar|theta|best  step-1 search: A* along roadmap edges (the seed's),\n"
+"                        any-angle Lazy Theta*, or best: both, also on the bridged\n"
+"                        roadmap, the path with the shortest refined route (default)\n"
+"  --bridges on|off      bridges over breaks of the Voronoi roadmap (default on)\n"
 "  --dd METRES           generator spacing / grid cell size (default 100)\n"
 "  --clearance METRES    safety clearance from land (default 20, or the scenario's)\n"
 "  --tmax S              fixed final time (default: refined length / --speed)\n"
@@ -267,6 +271,7 @@ typedef struct cli_scenario {
     int goal_heading_set;
     double clearance_m;   /* < 0: not given */
     int reprojected;      /* 1: the file's origin differed from the map's */
+    double draft_m, under_keel_m;  /* a chart scenarios file's, or -1 */
 } cli_scenario;
 
 /* Scenario `name` for the map file, from `file` or scenarios.json next to the map
@@ -304,6 +309,22 @@ static int cli_scenario_find(cli_scenario *sc, const cli_map *m, const char *map
             snprintf(err + len, cap - len, "%s)", count > n ? " ..." : "");
         }
         return -1;
+    }
+    if (t.ll) {   /* a chart scenarios file: lat/lon ends, projected about the map's origin */
+        if (!m->desc.has_origin) {
+            snprintf(err, cap, "%.300s: scenario %.60s is in lat/lon but the map has no WGS84 "
+                     "origin (give --origin LAT,LON)", path, name);
+            return -1;
+        }
+        geojson_project(m->desc.lat0_deg, m->desc.lon0_deg, t.start_lat_deg, t.start_lon_deg,
+                        &t.start_north_m, &t.start_east_m);
+        geojson_project(m->desc.lat0_deg, m->desc.lon0_deg, t.goal_lat_deg, t.goal_lon_deg,
+                        &t.goal_north_m, &t.goal_east_m);
+        t.has_origin = 0;
+        sc->draft_m = t.draft_m;
+        sc->under_keel_m = t.under_keel_m;
+    } else {
+        sc->draft_m = sc->under_keel_m = -1.0;
     }
     sc->start[0] = t.start_north_m;
     sc->start[1] = t.start_east_m;
@@ -372,6 +393,7 @@ typedef struct cli_opts {
     double start[3], goal[3];
     int start_nf, goal_nf;          /* fields given: 2 or 3 */
     int roadmap;                    /* -1 unset */
+    int search, bridges;            /* -1 unset */
     double dd, clearance, tmax, budget;
     int has_dd, has_clearance, has_tmax, has_budget;
     char ipopt_opts[4096];   /* --ipopt-option NAME=VALUE, as "NAME VALUE" lines */
@@ -590,6 +612,8 @@ static int parse_args(int argc, char **argv, cli_opts *o)
     int i;
     memset(o, 0, sizeof *o);
     o->roadmap = -1;
+    o->search = -1;
+    o->bridges = -1;
     o->steps = 3;
     o->view_route = 1;
     cx_init(&o->cx);
@@ -641,7 +665,8 @@ static int parse_args(int argc, char **argv, cli_opts *o)
               IS("--geojson") || IS("--svg") || IS("--plot") || IS("--json") ||
               IS("--svg-view") || IS("--start-velocity") || IS("--goal-speed") ||
               IS("--speed") || IS("--replan-at") || IS("--replan-offset") ||
-              IS("--backend") || IS("--ipopt-option"))) {
+              IS("--backend") || IS("--ipopt-option") || IS("--search") ||
+              IS("--bridges"))) {
             fail_line("unknown option '%s' (see --help)", name);
             return -1;
         }
@@ -690,6 +715,21 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             else if (strcmp(val, "grid") == 0) o->roadmap = SKERRY_ROADMAP_GRID;
             else {
                 fail_line("--roadmap: '%s' is not voronoi or grid", val);
+                return -1;
+            }
+        } else if (IS("--search")) {
+            if (strcmp(val, "astar") == 0) o->search = SKERRY_SEARCH_ASTAR;
+            else if (strcmp(val, "theta") == 0) o->search = SKERRY_SEARCH_THETA;
+            else if (strcmp(val, "best") == 0) o->search = SKERRY_SEARCH_BEST;
+            else {
+                fail_line("--search: '%s' is not astar, theta or best", val);
+                return -1;
+            }
+        } else if (IS("--bridges")) {
+            if (strcmp(val, "on") == 0) o->bridges = 1;
+            else if (strcmp(val, "off") == 0) o->bridges = 0;
+            else {
+                fail_line("--bridges: '%s' is not on or off", val);
                 return -1;
             }
         } else if (IS("--backend")) {
@@ -1166,6 +1206,7 @@ int main(int argc, char **argv)
             return EXIT_INPUT;
         }
         has_scen = 1;
+        cx_note_scenario_draft(map.chart, scen.draft_m, scen.under_keel_m, o.quiet);
         start.north_m = scen.start[0];
         start.east_m = scen.start[1];
         start.psi_rad = scen.start_heading_deg * CLI_PI / 180.0;
@@ -1215,6 +1256,8 @@ int main(int argc, char **argv)
 
     /* settings */
     if (o.roadmap >= 0) st.roadmap = (skerry_roadmap_kind)o.roadmap;
+    if (o.search >= 0) st.search = o.search;
+    if (o.bridges >= 0) st.roadmap_bridges = o.bridges;
     if (o.has_dd) st.dd_m = o.dd;
     if (o.has_clearance) st.clearance_m = o.clearance;
     if (o.has_tmax) st.t_max_s = o.tmax;
@@ -1371,6 +1414,11 @@ int main(int argc, char **argv)
                  info.roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
                  info.generators, info.roadmap_nodes, info.roadmap_edges,
                  info.roadmap_length_m, res.n_roadmap_path, info.roadmap_ms);
+    if (info.roadmap_nodes > 0 && res.n_roadmap_path > 0)
+        progress("step 1: path of %s%s (%d candidates refined), %d roadmap bridges",
+                 info.search_used == SKERRY_SEARCH_THETA ? "Theta*" : "A*",
+                 info.search_bridged ? " on the bridged roadmap" : "",
+                 info.search_candidates, info.roadmap_bridges);
     else if (info.roadmap_nodes > 0)
         progress("step 1: %s roadmap, %d generators, %d nodes, %d edges; no A* path; %.1f ms",
                  info.roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
@@ -1424,6 +1472,7 @@ int main(int argc, char **argv)
             if (rs != SKERRY_OK && rs != SKERRY_W_BUDGET && rs != SKERRY_W_WARMSTART_ONLY) {
                 fail_line("replan failed: %s%s%s", skerry_status_str(rs),
                           rinfo.detail[0] ? ": " : "", rinfo.detail);
+                if (rs == SKERRY_E_START) code = EXIT_ENDS;
                 code = EXIT_PLAN;
             } else if (rs != SKERRY_OK) {
                 code = EXIT_PARTIAL;
@@ -1441,7 +1490,7 @@ int main(int argc, char **argv)
     if (code == EXIT_ENDS) {
         fail_line("%s", info.detail[0] ? info.detail : ends_msg[0] ? ends_msg : skerry_status_str(s));
         cx_explain_chart(map.chart, s == SKERRY_E_START ? "start" : "goal", &start, &goal);
-    } else if (code != EXIT_OK && code != EXIT_PARTIAL) {
+    } else if (code != EXIT_OK && code != EXIT_PARTIAL && !have_replan) {
         if (s == SKERRY_E_NOPATH) cx_explain_chart(map.chart, "route", &start, &goal);
         if (info.capacity_limit[0])
             fail_line("planning failed: %s (limit %s)", skerry_status_str(s),
