@@ -88,6 +88,7 @@ typedef struct skerry_nlp_problem {
     const double *w_l, *w_u, *g_l, *g_u;
     double *w0;                   /* initial guess in, solution out */
     void *ctx;
+    /* evaluations: return 0 on success, nonzero on failure (e.g. a non-finite value) */
     int (*f)(void *ctx, const double *w, double *f);
     int (*grad_f)(void *ctx, const double *w, double *g);
     int (*g)(void *ctx, const double *w, double *gv);
@@ -96,9 +97,10 @@ typedef struct skerry_nlp_problem {
     int (*hess_structure)(void *ctx, int *irow, int *jcol);   /* lower triangle */
     int (*hess_values)(void *ctx, const double *w, double obj_factor,
                        const double *lambda, double *vals);
-    /* called every iteration; return 0 to stop (budget) */
-    int (*iterate)(void *ctx, int iter, double obj, double inf_pr, double inf_du,
-                   const double *w_or_null);
+    /* called every iteration; return 0 to go on, nonzero to stop (budget, cancel).
+       Every callback of the stage interfaces has this polarity: 0 is "fine, go on". */
+    int (*on_iteration)(void *ctx, int iter, double obj, double inf_pr, double inf_du,
+                        const double *w_or_null);
     const skerry_nlp_stages *stages;   /* optional stage structure, or NULL */
     /* --- appended: multipliers (optional, NULL: none) --- mult_g (m values), mult_w_l
        and mult_w_u (n each, >= 0) of the constraints and the lower and upper variable

@@ -904,7 +904,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     prob->jac_values = cb_jac_values;
     prob->hess_structure = cb_hess_structure;
     prob->hess_values = cb_hess_values;
-    prob->iterate = NULL;
+    prob->on_iteration = NULL;
     /* stage structure: x_k at 8k, u_k after it; the defect rows of interval k are the
        last 6 rows of its block (corridor rows first, see the layout in nlp.h) */
     nlp->stage_x = SK_NEW(ar, int, N + 1);

@@ -114,7 +114,7 @@ typedef struct sk_nlp sk_nlp;   /* opaque, lives in the arena */
    w0 point into the arena). The initial guess w0 is the warm start when x_guess and
    u_guess are given, else the naive straight-line guess (sk_nlp_straight_guess).
    Returns SKERRY_E_ARG (bad setup: N < 1, t_max <= 0, non-finite numbers, corridor
-   npts mismatch), SKERRY_E_NOMEM, or SKERRY_OK. prob->iterate is left NULL. */
+   npts mismatch), SKERRY_E_NOMEM, or SKERRY_OK. prob->on_iteration is left NULL. */
 skerry_status sk_nlp_build(const sk_nlp_setup *setup, sk_arena *a, sk_nlp **out,
                            skerry_nlp_problem *prob);
 

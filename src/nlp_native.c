@@ -1453,7 +1453,7 @@ static int run(nat *S, skerry_nlp_result *res)
         res->iterations = iter;
         res->objective = S->f;
         memcpy(p->w0, S->w, sizeof(double) * (size_t)S->n);
-        if (p->iterate && !p->iterate(p->ctx, iter, S->f, ipr, idu, S->w)) return SK_NATIVE_USER_STOP;
+        if (p->on_iteration && p->on_iteration(p->ctx, iter, S->f, ipr, idu, S->w) != 0) return SK_NATIVE_USER_STOP;
         if (err <= tol) return SK_NATIVE_CONVERGED;
         if (iter >= max_iter) return SK_NATIVE_ITER_CAP;
         if (o->budget_s > 0.0 && o->now_s && now(S) - S->t0 > o->budget_s) return SK_NATIVE_BUDGET;

@@ -349,14 +349,14 @@ static int bn_iterate(void *x, int iter, double obj, double inf_pr, double inf_d
     sk_budget_nlp *bn = (sk_budget_nlp *)x;
     skerry_nlp_problem *o = bn->orig;
     double now, step;
-    if (o->iterate && !o->iterate(o->ctx, iter, obj, inf_pr, inf_du, w)) return 0;
-    if (sk_budget_check(bn->b, "step 3: solver")) return 0;
-    if (!(bn->b->limit_s > 0.0)) return 1;
+    if (o->on_iteration && o->on_iteration(o->ctx, iter, obj, inf_pr, inf_du, w) != 0) return 1;
+    if (sk_budget_check(bn->b, "step 3: solver")) return 1;
+    if (!(bn->b->limit_s > 0.0)) return 0;
     now = bn->b->now_s(bn->b->ctx);
     step = now - bn->t_last_s;
     bn->t_last_s = now;
-    return sk_budget_would_fit(bn->b, bn->reserve_s + step,
-                               "step 3: another solver iteration");
+    return !sk_budget_would_fit(bn->b, bn->reserve_s + step,
+                                "step 3: another solver iteration");
 }
 
 static void budget_problem(sk_budget_nlp *bn, skerry_nlp_problem *q)
@@ -371,7 +371,7 @@ static void budget_problem(sk_budget_nlp *bn, skerry_nlp_problem *q)
     q->jac_values = o->jac_values ? bn_jac_values : NULL;
     q->hess_structure = o->hess_structure ? bn_hess_structure : NULL;
     q->hess_values = o->hess_values ? bn_hess_values : NULL;
-    q->iterate = bn_iterate;
+    q->on_iteration = bn_iterate;
 }
 
 static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,

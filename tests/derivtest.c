@@ -52,7 +52,7 @@ static int c_hs(void *c, int *i, int *j)
 static int c_hv(void *c, const double *w, double s, const double *l, double *v)
 { dt_ctx *d = c; d->n_hess++; return d->inner.hess_values(d->inner.ctx, w, s, l, v); }
 static int c_it(void *c, int it, double o, double p, double du, const double *w)
-{ dt_ctx *d = c; return d->inner.iterate ? d->inner.iterate(d->inner.ctx, it, o, p, du, w) : 1; }
+{ dt_ctx *d = c; return d->inner.on_iteration ? d->inner.on_iteration(d->inner.ctx, it, o, p, du, w) : 0; }
 
 /* ---- a window of the full NLP ------------------------------------------------------
  * Variables of stages k0..k1 (x_k, u_k) plus x_{k1+1} are free, all others stay at the
@@ -159,7 +159,7 @@ static int run_check(const skerry_nlp_problem *p, int order, const char *log, in
     if (!w0) return 0;
     memcpy(w0, p->w0, sizeof(double) * p->n);   /* the check must not move the point */
     q.w0 = w0;
-    q.iterate = NULL;
+    q.on_iteration = NULL;
     /* Ipopt's checker uses forward differences with the step perturbation*max(1,|x|):
        first order at 1e-7 (function values reach 1e4 m: a smaller step drowns in
        rounding), second order at Ipopt's default 1e-8 (third derivatives in the yaw
@@ -321,7 +321,7 @@ static skerry_status dt_solve(void *ctx, skerry_nlp_problem *prob,
     wrapped.f = c_f; wrapped.grad_f = c_grad; wrapped.g = c_g;
     wrapped.jac_structure = c_js; wrapped.jac_values = c_jv;
     wrapped.hess_structure = c_hs; wrapped.hess_values = c_hv;
-    wrapped.iterate = c_it;
+    wrapped.on_iteration = c_it;
     printf("derivtest: NLP n = %d, m = %d, nnz_jac = %d, nnz_hess = %d\n", prob->n, prob->m,
            prob->nnz_jac, prob->nnz_hess);
     /* 1: the whole NLP, first order (gradient and every Jacobian entry) */

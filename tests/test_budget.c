@@ -351,8 +351,8 @@ static int fb_hv(void *c, const double *w, double s, const double *l, double *v)
 static int fb_it(void *c, int it, double o, double p, double d, const double *w)
 {
     fault_be *b = c;
-    if (b->mode == FAULT_FAIL_AFTER && it >= b->at) return 0;
-    return b->orig->iterate ? b->orig->iterate(b->orig->ctx, it, o, p, d, w) : 1;
+    if (b->mode == FAULT_FAIL_AFTER && it >= b->at) return 1;
+    return b->orig->on_iteration ? b->orig->on_iteration(b->orig->ctx, it, o, p, d, w) : 0;
 }
 
 static skerry_status fault_solve(void *ctx, skerry_nlp_problem *prob,
@@ -366,7 +366,7 @@ static skerry_status fault_solve(void *ctx, skerry_nlp_problem *prob,
     b->calls = 0;
     q.ctx = b;
     q.f = fb_f; q.grad_f = fb_grad; q.g = fb_g; q.jac_structure = fb_js; q.jac_values = fb_jv;
-    q.hess_structure = fb_hs; q.hess_values = fb_hv; q.iterate = fb_it;
+    q.hess_structure = fb_hs; q.hess_values = fb_hv; q.on_iteration = fb_it;
     st = ip->solve(ip->ctx, &q, opt, res);
     if (b->mode == FAULT_FAIL_AFTER) {
         /* an Ipopt failure after some iterations: restoration failed */

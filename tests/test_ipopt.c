@@ -126,7 +126,7 @@ static int stop_at_3(void *ctx, int iter, double obj, double inf_pr, double inf_
     (void)obj; (void)inf_pr; (void)inf_du;
     if (w) seen[1] = 1;
     seen[0] = iter;
-    return iter < 3;
+    return iter >= 3;   /* nonzero: stop */
 }
 
 static void budget_and_iterate_callback_stop_the_solve(void **state)
@@ -149,7 +149,7 @@ static void budget_and_iterate_callback_stop_the_solve(void **state)
     /* the iterate callback stops at iteration 3 and saw an iterate */
     hs071(&p, x);
     p.ctx = seen;
-    p.iterate = stop_at_3;
+    p.on_iteration = stop_at_3;
     opts_default(&o);
     assert_int_equal(be->solve(be->ctx, &p, &o, &r), SKERRY_W_BUDGET);
     assert_int_equal(seen[0], 3);

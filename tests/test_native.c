@@ -299,7 +299,7 @@ static int kkt_it(void *c, int it, double obj, double pr, double du, const doubl
     kkt_ctx *k = c;
     (void)w;
     k->r.pr = pr; k->r.du = du; k->r.obj = obj; k->r.last = it;
-    return 1;
+    return 0;
 }
 
 static void wrap(kkt_ctx *k, skerry_nlp_problem *q, const skerry_nlp_problem *p)
@@ -309,7 +309,7 @@ static void wrap(kkt_ctx *k, skerry_nlp_problem *q, const skerry_nlp_problem *p)
     q->ctx = k;
     q->f = kkt_f; q->grad_f = kkt_grad; q->g = kkt_g; q->jac_structure = kkt_js;
     q->jac_values = kkt_jv; q->hess_structure = kkt_hs; q->hess_values = kkt_hv;
-    q->iterate = kkt_it;
+    q->on_iteration = kkt_it;
 }
 
 static void test_final_kkt_residuals_below_tolerance(void **state)
@@ -349,7 +349,7 @@ typedef struct fail_ctx {
     skerry_nlp_problem inner;
     int nan_in;        /* 1 f, 2 grad, 3 g, 4 jac, 5 hess */
     long calls, nan_after;
-    int stop_at;       /* iterate callback returns 0 at this iteration (>0) */
+    int stop_at;       /* iterate callback asks to stop at this iteration (>0) */
     double clock;
 } fail_ctx;
 
@@ -367,7 +367,7 @@ static int fl_hs(void *x, int *i, int *j) { fail_ctx *c = x; return c->inner.hes
 static int fl_hv(void *x, const double *w, double s, const double *l, double *v)
 { fail_ctx *c = x; int r = c->inner.hess_values(c->inner.ctx, w, s, l, v); if (bad(c, 5)) v[2] = NAN; return r; }
 static int fl_it(void *x, int it, double obj, double pr, double du, const double *w)
-{ fail_ctx *c = x; (void)obj; (void)pr; (void)du; (void)w; return !(c->stop_at > 0 && it >= c->stop_at); }
+{ fail_ctx *c = x; (void)obj; (void)pr; (void)du; (void)w; return c->stop_at > 0 && it >= c->stop_at; }
 static double fl_clock(void *x) { fail_ctx *c = x; c->clock += 1.0; return c->clock; }
 
 static void fail_wrap(fail_ctx *c, skerry_nlp_problem *q, const skerry_nlp_problem *p)
@@ -377,7 +377,7 @@ static void fail_wrap(fail_ctx *c, skerry_nlp_problem *q, const skerry_nlp_probl
     *q = *p;
     q->ctx = c;
     q->f = fl_f; q->grad_f = fl_grad; q->g = fl_g; q->jac_structure = fl_js;
-    q->jac_values = fl_jv; q->hess_structure = fl_hs; q->hess_values = fl_hv; q->iterate = fl_it;
+    q->jac_values = fl_jv; q->hess_structure = fl_hs; q->hess_values = fl_hv; q->on_iteration = fl_it;
 }
 
 static void test_iteration_cap_is_budget_status(void **state)

@@ -61,7 +61,7 @@ static int log_iter(void *ctx, int it, double obj, double pr, double du, const d
 {
     (void)ctx; (void)w;
     printf("   it %3d  obj %.10e  inf_pr %.3e  inf_du %.3e\n", it, obj, pr, du);
-    return 1;
+    return 0;
 }
 
 static skerry_status rec_solve(void *ctx, skerry_nlp_problem *prob,
@@ -70,7 +70,7 @@ static skerry_status rec_solve(void *ctx, skerry_nlp_problem *prob,
     rec_be *r = ctx;
     skerry_status st;
     double c0;
-    if (r->verbose) prob->iterate = log_iter;
+    if (r->verbose) prob->on_iteration = log_iter;
     if (r->repeat > 1) {
         printf("NLP: n %d, m %d, nnz_jac %d, nnz_hess %d, Hessian stage cache %d\n", prob->n,
                prob->m, prob->nnz_jac, prob->nnz_hess,

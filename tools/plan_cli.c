@@ -932,7 +932,7 @@ static int wb_iterate(void *c, int iter, double obj, double inf_pr, double inf_d
         b->last = now;
         b->printed++;
     }
-    return o->iterate ? o->iterate(o->ctx, iter, obj, inf_pr, inf_du, w) : 1;
+    return o->on_iteration ? o->on_iteration(o->ctx, iter, obj, inf_pr, inf_du, w) : 0;
 }
 
 static skerry_status wb_solve(void *ctx, skerry_nlp_problem *prob,
@@ -950,7 +950,7 @@ static skerry_status wb_solve(void *ctx, skerry_nlp_problem *prob,
     q.jac_values = prob->jac_values ? wb_jac_values : NULL;
     q.hess_structure = prob->hess_structure ? wb_hess_structure : NULL;
     q.hess_values = prob->hess_values ? wb_hess_values : NULL;
-    q.iterate = wb_iterate;
+    q.on_iteration = wb_iterate;
     return b->inner->solve(b->inner->ctx, &q, opt, res);
 }
 

@@ -12,7 +12,7 @@
  *   x. We copy x in every evaluation callback that is called with new_x = true; when
  *   the intermediate callback runs, the last such x is the accepted iterate (the line
  *   search stops at the first accepted trial point and the derivatives at it are then
- *   evaluated with new_x = false). That copy is what prob->iterate receives.
+ *   evaluated with new_x = false). That copy is what prob->on_iteration receives.
  * - Ipopt's ApplicationReturnStatus is mapped to skerry_status in sk_ipopt_status()
  *   only.
  * Compiles against Ipopt 3.11 (Bool = int, Number, Index; header in coin/) and 3.14
@@ -133,9 +133,9 @@ static sk_ipbool ip_iter(sk_ipidx alg_mod, sk_ipidx iter, sk_ipnum obj, sk_ipnum
     ipctx *c = ud;
     (void)alg_mod; (void)mu; (void)d_norm; (void)reg; (void)alpha_du; (void)alpha_pr; (void)ls;
     c->iter = iter;
-    if (c->prob->iterate
-        && !c->prob->iterate(c->prob->ctx, iter, obj, inf_pr, inf_du,
-                             c->have_x ? c->last_x : NULL)) {
+    if (c->prob->on_iteration
+        && c->prob->on_iteration(c->prob->ctx, iter, obj, inf_pr, inf_du,
+                                 c->have_x ? c->last_x : NULL) != 0) {
         c->user_stop = 1;
         return SK_IP_FALSE;
     }
