@@ -2,6 +2,7 @@
  * nlp_native.h for the method). Portable C99 and libm; memory only from opt->work. */
 #include "nlp_native.h"
 #include "arena.h"
+#include "numparse.h"
 #include <math.h>
 #include <string.h>
 
@@ -11,9 +12,13 @@
 #define BIG 1e19              /* |bound| >= BIG: no bound (Ipopt's nlp_*_bound_inf) */
 
 /* algorithm constants (Ipopt's defaults, Wachter & Biegler 2006) */
+#ifndef MU_INIT
 #define MU_INIT 0.1
+#endif
 #define KAPPA_EPS 10.0        /* barrier problem solved when E_mu <= kappa_eps mu */
+#ifndef KAPPA_MU
 #define KAPPA_MU 0.2
+#endif
 #define THETA_MU 1.5
 #define TAU_MIN 0.99
 #define S_MAX 100.0
@@ -92,6 +97,7 @@ typedef struct nat {
     int tslots, tused;                    /* T slots allocated, used by a factorisation */
     double dreg;                          /* regularisation of the last factorisation */
     double delta_w, delta_last;
+    double mu_init, bpush, bfrac, sbpush, sbfrac;   /* opt->extra_options or defaults */
     /* filter */
     double *fth, *fph; int nfil, fcap;
     double mu, tau, th_min, th_max;
@@ -1243,18 +1249,18 @@ static double opt_error(const nat *S, const err_parts *e, double mu)
 
 /* ---- initial point --------------------------------------------------------------------- */
 
-static double push(double x, double l, double u, int hl, int hu)
+static double push(double x, double l, double u, int hl, int hu, double bp, double bf)
 {
     if (hl && hu) {
-        double pl = fmin(BOUND_PUSH * fmax(1.0, fabs(l)), BOUND_FRAC * (u - l));
-        double pu = fmin(BOUND_PUSH * fmax(1.0, fabs(u)), BOUND_FRAC * (u - l));
+        double pl = fmin(bp * fmax(1.0, fabs(l)), bf * (u - l));
+        double pu = fmin(bp * fmax(1.0, fabs(u)), bf * (u - l));
         if (x < l + pl) x = l + pl;
         if (x > u - pu) x = u - pu;
     } else if (hl) {
-        double pl = BOUND_PUSH * fmax(1.0, fabs(l));
+        double pl = bp * fmax(1.0, fabs(l));
         if (x < l + pl) x = l + pl;
     } else if (hu) {
-        double pu = BOUND_PUSH * fmax(1.0, fabs(u));
+        double pu = bp * fmax(1.0, fabs(u));
         if (x > u - pu) x = u - pu;
     }
     return x;
@@ -1324,7 +1330,8 @@ static int init_point(nat *S)
         unsigned fl = S->vf[i];
         double x = p->w0[i];
         if (fl & F_FIX) x = p->w_l[i];
-        else x = push(x, p->w_l[i], p->w_u[i], (fl & F_LO) != 0, (fl & F_UP) != 0);
+        else x = push(x, p->w_l[i], p->w_u[i], (fl & F_LO) != 0, (fl & F_UP) != 0, S->bpush,
+                      S->bfrac);
         S->w[i] = x;
         S->zl[i] = (fl & F_LO) ? 1.0 : 0.0;
         S->zu[i] = (fl & F_UP) ? 1.0 : 0.0;
@@ -1335,7 +1342,8 @@ static int init_point(nat *S)
         S->vl[i] = (fl & F_LO) ? 1.0 : 0.0;
         S->vu[i] = (fl & F_UP) ? 1.0 : 0.0;
         S->s[i] = (fl & F_DYN) ? p->g_l[i]
-                : push(S->g[i], p->g_l[i], p->g_u[i], (fl & F_LO) != 0, (fl & F_UP) != 0);
+                : push(S->g[i], p->g_l[i], p->g_u[i], (fl & F_LO) != 0, (fl & F_UP) != 0,
+                       S->sbpush, S->sbfrac);
         S->y[i] = 0.0;
     }
     if (eval_grad_jac(S) != 0) return -1;
@@ -1428,7 +1436,7 @@ static int run(nat *S, skerry_nlp_result *res)
     const skerry_nlp_options *o = S->o;
     err_parts ep;
     int tder = 0, iter = 0, max_iter = o->max_iter > 0 ? o->max_iter : 3000, i, rc;
-    double tol = o->tol > 0.0 ? o->tol : 1e-8, mu = MU_INIT, tau, th, ph, err, ipr, idu;
+    double tol = o->tol > 0.0 ? o->tol : 1e-8, mu = S->mu_init, tau, th, ph, err, ipr, idu;
     double mu_min = tol / 10.0;
     double *csoc = S->csoc;
 
@@ -1598,6 +1606,47 @@ static int run(nat *S, skerry_nlp_result *res)
     }
 }
 
+/* "name value" lines of opt->extra_options that the native back end takes (Ipopt's
+   names and meaning): mu_init, bound_push, bound_frac, slack_bound_push,
+   slack_bound_frac; other names are Ipopt's alone and ignored here. 0 ok, -1 a value
+   that is not a positive number. */
+static int parse_options(nat *S, const char *t)
+{
+    S->mu_init = MU_INIT;
+    S->bpush = S->sbpush = BOUND_PUSH;
+    S->bfrac = S->sbfrac = BOUND_FRAC;
+    while (t && *t) {
+        const char *e = t, *n0, *n1, *v0, *v1;
+        double v;
+        double *dst = NULL;
+        while (*e && *e != '\n') e++;
+        n0 = t;
+        while (n0 < e && (*n0 == ' ' || *n0 == '\t')) n0++;
+        n1 = n0;
+        while (n1 < e && *n1 != ' ' && *n1 != '\t' && *n1 != '#') n1++;
+        v0 = n1;
+        while (v0 < e && (*v0 == ' ' || *v0 == '\t')) v0++;
+        v1 = v0;
+        while (v1 < e && *v1 != ' ' && *v1 != '\t' && *v1 != '\r' && *v1 != '#') v1++;
+#define OPT(name, field) \
+        if ((size_t)(n1 - n0) == sizeof(name) - 1 && memcmp(n0, name, sizeof(name) - 1) == 0) dst = &S->field
+        OPT("mu_init", mu_init);
+        OPT("bound_push", bpush);
+        OPT("bound_frac", bfrac);
+        OPT("slack_bound_push", sbpush);
+        OPT("slack_bound_frac", sbfrac);
+#undef OPT
+        if (dst) {
+            if (sk_parse_double(v0, (size_t)(v1 - v0), &v) != 0 || !(v > 0.0) || !isfinite(v))
+                return -1;
+            *dst = v;
+        }
+        t = *e ? e + 1 : e;
+    }
+    if (S->bfrac > 0.5 || S->sbfrac > 0.5) return -1;
+    return 0;
+}
+
 skerry_status sk_native_solve(skerry_nlp_problem *prob, const skerry_nlp_options *opt,
                               skerry_nlp_result *res)
 {
@@ -1621,6 +1670,12 @@ skerry_status sk_native_solve(skerry_nlp_problem *prob, const skerry_nlp_options
     }
     memset(&S, 0, sizeof S);
     S.p = prob; S.o = opt;
+    if (parse_options(&S, opt->extra_options) != 0) {
+        res->status = SKERRY_E_ARG;
+        res->raw_status = SK_NATIVE_BAD_PROBLEM;
+        res->text = "native back end: an option value is not a positive number";
+        return SKERRY_E_ARG;
+    }
     sk_arena_init(&S.ar, opt->work, opt->work ? opt->work_bytes : 0);
     S.t0 = now(&S);
     why = setup(&S, prob);
@@ -1716,12 +1771,13 @@ int sk_native_probe_step(skerry_nlp_problem *prob, const skerry_nlp_options *opt
     int i;
     memset(&S, 0, sizeof S);
     S.p = prob; S.o = opt;
+    if (parse_options(&S, opt->extra_options) != 0) return -1;
     sk_arena_init(&S.ar, opt->work, opt->work ? opt->work_bytes : 0);
     why = setup(&S, prob);
     if (!why || why[0]) return -1;
     if (init_point(&S) != 0 || eval_hess(&S, 1.0, S.y) != 0) return -1;
     update_jty(&S);
-    residuals(&S, MU_INIT);
+    residuals(&S, S.mu_init);
     if (build_qp(&S) != 0) return -1;
     if (ric_factor(&S, delta_w) != 0) return -1;
     S.dreg = delta_w;

@@ -18,6 +18,20 @@
  *   the free block of P_0 are positive definite, which makes the reduced Hessian
  *   positive definite on the null space of the dynamics.
  *
+ * Barrier update: monotone (Fiacco-McCormick) with Ipopt's defaults, mu_0 = 0.1,
+ * chosen by measurement (bench_native, 61 scenarios): with them the native iterates
+ * are Ipopt's own (the headline's 20 iterations agree to 9 digits), so both reach the
+ * same local optimum (largest objective difference 4.4e-4 relative, 61/61 converged
+ * and verified). mu_0 = 0.01 saved 5 % of the iterations (1252 vs 1323) and lowered
+ * the median CPU ratio per map by 0.001-0.015, but left Ipopt's path: on one of the
+ * unit OCPs (ferry) the objective then ended more than 1e-6 from Ipopt's. An adaptive
+ * (Mehrotra) rule was not tried. The warm-start options of a replan (mu_init, bound_push, bound_frac,
+ * slack_bound_push, slack_bound_frac in opt->extra_options) are honoured.
+ *
+ * Not done: a feasibility restoration phase (a failed line search ends the solve with
+ * SK_NATIVE_RESTORATION_FAILED), nlp scaling (the built-in NLP needs none: Ipopt's
+ * gradient-based scaling leaves it unscaled), Ipopt's bound_relax_factor.
+ *
  * Nothing here allocates outside the work buffer of the options, keeps state between
  * calls or reads a clock except through opt->now_s.
  */
@@ -28,7 +42,6 @@
 /* limits of the stage sizes (the built-in NLP has nx = 6, nu = 2) */
 #define SK_NATIVE_NX_MAX 8
 #define SK_NATIVE_NU_MAX 4
-#define SK_NATIVE_FIX_MAX 16   /* fixed state variables in stages 1..N */
 
 /* raw_status codes of the native back end (mapped to skerry_status in one place) */
 enum {

@@ -616,6 +616,36 @@ static void test_native_ctx_uses_its_buffer_and_clock(void **state)
     free(fx);
 }
 
+/* the Ipopt option names the native back end takes: a smaller mu_init changes the
+   path (a different iteration count) but not the optimum; bad values are rejected;
+   Ipopt-only names are ignored */
+static void test_extra_options(void **state)
+{
+    fixture *fx = malloc(sizeof *fx);
+    skerry_nlp_options o;
+    skerry_nlp_result r1, r2;
+    (void)state;
+    assert_non_null(fx);
+    make_fixture(fx, 0, 12, 2, 2, 0);
+    build(fx);
+    opts(&o);
+    o.extra_options = "print_level 5\nlinear_solver ma27\n";
+    assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r1), SKERRY_OK);
+    make_fixture(fx, 0, 12, 2, 2, 0);
+    build(fx);
+    o.extra_options = "mu_init 1e-3\nbound_push 1e-4 # comment\nbound_frac 1e-4\n";
+    assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r2), SKERRY_OK);
+    assert_true(r1.iterations != r2.iterations);
+    assert_true(fabs(r1.objective - r2.objective) <= 1e-6 * fabs(r1.objective));
+    o.extra_options = "mu_init -1\n";
+    assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r2), SKERRY_E_ARG);
+    o.extra_options = "bound_frac 0.9\n";
+    assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r2), SKERRY_E_ARG);
+    o.extra_options = "mu_init abc\n";
+    assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r2), SKERRY_E_ARG);
+    free(fx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -632,6 +662,7 @@ int main(void)
         cmocka_unit_test(test_work_memory_exhaustion),
         cmocka_unit_test(test_deterministic_bits),
         cmocka_unit_test(test_native_ctx_uses_its_buffer_and_clock),
+        cmocka_unit_test(test_extra_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
