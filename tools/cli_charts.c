@@ -174,6 +174,7 @@ int cx_use_gdal(const cx_opts *c, const char *path)
 {
     if (c->reader == 1) return 1;
     if (c->reader == 2) return 0;
+    if (c->has_margin) return 1;   /* --margin: a map without a stated box, through GDAL */
     return chart_is_gdal_path(path);
 }
 
