@@ -3,7 +3,7 @@
 
      corridors   land halfspaces at every node and RK4 substep point of the warm start
      NLP         the multiple-shooting problem (warm start or straight-line guess)
-     projection  Gauss-Newton projection of the guess onto the dynamics (host only)
+     projection  Gauss-Newton projection of the guess onto the dynamics (none on bare metal)
      back end    the settings' NLP back end (default Ipopt on the host)
      accept      the solver's point if it passes verification
      fallback    else the warm start if its poses keep the clearance
@@ -15,18 +15,19 @@
 #include "vessel.h"
 #include "corridor.h"
 #include "nlp.h"
-#ifndef SKERRY_NO_HOST
-#include "project.h"   /* host only: SuiteSparse AMD + LDL */
-#endif
 #include <math.h>
 #include <string.h>
 
 #define SK_CORRIDOR_MARGIN_M 1.0    /* extra corridor shrink, m */
 #define SK_CORRIDOR_TRUST_M 300.0   /* trust box half side around each warm-start point */
 /* Ipopt options for a solve from the step-2 warm start (measured over the bench
-   scenarios: docs/benchmarks.md, "Step 3 on Ipopt"); settings.ipopt_options come
-   after them and override them. Not used with settings.initial_guess = 1. */
-#define SK_IPOPT_WARM_OPTIONS ""
+   scenarios: docs/benchmarks.md, "Step 3 on Ipopt"): the warm start is close to the
+   optimum, so the barrier starts at 1e-3 instead of 0.1 (headline: 14 iterations
+   instead of 20, same objective), and a linear solve is refined only when its
+   residual asks for it (one MUMPS back solve less per iteration).
+   settings.ipopt_options come after them and override them. Not used with
+   settings.initial_guess = 1 (Ipopt's defaults from the naive guess). */
+#define SK_IPOPT_WARM_OPTIONS "mu_init 1e-3\nmin_refinement_steps 0\n"
 #define SK_VERIFY_DEFECT 1e-3       /* max NLP defect accepted (any component) */
 #define SK_NLP_TOL 1e-6             /* back end tolerance */
 
@@ -219,7 +220,6 @@ static skerry_status ocp_nlp(sk_plan_ctx *c, sk_ocp *o)
     return SKERRY_OK;
 }
 
-#ifndef SKERRY_NO_HOST
 /* projection callbacks: the NLP's dynamics + boundary conditions */
 typedef struct proj_ctx { sk_nlp *nlp; const int *irow, *jcol; int nnz; } proj_ctx;
 static int proj_c(void *ctx, const double *w, double *cval)
@@ -245,13 +245,12 @@ static void proj_weights(double *wt, int N)
         if (k < N) { wt[SK_NLP_UI(k)] = 0.01; wt[SK_NLP_UI(k) + 1] = 0.02; }
     }
 }
-#endif
 
-/* Phase: Gauss-Newton projection of the guess onto the dynamics (host only; without
-   progress the solver starts from the unprojected guess). */
-static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
+/* Phase: Gauss-Newton projection of the guess onto the dynamics by the projection
+   stage (none on bare metal); without progress the solver starts from the
+   unprojected guess. */
+static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o, const sk_projector *pj)
 {
-#ifndef SKERRY_NO_HOST
     skerry_planner *p = c->p;
     skerry_nlp_problem *prob = &o->prob;
     sk_project_problem pb;
@@ -262,6 +261,7 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
     int *irow, *jcol, nnz = sk_nlp_dyn_nnz(o->nlp);
     size_t mark;
     skerry_status st;
+    if (!pj) return SKERRY_OK;
     irow = SK_NEW(&p->arena, int, nnz);
     jcol = SK_NEW(&p->arena, int, nnz);
     wt = SK_NEW(&p->arena, double, prob->n);
@@ -279,7 +279,7 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
     if (p->has_port && p->port.now_s) { po.now_s = p->port.now_s; po.now_ctx = p->port.ctx; }
     memcpy(wsave, prob->w0, (size_t)prob->n * sizeof *wsave);
     memset(&pr, 0, sizeof pr);
-    st = sk_project_run(&pb, &po, prob->w0, &p->arena, &pr);
+    st = pj->run(&pb, &po, prob->w0, &p->arena, &pr);
     sk_arena_reset(&p->arena, mark);
     c->info->project_iterations = pr.iterations;
     c->info->project_ms = pr.ms;
@@ -288,9 +288,6 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
         /* no progress: start the solver from the guess itself */
         memcpy(prob->w0, wsave, (size_t)prob->n * sizeof *wsave);
     }
-#else
-    (void)c; (void)o;
-#endif
     return SKERRY_OK;
 }
 
@@ -435,11 +432,7 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
         opt.budget_s > 0.0)
         /* the back end's own clock test (or its wait for the solver lock) ended it */
         (void)sk_budget_would_fit(&c->budget, 1e300, "step 3: solver (the back end's clock)");
-    info->nlp_backend = be == skerry_nlp_backend_native() ? "native"
-#ifndef SKERRY_NO_HOST
-                      : be == skerry_nlp_backend_ipopt() ? "ipopt"
-#endif
-                      : "plug-in";
+    info->nlp_backend = sk_plan_backend_name(be);
     info->nlp_work_bytes = o->nres.work_used_bytes;
     if (o->nres.work_used_bytes > 0 && o->nres.work_used_bytes <= p->arena.cap - p->arena.used
         && p->arena.used + o->nres.work_used_bytes > p->arena.high)
@@ -629,17 +622,12 @@ static skerry_status ocp_fallback(sk_plan_ctx *c, sk_ocp *o, const sk_verify_out
 
 skerry_status sk_plan_step3(sk_plan_ctx *c)
 {
-    const struct skerry_nlp_backend *be = c->s->backend;
+    const struct skerry_nlp_backend *be = sk_plan_backend(c->s);
     sk_ocp o;
     sk_verify_out vo;
     skerry_status st;
     int done;
 
-#ifndef SKERRY_NO_HOST
-    if (!be) be = skerry_nlp_backend_ipopt();
-#else
-    if (!be) be = skerry_nlp_backend_native();   /* step 3 on bare metal */
-#endif
     if (!be || !be->solve) return SKERRY_E_BACKEND;
     memset(&o, 0, sizeof o);
     o.t0 = sk_planner_now(c->p);
@@ -678,7 +666,7 @@ skerry_status sk_plan_step3(sk_plan_ctx *c)
             sk_budget_would_fit(&c->budget, SK_COST_SAFETY * SK_COST_PROJECT_S * o.N +
                                                 predict_verify(&o) + predict_fallback(&o),
                                 "step 3: projection")) {
-            st = ocp_project(c, &o);
+            st = ocp_project(c, &o, sk_plan_projector());
             if (st != SKERRY_OK) return st;
         }
         if (sk_budget_check(&c->budget, "step 3: projection")) return sk_plan_budget_status(c);
