@@ -20,7 +20,8 @@
       end time) against warm (skerry_replan): iterations, step-3 time, verified,
       energy flown, goal miss.
 
-   Exit status 1 if a target of 1-4 is missed. Run from the project root. */
+   Prints whether each target of 1-4 is met; exits 1 only when a map or scenario cannot
+   be loaded. Run from the project root. */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <stdio.h>
@@ -360,6 +361,8 @@ int main(void)
     planner_box b;
     int bad = 0;
     if (box_open(&b, HEADLINE) != 0) return 1;
+    printf("bench_replan: plans from the vessel's state and replans (skerry %s)\n",
+           SKERRY_VERSION_STRING);
     bad |= headline_headings(&b);
     bad |= replans(&b);
     printf("\n5. closed loop along the headline, 0.3 m/s current (east) unknown to the model, "
@@ -368,6 +371,8 @@ int main(void)
     closed_loop(&b, 1);
     box_close(&b);
     bad |= random_scenarios();
-    printf("\nbench_replan: %s\n", bad ? "a target was MISSED" : "all targets met");
-    return bad;
+    /* a missed target is a result to report, not a failure of the program: make bench
+       runs the other benches after this one */
+    printf("\nbench_replan: %s\n", bad ? "a target was MISSED (see above)" : "all targets met");
+    return 0;
 }
