@@ -14,11 +14,10 @@
 #define SK_PLANNER_STEPS_H
 #include "planner_int.h"
 #include "warmstart.h"
+#include "verifier.h"
+#include "project.h"
 #include "nlp.h"
 #include "corridor.h"
-
-/* info.roadmap_kind of a plug-in roadmap builder (the built-ins use skerry_roadmap_kind) */
-#define SK_ROADMAP_KIND_PLUGIN 2
 #include "budget.h"
 
 typedef struct sk_plan_ctx {
@@ -112,15 +111,16 @@ void sk_plan_detail_tmax(skerry_info *info, double t_max_s, double t_min_s);
 /* One public sample from a state x = (north, east, psi, u, v, r) and inputs (X, N). */
 void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const double XN[2]);
 
-/* ---- verification of step 3's answers (planner_verify.c) ----
-   Host builds use src/host/verify.c (fine RK4 + analytic footprint distance + swept
-   libccd tests); bare-metal builds a portable conservative disc check. */
-typedef struct sk_verify_out {
-    int ok;
-    double min_clearance_m, goal_error_m, energy_J;
-    const char *why;           /* the first failed check, or "" */
-} sk_verify_out;
+/* ---- the built-in stages (planner_stages.c: host or bare metal) ---- */
+/* The settings' back end, else the built-in (Ipopt on hosts, the native one on bare metal). */
+const struct skerry_nlp_backend *sk_plan_backend(const skerry_settings *s);
+/* info.nlp_backend: "ipopt", "native" or "plug-in". */
+const char *sk_plan_backend_name(const struct skerry_nlp_backend *be);
+/* The projection (NULL on bare metal) and the verification of step 3. */
+const sk_projector *sk_plan_projector(void);
+const sk_verifier *sk_plan_verifier(void);
 
+/* ---- verification of step 3's answers (planner_verify.c) ---- */
 /* The NLP point w (N intervals, final time t_max), each interval flown from its node
    (the first from the start pose), the node gaps bounded (verify.h). Polls the
    call's budget: when it ends the check, vo->ok = 0 and the budget says so. */
