@@ -391,5 +391,17 @@ run --map "$MAP" --scenario paper --steps 2 --quiet --svg "$T/o/gr.svg" --gratic
 [ "$rc" -eq 0 ] && grep -q "59.0500°N" "$T/o/gr.svg" && ok "--graticule yes: plan SVG with lat/lon lines" ||
   bad "--graticule" "exit $rc: $err"
 
+CHART=
+for d in "${SKERRY_CHARTS_DIR:-}" ../shared/charts ../../shared/charts; do
+  [ -n "$d" ] && [ -r "$d/US4MD81M/US4MD81M.000" ] && { CHART="$d/US4MD81M/US4MD81M.000"; break; }
+done
+if [ -n "$CHART" ]; then
+  run --map "$CHART" --draft 15 --start-ll 38.68288,-76.400192,91.8 --goal-ll 38.835572,-76.319448 --steps 1
+  [ "$rc" -eq 4 ] && printf '%s' "$err" | grep -q 'depth area of 10.9 m' && printf '%s' "$err" | grep -q 'no-go depth 15.50 m' &&
+    ok "chart, draft 15 m: exit 4 naming the depth that blocks the start" || bad "chart blocking depth" "exit $rc: $err"
+else
+  echo "skip chart CLI test: US4MD81M not found in \$SKERRY_CHARTS_DIR, ../shared/charts or ../../shared/charts"
+fi
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
