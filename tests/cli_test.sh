@@ -105,6 +105,10 @@ expect_fail "non-integer intervals" 2 "--intervals: '2.5' is not an integer" \
   --map "$MAP" --start "$START" --goal "$GOAL" --intervals 2.5
 expect_fail "unknown roadmap" 2 "--roadmap: 'hex' is not voronoi or grid" \
   --map "$MAP" --start "$START" --goal "$GOAL" --roadmap hex
+expect_fail "unknown search" 2 "^plan_cli: --search: 'dijkstra' is not astar, theta or best$" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --search dijkstra
+expect_fail "bad bridges value" 2 "^plan_cli: --bridges: 'yes' is not on or off$" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --bridges yes
 expect_fail "unknown Ipopt option" 2 "^plan_cli: --ipopt-option: Ipopt rejected the option 'no_such_option 1'" \
   --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option no_such_option=1
 expect_fail "Ipopt option out of range" 2 "Ipopt rejected the option 'mu_init -1'" \
@@ -252,6 +256,22 @@ if [ "$rc" -eq 0 ] && [ -L "$T/o/link.json" ] && grep -q '"roadmap": {' "$T/targ
 else
   bad "--json through a symlink" "exit $rc"
 fi
+
+# ---- step-1 search options: the JSON says which search ran as asked -------------------------------
+for sb in "astar off" "theta off" "theta on" "best on"; do
+  set -- $sb
+  run --map "$MAP" --start "$START" --goal "$GOAL" --steps 1 --quiet --search "$1" --bridges "$2" \
+    --json -
+  want=$1
+  [ "$1" = best ] && want='\(astar\|theta\)'
+  if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -q "\"search\": \"$want\"" &&
+     { [ "$2" = on ] || printf '%s' "$out" | grep -q '"bridges": 0'; } &&
+     { [ "$1" = best ] || printf '%s' "$out" | grep -q '"search_candidates": 0'; }; then
+    ok "--search $1 --bridges $2: JSON names the search (no bridges when off)"
+  else
+    bad "--search $1 --bridges $2" "exit $rc; $(printf '%s' "$out" | grep -E '"search|"bridges')"
+  fi
+done
 
 # ---- good runs ----------------------------------------------------------------------------------
 check_json() {  # NAME FILE FIELDS...
