@@ -278,10 +278,13 @@ typedef struct skerry_settings {
 /* Step-1 search on the roadmap. ASTAR: shortest walk along roadmap edges (the
    seed's). THETA: any-angle (Lazy Theta*: a node may take its parent's parent as
    parent when the straight segment keeps the clearance). BEST: A* and Theta* on the
-   roadmap, and with roadmap_bridges also on the bridged roadmap; each distinct path
-   refined as step 2 does, the one with the shortest refined route kept (step 1 then
-   costs up to four refinements more). Grid and plug-in roadmaps: as on Voronoi,
-   without bridges. */
+   roadmap, and with roadmap_bridges also on the bridged roadmap; of candidates that
+   pass every island on the same side only the first is kept; with one homotopy
+   class left its first candidate is the path (A* on the plain roadmap when it is in
+   it: the seed's path), else the first candidate of each class is refined as step 2
+   does and the one with the shortest refined route is kept (step 1 then costs up
+   to four refinements more). Grid and plug-in roadmaps: as on Voronoi, without
+   bridges. */
 typedef enum skerry_search_kind {
     SKERRY_SEARCH_ASTAR = 0, SKERRY_SEARCH_THETA = 1, SKERRY_SEARCH_BEST = 2
 } skerry_search_kind;
@@ -378,7 +381,8 @@ typedef struct skerry_info {
     int search_used;      /* the search whose path was kept: SKERRY_SEARCH_ASTAR or
                              SKERRY_SEARCH_THETA (BEST picks one of them) */
     int search_bridged;   /* 1: that path uses the bridged roadmap */
-    int search_candidates;  /* BEST: distinct candidate paths refined in step 1 */
+    int search_candidates;  /* BEST: candidate paths refined in step 1 (one per
+                               homotopy class; 0 when all were in one class) */
 } skerry_info;
 
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,

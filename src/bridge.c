@@ -227,3 +227,56 @@ fail:
     sk_arena_reset(a, mark0);
     return st;
 }
+
+/* ---- homotopy of two routes ------------------------------------------------------ */
+/* Winding number around q of the closed loop a[0..na-1], then b[nb-1..0] (both run
+   from the start to the goal, so the loop closes): signed crossings of the ray from q
+   towards +y by the loop's edges (half-open in x). */
+static int loop_winding(const sk_vec2 *a, int na, const sk_vec2 *b, int nb, sk_vec2 q)
+{
+    int i, w = 0, n = na + nb;
+    for (i = 0; i < n; i++) {
+        sk_vec2 p0 = i < na ? a[i] : b[nb - 1 - (i - na)];
+        int j = i + 1 == n ? 0 : i + 1;
+        sk_vec2 p1 = j < na ? a[j] : b[nb - 1 - (j - na)];
+        double cr;
+        if (p0.x <= q.x) {
+            if (p1.x > q.x) {
+                cr = (p1.y - p0.y) * (q.x - p0.x) - (p1.x - p0.x) * (q.y - p0.y);
+                if (cr < 0.0) w++;
+            }
+        } else if (p1.x <= q.x) {
+            cr = (p1.y - p0.y) * (q.x - p0.x) - (p1.x - p0.x) * (q.y - p0.y);
+            if (cr > 0.0) w--;
+        }
+    }
+    return w;
+}
+
+int sk_route_same_homotopy(const sk_map *m, const sk_vec2 *a, int na, const sk_vec2 *b,
+                           int nb)
+{
+    sk_vec2 lo, hi;
+    int r, i;
+    if (!m || !a || !b || na < 1 || nb < 1) return 0;
+    lo = hi = a[0];
+    for (i = 0; i < na + nb; i++) {
+        sk_vec2 p = i < na ? a[i] : b[i - na];
+        if (p.x < lo.x) lo.x = p.x;
+        if (p.y < lo.y) lo.y = p.y;
+        if (p.x > hi.x) hi.x = p.x;
+        if (p.y > hi.y) hi.y = p.y;
+    }
+    for (r = 0; r < m->nring; r++) {
+        const sk_ring *rg = &m->ring[r];
+        sk_vec2 q;
+        if (rg->kind != SKERRY_RING_LAND || rg->n < 1) continue;
+        /* an island outside the loop's box is not enclosed */
+        if (rg->bmax.x < lo.x || rg->bmin.x > hi.x || rg->bmax.y < lo.y || rg->bmin.y > hi.y)
+            continue;
+        q = m->v[rg->first];
+        if (q.x < lo.x || q.x > hi.x || q.y < lo.y || q.y > hi.y) continue;
+        if (loop_winding(a, na, b, nb, q) != 0) return 0;
+    }
+    return 1;
+}

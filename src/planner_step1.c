@@ -192,28 +192,25 @@ static double refined_length(sk_plan_ctx *c, const sk_roadmap *rm, const int *id
     return L;
 }
 
-static int same_path(const int *a, int na, const int *b, int nb)
-{
-    int i;
-    if (na != nb) return 0;
-    for (i = 0; i < na; i++)
-        if (a[i] != b[i]) return 0;
-    return 1;
-}
-
 /* Phase 1b: the search of the settings on the roadmap (plain) and, when bridged is
-   not NULL, on the bridged roadmap; *best_rm = the graph of the kept path. BEST: every
-   distinct candidate path is refined and the shortest refined route wins (ties: the
-   earlier candidate, A* on the plain roadmap first). */
+   not NULL, on the bridged roadmap; *best_rm = the graph of the kept path. BEST: the
+   candidates A* and Theta* on the plain, then on the bridged roadmap; candidates that
+   pass every island on the same side as an earlier one (sk_route_same_homotopy) are
+   dropped, since the refinement takes paths of one homotopy class to about the same
+   route; when one class is left, its first candidate is kept without refinement,
+   else the first candidate of each class is refined as step 2 does and the shortest
+   refined route wins (ties: the earlier candidate). */
 static skerry_status search_best(sk_plan_ctx *c, const sk_roadmap *plain,
                                  const sk_roadmap *bridged, int **idx, int *n, double *len,
                                  const sk_roadmap **best_rm)
 {
+    skerry_planner *p = c->p;
     const skerry_settings *s = c->s;
     skerry_info *info = c->info;
     const sk_roadmap *g[4];
-    int kind[4], nc = 0, k, *ci[4], cn[4], best = -1;
+    int kind[4], nc = 0, k, *ci[4], cn[4], best = -1, keep[4], nkeep = 0;
     double cl[4], best_L = HUGE_VAL;
+    sk_vec2 *cp[4];
     skerry_status st, first_err = SKERRY_OK;
 
     if (s->search != SKERRY_SEARCH_BEST) {
@@ -231,23 +228,31 @@ static skerry_status search_best(sk_plan_ctx *c, const sk_roadmap *plain,
         g[nc] = bridged; kind[nc++] = SKERRY_SEARCH_THETA;
     }
     for (k = 0; k < nc; k++) {
-        int j, dup = 0;
-        ci[k] = NULL; cn[k] = 0; cl[k] = HUGE_VAL;
+        int j, dup = 0, i;
+        ci[k] = NULL; cn[k] = 0; cl[k] = HUGE_VAL; cp[k] = NULL;
         st = search_one(c, g[k], kind[k], &ci[k], &cn[k], &cl[k]);
         if (st != SKERRY_OK) {
             if (first_err == SKERRY_OK) first_err = st;
             cn[k] = 0;
             continue;
         }
-        for (j = 0; j < k && !dup; j++) dup = cn[j] > 0 && same_path(ci[j], cn[j], ci[k], cn[k]);
-        if (dup) continue;
-        info->search_candidates++;
-        {
-            double L = refined_length(c, g[k], ci[k], cn[k]);
-            if (best < 0 || L < best_L) { best = k; best_L = L; }
+        cp[k] = SK_NEW(&p->arena, sk_vec2, cn[k]);
+        if (!cp[k]) return SKERRY_E_NOMEM;
+        for (i = 0; i < cn[k]; i++) cp[k][i] = g[k]->node[ci[k][i]];
+        for (j = 0; j < nkeep && !dup; j++)
+            dup = sk_route_same_homotopy(&p->map, cp[keep[j]], cn[keep[j]], cp[k], cn[k]);
+        if (!dup) keep[nkeep++] = k;
+    }
+    if (nkeep == 0) return first_err != SKERRY_OK ? first_err : SKERRY_E_INTERNAL;
+    if (nkeep == 1) {
+        best = keep[0];
+    } else {
+        for (k = 0; k < nkeep; k++) {
+            double L = refined_length(c, g[keep[k]], ci[keep[k]], cn[keep[k]]);
+            info->search_candidates++;
+            if (best < 0 || L < best_L) { best = keep[k]; best_L = L; }
         }
     }
-    if (best < 0) return first_err != SKERRY_OK ? first_err : SKERRY_E_INTERNAL;
     *idx = ci[best];
     *n = cn[best];
     *len = cl[best];

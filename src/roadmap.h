@@ -101,6 +101,14 @@ skerry_status sk_theta(const sk_roadmap *rm, int from, int to, sk_edge_index *ix
    clearance_m. The CSR arrays are replaced by new ones in the arena; nodes keep their
    indices. *added (optional) = bridges added. SKERRY_E_ARG on NULL pointers or a
    negative or non-finite clearance or radius; SKERRY_E_NOMEM (rm unchanged). */
+/* 1 if the routes a and b (both from the same start to the same goal, in water)
+   pass every land polygon of m on the same side: the loop a, then b backwards,
+   winds around no land ring's first vertex (rings whose box or first vertex lies
+   outside the loop's box are skipped). Floating-point crossings: meant for routes
+   that keep a clearance from land, so no vertex lies near the loop. 0 on NULL or
+   empty routes. Cost O(land rings near the routes x (na + nb)). */
+int sk_route_same_homotopy(const sk_map *m, const sk_vec2 *a, int na, const sk_vec2 *b,
+                           int nb);
 /* defaults of the planner: radius SK_BRIDGE_RADIUS_DD x dd, SK_BRIDGE_PER_NODE bridges */
 #define SK_BRIDGE_RADIUS_DD 2.0
 #define SK_BRIDGE_PER_NODE 3

@@ -12,8 +12,9 @@
  *   theta         Lazy Theta* (sk_theta) on the roadmap
  *   astar+br      A* on the roadmap with bridges over its breaks (sk_roadmap_bridge)
  *   theta+br      Lazy Theta* on the bridged roadmap
- *   best          the shortest refined route of the four (what SKERRY_SEARCH_BEST
- *                 does in the planner)
+ *   planner       skerry_plan steps 1-2 with the default settings (SKERRY_SEARCH_BEST
+ *                 with bridges: the four candidates above, one refined per
+ *                 homotopy class), its refined route (info refined_length_m)
  * Per route: search length / exact and refined / exact for each; per configuration
  * the max and median of refined / exact (targets: <= 1.01 on every route, <= 1.003
  * median). Every refined route's clearance is measured by brute force.
@@ -61,7 +62,7 @@ static const char *map_files[] = {
     "maps/stockholm_vaxholm_osm_clean.geojson",
     "maps/froya_skerries_osm_clean.geojson",
 };
-static const char *conf_name[NCONF + 1] = { "astar", "theta", "astar+br", "theta+br", "best" };
+static const char *conf_name[NCONF + 1] = { "astar", "theta", "astar+br", "theta+br", "planner" };
 static const int conf_theta[NCONF] = { 0, 1, 0, 1 };
 static const int conf_bridge[NCONF] = { 0, 0, 1, 1 };
 static double bridge_radius = SK_BRIDGE_RADIUS_DD * DD_M;
@@ -217,6 +218,72 @@ static int time_api(const char *file, const char *scen, double hull_cl, double *
     return ok;
 }
 
+/* a planner with the default limits on one map, for the "planner" column */
+typedef struct api_t {
+    skerry_planner *p;
+    skerry_port port;
+    geojson_map gm;
+    void *buf;
+} api_t;
+
+static int api_open(api_t *A, const char *file)
+{
+    skerry_limits lim;
+    skerry_error err;
+    geojson_options go;
+    scen_t sc;
+    char names[1][64], emsg[256];
+    int count = 0;
+    size_t size;
+    memset(A, 0, sizeof *A);
+    memset(&go, 0, sizeof go);
+    if (scen_list(SCEN_FILE, file, names, 1, &count, emsg, sizeof emsg) != 0 || count < 1 ||
+        scen_find(SCEN_FILE, file, names[0], &sc, emsg, sizeof emsg) != 0)
+        return 0;
+    go.has_origin = sc.has_origin; go.lat0_deg = sc.lat0_deg; go.lon0_deg = sc.lon0_deg;
+    skerry_limits_default(&lim);
+    size = skerry_memsize(&lim);
+    A->buf = malloc(size);
+    if (!A->buf) return 0;
+    skerry_port_posix(&A->port, SKERRY_LOG_ERROR);
+    if (skerry_create(&lim, A->buf, size, &A->port, &A->p) != SKERRY_OK ||
+        geojson_load_file(file, &go, &A->gm, &err) != SKERRY_OK)
+        return 0;
+    return skerry_set_map(A->p, &A->gm.desc, &err) == SKERRY_OK;
+}
+
+/* steps 1-2 with the default settings; refined length, -1 on failure; *clr = the
+   refined route's brute-force clearance */
+static double api_refined(api_t *A, const sk_map *m, sk_vec2 s, sk_vec2 g, double hull_cl,
+                          double *clr, int *cand)
+{
+    skerry_settings st;
+    skerry_pose a, b;
+    skerry_result res;
+    skerry_info info;
+    sk_vec2 *pt;
+    int i;
+    skerry_settings_default(&st);
+    st.clearance_m = hull_cl;
+    st.steps = 2;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
+    a.north_m = s.x; a.east_m = s.y;
+    b.north_m = g.x; b.east_m = g.y;
+    /* the start heading along the first leg is not known here: heading 0, as the
+       refined route does not depend on it */
+    if (skerry_plan(A->p, &a, &b, &st, &res, &info) != SKERRY_OK || res.n_refined_path < 2)
+        return -1.0;
+    pt = malloc(sizeof *pt * (size_t)res.n_refined_path);
+    if (!pt) return -1.0;
+    for (i = 0; i < res.n_refined_path; i++)
+        pt[i] = sk_v2(res.refined_path[i].north_m, res.refined_path[i].east_m);
+    *clr = sk_oracle_polyline_clearance(m, pt, res.n_refined_path);
+    free(pt);
+    *cand = info.search_candidates;
+    return info.refined_length_m;
+}
+
 int main(int argc, char **argv)
 {
     static double ratio[2][NCONF + 1][MAXROUTES];
@@ -259,10 +326,15 @@ int main(int argc, char **argv)
     printf("\n");
     for (mi = 0; mi < (int)(sizeof map_files / sizeof *map_files); mi++) {
         loaded L;
+        api_t A;
         int count = 0, i;
         char err[256];
         if (only_map && !strstr(map_files[mi], only_map)) continue;
         if (!load(&L, map_files[mi], pool)) return 1;
+        if (!api_open(&A, map_files[mi])) {
+            fprintf(stderr, "bench_route: %s: planner set-up failed\n", map_files[mi]);
+            return 1;
+        }
         if (scen_list(SCEN_FILE, map_files[mi], names, MAXSCEN, &count, err, sizeof err) != 0) {
             fprintf(stderr, "bench_route: %s\n", err);
             return 1;
@@ -277,7 +349,7 @@ int main(int argc, char **argv)
                    sk_oracle_circles(o), sk_oracle_tangents(o), bench_now_ms() - t);
             printf("%-8s %9s", "scen", "exact_m");
             for (k = 0; k < NCONF; k++) printf(" %9s/ex ref/ex ", conf_name[k]);
-            printf("  best/ex\n");
+            printf("  plan/ex refined\n");
             for (i = 0; i < count; i++) {
                 scen_t sc;
                 sk_vec2 s, g;
@@ -290,7 +362,6 @@ int main(int argc, char **argv)
                 g = sk_v2(sc.goal_north_m, sc.goal_east_m);
                 Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
                 printf("%-8s %9.1f", names[i], Lo);
-                ratio[ci][NCONF][nroute[ci]] = HUGE_VAL;
                 for (k = 0; k < NCONF; k++) {
                     sk_vec2 *pts;
                     int np;
@@ -311,13 +382,25 @@ int main(int argc, char **argv)
                         fails++;
                     }
                     ratio[ci][k][nroute[ci]] = rr.length_m / Lo;
-                    if (rr.length_m / Lo < ratio[ci][NCONF][nroute[ci]])
-                        ratio[ci][NCONF][nroute[ci]] = rr.length_m / Lo;
                     printf("   %9.4f %8.5f%s", len / Lo, rr.length_m / Lo,
                            rr.length_m / Lo > 1.01 ? "*" : " ");
                 }
-                printf("  %8.5f%s\n", ratio[ci][NCONF][nroute[ci]],
-                       ratio[ci][NCONF][nroute[ci]] > 1.01 ? "*" : " ");
+                {
+                    double clr = 0.0, Lp;
+                    int cand = 0;
+                    Lp = api_refined(&A, &L.m, s, g, hull_cl[ci], &clr, &cand);
+                    if (!(Lp > 0.0)) {
+                        printf("  planner failed\n");
+                        fails++;
+                        continue;
+                    }
+                    if (clr < c * (1.0 - 1e-9)) {
+                        printf("  CLEARANCE VIOLATED %.3f", clr);
+                        fails++;
+                    }
+                    ratio[ci][NCONF][nroute[ci]] = Lp / Lo;
+                    printf("  %8.5f%s %d\n", Lp / Lo, Lp / Lo > 1.01 ? "*" : " ", cand);
+                }
                 if (nroute[ci] < MAXROUTES - 1) nroute[ci]++;
             }
             sk_oracle_free(o);
@@ -330,6 +413,8 @@ int main(int argc, char **argv)
                 fails++;
         }
         geojson_free(&L.gj);
+        geojson_free(&A.gm);
+        free(A.buf);
     }
     printf("\nrefined / exact over every route (target: max <= 1.01, median <= 1.003):\n");
     for (ci = 0; ci < ncl; ci++) {
