@@ -105,6 +105,10 @@ expect_fail "non-integer intervals" 2 "--intervals: '2.5' is not an integer" \
   --map "$MAP" --start "$START" --goal "$GOAL" --intervals 2.5
 expect_fail "unknown roadmap" 2 "--roadmap: 'hex' is not voronoi or grid" \
   --map "$MAP" --start "$START" --goal "$GOAL" --roadmap hex
+expect_fail "unknown search" 2 "^plan_cli: --search: 'dijkstra' is not astar, theta or best$" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --search dijkstra
+expect_fail "bad bridges value" 2 "^plan_cli: --bridges: 'yes' is not on or off$" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --bridges yes
 expect_fail "unknown Ipopt option" 2 "^plan_cli: --ipopt-option: Ipopt rejected the option 'no_such_option 1'" \
   --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option no_such_option=1
 expect_fail "Ipopt option out of range" 2 "Ipopt rejected the option 'mu_init -1'" \
@@ -253,6 +257,22 @@ else
   bad "--json through a symlink" "exit $rc"
 fi
 
+# ---- step-1 search options: the JSON says which search ran as asked -------------------------------
+for sb in "astar off" "theta off" "theta on" "best on"; do
+  set -- $sb
+  run --map "$MAP" --start "$START" --goal "$GOAL" --steps 1 --quiet --search "$1" --bridges "$2" \
+    --json -
+  want=$1
+  [ "$1" = best ] && want='\(astar\|theta\)'
+  if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -q "\"search\": \"$want\"" &&
+     { [ "$2" = on ] || printf '%s' "$out" | grep -q '"bridges": 0'; } &&
+     { [ "$1" = best ] || printf '%s' "$out" | grep -q '"search_candidates": 0'; }; then
+    ok "--search $1 --bridges $2: JSON names the search (no bridges when off)"
+  else
+    bad "--search $1 --bridges $2" "exit $rc; $(printf '%s' "$out" | grep -E '"search|"bridges')"
+  fi
+done
+
 # ---- good runs ----------------------------------------------------------------------------------
 check_json() {  # NAME FILE FIELDS...
   local name=$1 f=$2 miss=""
@@ -390,6 +410,18 @@ fi
 run --map "$MAP" --scenario paper --steps 2 --quiet --svg "$T/o/gr.svg" --graticule yes
 [ "$rc" -eq 0 ] && grep -q "59.0500°N" "$T/o/gr.svg" && ok "--graticule yes: plan SVG with lat/lon lines" ||
   bad "--graticule" "exit $rc: $err"
+
+CHART=
+for d in "${SKERRY_CHARTS_DIR:-}" ../shared/charts ../../shared/charts; do
+  [ -n "$d" ] && [ -r "$d/US4MD81M/US4MD81M.000" ] && { CHART="$d/US4MD81M/US4MD81M.000"; break; }
+done
+if [ -n "$CHART" ]; then
+  run --map "$CHART" --draft 15 --start-ll 38.68288,-76.400192,91.8 --goal-ll 38.835572,-76.319448 --steps 1
+  [ "$rc" -eq 4 ] && printf '%s' "$err" | grep -q 'depth area of 10.9 m' && printf '%s' "$err" | grep -q 'no-go depth 15.50 m' &&
+    ok "chart, draft 15 m: exit 4 naming the depth that blocks the start" || bad "chart blocking depth" "exit $rc: $err"
+else
+  echo "skip chart CLI test: US4MD81M not found in \$SKERRY_CHARTS_DIR, ../shared/charts or ../../shared/charts"
+fi
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
