@@ -435,6 +435,12 @@ static int cor_nh(const sk_nlp *nlp, int pt, int j)
     return n;
 }
 
+int sk_nlp_point_rows(const sk_nlp *nlp, int pt)
+{
+    if (!nlp || pt <= 0 || pt >= nlp->N * nlp->S) return 0;
+    return cor_nh(nlp, pt, pt % nlp->S);
+}
+
 /* defect Jacobian entries of interval k: rows r0..r0+5, emitted in a fixed order:
    north: n_k, z'(6), n_{k+1};  east: e_k, z'(6), e_{k+1};  psi: z'(6), psi_{k+1};
    u, v, r: z'[1..5], nu_{k+1}.  41 entries. */
@@ -898,7 +904,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     prob->jac_values = cb_jac_values;
     prob->hess_structure = cb_hess_structure;
     prob->hess_values = cb_hess_values;
-    prob->iterate = NULL;
+    prob->on_iteration = NULL;
     /* stage structure: x_k at 8k, u_k after it; the defect rows of interval k are the
        last 6 rows of its block (corridor rows first, see the layout in nlp.h) */
     nlp->stage_x = SK_NEW(ar, int, N + 1);

@@ -114,7 +114,7 @@ typedef struct sk_nlp sk_nlp;   /* opaque, lives in the arena */
    w0 point into the arena). The initial guess w0 is the warm start when x_guess and
    u_guess are given, else the naive straight-line guess (sk_nlp_straight_guess).
    Returns SKERRY_E_ARG (bad setup: N < 1, t_max <= 0, non-finite numbers, corridor
-   npts mismatch), SKERRY_E_NOMEM, or SKERRY_OK. prob->iterate is left NULL. */
+   npts mismatch), SKERRY_E_NOMEM, or SKERRY_OK. prob->on_iteration is left NULL. */
 skerry_status sk_nlp_build(const sk_nlp_setup *setup, sk_arena *a, sk_nlp **out,
                            skerry_nlp_problem *prob);
 
@@ -123,6 +123,9 @@ int sk_nlp_substeps(const sk_nlp *nlp);
 int sk_nlp_has_stage_cache(const sk_nlp *nlp);
 size_t sk_nlp_stage_cache_bytes(int N, int S);
 int sk_nlp_N(const sk_nlp *nlp);
+/* Rows of g for corridor point pt = k S + j (those of its halfspaces that are not
+   turned into variable bounds); 0 for the unconstrained points 0 and N S. */
+int sk_nlp_point_rows(const sk_nlp *nlp, int pt);
 
 /* Naive guess: straight line from start to goal at constant speed L/t_max, heading
    along the line, v = r = 0, steady-state surge force; the last node at rest at the

@@ -3,7 +3,7 @@
 
      corridors   land halfspaces at every node and RK4 substep point of the warm start
      NLP         the multiple-shooting problem (warm start or straight-line guess)
-     projection  Gauss-Newton projection of the guess onto the dynamics (host only)
+     projection  Gauss-Newton projection of the guess onto the dynamics (none on bare metal)
      back end    the settings' NLP back end (default Ipopt on the host)
      accept      the solver's point if it passes verification
      fallback    else the warm start if its poses keep the clearance
@@ -15,18 +15,19 @@
 #include "vessel.h"
 #include "corridor.h"
 #include "nlp.h"
-#ifndef SKERRY_NO_HOST
-#include "project.h"   /* host only: SuiteSparse AMD + LDL */
-#endif
 #include <math.h>
 #include <string.h>
 
 #define SK_CORRIDOR_MARGIN_M 1.0    /* extra corridor shrink, m */
 #define SK_CORRIDOR_TRUST_M 300.0   /* trust box half side around each warm-start point */
 /* Ipopt options for a solve from the step-2 warm start (measured over the bench
-   scenarios: docs/benchmarks.md, "Step 3 on Ipopt"); settings.ipopt_options come
-   after them and override them. Not used with settings.initial_guess = 1. */
-#define SK_IPOPT_WARM_OPTIONS ""
+   scenarios: docs/benchmarks.md, "Step 3 on Ipopt"): the warm start is close to the
+   optimum, so the barrier starts at 1e-3 instead of 0.1 (headline: 14 iterations
+   instead of 20, same objective), and a linear solve is refined only when its
+   residual asks for it (one MUMPS back solve less per iteration).
+   settings.ipopt_options come after them and override them. Not used with
+   settings.initial_guess = 1 (Ipopt's defaults from the naive guess). */
+#define SK_IPOPT_WARM_OPTIONS "mu_init 1e-3\nmin_refinement_steps 0\n"
 #define SK_VERIFY_DEFECT 1e-3       /* max NLP defect accepted (any component) */
 #define SK_NLP_TOL 1e-6             /* back end tolerance */
 
@@ -42,11 +43,19 @@
 #define SK_COST_IPOPT_EXP 1.5       /* ... growing as (rows + columns)^1.5 (MUMPS) */
 #define SK_COST_VERIFY_S 2.0e-6     /* verification, per fine step of 0.05 s */
 #define SK_COST_FALLBACK_S 1.5e-6   /* warm-start check, per metre of path and per sample */
-/* A warm replan starts at (nearly) the optimum of its problem: a small initial
-   barrier parameter and no push away from the bounds keep Ipopt there (headline
-   replan at 300 s from the exact state: 22 iterations with the defaults, 11 with
-   these). Lines for the back end's extra options (Ipopt names). */
-#define SK_WARM_REPLAN_OPTIONS "mu_init 1e-6\nbound_push 1e-8\nbound_frac 1e-8\nslack_bound_push 1e-8\nslack_bound_frac 1e-8\n"
+/* A warm replan starts at (nearly) the optimum of its problem, with the previous
+   solution's multipliers (warm_start_init_point, set by the Ipopt back end when
+   prob.warm_start): a barrier parameter near the previous solution's final one and
+   no push away from the bounds keep Ipopt there. Headline replan at 300 s from the
+   exact state (plan_cli, this machine): 22 iterations with Ipopt's defaults and
+   without multipliers or kept corridors, 11 with mu_init 1e-6 and no bound push, 3
+   with the multipliers, the kept corridors and mu_init 1e-8 (5 with 1e-6 or 1e-9 on
+   a grid aligned with the previous one). Lines for the back end's extra options
+   (Ipopt names; the other back ends ignore what they do not know). */
+#define SK_WARM_REPLAN_OPTIONS "mu_init 1e-8\nbound_push 1e-8\nbound_frac 1e-8\n" \
+    "slack_bound_push 1e-8\nslack_bound_frac 1e-8\nwarm_start_bound_push 1e-9\n" \
+    "warm_start_bound_frac 1e-9\nwarm_start_slack_bound_push 1e-9\n" \
+    "warm_start_slack_bound_frac 1e-9\nwarm_start_mult_bound_push 1e-9\n"
 
 /* The step's working state, shared by its phases. */
 typedef struct sk_ocp {
@@ -124,8 +133,16 @@ static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
     pts[N * S] = c->goal;
     memset(&o->cor, 0, sizeof o->cor);
     /* the nodes (every S-th point) keep the trust box: the NLP makes its sides bounds */
-    return sk_corridor_build_ex(&o->cor, &p->ix, pts, o->npts, c->c_eff + SK_CORRIDOR_MARGIN_M,
-                                SK_CORRIDOR_TRUST_M, SK_CORRIDOR_MAX_HS, S, &p->arena);
+    {
+        skerry_status st = sk_corridor_build_ex(&o->cor, &p->ix, pts, o->npts,
+                                                c->c_eff + SK_CORRIDOR_MARGIN_M,
+                                                SK_CORRIDOR_TRUST_M, SK_CORRIDOR_MAX_HS, S,
+                                                &p->arena);
+        int kept = 0;
+        /* a warm replan keeps the previous plan's corridors where they still hold */
+        if (st == SKERRY_OK && !ws) st = sk_plan_tail_corridor(c, &o->cor, pts, N, S, &kept);
+        return st;
+    }
 }
 
 /* The NLP's set-up: start pose, goal, grid, corridors, the warm start as guess,
@@ -191,12 +208,18 @@ static skerry_status ocp_nlp(sk_plan_ctx *c, sk_ocp *o)
     if (sk_nlp_substeps(o->nlp) != o->S) return SKERRY_E_INTERNAL;
     o->w_ws = SK_NEW(&p->arena, double, o->prob.n);
     if (!o->w_ws) return SKERRY_E_NOMEM;
+    /* the solution's multipliers (kept for replanning; a warm replan starts from the
+       previous ones) */
+    o->prob.mult_g = SK_NEWZ(&p->arena, double, o->prob.m > 0 ? o->prob.m : 1);
+    o->prob.mult_w_l = SK_NEWZ(&p->arena, double, o->prob.n);
+    o->prob.mult_w_u = SK_NEWZ(&p->arena, double, o->prob.n);
+    if (!o->prob.mult_g || !o->prob.mult_w_l || !o->prob.mult_w_u) return SKERRY_E_NOMEM;
+    if (c->tail_x) sk_plan_tail_mult(c, &o->prob, o->nlp, o->N, o->S);
     memcpy(o->w_ws, o->prob.w0, (size_t)o->prob.n * sizeof *o->w_ws);
     if (c->s->initial_guess == 1 && o->ws) return ocp_straight_guess(c, o);
     return SKERRY_OK;
 }
 
-#ifndef SKERRY_NO_HOST
 /* projection callbacks: the NLP's dynamics + boundary conditions */
 typedef struct proj_ctx { sk_nlp *nlp; const int *irow, *jcol; int nnz; } proj_ctx;
 static int proj_c(void *ctx, const double *w, double *cval)
@@ -222,13 +245,12 @@ static void proj_weights(double *wt, int N)
         if (k < N) { wt[SK_NLP_UI(k)] = 0.01; wt[SK_NLP_UI(k) + 1] = 0.02; }
     }
 }
-#endif
 
-/* Phase: Gauss-Newton projection of the guess onto the dynamics (host only; without
-   progress the solver starts from the unprojected guess). */
-static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
+/* Phase: Gauss-Newton projection of the guess onto the dynamics by the projection
+   stage (none on bare metal); without progress the solver starts from the
+   unprojected guess. */
+static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o, const sk_projector *pj)
 {
-#ifndef SKERRY_NO_HOST
     skerry_planner *p = c->p;
     skerry_nlp_problem *prob = &o->prob;
     sk_project_problem pb;
@@ -239,6 +261,7 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
     int *irow, *jcol, nnz = sk_nlp_dyn_nnz(o->nlp);
     size_t mark;
     skerry_status st;
+    if (!pj) return SKERRY_OK;
     irow = SK_NEW(&p->arena, int, nnz);
     jcol = SK_NEW(&p->arena, int, nnz);
     wt = SK_NEW(&p->arena, double, prob->n);
@@ -256,7 +279,7 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
     if (p->has_port && p->port.now_s) { po.now_s = p->port.now_s; po.now_ctx = p->port.ctx; }
     memcpy(wsave, prob->w0, (size_t)prob->n * sizeof *wsave);
     memset(&pr, 0, sizeof pr);
-    st = sk_project_run(&pb, &po, prob->w0, &p->arena, &pr);
+    st = pj->run(&pb, &po, prob->w0, &p->arena, &pr);
     sk_arena_reset(&p->arena, mark);
     c->info->project_iterations = pr.iterations;
     c->info->project_ms = pr.ms;
@@ -265,9 +288,6 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o)
         /* no progress: start the solver from the guess itself */
         memcpy(prob->w0, wsave, (size_t)prob->n * sizeof *wsave);
     }
-#else
-    (void)c; (void)o;
-#endif
     return SKERRY_OK;
 }
 
@@ -329,14 +349,14 @@ static int bn_iterate(void *x, int iter, double obj, double inf_pr, double inf_d
     sk_budget_nlp *bn = (sk_budget_nlp *)x;
     skerry_nlp_problem *o = bn->orig;
     double now, step;
-    if (o->iterate && !o->iterate(o->ctx, iter, obj, inf_pr, inf_du, w)) return 0;
-    if (sk_budget_check(bn->b, "step 3: solver")) return 0;
-    if (!(bn->b->limit_s > 0.0)) return 1;
+    if (o->on_iteration && o->on_iteration(o->ctx, iter, obj, inf_pr, inf_du, w) != 0) return 1;
+    if (sk_budget_check(bn->b, "step 3: solver")) return 1;
+    if (!(bn->b->limit_s > 0.0)) return 0;
     now = bn->b->now_s(bn->b->ctx);
     step = now - bn->t_last_s;
     bn->t_last_s = now;
-    return sk_budget_would_fit(bn->b, bn->reserve_s + step,
-                               "step 3: another solver iteration");
+    return !sk_budget_would_fit(bn->b, bn->reserve_s + step,
+                                "step 3: another solver iteration");
 }
 
 static void budget_problem(sk_budget_nlp *bn, skerry_nlp_problem *q)
@@ -351,7 +371,7 @@ static void budget_problem(sk_budget_nlp *bn, skerry_nlp_problem *q)
     q->jac_values = o->jac_values ? bn_jac_values : NULL;
     q->hess_structure = o->hess_structure ? bn_hess_structure : NULL;
     q->hess_values = o->hess_values ? bn_hess_values : NULL;
-    q->iterate = bn_iterate;
+    q->on_iteration = bn_iterate;
 }
 
 static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
@@ -412,11 +432,7 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
         opt.budget_s > 0.0)
         /* the back end's own clock test (or its wait for the solver lock) ended it */
         (void)sk_budget_would_fit(&c->budget, 1e300, "step 3: solver (the back end's clock)");
-    info->nlp_backend = be == skerry_nlp_backend_native() ? "native"
-#ifndef SKERRY_NO_HOST
-                      : be == skerry_nlp_backend_ipopt() ? "ipopt"
-#endif
-                      : "plug-in";
+    info->nlp_backend = sk_plan_backend_name(be);
     info->nlp_work_bytes = o->nres.work_used_bytes;
     if (o->nres.work_used_bytes > 0 && o->nres.work_used_bytes <= p->arena.cap - p->arena.used
         && p->arena.used + o->nres.work_used_bytes > p->arena.high)
@@ -491,7 +507,7 @@ static skerry_status ocp_accept(sk_plan_ctx *c, sk_ocp *o, sk_verify_out *vo, in
     info->energy_J = rep.energy_J;
     info->objective = rep.cost;
     info->ocp_ms = sk_planner_ms_since(c->p, o->t0);
-    sk_plan_keep(c, o->prob.w0, o->N, o->S, o->t_max);   /* for replanning */
+    sk_plan_keep(c, o->prob.w0, o->N, o->S, o->t_max, &o->prob, o->nlp, &o->cor);
     *done = 1;
     return o->nres.status == SKERRY_OK ? SKERRY_OK : SKERRY_W_BUDGET;
 }
@@ -606,17 +622,12 @@ static skerry_status ocp_fallback(sk_plan_ctx *c, sk_ocp *o, const sk_verify_out
 
 skerry_status sk_plan_step3(sk_plan_ctx *c)
 {
-    const struct skerry_nlp_backend *be = c->s->backend;
+    const struct skerry_nlp_backend *be = sk_plan_backend(c->s);
     sk_ocp o;
     sk_verify_out vo;
     skerry_status st;
     int done;
 
-#ifndef SKERRY_NO_HOST
-    if (!be) be = skerry_nlp_backend_ipopt();
-#else
-    if (!be) be = skerry_nlp_backend_native();   /* step 3 on bare metal */
-#endif
     if (!be || !be->solve) return SKERRY_E_BACKEND;
     memset(&o, 0, sizeof o);
     o.t0 = sk_planner_now(c->p);
@@ -655,7 +666,7 @@ skerry_status sk_plan_step3(sk_plan_ctx *c)
             sk_budget_would_fit(&c->budget, SK_COST_SAFETY * SK_COST_PROJECT_S * o.N +
                                                 predict_verify(&o) + predict_fallback(&o),
                                 "step 3: projection")) {
-            st = ocp_project(c, &o);
+            st = ocp_project(c, &o, sk_plan_projector());
             if (st != SKERRY_OK) return st;
         }
         if (sk_budget_check(&c->budget, "step 3: projection")) return sk_plan_budget_status(c);

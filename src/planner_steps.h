@@ -14,6 +14,10 @@
 #define SK_PLANNER_STEPS_H
 #include "planner_int.h"
 #include "warmstart.h"
+#include "verifier.h"
+#include "project.h"
+#include "nlp.h"
+#include "corridor.h"
 #include "budget.h"
 
 typedef struct sk_plan_ctx {
@@ -63,7 +67,20 @@ skerry_status sk_plan_step3(sk_plan_ctx *c);
 /* ---- replanning (planner_replan.c) ---- */
 /* Keeps a verified step-3 solution w (N intervals of S substeps over t_max) as the
    previous plan: into the slot that is not current, which then becomes current. */
-void sk_plan_keep(sk_plan_ctx *c, const double *w, int N, int S, double t_max);
+void sk_plan_keep(sk_plan_ctx *c, const double *w, int N, int S, double t_max,
+                  const skerry_nlp_problem *prob, const struct sk_nlp *nlp,
+                  const sk_corridor *cor);
+/* Warm replan: the corridors of the previous plan where they still hold (the new
+   guess point pts[q] satisfies every halfspace the previous plan had at the same
+   time), the freshly built ones (*cor) elsewhere; *cor is replaced by the merge (in
+   the arena). *kept = points that kept the previous corridor. */
+skerry_status sk_plan_tail_corridor(const sk_plan_ctx *c, sk_corridor *cor, const sk_vec2 *pts,
+                                    int N2, int S2, int *kept);
+/* Warm replan: the previous solution's multipliers moved onto the tail problem
+   (prob's mult arrays, zero where nothing maps; prob->warm_start = 1 when there
+   were any). */
+void sk_plan_tail_mult(const sk_plan_ctx *c, skerry_nlp_problem *prob,
+                       const struct sk_nlp *nlp, int N2, int S2);
 /* Makes the kept solution the previous plan when the call's status st is SKERRY_OK
    or SKERRY_W_BUDGET. */
 void sk_plan_keep_commit(skerry_planner *p, const sk_plan_ctx *c, skerry_status st);
@@ -94,15 +111,16 @@ void sk_plan_detail_tmax(skerry_info *info, double t_max_s, double t_min_s);
 /* One public sample from a state x = (north, east, psi, u, v, r) and inputs (X, N). */
 void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const double XN[2]);
 
-/* ---- verification of step 3's answers (planner_verify.c) ----
-   Host builds use src/host/verify.c (fine RK4 + analytic footprint distance + swept
-   libccd tests); bare-metal builds a portable conservative disc check. */
-typedef struct sk_verify_out {
-    int ok;
-    double min_clearance_m, goal_error_m, energy_J;
-    const char *why;           /* the first failed check, or "" */
-} sk_verify_out;
+/* ---- the built-in stages (planner_stages.c: host or bare metal) ---- */
+/* The settings' back end, else the built-in (Ipopt on hosts, the native one on bare metal). */
+const struct skerry_nlp_backend *sk_plan_backend(const skerry_settings *s);
+/* info.nlp_backend: "ipopt", "native" or "plug-in". */
+const char *sk_plan_backend_name(const struct skerry_nlp_backend *be);
+/* The projection (NULL on bare metal) and the verification of step 3. */
+const sk_projector *sk_plan_projector(void);
+const sk_verifier *sk_plan_verifier(void);
 
+/* ---- verification of step 3's answers (planner_verify.c) ---- */
 /* The NLP point w (N intervals, final time t_max), each interval flown from its node
    (the first from the start pose), the node gaps bounded (verify.h). Polls the
    call's budget: when it ends the check, vo->ok = 0 and the budget says so. */

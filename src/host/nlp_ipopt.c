@@ -12,7 +12,7 @@
  *   x. We copy x in every evaluation callback that is called with new_x = true; when
  *   the intermediate callback runs, the last such x is the accepted iterate (the line
  *   search stops at the first accepted trial point and the derivatives at it are then
- *   evaluated with new_x = false). That copy is what prob->iterate receives.
+ *   evaluated with new_x = false). That copy is what prob->on_iteration receives.
  * - Ipopt's ApplicationReturnStatus is mapped to skerry_status in sk_ipopt_status()
  *   only.
  * Compiles against Ipopt 3.11 (Bool = int, Number, Index; header in coin/) and 3.14
@@ -133,9 +133,9 @@ static sk_ipbool ip_iter(sk_ipidx alg_mod, sk_ipidx iter, sk_ipnum obj, sk_ipnum
     ipctx *c = ud;
     (void)alg_mod; (void)mu; (void)d_norm; (void)reg; (void)alpha_du; (void)alpha_pr; (void)ls;
     c->iter = iter;
-    if (c->prob->iterate
-        && !c->prob->iterate(c->prob->ctx, iter, obj, inf_pr, inf_du,
-                             c->have_x ? c->last_x : NULL)) {
+    if (c->prob->on_iteration
+        && c->prob->on_iteration(c->prob->ctx, iter, obj, inf_pr, inf_du,
+                                 c->have_x ? c->last_x : NULL) != 0) {
         c->user_stop = 1;
         return SK_IP_FALSE;
     }
@@ -335,6 +335,8 @@ static skerry_status ipopt_solve_unlocked(void *bctx, skerry_nlp_problem *prob,
             ok &= AddIpoptStrOption(ip, "derivative_test", "second-order") != 0;
         else if (opt->derivative_test >= 3)
             ok &= AddIpoptStrOption(ip, "derivative_test", "only-second-order") != 0;
+        if (prob->warm_start && prob->mult_g && prob->mult_w_l && prob->mult_w_u)
+            ok &= AddIpoptStrOption(ip, "warm_start_init_point", "yes") != 0;
         if (ok && opt->extra_options && add_extra(ip, opt->extra_options, NULL, 0) != 0) ok = 0;
         if (!ok) {
             free(c.last_x);
@@ -348,7 +350,8 @@ static skerry_status ipopt_solve_unlocked(void *bctx, skerry_nlp_problem *prob,
     SetIntermediateCallback(ip, ip_iter);
     t0 = mono_s();
     c.t0 = t_entry;   /* the budget counts from the call, waiting for the lock included */
-    raw = (int)IpoptSolve(ip, prob->w0, NULL, &obj, NULL, NULL, NULL, &c);
+    raw = (int)IpoptSolve(ip, prob->w0, NULL, &obj, prob->mult_g, prob->mult_w_l,
+                          prob->mult_w_u, &c);
     res->solver_ms = 1e3 * (mono_s() - t0);
     FreeIpoptProblem(ip);
     free(c.last_x);
