@@ -98,6 +98,24 @@ static void four_planners_in_four_threads_give_serial_bits(void **state)
     same_bits_in_threads(4);
 }
 
+/* the native NLP back end (no heap, work memory from each planner's own pool): two
+   planners in two threads give the bits of the same plans one at a time */
+static void native_back_end_in_two_threads_gives_serial_bits(void **state)
+{
+    skerry_settings ns = sset;
+    mt_result nref[NCASES], out[NCASES];
+    char err[200];
+    int i;
+    (void)state;
+    ns.backend = skerry_nlp_backend_native();
+    memset(out, 0, sizeof out);
+    assert_int_equal(mt_serial(&gmap.desc, NULL, &ns, cases, NCASES, nref, err, sizeof err), 0);
+    for (i = 0; i < NCASES; i++) assert_true(nref[i].n_trajectory > 0 && nref[i].iterations > 0);
+    assert_int_equal(mt_run(&gmap.desc, NULL, &ns, cases, NCASES, 2, NCASES / 2, out, err,
+                            sizeof err), 0);
+    for (i = 0; i < NCASES; i++) assert_true(mt_same(&out[i], &nref[i]));
+}
+
 /* ---- the exit guard: a tiny NLP whose objective callback calls exit(0) ---------- */
 static int calls_before_exit;
 static int q_f(void *c, const double *x, double *f)
@@ -182,6 +200,7 @@ int main(void)
         cmocka_unit_test(serial_reference_is_full_plans),
         cmocka_unit_test(two_planners_in_two_threads_give_serial_bits),
         cmocka_unit_test(four_planners_in_four_threads_give_serial_bits),
+        cmocka_unit_test(native_back_end_in_two_threads_gives_serial_bits),
         cmocka_unit_test(exit_during_a_solve_never_reports_success),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
