@@ -29,7 +29,7 @@ DEB_PKGS := coinor-libipopt-dev libsuitesparse-dev libccd-dev libcmocka-dev pkg-
 
 # ---- configuration ----------------------------------------------------------
 # Goals that need no host library: they never read or write $(CONFIG_MK).
-NOHOST_GOALS := lib help clean deps cross-deps fuzz-deps
+NOHOST_GOALS := lib help clean deps cross-deps fuzz-deps spdx-check
 ifneq ($(filter-out $(NOHOST_GOALS),$(or $(MAKECMDGOALS),all)),)
 include $(CONFIG_MK)
 endif
@@ -106,7 +106,7 @@ CORE_LIB := $(CORE_DIR)/libskerry.a
 CORE_OBJ := $(patsubst %.c,$(CORE_DIR)/%.o,$(CORE_SRC))
 
 .PHONY: all deps demo test check bench benches install install-check clean help \
-        nomalloc-check link-cycle-check lib tests plan_cli derivative-test FORCE
+        nomalloc-check link-cycle-check spdx-check lib tests plan_cli derivative-test FORCE
 
 CLI_TARGETS := $(if $(wildcard tools/plan_cli.c),$(CLI) plan_cli)
 
@@ -242,6 +242,14 @@ install-check: ## install into build/stage, build the README example with pkg-co
 	  $(CC) -std=c99 -Wall -Wextra -Werror -o $(IC_DIR)/use_skerry_$$form tests/install/use_skerry.c $$flags; \
 	  $(IC_DIR)/readme_$$form; $(IC_DIR)/use_skerry_$$form; done
 	@echo "install-check: passed (pkg-config --cflags --libs skerry, with and without --static)"
+
+# Every source file names its licence in its first lines (docs/licensing.md).
+SPDX_FILES = Makefile $(shell find src include tools tests ports .ci -type f \( -name '*.[ch]' -o -name '*.sh' \
+               -o -name '*.mk' -o -name '*.awk' -o -name '*.in' -o -name '*.dict' -o -name '*.supp' \
+               -o -name '*.ld' -o -path .ci/run \) -not -path 'tests/corpus/*' 2>/dev/null | sort)
+spdx-check: ## every source file carries an SPDX-License-Identifier line in its first 3 lines
+	@bad=0; for f in $(SPDX_FILES); do head -3 $$f | grep -q 'SPDX-License-Identifier:' || { echo "no SPDX line: $$f"; bad=1; }; done; \
+	if [ $$bad = 0 ]; then echo "spdx-check: $(words $(SPDX_FILES)) files tagged"; else exit 1; fi
 
 ##@ Other
 clean: ## remove build/, out/ and ./plan_cli
