@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # skerry — plain Makefile. `make help` lists the targets.
 #
 # Layout: src/ the portable core (libskerry.a), ports/ the port layer, tools/ plan_cli

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Fresh Debian 12 roots for CI (sourced by .ci/run; usable alone, as root):
 #   bash .ci/fresh-root.sh base            build the cached base tarball only
 #   bash .ci/fresh-root.sh run NAME CMD    unpack a fresh root, clone this checkout's

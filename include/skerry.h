@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * skerry — a portable C99 trajectory planner for autonomous surface vessels.
  *

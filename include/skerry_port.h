@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * skerry port layer: what a target supplies. The core calls nothing of the OS;
  * it reaches the outside world only through a skerry_port given to skerry_create().

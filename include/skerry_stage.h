@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * Stage interfaces: each pipeline stage sits behind a small struct of function
  * pointers plus a context pointer, so an integrator can plug in their own. The

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Cross builds of the portable core (issue: portability). Included by the Makefile.
 #
 # make cross-deps      Debian cross toolchains, qemu-user and arm64 test libraries

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Worst-case stack depth from GCC's -fcallgraph-info=su files (VCG text).
 # Usage: awk -f ports/stackdepth.awk build/cortex-m/**/*.ci [ROOT=func]
 # depth(f) = own frame of f + max depth of its callees, computed by relaxation over

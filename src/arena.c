@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 #include "arena.h"
 #include <stdint.h>
 #include <string.h>

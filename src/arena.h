@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The pool: a bump arena with mark/reset and high-water reporting. */
 #ifndef SK_ARENA_H
 #define SK_ARENA_H

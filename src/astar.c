@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* A* on a roadmap (CSR graph) with an indexed binary heap in the pool.
  *
  * Heuristic: Euclidean distance to the goal node, scaled by

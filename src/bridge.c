@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Roadmap bridges (roadmap.h, sk_roadmap_bridge).
  *
  * Why: the Voronoi roadmap keeps a circumcentre only when it keeps the clearance and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The plan call's budget and cancel hook (see budget.h). */
 #include "budget.h"
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* One budget over a whole plan call, and the supervisor's cancel hook.
 
    A plan call has a wall-clock budget (settings.budget_s, from the port clock) and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Per-point halfspace corridors (construction and guarantees in corridor.h). */
 #include <math.h>
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Per-point halfspace corridors: for each constrained point k (shooting nodes and
    RK4 substep points, numbered by the NLP), halfspaces a . p <= b in the north-east
    plane, already shrunk by the clearance, valid inside a trust region around the

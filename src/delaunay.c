@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * 2-D Delaunay triangulation: incremental insertion with Lawson flips.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* 2-D Delaunay triangulation of a point set, in the pool. */
 #ifndef SK_DELAUNAY_H
 #define SK_DELAUNAY_H

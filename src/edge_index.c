@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Spatial index over all map edges: a uniform bucket grid with CSR cell lists and a
    reference point per cell for fast, exact point-in-water queries. See edge_index.h
    for the layout. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Spatial index over all map edges (land rings, holes and the boundary): a uniform
    bucket grid, so a query costs about the number of nearby edges.
 

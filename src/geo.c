@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * geo: WGS84 latitude/longitude <-> the local NED frame about a map's origin.
  *

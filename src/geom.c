@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Plane geometry in the NED frame (x north, y east, metres). Every topological
    decision (do two segments touch, which side of a line) goes through the exact
    orient2d predicate; distances are ordinary floating point. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Plane geometry in the NED frame: x north, y east, metres. */
 #ifndef SK_GEOM_H
 #define SK_GEOM_H

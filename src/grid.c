@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Grid roadmap (the seed's original method) and the parts both roadmaps share:
  * parameter checks, start/goal connection, CSR assembly, union-find.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The map model: validation of a skerry_map_desc and its copy into the arena, the
    brute-force water test, and the message formatter of the core (no printf). */
 #include "map.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The map model inside the pool: a water boundary and land polygons with holes. */
 #ifndef SK_MAP_H
 #define SK_MAP_H

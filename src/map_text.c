@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Parser of the skerry map text format (docs/map-format.md). Reads exactly len bytes
    of text (no NUL terminator needed, NULs are errors), allocates only in the arena,
    and reports the 1-based line of every error. Two passes: the first checks and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Step 3 transcription: direct multiple shooting with RK4 substeps, exact first and
  * second derivatives by forward sensitivities and a backward adjoint through the
  * substeps. Solver-independent (no Ipopt here); layout documented in nlp.h. */

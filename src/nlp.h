@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Step 3 transcription: the direct multiple-shooting NLP (solver-independent).
  *
  * Variables, stage by stage (block-banded KKT):

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The native NLP back end: stage-wise primal-dual interior-point method (see
  * nlp_native.h for the method). Portable C99 and libm; memory only from opt->work. */
 #include "nlp_native.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The native NLP back end (skerry_nlp_backend_native): a primal-dual interior-point
  * method in the style of Ipopt (Wachter & Biegler 2006: slacks for inequality rows,
  * log barrier on bounds and slacks, monotone Fiacco-McCormick barrier update, filter

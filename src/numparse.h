@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Decimal number parsing for the core's text formats, without libc's strtod (which
    allocates on newlib and depends on the locale). */
 #ifndef SK_NUMPARSE_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The planner's lifecycle: status strings, limits and memory sizing, creation in the
    caller's buffer, the port clock and log, default settings.
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The plan context's helpers, shared by the steps: the prepared vessel, the name of
    the limit that ran out, public samples. */
 #include "planner_steps.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The planner object (private). Lives at the start of the caller's buffer; the rest
    of the buffer is one arena:
 

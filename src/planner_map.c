@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The planner: loading a map into the map region of the pool, map queries,
    and the roadmap of the last plan call. */
 #include "planner_int.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* skerry_plan: the request checks, the step sequence and the final status rules.
 
    step 1  roadmap (built-in Voronoi or grid, or the settings' plug-in) + search

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The previous plan (replanning): keeping a verified solution, the tail of the one
    kept as a warm replan's guess, states on it. Below the steps in the link order
    (step 3 keeps, skerry_replan in planner_replan.c reads).

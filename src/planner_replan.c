@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* skerry_replan: whether the previous plan applies, the warm replan from its tail,
    the full plan when it does not (see skerry.h; the previous plan's keeping is in
    planner_prev.c). Above planner_plan.c in the link order. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The built-in stages the planner uses when the settings name none: the one place
    where host and bare-metal builds differ in the planner.
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Step 1 of a plan call: the roadmap (built-in Voronoi or grid, or the settings'
    plug-in builder) and the search on it. */
 #include "planner_steps.h"

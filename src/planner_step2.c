@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Step 2 of a plan call: the refinement of the step-1 path and the warm start on the
    shooting grid of step 3.
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Step 3 of a plan call: the optimal control problem on the warm start's shooting
    grid, in phases:
 

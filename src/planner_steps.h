@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The plan call's context and its steps (private).
 
    skerry_plan (planner_plan.c) checks the request, prepares the context and runs

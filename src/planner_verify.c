@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Verification of step 3's answers through the verification stage (verifier.h):
    the job is the plan's vessel, map, start state, goal and clearance. */
 #include "planner_steps.h"

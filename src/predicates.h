@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Adaptive-exact geometric predicates (Shewchuk's method, written here). */
 #ifndef SK_PREDICATES_H
 #define SK_PREDICATES_H

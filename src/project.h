@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Gauss-Newton projection of a guess onto equality constraints c(w) = 0 (step 3:
    the warm start made dynamically feasible before the NLP solver starts).
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Step 2a: line-of-sight waypoint reduction and iterative corner cutting
    (Bhattacharya & Gavrilova 2008). See refine.h. */
 #include "refine.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Step 2a: path refinement (Bhattacharya & Gavrilova 2008).
  *
  *   1. greedy line-of-sight waypoint reduction: from the current waypoint, jump to the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The previous plan for replanning: storage, states on it, its time-shifted tail and
    the tail's energy. See replan.h. */
 #include "replan.h"

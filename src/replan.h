@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The previous plan, kept for replanning (skerry_replan).
  *
  * A verified step-3 solution is copied into one of two slots reserved right after the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* A roadmap: an undirected graph of points in water with edge lengths, CSR adjacency. */
 #ifndef SK_ROADMAP_H
 #define SK_ROADMAP_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The verification stage: is a step-3 answer safe to hand out?
 
    Two implementations behind one struct, as the roadmap builder and the NLP back end:

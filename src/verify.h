@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Verification of a step-3 result (host build only: uses libccd).
  *
  * sk_verify_run simulates the optimal inputs (piecewise constant on N equal intervals of

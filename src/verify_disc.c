@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The portable verifier (sk_verifier_disc): no host library, used by bare-metal
    builds and tested on the host beside the footprint verifier.
 

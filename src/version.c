@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* skerry_version(): the version string this library was compiled with. */
 #include "skerry.h"
 

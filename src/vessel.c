@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* 3-DOF vessel model as data, its derivatives, built-in profiles and the vessel file
  * parser. See vessel.h for the model equations. */
 #include "vessel.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Vessel model evaluation (data model of skerry_stage.h) and its derivatives.
  *
  * Model (Fossen 3-DOF): M nu_dot + C(nu) nu + D(nu) nu = tau, tau = [X, 0, N].

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Voronoi roadmap (DESIGN.md §5, the seed paper's step 1).
  *
  * Generators (sk_voronoi_generators, roadmap.h): by default every ring (boundary,

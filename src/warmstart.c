@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Step 2b: arcs at the corners, timing, steady-state states and inputs, Heun cost.
    See warmstart.h. */
 #include "warmstart.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Step 2b: the warm-start trajectory for the step-3 optimiser.
  *
  * Geometry: the refined polyline with a circle arc at every interior corner. The arc

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # plan_cli tests: every bad-input path gives one clear stderr line, the documented exit
 # code and leaves no output file behind; good runs write complete outputs whose JSON has
 # the contract fields. Run from the project root:  bash tests/cli_test.sh build/plan_cli

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* make derivative-test: Ipopt's derivative checker (second order: gradient, Jacobian
  * and Hessian of the Lagrangian against Ipopt's own finite differences) on the NLP of
  * a scenario planned through the public API.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # No link cycle among the library's objects: object A depends on B when A uses a
 # symbol B defines; the dependency graph must be acyclic (tsort reports a loop).
 # usage: tests/link_cycles.sh OBJ...

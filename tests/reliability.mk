@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Make fragment of the reliability checks (included by the Makefile).
 #
 # make tsan    the planners-in-threads test (tests/test_threads.c: 2 then 4 planners

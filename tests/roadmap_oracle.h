@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Brute-force oracles for the roadmap tests (test_grid.c, test_voronoi.c): plain
    floating-point geometry over every edge of a skerry_map_desc, independent of
    geom.c, map.c and the edge index. Header-only (static functions). */

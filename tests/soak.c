@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* soak: many full plans in one process on one planner (make soak).
 
    NCASES short random routes on the Stavanger map (0.4-0.8 km, seed 7) are planned in

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Arena: alignment, exhaustion, mark/reset, high-water, fault injection. */
 #include <stdarg.h>
 #include <stddef.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* A*: against brute-force O(n^2) Dijkstra on random geometric graphs, path validity,
    unreachable goals, bad arguments, and the out-of-memory loop. */
 #include <stdarg.h>

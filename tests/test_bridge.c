@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Roadmap bridges (sk_roadmap_bridge) and the step-1 searches on a bridged roadmap:
    every bridge keeps the clearance by brute force (tests/support/oracle.c), the old
    edges and nodes stay, and through a channel barely wider than twice the clearance,

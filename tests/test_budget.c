@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* One budget over the whole plan call, the port's cancel hook, honest fallbacks and
    solver fault injection, on a 2 km square map with one island.
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Charts through GDAL (tools/chart.c) on the NOAA cell US4MD81M of ../shared/charts,
  * checked against an independent oracle built here from the raw GDAL layers:
  *

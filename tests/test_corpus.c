@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Corpus replay through the public entry points: every file in tests/corpus/ goes
    through the same steps as the fuzz targets of tests/fuzz/ (a heap copy of exactly
    the file's bytes, so a read past the end shows under ASan and valgrind):

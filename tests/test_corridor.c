@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Halfspace corridors: every point of each corridor polygon keeps the clearance from
    every map edge (exact convex-polygon-to-segment distance by brute force over all
    edges, plus dense sampling), the guess point is inside, the corridor stays in the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Delaunay: every output is checked against independent oracles — brute-force empty
    circumcircles (exact incircle against every point), Euler's formula with a hull from
    an independent monotone chain, adjacency symmetry and edge matching, exact CCW, all

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Edge index: every query against brute force over all edges, on the real Stavanger
    and Frøya maps and on degenerate synthetic maps; OOM loop on the build. */
 #include <stdarg.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Fault injection for the whole planner through the public API (docs/design.md §9,
    tests; SQLite's OOM loop): the k-th pool allocation of a map load or of a
    steps=2 plan fails (sk_arena.fail_at, reached through the private planner struct)

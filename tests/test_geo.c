@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* geo: lat/lon <-> NED about an origin. Checked against an independent oracle (the
    haversine great-circle distance on the same sphere, and the north/east offsets of a
    point reached by a known bearing), round trips, and every argument error. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* GeoJSON import and projection, the six real maps against maps/README.md, error
    messages naming file/feature/reason, and the scenarios file reader. */
 #include <stdarg.h>

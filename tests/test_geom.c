@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Geometry: segment predicates against an exact integer oracle, distances against
    closed forms and dense sampling, point-in-ring against winding by angle sums,
    ring areas. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Grid roadmap: node set = brute-force set of free cell centres, edge set =
    brute-force set of clear 8-neighbour segments, path never enters land; errors,
    capacity, out-of-memory loop; the real Stavanger map. */

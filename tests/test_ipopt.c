@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Ipopt back end: HS071 to its published optimum (exact Hessian and L-BFGS), options,
    the wall-clock budget and the iterate callback, and short OCPs of the shooting NLP
    (straight and turning, open water and with a corridor) that converge to

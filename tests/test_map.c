@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Map validation (sk_map_build): every bad case gives its own error naming the ring
    and vertex; repairs are counted; orientation is normalised; the brute-force water
    test; the message formatter; OOM loop. */

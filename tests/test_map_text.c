@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* skerry map text parser: a good file (comments, blank lines, CRLF, no NUL
    terminator), each bad case with its message and line, validation errors naming the
    ring's line, OOM loop, and replay of every file in tests/corpus/. */

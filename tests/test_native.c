@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Native NLP back end: the Riccati step against a dense solve of the same KKT system,
    solutions against Ipopt's on small OCPs (objective, solution, feasibility, the
    final KKT residuals), every failure mode (iteration cap, budget, iterate callback,

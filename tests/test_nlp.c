@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Multiple-shooting NLP: every derivative block against central finite differences
    (dynamics Jacobian = RK4 interval sensitivities, corridor rows at RK4 substep points,
    cost gradient, full constraint Jacobian, Hessian of the Lagrangian with random

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* sk_parse_double against the host's correctly rounded strtod (glibc) as the oracle. */
 #include <stdarg.h>
 #include <stddef.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Planner: limits, memory sizing and creation in the caller's buffer, settings,
    status strings; map loading and queries; the plan call end to end. */
 #include <stdarg.h>

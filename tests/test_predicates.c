@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Predicates: orient2d and incircle signs against an exact big-integer oracle on
    near-degenerate inputs (points on lines and circles perturbed by single ulps, the
    "classroom" grid near a line, mixed magnitudes that make the coordinate differences

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Gauss-Newton projection: closed forms (circle, linear systems solved densely by the
    test), bounds, weights, structure checks, and the arena fault loop. */
 #include <stdarg.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Refinement (line of sight + corner cutting): length against the exact-shortest-path
    oracle (tests/support/oracle.c), clearance by brute force over every map edge, the
    oracle itself against a closed form, bad input, the out-of-memory loop, and the

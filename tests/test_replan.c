@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The previous plan kept for replanning (src/replan.c): states on it against a fine
    independent simulation, the time-shifted tail (nodes on the solution, the inputs'
    impulse kept), the tail energy against a fine trapezoid, storage limits, the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The start and goal states through the public API: the first trajectory sample is
    the REQUESTED start state for many random states (heading modulo 2 pi to 1e-9 rad,
    velocities to 1e-9), and an independent model simulated from that requested state

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Planners in threads: two, then four planners planning at the same time in their
    own threads give the same bits (trajectory, warm start, info numbers) as the same
    plans run one at a time on one planner; and an exit() inside an Ipopt solve never

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The verification stage: both implementations (the host's footprint verifier and
    the portable disc verifier of bare-metal builds) on the same runs beside, into and
    past an island, for solver points and for sampled poses; the disc bound is never

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Verification: footprint distance vs brute force, simulation vs a closed form and a
    much finer step, clearance verdicts beside and into an island (analytic and libccd
    swept checks), node defects, bounds, warm-start sample paths, argument errors. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Vessel model: derivatives against central finite differences (Telemetron and the
    coupled ferry), the closed-form Telemetron model of docs/design.md §3, steady-state inverse,
    RK4 against a fine reference, and the vessel file parser. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Voronoi roadmap: generators against an independent placement oracle (arc length,
    and the vertex rule) and their properties (on the ring, <= dd apart by arc length,
    >= 3 per ring, corners kept, the bounds the pruning relies on), every node in water

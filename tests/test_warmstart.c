@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Warm start: constant-speed timing and closed-form cost on a straight path, ramps
    meeting the boundary conditions, arc tangency and continuity, the sign of r, the
    steady-state inputs (nu_dot = 0 by the model), Heun cost against a fine independent

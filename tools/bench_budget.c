@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* bench_budget: one budget over the whole plan call, measured.
 
    On the headline (stavanger_north, scenario paper):

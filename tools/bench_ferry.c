@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* bench_ferry: the open-loop unstable ferry profile (skerry_vessel_ferry) on the
    bundled maps: every scenario of maps/scenarios.json (the headline and rand00..rand19
    per map) planned with the default settings and the ferry, budget BUDGET_S

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* bench_ipopt: step 3 on Ipopt over the bench scenarios, this build against another
  * build of the same program (e.g. the baseline commit), interleaved.
  *

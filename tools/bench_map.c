@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 #define _POSIX_C_SOURCE 199309L
 /* bench_map: load times of the bundled maps, split into JSON parse, GeoJSON load
    (parse + walk + projection), sk_map_build (validation + copy),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* bench_native: the native NLP back end against Ipopt, side by side in one run.
  *
  * Every plan goes through the public API with settings.backend set to a recording

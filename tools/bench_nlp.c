@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* bench_nlp: cost of one NLP callback round (f, grad, g, Jacobian, Hessian) per
  * shooting interval for N = 100..300, and the callback share of an Ipopt solve of a
  * representative OCP (a 7 km S-curve route, corridor rows at every node and RK4

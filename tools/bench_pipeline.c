@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* bench_pipeline: the seed paper's comparison (Bitar et al. 2019, Table 2) on our
    Stavanger map, the warm-start projection on/off, and the success rate over the
    random scenarios of every bundled clean map. Whole pipeline through the public

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* bench_planner: the whole pipeline through the public API on the bundled maps, and
    the memory the planner really uses against skerry_memsize().
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* bench_replan: plans from the vessel's real state, and replans from the last plan.
 
    1. Headline (stavanger_north, scenario "paper") from start headings 0, 45, ..., 315

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 #define _POSIX_C_SOURCE 199309L
 /* bench_route: how close step 1 + the refinement come to the exact shortest route.
  *

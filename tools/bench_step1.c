@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 #define _POSIX_C_SOURCE 199309L
 /* bench_step1: step 1 (roadmap + A*) on the real maps.
  *

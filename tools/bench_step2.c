@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 #define _POSIX_C_SOURCE 199309L
 /* bench_step2: step 2 (refinement + warm start) on the real Stavanger map.
  *

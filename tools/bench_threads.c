@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* bench_threads: planners in threads against the same plans one at a time.
 
    On the Stavanger map: NCASES random routes (1-3 km, seed 16) planned once each on

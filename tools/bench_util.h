@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Timing and statistics shared by the bench programs (tools/bench_*.c). Header-only
    (static inline) so that nothing of it is linked into plan_cli. Needs
    _POSIX_C_SOURCE >= 199309L before the first system header. */

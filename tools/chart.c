@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Charts and other vector maps through GDAL/OGR: see chart.h for the rules. */
 #define _POSIX_C_SOURCE 200809L
 #include "chart.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Charts and other vector maps through GDAL/OGR (tools only; the core never sees GDAL).
  *
  * chart_load() reads any vector dataset OGR opens (S-57 ENC cells with their updates

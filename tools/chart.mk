@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Make fragment of the chart reader (tools/chart.c, tools/cli_charts.c; included by the
 # Makefile). GDAL/OGR is used by the tools and tests only, never by the core (src/);
 # GDAL_CFLAGS and GDAL_LIBS come from build/config.mk.

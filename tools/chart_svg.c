@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* plan_cli --map M without a start and goal: the map drawn on its own (depth areas of a
  * chart shaded by depth, the no-go set over them, a lat/lon graticule), its extent
  * printed, and --export-map written. See cli_charts.h. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* plan_cli's chart and geo options (see cli_charts.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "cli_charts.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* plan_cli's chart and geo options, kept out of plan_cli.c (which calls these hooks):
  *
  *   --draft M, --under-keel M      the vessel's draft (else draft_m of --vessel) and the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Make fragment of the NLP module (included by the Makefile).
 #
 # make derivative-test: Ipopt's derivative checker, second order, on the NLP of the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* GeoJSON map import (libcjson) and the equirectangular projection; see geojson.h. */
 #include "geojson.h"
 #include "map.h"          /* sk_error_set: the core's message format */

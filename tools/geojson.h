@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* GeoJSON (RFC 7946) map import and the equirectangular projection of maps/README.md.
  *
  * Reads a FeatureCollection of Polygon / MultiPolygon features in WGS84 lon/lat (also

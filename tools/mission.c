@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* QGC WPL 110 missions and GPX tracks of a trajectory (see mission.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "mission.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Autopilot-ready outputs of a trajectory (tools only):
  *
  * QGC WPL 110, the plain-text mission format of QGroundControl and ArduPilot (Rover and

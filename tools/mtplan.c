@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Planners in threads (see mtplan.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "mtplan.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Planners in threads: K planners (K buffers, one map loaded in each) in K threads,
  * each running a list of plans at the same time as the others, and a fingerprint of
  * every result to compare with the same plans run one at a time. Used by

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* plan_cli outputs: atomic files, CSV, GeoJSON in lon/lat, JSON summary. */
 #define _XOPEN_SOURCE 700  /* realpath, lstat */
 #include "output.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * plan_cli outputs: atomic output files, the trajectory CSV, the GeoJSON of the
  * trajectory and paths in lon/lat, and a small hand-written JSON writer used for

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * plan_cli: plan a trajectory on a map file and write pictures, tables and a JSON
  * summary. See `plan_cli --help` and README "## plan_cli".

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Scenarios file reader (libcjson); see scenarios.h. */
 #include "scenarios.h"
 #include <cjson/cJSON.h>

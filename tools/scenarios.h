@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Scenarios file (maps/scenarios.json): named start/goal pairs per map.
  *
  * Structure: {"clearance_m": C, "maps": {NAME: {"file": F, "origin": {"lon", "lat"},

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* SVG writer for plan_cli: map picture (north up) and state/input time series. */
 #include "svg.h"
 

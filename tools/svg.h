@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * SVG pictures written by our own code: the map with roadmap, paths and trajectory
  * (north up), and the time series of states and inputs (like the seed's Figure 5).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * Example firmware for a Cortex-M7 (double-precision FPU): steps 1-3 of skerry on the
  * bundled Stavanger map (compiled in by ports/baremetal/map2c), with the planner's

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * fw_compare (host tool of the Cortex-M example): plans the firmware's scenario on the
  * host exactly as ports/baremetal/firmware_example.c does on the target (steps 1-3,

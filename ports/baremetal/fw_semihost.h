@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Semihosting I/O of the firmware example (ports/baremetal/startup_m7.c). */
 #ifndef FW_SEMIHOST_H
 #define FW_SEMIHOST_H

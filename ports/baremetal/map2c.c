@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * map2c (host build tool of the Cortex-M example): converts a GeoJSON map and one of
  * its scenarios into C arrays for ports/baremetal/firmware_example.c, and sizes the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Memory of the MPS2 AN500 board (Cortex-M7) as QEMU models it (qemu-system-arm -M
    mps2-an500): 4 MB SSRAM1 at 0 for code and read-only data, 4 MB SSRAM2/3 at
    0x20000000 for data, bss and the stack, 16 MB PSRAM at 0x60000000 for the planner's

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Bare-metal port: no OS. The integrator supplies a monotonic clock (e.g. from a
    SysTick or DWT cycle counter) and a log sink (e.g. a UART writer); either may be
    NULL. There is no file system: maps come from memory (skerry_load_map_text or

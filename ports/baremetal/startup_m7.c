@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Minimal start-up for the firmware example on a Cortex-M7 under QEMU (MPS2 AN500):
    vector table, FPU on, .data copied and .bss zeroed, main(), and the exit reported
    through ARM semihosting (the only I/O the example uses: SYS_WRITE0 for text,

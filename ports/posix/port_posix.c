@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* POSIX port: monotonic clock, stderr log, stdio file read. */
 #define _POSIX_C_SOURCE 200809L
 #include "skerry_port.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The Ipopt back end: the only file that includes Ipopt (its C interface,
  * IpStdCInterface.h). Host builds only; Ipopt's own heap use is the documented
  * exception to the no-malloc rule of the core.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Gauss-Newton projection onto c(w) = 0 with SuiteSparse AMD + LDL (see project.h). */
 #include <math.h>
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Verification: fine simulation + hull-footprint clearance (analytic and libccd GJK
    on swept hulls). See verify.h. */
 #include <math.h>

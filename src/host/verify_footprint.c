@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The host verifier (sk_verifier_footprint): src/host/verify.c behind the
    verification stage. The solution is flown per interval from the NLP's node states
    (sk_verify_run's default mode); the warm-start poses are checked by

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Robustness tooling (docs/design.md §9, tests): libFuzzer targets and valgrind.
 # Included by the top-level Makefile. None of this runs in `make test`; the corpus
 # the fuzzers found is replayed by tests/test_corpus.c (and tests/test_map_text.c).

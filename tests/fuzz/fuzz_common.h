@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Shared by the libFuzzer targets in tests/fuzz/ (and by tests/test_corpus.c, which
    replays the corpus through the same steps): a planner in a heap buffer with small
    limits, and a steps=2 plan whose start, goal and settings are derived from the input

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* libFuzzer target: bytes -> geojson_load (tools/geojson.h) -> skerry_set_map; when
    the map is accepted, a steps=2 plan with start, goal and settings derived from the
    bytes. Errors must name the source; geojson_free releases everything (LeakSanitizer

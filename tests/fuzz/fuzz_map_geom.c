@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* libFuzzer target: bytes -> a syntactically valid skerry text map (so that the
    fuzzer spends its time on geometry, not on the parser) -> skerry_load_map_text ->
    when the map is accepted, the steps=2 plan of fuzz_common.h. Small integer

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* libFuzzer target: bytes -> skerry_load_map_text on a planner; when the map loads, a
    steps=2 plan with start, goal and settings derived from the bytes. An error must
    come with a message that names the source. */

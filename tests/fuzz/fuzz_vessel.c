@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* libFuzzer target: bytes -> skerry_vessel_parse (include/skerry_stage.h). An error
    must name the source; an accepted vessel must have the properties the parser
    promises (finite inertia and inverse, valid ranges) and is then used for a steps=2

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* make install-check: a main for the README's API example (extracted from README.md into
    build/install/readme_api.c), built against the installed skerry with pkg-config only.
    The map is a skerry text map around the example's start (3960, -4615) and goal

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Built against an installed skerry (make install-check): headers, both libraries and
    skerry.pc must be enough to create a planner, load a map and plan steps 1-2. */
 #include <skerry.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Test support: real maps and brute-force oracles; see maps.h. */
 #include "maps.h"
 #include "predicates.h"

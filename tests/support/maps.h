@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Test support: load the real maps of maps/ (GeoJSON) into an sk_map and its edge
  * index, and brute-force oracles over all map edges (independent of the edge grid).
  *

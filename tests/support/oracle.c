@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Exact shortest path with clearance: tangent visibility graph + Dijkstra. See
    oracle.h. Own primitives on purpose: it must not share code with what it checks. */
 #include "oracle.h"

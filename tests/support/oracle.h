@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Test oracle: the exact shortest path with clearance among polygonal land, and brute
  * force clearance measurements. Independent of src/refine.c, src/warmstart.c and of
  * the edge index: it has its own geometry primitives and its own bucket grid, and
