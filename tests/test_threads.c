@@ -40,6 +40,10 @@ static int setup(void **state)
         return -1;
     }
     skerry_settings_default(&sset);
+    /* no wall-clock budget: the test compares bits, not speed. With the default 10 s a
+       planner waiting for the one-at-a-time Ipopt solve under TSan on a loaded machine
+       (CI, load average 16) ran out before its turn and returned the warm start. */
+    sset.budget_s = 0.0;
     /* short routes (0.8-1.6 km) so the whole file stays a few seconds */
     n = mt_random_cases(&gmap.desc, sset.clearance_m, 40.0, 800.0, 1600.0, 16u, cases, NCASES);
     if (n != NCASES) { fprintf(stderr, "only %d cases\n", n); return -1; }
