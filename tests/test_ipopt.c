@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* Ipopt back end: HS071 to its published optimum (exact Hessian and L-BFGS), options,
    the wall-clock budget and the iterate callback, and short OCPs of the shooting NLP
    (straight and turning, open water and with a corridor) that converge to
@@ -126,7 +127,7 @@ static int stop_at_3(void *ctx, int iter, double obj, double inf_pr, double inf_
     (void)obj; (void)inf_pr; (void)inf_du;
     if (w) seen[1] = 1;
     seen[0] = iter;
-    return iter < 3;
+    return iter >= 3;   /* nonzero: stop */
 }
 
 static void budget_and_iterate_callback_stop_the_solve(void **state)
@@ -149,7 +150,7 @@ static void budget_and_iterate_callback_stop_the_solve(void **state)
     /* the iterate callback stops at iteration 3 and saw an iterate */
     hs071(&p, x);
     p.ctx = seen;
-    p.iterate = stop_at_3;
+    p.on_iteration = stop_at_3;
     opts_default(&o);
     assert_int_equal(be->solve(be->ctx, &p, &o, &r), SKERRY_W_BUDGET);
     assert_int_equal(seen[0], 3);
