@@ -268,7 +268,7 @@ typedef struct skerry_settings {
                                      none. skerry_ipopt_check_options() checks them;
                                      an option Ipopt rejects makes the plan
                                      SKERRY_E_BACKEND. Must outlive the plan call. */
-    /* --- appended: the step-1 search (src/astar.c, src/bridge.c) --- */
+    /* the step-1 search (src/astar.c, src/bridge.c) */
     int search;                   /* skerry_search_kind (default SKERRY_SEARCH_BEST) */
     int roadmap_bridges;          /* Voronoi roadmap: 1 bridges over its breaks (chain
                                      ends linked by clear segments within 2 dd;
@@ -342,7 +342,7 @@ typedef struct skerry_info {
                                  SKERRY_E_NOMEM: "pool (skerry_memsize)"): the name
                                  of info.limit, skerry_limit_name() */
     skerry_limit limit;       /* the same limit as an enum (SKERRY_LIMIT_NONE if none) */
-    /* --- appended: the start and goal states, replanning --- */
+    /* the start and goal states, replanning */
     int start_manoeuvre;  /* how the warm start leaves the start state: 0 none needed
                              (already along the route), 1 a turn on the spot (at rest),
                              2 an arc within the yaw-rate limit (underway), 3 braking
@@ -375,7 +375,7 @@ typedef struct skerry_info {
        fails one of these, no trajectory is returned and fallback_text says which
        (e.g. "the warm start breaks the vessel's input bounds"); "" otherwise. */
     const char *fallback_text;
-    /* --- appended: step-1 search --- */
+    /* step-1 search */
     int roadmap_bridges;  /* bridges added to the Voronoi roadmap (settings
                              roadmap_bridges), 0 when none */
     int search_used;      /* the search whose path was kept: SKERRY_SEARCH_ASTAR or

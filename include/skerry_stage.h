@@ -102,7 +102,7 @@ typedef struct skerry_nlp_problem {
     int (*on_iteration)(void *ctx, int iter, double obj, double inf_pr, double inf_du,
                         const double *w_or_null);
     const skerry_nlp_stages *stages;   /* optional stage structure, or NULL */
-    /* --- appended: multipliers (optional, NULL: none) --- mult_g (m values), mult_w_l
+    /* multipliers (optional, NULL: none): mult_g (m values), mult_w_l
        and mult_w_u (n each, >= 0) of the constraints and the lower and upper variable
        bounds: on return the solution's (back ends that have them fill them); on entry
        the initial ones when warm_start = 1 (a replan from a previous solution) */

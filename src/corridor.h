@@ -52,7 +52,7 @@ typedef struct sk_corridor {
     double *a;           /* 2 per halfspace (north, east components, unit normal) */
     double *b;           /* 1 per halfspace */
     int nhs;
-    /* appended: diagnostics of the construction */
+    /* diagnostics of the construction */
     unsigned char *flag; /* npts: SK_CORRIDOR_* bits per point */
     int n_shifted;       /* points with SK_CORRIDOR_SHIFTED or SK_CORRIDOR_LAND */
     int n_shrunk;        /* points with SK_CORRIDOR_SHRUNK */

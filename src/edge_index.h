@@ -29,7 +29,7 @@ typedef struct sk_edge_index {
     int *cell_edges;
     /* query scratch: stamp per edge to avoid testing an edge twice */
     unsigned *stamp; unsigned cur;
-    /* --- appended: per-cell reference points for point-in-water ------------- */
+    /* per-cell reference points for point-in-water */
     sk_vec2 *cell_ref;         /* reference point of each cell (on no edge) */
     int *cell_wl;              /* land winding number at the reference point (number
                                   of land polygons containing it) */
@@ -60,8 +60,8 @@ size_t sk_edge_index_bytes(const sk_map *m);
    that no edge comes near gets its side, one exact point-in-water test per group of
    such sub-cells joined by sides unless the group touches a done neighbour cell's.
    Costs a clip of every listed edge against the sub-cells its box covers plus those
-   tests (Stavanger 1.0 ms, about three times the index itself; Frøya clean 7 ms), and
-   sk_edge_index_sides_bytes of the arena. SKERRY_E_NOMEM when the arena runs out
+   tests (timings: docs/benchmarks.md, "Memory"), and sk_edge_index_sides_bytes of the
+   arena. SKERRY_E_NOMEM when the arena runs out
    (sub_side stays NULL), SKERRY_E_ARG for a NULL or unbuilt index. */
 skerry_status sk_edge_index_build_sides(sk_edge_index *ix, sk_arena *a);
 size_t sk_edge_index_sides_bytes(const sk_edge_index *ix);
@@ -81,7 +81,6 @@ int sk_edge_index_segment_blocker(sk_edge_index *ix, sk_vec2 a, sk_vec2 b, doubl
 /* 1 if p is in water and at least clearance_m from every edge. */
 int sk_edge_index_point_free(sk_edge_index *ix, sk_vec2 p, double clearance_m);
 
-/* --- appended ------------------------------------------------------------------ */
 /* Fast sk_map_in_water: 1 if p is inside the boundary and outside all land (holes
    are water); 0 otherwise, and 0 for points exactly on an edge (or non-finite).
    Cost: the edges of p's cell. */

@@ -11,10 +11,11 @@
  * factor); docs/geo.md gives the numbers. Pure arithmetic, no state.
  */
 #include "skerry.h"
+#include "common.h"
 
 #include <math.h>
 
-#define GEO_D2R (3.14159265358979323846 / 180.0)
+#define GEO_D2R SK_DEG
 
 static int geo_ok_origin(double lat0_deg, double lon0_deg)
 {

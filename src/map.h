@@ -42,7 +42,7 @@ void sk_error_set(skerry_error *e, skerry_status st, const char *source, int lin
                   int feature, int ring, int vertex, const char *reason);
 
 
-/* --- appended: a tiny string builder for messages (no printf in the core) ------ */
+/* a tiny string builder for messages (no printf in the core) */
 typedef struct sk_strbuf { char *buf; size_t cap, len; } sk_strbuf;
 /* buf[0..cap-1] receives a NUL-terminated string; text beyond cap-1 is cut. */
 void sk_sb_init(sk_strbuf *sb, char *buf, size_t cap);

@@ -2,6 +2,7 @@
  * second derivatives by forward sensitivities and a backward adjoint through the
  * substeps. Solver-independent (no Ipopt here); layout documented in nlp.h. */
 #include "nlp.h"
+#include "common.h"
 #include "vessel.h"
 #include <math.h>
 #include <string.h>
@@ -44,9 +45,9 @@ struct sk_nlp {
 
 void sk_nlp_weights_default(sk_nlp_weights *w)
 {
-    w->K_e = 1.0;
-    w->K_t_W = 5000.0;
-    w->sigma_r_rad = 1.5 * 3.14159265358979323846 / 180.0;
+    w->K_e = SK_DEFAULT_K_E;
+    w->K_t_W = SK_DEFAULT_K_T_W;
+    w->sigma_r_rad = SK_DEFAULT_SIGMA_R_RAD;
     w->eps_power_W = 10.0;
     w->obj_scale = 1e-5;
 }
@@ -642,7 +643,7 @@ static int cb_hess_values(void *ctx, const double *w, double obj_factor,
 
 static double wrap_near(double ang, double ref)
 {
-    const double tp = 2.0 * 3.14159265358979323846;
+    const double tp = 2.0 * SK_PI;
     return ang + tp * floor((ref - ang) / tp + 0.5);
 }
 

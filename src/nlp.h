@@ -96,7 +96,6 @@ typedef struct sk_nlp_setup {
                                              cheaper). 0 (default): allocated if the pool
                                              keeps at least as much free after it;
                                              1: required; -1: never. Results are identical. */
-    /* --- appended --- */
     double goal_u_mps;                    /* arrival surge speed u(x_N) (default 0: at
                                              rest; v and r end at 0); within the vessel's
                                              u bounds */

@@ -11,6 +11,7 @@
      planner_step3.c  step 3: corridors, NLP, projection, back end, fallback
      planner_verify.c verification of step 3's answers (host or portable) */
 #include "planner_int.h"
+#include "common.h"
 #include "nlp.h"
 #include "nlp_native.h"
 #include <stdint.h>
@@ -95,14 +96,8 @@ void skerry_error_clear(skerry_error *e)
              + P * SK_MEM_PER_WAYPOINT + I * SK_MEM_PER_INTERVAL   (plan work)
 
    with V = max_map_vertices, R = max_map_rings, G = max_generators, N = max_nodes,
-   P = max_path, I = max_intervals. Calibration (measured high-water marks, see
-   README "Memory"): the map region takes 108-115 B per vertex, rings included (16 B
-   per edge-index cell of it is the side raster, at most 2 cells per edge; plus 16 B
-   per vertex and 24 B per ring for the parsed text); the Voronoi roadmap about
-   155 B per generator plus 155 B per node (Delaunay peaks at about 160 B per
-   point); the 8-connected grid about 140 B per cell, i.e. 237 B per water node on
-   Stavanger at 50 m; step 3 about 11.3 KB per 5 s interval (4 RK4 substep points;
-   least-squares slope over the 21 Stavanger scenarios).
+   P = max_path, I = max_intervals. Each allowance covers the measured high-water
+   per item with a margin (the measurements: docs/benchmarks.md, "Memory").
    The planner enforces what the formula assumes: a grid has at most max_nodes
    cells, and step 3 at most 4 * max_intervals constrained substep points
    (SK_SUBSTEPS_PER_INTERVAL_BUDGET): beyond them SKERRY_E_CAPACITY names the limit. */
@@ -246,9 +241,9 @@ void skerry_settings_default(skerry_settings *s)
     s->budget_s = 10.0;
     s->project_warmstart = 1;
     s->lbfgs = 0;
-    s->K_e = 1.0;
-    s->K_t_W = 5000.0;
-    s->sigma_r_rad = 1.5 * 3.14159265358979323846 / 180.0;
+    s->K_e = SK_DEFAULT_K_E;
+    s->K_t_W = SK_DEFAULT_K_T_W;
+    s->sigma_r_rad = SK_DEFAULT_SIGMA_R_RAD;
     s->goal_heading_set = 0;
     s->verbose = 0;
     s->ipopt_max_iter = 300;

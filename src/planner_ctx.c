@@ -1,6 +1,7 @@
 /* The plan context's helpers, shared by the steps: the prepared vessel, the name of
    the limit that ran out, public samples. */
 #include "planner_steps.h"
+#include "common.h"
 #include "vessel.h"
 #include "numparse.h"
 #include <math.h>
@@ -67,7 +68,7 @@ void sk_plan_detail_tmax(skerry_info *info, double t_max_s, double t_min_s)
     sk_text_add(b, cap, " s (leave t_max unset to get a feasible one)");
 }
 
-#define SK_PLAN_PI 3.14159265358979323846
+#define SK_PLAN_PI SK_PI
 
 skerry_status sk_plan_check_states(sk_plan_ctx *c)
 {

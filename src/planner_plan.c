@@ -7,27 +7,27 @@
    Memory: the arena is reset to the end of the map region at the start of every
    call; the results stay in the pool until the next call. */
 #include "planner_steps.h"
+#include "common.h"
 #include <string.h>
 
-static int finite(double x) { return (x - x) == 0.0; }
 
 static int pose_finite(const skerry_pose *q)
 {
-    return finite(q->north_m) && finite(q->east_m) && finite(q->psi_rad) &&
-           finite(q->u_mps) && finite(q->v_mps) && finite(q->r_radps);
+    return sk_finite(q->north_m) && sk_finite(q->east_m) && sk_finite(q->psi_rad) &&
+           sk_finite(q->u_mps) && sk_finite(q->v_mps) && sk_finite(q->r_radps);
 }
 
 static int settings_valid(const skerry_settings *s)
 {
     if (s->roadmap != SKERRY_ROADMAP_VORONOI && s->roadmap != SKERRY_ROADMAP_GRID &&
         !(s->roadmap == SKERRY_ROADMAP_PLUGIN && s->roadmap_builder)) return 0;
-    if (!finite(s->dd_m) || s->dd_m < 1.0 || s->dd_m > 1.0e5) return 0;
-    if (!finite(s->clearance_m) || s->clearance_m < 0.0 || s->clearance_m > 1.0e4) return 0;
+    if (!sk_finite(s->dd_m) || s->dd_m < 1.0 || s->dd_m > 1.0e5) return 0;
+    if (!sk_finite(s->clearance_m) || s->clearance_m < 0.0 || s->clearance_m > 1.0e4) return 0;
     if (s->steps < 1 || s->steps > 3) return 0;
-    if (!finite(s->u_nom_mps) || s->u_nom_mps <= 0.0 || s->u_nom_mps > 100.0) return 0;
-    if (!finite(s->t_max_s) || s->t_max_s > 1.0e7) return 0;
+    if (!sk_finite(s->u_nom_mps) || s->u_nom_mps <= 0.0 || s->u_nom_mps > 100.0) return 0;
+    if (!sk_finite(s->t_max_s) || s->t_max_s > 1.0e7) return 0;
     if (s->intervals < 0) return 0;
-    if (!finite(s->budget_s)) return 0;
+    if (!sk_finite(s->budget_s)) return 0;
     if (s->project_warmstart != 0 && s->project_warmstart != 1) return 0;
     if (s->lbfgs != 0 && s->lbfgs != 1) return 0;
     if (s->initial_guess != 0 && s->initial_guess != 1) return 0;
@@ -35,9 +35,9 @@ static int settings_valid(const skerry_settings *s)
         s->search != SKERRY_SEARCH_BEST)
         return 0;
     if (s->roadmap_bridges != 0 && s->roadmap_bridges != 1) return 0;
-    if (!finite(s->K_e) || s->K_e < 0.0) return 0;
-    if (!finite(s->K_t_W) || s->K_t_W < 0.0) return 0;
-    if (!finite(s->sigma_r_rad) || s->sigma_r_rad <= 0.0) return 0;
+    if (!sk_finite(s->K_e) || s->K_e < 0.0) return 0;
+    if (!sk_finite(s->K_t_W) || s->K_t_W < 0.0) return 0;
+    if (!sk_finite(s->sigma_r_rad) || s->sigma_r_rad <= 0.0) return 0;
     if (s->goal_heading_set != 0 && s->goal_heading_set != 1) return 0;
     if (s->ipopt_max_iter < 1 || s->ipopt_max_iter > 1000000) return 0;
     if (s->roadmap_builder && !s->roadmap_builder->build) return 0;

@@ -11,10 +11,10 @@
    leaves the previous plan as it was. A warm replan reads the current slot (its tail
    becomes step 3's guess) while it writes the other. */
 #include "planner_steps.h"
+#include "common.h"
 #include <math.h>
 #include <string.h>
 
-static int finite(double x) { return (x - x) == 0.0; }
 
 /* the previous interval new interval 0 starts in (nearest node) */
 static int tail_shift(const sk_prev_plan *pp, double t_s)
@@ -226,7 +226,7 @@ skerry_status skerry_plan_state_at(const skerry_planner *p, double t_s, skerry_p
 {
     const sk_prev_plan *pp;
     double x[6], XN[2];
-    if (!sk_planner_valid(p) || !out || !finite(t_s)) return SKERRY_E_ARG;
+    if (!sk_planner_valid(p) || !out || !sk_finite(t_s)) return SKERRY_E_ARG;
     pp = &p->prev[p->prev_cur];
     if (!pp->valid) return SKERRY_E_ARG;
     sk_prev_state(pp, &pp->vessel, t_s, x, XN);

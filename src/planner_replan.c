@@ -2,25 +2,25 @@
    the full plan when it does not (see skerry.h; the previous plan's keeping is in
    planner_prev.c). Above planner_plan.c in the link order. */
 #include "planner_steps.h"
+#include "common.h"
 #include "vessel.h"
 #include "nlp.h"
 #include "numparse.h"
 #include <math.h>
 #include <string.h>
 
-#define SK_RP_PI 3.14159265358979323846
+#define SK_RP_PI SK_PI
 #define SK_RP_MAX_OFF_M 100.0             /* state this far from the previous plan:
                                              a full plan */
 #define SK_RP_MAX_OFF_RAD (60.0 * SK_RP_PI / 180.0)
 #define SK_RP_MAX_OFF_MPS 2.0
 #define SK_RP_MIN_LEFT 2                  /* intervals of the previous plan left */
 
-static int finite(double x) { return (x - x) == 0.0; }
 
 static int pose_finite(const skerry_pose *q)
 {
-    return finite(q->north_m) && finite(q->east_m) && finite(q->psi_rad) &&
-           finite(q->u_mps) && finite(q->v_mps) && finite(q->r_radps);
+    return sk_finite(q->north_m) && sk_finite(q->east_m) && sk_finite(q->psi_rad) &&
+           sk_finite(q->u_mps) && sk_finite(q->v_mps) && sk_finite(q->r_radps);
 }
 
 static double wrap_pi(double a)
@@ -107,7 +107,7 @@ skerry_status skerry_replan(skerry_planner *p, double t_s, const skerry_pose *cu
     clear_out(res, info);
     if (!s) { skerry_settings_default(&defs); s = &defs; }
     /* bad input changes nothing (not even the previous call's results) */
-    if (!sk_planner_valid(p) || !current || !goal || !finite(t_s) || !pose_finite(current) ||
+    if (!sk_planner_valid(p) || !current || !goal || !sk_finite(t_s) || !pose_finite(current) ||
         !pose_finite(goal)) {
         st = SKERRY_E_ARG;
         goto out;

@@ -1,12 +1,12 @@
 /* Step 1 of a plan call: the roadmap (built-in Voronoi or grid, or the settings'
    plug-in builder) and the search on it. */
 #include "planner_steps.h"
+#include "common.h"
 #include "roadmap.h"
 #include "refine.h"
 #include <math.h>
 #include <string.h>
 
-static int finite(double x) { return (x - x) == 0.0; }
 
 /* The plug-in's output against its contract: counts within capacity, indices in
    range, finite node coordinates, start_node at start and goal_node at goal (within
@@ -21,7 +21,7 @@ static skerry_status plugin_check(const skerry_roadmap_out *out, int max_nodes,
         out->goal_node < 0 || out->goal_node >= out->nn)
         return SKERRY_E_ARG;
     for (i = 0; i < out->nn; i++)
-        if (!finite(out->node[i].north_m) || !finite(out->node[i].east_m)) return SKERRY_E_ARG;
+        if (!sk_finite(out->node[i].north_m) || !sk_finite(out->node[i].east_m)) return SKERRY_E_ARG;
     if (sk_v2_dist(sk_v2(out->node[out->start_node].north_m, out->node[out->start_node].east_m), start) > 1e-6 ||
         sk_v2_dist(sk_v2(out->node[out->goal_node].north_m, out->node[out->goal_node].east_m), goal) > 1e-6)
         return SKERRY_E_ARG;

@@ -12,6 +12,7 @@
    constrained points and for the difference between the NLP's RK4 and the fine
    simulation of the verification. */
 #include "planner_steps.h"
+#include "common.h"
 #include "vessel.h"
 #include "corridor.h"
 #include "nlp.h"
@@ -523,7 +524,7 @@ static int starts_at_start(const sk_plan_ctx *c, const skerry_sample *q)
 {
     const skerry_pose *a = c->start_pose;
     double dpsi = q->psi_rad - a->psi_rad;
-    dpsi -= 6.283185307179586 * floor(dpsi / 6.283185307179586 + 0.5);
+    dpsi -= SK_TWO_PI * floor(dpsi / SK_TWO_PI + 0.5);
     return hypot(q->north_m - a->north_m, q->east_m - a->east_m) <= SK_START_GAP_M &&
            fabs(dpsi) <= SK_START_GAP_RAD && fabs(q->u_mps - a->u_mps) <= SK_START_GAP_MPS &&
            fabs(q->v_mps - a->v_mps) <= SK_START_GAP_MPS &&

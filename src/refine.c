@@ -1,6 +1,7 @@
 /* Step 2a: line-of-sight waypoint reduction and iterative corner cutting
    (Bhattacharya & Gavrilova 2008). See refine.h. */
 #include "refine.h"
+#include "common.h"
 #include "predicates.h"
 #include <math.h>
 #include <string.h>
@@ -12,7 +13,6 @@
 #define SK_FLIP_MAX_CELLS 65536      /* index cells in the box of one blocking query */
 #define SK_RING_MEMO 4               /* edge distances a nearest-ring scan keeps */
 
-static int finite(double x) { return (x - x) == 0.0; }
 
 void sk_refine_params_default(sk_refine_params *p, double clearance_m)
 {
@@ -997,9 +997,9 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
     out->converged = 0; out->saturated = 0; out->flips = 0;
     out->memo_hits = 0;
     if (!path || !ix || !prm || !a || n < 2) return SKERRY_E_ARG;
-    if (!finite(prm->clearance_m) || prm->clearance_m < 0.0 || !finite(prm->tol_abs_m) ||
-        prm->tol_abs_m < 0.0 || !finite(prm->tol_rel) || prm->tol_rel < 0.0 ||
-        !finite(prm->min_cut_gain_m) || prm->min_cut_gain_m <= 0.0 ||
+    if (!sk_finite(prm->clearance_m) || prm->clearance_m < 0.0 || !sk_finite(prm->tol_abs_m) ||
+        prm->tol_abs_m < 0.0 || !sk_finite(prm->tol_rel) || prm->tol_rel < 0.0 ||
+        !sk_finite(prm->min_cut_gain_m) || prm->min_cut_gain_m <= 0.0 ||
         prm->max_passes < 0 || prm->bisect_iters < 0 || prm->bisect_iters > 200 ||
         prm->max_flips < 0 || prm->max_flip_evals < 0)
         return SKERRY_E_ARG;
@@ -1007,7 +1007,7 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
     if (cap < 2) return SKERRY_E_ARG;
     if (n > cap) return SKERRY_E_CAPACITY;
     for (i = 0; i < n; i++)
-        if (!finite(path[i].x) || !finite(path[i].y)) return SKERRY_E_ARG;
+        if (!sk_finite(path[i].x) || !sk_finite(path[i].y)) return SKERRY_E_ARG;
     r.ix = ix; r.c = prm->clearance_m; r.checks = 0; r.hits = 0;
     r.memo.mask = 0; r.memo.pmask = 0;
     r.nhint = r.hnext = 0;

@@ -31,8 +31,8 @@
  * fused multiply-adds (checked: no fmadd/fmsub in the aarch64 objects), so the output
  * is bit-identical on IEEE-754 double targets for the same input path; measured
  * identical on x86-64 and aarch64 (qemu) for 18 Stavanger scenarios.
- * Cost: a flip search costs O(nodes^2) per lazy A* run plus its segment checks;
- * step 2 on the Stavanger headline takes about 0.8 ms (bench_step2). */
+ * Cost: a flip search costs O(nodes^2) per lazy A* run plus its segment checks
+ * (timings: bench_step2, docs/benchmarks.md). */
 #ifndef SK_REFINE_H
 #define SK_REFINE_H
 #include "edge_index.h"
@@ -45,10 +45,10 @@ typedef struct sk_refine_params {
     int max_passes;         /* corner-cutting pass cap (default 64) */
     int bisect_iters;       /* bisection steps per corner (default 14) */
     int max_points;         /* capacity of the working and output paths; <= 0: 4096 */
-    /* --- appended: obstacle-side flips (step 4 above) --- */
+    /* obstacle-side flips (step 4 above) */
     int max_flips;          /* flips accepted at most (default 8); 0: no flips */
     int max_flip_evals;     /* flip candidates refined at most (default 48) */
-    /* --- appended: shortcuts that leave the output bit-identical (see refine.c) --- */
+    /* shortcuts that leave the output bit-identical (see refine.c) */
     int reference;          /* 1: reference mode (tests): no segment memo (every
                                segment query goes to the edge index), the nearest-
                                ring search measures every edge, the flip search
@@ -70,7 +70,7 @@ typedef struct sk_refine_result {
     int converged;              /* 1: the gain tolerance ended the corner cutting */
     int saturated;              /* 1: cuts were skipped because max_points was reached */
     int flips;                  /* obstacle-side flips kept */
-    long memo_hits;             /* appended: of the checks, those answered by the memo */
+    long memo_hits;             /* of the checks, those answered by the memo */
 } sk_refine_result;
 
 /* Refines path[0..n-1] (n >= 2; consecutive duplicate points are allowed and

@@ -1,6 +1,7 @@
 /* 3-DOF vessel model as data, its derivatives, built-in profiles and the vessel file
  * parser. See vessel.h for the model equations. */
 #include "vessel.h"
+#include "common.h"
 #include "numparse.h"
 #include <math.h>
 #include <stdlib.h>
@@ -338,7 +339,7 @@ void skerry_vessel_telemetron(skerry_vessel_params *p)
     p->X_min_N = -6550.0; p->X_max_N = 13100.0;
     p->N_min_Nm = -2580.0; p->N_max_Nm = 2580.0;
     p->u_min_mps = 0.0; p->u_max_mps = 10.0; p->v_max_mps = 5.0;
-    p->r_max_radps = 15.0 * 3.14159265358979323846 / 180.0;
+    p->r_max_radps = 15.0 * SK_PI / 180.0;
     p->length_m = 8.45; p->beam_m = 2.71;
     p->eps_abs_mps = 0.01;
     (void)sk_vessel_prepare(p);
@@ -367,7 +368,7 @@ void skerry_vessel_ferry(skerry_vessel_params *p)
     p->X_min_N = -800.0; p->X_max_N = 1600.0;
     p->N_min_Nm = -900.0; p->N_max_Nm = 900.0;
     p->u_min_mps = 0.0; p->u_max_mps = 3.0; p->v_max_mps = 1.5;
-    p->r_max_radps = 20.0 * 3.14159265358979323846 / 180.0;
+    p->r_max_radps = 20.0 * SK_PI / 180.0;
     p->length_m = 5.0; p->beam_m = 2.8;
     p->eps_abs_mps = 0.01;
     (void)sk_vessel_prepare(p);
@@ -575,7 +576,7 @@ skerry_status skerry_vessel_parse(skerry_vessel_params *p, const char *text, siz
                     case K_UMAX: q.u_max_mps = val; break;
                     case K_VMAX: q.v_max_mps = val; break;
                     case K_RMAX: q.r_max_radps = val; break;
-                    case K_RMAXDEG: q.r_max_radps = val * 3.14159265358979323846 / 180.0; break;
+                    case K_RMAXDEG: q.r_max_radps = val * SK_PI / 180.0; break;
                     case K_LEN: q.length_m = val; break;
                     case K_BEAM: q.beam_m = val; break;
                     case K_DRAFT: q.draft_m = val; break;

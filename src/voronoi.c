@@ -1,4 +1,4 @@
-/* Voronoi roadmap (DESIGN.md §5, the seed paper's step 1).
+/* Voronoi roadmap (the seed paper's step 1).
  *
  * Generators (sk_voronoi_generators, roadmap.h): by default every ring (boundary,
  * land shells, holes) is walked by arc length and a generator placed every <= dd
@@ -38,6 +38,7 @@
 #include <math.h>
 #include <string.h>
 #include "roadmap.h"
+#include "common.h"
 #include "predicates.h"
 #include "delaunay.h"
 
@@ -232,8 +233,8 @@ static long place_generators(const sk_map *m, double dd, const sk_voronoi_opts *
     vmode = o->placement == SK_GEN_VERTEX;
     ucv = o->convex_deg < 180.0;
     urf = o->reflex_deg < 180.0;
-    cvx = o->convex_deg * (3.14159265358979323846 / 180.0);
-    rfx = o->reflex_deg * (3.14159265358979323846 / 180.0);
+    cvx = o->convex_deg * SK_DEG;
+    rfx = o->reflex_deg * SK_DEG;
     memset(&gs, 0, sizeof gs);
     for (r = 0; r < m->nring; r++) {
         const sk_ring *rg = &m->ring[r];

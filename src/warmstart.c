@@ -1,12 +1,13 @@
 /* Step 2b: arcs at the corners, timing, steady-state states and inputs, Heun cost.
    See warmstart.h. */
 #include "warmstart.h"
+#include "common.h"
 #include "vessel.h"
 #include "numparse.h"
 #include <math.h>
 #include <string.h>
 
-#define SK_WS_PI 3.14159265358979323846
+#define SK_WS_PI SK_PI
 #define SK_WS_DUP_M 1e-9
 #define SK_WS_MAX_SHRINK 24
 #define SK_WS_SHRINK_BISECT 6        /* radius within 1/64 of the largest clear one */
@@ -14,7 +15,6 @@
 #define SK_WS_MAX_CHORD_RAD 0.35     /* at most 20 degrees per chord */
 #define SK_WS_RADIUS_MARGIN 1.02     /* R = 1.02 U / r_max: |r| stays inside r_max */
 
-static int finite(double x) { return (x - x) == 0.0; }
 
 static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
@@ -30,9 +30,9 @@ void sk_ws_params_default(sk_ws_params *p, const skerry_vessel_params *vessel,
     p->N = 0;
     p->dt_nom_s = 5.0;
     p->radius_max_m = 0.0;
-    p->K_e = 1.0;
-    p->K_t_W = 5000.0;
-    p->sigma_r_rad = 1.5 * SK_WS_PI / 180.0;
+    p->K_e = SK_DEFAULT_K_E;
+    p->K_t_W = SK_DEFAULT_K_T_W;
+    p->sigma_r_rad = SK_DEFAULT_SIGMA_R_RAD;
     p->ramps = 1;
     p->accel_frac = 0.5;
     p->u0_mps = 0.0;
@@ -925,7 +925,7 @@ static skerry_status timing(sk_warmstart *ws, const sk_ws_params *prm, double *v
     double L = ws->L_m, T, Tp, U, d_pre = 0.0;
     int j;
     T = prm->t_max_s > 0.0 ? prm->t_max_s : L / prm->u_nom_mps;
-    if (!(T > 0.0) || !finite(T)) return SKERRY_E_ARG;
+    if (!(T > 0.0) || !sk_finite(T)) return SKERRY_E_ARG;
     ws->t_max_s = T;
     ws->ramps = prm->ramps;
     ws->u0_mps = prm->ramps ? prm->u0_mps : 0.0;
@@ -1013,24 +1013,24 @@ skerry_status sk_warmstart_build(const sk_vec2 *path, int n, sk_edge_index *ix,
     out->reason[0] = '\0';
     if (!path || !ix || !prm || !a || !prm->vessel || n < 2) return SKERRY_E_ARG;
     vp = prm->vessel;
-    if (!finite(prm->clearance_m) || prm->clearance_m < 0.0 || !finite(prm->t_max_s) ||
-        !finite(prm->u_nom_mps) || (prm->t_max_s <= 0.0 && !(prm->u_nom_mps > 0.0)) ||
-        !finite(prm->dt_nom_s) || (prm->N <= 0 && !(prm->dt_nom_s > 0.0)) ||
-        !finite(prm->radius_max_m) || !finite(prm->K_e) || !finite(prm->K_t_W) ||
-        !finite(prm->sigma_r_rad) || !(prm->sigma_r_rad > 0.0) ||
-        (prm->ramps != 0 && prm->ramps != 1) || !finite(prm->accel_frac) ||
-        !(prm->accel_frac > 0.0) || !finite(prm->u0_mps) || prm->u0_mps < 0.0 ||
-        !finite(prm->psi0_rad) || !finite(prm->chord_sag_m) || !(prm->chord_sag_m > 0.0) ||
-        prm->psi0_set < 0 || prm->psi0_set > 2 || !finite(prm->v0_mps) ||
-        !finite(prm->r0_radps) || (prm->goal_psi_set != 0 && prm->goal_psi_set != 1) ||
-        !finite(prm->goal_psi_rad) || !finite(prm->u_end_mps) || prm->u_end_mps < 0.0 ||
+    if (!sk_finite(prm->clearance_m) || prm->clearance_m < 0.0 || !sk_finite(prm->t_max_s) ||
+        !sk_finite(prm->u_nom_mps) || (prm->t_max_s <= 0.0 && !(prm->u_nom_mps > 0.0)) ||
+        !sk_finite(prm->dt_nom_s) || (prm->N <= 0 && !(prm->dt_nom_s > 0.0)) ||
+        !sk_finite(prm->radius_max_m) || !sk_finite(prm->K_e) || !sk_finite(prm->K_t_W) ||
+        !sk_finite(prm->sigma_r_rad) || !(prm->sigma_r_rad > 0.0) ||
+        (prm->ramps != 0 && prm->ramps != 1) || !sk_finite(prm->accel_frac) ||
+        !(prm->accel_frac > 0.0) || !sk_finite(prm->u0_mps) || prm->u0_mps < 0.0 ||
+        !sk_finite(prm->psi0_rad) || !sk_finite(prm->chord_sag_m) || !(prm->chord_sag_m > 0.0) ||
+        prm->psi0_set < 0 || prm->psi0_set > 2 || !sk_finite(prm->v0_mps) ||
+        !sk_finite(prm->r0_radps) || (prm->goal_psi_set != 0 && prm->goal_psi_set != 1) ||
+        !sk_finite(prm->goal_psi_rad) || !sk_finite(prm->u_end_mps) || prm->u_end_mps < 0.0 ||
         prm->u_end_mps > vp_max_u(prm->vessel))
         return SKERRY_E_ARG;
     if (prm->radius_max_m <= 0.0 && !(vp->r_max_radps > 0.0)) return SKERRY_E_ARG;
     ws_memo_init(&memo, !prm->reference);
     steady.ok = 0; steady.hits = 0;
     for (i = 0; i < n; i++)
-        if (!finite(path[i].x) || !finite(path[i].y)) return SKERRY_E_ARG;
+        if (!sk_finite(path[i].x) || !sk_finite(path[i].y)) return SKERRY_E_ARG;
 
     /* room for two more polyline points (a goal approach, a way back to the start
        point) and for the start manoeuvre's and the goal turn's pieces */

@@ -13,7 +13,7 @@
  * piece" of length 0: the vessel stops there and turns on the spot (see timing).
  * Parametrised by arc length s in [0, L].
  *
- * Timing (boundary conditions of DESIGN.md: nu(0) given, nu(t_max) = 0):
+ * Timing (boundary conditions: nu(0) given, nu(t_max) = 0):
  *   ramps = 1 (default): a speed profile u(s) that respects the vessel's limits by
  *     construction. Every piece gets a speed limit u_lim and an acceleration a and
  *     deceleration d (sk_ws_piece) such that the steady state at (u, kappa u) and the
@@ -109,14 +109,13 @@ typedef struct sk_ws_params {
                                with a manoeuvre from (psi0, u0) onto the route */
     double psi0_rad;
     double chord_sag_m;     /* sagitta bound of the arc chords checked (0.02 m) */
-    /* --- appended --- */
     int reference;          /* 1: reference mode (tests): no memo of piece limits and
                                steady states, everything solved afresh (same output) */
     int u_bisect;           /* 1: the cruise speed U by plain bisection over [0, u_line]
                                (reference of the root finder, tests); 0 (default):
                                false position (Illinois) to the same bracket width,
                                U may differ in the last bits */
-    /* --- appended: the start and goal states (see "Start and goal" above) --- */
+    /* the start and goal states (see "Start and goal" above) */
     double v0_mps, r0_radps;  /* start sway and yaw rate (node 0 of the grid; 0) */
     int goal_psi_set;       /* 1: end at rest turned to goal_psi_rad (any 2 pi branch),
                                or, with u_end_mps > 0, arrive along it */
@@ -181,11 +180,10 @@ typedef struct sk_warmstart {
     /* copies for sk_warmstart_sample */
     const skerry_vessel_params *vessel;
     double K_e, K_t_W, sigma_r_rad;
-    /* --- appended --- */
     long memo_hits;         /* piece limits and steady states taken from the build's
                                memo (0 in reference mode) */
     int u_profiles;         /* speed profiles evaluated by the cruise speed searches */
-    /* --- appended: the start manoeuvre and the goal state --- */
+    /* the start manoeuvre and the goal state */
     int lead_kind;          /* SK_WS_LEAD_*: how the warm start leaves the start state */
     int lead_pieces;        /* pieces 0..lead_pieces-1 are the start manoeuvre */
     double lead_len_m;      /* its length (arc or braking line), m */

@@ -4,6 +4,7 @@
 #include <string.h>
 #include <ccd/ccd.h>
 #include "verify.h"
+#include "common.h"
 #include "vessel.h"
 
 #define VF_PRISM_HALF_Z 0.5     /* thin prism extrusion for the 3D GJK, m */
@@ -264,8 +265,8 @@ static skerry_status check_init(vf_check *k, const skerry_vessel_params *p, sk_e
     {
         int j;
         for (j = 0; j < VF_NGON; j++) {
-            k->nc[j] = cos(6.283185307179586 * j / VF_NGON);
-            k->ns[j] = sin(6.283185307179586 * j / VF_NGON);
+            k->nc[j] = cos(SK_TWO_PI * j / VF_NGON);
+            k->ns[j] = sin(SK_TWO_PI * j / VF_NGON);
         }
     }
     CCD_INIT(&k->ccd);
