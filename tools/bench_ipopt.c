@@ -3,13 +3,13 @@
  *
  * usage:
  *   bench_ipopt [--base BIN] [--reps R] [--headline] [--timing]
- *               [--variant 'LABEL=name value;name value'] ...
+ *               [--variant 'LABEL=name value;name value'] ... [--also LABEL=BIN] ...
  *   bench_ipopt --worker MAP SCENARIO [--timing] [--opt 'name value'] ...
  *
  * Configurations: "base" (BIN, another build of this program: see `make bench-ipopt`;
  * without any argument, as in make bench, the one `make bench-ipopt-base` builds, if
  * present, with --timing), "this" (this build, default options) and one per --variant (this build
- * with extra Ipopt options). Ratios are against the first configuration. Every
+ * with extra Ipopt options) and one per --also (another build). Ratios are against the first configuration. Every
  * configuration runs every scenario R times (default 1), as a separate worker
  * process; the configurations take turns scenario by scenario, in an order that
  * rotates (A B C, B C A, ...), so that load on the shared machine hits all alike.
@@ -353,6 +353,18 @@ int main(int argc, char **argv)
         if (strcmp(argv[i], "--reps") == 0 && i + 1 < argc) {
             reps = atoi(argv[++i]);
             if (reps < 1 || reps > MAX_REPS) { fprintf(stderr, "bench_ipopt: --reps 1..%d\n", MAX_REPS); return 2; }
+        } else if (strcmp(argv[i], "--also") == 0 && i + 1 < argc && nconf < MAX_CONF) {
+            /* another build: --also LABEL=BIN */
+            conf_t *cf = &conf[nconf++];
+            const char *v = argv[++i], *eq = strchr(v, '=');
+            if (!eq || eq - v >= (long)sizeof cf->label) {
+                fprintf(stderr, "bench_ipopt: --also 'LABEL=BIN'\n");
+                return 2;
+            }
+            memcpy(cf->label, v, (size_t)(eq - v));
+            cf->label[eq - v] = '\0';
+            snprintf(cf->bin, sizeof cf->bin, "%s", eq + 1);
+            cf->opts[0] = '\0';
         } else if (strcmp(argv[i], "--headline") == 0) headline = 1;
         else if (strcmp(argv[i], "--timing") == 0) timing = 1;
         else if (strcmp(argv[i], "--variant") == 0 && i + 1 < argc && nconf < MAX_CONF) {
