@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The small things every module needs, in one place: pi and degrees, the finite
    test, and the default weights of the energy cost (settings, warm start and NLP
    agree on them). */
