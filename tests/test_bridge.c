@@ -387,6 +387,30 @@ static void theta_bad_arguments(void **state)
     sk_oracle_map_free(&f.m);
 }
 
+/* sk_route_same_homotopy against the sides chosen by construction: routes round the
+   square island of tests/support on its east and west sides differ, two on the same
+   side (one with a detour that does not enclose the island) agree, in both orders. */
+static void homotopy_of_routes_round_an_island(void **state)
+{
+    sk_map m;
+    sk_vec2 east[3], east2[5], west[3];
+    (void)state;
+    assert_int_equal(sk_oracle_square_island(&m, 1000.0, 200.0), 0);
+    east[0] = sk_v2(-500, 0); east[1] = sk_v2(0, 400); east[2] = sk_v2(500, 0);
+    west[0] = sk_v2(-500, 0); west[1] = sk_v2(0, -400); west[2] = sk_v2(500, 0);
+    east2[0] = sk_v2(-500, 0); east2[1] = sk_v2(-300, 900); east2[2] = sk_v2(300, 700);
+    east2[3] = sk_v2(0, 300); east2[4] = sk_v2(500, 0);
+    assert_int_equal(sk_route_same_homotopy(&m, east, 3, west, 3), 0);
+    assert_int_equal(sk_route_same_homotopy(&m, west, 3, east, 3), 0);
+    assert_int_equal(sk_route_same_homotopy(&m, east, 3, east2, 5), 1);
+    assert_int_equal(sk_route_same_homotopy(&m, east2, 5, east, 3), 1);
+    assert_int_equal(sk_route_same_homotopy(&m, west, 3, west, 3), 1);
+    assert_int_equal(sk_route_same_homotopy(&m, west, 3, east2, 5), 0);
+    assert_int_equal(sk_route_same_homotopy(NULL, west, 3, east, 3), 0);
+    assert_int_equal(sk_route_same_homotopy(&m, west, 0, east, 3), 0);
+    sk_oracle_map_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -395,6 +419,7 @@ int main(void)
         cmocka_unit_test(bad_arguments_and_out_of_memory),
         cmocka_unit_test(theta_and_astar_on_random_archipelagos),
         cmocka_unit_test(theta_bad_arguments),
+        cmocka_unit_test(homotopy_of_routes_round_an_island),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
