@@ -147,33 +147,46 @@ static sk_ipbool ip_iter(sk_ipidx alg_mod, sk_ipidx iter, sk_ipnum obj, sk_ipnum
     return SK_IP_TRUE;
 }
 
-/* The one place where Ipopt's return code becomes ours. */
+/* The one place where Ipopt's return code (its ApplicationReturnStatus, by name)
+   becomes ours; raw_status keeps Ipopt's number. */
 static skerry_status sk_ipopt_status(int raw, int budget_hit, int user_stop, const char **text)
 {
     switch (raw) {
-    case 0: *text = "Ipopt: optimal solution found"; return SKERRY_OK;
-    case 1: *text = "Ipopt: solved to acceptable level"; return SKERRY_OK;
-    case 2: *text = "Ipopt: converged to a point of local infeasibility"; return SKERRY_E_BACKEND;
-    case 3: *text = "Ipopt: search direction becomes too small"; return SKERRY_E_BACKEND;
-    case 4: *text = "Ipopt: iterates diverging"; return SKERRY_E_BACKEND;
-    case 5:
+    case Solve_Succeeded: *text = "Ipopt: optimal solution found"; return SKERRY_OK;
+    case Solved_To_Acceptable_Level:
+        *text = "Ipopt: solved to acceptable level"; return SKERRY_OK;
+    case Infeasible_Problem_Detected:
+        *text = "Ipopt: converged to a point of local infeasibility"; return SKERRY_E_BACKEND;
+    case Search_Direction_Becomes_Too_Small:
+        *text = "Ipopt: search direction becomes too small"; return SKERRY_E_BACKEND;
+    case Diverging_Iterates: *text = "Ipopt: iterates diverging"; return SKERRY_E_BACKEND;
+    case User_Requested_Stop:
         *text = budget_hit ? "Ipopt: stopped by the wall-clock budget"
               : user_stop ? "Ipopt: stopped by the iterate callback"
                           : "Ipopt: stopped at user request";
         return SKERRY_W_BUDGET;
-    case 6: *text = "Ipopt: feasible point found"; return SKERRY_OK;
-    case -1: *text = "Ipopt: maximum number of iterations exceeded"; return SKERRY_W_BUDGET;
-    case -2: *text = "Ipopt: restoration phase failed"; return SKERRY_E_BACKEND;
-    case -3: *text = "Ipopt: error in step computation"; return SKERRY_E_BACKEND;
-    case -4: *text = "Ipopt: maximum CPU time exceeded"; return SKERRY_W_BUDGET;
-    case -10: *text = "Ipopt: not enough degrees of freedom"; return SKERRY_E_ARG;
-    case -11: *text = "Ipopt: invalid problem definition"; return SKERRY_E_ARG;
-    case -12: *text = "Ipopt: invalid option"; return SKERRY_E_ARG;
-    case -13: *text = "Ipopt: invalid number in a callback (NaN or Inf)"; return SKERRY_E_BACKEND;
-    case -100: *text = "Ipopt: unrecoverable exception"; return SKERRY_E_BACKEND;
-    case -101: *text = "Ipopt: non-Ipopt exception thrown"; return SKERRY_E_BACKEND;
-    case -102: *text = "Ipopt: insufficient memory"; return SKERRY_E_NOMEM;
-    case -199: *text = "Ipopt: internal error"; return SKERRY_E_BACKEND;
+    case Feasible_Point_Found: *text = "Ipopt: feasible point found"; return SKERRY_OK;
+    case Maximum_Iterations_Exceeded:
+        *text = "Ipopt: maximum number of iterations exceeded"; return SKERRY_W_BUDGET;
+    case Restoration_Failed:
+        *text = "Ipopt: restoration phase failed"; return SKERRY_E_BACKEND;
+    case Error_In_Step_Computation:
+        *text = "Ipopt: error in step computation"; return SKERRY_E_BACKEND;
+    case Maximum_CpuTime_Exceeded:
+        *text = "Ipopt: maximum CPU time exceeded"; return SKERRY_W_BUDGET;
+    case Not_Enough_Degrees_Of_Freedom:
+        *text = "Ipopt: not enough degrees of freedom"; return SKERRY_E_ARG;
+    case Invalid_Problem_Definition:
+        *text = "Ipopt: invalid problem definition"; return SKERRY_E_ARG;
+    case Invalid_Option: *text = "Ipopt: invalid option"; return SKERRY_E_ARG;
+    case Invalid_Number_Detected:
+        *text = "Ipopt: invalid number in a callback (NaN or Inf)"; return SKERRY_E_BACKEND;
+    case Unrecoverable_Exception:
+        *text = "Ipopt: unrecoverable exception"; return SKERRY_E_BACKEND;
+    case NonIpopt_Exception_Thrown:
+        *text = "Ipopt: non-Ipopt exception thrown"; return SKERRY_E_BACKEND;
+    case Insufficient_Memory: *text = "Ipopt: insufficient memory"; return SKERRY_E_NOMEM;
+    case Internal_Error: *text = "Ipopt: internal error"; return SKERRY_E_BACKEND;
     default: *text = "Ipopt: unknown return status"; return SKERRY_E_BACKEND;
     }
 }
@@ -343,7 +356,7 @@ static skerry_status ipopt_solve_unlocked(void *bctx, skerry_nlp_problem *prob,
             free(c.last_x);
             FreeIpoptProblem(ip);
             res->status = SKERRY_E_ARG;
-            res->raw_status = -12;
+            res->raw_status = Invalid_Option;
             res->text = "Ipopt back end: an option was rejected";
             return SKERRY_E_ARG;
         }
@@ -422,7 +435,7 @@ static skerry_status ipopt_solve(void *bctx, skerry_nlp_problem *prob,
     if (lk != 0) {
         if (res) {
             memset(res, 0, sizeof *res);
-            res->raw_status = 5;
+            res->raw_status = User_Requested_Stop;
             res->status = lk == ETIMEDOUT ? SKERRY_W_BUDGET : SKERRY_E_BACKEND;
             res->text = lk == ETIMEDOUT ? "Ipopt back end: the budget ran out while another "
                                           "planner's solve held the solver"
