@@ -162,6 +162,18 @@ static void push_or_decrease(astar_ws *w, int v)
 
 /* The parent chain to -> from as the path from -> to, allocated at mark (the scratch
    above mark is released first). */
+/* v gets cost gv through parent par (f = g + h, h = s * |v - goal| computed once) and
+   enters or moves up in the open heap. */
+static void relax(astar_ws *w, int v, int par, double gv, double s, sk_vec2 pv, sk_vec2 goal)
+{
+    if (w->h[v] < 0.0)
+        w->h[v] = s * euclid(pv, goal);
+    w->g[v] = gv;
+    w->f[v] = gv + w->h[v];
+    w->parent[v] = par;
+    push_or_decrease(w, v);
+}
+
 static skerry_status take_path(astar_ws *w, int to, sk_arena *a, size_t mark, int nn,
                                int **path, int *npath, double *length_m)
 {
@@ -213,12 +225,7 @@ skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
             int v = rm->adj[e];
             double gv = w.g[u] + rm->w[e];
             if (w.closed[v] || !(gv < w.g[v])) continue;
-            if (w.h[v] < 0.0)
-                w.h[v] = s * euclid(rm->node[v], goal);
-            w.g[v] = gv;
-            w.f[v] = gv + w.h[v];
-            w.parent[v] = u;
-            push_or_decrease(&w, v);
+            relax(&w, v, u, gv, s, rm->node[v], goal);
         }
     }
     if (!w.closed[to]) { sk_arena_reset(a, mark); return SKERRY_E_NOPATH; }
@@ -294,12 +301,7 @@ skerry_status sk_theta(const sk_roadmap *rm, int from, int to, sk_edge_index *ix
                from the start, the roadmap edge */
             gv = pu == u ? w.g[u] + rm->w[e] : w.g[pu] + euclid(rm->node[pu], rm->node[v]);
             if (!(gv < w.g[v])) continue;
-            if (w.h[v] < 0.0)
-                w.h[v] = s * euclid(rm->node[v], goal);
-            w.g[v] = gv;
-            w.f[v] = gv + w.h[v];
-            w.parent[v] = pu;
-            push_or_decrease(&w, v);
+            relax(&w, v, pu, gv, s, rm->node[v], goal);
         }
     }
     if (!w.closed[to]) { sk_arena_reset(a, mark); return SKERRY_E_NOPATH; }

@@ -1058,43 +1058,51 @@ static double theta_of(const nat *S, const double *g, const double *s)
     return th;
 }
 
+/* Adds the log-barrier terms of one bounded quantity x in [lo, hi] (flags fl: which
+   sides are finite) to *ph, with the linear damping of a one-sided bound; 0 when x
+   is not strictly inside (the barrier is +inf there). */
+static int barrier_terms(unsigned fl, double x, double lo, double hi, double mu, double *ph)
+{
+    if (fl & F_LO) {
+        double d = x - lo;
+        if (!(d > 0.0)) return 0;
+        *ph -= mu * log(d);
+        if (!(fl & F_UP)) *ph += KAPPA_D * mu * d;
+    }
+    if (fl & F_UP) {
+        double d = hi - x;
+        if (!(d > 0.0)) return 0;
+        *ph -= mu * log(d);
+        if (!(fl & F_LO)) *ph += KAPPA_D * mu * d;
+    }
+    return 1;
+}
+
 /* barrier objective; +inf outside the bounds */
 static double phi_of(const nat *S, double f, const double *w, const double *s, double mu)
 {
     const skerry_nlp_problem *p = S->p;
     double ph = f;
     int i;
-    for (i = 0; i < S->n; i++) {
-        unsigned fl = S->vf[i];
-        if (fl & F_LO) {
-            double d = w[i] - p->w_l[i];
-            if (!(d > 0.0)) return HUGE_VAL;
-            ph -= mu * log(d);
-            if (!(fl & F_UP)) ph += KAPPA_D * mu * d;
-        }
-        if (fl & F_UP) {
-            double d = p->w_u[i] - w[i];
-            if (!(d > 0.0)) return HUGE_VAL;
-            ph -= mu * log(d);
-            if (!(fl & F_LO)) ph += KAPPA_D * mu * d;
-        }
-    }
-    for (i = 0; i < S->m; i++) {
-        unsigned fl = S->rf[i];
-        if (fl & F_LO) {
-            double d = s[i] - p->g_l[i];
-            if (!(d > 0.0)) return HUGE_VAL;
-            ph -= mu * log(d);
-            if (!(fl & F_UP)) ph += KAPPA_D * mu * d;
-        }
-        if (fl & F_UP) {
-            double d = p->g_u[i] - s[i];
-            if (!(d > 0.0)) return HUGE_VAL;
-            ph -= mu * log(d);
-            if (!(fl & F_LO)) ph += KAPPA_D * mu * d;
-        }
-    }
+    for (i = 0; i < S->n; i++)
+        if (!barrier_terms(S->vf[i], w[i], p->w_l[i], p->w_u[i], mu, &ph)) return HUGE_VAL;
+    for (i = 0; i < S->m; i++)
+        if (!barrier_terms(S->rf[i], s[i], p->g_l[i], p->g_u[i], mu, &ph)) return HUGE_VAL;
     return ph;
+}
+
+/* Adds the slope along dx of barrier_terms' terms of x in [lo, hi] to *d. */
+static void barrier_slope(unsigned fl, double x, double dx, double lo, double hi, double mu,
+                          double *d)
+{
+    if (fl & F_LO) {
+        *d -= mu * dx / (x - lo);
+        if (!(fl & F_UP)) *d += KAPPA_D * mu * dx;
+    }
+    if (fl & F_UP) {
+        *d += mu * dx / (hi - x);
+        if (!(fl & F_LO)) *d -= KAPPA_D * mu * dx;
+    }
 }
 
 /* directional derivative of the barrier objective along (dw, ds) */
@@ -1107,26 +1115,10 @@ static double dphi(const nat *S, double mu)
         unsigned fl = S->vf[i];
         if (fl & F_FIX) continue;
         d += S->gf[i] * S->dw[i];
-        if (fl & F_LO) {
-            d -= mu * S->dw[i] / (S->w[i] - p->w_l[i]);
-            if (!(fl & F_UP)) d += KAPPA_D * mu * S->dw[i];
-        }
-        if (fl & F_UP) {
-            d += mu * S->dw[i] / (p->w_u[i] - S->w[i]);
-            if (!(fl & F_LO)) d -= KAPPA_D * mu * S->dw[i];
-        }
+        barrier_slope(fl, S->w[i], S->dw[i], p->w_l[i], p->w_u[i], mu, &d);
     }
-    for (i = 0; i < S->m; i++) {
-        unsigned fl = S->rf[i];
-        if (fl & F_LO) {
-            d -= mu * S->ds[i] / (S->s[i] - p->g_l[i]);
-            if (!(fl & F_UP)) d += KAPPA_D * mu * S->ds[i];
-        }
-        if (fl & F_UP) {
-            d += mu * S->ds[i] / (p->g_u[i] - S->s[i]);
-            if (!(fl & F_LO)) d -= KAPPA_D * mu * S->ds[i];
-        }
-    }
+    for (i = 0; i < S->m; i++)
+        barrier_slope(S->rf[i], S->s[i], S->ds[i], p->g_l[i], p->g_u[i], mu, &d);
     return d;
 }
 

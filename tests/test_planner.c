@@ -16,6 +16,7 @@
 #include "planner_int.h"
 #include "map.h"
 #include "support/oracle.h"
+#include "support/tplanner.h"
 #include "geojson.h"
 #include "scenarios.h"
 
@@ -227,25 +228,6 @@ static const char lake_map[] =
     "land 4\n1300 1300\n1900 1300\n1900 1900\n1300 1900\n"
     "hole 4\n1450 1450\n1750 1450\n1750 1750\n1450 1750\n";
 
-typedef struct tplanner { unsigned char *buf; skerry_planner *p; skerry_port port; } tplanner;
-
-static void tp_open(tplanner *t, const skerry_limits *lim, const char *map)
-{
-    size_t n = skerry_memsize(lim);
-    skerry_error err;
-    assert_true(n > 0);
-    t->buf = malloc(n);
-    assert_non_null(t->buf);
-    skerry_port_posix(&t->port, SKERRY_LOG_ERROR);
-    assert_int_equal(skerry_create(lim, t->buf, n, &t->port, &t->p), SKERRY_OK);
-    if (map) {
-        skerry_status st = skerry_load_map_text(t->p, map, strlen(map), "synthetic", &err);
-        if (st != SKERRY_OK) print_error("map: %s\n", err.msg);
-        assert_int_equal(st, SKERRY_OK);
-    }
-}
-
-static void tp_close(tplanner *t) { free(t->buf); t->buf = NULL; t->p = NULL; }
 
 #if defined(__GNUC__)
 __attribute__((unused))
@@ -270,7 +252,7 @@ static void map_loads_and_reports_info(void **state)
     int i;
     (void)state;
     small_limits(&lim);
-    tp_open(&t, &lim, lake_map);
+    tp_open_map(&t, &lim, lake_map);
     assert_int_equal(skerry_get_map_info(t.p, &mi), SKERRY_OK);
     assert_int_equal(mi.rings, 4);
     assert_int_equal(mi.land_polygons, 2);
@@ -298,7 +280,7 @@ static void failed_load_leaves_no_map(void **state)
     skerry_map_info mi;
     (void)state;
     small_limits(&lim);
-    tp_open(&t, &lim, island_map);
+    tp_open_map(&t, &lim, island_map);
     assert_int_equal(skerry_load_map_text(t.p, bad, strlen(bad), "bad.map", &err), SKERRY_E_MAP);
     assert_int_equal(err.status, SKERRY_E_MAP);
     assert_non_null(strstr(err.msg, "bad.map"));
@@ -324,7 +306,7 @@ static void too_big_map_names_the_limit(void **state)
     (void)state;
     small_limits(&lim);
     lim.max_map_vertices = 12;          /* lake_map has 16 */
-    tp_open(&t, &lim, NULL);
+    tp_open_map(&t, &lim, NULL);
     assert_int_equal(skerry_load_map_text(t.p, lake_map, strlen(lake_map), "lake", &err),
                      SKERRY_E_CAPACITY);
     assert_non_null(strstr(err.msg, "max_map_vertices"));
@@ -332,7 +314,7 @@ static void too_big_map_names_the_limit(void **state)
     tp_close(&t);
     small_limits(&lim);
     lim.max_map_rings = 3;              /* lake_map has 4 */
-    tp_open(&t, &lim, NULL);
+    tp_open_map(&t, &lim, NULL);
     assert_int_equal(skerry_load_map_text(t.p, lake_map, strlen(lake_map), "lake", &err),
                      SKERRY_E_CAPACITY);
     assert_non_null(strstr(err.msg, "max_map_rings"));
@@ -358,7 +340,7 @@ static void set_map_from_memory_and_point_queries_match_brute_force(void **state
     memset(&d, 0, sizeof d);
     d.pts = pts; d.npts = 8; d.rings = rings; d.nrings = 2; d.source = "mem";
     small_limits(&lim);
-    tp_open(&t, &lim, NULL);
+    tp_open_map(&t, &lim, NULL);
     assert_int_equal(skerry_set_map(t.p, &d, &err), SKERRY_OK);
     for (i = 0; i < 2000; i++) {
         skerry_point q;
@@ -407,7 +389,7 @@ static void plan_rejects_bad_input_with_the_right_status(void **state)
     skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0), q;
     (void)state;
     small_limits(&lim);
-    tp_open(&t, &lim, island_map);
+    tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
     s.steps = 2;
     q = a; q.north_m = NAN;
@@ -468,7 +450,7 @@ static void unreachable_goal_gives_nopath(void **state)
     skerry_pose a = pose(200, 200, 0), g = pose(1600, 1600, 0);  /* in the enclosed lake */
     (void)state;
     small_limits(&lim);
-    tp_open(&t, &lim, lake_map);
+    tp_open_map(&t, &lim, lake_map);
     skerry_settings_default(&s);
     s.steps = 2;
     assert_int_equal(skerry_point_is_free(t.p, (skerry_point){ 1600, 1600 }, 100.0), 1);
@@ -523,7 +505,7 @@ static void steps_1_and_2_find_the_shortest_route(void **state)
     int nn, ne, i, kind;
     (void)state;
     small_limits(&lim);
-    tp_open(&t, &lim, island_map);
+    tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
     c = s.clearance_m + hull_r();
     o = sk_oracle_new(&t.p->map, c);
@@ -647,7 +629,7 @@ static void plugin_roadmap_builder_is_used(void **state)
     double c, opt;
     (void)state;
     small_limits(&lim);
-    tp_open(&t, &lim, island_map);
+    tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
     b.build = lattice_build; b.ctx = &lc;
     s.roadmap_builder = &b;
@@ -724,17 +706,17 @@ static void two_planners_do_not_interfere(int steps)
     skerry_settings_default(&s);
     s.steps = steps;
     /* alone */
-    tp_open(&t1, &lim, island_map);
+    tp_open_map(&t1, &lim, island_map);
     assert_true(skerry_plan(t1.p, &a1, &g1, &s, &r1, &i1) == SKERRY_OK);
     alone1 = copy_result(&r1);
     tp_close(&t1);
-    tp_open(&t2, &lim, lake_map);
+    tp_open_map(&t2, &lim, lake_map);
     assert_true(skerry_plan(t2.p, &a2, &g2, &s, &r2, &i2) == SKERRY_OK);
     alone2 = copy_result(&r2);
     tp_close(&t2);
     /* interleaved, twice */
-    tp_open(&t1, &lim, island_map);
-    tp_open(&t2, &lim, lake_map);
+    tp_open_map(&t1, &lim, island_map);
+    tp_open_map(&t2, &lim, lake_map);
     for (round = 0; round < 2; round++) {
         assert_true(skerry_plan(t1.p, &a1, &g1, &s, &r1, &i1) == SKERRY_OK);
         assert_true(skerry_plan(t2.p, &a2, &g2, &s, &r2, &i2) == SKERRY_OK);
@@ -767,7 +749,7 @@ static void oom_loop(int steps, const char *map, int stride)
     skerry_status st;
     long k, nomem = 0;
     small_limits(&lim);
-    tp_open(&t, &lim, map);
+    tp_open_map(&t, &lim, map);
     skerry_settings_default(&s);
     s.steps = steps;
     for (k = 1; k < 1000000; k += stride) {
@@ -794,35 +776,6 @@ static void oom_loop_steps2(void **state)
 }
 
 /* ---- step 3 ------------------------------------------------------------------------------ */
-/* Independent model of the Telemetron table of docs/design.md §3 (not src/vessel.c): eta' = R(psi) nu,
-   M nu' + C(nu) nu + D(nu) nu = [X, 0, N], integrated by RK4. */
-static void tele_rhs(const double x[6], const double XN[2], double f[6])
-{
-    const double m11 = 3980, m22 = 3980, m33 = 19703;
-    double u = x[3], v = x[4], r = x[5];
-    double d11 = 50 + 135 * sqrt(u * u + 1e-4), d22 = 200 + 2000 * sqrt(v * v + 1e-4);
-    double d33 = 1281 + 3224 * r * r;
-    f[0] = u * cos(x[2]) - v * sin(x[2]);
-    f[1] = u * sin(x[2]) + v * cos(x[2]);
-    f[2] = r;
-    f[3] = (XN[0] + m22 * v * r - d11 * u) / m11;
-    f[4] = (-m11 * u * r - d22 * v) / m22;
-    f[5] = (XN[1] - (m22 - m11) * u * v - d33 * r) / m33;
-}
-
-static void tele_rk4(double x[6], const double XN[2], double h)
-{
-    double k1[6], k2[6], k3[6], k4[6], y[6];
-    int i;
-    tele_rhs(x, XN, k1);
-    for (i = 0; i < 6; i++) y[i] = x[i] + 0.5 * h * k1[i];
-    tele_rhs(y, XN, k2);
-    for (i = 0; i < 6; i++) y[i] = x[i] + 0.5 * h * k2[i];
-    tele_rhs(y, XN, k3);
-    for (i = 0; i < 6; i++) y[i] = x[i] + h * k3[i];
-    tele_rhs(y, XN, k4);
-    for (i = 0; i < 6; i++) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-}
 
 /* Checks a step-3 trajectory against the independent model and brute-force clearance:
    simulating its inputs from the start reaches the goal, every sample keeps the
@@ -853,7 +806,7 @@ static void check_trajectory(tplanner *t, const skerry_result *res, const skerry
         XN[0] = tr[i].X_N; XN[1] = tr[i].N_Nm;
         assert_true(XN[0] >= -6550 - 1e-6 && XN[0] <= 13100 + 1e-6);
         assert_true(fabs(XN[1]) <= 2580 + 1e-6);
-        for (j = 0; j < 20; j++) tele_rk4(x, XN, h / 20);
+        for (j = 0; j < 20; j++) sk_test_tele_rk4(x, XN, h / 20);
     }
     /* the independent simulation ends at the goal, at rest */
     assert_true(hypot(x[0] - g->north_m, x[1] - g->east_m) < 2.0);
@@ -874,7 +827,7 @@ static void full_plan_on_a_synthetic_map_is_verified(void **state)
     skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
     (void)state;
     small_limits(&lim);
-    tp_open(&t, &lim, island_map);
+    tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
     assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
     assert_int_equal(info.verified, 1);
@@ -921,7 +874,7 @@ static void ipopt_options_setting_reaches_ipopt(void **state)
     size_t n;
     (void)state;
     small_limits(&lim);
-    tp_open(&t, &lim, island_map);
+    tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
     s.ipopt_options = "max_iter 2\n";
     (void)skerry_plan(t.p, &a, &g, &s, &res, &info);
@@ -1027,7 +980,7 @@ static void fallback_rules_follow_the_verification(void **state)
     struct skerry_nlp_backend be;
     (void)state;
     small_limits(&lim);
-    tp_open(&t, &lim, island_map);
+    tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
     be.solve = fake_solve; be.ctx = &fb;
     s.backend = &be;
@@ -1093,7 +1046,7 @@ static void oom_loop_steps3(void **state)
     long k, nomem = 0;
     (void)state;
     small_limits(&lim);
-    tp_open(&t, &lim, island_map);
+    tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
     for (k = 1; k < 100000; k++) {
         t.p->arena.fail_at = k;
@@ -1123,7 +1076,7 @@ static void stavanger_headline_scenario_is_optimised_and_verified(void **state)
     skerry_pose a = pose(3960, -4615, 129), g = pose(660, 1440, 0);
     (void)state;
     skerry_limits_default(&lim);
-    tp_open(&t, &lim, NULL);
+    tp_open_map(&t, &lim, NULL);
     assert_int_equal(geojson_load_file("../maps/stavanger_north_osm_clean.geojson", NULL, &gm, &err), SKERRY_OK);
     assert_int_equal(skerry_set_map(t.p, &gm.desc, &err), SKERRY_OK);
     skerry_settings_default(&s);
@@ -1151,7 +1104,7 @@ static void stavanger_headline_scenario_is_optimised_and_verified(void **state)
         tight.max_nodes = info.roadmap_nodes;
         tight.max_path = 8 * np;
         tight.max_intervals = info.intervals;
-        tp_open(&t2, &tight, NULL);
+        tp_open_map(&t2, &tight, NULL);
         assert_int_equal(skerry_set_map(t2.p, &gm.desc, &err), SKERRY_OK);
         assert_int_equal(skerry_plan(t2.p, &a, &g, &s, &r2, &i2), SKERRY_OK);
         assert_true(i2.energy_J == info.energy_J);
@@ -1190,7 +1143,7 @@ static void tight_arc_scenario_converges_and_verifies(void **state)
     a = pose(sc.start_north_m, sc.start_east_m, sc.start_heading_deg);
     g = pose(sc.goal_north_m, sc.goal_east_m, 0);
     skerry_limits_default(&lim);
-    tp_open(&t, &lim, NULL);
+    tp_open_map(&t, &lim, NULL);
     assert_int_equal(geojson_load_file("../maps/stockholm_vaxholm_osm_clean.geojson", NULL, &gm,
                                        &err), SKERRY_OK);
     assert_int_equal(skerry_set_map(t.p, &gm.desc, &err), SKERRY_OK);
@@ -1247,7 +1200,7 @@ static void initial_guess_setting_is_honoured(void **state)
     double T0, dmax = 0.0, dws = 0.0;
     (void)state;
     small_limits(&lim);
-    tp_open(&t, &lim, island_map);
+    tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
     assert_int_equal(s.initial_guess, 0);
     be.solve = rec_solve; be.ctx = &rb;
@@ -1326,7 +1279,7 @@ static void steps2_grid_is_capped_by_max_path(void **state)
     small_limits(&lim);
     lim.max_intervals = 0;
     lim.max_path = P = 512;
-    tp_open(&t, &lim, big_square);
+    tp_open_map(&t, &lim, big_square);
     skerry_settings_default(&s);
     s.steps = 2;
     s.dd_m = 20000;
@@ -1357,7 +1310,7 @@ static void steps2_grid_is_capped_by_max_path(void **state)
     tp_close(&t);
     /* a bigger max_path: the per-waypoint allowance still pays for a full grid */
     lim.max_path = P = 8192;
-    tp_open(&t, &lim, big_square);
+    tp_open_map(&t, &lim, big_square);
     s.intervals = P;
     st = skerry_plan(t.p, &a, &g, &s, &res, &info);
     assert_int_equal(st, SKERRY_OK);

@@ -19,6 +19,7 @@
 #include "skerry.h"
 #include "skerry_port.h"
 #include "planner_int.h"
+#include "support/tplanner.h"
 
 static skerry_vessel_params VP;
 static unsigned char pool[1 << 20];
@@ -202,29 +203,13 @@ static void storage_limits_and_vessel_identity(void **st)
 }
 
 /* ---- skerry_replan through the public API ------------------------------------------ */
-/* A 2 km square of water with a 400 m square island in the middle. */
-static const char island_map[] =
-    "skerry-map 1\n"
-    "boundary 4\n0 0\n2000 0\n2000 2000\n0 2000\n"
-    "land 4\n800 800\n1200 800\n1200 1200\n800 1200\n";
-
-typedef struct tplanner { unsigned char *buf; skerry_planner *p; skerry_port port; } tplanner;
-
 static void tp_open(tplanner *t)
 {
     skerry_limits lim;
-    skerry_error err;
-    size_t n;
     skerry_limits_default(&lim);
     lim.max_map_vertices = 64; lim.max_map_rings = 8; lim.max_generators = 4096;
     lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 512;
-    n = skerry_memsize(&lim);
-    t->buf = malloc(n);
-    assert_non_null(t->buf);
-    skerry_port_posix(&t->port, SKERRY_LOG_ERROR);
-    assert_int_equal(skerry_create(&lim, t->buf, n, &t->port, &t->p), SKERRY_OK);
-    assert_int_equal(skerry_load_map_text(t->p, island_map, strlen(island_map), "island", &err),
-                     SKERRY_OK);
+    tp_open_map(t, &lim, sk_test_island_map);
 }
 
 static skerry_pose pz(double n, double e, double psi)
@@ -333,7 +318,7 @@ static void replans_that_must_fall_back_do(void **st)
     /* a new map: no previous plan */
     {
         skerry_error err;
-        assert_int_equal(skerry_load_map_text(t.p, island_map, strlen(island_map), "island", &err),
+        assert_int_equal(skerry_load_map_text(t.p, sk_test_island_map, strlen(sk_test_island_map), "island", &err),
                          SKERRY_OK);
         assert_int_equal(skerry_plan_state_at(t.p, 0.0, &cur, NULL, NULL), SKERRY_E_ARG);
         cur = pz(200, 200, 0.0);

@@ -20,68 +20,23 @@
 #include "skerry_port.h"
 #include "planner_int.h"
 #include "support/oracle.h"
+#include "support/tplanner.h"
 
 #define PI 3.14159265358979323846
-
-/* A 2 km square of water with a 400 m square island in the middle. */
-static const char island_map[] =
-    "skerry-map 1\n"
-    "boundary 4\n0 0\n2000 0\n2000 2000\n0 2000\n"
-    "land 4\n800 800\n1200 800\n1200 1200\n800 1200\n";
-
-typedef struct tplanner { unsigned char *buf; skerry_planner *p; skerry_port port; } tplanner;
 
 static void tp_open(tplanner *t)
 {
     skerry_limits lim;
-    skerry_error err;
-    size_t n;
     skerry_limits_default(&lim);
     lim.max_map_vertices = 64; lim.max_map_rings = 8; lim.max_generators = 4096;
     lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 512;
-    n = skerry_memsize(&lim);
-    t->buf = malloc(n);
-    assert_non_null(t->buf);
-    skerry_port_posix(&t->port, SKERRY_LOG_ERROR);
-    assert_int_equal(skerry_create(&lim, t->buf, n, &t->port, &t->p), SKERRY_OK);
-    assert_int_equal(skerry_load_map_text(t->p, island_map, strlen(island_map), "island", &err),
-                     SKERRY_OK);
+    tp_open_map(t, &lim, sk_test_island_map);
 }
-
-static void tp_close(tplanner *t) { free(t->buf); }
 
 static double hull_r(void) { return 0.5 * sqrt(8.45 * 8.45 + 2.71 * 2.71); }
 
 static double wrap(double a) { return a - 2.0 * PI * floor(a / (2.0 * PI) + 0.5); }
 
-/* Independent Telemetron model of DESIGN.md (not src/vessel.c), RK4. */
-static void tele_rhs(const double x[6], const double XN[2], double f[6])
-{
-    const double m11 = 3980, m22 = 3980, m33 = 19703;
-    double u = x[3], v = x[4], r = x[5];
-    double d11 = 50 + 135 * sqrt(u * u + 1e-4), d22 = 200 + 2000 * sqrt(v * v + 1e-4);
-    double d33 = 1281 + 3224 * r * r;
-    f[0] = u * cos(x[2]) - v * sin(x[2]);
-    f[1] = u * sin(x[2]) + v * cos(x[2]);
-    f[2] = r;
-    f[3] = (XN[0] + m22 * v * r - d11 * u) / m11;
-    f[4] = (-m11 * u * r - d22 * v) / m22;
-    f[5] = (XN[1] - (m22 - m11) * u * v - d33 * r) / m33;
-}
-
-static void tele_rk4(double x[6], const double XN[2], double h)
-{
-    double k1[6], k2[6], k3[6], k4[6], y[6];
-    int i;
-    tele_rhs(x, XN, k1);
-    for (i = 0; i < 6; i++) y[i] = x[i] + 0.5 * h * k1[i];
-    tele_rhs(y, XN, k2);
-    for (i = 0; i < 6; i++) y[i] = x[i] + 0.5 * h * k2[i];
-    tele_rhs(y, XN, k3);
-    for (i = 0; i < 6; i++) y[i] = x[i] + h * k3[i];
-    tele_rhs(y, XN, k4);
-    for (i = 0; i < 6; i++) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-}
 
 /* the first sample is the requested start; the independent simulation from the
    requested start with the returned inputs reaches the goal within clearance */
@@ -106,7 +61,7 @@ static void check_from_request(tplanner *t, const skerry_result *res, const sker
         double d = sk_oracle_point_clearance(&t->p->map, q) - hull_r();
         if (d < worst) worst = d;
         XN[0] = tr[i].X_N; XN[1] = tr[i].N_Nm;
-        for (j = 0; j < 20; j++) tele_rk4(x, XN, h / 20);
+        for (j = 0; j < 20; j++) sk_test_tele_rk4(x, XN, h / 20);
     }
     assert_true(hypot(x[0] - g->north_m, x[1] - g->east_m) < 2.0);
     assert_true(fabs(x[3] - goal_u) < 0.05 && fabs(x[4]) < 0.05);
