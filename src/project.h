@@ -55,7 +55,17 @@ typedef struct sk_project_report {
     double ms;           /* wall time (0 without a clock) */
 } sk_project_report;
 
-void sk_project_options_default(sk_project_options *o);
+/* The defaults above. Inline: the orchestrator fills the options on every build, also
+   on bare metal, where the host projection (src/host/project.c) is not linked. */
+static inline void sk_project_options_default(sk_project_options *o)
+{
+    if (!o) return;
+    o->max_iter = 20;
+    o->tol = 1e-9;
+    o->reg_rel = 1e-12;
+    o->now_s = NULL;
+    o->now_ctx = NULL;
+}
 
 /* Projects w (n values: the guess in, the projection out) onto c(w) = 0.
    Returns SKERRY_OK when converged (rep->converged = 1), SKERRY_E_INTERNAL when the

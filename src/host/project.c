@@ -8,16 +8,6 @@
 
 #define SK_PROJECT_LS_HALVINGS 8
 
-void sk_project_options_default(sk_project_options *o)
-{
-    if (!o) return;
-    o->max_iter = 20;
-    o->tol = 1e-9;
-    o->reg_rel = 1e-12;
-    o->now_s = NULL;
-    o->now_ctx = NULL;
-}
-
 /* Workspace of one projection run: J in row and column compressed form (slot maps
    into the triplet arrays), the pattern of A = J D J^T (full symmetric, CSC), its AMD
    permutation and LDL factor. */
