@@ -89,7 +89,9 @@ A64_CC   := aarch64-linux-gnu-gcc
 A64_DIR  := build/aarch64
 A64_TESTS ?= $(filter $(patsubst %,tests/test_%.c,arena numparse predicates delaunay geom map map_text \
                edge_index astar voronoi grid refine warmstart),$(TEST_SRC))
-A64_OBJ  := $(patsubst %.c,$(A64_DIR)/%.o,$(CORE_SRC) $(TOOL_SRC) ports/posix/port_posix.c \
+# The tools the tests use, without the GDAL chart reader (no aarch64 GDAL here).
+A64_TOOL_SRC := $(filter-out tools/chart.c tools/chart_svg.c tools/cli_charts.c,$(TOOL_SRC))
+A64_OBJ  := $(patsubst %.c,$(A64_DIR)/%.o,$(CORE_SRC) $(A64_TOOL_SRC) ports/posix/port_posix.c \
                $(wildcard tests/support/*.c))
 
 $(A64_DIR)/%.o: %.c $(wildcard include/*.h src/*.h tools/*.h tests/support/*.h)
