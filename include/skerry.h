@@ -261,6 +261,11 @@ typedef struct skerry_settings {
                                      warm start, so the NLP is the same; the
                                      projection follows project_warmstart; a failed
                                      solve still falls back to the warm start) */
+    int node_bounds_only;         /* 1: the state bounds u in [u_min, u_max], |v| <= v_max,
+                                     |r| <= r_max imposed at the shooting nodes only
+                                     (for comparison); 0 (default): also at every RK4
+                                     substep point inside the intervals, so that an
+                                     optimum does not leave them between the nodes */
     const char *ipopt_options;    /* extra options of the built-in Ipopt back end in step
                                      3: "name value" lines ('#' starts a comment), set
                                      after skerry's own warm-start defaults

@@ -30,13 +30,18 @@ struct sk_nlp {
     double *Jx;          /* N*36 dPhi/dz' */
     double *Jq;          /* N*6  dq/dz' */
     double *Jpos;        /* N*12(S-1) dpos/dz' */
+    double *nu;          /* N*3(S-1) (u, v, r) after substeps 1..S-1 */
+    double *Jnu;         /* N*18(S-1) dnu/dz' */
+    int nst;             /* state rows per substep point (0 or 3: u, v, r) */
+    double u_lo;         /* lower bound of u at interior nodes and substep points */
     double *z_val, *z_tan;   /* N*8: the z_k each interval's cache was computed at */
     unsigned char *val_k, *tan_k;
     /* Hessian workspace: S*4 stages */
     double *st;          /* Hessian scratch: 4S stages of (xi, G rows 0..3) */
     double *store;       /* N * 4S * 30 stage cache filled by tangent passes, or NULL */
-    double *seed;        /* 2(S-1) */
+    double *seed;        /* 6(S-1): adjoint seeds of the states after substeps 1..S-1 */
     double *spos, *sJpos;   /* 2(S-1), 12(S-1) Hessian scratch */
+    double *snu, *sJnu;     /* 3(S-1), 18(S-1) Hessian scratch */
     /* timing */
     double cb_s; long cb_calls;
     /* stage structure for back ends that use it (prob->stages) */
@@ -176,6 +181,8 @@ typedef struct ivl_out {
     double *Jx;      /* 36 or NULL (no tangents) */
     double *Jq;      /* 6 */
     double *Jpos;    /* 12(S-1) */
+    double *nu;      /* 3(S-1) */
+    double *Jnu;     /* 18(S-1) */
     double *st;      /* stage storage for the Hessian (4S x SK_ST doubles), or NULL */
 } ivl_out;
 
@@ -258,10 +265,12 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
         if (j < S - 1) {
             o->pos[2 * j] = X[0];
             o->pos[2 * j + 1] = X[1];
+            for (a = 0; a < 3; a++) o->nu[3 * j + a] = X[3 + a];
             if (tan)
                 for (b = 0; b < NZ; b++) {
                     o->Jpos[j * 12 + b] = TX[0 * 6 + b];
                     o->Jpos[j * 12 + 6 + b] = TX[1 * 6 + b];
+                    for (a = 0; a < 3; a++) o->Jnu[j * 18 + 6 * a + b] = TX[(3 + a) * 6 + b];
                 }
         }
     }
@@ -275,7 +284,9 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
 }
 
 /* Hessian (6x6 on z', full symmetric) of
-     sigma * q + lamX . Phi + sum_j seed_j . pos_j     (pos_j after j+1 substeps)
+     sigma * q + lamX . Phi + sum_j seed_j . X_j     (X_j the state after j+1 substeps;
+   seed 6 per substep: the corridor rows' weights on north, east, the state rows' on
+   u, v, r)
    for interval input z: a forward pass with tangents stores every RK4 stage (xi, A,
    G = dxi/dz'), a backward pass gives the adjoint kb of every stage value k_i, and
    H = sum_stages G^T (sum_c kb_c d2f_c/dxi2) G (all other operations are linear). */
@@ -297,6 +308,7 @@ static void ivl_hessian(sk_nlp *nlp, int k, const double *z, const double lamX[6
         o.xend = xend; o.q = &qv; o.en = NULL;
         o.pos = nlp->spos;
         o.Jx = Jx; o.Jq = Jq; o.Jpos = nlp->sJpos;
+        o.nu = nlp->snu; o.Jnu = nlp->sJnu;
         o.st = nlp->st;
         ivl_forward(nlp, z, &o);
         stage = nlp->st;
@@ -306,7 +318,8 @@ static void ivl_hessian(sk_nlp *nlp, int k, const double *z, const double lamX[6
     for (a = 0; a < 6; a++) Xb[a] = lamX[a];
     for (j = S - 1; j >= 0; j--) {
         double Xacc[6], yb[4] = { 0, 0, 0, 0 };
-        if (j < S - 1 && seed) { Xb[0] += seed[2 * j]; Xb[1] += seed[2 * j + 1]; }
+        if (j < S - 1 && seed)
+            for (a = 0; a < 6; a++) Xb[a] += seed[6 * j + a];
         for (a = 0; a < 6; a++) Xacc[a] = Xb[a];
         for (i = 3; i >= 0; i--) {
             const double *xi = stage + (j * 4 + i) * SK_ST;
@@ -377,6 +390,8 @@ static void ensure(sk_nlp *nlp, const double *w, int tangents)
         o.Jx = tangents ? nlp->Jx + 36 * k : NULL;
         o.Jq = nlp->Jq + 6 * k;
         o.Jpos = nlp->Jpos + 12 * (S - 1) * k;
+        o.nu = nlp->nu + 3 * (S - 1) * k;
+        o.Jnu = nlp->Jnu + 18 * (S - 1) * k;
         o.st = (tangents && nlp->store) ? nlp->store + (size_t)k * 4 * S * SK_ST : NULL;
         ivl_forward(nlp, z, &o);
         memcpy(nlp->z_val + 8 * k, z, zb);
@@ -435,6 +450,11 @@ static int cor_nh(const sk_nlp *nlp, int pt, int j)
     for (hh = nlp->cor->hs_start[pt]; hh < nlp->cor->hs_start[pt + 1]; hh++)
         n += !hs_is_bound(nlp->cor, pt, j, hh);
     return n;
+}
+
+int sk_nlp_state_rows(const sk_nlp *nlp)
+{
+    return nlp ? nlp->nst * (nlp->S - 1) : 0;
 }
 
 int sk_nlp_point_rows(const sk_nlp *nlp, int pt)
@@ -532,6 +552,8 @@ static int cb_g(void *ctx, const double *w, double *gv)
                         gv[r++] = cor->a[2 * hh] * pn + cor->a[2 * hh + 1] * pe;
             }
         }
+        for (j = 1; j < S && nlp->nst; j++)
+            for (a = 0; a < 3; a++) gv[r++] = nlp->nu[3 * (S - 1) * k + 3 * (j - 1) + a];
         for (a = 0; a < 6; a++) gv[r++] = xn[a] - nlp->xend[6 * k + a];
     }
     toc(nlp, t0);
@@ -555,6 +577,10 @@ static int cb_jac_structure(void *ctx, int *ir, int *jc)
                     for (b = 0; b < NZ; b++) { ir[t] = r; jc[t] = xk + 2 + b; t++; }
             }
         }
+        /* state rows: u, v, r after a substep depend on (u, v, r, X, N) of stage k */
+        for (j = 1; j < S && nlp->nst; j++)
+            for (hh = 0; hh < 3; hh++, r++)
+                for (b = 1; b < NZ; b++) { ir[t] = r; jc[t] = xk + 2 + b; t++; }
         t += defect_structure(k, r, ir + t, jc + t);
     }
     return t == nlp->nnz_jac ? 0 : -1;
@@ -582,6 +608,11 @@ static int cb_jac_values(void *ctx, const double *w, double *v)
                         for (b = 0; b < NZ; b++) v[t++] = an * Jp[b] + ae * Jp[6 + b];
                 }
             }
+        }
+        for (j = 1; j < S && nlp->nst; j++) {
+            const double *Jn = nlp->Jnu + 18 * (S - 1) * k + 18 * (j - 1);
+            for (hh = 0; hh < 3; hh++)
+                for (b = 1; b < NZ; b++) v[t++] = Jn[6 * hh + b];
         }
         t += defect_values(nlp->Jx + 36 * k, v + t);
     }
@@ -616,20 +647,22 @@ static int cb_hess_values(void *ctx, const double *w, double obj_factor,
     for (k = 0; k < nlp->N; k++) {
         double lamX[6], H[36];
         r = nlp->row_start[k];
-        for (a = 0; a < 2 * (S - 1); a++) nlp->seed[a] = 0.0;
+        for (a = 0; a < 6 * (S - 1); a++) nlp->seed[a] = 0.0;
         if (cor) {
             for (j = (k == 0 ? 1 : 0); j < S; j++) {
                 int pt = k * S + j;
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++) {
                     if (hs_is_bound(cor, pt, j, hh)) continue;
                     if (j > 0) {
-                        nlp->seed[2 * (j - 1)] += lambda[r] * cor->a[2 * hh];
-                        nlp->seed[2 * (j - 1) + 1] += lambda[r] * cor->a[2 * hh + 1];
+                        nlp->seed[6 * (j - 1)] += lambda[r] * cor->a[2 * hh];
+                        nlp->seed[6 * (j - 1) + 1] += lambda[r] * cor->a[2 * hh + 1];
                     }
                     r++;
                 }
             }
         }
+        for (j = 1; j < S && nlp->nst; j++)
+            for (a = 0; a < 3; a++) nlp->seed[6 * (j - 1) + 3 + a] = lambda[r++];
         /* defect rows x_{k+1} - Phi: the Lagrangian sees -lambda . Phi */
         for (a = 0; a < 6; a++) lamX[a] = -lambda[r + a];
         ivl_hessian(nlp, k, w + SK_NLP_XI(k), lamX, sigma, nlp->seed, H);
@@ -698,7 +731,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     sk_nlp *nlp;
     const skerry_vessel_params *vp;
     int N, S, k, j, i, r, t, nS;
-    double *xg = NULL, *ug = NULL;
+    double *xg = NULL, *ug = NULL, u_lo;
 
     if (out) *out = NULL;
     if (!st || !ar || !out || !prob || !st->vessel) return SKERRY_E_ARG;
@@ -756,6 +789,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     nlp->h = nlp->dt / S;
     nlp->n = 8 * N + 6;
     nS = S - 1 > 0 ? S - 1 : 0;
+    nlp->nst = st->substep_state_rows > 0 && nS > 0 ? 3 : 0;
 
     nlp->row_start = SK_NEW(ar, int, N + 1);
     nlp->jac_start = SK_NEW(ar, int, N + 1);
@@ -769,6 +803,8 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
             r += nh;
             t += nh * (j == 0 ? 2 : 8);
         }
+        r += nlp->nst * nS;
+        t += nlp->nst * nS * 5;
         r += 6;
         t += DEFECT_NNZ;
     }
@@ -796,15 +832,19 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     nlp->Jx = SK_NEW(ar, double, 36 * N);
     nlp->Jq = SK_NEW(ar, double, 6 * N);
     nlp->Jpos = SK_NEW(ar, double, 12 * nS * N + 1);
+    nlp->nu = SK_NEW(ar, double, 3 * nS * N + 1);
+    nlp->Jnu = SK_NEW(ar, double, 18 * nS * N + 1);
     nlp->st = SK_NEW(ar, double, SK_ST * 4 * S);
-    nlp->seed = SK_NEW(ar, double, 2 * nS + 1);
+    nlp->seed = SK_NEW(ar, double, 6 * nS + 1);
     nlp->spos = SK_NEW(ar, double, 2 * nS + 1);
     nlp->sJpos = SK_NEW(ar, double, 12 * nS + 1);
+    nlp->snu = SK_NEW(ar, double, 3 * nS + 1);
+    nlp->sJnu = SK_NEW(ar, double, 18 * nS + 1);
     if (!nlp->w_l || !nlp->w_u || !nlp->w0 || !nlp->z_val || !nlp->z_tan
         || !nlp->val_k || !nlp->tan_k || !nlp->g_l
         || !nlp->g_u || !nlp->xend || !nlp->q || !nlp->en || !nlp->pos || !nlp->Jx
         || !nlp->Jq || !nlp->Jpos || !nlp->st || !nlp->seed
-        || !nlp->spos || !nlp->sJpos)
+        || !nlp->spos || !nlp->sJpos || !nlp->nu || !nlp->Jnu || !nlp->snu || !nlp->sJnu)
         return SKERRY_E_NOMEM;
     /* optional stage cache for the Hessian (see nlp.h: stage_cache) */
     if (st->stage_cache >= 0) {
@@ -816,6 +856,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     }
     memset(nlp->Jq, 0, sizeof(double) * 6 * (size_t)N);
     memset(nlp->Jpos, 0, sizeof(double) * (12 * (size_t)nS * (size_t)N + 1));
+    memset(nlp->Jnu, 0, sizeof(double) * (18 * (size_t)nS * (size_t)N + 1));
 
     /* variable bounds */
     for (k = 0; k <= N; k++) {
@@ -829,6 +870,14 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
             l[7] = vp->N_min_Nm; u[7] = vp->N_max_Nm;
         }
     }
+    /* with the state rows, u >= u_min + SK_NLP_U_BACKOFF at the interior nodes and
+       the substep points (nlp.h) */
+    u_lo = vp->u_min_mps;
+    if (nlp->nst && u_lo + SK_NLP_U_BACKOFF_MPS < vp->u_max_mps) {
+        u_lo += SK_NLP_U_BACKOFF_MPS;
+        for (k = 1; k < N; k++) nlp->w_l[SK_NLP_XI(k) + 3] = u_lo;
+    }
+    nlp->u_lo = u_lo;
     for (i = 0; i < 6; i++) nlp->w_l[i] = nlp->w_u[i] = st->x_start[i];
     {
         double *l = nlp->w_l + SK_NLP_XI(N), *u = nlp->w_u + SK_NLP_XI(N);
@@ -859,6 +908,11 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
                 nlp->g_u[r] = bh;
                 r++;
             }
+        }
+        for (j = 1; j < S && nlp->nst; j++, r += 3) {
+            nlp->g_l[r] = u_lo;                 nlp->g_u[r] = vp->u_max_mps;
+            nlp->g_l[r + 1] = -vp->v_max_mps;   nlp->g_u[r + 1] = vp->v_max_mps;
+            nlp->g_l[r + 2] = -vp->r_max_radps; nlp->g_u[r + 2] = vp->r_max_radps;
         }
         for (i = 0; i < 6; i++, r++) nlp->g_l[r] = nlp->g_u[r] = 0.0;
     }
@@ -1010,6 +1064,16 @@ int sk_nlp_evaluate(sk_nlp *nlp, const double *w, sk_nlp_report *rep)
         if (vl > mb) mb = vl;
         if (vu > mb) mb = vu;
     }
+    for (k = 0; k < N && nlp->nst; k++)
+        for (j = 1; j < S; j++) {
+            const double *nu = nlp->nu + 3 * (S - 1) * k + 3 * (j - 1);
+            const double lo[3] = { nlp->u_lo, -nlp->vp->v_max_mps, -nlp->vp->r_max_radps };
+            const double hi[3] = { nlp->vp->u_max_mps, nlp->vp->v_max_mps, nlp->vp->r_max_radps };
+            for (i = 0; i < 3; i++) {
+                if (lo[i] - nu[i] > mb) mb = lo[i] - nu[i];
+                if (nu[i] - hi[i] > mb) mb = nu[i] - hi[i];
+            }
+        }
     dn = xN[0] - nlp->set.goal_north_m;
     de = xN[1] - nlp->set.goal_east_m;
     rep->cost = cost;

@@ -19,6 +19,10 @@
  *   [corridor rows of point k*S      (node k; skipped for k = 0: x_0 is fixed)]
  *   [corridor rows of points k*S + j, j = 1..S-1 (positions at the RK4 substep
  *    boundaries inside interval k: nonlinear in x_k, u_k)]
+ *   [only with substep_state_rows: for j = 1..S-1, 3 rows (u, v, r) after j substeps,
+ *    u_min <= u <= u_max, |v| <= v_max, |r| <= r_max (two-sided rows, nonlinear in
+ *    x_k, u_k; the node bounds alone let u dip below 0 between nodes in a hard turn;
+ *    u's lower bound there and at nodes 1..N-1 is u_min + SK_NLP_U_BACKOFF_MPS)]
  *   [6 defects x_{k+1} - Phi(x_k, u_k) = 0]
  * Corridor point N*S (node N) is not constrained: its position is fixed to the goal.
  * A corridor row is a . p <= b (g_l = -1e20, g_u = b). A halfspace of a node whose
@@ -60,6 +64,12 @@
 #define SK_NLP_INF 1e20
 #define SK_NLP_MAX_SUBSTEPS 16
 #define SK_NLP_MAX_SUBSTEP_S 1.5
+/* With substep_state_rows, u >= u_min + this at the interior nodes and the substep
+   points: the rows hold at points h apart, and between two of them a vessel that sits
+   at u_min while it turns on the spot dips by about |u''| h^2 / 8 (0.0047 m/s measured
+   on the headline from 315 deg at 4 m/s, h = 1.25 s), more than the verification's
+   1e-3 m/s tolerance. */
+#define SK_NLP_U_BACKOFF_MPS 0.02
 
 /* Index of x_k (k = 0..N) and u_k (k = 0..N-1) in w. */
 #define SK_NLP_XI(k) (8 * (k))
@@ -100,6 +110,11 @@ typedef struct sk_nlp_setup {
     double goal_u_mps;                    /* arrival surge speed u(x_N) (default 0: at
                                              rest; v and r end at 0); within the vessel's
                                              u bounds */
+    int substep_state_rows;               /* 1: the state bounds of u, v, r also at the
+                                             RK4 substep points inside each interval (3
+                                             rows per point, see the layout above), so
+                                             that no state leaves its bounds between the
+                                             nodes; 0 (default): at the nodes only */
 } sk_nlp_setup;
 
 /* Defaults: Telemetron-free fields zeroed, weights default, substeps 0. */
@@ -123,6 +138,8 @@ int sk_nlp_substeps(const sk_nlp *nlp);
 int sk_nlp_has_stage_cache(const sk_nlp *nlp);
 size_t sk_nlp_stage_cache_bytes(int N, int S);
 int sk_nlp_N(const sk_nlp *nlp);
+/* State rows per interval: 3 (S - 1) with substep_state_rows, else 0. */
+int sk_nlp_state_rows(const sk_nlp *nlp);
 /* Rows of g for corridor point pt = k S + j (those of its halfspaces that are not
    turned into variable bounds); 0 for the unconstrained points 0 and N S. */
 int sk_nlp_point_rows(const sk_nlp *nlp, int pt);
@@ -163,7 +180,7 @@ typedef struct sk_nlp_report {
     double energy_J;           /* integral |X u| + |N r| dt, exact |.|, same quadrature */
     double max_defect;         /* max |x_{k+1} - Phi(x_k, u_k)| (any component) */
     double max_corridor_violation_m;  /* max(0, a.p - b) over all corridor rows */
-    double max_bound_violation;       /* over variable bounds */
+    double max_bound_violation;       /* over variable bounds and the state rows */
     double goal_error_m;       /* |position(x_N) - goal| */
     double final_speed_mps;    /* |nu(x_N)| (2-norm) */
 } sk_nlp_report;

@@ -32,6 +32,7 @@ static int settings_valid(const skerry_settings *s)
     if (s->project_warmstart != 0 && s->project_warmstart != 1) return 0;
     if (s->lbfgs != 0 && s->lbfgs != 1) return 0;
     if (s->initial_guess != 0 && s->initial_guess != 1) return 0;
+    if (s->node_bounds_only != 0 && s->node_bounds_only != 1) return 0;
     if (s->search != SKERRY_SEARCH_ASTAR && s->search != SKERRY_SEARCH_THETA &&
         s->search != SKERRY_SEARCH_BEST)
         return 0;

@@ -26,7 +26,8 @@ static int tail_shift(const sk_prev_plan *pp, double t_s)
 
 
 /* The NLP's rows (nlp.h): interval k has the corridor rows of its points k S + j
-   (j >= 1 for k = 0: x_0 is fixed), then its 6 dynamics rows. */
+   (j >= 1 for k = 0: x_0 is fixed), its state rows (u, v, r at the substep points),
+   then its 6 dynamics rows. */
 static void keep_mult(sk_prev_plan *pp, const skerry_nlp_problem *prob, const sk_nlp *nlp,
                       int N, int S)
 {
@@ -50,6 +51,7 @@ static void keep_mult(sk_prev_plan *pp, const skerry_nlp_problem *prob, const sk
             for (h = 0; h < nh; h++) pp->lam_cor[SK_PREV_HS_MAX * q + h] = prob->mult_g[r + h];
             r += nh;
         }
+        r += sk_nlp_state_rows(nlp);   /* not kept: rarely active, zero on a replan */
         for (i = 0; i < 6; i++) pp->lam_dyn[6 * k + i] = prob->mult_g[r + i];
         r += 6;
     }
@@ -87,6 +89,7 @@ void sk_plan_tail_mult(const sk_plan_ctx *c, skerry_nlp_problem *prob, const sk_
                 for (h = 0; h < nh; h++) prob->mult_g[r + h] = pp->lam_cor[SK_PREV_HS_MAX * qo + h];
             r += nh;
         }
+        r += sk_nlp_state_rows(nlp);   /* their multipliers start at 0 */
         if (ko < pp->N)
             for (i = 0; i < 6; i++) prob->mult_g[r + i] = pp->lam_dyn[6 * ko + i];
         r += 6;

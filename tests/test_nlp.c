@@ -16,6 +16,7 @@
 #include "vessel.h"
 
 static unsigned char pool[4 << 20];
+static int state_rows;   /* substep_state_rows of the next fixtures */
 
 static double urand(unsigned *s)
 {
@@ -49,6 +50,7 @@ static void make_fixture(fixture *fx, int ferry, int N, int S, int with_cor, int
     fx->st.t_max_s = 5.0 * N;
     fx->st.N = N;
     fx->st.substeps = S;
+    fx->st.substep_state_rows = state_rows;
     sk_nlp_straight_guess(&fx->st, fx->xg, fx->ug);
     /* perturb the guess so that every term is exercised (yaw, sway, turning moment) */
     for (k = 1; k < N; k++) {
@@ -292,6 +294,78 @@ static void derivatives_telemetron_open_water(void **state)
 {
     (void)state;
     check_all_derivatives(0, 6, 4, 0, 0, 0);
+}
+
+/* the u, v, r rows at the substep points: Jacobian and Hessian blocks by finite
+   differences, with and without corridor rows, and with the stage cache */
+static void derivatives_with_substep_state_rows(void **state)
+{
+    (void)state;
+    state_rows = 1;
+    check_all_derivatives(0, 5, 3, 3, 1, 1);
+    check_all_derivatives(0, 6, 4, 0, 0, -1);
+    check_all_derivatives(1, 4, 4, 4, 0, 0);
+    state_rows = 0;
+}
+
+/* Layout with the state rows: per interval the corridor rows, then u, v, r after each
+   substep 1..S-1 with the vessel's bounds, then the defects; the values are the
+   states of an independent RK4 simulation of the guess (sk_vessel_rk4), and the stage
+   descriptor's dynamics rows still point at the defects. */
+static void substep_state_rows_layout(void **state)
+{
+    static fixture fx;
+    sk_arena ar;
+    sk_nlp *nlp;
+    skerry_nlp_problem pr;
+    double *g;
+    int N = 4, S = 3, k, r, p, ncor = 0;
+    (void)state;
+    state_rows = 1;
+    make_fixture(&fx, 0, N, S, 3, 0);
+    state_rows = 0;
+    sk_arena_init(&ar, pool, sizeof pool);
+    assert_int_equal(sk_nlp_build(&fx.st, &ar, &nlp, &pr), SKERRY_OK);
+    assert_int_equal(sk_nlp_state_rows(nlp), 3 * (S - 1));
+    for (p = 1; p < N * S; p++) ncor += fx.hs_start[p + 1] - fx.hs_start[p];
+    assert_int_equal(pr.m, ncor + 6 * N + 3 * (S - 1) * N);
+    g = malloc(sizeof(double) * pr.m);
+    assert_int_equal(pr.g(pr.ctx, pr.w0, g), 0);
+    r = 0;
+    for (k = 0; k < N; k++) {
+        int j, i;
+        double X[6];
+        for (i = 0; i < 6; i++) X[i] = fx.xg[6 * k + i];
+        for (j = (k == 0 ? 1 : 0); j < S; j++) r += fx.hs_start[k * S + j + 1] - fx.hs_start[k * S + j];
+        for (j = 1; j < S; j++) {
+            double h = fx.st.t_max_s / N / S;
+            sk_vessel_rk4(&fx.vp, X, fx.ug + 2 * k, h, 1, X);
+            for (i = 0; i < 3; i++, r++) assert_true(fabs(g[r] - X[3 + i]) < 1e-9);
+            assert_true(pr.g_l[r - 3] == fx.vp.u_min_mps + SK_NLP_U_BACKOFF_MPS);
+            assert_true(pr.g_u[r - 3] == fx.vp.u_max_mps);
+            assert_true(pr.g_l[r - 2] == -fx.vp.v_max_mps && pr.g_u[r - 2] == fx.vp.v_max_mps);
+            assert_true(pr.g_l[r - 1] == -fx.vp.r_max_radps && pr.g_u[r - 1] == fx.vp.r_max_radps);
+        }
+        assert_int_equal(pr.stages->dyn_row[k], r);
+        if (k > 0) assert_true(pr.w_l[SK_NLP_XI(k) + 3] == fx.vp.u_min_mps + SK_NLP_U_BACKOFF_MPS);
+        for (j = 0; j < 6; j++, r++) assert_true(pr.g_l[r] == 0 && pr.g_u[r] == 0);
+    }
+    assert_int_equal(r, pr.m);
+    /* a guess that reverses between the nodes shows as a bound violation in the report */
+    {
+        sk_nlp_report rep;
+        double *w = malloc(sizeof(double) * pr.n);
+        memcpy(w, pr.w0, sizeof(double) * pr.n);
+        w[SK_NLP_XI(1) + 3] = 0.05;                 /* u_1 small, full astern force */
+        w[SK_NLP_UI(1)] = fx.vp.X_min_N;
+        assert_int_equal(pr.g(pr.ctx, w, g), 0);
+        r = pr.stages->dyn_row[1] - 3 * (S - 1);
+        assert_true(g[r] < fx.vp.u_min_mps);        /* u after substep 1 is below 0 */
+        assert_int_equal(sk_nlp_evaluate(nlp, w, &rep), 0);
+        assert_true(rep.max_bound_violation >= fx.vp.u_min_mps - g[r] - 1e-12);
+        free(w);
+    }
+    free(g);
 }
 
 static void derivatives_telemetron_corridor_at_substeps(void **state)
@@ -618,6 +692,8 @@ int main(void)
         cmocka_unit_test(derivatives_ferry_corridor),
         cmocka_unit_test(node_axis_halfspaces_are_bounds),
         cmocka_unit_test(derivatives_single_substep),
+        cmocka_unit_test(derivatives_with_substep_state_rows),
+        cmocka_unit_test(substep_state_rows_layout),
         cmocka_unit_test(stage_cache_gives_identical_hessians),
         cmocka_unit_test(layout_bounds_and_rows),
         cmocka_unit_test(report_matches_closed_form),

@@ -22,13 +22,19 @@
       energy flown, goal miss.
 
    Prints whether each target of 1-4 is met; exits 1 only when a map or scenario cannot
-   be loaded. Run from the project root. */
+   be loaded. Run from the project root.
+
+   Usage: bench_replan [--native] [--node-bounds-only] [headline] [replan] [loop] [random]
+   (no section: all of them; --native: step 3 on the native back end;
+   --node-bounds-only: settings.node_bounds_only = 1, for comparison). Times are CPU
+   times of this process (the machine is shared) unless named wall. */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "skerry.h"
+#include "skerry_stage.h"
 #include "skerry_port.h"
 #include "vessel.h"
 #include "geojson.h"
@@ -38,6 +44,9 @@
 #define PI 3.14159265358979323846
 #define SCEN "maps/scenarios.json"
 #define HEADLINE "maps/stavanger_north_osm_clean.geojson"
+
+static const struct skerry_nlp_backend *backend;   /* NULL: the default (Ipopt) */
+static int node_bounds_only;                        /* --node-bounds-only */
 
 typedef struct planner_box {
     void *buf;
@@ -90,6 +99,8 @@ static void pose_of(const scen_t *sc, skerry_pose *a, skerry_pose *g, skerry_set
     g->north_m = sc->goal_north_m; g->east_m = sc->goal_east_m;
     skerry_settings_default(s);
     s->budget_s = 30.0;
+    s->backend = backend;
+    s->node_bounds_only = node_bounds_only;
     if (sc->clearance_m >= 0.0) s->clearance_m = sc->clearance_m;
     if (sc->goal_heading_set) {
         s->goal_heading_set = 1;
@@ -125,8 +136,8 @@ static int headline_headings(planner_box *b)
     char emsg[256];
     int h, k, pass = 0, n = 0;
     printf("\n1. headline (stavanger_north paper) from start headings 0..315 deg, u0 0 and 4 m/s\n");
-    printf("%5s %4s %-8s %3s %6s %-6s %4s %10s %8s %8s\n", "hdg", "u0", "status", "ver",
-           "err0", "manoe", "it", "energy_J", "t_max", "ocp_ms");
+    printf("%5s %4s %-8s %3s %6s %-6s %4s %10s %8s %8s %8s %8s\n", "hdg", "u0", "status", "ver",
+           "err0", "manoe", "it", "energy_J", "t_max", "ocp_ms", "cpu_ms", "wall_ms");
     if (scen_find(SCEN, HEADLINE, "paper", &sc, emsg, sizeof emsg) != 0) return 1;
     for (k = 0; k < 2; k++)
         for (h = 0; h < 360; h += 45) {
@@ -135,19 +146,21 @@ static int headline_headings(planner_box *b)
             skerry_result r;
             skerry_info in;
             skerry_status st;
-            double e0;
+            double e0, c0, w0;
             int ok;
             pose_of(&sc, &a, &g, &s);
             a.psi_rad = h * PI / 180.0;
             a.u_mps = k ? 4.0 : 0.0;
+            c0 = bench_cpu_ms(); w0 = bench_now_ms();
             st = skerry_plan(b->p, &a, &g, &s, &r, &in);
+            c0 = bench_cpu_ms() - c0; w0 = bench_now_ms() - w0;
             e0 = start_error(&r, &a);
             ok = st == SKERRY_OK && in.verified && e0 <= 1e-9;
             pass += ok; n++;
-            printf("%5d %4.1f %-8s %3d %6.0e %-6s %4d %10.4g %8.1f %8.1f%s\n", h, a.u_mps,
-                   st == SKERRY_OK ? "ok" : skerry_status_str(st), in.verified, e0,
+            printf("%5d %4.1f %-8s %3d %6.0e %-6s %4d %10.4g %8.1f %8.1f %8.1f %8.1f%s\n", h,
+                   a.u_mps, st == SKERRY_OK ? "ok" : skerry_status_str(st), in.verified, e0,
                    man_name(in.start_manoeuvre), in.iterations, in.energy_J, in.t_max_s,
-                   in.ocp_ms, ok ? "" : "  <-- MISSED");
+                   in.ocp_ms, c0, w0, ok ? "" : "  <-- MISSED");
         }
     printf("headline: %d of %d ok, verified and starting at the requested state (target: all)\n",
            pass, n);
@@ -357,21 +370,53 @@ static void closed_loop(planner_box *b, int warm)
            E, hypot(x[0] - g.north_m, x[1] - g.east_m), x[3]);
 }
 
-int main(void)
+static int want(int argc, char **argv, const char *name)
+{
+    int i, any = 0;
+    for (i = 1; i < argc; i++) {
+        if (argv[i][0] == '-') continue;
+        any = 1;
+        if (strcmp(argv[i], name) == 0) return 1;
+    }
+    return !any;
+}
+
+int main(int argc, char **argv)
 {
     planner_box b;
-    int bad = 0;
+    int bad = 0, i;
+    double load[3] = { -1, -1, -1 };
+    FILE *la;
+    for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--native") == 0) backend = skerry_nlp_backend_native();
+        else if (strcmp(argv[i], "--node-bounds-only") == 0) node_bounds_only = 1;
+        else if (strcmp(argv[i], "headline") && strcmp(argv[i], "replan") &&
+                 strcmp(argv[i], "loop") && strcmp(argv[i], "random")) {
+            fprintf(stderr, "usage: bench_replan [--native] [--node-bounds-only] [headline] "
+                    "[replan] [loop] [random]\n");
+            return 2;
+        }
+    }
     if (box_open(&b, HEADLINE) != 0) return 1;
-    printf("bench_replan: plans from the vessel's state and replans (skerry %s)\n",
-           SKERRY_VERSION_STRING);
-    bad |= headline_headings(&b);
-    bad |= replans(&b);
-    printf("\n5. closed loop along the headline, 0.3 m/s current (east) unknown to the model, "
-           "replanning every 60 s\n");
-    closed_loop(&b, 0);
-    closed_loop(&b, 1);
+    la = fopen("/proc/loadavg", "r");
+    if (la) {
+        if (fscanf(la, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3) load[0] = -1;
+        fclose(la);
+    }
+    printf("bench_replan: plans from the vessel's state and replans (skerry %s, back end %s, "
+           "load average %.2f %.2f %.2f%s)\n", SKERRY_VERSION_STRING,
+           backend ? "native" : "default", load[0], load[1], load[2],
+           node_bounds_only ? ", state bounds at the nodes only" : "");
+    if (want(argc, argv, "headline")) bad |= headline_headings(&b);
+    if (want(argc, argv, "replan")) bad |= replans(&b);
+    if (want(argc, argv, "loop")) {
+        printf("\n5. closed loop along the headline, 0.3 m/s current (east) unknown to the "
+               "model, replanning every 60 s\n");
+        closed_loop(&b, 0);
+        closed_loop(&b, 1);
+    }
     box_close(&b);
-    bad |= random_scenarios();
+    if (want(argc, argv, "random")) bad |= random_scenarios();
     /* a missed target is a result to report, not a failure of the program: make bench
        runs the other benches after this one */
     printf("\nbench_replan: %s\n", bad ? "a target was MISSED (see above)" : "all targets met");
