@@ -226,6 +226,17 @@ typedef enum skerry_roadmap_kind {
                                     settings.roadmap only together with a builder */
 } skerry_roadmap_kind;
 
+/* The step-3 back end's options in one struct (skerry_settings.backend_options).
+   A field left 0 (NULL) takes the 0.1 field of skerry_settings named beside it, so
+   code written for 0.1 keeps working; a non-zero field here wins. */
+typedef struct skerry_backend_options {
+    int max_iter;               /* iteration cap, 1 .. 1000000; 0: ipopt_max_iter */
+    int print_level;            /* back-end print level, 0 .. 12; 0: verbose */
+    int lbfgs;                  /* 1: L-BFGS instead of the exact Hessian; 0: lbfgs */
+    const char *extra_options;  /* "name value" lines set after skerry's own defaults
+                                   (as ipopt_options); NULL: ipopt_options */
+} skerry_backend_options;
+
 typedef struct skerry_settings {
     skerry_roadmap_kind roadmap;  /* default VORONOI; a roadmap_builder overrides it */
     double dd_m;                  /* generator spacing / grid cell (default 100 m) */
@@ -274,6 +285,8 @@ typedef struct skerry_settings {
     int roadmap_bridges;          /* Voronoi roadmap: 1 bridges over its breaks (chain
                                      ends linked by clear segments within 2 dd;
                                      default), 0 the roadmap as built (the seed's) */
+    skerry_backend_options backend_options;  /* the step-3 back end's options (default
+                                     all 0: the 0.1 fields above apply) */
 } skerry_settings;
 
 /* Step-1 search on the roadmap. ASTAR: shortest walk along roadmap edges (the

@@ -124,6 +124,15 @@ typedef struct skerry_nlp_options {
     double (*now_s)(void *ctx); void *now_ctx;
 } skerry_nlp_options;
 
+/* skerry_nlp_result.raw_status values that mean the same in every built-in back end
+   (Ipopt's ApplicationReturnStatus numbers; the native back end uses the same two),
+   the only raw values the planner reads:
+     SKERRY_NLP_RAW_NONE     0: converged, or no code at all (a back end that failed
+                             to set up before its first iteration leaves it 0)
+     SKERRY_NLP_RAW_STOPPED  5: stopped from outside the method: its clock ran out or
+                             the iterate callback said stop */
+enum { SKERRY_NLP_RAW_NONE = 0, SKERRY_NLP_RAW_STOPPED = 5 };
+
 typedef struct skerry_nlp_result {
     int iterations; double objective; int raw_status;  /* back end's own code */
     skerry_status status;         /* SKERRY_OK converged, SKERRY_W_BUDGET, ... */

@@ -46,11 +46,11 @@
 
 /* raw_status codes of the native back end (mapped to skerry_status in one place) */
 enum {
-    SK_NATIVE_CONVERGED = 0,
+    SK_NATIVE_CONVERGED = SKERRY_NLP_RAW_NONE,
     SK_NATIVE_ITER_CAP = -1,
     SK_NATIVE_RESTORATION_FAILED = -2,
     SK_NATIVE_STEP_FAILED = -3,
-    SK_NATIVE_BUDGET = 5,
+    SK_NATIVE_BUDGET = SKERRY_NLP_RAW_STOPPED,
     SK_NATIVE_USER_STOP = 6,
     SK_NATIVE_INFEASIBLE = 2,
     SK_NATIVE_BAD_PROBLEM = -11,

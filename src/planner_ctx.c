@@ -112,3 +112,12 @@ skerry_status sk_plan_check_states(sk_plan_ctx *c)
     }
     return SKERRY_OK;
 }
+
+void sk_plan_backend_options(const skerry_settings *s, skerry_backend_options *o)
+{
+    const skerry_backend_options *b = &s->backend_options;
+    o->max_iter = b->max_iter > 0 ? b->max_iter : s->ipopt_max_iter;
+    o->print_level = b->print_level > 0 ? b->print_level : (s->verbose > 0 ? s->verbose : 0);
+    o->lbfgs = b->lbfgs ? b->lbfgs : s->lbfgs;
+    o->extra_options = b->extra_options ? b->extra_options : s->ipopt_options;
+}

@@ -41,6 +41,9 @@ static int settings_valid(const skerry_settings *s)
     if (!sk_finite(s->sigma_r_rad) || s->sigma_r_rad <= 0.0) return 0;
     if (s->goal_heading_set != 0 && s->goal_heading_set != 1) return 0;
     if (s->ipopt_max_iter < 1 || s->ipopt_max_iter > 1000000) return 0;
+    if (s->backend_options.max_iter < 0 || s->backend_options.max_iter > 1000000) return 0;
+    if (s->backend_options.print_level < 0 || s->backend_options.print_level > 12) return 0;
+    if (s->backend_options.lbfgs != 0 && s->backend_options.lbfgs != 1) return 0;
     if (s->roadmap_builder && !s->roadmap_builder->build) return 0;
     if (s->backend && !s->backend->solve) return 0;
     if (s->vessel && !s->vessel->params) return 0;

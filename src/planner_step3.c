@@ -296,7 +296,7 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o, const sk_projector *
 /* Phase: the back end from prob.w0, within what is left of the call's budget.
    Out of memory (its heap) stops the call; a back end that rejected the problem or
    could not set up (SKERRY_E_ARG, or SKERRY_E_BACKEND before any iteration with
-   raw_status 0) is SKERRY_E_BACKEND; every other outcome (converged, budget or
+   SKERRY_NLP_RAW_NONE) is SKERRY_E_BACKEND; every other outcome (converged, budget or
    iteration cap, solver failure) is SKERRY_OK here and goes through the
    verification and the fallback rules. */
 /* The problem as the back end sees it: the NLP's callbacks, and at every iteration
@@ -383,21 +383,23 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
     const skerry_settings *s = c->s;
     skerry_info *info = c->info;
     skerry_nlp_options opt;
+    skerry_backend_options bo;
     skerry_nlp_problem q;
     sk_budget_nlp bn;
     skerry_status st;
     double budget_left;
 
     memset(&opt, 0, sizeof opt);
-    opt.max_iter = s->ipopt_max_iter;
+    sk_plan_backend_options(s, &bo);
+    opt.max_iter = bo.max_iter;
     opt.tol = SK_NLP_TOL;
     if (c->budget.limit_s > 0.0) {
         /* the back end's own clock test too: what is left minus the reserve */
         budget_left = sk_budget_left(&c->budget) - reserve_s;
         opt.budget_s = budget_left > 1e-3 ? budget_left : 1e-3;
     }
-    opt.print_level = s->verbose > 0 ? s->verbose : 0;
-    opt.lbfgs = s->lbfgs;
+    opt.print_level = bo.print_level;
+    opt.lbfgs = bo.lbfgs;
     /* skerry's Ipopt defaults (those of a warm replan, of a solve from the step-2
        warm start, or none from the naive guess), then the caller's options: later
        lines override earlier ones. Allocated before the pool's free part goes to
@@ -405,12 +407,12 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
     {
         const char *def = c->tail_x ? SK_WARM_REPLAN_OPTIONS
                         : s->initial_guess == 0 ? SK_IPOPT_WARM_OPTIONS : "";
-        size_t l0 = strlen(def), l1 = s->ipopt_options ? strlen(s->ipopt_options) : 0;
+        size_t l0 = strlen(def), l1 = bo.extra_options ? strlen(bo.extra_options) : 0;
         char *lines = SK_NEW(&p->arena, char, l0 + l1 + 2);
         if (!lines) return SKERRY_E_NOMEM;
         memcpy(lines, def, l0);
         lines[l0] = '\n';
-        if (l1) memcpy(lines + l0 + 1, s->ipopt_options, l1);
+        if (l1) memcpy(lines + l0 + 1, bo.extra_options, l1);
         lines[l0 + 1 + l1] = '\0';
         opt.extra_options = lines;
     }
@@ -430,7 +432,7 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
     bn.t_last_s = sk_planner_now(p);
     budget_problem(&bn, &q);
     st = be->solve(be->ctx, &q, &opt, &o->nres);
-    if (o->nres.status == SKERRY_W_BUDGET && o->nres.raw_status == 5 && !c->budget.note[0] &&
+    if (o->nres.status == SKERRY_W_BUDGET && o->nres.raw_status == SKERRY_NLP_RAW_STOPPED && !c->budget.note[0] &&
         opt.budget_s > 0.0)
         /* the back end's own clock test (or its wait for the solver lock) ended it */
         (void)sk_budget_would_fit(&c->budget, 1e300, "step 3: solver (the back end's clock)");
@@ -446,7 +448,8 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
     info->ocp_ms = sk_planner_ms_since(p, o->t0);
     if (st == SKERRY_E_NOMEM) return st;
     if (st == SKERRY_E_ARG ||
-        (st == SKERRY_E_BACKEND && o->nres.iterations == 0 && o->nres.raw_status == 0))
+        (st == SKERRY_E_BACKEND && o->nres.iterations == 0 &&
+         o->nres.raw_status == SKERRY_NLP_RAW_NONE))
         return SKERRY_E_BACKEND;
     return SKERRY_OK;
 }

@@ -103,6 +103,9 @@ skerry_status sk_plan_check_states(sk_plan_ctx *c);
    prepared; SKERRY_E_ARG if its parameters are unusable. */
 skerry_status sk_plan_vessel(sk_plan_ctx *c, skerry_vessel_params **out);
 double sk_plan_hull_radius(const skerry_vessel_params *v);
+/* The back-end options in force: settings.backend_options, each field left 0 (NULL)
+   taken from its 0.1 field (ipopt_max_iter, verbose, lbfgs, ipopt_options). */
+void sk_plan_backend_options(const skerry_settings *s, skerry_backend_options *o);
 /* Names the limit that ran out: info->limit and info->capacity_limit. */
 void sk_plan_set_limit(skerry_info *info, skerry_limit l);
 /* info->detail = text (cut to fit). */

@@ -130,6 +130,10 @@ static void settings_defaults_match_the_header(void **state)
     assert_null(s.backend);
     assert_int_equal(s.initial_guess, 0);
     assert_null(s.ipopt_options);
+    assert_int_equal(s.backend_options.max_iter, 0);     /* 0: the 0.1 fields apply */
+    assert_int_equal(s.backend_options.print_level, 0);
+    assert_int_equal(s.backend_options.lbfgs, 0);
+    assert_null(s.backend_options.extra_options);
 }
 
 static const skerry_status all_status[] = {
@@ -860,6 +864,66 @@ static skerry_status capture_solve(void *ctx, skerry_nlp_problem *prob,
     return ip->solve(ip->ctx, prob, opt, res);
 }
 
+/* settings.backend_options reach the back end; each field left 0 takes its 0.1
+   field (ipopt_max_iter, verbose, lbfgs, ipopt_options), a non-zero one wins. */
+typedef struct bo_capture { skerry_nlp_options opt; int calls; } bo_capture;
+static skerry_status bo_capture_solve(void *ctx, skerry_nlp_problem *prob,
+                                      const skerry_nlp_options *opt, skerry_nlp_result *res)
+{
+    bo_capture *bc = (bo_capture *)ctx;
+    (void)prob; (void)res;
+    bc->opt = *opt;
+    bc->calls++;
+    return SKERRY_E_BACKEND;   /* no solve: only the options matter here */
+}
+
+static void backend_options_struct_and_old_fields(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    struct skerry_nlp_backend be;
+    bo_capture bc;
+    (void)state;
+    small_limits(&lim);
+    tp_open_map(&t, &lim, island_map);
+    memset(&bc, 0, sizeof bc);
+    be.solve = bo_capture_solve;
+    be.ctx = &bc;
+    skerry_settings_default(&s);
+    s.backend = &be;
+    s.ipopt_max_iter = 17; s.verbose = 3; s.lbfgs = 1; s.ipopt_options = "tol 1e-7\n";
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_BACKEND);
+    assert_int_equal(bc.calls, 1);
+    assert_int_equal(bc.opt.max_iter, 17);
+    assert_int_equal(bc.opt.print_level, 3);
+    assert_int_equal(bc.opt.lbfgs, 1);
+    assert_non_null(strstr(bc.opt.extra_options, "tol 1e-7"));
+    s.ipopt_max_iter = 300; s.verbose = 0; s.lbfgs = 0; s.ipopt_options = "tol 1e-7\n";
+    s.backend_options.max_iter = 9;
+    s.backend_options.print_level = 5;
+    s.backend_options.lbfgs = 1;
+    s.backend_options.extra_options = "mu_init 0.2\n";
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_BACKEND);
+    assert_int_equal(bc.calls, 2);
+    assert_int_equal(bc.opt.max_iter, 9);
+    assert_int_equal(bc.opt.print_level, 5);
+    assert_int_equal(bc.opt.lbfgs, 1);
+    assert_non_null(strstr(bc.opt.extra_options, "mu_init 0.2"));
+    assert_null(strstr(bc.opt.extra_options, "tol 1e-7"));
+    /* out of range: rejected before any work */
+    s.backend_options.max_iter = -1;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    s.backend_options.max_iter = 0;
+    s.backend_options.lbfgs = 2;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    assert_int_equal(bc.calls, 2);
+    tp_close(&t);
+}
+
 static void ipopt_options_setting_reaches_ipopt(void **state)
 {
     skerry_limits lim;
@@ -1343,6 +1407,7 @@ int main(void)
         cmocka_unit_test(full_plan_on_a_synthetic_map_is_verified),
         cmocka_unit_test(fallback_rules_follow_the_verification),
         cmocka_unit_test(ipopt_options_setting_reaches_ipopt),
+        cmocka_unit_test(backend_options_struct_and_old_fields),
         cmocka_unit_test(two_planners_do_not_interfere_steps3),
         cmocka_unit_test(oom_loop_steps3),
         cmocka_unit_test(stavanger_headline_scenario_is_optimised_and_verified),

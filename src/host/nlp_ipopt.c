@@ -147,6 +147,10 @@ static sk_ipbool ip_iter(sk_ipidx alg_mod, sk_ipidx iter, sk_ipnum obj, sk_ipnum
     return SK_IP_TRUE;
 }
 
+/* the shared raw codes of skerry_stage.h are Ipopt's numbers (compile-time check) */
+typedef char sk_ipopt_raw_codes_match[((int)Solve_Succeeded == (int)SKERRY_NLP_RAW_NONE &&
+                                       (int)User_Requested_Stop == (int)SKERRY_NLP_RAW_STOPPED) ? 1 : -1];
+
 /* The one place where Ipopt's return code (its ApplicationReturnStatus, by name)
    becomes ours; raw_status keeps Ipopt's number. */
 static skerry_status sk_ipopt_status(int raw, int budget_hit, int user_stop, const char **text)
