@@ -3,6 +3,7 @@
    the tail's energy. See replan.h. */
 #include "replan.h"
 #include "vessel.h"
+#include "common.h"
 #include <math.h>
 #include <string.h>
 
@@ -116,11 +117,22 @@ void sk_prev_tail(const sk_prev_plan *pp, const skerry_vessel_params *v, double 
                   int N2, const double x_start[6], double *xg, double *ug)
 {
     double t_end = pp->t0_s + pp->t_max_s, D = (t_end - t_s) / N2, dt = pp->t_max_s / pp->N;
-    int k;
+    double off[6], T_m = SK_PREV_MERGE_S;
+    int k, i;
+    if (T_m > 0.5 * (t_end - t_s)) T_m = 0.5 * (t_end - t_s);
+    sk_prev_state(pp, v, t_s, off, NULL);
+    for (i = 0; i < 6; i++) off[i] = x_start[i] - off[i];
+    off[2] -= 2.0 * SK_PI * floor(off[2] / (2.0 * SK_PI) + 0.5);
     for (k = 0; k <= N2; k++) {
         double tk = k == N2 ? t_end : t_s + k * D;
         if (k == 0) memcpy(xg, x_start, 6 * sizeof(double));
-        else sk_prev_state(pp, v, tk, xg + 6 * k, NULL);
+        else {
+            sk_prev_state(pp, v, tk, xg + 6 * k, NULL);
+            if (tk - t_s < T_m && k < N2) {
+                double s = (tk - t_s) / T_m, wgt = 1.0 - s * s * (3.0 - 2.0 * s);
+                for (i = 0; i < 6; i++) xg[6 * k + i] += wgt * off[i];
+            }
+        }
         if (k < N2) {
             /* time average of the piecewise-constant previous input over
                [tk, tk + D] */

@@ -81,7 +81,13 @@ void sk_prev_state(const sk_prev_plan *pp, const skerry_vessel_params *v, double
 /* The tail on N2 uniform intervals over [t_s, t0 + t_max]: node states xg
    ((N2 + 1) * 6, node k at t_s + k (t_end - t_s) / N2; node 0 = x_start) and interval
    inputs ug (N2 * 2: the time average of the previous inputs over the interval, so
-   the impulse is kept). */
+   the impulse is kept). When x_start is off the previous solution, the offset
+   (position, heading, velocities) is carried into the following nodes and faded out
+   by a smoothstep over SK_PREV_MERGE_S (at most half the tail): a guess that merges
+   back, instead of a jump in interval 0 that the projection turns into a sharp
+   S-bend. Headline at 300 s, offset -30 m north, +20 deg (plan_cli): 12 Ipopt
+   iterations with the jump, 9 / 10 / 5 / 5 / 5 with 20 / 40 / 120 / 200 / 300 s. */
+#define SK_PREV_MERGE_S 200.0
 void sk_prev_tail(const sk_prev_plan *pp, const skerry_vessel_params *v, double t_s,
                   int N2, const double x_start[6], double *xg, double *ug);
 /* Energy integral |X u| + |N r| dt of the previous solution from t_s to its end, by

@@ -402,6 +402,7 @@ int main(int argc, char **argv)
     if (sc.clearance_m > 0) st.clearance_m = sc.clearance_m;
     st.budget_s = 0.0;
     if (argc == 6) st.intervals = atoi(argv[5]);
+    if (getenv("SKERRY_DERIVTEST_NODE_BOUNDS_ONLY")) st.node_bounds_only = 1;   /* A/B */
     memset(&c, 0, sizeof c);
     c.log = argv[4];
     c.window = 4;

@@ -151,6 +151,11 @@ static void tail_nodes_lie_on_the_solution_and_keep_the_impulse(void **st)
     synth(w, N, S, T, 11u);
     assert_int_equal(sk_prev_init(&pp, N, &a), SKERRY_OK);
     assert_int_equal(sk_prev_store(&pp, w, N, S, 0.0, T), SKERRY_OK);
+    /* from the state on the solution at ts: the nodes lie on the solution */
+    {
+        double E0;
+        fine(w, N, S, T, ts, xs, &E0);
+    }
     sk_prev_tail(&pp, &VP, ts, N2, xs, xg, ug);
     for (i = 0; i < 6; i++) assert_true(xg[i] == xs[i]);
     for (k = 1; k <= N2; k++) {
@@ -158,6 +163,24 @@ static void tail_nodes_lie_on_the_solution_and_keep_the_impulse(void **st)
         fine(w, N, S, T, k == N2 ? T : ts + k * (T - ts) / N2, x, &Eo);
         if (k == N2) memcpy(x, w + 8 * N, sizeof x);
         for (i = 0; i < 6; i++) assert_true(fabs(xg[6 * k + i] - x[i]) < 2e-2 * (0.05 + fabs(x[i])));
+    }
+    /* from a state off it (offset d): node k carries d faded by a smoothstep over
+       min(SK_PREV_MERGE_S, half the tail), and the last node is the solution's */
+    {
+        double d[6] = { 12.0, -7.0, 0.3, 0.5, -0.1, 0.02 }, xo[6], E0;
+        double Tm = SK_PREV_MERGE_S < 0.5 * (T - ts) ? SK_PREV_MERGE_S : 0.5 * (T - ts);
+        fine(w, N, S, T, ts, xo, &E0);
+        for (i = 0; i < 6; i++) xo[i] += d[i];
+        sk_prev_tail(&pp, &VP, ts, N2, xo, xg, ug);
+        for (i = 0; i < 6; i++) assert_true(xg[i] == xo[i]);
+        for (k = 1; k <= N2; k++) {
+            double Eo, tk = ts + k * (T - ts) / N2, sm = (tk - ts) / Tm, wgt;
+            wgt = k < N2 && sm < 1.0 ? 1.0 - sm * sm * (3.0 - 2.0 * sm) : 0.0;
+            fine(w, N, S, T, k == N2 ? T : tk, x, &Eo);
+            if (k == N2) memcpy(x, w + 8 * N, sizeof x);
+            for (i = 0; i < 6; i++)
+                assert_true(fabs(xg[6 * k + i] - (x[i] + wgt * d[i])) < 2e-2 * (0.05 + fabs(x[i])));
+        }
     }
     /* impulse of X and N over [ts, T]: sum over the new intervals = the integral of the
        previous inputs */
