@@ -11,6 +11,15 @@
 #define NZ 6          /* reduced stage variables z' = (psi, u, v, r, X, N) */
 #define NF 7          /* augmented rhs: 6 states + running cost */
 
+/* per stored RK4 stage: xi (6), the rows 0..3 of G = dxi/dz' (24; rows 4, 5 of G are the
+   unit rows of X and N), the columns 0..3 (psi, u, v, r) of A = df/dxi (7 x 4, the part
+   the Hessian's adjoint needs) and faug's (cos psi, sin psi, exp term): with them the
+   Hessian pass evaluates no f, no df/dxi and no transcendental function again */
+#define SK_ST 61
+#define SK_ST_G 6
+#define SK_ST_A 30
+#define SK_ST_AUX 58
+
 struct sk_nlp {
     sk_nlp_setup set;
     const skerry_vessel_params *vp;
@@ -76,7 +85,7 @@ int sk_nlp_has_stage_cache(const sk_nlp *nlp) { return nlp->store != NULL; }
 
 size_t sk_nlp_stage_cache_bytes(int N, int S)
 {
-    return sizeof(double) * (size_t)N * 4u * (size_t)S * 30u + SK_ALIGN;
+    return sizeof(double) * (size_t)N * 4u * (size_t)S * (size_t)SK_ST + SK_ALIGN;
 }
 int sk_nlp_N(const sk_nlp *nlp) { return nlp->N; }
 double sk_nlp_callback_s(const sk_nlp *nlp) { return nlp->cb_s; }
@@ -96,7 +105,7 @@ static double sp(double a, double e, double *d1, double *d2)
 /* f(xi), xi = (psi, u, v, r, X, N): out[7] = (north', east', psi', u', v', r', L);
    A (7x6 row-major) = df/dxi if not NULL; *energy = |X u| + |N r| if not NULL. */
 static void faug(const sk_nlp *nlp, const double xi[6], double out[7], double *A,
-                 double *energy)
+                 double *energy, double aux[3])
 {
     const sk_nlp_weights *W = &nlp->set.weights;
     double c = cos(xi[0]), s = sin(xi[0]);
@@ -106,6 +115,7 @@ static void faug(const sk_nlp *nlp, const double xi[6], double out[7], double *A
     double sb = sp(Nm * r, W->eps_power_W, &d1b, NULL);
     e2s2 = 1.0 / (W->sigma_r_rad * W->sigma_r_rad);
     ex = exp(-0.5 * r * r * e2s2);
+    if (aux) { aux[0] = c; aux[1] = s; aux[2] = ex; }
     out[0] = u * c - v * s;
     out[1] = u * s + v * c;
     out[2] = r;
@@ -130,12 +140,13 @@ static void faug(const sk_nlp *nlp, const double xi[6], double out[7], double *A
     }
 }
 
-/* Wh (6x6, symmetric) = sum_c lam_c d2 f_c / dxi2 */
-static void faug_hess(const sk_nlp *nlp, const double xi[6], const double lam[7],
-                      double Wh[36])
+/* Wh (6x6, symmetric) = sum_c lam_c d2 f_c / dxi2; aux: faug's (cos psi, sin psi, exp
+   term) at the same xi, or NULL to compute them */
+static void faug_hess(const sk_nlp *nlp, const double xi[6], const double *aux,
+                      const double lam[7], double Wh[36])
 {
     const sk_nlp_weights *W = &nlp->set.weights;
-    double c = cos(xi[0]), s = sin(xi[0]);
+    double c = aux ? aux[0] : cos(xi[0]), s = aux ? aux[1] : sin(xi[0]);
     double u = xi[1], v = xi[2], r = xi[3], X = xi[4], Nm = xi[5];
     double Hn[9], d1a, d2a, d1b, d2b, e2s2, ex, l6 = lam[6];
     int i, j;
@@ -150,7 +161,7 @@ static void faug_hess(const sk_nlp *nlp, const double xi[6], const double lam[7]
         (void)sp(X * u, W->eps_power_W, &d1a, &d2a);
         (void)sp(Nm * r, W->eps_power_W, &d1b, &d2b);
         e2s2 = 1.0 / (W->sigma_r_rad * W->sigma_r_rad);
-        ex = exp(-0.5 * r * r * e2s2);
+        ex = aux ? aux[2] : exp(-0.5 * r * r * e2s2);
         l6 *= W->K_e;
         /* |X u|_p: d2/du2 = s'' X^2, d2/dudX = s'' X u + s', d2/dX2 = s'' u^2 */
         Wh[1 * 6 + 1] += l6 * d2a * X * X;
@@ -179,9 +190,6 @@ typedef struct ivl_out {
     double *st;      /* stage storage for the Hessian (4S x SK_ST doubles), or NULL */
 } ivl_out;
 
-/* per stored RK4 stage: xi (6) and the rows 0..3 of G = dxi/dz' (24); rows 4, 5 of G
-   are the unit rows of X and N */
-#define SK_ST 30
 
 static const double rk_c[4] = { 0.0, 0.5, 0.5, 1.0 };
 static const double rk_b[4] = { 1.0, 2.0, 2.0, 1.0 };
@@ -212,7 +220,12 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
             xi[4] = z[6]; xi[5] = z[7];
             if (tan) A = Abuf;
             if (o->st) memcpy(o->st + (j * 4 + i) * SK_ST, xi, sizeof xi);
-            faug(nlp, xi, k[i], A, &ei);
+            faug(nlp, xi, k[i], A, &ei, o->st ? o->st + (j * 4 + i) * SK_ST + SK_ST_AUX : NULL);
+            if (o->st) {   /* o->st implies tangents */
+                double *As = o->st + (j * 4 + i) * SK_ST + SK_ST_A;
+                for (a = 0; a < NF; a++)
+                    for (b = 0; b < 4; b++) As[a * 4 + b] = A[a * 6 + b];
+            }
             en += h / 6.0 * rk_b[i] * ei;
             if (tan) {
                 /* TY = TX + c h Tk[i-1] (rows 2..5 are all f needs) */
@@ -225,7 +238,7 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
                 for (b = 0; b < NZ; b++) { G[4 * 6 + b] = 0.0; G[5 * 6 + b] = 0.0; }
                 G[4 * 6 + 4] = 1.0;
                 G[5 * 6 + 5] = 1.0;
-                if (o->st) memcpy(o->st + (j * 4 + i) * SK_ST + 6, G, 24 * sizeof(double));
+                if (o->st) memcpy(o->st + (j * 4 + i) * SK_ST + SK_ST_G, G, 24 * sizeof(double));
                 /* Tk = A G (7x6), with G rows 4, 5 the unit rows of X and N and the
                    structural zeros of A: north', east' depend on (psi, u, v), psi' on
                    r, nu' on (u, v, r, X, N), L on (u, r, X, N) */
@@ -284,7 +297,7 @@ static void ivl_hessian(sk_nlp *nlp, int k, const double *z, const double lamX[6
 {
     const int S = nlp->S;
     const double h = nlp->h;
-    double Xb[6], kb[7], Wh[36], WG[36], A[42], fo[7];
+    double Xb[6], kb[7], Wh[36], WG[36];
     const double *stage;
     int j, i, a, b, c;
 
@@ -310,7 +323,7 @@ static void ivl_hessian(sk_nlp *nlp, int k, const double *z, const double lamX[6
         for (a = 0; a < 6; a++) Xacc[a] = Xb[a];
         for (i = 3; i >= 0; i--) {
             const double *xi = stage + (j * 4 + i) * SK_ST;
-            const double *G = xi + 6;
+            const double *G = xi + SK_ST_G, *As = xi + SK_ST_A;
             const double wt = h / 6.0 * rk_b[i];
             /* adjoint of k_i: its direct weight in X_{j+1} and q, plus its feed into
                the next stage point Y_{i+1} = X + c_{i+1} h k_i */
@@ -319,15 +332,14 @@ static void ivl_hessian(sk_nlp *nlp, int k, const double *z, const double lamX[6
             if (i < 3)
                 for (a = 0; a < 4; a++) kb[2 + a] += rk_c[i + 1] * h * yb[a];
             /* yb = A^T kb restricted to the state part of xi (psi, u, v, r) */
-            faug(nlp, xi, fo, A, NULL);
             for (c = 0; c < 4; c++) {
                 double sacc = 0.0;
-                for (a = 0; a < NF; a++) sacc += A[a * 6 + c] * kb[a];
+                for (a = 0; a < NF; a++) sacc += As[a * 4 + c] * kb[a];
                 yb[c] = sacc;
             }
             for (a = 0; a < 4; a++) Xacc[2 + a] += yb[a];
             /* H += G^T Wh G */
-            faug_hess(nlp, xi, kb, Wh);
+            faug_hess(nlp, xi, xi + SK_ST_AUX, kb, Wh);
             /* G rows 4, 5 are the unit rows of X and N */
             for (a = 0; a < 6; a++)
                 for (b = 0; b < NZ; b++) {

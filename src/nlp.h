@@ -91,7 +91,7 @@ typedef struct sk_nlp_setup {
     double (*now_s)(void *ctx);           /* callback timing clock, or NULL */
     void *clock_ctx;
     int stage_cache;                      /* Hessian stage cache, sk_nlp_stage_cache_bytes()
-                                             (about 3.8 KB per interval at S = 4): the
+                                             (about 7.8 KB per interval at S = 4): the
                                              Hessian then reuses the RK4 stages of the
                                              Jacobian's pass at the same w (about 40 %
                                              cheaper). 0 (default): allocated if the pool
