@@ -20,7 +20,9 @@
 #ifndef KAPPA_MU
 #define KAPPA_MU 0.2
 #endif
+#ifndef THETA_MU
 #define THETA_MU 1.5
+#endif
 #define TAU_MIN 0.99
 #define S_MAX 100.0
 #define KAPPA_SIGMA 1e10

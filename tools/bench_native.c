@@ -12,9 +12,11 @@
  *   2. every scenario of maps/scenarios.json, one pair each: converged + verified per
  *      back end, objective difference, and the median step-3 ratio per map.
  *
- * usage: bench_native [quick | MAP SCENARIO [v|n]]   (run from the repository root)
- *   quick: the headline only, 3 pairs. MAP SCENARIO: one scenario, v: per-iteration log,
- *   n: the native back end only, its solve repeated 20 times (for profiling).
+ * usage: bench_native [quick | sweep | MAP SCENARIO [v|n]]   (run from the repository root)
+ *   quick: the headline only, 3 pairs. sweep: the native back end alone on every scenario
+ *   (status, iterations, objective, CPU ms; for comparing solver settings).
+ *   MAP SCENARIO: one scenario, v: per-iteration log, n: the native back end only, its
+ *   solve repeated 20 times (for profiling).
  */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
@@ -48,6 +50,19 @@ static double mono_s(void *ctx)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static int cmpd(const void *x, const void *y)
+{
+    double a = *(const double *)x, c = *(const double *)y;
+    return a < c ? -1 : a > c;
+}
+
+static double median(double *v, int n)
+{
+    if (n <= 0) return NAN;
+    qsort(v, (size_t)n, sizeof *v, cmpd);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 typedef struct rec_be {
     struct skerry_nlp_backend be;
     const struct skerry_nlp_backend *inner;
@@ -73,18 +88,22 @@ static skerry_status rec_solve(void *ctx, skerry_nlp_problem *prob,
     double c0;
     if (r->verbose) prob->on_iteration = log_iter;
     if (r->repeat > 1) {
-        printf("NLP: n %d, m %d, nnz_jac %d, nnz_hess %d, Hessian stage cache %d\n", prob->n,
-               prob->m, prob->nnz_jac, prob->nnz_hess,
-               sk_nlp_has_stage_cache((const sk_nlp *)prob->ctx));
+        printf("NLP: n %d, m %d, nnz_jac %d, nnz_hess %d\n", prob->n, prob->m, prob->nnz_jac,
+               prob->nnz_hess);
         double *w0 = malloc(sizeof(double) * (size_t)prob->n);
         int k;
         if (!w0) return SKERRY_E_NOMEM;
         memcpy(w0, prob->w0, sizeof(double) * (size_t)prob->n);
+        double tk[64], t1;
         for (k = 1; k < r->repeat; k++) {
+            t1 = cpu_s();
             (void)r->inner->solve(r->inner->ctx, prob, opt, res);
             memcpy(prob->w0, w0, sizeof(double) * (size_t)prob->n);
+            if (k - 1 < 64) tk[k - 1] = 1e3 * (cpu_s() - t1);
         }
         free(w0);
+        printf("%d repeated solves: median %.2f ms CPU\n", r->repeat - 1,
+               median(tk, r->repeat - 1 < 64 ? r->repeat - 1 : 64));
     }
     c0 = cpu_s();
     st = r->inner->solve(r->inner->ctx, prob, opt, res);
@@ -160,18 +179,6 @@ static run_t plan_with(bench_t *b, const scen_t *sc, rec_be *r)
     return o;
 }
 
-static int cmpd(const void *x, const void *y)
-{
-    double a = *(const double *)x, c = *(const double *)y;
-    return a < c ? -1 : a > c;
-}
-
-static double median(double *v, int n)
-{
-    if (n <= 0) return NAN;
-    qsort(v, (size_t)n, sizeof *v, cmpd);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 static void print_pair(const char *name, const run_t *ri, const run_t *rn)
 {
@@ -221,13 +228,13 @@ static int one(bench_t *b, const char *map, const char *name, int runs, int verb
         }
     }
     printf("\n%s / %s: median step-3 ratio native / Ipopt over %d pairs: CPU %.3f, wall %.3f "
-           "(target <= 0.15); native: KKT steps %.1f ms of %.1f ms wall; work %zu bytes\n",
-           map, name, nr, median(rat, nr), median(ratw, nr), rn.nr.kkt_ms, rn.nr.solver_ms,
+           "(target <= 0.15); native: KKT steps %.1f ms, callbacks %.1f ms of %.1f ms wall; work %zu bytes\n",
+           map, name, nr, median(rat, nr), median(ratw, nr), rn.nr.kkt_ms, rn.info.callback_ms, rn.nr.solver_ms,
            rn.nr.work_used_bytes);
     return 0;
 }
 
-static int all_scenarios(bench_t *b)
+static int all_scenarios(bench_t *b, int native_only)
 {
     static const char *const maps[] = {
         "maps/stavanger_north_osm_clean.geojson",
@@ -237,6 +244,8 @@ static int all_scenarios(bench_t *b)
     static char names[64][64];
     unsigned mi;
     int tot_i = 0, tot_n = 0, tot_both = 0, tot_only_i = 0, tot_s = 0;
+    long tot_it = 0;
+    double tot_ms = 0.0;
     printf("\n## Every scenario of %s (one pair each)\n\n", SCEN_FILE);
     for (mi = 0; mi < sizeof maps / sizeof maps[0]; mi++) {
         double rat[64];
@@ -253,6 +262,14 @@ static int all_scenarios(bench_t *b)
             if (scen_find(SCEN_FILE, maps[mi], names[i], &sc, err, sizeof err) != 0) return -1;
             if (i == 0 && load_map(b, maps[mi], &sc) != 0) return -1;
             b->ri.verbose = b->rn.verbose = 0;
+            if (native_only) {
+                rn = plan_with(b, &sc, &b->rn);
+                printf("%s %s %d %d %.12e %.1f\n", maps[mi], names[i], rn.ok, rn.nr.iterations,
+                       rn.info.objective, rn.cpu_ms);
+                if (rn.ok) okn++;
+                tot_s++; tot_it += rn.nr.iterations; tot_ms += rn.cpu_ms;
+                continue;
+            }
             ri = plan_with(b, &sc, &b->ri);
             rn = plan_with(b, &sc, &b->rn);
             print_pair(names[i], &ri, &rn);
@@ -270,6 +287,11 @@ static int all_scenarios(bench_t *b)
                "native/Ipopt %.3f over %d scenarios both solved\n", maps[mi], oki, count, okn,
                count, median(rat, nr), nr);
         tot_i += oki; tot_n += okn;
+    }
+    if (native_only) {
+        printf("native only: %d scenarios, %d converged+verified, %ld iterations, %.1f ms CPU\n",
+               tot_s, tot_n, tot_it, tot_ms);
+        return 0;
     }
     printf("\nall maps: %d scenarios; converged+verified Ipopt %d, native %d, both %d, "
            "Ipopt only %d\n", tot_s, tot_i, tot_n, tot_both, tot_only_i);
@@ -292,13 +314,15 @@ int main(int argc, char **argv)
     b.ri.be.solve = rec_solve; b.ri.be.ctx = &b.ri; b.ri.inner = skerry_nlp_backend_ipopt();
     b.rn.be.solve = rec_solve; b.rn.be.ctx = &b.rn; b.rn.inner = &b.nat.backend;
     printf("# bench_native: native interior-point back end vs Ipopt, interleaved\n\n");
-    if (argc >= 3) {
+    if (argc == 2 && strcmp(argv[1], "sweep") == 0) {
+        rc = all_scenarios(&b, 1);
+    } else if (argc >= 3) {
         rc = one(&b, argv[1], argv[2], 1, argc >= 4 ? (strcmp(argv[3], "n") == 0 ? 2 : 1) : 0);
     } else {
         int quick = argc == 2 && strcmp(argv[1], "quick") == 0;
         printf("## Headline (stavanger_north / paper), %d pairs\n\n", quick ? 3 : HEAD_RUNS);
         rc = one(&b, "maps/stavanger_north_osm_clean.geojson", "paper", quick ? 3 : HEAD_RUNS, 0);
-        if (!quick && rc == 0) rc = all_scenarios(&b);
+        if (!quick && rc == 0) rc = all_scenarios(&b, 0);
     }
     if (b.loaded) geojson_free(&b.gm);
     free(b.buf);
