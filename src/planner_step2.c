@@ -113,10 +113,24 @@ static skerry_status build_warmstart(sk_plan_ctx *c)
     skerry_limit lim_name = SKERRY_LIMIT_INTERVALS;
     sk_warmstart *ws = c->ws;
     int i, cap;
+    size_t mark;
 
     st = warmstart_params(c, &wp, &cap, &lim_name);
     if (st == SKERRY_E_CAPACITY) { sk_plan_set_limit(info, lim_name); return st; }
+    mark = sk_arena_mark(&p->arena);
     st = sk_warmstart_build(c->refined, c->nrefined, &p->ix, &wp, &p->arena, ws);
+    if (st == SKERRY_OK && ws->N > cap && c->s->intervals <= 0) {
+        /* The default grid's estimate (L / u_nom) fell short of the warm start's
+           t_max (a slow vessel's profile, a raised t_max): the documented default
+           is about 5 s per interval but at most the cap, so the grid is rebuilt
+           with exactly cap intervals (longer ones; info.intervals and t_max say so).
+           The profile does not depend on the grid, only the sampling does.
+           Measured: ferry, stockholm_vaxholm rand05, t_max 12558 s: 2512 > 2048
+           intervals was SKERRY_E_CAPACITY; on 2048 intervals it verifies. */
+        sk_arena_reset(&p->arena, mark);
+        wp.N = cap;
+        st = sk_warmstart_build(c->refined, c->nrefined, &p->ix, &wp, &p->arena, ws);
+    }
     if (st == SKERRY_E_START || st == SKERRY_E_GOAL) sk_plan_set_detail(info, ws->reason);
     if (st != SKERRY_OK) return st;
     info->start_manoeuvre = ws->lead_kind;

@@ -1256,6 +1256,53 @@ static void initial_guess_setting_is_honoured(void **state)
     tp_close(&t);
 }
 
+/* The default grid takes at most max_intervals intervals even when the warm start's
+   t_max comes out longer than the estimate L / u_nom the grid was sized from (the
+   ferry: ramps and a raised t_max): longer intervals, never SKERRY_E_CAPACITY; the
+   grid still spans [0, t_max] and ends at the goal. */
+static void default_grid_longer_than_estimate_takes_the_cap(void **state)
+{
+    static const char open_water[] =
+        "skerry-map 1\n"
+        "boundary 4\n0 0\n20000 0\n20000 20000\n0 20000\n"
+        "land 4\n15000 15000\n16000 15000\n16000 16000\n15000 16000\n";
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_vessel_params vp;
+    skerry_vessel vessel;
+    skerry_pose a = pose(2000, 2000, 0), g = pose(2600, 2000, 0);
+    int free_N;
+    (void)state;
+    small_limits(&lim);
+    tp_open_map(&t, &lim, open_water);
+    skerry_vessel_ferry(&vp);
+    vessel.params = &vp;
+    skerry_settings_default(&s);
+    s.steps = 2;
+    s.vessel = &vessel;
+    /* the grid this route gets without a cap: more than L / u_nom / 5 s */
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    free_N = info.intervals;
+    assert_true(info.t_max_s > 1.05 * info.refined_length_m / (0.8 * vp.u_max_mps));
+    assert_true(free_N > (int)(info.refined_length_m / (0.8 * vp.u_max_mps) / 5.0) + 1);
+    tp_close(&t);
+    /* a cap between the estimate and that grid */
+    lim.max_intervals = free_N - 1;
+    assert_true(lim.max_intervals >= info.refined_length_m / (0.8 * vp.u_max_mps) / 5.0);
+    tp_open_map(&t, &lim, open_water);
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_int_equal(info.intervals, lim.max_intervals);
+    assert_int_equal(res.n_warmstart, lim.max_intervals + 1);
+    assert_true(fabs(res.warmstart[lim.max_intervals].t_s - info.t_max_s) < 1e-9 * info.t_max_s);
+    assert_true(hypot(res.warmstart[lim.max_intervals].north_m - g.north_m,
+                      res.warmstart[lim.max_intervals].east_m - g.east_m) < 1.0);
+    assert_true(info.t_max_s / info.intervals > 5.0);
+    tp_close(&t);
+}
+
 /* ---- the step-2 grid under steps 1-2 limits (fuzz finding 3) -------------------- */
 /* With max_intervals = 0 the warm-start grid is capped at max_path intervals: a long
    route gets longer intervals (never SKERRY_E_NOMEM), an explicit interval count
@@ -1348,6 +1395,7 @@ int main(void)
         cmocka_unit_test(stavanger_headline_scenario_is_optimised_and_verified),
         cmocka_unit_test(tight_arc_scenario_converges_and_verifies),
         cmocka_unit_test(initial_guess_setting_is_honoured),
+        cmocka_unit_test(default_grid_longer_than_estimate_takes_the_cap),
         cmocka_unit_test(steps2_grid_is_capped_by_max_path),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
