@@ -324,6 +324,16 @@ static const char *setup(nat *S, skerry_nlp_problem *p)
         int *fill = S->fill;
         for (i = 0; i < m; i++) fill[i] = S->ip[i];
         for (t = 0; t < S->nnzj; t++) if (S->rdyn[S->jr[t]] < 0) S->ie[fill[S->jr[t]]++] = t;
+        /* the dynamics rows' entries after the inequality rows' (in entry order) */
+        for (a = S->ip[m], t = 0; t < S->nnzj; t++) if (S->rdyn[S->jr[t]] >= 0) S->ie[a++] = t;
+        /* each inequality row's entries by local column (condense() fills the lower
+           triangle from it) */
+        for (i = 0; i < m; i++)
+            for (a = S->ip[i] + 1; a < S->ip[i + 1]; a++) {
+                int x = S->ie[a], a2 = a;
+                while (a2 > S->ip[i] && S->jd[S->ie[a2 - 1]] > S->jd[x]) { S->ie[a2] = S->ie[a2 - 1]; a2--; }
+                S->ie[a2] = x;
+            }
     }
     for (i = 0; i < m; i++) {
         int a2;
@@ -947,12 +957,58 @@ static void rhs(nat *S, const double *cr)
     for (i = 0; i < S->n; i++) if (S->vf[i] & F_FIX) S->h[i] = 0.0;
 }
 
+/* The dynamics blocks Jd (A_k, B_k) from the Jacobian values. -1 if a dynamics row's
+   coefficient of x_{k+1} is not 1. */
+static int dyn_blocks(nat *S)
+{
+    int a;
+    memset(S->Jd, 0, sizeof(double) * (size_t)S->N * (size_t)S->nx * (size_t)S->nz);
+    for (a = S->ip[S->m]; a < S->nnzj; a++) {
+        int t = S->ie[a];
+        if (S->jd[t] >= 0) S->Jd[S->jd[t]] -= S->jv[t];
+        else if (S->jv[t] != 1.0) return -1;
+    }
+    return 0;
+}
+
+/* H_k += J_I^T diag(sig) J_I for the inequality rows of every stage (sig NULL: unit
+   weights): the lower triangle from each row (its entries sorted by local column),
+   then the upper triangle mirrored from it. */
+static void condense(nat *S, const double *sig)
+{
+    const int nz = S->nz;
+    int q, a, b, k, i, j;
+    for (q = 0; q < S->ni; q++) {
+        const int r = S->ineq[q], st = S->rst[r], a0 = S->ip[r], ne = S->ip[r + 1] - a0;
+        const double sg = sig ? sig[r] : 1.0;
+        double v[NZM], *Hk;
+        int lc[NZM];
+        if (st < 0 || sg == 0.0) continue;
+        Hk = S->H + st * nz * nz;
+        for (a = 0; a < ne; a++) {
+            int t = S->ie[a0 + a];
+            lc[a] = S->jd[t];
+            v[a] = S->jv[t];
+        }
+        for (a = 0; a < ne; a++) {
+            const double sa = sg * v[a];
+            double *row = Hk + lc[a] * nz;
+            for (b = 0; b <= a; b++) row[lc[b]] += sa * v[b];
+        }
+    }
+    for (k = 0; k <= S->N; k++) {
+        double *Hk = S->H + k * nz * nz;
+        for (i = 0; i < nz; i++)
+            for (j = 0; j < i; j++) Hk[j * nz + i] = Hk[i * nz + j];
+    }
+}
+
 /* Stage blocks H (W + Sigma_w + J_I^T Sigma_s J_I), A/B, and the right-hand side h, e.
    Returns -1 if a dynamics row's coefficient of x_{k+1} is not 1. */
 static int build_qp(nat *S)
 {
-    const int N = S->N, nx = S->nx, nz = S->nz;
-    int i, t, k, q, a, b;
+    const int N = S->N, nz = S->nz;
+    int i, t;
     for (i = 0; i < (N + 1) * nz * nz; i++) S->H[i] = 0.0;
     for (t = 0; t < S->nnzh; t++) {
         S->H[S->hd[t]] += S->hv[t];
@@ -962,33 +1018,9 @@ static int build_qp(nat *S)
         int kk = S->vst[i], l = S->vloc[i];
         S->H[kk * nz * nz + l * nz + l] += S->sw[i];
     }
-    for (i = 0; i < N * nx * nz; i++) S->Jd[i] = 0.0;
-    for (t = 0; t < S->nnzj; t++) {
-        int r = S->jr[t];
-        if (S->rdyn[r] < 0) continue;
-        if (S->jd[t] >= 0) S->Jd[S->jd[t]] -= S->jv[t];
-        else if (S->jv[t] != 1.0) return -1;
-    }
-    for (q = 0; q < S->ni; q++) {
-        int r = S->ineq[q], st = S->rst[r], ne = S->ip[r + 1] - S->ip[r];
-        double sg = S->ss[r], v[NZM];
-        int lc[NZM];
-        double *Hk;
-        if (st < 0 || sg == 0.0) continue;
-        Hk = S->H + st * nz * nz;
-        for (a = 0; a < ne; a++) {
-            int t = S->ie[S->ip[r] + a];
-            lc[a] = S->jd[t];
-            v[a] = S->jv[t];
-        }
-        for (a = 0; a < ne; a++) {
-            double sa = sg * v[a];
-            double *row = Hk + lc[a] * nz;
-            for (b = 0; b < ne; b++) row[lc[b]] += sa * v[b];
-        }
-    }
+    if (dyn_blocks(S) != 0) return -1;
+    condense(S, S->ss);
     rhs(S, S->rc);
-    (void)k;
     return 0;
 }
 
@@ -1265,7 +1297,7 @@ static double push(double x, double l, double u, int hl, int hu, double bp, doub
    gradient grad f - z_l + z_u, slacks with unit weight; y = 0 if max |y| > 1e3 */
 static int init_mult(nat *S)
 {
-    int i, q, a, b;
+    int i, q, a;
     const int nz = S->nz;
     double mx = 0.0;
     for (i = 0; i < (S->N + 1) * nz * nz; i++) S->H[i] = 0.0;
@@ -1276,24 +1308,16 @@ static int init_mult(nat *S)
         S->h[i] = (fl & F_FIX) ? 0.0
                 : S->gf[i] - ((fl & F_LO) ? S->zl[i] : 0.0) + ((fl & F_UP) ? S->zu[i] : 0.0);
     }
-    for (i = 0; i < S->N * S->nx * nz; i++) S->Jd[i] = 0.0;
-    for (i = 0; i < S->nnzj; i++) {
-        if (S->rdyn[S->jr[i]] < 0) continue;
-        if (S->jd[i] >= 0) S->Jd[S->jd[i]] -= S->jv[i];
-        else if (S->jv[i] != 1.0) return -1;
-    }
+    if (dyn_blocks(S) != 0) return -1;
+    condense(S, NULL);
     for (i = 0; i < S->m; i++) S->e[i] = 0.0;
     for (q = 0; q < S->ni; q++) {
         int r = S->ineq[q], st = S->rst[r];
         double rs = ((S->rf[r] & F_UP) ? S->vu[r] : 0.0) - ((S->rf[r] & F_LO) ? S->vl[r] : 0.0);
-        double *Hk;
         if (st < 0) continue;
-        Hk = S->H + st * nz * nz;
         for (a = S->ip[r]; a < S->ip[r + 1]; a++) {
-            int ta = S->ie[a], la = S->jd[ta];
-            S->h[S->xs[st] + la] += S->jv[ta] * rs;
-            for (b = S->ip[r]; b < S->ip[r + 1]; b++)
-                Hk[la * nz + S->jd[S->ie[b]]] += S->jv[ta] * S->jv[S->ie[b]];
+            int ta = S->ie[a];
+            S->h[S->xs[st] + S->jd[ta]] += S->jv[ta] * rs;
         }
         S->rs[r] = rs;
     }
