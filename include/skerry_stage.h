@@ -141,6 +141,8 @@ typedef struct skerry_nlp_result {
     size_t work_used_bytes;       /* native back end: high-water mark of opt->work */
     double kkt_ms;                /* native back end: time in the stage-wise KKT solves
                                      (0 without a clock) */
+    int restoration_iterations;   /* native back end: iterations of them spent in its
+                                     feasibility restoration phase */
 } skerry_nlp_result;
 
 struct skerry_nlp_backend {

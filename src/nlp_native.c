@@ -99,6 +99,9 @@ typedef struct nat {
     rstage *stg, rlast;
     int tslots, tused;                    /* T slots allocated, used by a factorisation */
     double dreg;                          /* regularisation of the last factorisation */
+    double soft;                          /* > 0: restoration steps, dynamics rows soft with
+                                             penalty weight soft (see soft_next) */
+    long resto_iter;                      /* iterations in the restoration phase */
     double delta_w, delta_last;
     double mu_init, bpush, bfrac, sbpush, sbfrac;   /* opt->extra_options or defaults */
     /* filter */
@@ -564,6 +567,46 @@ static rout stage_out(const nat *S, int k)
     return o;
 }
 
+/* Soft dynamics (the restoration phase): the defect d = x_{k+1} - (J_k z_k + e_k) is
+   penalised by soft/2 |d|^2 instead of being zero. With the cost-to-go 1/2 x'Px + p'x
+   of x_{k+1} (its fixed states held at zero step), minimising over x_{k+1} for a given
+   y = J_k z_k + e_k gives x_F = M^-1 (soft y_F - p_F), M = soft I + P_FF on the free
+   states F, and a cost-to-go of y with Hessian Ph = soft I - soft^2 M^-1 on F, soft I
+   on the fixed states. soft_next factors M into L (ld nx) and writes Ph; -1 if M is not
+   positive definite. */
+static int soft_next(const nat *S, int k1, const double *P, double *L, double *Ph)
+{
+    const int nx = S->nx;
+    int F[NXM], nf = 0, i, j;
+    const double w = S->soft;
+    for (i = 0; i < nx; i++) if (!(S->vf[S->xs[k1] + i] & F_FIX)) F[nf++] = i;
+    for (i = 0; i < nf; i++)
+        for (j = 0; j < nf; j++) L[i * nf + j] = P[F[i] * nx + F[j]] + (i == j ? w : 0.0);
+    if (nf > 0 && chol(L, nf) != 0) return -1;
+    for (i = 0; i < nx * nx; i++) Ph[i] = 0.0;
+    for (i = 0; i < nx; i++) Ph[i * nx + i] = w;
+    for (j = 0; j < nf; j++) {
+        double col[NXM];
+        for (i = 0; i < nf; i++) col[i] = i == j ? 1.0 : 0.0;
+        chol_solve(L, nf, col);
+        for (i = 0; i < nf; i++) Ph[F[i] * nx + F[j]] -= w * w * col[i];
+    }
+    return 0;
+}
+
+/* x_{k+1} of soft dynamics for y (in place): x_F = M^-1 (soft y_F - p_F), fixed ones 0 */
+static void soft_state(const nat *S, int k1, const double *L, const double *p, double *y)
+{
+    const int nx = S->nx;
+    int F[NXM], nf = 0, i;
+    double t[NXM];
+    for (i = 0; i < nx; i++) if (!(S->vf[S->xs[k1] + i] & F_FIX)) F[nf++] = i;
+    for (i = 0; i < nf; i++) t[i] = S->soft * y[F[i]] - p[F[i]];
+    if (nf > 0) chol_solve(L, nf, t);
+    for (i = 0; i < nx; i++) y[i] = 0.0;
+    for (i = 0; i < nf; i++) y[F[i]] = t[i];
+}
+
 /* Factorise the stage QP with regularisation dlt on the non-fixed variables.
    0 ok; 1 wrong inertia (some Q_ff not positive definite); -1 constraints that the
    inputs cannot meet (rank-deficient rows). */
@@ -582,6 +625,7 @@ static int ric_factor(nat *S, double dlt)
             for (j = 0; j < nx; j++) PN[i * nx + j] = HN[i * nz + j];
         for (i = 0; i < nx; i++) {
             if (!(S->vf[S->xs[N] + i] & F_FIX)) { PN[i * nx + i] += dlt; continue; }
+            if (S->soft > 0.0) continue;   /* held by soft_next */
             for (j = 0; j < nx; j++) GN[pk * nx + j] = i == j ? 1.0 : 0.0;
             pk++;
         }
@@ -590,10 +634,16 @@ static int ric_factor(nat *S, double dlt)
     for (k = N - 1; k >= 0; k--) {
         const double *Hk = S->H + k * nz * nz, *J = S->Jd + k * nx * nz;
         const double *Pn = S->P + (k + 1) * nx * nx, *Gn = S->rG + (size_t)(k + 1) * nx * nx;
+        double Ph[NXM * NXM];
         double *Q = S->rQ + (size_t)k * nz * nz;
         const int pn = S->stg[k + 1].pk;
         int rp = 0;
         rout o;
+        if (S->soft > 0.0) {
+            /* M's factor goes where stage k + 1's pending rows would be (it has none) */
+            if (soft_next(S, k + 1, Pn, S->rG + (size_t)(k + 1) * nx * nx, Ph) != 0) return 1;
+            Pn = Ph;
+        }
         for (i = 0; i < nx; i++)
             for (j = 0; j < nz; j++) {
                 double s = 0.0;
@@ -618,6 +668,7 @@ static int ric_factor(nat *S, double dlt)
             }
         for (i = 0; i < nz; i++) {
             if (!(S->vf[S->xs[k] + i] & F_FIX)) continue;
+            if (S->soft > 0.0 && k > 0) continue;   /* held by soft_next of stage k - 1 */
             if (i >= nx) return -1;   /* fixed inputs are rejected by setup() */
             for (j = 0; j < nz; j++) C[rp * nz + j] = i == j ? 1.0 : 0.0;
             rp++;
@@ -674,10 +725,17 @@ static void ric_solve(nat *S, const double *hq, const double *eq, double *dw, do
         rout o = stage_out(S, k);
         double *s0 = S->rs0 + k * (NUM + NXM), *kf = S->rkf + k * (NUM + NXM);
         double *pk = S->pv + k * nx, *gk = S->rg + k * RM;
-        for (i = 0; i < nx; i++) {
-            double s = pn[i];
-            for (j = 0; j < nx; j++) s += Pn[i * nx + j] * ek[j];
-            b[i] = s;
+        if (S->soft > 0.0) {
+            /* gradient of the soft cost-to-go at y = e: soft (e - x(e)) */
+            for (i = 0; i < nx; i++) b[i] = ek[i];
+            soft_state(S, k + 1, S->rG + (size_t)(k + 1) * nx * nx, pn, b);
+            for (i = 0; i < nx; i++) b[i] = S->soft * (ek[i] - b[i]);
+        } else {
+            for (i = 0; i < nx; i++) {
+                double s = pn[i];
+                for (j = 0; j < nx; j++) s += Pn[i * nx + j] * ek[j];
+                b[i] = s;
+            }
         }
         for (j = 0; j < nz; j++) {
             double s = hq[S->xs[k] + j];
@@ -812,6 +870,12 @@ static void ric_solve(nat *S, const double *hq, const double *eq, double *dw, do
             double s = ek[i];
             for (j = 0; j < nz; j++) s += J[i * nz + j] * z[j];
             xn[i] = s;
+        }
+        if (S->soft > 0.0) {
+            /* restoration: the state minimising its soft defect; no multipliers */
+            soft_state(S, k + 1, S->rG + (size_t)(k + 1) * nx * nx, pn, xn);
+            for (i = 0; i < nx; i++) dy[S->dr[k] + i] = 0.0;
+            continue;
         }
         /* mu' = [mu_1; lambda_k], mu_1 from the pivot columns of (Q z + q)_u with
            q = h + J'(P_{k+1} e + p_{k+1}) */
@@ -1052,6 +1116,7 @@ static void recover(nat *S, double mu)
         double jd = 0.0;
         for (a = S->ip[r]; a < S->ip[r + 1]; a++) jd += S->jv[S->ie[a]] * S->dw[S->jc[S->ie[a]]];
         S->ds[r] = jd + S->rc[r];
+        if (S->soft > 0.0) S->ds[r] = S->ds[r] * (1.0 - S->ss[r]) - S->rs[r];   /* restore() */
         S->dy[r] = S->ss[r] * S->ds[r] + S->rs[r];
     }
     for (i = 0; i < S->m; i++) if (S->rf[i] & F_DYN) S->ds[i] = 0.0;
@@ -1404,7 +1469,7 @@ static skerry_status map_status(int raw, const char **text)
     case SK_NATIVE_ITER_CAP: *text = "native: maximum number of iterations exceeded"; return SKERRY_W_BUDGET;
     case SK_NATIVE_BUDGET: *text = "native: stopped by the wall-clock budget"; return SKERRY_W_BUDGET;
     case SK_NATIVE_USER_STOP: *text = "native: stopped by the iterate callback"; return SKERRY_W_BUDGET;
-    case SK_NATIVE_RESTORATION_FAILED: *text = "native: line search failed (no restoration phase)"; return SKERRY_E_BACKEND;
+    case SK_NATIVE_RESTORATION_FAILED: *text = "native: feasibility restoration failed"; return SKERRY_E_BACKEND;
     case SK_NATIVE_INFEASIBLE: *text = "native: converged to a point of local infeasibility"; return SKERRY_E_BACKEND;
     case SK_NATIVE_STEP_FAILED: *text = "native: error in step computation (regularisation exhausted)"; return SKERRY_E_BACKEND;
     case SK_NATIVE_NAN: *text = "native: invalid number in a callback (NaN or Inf)"; return SKERRY_E_BACKEND;
@@ -1447,6 +1512,164 @@ static void trial_point(nat *S, double a)
     for (i = 0; i < S->n; i++) S->wt[i] = S->w[i] + a * S->dw[i];
     for (i = 0; i < S->m; i++) S->stt[i] = S->s[i] + a * S->ds[i];
     for (i = 0; i < S->n; i++) if (S->vf[i] & F_FIX) S->wt[i] = S->p->w_l[i];
+}
+
+/* Take the trial point (wt, stt, gt, ft) with multiplier steps ay (constraints) and az
+   (bounds), the bound multipliers then kept within a factor kappa_sigma of mu / gap. */
+static void accept_step(nat *S, double a, double ay, double az, double mu)
+{
+    const skerry_nlp_problem *p = S->p;
+    int i;
+    (void)a;
+    memcpy(S->w, S->wt, sizeof(double) * (size_t)S->n);
+    memcpy(S->s, S->stt, sizeof(double) * (size_t)S->m);
+    memcpy(S->g, S->gt, sizeof(double) * (size_t)S->m);
+    S->f = S->ft;
+    if (ay != 0.0) for (i = 0; i < S->m; i++) S->y[i] += ay * S->dy[i];
+    for (i = 0; i < S->n; i++) { S->zl[i] += az * S->dzl[i]; S->zu[i] += az * S->dzu[i]; }
+    for (i = 0; i < S->m; i++) { S->vl[i] += az * S->dvl[i]; S->vu[i] += az * S->dvu[i]; }
+    for (i = 0; i < S->n; i++) {
+        unsigned fl = S->vf[i];
+        if (fl & F_LO) {
+            double d = S->w[i] - p->w_l[i];
+            S->zl[i] = fmax(fmin(S->zl[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
+        }
+        if (fl & F_UP) {
+            double d = p->w_u[i] - S->w[i];
+            S->zu[i] = fmax(fmin(S->zu[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
+        }
+    }
+    for (i = 0; i < S->m; i++) {
+        unsigned fl = S->rf[i];
+        if (fl & F_LO) {
+            double d = S->s[i] - p->g_l[i];
+            S->vl[i] = fmax(fmin(S->vl[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
+        }
+        if (fl & F_UP) {
+            double d = p->g_u[i] - S->s[i];
+            S->vu[i] = fmax(fmin(S->vu[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
+        }
+    }
+}
+
+/* ---- feasibility restoration ------------------------------------------------------------
+ *
+ * Entered when the filter line search finds no acceptable step. The phase minimises
+ * the infeasibility, not the objective: from the current point it takes damped
+ * Gauss-Newton steps on
+ *     1/2 |c(w, s)|^2 + barrier(w, s; mu)        (c: every row, c_I = g_I - s)
+ * with every row soft: the dynamics rows through soft_next (penalty weight 1), the
+ * inequality rows through their slacks (condensed with weight Sigma_s / (1 + Sigma_s)
+ * instead of Sigma_s); the stage blocks H = zeta I + Sigma_w + J_I^T Sigma' J_I (no
+ * curvature of c: positive definite; zeta = sqrt(mu), a
+ * Levenberg-Marquardt damping about the current point), the same Riccati recursion,
+ * fraction to the boundary and an Armijo backtracking on that measure. The soft
+ * dynamics keep every linearisation consistent, which is what the normal step lacks
+ * when it stalls (the Waechter-Biegler example). It ends
+ *  - restored: theta <= 0.9 theta_R (theta_R where it began) at a point the filter
+ *    (with the starting point added, as Ipopt does) accepts; the constraint
+ *    multipliers are then re-estimated by least squares and the normal iteration
+ *    goes on;
+ *  - infeasible: the measure stops decreasing (no descent direction, or less than
+ *    1e-6 relative decrease of it in 5 successive iterations) while theta > tol: a
+ *    stationary point of the infeasibility, SK_NATIVE_INFEASIBLE;
+ *  - with the normal limits (iteration cap, budget, iterate callback, NaN).
+ * The iterations count as iterations (res->iterations) and are also reported apart
+ * (res->restoration_iterations).
+ */
+#define RESTO_KAPPA 0.9
+#define RESTO_STALL 5
+
+/* 1/2 |c|^2 of the constraint values g at slacks s */
+static double half_sq(const nat *S, const double *g, const double *s)
+{
+    double t = 0.0;
+    int i;
+    for (i = 0; i < S->m; i++) {
+        double c = S->rf[i] & F_DYN ? g[i] - S->p->g_l[i] : g[i] - s[i];
+        t += 0.5 * c * c;
+    }
+    return t;
+}
+
+static int restore(nat *S, double mu, double tau, int *iter, int max_iter, double tol,
+                   skerry_nlp_result *res)
+{
+    skerry_nlp_problem *p = S->p;
+    const skerry_nlp_options *o = S->o;
+    const double th_r = theta_of(S, S->g, S->s), zeta = sqrt(mu);
+    int stall = 0, i, t;
+    filter_add(S, th_r, phi_of(S, S->f, S->w, S->s, mu));
+    for (;;) {
+        double m0, dm, mt = 0.0, a, az, amax, th, th_old = theta_of(S, S->g, S->s);
+        int ok = 0, rc;
+        err_parts ep;
+        /* the measure's gradient: no objective, no multipliers */
+        for (i = 0; i < S->n; i++) { S->gf[i] = 0.0; S->jty[i] = 0.0; }
+        for (i = 0; i < S->m; i++) S->y[i] = 0.0;
+        for (t = 0; t < S->nnzh; t++) S->hv[t] = 0.0;
+        residuals(S, mu);
+        /* the inequality rows soft too: minimising 1/2 (a - ds)^2 + 1/2 Sigma ds^2 +
+           r_s ds over ds (a = c_I + J_I dw) leaves weight Sigma / (1 + Sigma) and
+           gradient r_s / (1 + Sigma) on a, and ds = (a - r_s) / (1 + Sigma) */
+        for (i = 0; i < S->ni; i++) {
+            const int r = S->ineq[i];
+            S->rs[r] /= 1.0 + S->ss[r];
+            S->ss[r] /= 1.0 + S->ss[r];
+        }
+        if (build_qp(S) != 0) return SK_NATIVE_BAD_PROBLEM;
+        S->soft = 1.0;
+        S->dreg = zeta;
+        rc = ric_factor(S, zeta);
+        if (rc == 0) {
+            ric_solve(S, S->h, S->e, S->dw, S->dy);
+            recover(S, mu);
+        }
+        S->soft = 0.0;
+        if (rc != 0) return SK_NATIVE_STEP_FAILED;
+        /* slope of the measure along (dw, ds): c . (J dw - ds) + barrier slope */
+        for (i = 0; i < S->m; i++) S->ctmp[i] = (S->rf[i] & F_DYN) ? 0.0 : -S->ds[i];
+        for (t = 0; t < S->nnzj; t++) S->ctmp[S->jr[t]] += S->jv[t] * S->dw[S->jc[t]];
+        dm = dphi(S, mu);
+        for (i = 0; i < S->m; i++) dm += S->rc[i] * S->ctmp[i];
+        m0 = half_sq(S, S->g, S->s) + phi_of(S, 0.0, S->w, S->s, mu);
+        amax = frac_primal(S, tau);
+        az = frac_dual(S, tau);
+        if (!(dm < 0.0)) {
+            if (th_old > tol) return SK_NATIVE_INFEASIBLE;
+            return SK_NATIVE_RESTORATION_FAILED;
+        }
+        for (a = amax; a > 1e-16; a *= 0.5) {
+            trial_point(S, a);
+            if (eval_fg(S, S->wt, &S->ft, S->gt) != 0) continue;
+            mt = half_sq(S, S->gt, S->stt) + phi_of(S, 0.0, S->wt, S->stt, mu);
+            if (isfinite(mt) && mt <= m0 + 1e-4 * a * dm) { ok = 1; break; }
+        }
+        if (!ok) return th_old > tol ? SK_NATIVE_INFEASIBLE : SK_NATIVE_RESTORATION_FAILED;
+        accept_step(S, a, 0.0, az, mu);
+        ++*iter;
+        S->resto_iter++;
+        res->iterations = *iter;
+        if (eval_grad_jac(S) != 0) return SK_NATIVE_NAN;
+        th = theta_of(S, S->g, S->s);
+        update_jty(S);
+        ep = opt_parts(S);
+        if (th <= RESTO_KAPPA * th_r && filter_ok(S, th, phi_of(S, S->f, S->w, S->s, mu))) {
+            /* restored: multipliers for the objective again */
+            if (init_mult(S) != 0) return SK_NATIVE_BAD_PROBLEM;
+            if (eval_hess(S, 1.0, S->y) != 0) return SK_NATIVE_NAN;
+            update_jty(S);
+            return 0;
+        }
+        memcpy(p->w0, S->w, sizeof(double) * (size_t)S->n);
+        res->objective = S->f;
+        if (p->on_iteration && p->on_iteration(p->ctx, *iter, S->f, ep.pr, ep.du, S->w) != 0)
+            return SK_NATIVE_USER_STOP;
+        if (*iter >= max_iter) return SK_NATIVE_ITER_CAP;
+        if (o->budget_s > 0.0 && o->now_s && now(S) - S->t0 > o->budget_s) return SK_NATIVE_BUDGET;
+        stall = m0 - mt <= 1e-6 * (fabs(m0) + th_old) ? stall + 1 : 0;
+        if (stall >= RESTO_STALL) return th > tol ? SK_NATIVE_INFEASIBLE : SK_NATIVE_RESTORATION_FAILED;
+    }
 }
 
 static int run(nat *S, skerry_nlp_result *res)
@@ -1578,40 +1801,15 @@ static int run(nat *S, skerry_nlp_result *res)
             }
             if (ok) { accepted = 1; break; }
             a *= 0.5;
-            if (a < amin) return SK_NATIVE_RESTORATION_FAILED;
+            if (a < amin) break;
+        }
+        if (!accepted) {
+            rc = restore(S, mu, tau, &iter, max_iter, tol, res);
+            if (rc != 0) return rc;
+            continue;
         }
         if (!ftype) filter_add(S, th0, ph0);
-        /* accept */
-        memcpy(S->w, S->wt, sizeof(double) * (size_t)S->n);
-        memcpy(S->s, S->stt, sizeof(double) * (size_t)S->m);
-        memcpy(S->g, S->gt, sizeof(double) * (size_t)S->m);
-        S->f = S->ft;
-        for (i = 0; i < S->m; i++) S->y[i] += a * S->dy[i];
-        for (i = 0; i < S->n; i++) { S->zl[i] += az * S->dzl[i]; S->zu[i] += az * S->dzu[i]; }
-        for (i = 0; i < S->m; i++) { S->vl[i] += az * S->dvl[i]; S->vu[i] += az * S->dvu[i]; }
-        /* keep the bound multipliers near mu / gap */
-        for (i = 0; i < S->n; i++) {
-            unsigned fl = S->vf[i];
-            if (fl & F_LO) {
-                double d = S->w[i] - p->w_l[i];
-                S->zl[i] = fmax(fmin(S->zl[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
-            }
-            if (fl & F_UP) {
-                double d = p->w_u[i] - S->w[i];
-                S->zu[i] = fmax(fmin(S->zu[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
-            }
-        }
-        for (i = 0; i < S->m; i++) {
-            unsigned fl = S->rf[i];
-            if (fl & F_LO) {
-                double d = S->s[i] - p->g_l[i];
-                S->vl[i] = fmax(fmin(S->vl[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
-            }
-            if (fl & F_UP) {
-                double d = p->g_u[i] - S->s[i];
-                S->vu[i] = fmax(fmin(S->vu[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
-            }
-        }
+        accept_step(S, a, a, az, mu);
         iter++;
         res->iterations = iter;
         if (tder) {
@@ -1707,6 +1905,7 @@ skerry_status sk_native_solve(skerry_nlp_problem *prob, const skerry_nlp_options
     res->status = st;
     res->solver_ms = 1e3 * (now(&S) - S.t0);
     res->kkt_ms = 1e3 * S.kkt_s;
+    res->restoration_iterations = (int)S.resto_iter;
     res->work_used_bytes = S.ar.high;
     return st;
 }

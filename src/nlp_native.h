@@ -29,8 +29,13 @@
  * (Mehrotra) rule was not tried. The warm-start options of a replan (mu_init, bound_push, bound_frac,
  * slack_bound_push, slack_bound_frac in opt->extra_options) are honoured.
  *
- * Not done: a feasibility restoration phase (a failed line search ends the solve with
- * SK_NATIVE_RESTORATION_FAILED), nlp scaling (the built-in NLP needs none: Ipopt's
+ * Feasibility restoration: when the filter line search finds no acceptable step, a
+ * phase of damped Gauss-Newton steps on 1/2 |c|^2 + barrier with the dynamics rows
+ * soft (the same Riccati recursion, the defects penalised instead of zero) brings the
+ * iterate back to a point the filter accepts, or ends at a stationary point of the
+ * infeasibility (SK_NATIVE_INFEASIBLE); see restore() in nlp_native.c.
+ *
+ * Not done: nlp scaling (the built-in NLP needs none: Ipopt's
  * gradient-based scaling leaves it unscaled), Ipopt's bound_relax_factor.
  *
  * Nothing here allocates outside the work buffer of the options, keeps state between

@@ -491,9 +491,93 @@ static void test_contradictory_corridor_fails_cleanly(void **state)
     opts(&o);
     st = skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r);
     assert_int_equal(st, SKERRY_E_BACKEND);
-    assert_true(r.raw_status == SK_NATIVE_INFEASIBLE || r.raw_status == SK_NATIVE_RESTORATION_FAILED
-                || r.raw_status == SK_NATIVE_STEP_FAILED);
+    /* the restoration phase ends at the least-squares infeasible point */
+    assert_int_equal(r.raw_status, SK_NATIVE_INFEASIBLE);
+    assert_true(r.restoration_iterations > 0);
     free(fx);
+}
+
+/* ---- feasibility restoration ---------------------------------------------------------
+ * The Waechter-Biegler example (Math. Prog. 88, 2000) as a one-stage OCP:
+ *   min x1  s.t.  x1^2 - x2 - 1 = 0,  x1 - x3 - 0.5 = 0,  x2, x3 >= 0,  from (-2, 3, 1).
+ * Line-search interior-point methods that keep the linearised equalities stall there
+ * (the step sizes go to zero away from any stationary point) unless they restore
+ * feasibility; the solution is (1, 0, 0.5). Stages: x_0 = (0, 0) fixed, u_0 = x1,
+ * x_1 = (x2, x3) = Phi(u_0) = (u^2 + c0, u - 0.5) through the dynamics rows
+ * x_1 - Phi = 0 (c0 = -1 in the example). With c0 = +1 and x2 <= 0.5 it has no
+ * feasible point. */
+typedef struct wb {
+    double wl[5], wu[5], gl[2], gu[2], w0[5];
+    int xs[2], dr[1];
+    double c0;
+    skerry_nlp_stages sg;
+    skerry_nlp_problem p;
+} wb;
+static int wb_f(void *c, const double *w, double *f) { (void)c; *f = w[2]; return 0; }
+static int wb_grad(void *c, const double *w, double *g)
+{ (void)c; (void)w; memset(g, 0, 5 * sizeof *g); g[2] = 1.0; return 0; }
+static int wb_g(void *c, const double *w, double *g)
+{ wb *b = c; g[0] = w[3] - (w[2] * w[2] + b->c0); g[1] = w[4] - (w[2] - 0.5); return 0; }
+static int wb_js(void *c, int *i, int *j)
+{ (void)c; i[0] = 0; j[0] = 2; i[1] = 0; j[1] = 3; i[2] = 1; j[2] = 2; i[3] = 1; j[3] = 4; return 0; }
+static int wb_jv(void *c, const double *w, double *v)
+{ (void)c; v[0] = -2.0 * w[2]; v[1] = 1.0; v[2] = -1.0; v[3] = 1.0; return 0; }
+static int wb_hs(void *c, int *i, int *j) { (void)c; i[0] = 2; j[0] = 2; return 0; }
+static int wb_hv(void *c, const double *w, double s, const double *l, double *v)
+{ (void)c; (void)w; (void)s; v[0] = -2.0 * l[0]; return 0; }
+static void wb_make(wb *b, double c0, double x2_max)
+{
+    int i;
+    memset(b, 0, sizeof *b);
+    for (i = 0; i < 5; i++) { b->wl[i] = -1e20; b->wu[i] = 1e20; }
+    b->wl[0] = b->wu[0] = 0.0; b->wl[1] = b->wu[1] = 0.0;
+    b->wl[3] = 0.0; b->wl[4] = 0.0; b->wu[3] = x2_max;
+    b->w0[2] = -2.0; b->w0[3] = 3.0; b->w0[4] = 1.0;
+    b->xs[0] = 0; b->xs[1] = 3; b->dr[0] = 0;
+    b->c0 = c0;
+    b->sg.N = 1; b->sg.nx = 2; b->sg.nu = 1; b->sg.x_start = b->xs; b->sg.dyn_row = b->dr;
+    b->p.n = 5; b->p.m = 2; b->p.nnz_jac = 4; b->p.nnz_hess = 1;
+    b->p.w_l = b->wl; b->p.w_u = b->wu; b->p.g_l = b->gl; b->p.g_u = b->gu; b->p.w0 = b->w0;
+    b->p.ctx = b; b->p.f = wb_f; b->p.grad_f = wb_grad; b->p.g = wb_g;
+    b->p.jac_structure = wb_js; b->p.jac_values = wb_jv;
+    b->p.hess_structure = wb_hs; b->p.hess_values = wb_hv; b->p.stages = &b->sg;
+}
+
+static void test_restoration_rescues_the_waechter_biegler_example(void **state)
+{
+    wb b;
+    skerry_nlp_options o;
+    skerry_nlp_result r;
+    (void)state;
+    wb_make(&b, -1.0, 1e20);
+    opts(&o);
+    assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &b.p, &o, &r), SKERRY_OK);
+    assert_int_equal(r.raw_status, SK_NATIVE_CONVERGED);
+    assert_true(r.restoration_iterations > 0 && r.restoration_iterations < r.iterations);
+    /* the known solution, and the fixed start the caller gave */
+    assert_true(fabs(b.w0[2] - 1.0) < 1e-6 && fabs(b.w0[3]) < 1e-6 && fabs(b.w0[4] - 0.5) < 1e-6);
+    assert_true(fabs(r.objective - 1.0) < 1e-6);
+    assert_true(b.w0[0] == 0.0 && b.w0[1] == 0.0);
+    assert_true(b.w0[3] >= 0.0 && b.w0[4] >= 0.0);
+}
+
+static void test_infeasible_problem_reports_infeasible(void **state)
+{
+    wb b;
+    skerry_nlp_options o;
+    skerry_nlp_result r;
+    (void)state;
+    /* x2 = x1^2 + 1 >= 1 but x2 <= 0.5 */
+    wb_make(&b, 1.0, 0.5);
+    opts(&o);
+    assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &b.p, &o, &r), SKERRY_E_BACKEND);
+    assert_int_equal(r.raw_status, SK_NATIVE_INFEASIBLE);
+    assert_true(r.restoration_iterations > 0);
+    assert_non_null(strstr(r.text, "infeasib"));
+    /* the last iterate keeps the bounds and is as infeasible as the problem is:
+       |x2 - x1^2 - 1| >= 0.5 wherever x2 <= 0.5 */
+    assert_true(b.w0[3] >= 0.0 && b.w0[3] <= 0.5);
+    assert_true(fabs(b.w0[3] - b.w0[2] * b.w0[2] - 1.0) >= 0.5);
 }
 
 static void test_unusable_problems_rejected(void **state)
@@ -659,6 +743,8 @@ int main(void)
         cmocka_unit_test(test_budget_and_iterate_callback_stop),
         cmocka_unit_test(test_nan_in_each_callback),
         cmocka_unit_test(test_contradictory_corridor_fails_cleanly),
+        cmocka_unit_test(test_restoration_rescues_the_waechter_biegler_example),
+        cmocka_unit_test(test_infeasible_problem_reports_infeasible),
         cmocka_unit_test(test_unusable_problems_rejected),
         cmocka_unit_test(test_work_memory_exhaustion),
         cmocka_unit_test(test_deterministic_bits),
