@@ -13,6 +13,7 @@ void sk_arena_init(sk_arena *a, void *buf, size_t size)
     a->allocs = 0;
     a->fail_at = 0;
     a->failed = 0;
+    a->budget = NULL;
 }
 
 size_t sk_arena_bytes(size_t size, size_t count)

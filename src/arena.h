@@ -14,6 +14,10 @@ typedef struct sk_arena {
     long allocs;       /* allocations made so far (for fault injection) */
     long fail_at;      /* >0: allocation number fail_at fails (tests); 0: never */
     int failed;        /* set once an allocation failed */
+    /* The budget of the call that owns the arena (NULL: none, set by sk_arena_init):
+       the long loops of the modules that take an arena poll it (budget.h) and stop
+       with SKERRY_E_BUDGET; the planner sets it for a plan call and clears it after. */
+    struct sk_budget *budget;
 } sk_arena;
 
 void sk_arena_init(sk_arena *a, void *buf, size_t size);

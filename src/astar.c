@@ -13,6 +13,7 @@
  */
 #include <math.h>
 #include "roadmap.h"
+#include "budget.h"
 
 typedef struct astar_ws {
     double *g, *f, *h;
@@ -219,6 +220,7 @@ skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
     while (w.n > 0) {
         int u = pop_min(&w), e;
         if (++pops > nn) { sk_arena_reset(a, mark); return SKERRY_E_INTERNAL; }
+        if (sk_budget_poll(a->budget, "the A* search")) { sk_arena_reset(a, mark); return SKERRY_E_BUDGET; }
         w.closed[u] = 1;
         if (u == to) break;
         for (e = rm->adj_start[u]; e < rm->adj_start[u + 1]; e++) {
@@ -270,6 +272,7 @@ skerry_status sk_theta(const sk_roadmap *rm, int from, int to, sk_edge_index *ix
     while (w.n > 0) {
         int u = pop_min(&w), e, pu;
         if (++pops > nn) { sk_arena_reset(a, mark); return SKERRY_E_INTERNAL; }
+        if (sk_budget_poll(a->budget, "the Theta* search")) { sk_arena_reset(a, mark); return SKERRY_E_BUDGET; }
         w.closed[u] = 1;
         pu = w.parent[u];
         /* The straight segment parent -> u was assumed clear when u was reached; it is

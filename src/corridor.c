@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 #include "corridor.h"
+#include "budget.h"
 
 /* Edges count as "fully beyond" a separating line when their nearest vertex is at
    most this far on the near side of the line through q (round-off of a.q). */
@@ -251,6 +252,7 @@ skerry_status sk_corridor_build_ex(sk_corridor *c, sk_edge_index *ix, const sk_v
         int ncand = 0, nland = 0, i, cx0, cx1, cy0, cy1, cx, cy, h0 = c->nhs;
         cor_poly P0, P1, *cur = &P0, *nxt = &P1;
 
+        if (sk_budget_poll(a->budget, "the corridors")) return SKERRY_E_BUDGET;
         c->hs_start[k] = c->nhs;
         if (!sk_edge_index_point_in_water(ix, p)) c->flag[k] |= SK_CORRIDOR_LAND;
         lo = sk_v2(p.x - T, p.y - T);

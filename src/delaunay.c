@@ -33,6 +33,7 @@
  */
 #include "delaunay.h"
 #include "predicates.h"
+#include "budget.h"
 #include <stdint.h>
 #include <string.h>
 
@@ -633,6 +634,8 @@ skerry_status sk_delaunay_build(sk_delaunay *dt, const sk_vec2 *pts, int n, sk_a
 
     for (i = 1; i < n; i++) {
         int where = 0, k = 0, top = 0;
+        if (sk_budget_poll(a->budget, "the Delaunay triangulation"))
+            return fail(dt, a, mark0, SKERRY_E_BUDGET);
         if (i == r1 || i == r2 || dupr[i] >= 0) continue;
         t = locate(&w, xy + 2 * i, &where, &k);
         if (t < 0) return fail(dt, a, mark0, SKERRY_E_INTERNAL);

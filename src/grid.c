@@ -17,6 +17,7 @@
 #include <math.h>
 #include <string.h>
 #include "roadmap.h"
+#include "budget.h"
 
 /* ---- shared helpers --------------------------------------------------------- */
 
@@ -352,7 +353,8 @@ skerry_status sk_roadmap_grid(sk_roadmap *rm, sk_edge_index *ix,
 
     /* distance of each centre to the map edges; candidates keep the clearance */
     ncand = 0;
-    for (j = 0; j < ny; j++)
+    for (j = 0; j < ny; j++) {
+        if (sk_budget_check(a->budget, "the grid roadmap")) { st = SKERRY_E_BUDGET; goto fail; }
         for (i = 0; i < nx; i++) {
             sk_vec2 p = sk_v2(m->bmin.x + (i + 0.5) * dd, m->bmin.y + (j + 0.5) * dd);
             double d = -1.0;
@@ -365,12 +367,14 @@ skerry_status sk_roadmap_grid(sk_roadmap *rm, sk_edge_index *ix,
             uf[c] = c;
             if (d >= 0.0) ncand++;
         }
+    }
     /* clear edges among candidates (at most 4 forward per cell) */
     eu = SK_NEW(a, int, 4 * (size_t)ncand + 1);
     ev = SK_NEW(a, int, 4 * (size_t)ncand + 1);
     if (!eu || !ev) { st = SKERRY_E_NOMEM; goto fail; }
     ne = 0;
-    for (j = 0; j < ny; j++)
+    for (j = 0; j < ny; j++) {
+        if (sk_budget_check(a->budget, "the grid roadmap")) { st = SKERRY_E_BUDGET; goto fail; }
         for (i = 0; i < nx; i++) {
             int q;
             sk_vec2 p;
@@ -391,6 +395,7 @@ skerry_status sk_roadmap_grid(sk_roadmap *rm, sk_edge_index *ix,
                 }
             }
         }
+    }
     /* classify each component once */
     comp = SK_NEWZ(a, unsigned char, ncell);
     cellnode = SK_NEW(a, int, ncell);

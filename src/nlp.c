@@ -5,6 +5,7 @@
 #include "nlp.h"
 #include "common.h"
 #include "vessel.h"
+#include "budget.h"
 #include <math.h>
 #include <string.h>
 
@@ -840,6 +841,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     }
     /* constraint bounds */
     for (k = 0; k < N; k++) {
+        if (sk_budget_poll(ar->budget, "the NLP set-up")) return SKERRY_E_BUDGET;
         r = nlp->row_start[k];
         for (j = (k == 0 ? 1 : 0); j < S; j++) {
             int pt = k * S + j, hh;

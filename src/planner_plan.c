@@ -127,34 +127,49 @@ static double predict_step1(const sk_plan_ctx *c)
     return 2.0 * SK_COST_STEP1_S * units;
 }
 
+/* A step's status when the budget or the cancel hook stopped one of its loops
+   (they return SKERRY_E_BUDGET, or a search that lost its candidates reports no
+   path, or a step 1 that kept a candidate found before the stop): the call's
+   budget status, so the caller is told why. An out-of-memory stays SKERRY_E_NOMEM;
+   the warnings (W_BUDGET, W_WARMSTART_ONLY) are step 3's own fallback statuses. */
+static skerry_status step_status(const sk_plan_ctx *c, skerry_status st)
+{
+    if (c->budget.state == SK_BUDGET_RUNNING || st == SKERRY_E_NOMEM ||
+        (st != SKERRY_OK && skerry_status_usable(st)))
+        return st;
+    return sk_plan_budget_status(c);
+}
+
 /* Steps 1..settings.steps, stopping at the first that does not succeed; a warm
-   replan runs step 3 alone on the previous plan's tail. */
+   replan runs step 3 alone on the previous plan's tail. The arena carries the
+   call's budget for the modules' loops (cleared in finish). */
 static skerry_status run_steps(sk_plan_ctx *c, int warm)
 {
     const skerry_planner *p = c->p;
     skerry_status st = check_request(c);
     if (st != SKERRY_OK) return st;
     sk_budget_init(&c->budget, p->has_port ? &p->port : NULL, c->t0, c->s->budget_s);
+    c->p->arena.budget = &c->budget;
     st = prepare(c);
     if (st != SKERRY_OK) return st;
     if (sk_budget_check(&c->budget, "the request checks")) return sk_plan_budget_status(c);
     if (warm) {
         st = sk_plan_tail(c);
         if (st != SKERRY_OK) return st;
-        return sk_plan_step3(c);
+        return step_status(c, sk_plan_step3(c));
     }
     if (c->budget.limit_s > 0.0 &&
         !sk_budget_affords(&c->budget, predict_step1(c), "step 1 (roadmap and search)"))
         return sk_plan_budget_status(c);
-    st = sk_plan_step1(c);
+    st = step_status(c, sk_plan_step1(c));
     if (st != SKERRY_OK || c->s->steps == 1) return st;
     if (sk_budget_check(&c->budget, "step 1 (roadmap and search)"))
         return sk_plan_budget_status(c);
-    st = sk_plan_step2(c);
+    st = step_status(c, sk_plan_step2(c));
     if (st != SKERRY_OK || c->s->steps == 2) return st;
     if (sk_budget_check(&c->budget, "step 2 (refinement and warm start)"))
         return sk_plan_budget_status(c);
-    return sk_plan_step3(c);
+    return step_status(c, sk_plan_step3(c));
 }
 
 /* The final status rules: a swallowed allocation failure is SKERRY_E_NOMEM, never
@@ -163,6 +178,7 @@ static skerry_status finish(sk_plan_ctx *c, skerry_status st)
 {
     skerry_planner *p = c->p;
     skerry_info *info = c->info;
+    p->arena.budget = NULL;           /* c->budget ends with this call */
     if (p->arena.failed && skerry_status_usable(st)) st = SKERRY_E_NOMEM;
     if (st == SKERRY_E_NOMEM && info->limit == SKERRY_LIMIT_NONE) sk_plan_set_limit(info, SKERRY_LIMIT_POOL);
     if (c->budget.note[0]) {

@@ -4,6 +4,7 @@
 #include "refine.h"
 #include "common.h"
 #include "predicates.h"
+#include "budget.h"
 #include <math.h>
 #include <string.h>
 
@@ -76,6 +77,7 @@ typedef struct rctx {
     int fast;                    /* 0: reference mode, the plain scans (same output) */
     int blk;                     /* the edge that blocked the last query, -1 unknown */
     segmemo memo;
+    sk_budget *bud;              /* the call's budget (the arena's), polled per corner */
 } rctx;
 
 static unsigned long long dbits(double v)
@@ -263,7 +265,11 @@ static int los_reduce(rctx *r, const sk_vec2 *in, int n, sk_vec2 *out)
     out[m++] = in[0];
     while (i < n - 1) {                 /* i strictly increases: at most n-1 rounds */
         int j = n - 1;
-        while (j > i + 1 && !clear(r, in[i], in[j])) j--;
+        while (j > i + 1 && !clear(r, in[i], in[j])) {
+            j--;
+            /* stopped: the caller drops the path (SKERRY_E_BUDGET) */
+            if (sk_budget_poll(r->bud, "the refinement")) { out[m++] = in[n - 1]; return m; }
+        }
         out[m++] = in[j];
         i = j;
     }
@@ -284,6 +290,7 @@ static int cut_pass(rctx *r, const sk_refine_params *prm, const sk_vec2 *in, int
         sk_vec2 uA, uC, P, Q;
         double g_unit, smax, s, lo, hi;
         int k, endP, endQ;
+        if (sk_budget_poll(r->bud, "the refinement")) break;   /* the caller drops the path */
         if (lab <= SK_REFINE_DUP_M) continue;        /* B duplicates A: drop it */
         if (lbc <= SK_REFINE_DUP_M) { out[m++] = B; continue; }
         uA = sk_v2_scale(sk_v2_sub(A, B), 1.0 / lab);
@@ -345,6 +352,7 @@ static int local_refine(rctx *r, const sk_refine_params *prm, sk_vec2 **b, int m
             m = m2;
             (*passes)++;
             L = sk_path_length(b[0], m);
+            if (r->bud && r->bud->state != SK_BUDGET_RUNNING) return m;
             if (gain < prm->tol_abs_m || gain < prm->tol_rel * L) { ok = 1; break; }
         }
         if (!ok && prm->max_passes > 0) *conv = 0;
@@ -1014,6 +1022,7 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
     r.nhint = r.hnext = 0;
     r.blk = -1;
     r.fast = !prm->reference;
+    r.bud = a->budget;
 
     b[0] = SK_NEW(a, sk_vec2, cap);
     b[1] = SK_NEW(a, sk_vec2, cap);
@@ -1044,6 +1053,7 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
 
     m = local_refine(&r, prm, b, m, cap, &out->passes, &out->cuts, &out->saturated, &conv);
     out->converged = conv;
+    if (r.bud && r.bud->state != SK_BUDGET_RUNNING) { sk_arena_reset(a, mark); return SKERRY_E_BUDGET; }
 
     if (prm->max_flips > 0 && m > 2) {
         flipctx f;
@@ -1077,6 +1087,7 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
             sk_vec2 *own0 = b[0], *own1 = b[1];
             for (round = 0; round < prm->max_flips; round++) {
                 int c2 = 0, p2 = 0, s2 = 0;
+                if (sk_budget_check(r.bud, "the refinement")) break;
                 m = flip_round(&f, b, m, &flipped, &p2, &c2, &s2);
                 if (!flipped) break;
                 out->flips++;
@@ -1090,6 +1101,7 @@ skerry_status sk_refine(const sk_vec2 *path, int n, sk_edge_index *ix,
             }
         }
     }
+    if (r.bud && r.bud->state != SK_BUDGET_RUNNING) { sk_arena_reset(a, mark); return SKERRY_E_BUDGET; }
     sk_arena_reset(a, mark);
     out->pt = b[0];
     out->n = m;

@@ -42,6 +42,7 @@
 #include "common.h"
 #include "predicates.h"
 #include "delaunay.h"
+#include "budget.h"
 
 static double dist2d(sk_vec2 a, sk_vec2 b)
 {
@@ -524,6 +525,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     for (t = 0; t < ntri; t++) {
         sk_vec2 c = cc[t];
         double R = sqrt(dlb[t]), lb = 0.0;
+        if (sk_budget_poll(a->budget, "the Voronoi roadmap")) { st = SKERRY_E_BUDGET; goto fail; }
         ufm[t] = ufc[t] = t;
         keep[t] = 0;
         dlb[t] = 0.0;
@@ -574,6 +576,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         for (k = 0; k < nc; k++) {       /* writes slot ne <= k after reading slot k */
             int j = ev[k], u;
             double dx, dy, L2;
+            if (sk_budget_poll(a->budget, "the Voronoi roadmap")) { st = SKERRY_E_BUDGET; goto fail; }
             t = eu[k];
             u = dt.adj[3 * t + j];
             dx = cc[u].x - cc[t].x;

@@ -140,6 +140,7 @@ static void cancel_hook_stops_the_plan_at_once_and_later(void **state)
     (void)state;
     tp_open(&t, 512);
     skerry_settings_default(&s);
+    s.budget_s = 0.0;     /* no wall clock: only the hook stops it (a loaded machine) */
     /* how many polls a whole plan makes (the hook never says stop) */
     ca.calls = 0; ca.after = 1 << 30;
     t.p = NULL;
@@ -170,8 +171,77 @@ static void cancel_hook_stops_the_plan_at_once_and_later(void **state)
     tp_close(&t);
 }
 
-/* A supervisor thread raises a flag while a long plan runs. */
-typedef struct flag { pthread_mutex_t mu; int raised; } flag;
+/* The cancel hook is read inside the long loops of every step, not only between
+   the steps: stopping at the k-th read, for every k up to the solver, stops the plan
+   in the loop that read it (the note names it) with SKERRY_E_CANCELLED and nothing
+   returned. Generators every 10 m make the Delaunay, Voronoi and A* loops long
+   enough for several reads; the grid roadmap reads it once per row. */
+static void cancel_lands_inside_the_long_loops(void **state)
+{
+    static const char *const loops[] = {
+        "cancelled in the Delaunay triangulation", "cancelled in the Voronoi roadmap",
+        "cancelled in the A* search", "cancelled in the corridors",
+        "cancelled in the NLP set-up", "cancelled in the grid roadmap"
+    };
+    enum { NLOOPS = sizeof loops / sizeof loops[0] };
+    int seen[NLOOPS] = { 0 };
+    tp t;
+    skerry_settings s;
+    skerry_result r;
+    skerry_info in;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    cancel_after ca;
+    skerry_status st;
+    int after, k, kind;
+    (void)state;
+    tp_open(&t, 512);
+    t.port.cancel = cancel_after_fn; t.port.cancel_ctx = &ca;
+    {
+        skerry_limits lim; size_t n; skerry_error e;
+        lim.max_map_vertices = 256; lim.max_map_rings = 16; lim.max_generators = 2048;
+        lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 512;
+        n = skerry_memsize(&lim);
+        assert_int_equal(skerry_create(&lim, t.buf, n, &t.port, &t.p), SKERRY_OK);
+        skerry_error_clear(&e);
+        assert_int_equal(skerry_load_map_text(t.p, island_map, sizeof island_map - 1, "island", &e),
+                         SKERRY_OK);
+    }
+    for (kind = 0; kind < 2; kind++) {
+        skerry_settings_default(&s);
+        s.budget_s = 0.0;
+        s.roadmap = kind == 0 ? SKERRY_ROADMAP_VORONOI : SKERRY_ROADMAP_GRID;
+        s.dd_m = kind == 0 ? 10.0 : 25.0;
+        for (after = 0; after < 100000; after++) {
+            ca.calls = 0; ca.after = after;
+            st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+            if (st != SKERRY_E_CANCELLED) break;      /* the hook was read fewer times */
+            assert_int_equal(ca.calls, after + 1);    /* the first "stop" ends the call */
+            assert_int_equal(r.n_trajectory, 0);
+            check_honest(st, &r, &in, &a);
+            for (k = 0; k < NLOOPS; k++)
+                if (strstr(in.budget_note, loops[k])) seen[k]++;
+            if (strstr(in.budget_note, "step 3: solver")) break;
+        }
+        assert_true(after > 3);
+    }
+    for (k = 0; k < NLOOPS; k++) {
+        if (!seen[k]) print_message("never stopped in: %s\n", loops[k]);
+        assert_true(seen[k] > 0);
+    }
+    tp_close(&t);
+}
+
+/* A supervisor thread raises a flag while a long plan runs. The plan's solver
+   waits at its 2nd iteration until the supervisor has raised the flag (a back end
+   that wraps Ipopt's iteration callback), so the cancel lands inside the solve
+   whatever the machine's load: no sleep, no timing. */
+typedef struct flag {
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    int raised, solving;
+    int (*orig_it)(void *, int, double, double, double, const double *);
+} flag;
+static flag *sup_flag;    /* the test's flag, for the wrapped iteration callback */
 static int flag_read(void *ctx)
 {
     flag *f = ctx;
@@ -184,12 +254,34 @@ static int flag_read(void *ctx)
 static void *supervisor(void *ctx)
 {
     flag *f = ctx;
-    struct timespec ts = { 0, 20 * 1000 * 1000 };
-    nanosleep(&ts, NULL);
     pthread_mutex_lock(&f->mu);
+    while (!f->solving) pthread_cond_wait(&f->cv, &f->mu);
     f->raised = 1;
+    pthread_cond_broadcast(&f->cv);
     pthread_mutex_unlock(&f->mu);
     return NULL;
+}
+static int sup_it(void *c, int it, double o, double p, double d, const double *w)
+{
+    flag *f = sup_flag;
+    if (it == 2) {
+        pthread_mutex_lock(&f->mu);
+        f->solving = 1;
+        pthread_cond_broadcast(&f->cv);
+        while (!f->raised) pthread_cond_wait(&f->cv, &f->mu);
+        pthread_mutex_unlock(&f->mu);
+    }
+    return f->orig_it ? f->orig_it(c, it, o, p, d, w) : 0;
+}
+static skerry_status sup_solve(void *ctx, skerry_nlp_problem *prob,
+                               const skerry_nlp_options *opt, skerry_nlp_result *res)
+{
+    const struct skerry_nlp_backend *ip = skerry_nlp_backend_ipopt();
+    skerry_nlp_problem q = *prob;
+    sup_flag = ctx;
+    sup_flag->orig_it = prob->on_iteration;
+    q.on_iteration = sup_it;
+    return ip->solve(ip->ctx, &q, opt, res);
 }
 
 static void supervisor_thread_cancels_a_long_plan(void **state)
@@ -201,14 +293,18 @@ static void supervisor_thread_cancels_a_long_plan(void **state)
     skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
     pthread_t th;
     flag f;
+    struct skerry_nlp_backend be;
     skerry_status st;
     (void)state;
     tp_open(&t, 4096);
     skerry_settings_default(&s);
-    s.intervals = 400;    /* a solve of about a second */
+    s.intervals = 400;    /* a solve of many iterations */
     s.budget_s = 0.0;     /* no budget: only the supervisor can stop it */
     pthread_mutex_init(&f.mu, NULL);
-    f.raised = 0;
+    pthread_cond_init(&f.cv, NULL);
+    f.raised = 0; f.solving = 0; f.orig_it = NULL;
+    be.solve = sup_solve; be.ctx = &f;
+    s.backend = &be;
     t.port.cancel = flag_read; t.port.cancel_ctx = &f;
     {
         skerry_limits lim; size_t n; skerry_error e;
@@ -222,10 +318,16 @@ static void supervisor_thread_cancels_a_long_plan(void **state)
     }
     assert_int_equal(pthread_create(&th, NULL, supervisor, &f), 0);
     st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+    pthread_mutex_lock(&f.mu);
+    if (!f.solving) { f.solving = -1; pthread_cond_broadcast(&f.cv); }  /* never got there */
+    pthread_mutex_unlock(&f.mu);
     pthread_join(th, NULL);
+    assert_int_equal(f.solving, 1);
     assert_int_equal(st, SKERRY_E_CANCELLED);
     assert_non_null(strstr(in.budget_note, "cancelled in step 3"));
+    assert_true(in.iterations <= 3);     /* it stopped at the next iteration */
     check_honest(st, &r, &in, &a);
+    pthread_cond_destroy(&f.cv);
     pthread_mutex_destroy(&f.mu);
     tp_close(&t);
 }
@@ -305,16 +407,34 @@ static void work_that_cannot_finish_is_not_started(void **state)
     skerry_info in;
     skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
     skerry_status st;
+    fake_clock fc;
     (void)state;
     tp_open(&t, 5000);
+    /* a clock that advances 1 us per read: steps 1-2 cost next to nothing of the
+       budget on any machine, and the solver's prediction (about 2 s for this KKT
+       system) is what does not fit */
+    fc.t = 0.0; fc.dt = 1e-6;
+    t.port.now_s = fake_now;
+    t.port.ctx = &fc;
+    {
+        skerry_limits lim; size_t n; skerry_error e;
+        lim.max_map_vertices = 256; lim.max_map_rings = 16; lim.max_generators = 2048;
+        lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 5000;
+        n = skerry_memsize(&lim);
+        assert_int_equal(skerry_create(&lim, t.buf, n, &t.port, &t.p), SKERRY_OK);
+        skerry_error_clear(&e);
+        assert_int_equal(skerry_load_map_text(t.p, island_map, sizeof island_map - 1, "island", &e),
+                         SKERRY_OK);
+    }
     skerry_settings_default(&s);
     s.intervals = 5000;    /* a KKT system of about 80 000 rows and columns */
     s.budget_s = 1.0;
     st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+    assert_true(fc.t < 0.1);                  /* the fake clock saw little work */
     assert_int_equal(in.iterations, 0);
     assert_int_equal(in.solver_status, -1);   /* the back end never ran */
     assert_non_null(strstr(in.budget_note, "not started: step 3: NLP and solver"));
-    assert_true(st == SKERRY_W_WARMSTART_ONLY || st == SKERRY_E_VERIFY || st == SKERRY_E_BUDGET);
+    assert_true(st == SKERRY_W_WARMSTART_ONLY || st == SKERRY_E_VERIFY);
     check_honest(st, &r, &in, &a);
     tp_close(&t);
 }
@@ -394,6 +514,7 @@ static void solver_faults_map_to_documented_statuses(void **state)
     (void)state;
     tp_open(&t, 512);
     skerry_settings_default(&s);
+    s.budget_s = 0.0;     /* faults, not the wall clock, end these plans */
     be.solve = fault_solve; be.ctx = &fb;
     s.backend = &be;
     for (k = 0; k < 2; k++) {
@@ -438,6 +559,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(cancel_hook_stops_the_plan_at_once_and_later),
+        cmocka_unit_test(cancel_lands_inside_the_long_loops),
         cmocka_unit_test(supervisor_thread_cancels_a_long_plan),
         cmocka_unit_test(budget_cut_anywhere_gives_an_honest_status),
         cmocka_unit_test(work_that_cannot_finish_is_not_started),
