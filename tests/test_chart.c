@@ -439,7 +439,7 @@ static void updates_are_applied(void **state)
 static void scenarios_keep_clear_of_raw_nogo(void **state)
 {
     scen sc[32];
-    int ns, i, full = getenv("SKERRY_CHART_FULL") != NULL;
+    int ns, i, full = getenv("SKERRY_CHART_FULL") != NULL || getenv("SKERRY_CHARTS_FULL") != NULL;
     const oracle *o;
     tplan t;
     (void)state;
@@ -668,6 +668,106 @@ static void chart_without_coverage_says_so(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* DRVAL1 of the raw DEPARE/DRGARE features holding (lat, lon), straight from OGR: the
+   shallowest of them in *d; the count of features holding the point. */
+static int raw_depth_at(GDALDatasetH ds, double lat, double lon, double *d)
+{
+    static const char *const layers[2] = { "DEPARE", "DRGARE" };
+    OGRGeometryH pt = OGR_G_CreateGeometry(wkbPoint);
+    int k, n = 0;
+    OGR_G_SetPoint_2D(pt, 0, lon, lat);
+    *d = INFINITY;
+    for (k = 0; k < 2; k++) {
+        OGRLayerH l = GDALDatasetGetLayerByName(ds, layers[k]);
+        OGRFeatureH f;
+        if (!l) continue;
+        OGR_L_SetSpatialFilterRect(l, lon - 1e-7, lat - 1e-7, lon + 1e-7, lat + 1e-7);
+        OGR_L_ResetReading(l);
+        while ((f = OGR_L_GetNextFeature(l)) != NULL) {
+            OGRGeometryH g = OGR_F_GetGeometryRef(f);
+            int idx = OGR_F_GetFieldIndex(f, "DRVAL1");
+            if (g && OGR_G_Intersects(g, pt) && idx >= 0 && OGR_F_IsFieldSet(f, idx)) {
+                double v = OGR_F_GetFieldAsDouble(f, idx);
+                if (v < *d) *d = v;
+                n++;
+            }
+            OGR_F_Destroy(f);
+        }
+        OGR_L_SetSpatialFilter(l, NULL);
+    }
+    OGR_G_DestroyGeometry(pt);
+    return n;
+}
+
+/* A route blocked by depth while both ends lie in deep enough water: from the main
+   channel (18.2 m area) to a separate 18.2 m hole 14 km north-east, for a draft of
+   17 m + 0.5 m. The raw layers say the ends are deep enough (so it is the route, not
+   an end, that fails); the planner finds no route; chart_find_passage names 10.9 m
+   and a place the raw DEPARE layer says is 10.9 m deep; and at a no-go depth of
+   exactly 10.9 m (draft 10.4 m) the same ends plan, so that depth is what blocks. */
+static void route_blocked_by_depth_names_the_depth(void **state)
+{
+    static const double A[2] = { 38.7004083, -76.4304083 }, B[2] = { 38.819978, -76.358239 };
+    char path[1200], err[512];
+    chart_options o;
+    chart_map m;
+    chart_passage pg;
+    GDALDatasetH ds;
+    skerry_pose st, gl;
+    skerry_settings set;
+    skerry_result res;
+    skerry_info info;
+    skerry_point q;
+    double d, lat, lon;
+    tplan t;
+    int pass;
+    (void)state;
+    NEED_CHART();
+    ds = open_cell("APPLY");
+    assert_non_null(ds);
+    assert_true(raw_depth_at(ds, A[0], A[1], &d) >= 1 && d >= 17.5);
+    assert_true(raw_depth_at(ds, B[0], B[1], &d) >= 1 && d >= 17.5);
+    snprintf(path, sizeof path, "%s/US4MD81M/US4MD81M.000", g_dir);
+    for (pass = 0; pass < 2; pass++) {
+        chart_options_default(&o);
+        o.draft_m = pass == 0 ? 17.0 : 10.4;
+        o.under_keel_m = 0.5;
+        assert_int_equal(chart_load(path, &o, &m, err, sizeof err), 0);
+        memset(&st, 0, sizeof st);
+        memset(&gl, 0, sizeof gl);
+        assert_int_equal(skerry_geo_to_ned(m.desc.lat0_deg, m.desc.lon0_deg, A[0], A[1], &q),
+                         SKERRY_OK);
+        st.north_m = q.north_m; st.east_m = q.east_m;
+        assert_int_equal(skerry_geo_to_ned(m.desc.lat0_deg, m.desc.lon0_deg, B[0], B[1], &q),
+                         SKERRY_OK);
+        gl.north_m = q.north_m; gl.east_m = q.east_m;
+        tplan_make(&t, &m.desc);
+        skerry_settings_default(&set);
+        set.steps = 1;
+        set.clearance_m = T_CLEAR;
+        if (pass == 0) {
+            skerry_point a = { st.north_m, st.east_m }, b = { gl.north_m, gl.east_m };
+            assert_int_equal(skerry_plan(t.p, &st, &gl, &set, &res, &info), SKERRY_E_NOPATH);
+            assert_int_equal(chart_find_passage(&m, a, b, &pg), 0);
+            assert_true(pg.ends_charted && pg.found);
+            assert_true(fabs(pg.depth_m - 10.9) < 1e-9);
+            assert_true(pg.stretch_m > 0.0 && pg.stretch_m < 20000.0);
+            assert_int_equal(skerry_geo_from_ned(m.desc.lat0_deg, m.desc.lon0_deg, pg.at, &lat,
+                                                 &lon), SKERRY_OK);
+            assert_true(raw_depth_at(ds, lat, lon, &d) >= 1);
+            assert_true(fabs(d - pg.depth_m) < 1e-9);
+            fprintf(stderr, "route blocked by %.1f m for %.0f m about %.5f,%.5f (grid %.0f m)\n",
+                    pg.depth_m, pg.stretch_m, lat, lon, pg.cell_m);
+        } else {
+            assert_true(fabs(m.safety_depth_m - 10.9) < 1e-9);
+            assert_int_equal(skerry_plan(t.p, &st, &gl, &set, &res, &info), SKERRY_OK);
+        }
+        free(t.buf);
+        chart_free(&m);
+    }
+    GDALClose(ds);
+}
+
 /* GeoJSON, Shapefile and GeoPackage of one map (made here with ogr2ogr) read through
    GDAL give the same map and the same plan. */
 static void formats_give_identical_plans(void **state)
@@ -745,6 +845,7 @@ int main(void)
         cmocka_unit_test(oracle_catches_the_straight_line),
         cmocka_unit_test(scenarios_keep_clear_of_raw_nogo),
         cmocka_unit_test(headline_step3_verifies_clear_and_exports),
+        cmocka_unit_test(route_blocked_by_depth_names_the_depth),
         cmocka_unit_test(formats_give_identical_plans),
     };
     CPLPushErrorHandler(CPLQuietErrorHandler);

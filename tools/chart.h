@@ -109,4 +109,26 @@ void chart_free(chart_map *m);
    comment block (may be NULL; each line prefixed with '#') goes first. */
 int chart_write_map_text(FILE *f, const skerry_map_desc *d, const char *comment);
 
+/* DRVAL1 of the depth or dredged area holding p (charts; the shallower where areas
+   overlap; NAN if the area gives none) and whether it is dredged: 1 if one holds p. */
+int chart_depth_at(const chart_map *cm, skerry_point p, double *drval1_m, int *dredged);
+
+/* The deepest way from a to b through the chart's depth areas (tools/chart_passage.c):
+   on a grid of cell_m (about 2.5 million cells over the chart, at least 20 m), the
+   largest DRVAL1 D such that water at least D deep joins a and b (8-connected cells;
+   cells no depth area covers are closed), and on that way the longest stretch only D
+   deep: its length and middle. Clearance and point hazards are not considered, only
+   depth areas. found 0: the ends are not joined through charted water at any depth
+   (ends_charted 0: an end lies outside every depth area). */
+typedef struct chart_passage {
+    int ends_charted, found;
+    double depth_m;          /* D, m */
+    skerry_point at;         /* middle of the longest stretch of the way only D deep */
+    double stretch_m;        /* its length, m (grid steps) */
+    double cell_m;           /* grid cell size, m */
+} chart_passage;
+/* 0 (out filled), or -1: no depth areas or out of memory. */
+int chart_find_passage(const chart_map *cm, skerry_point a, skerry_point b,
+                       chart_passage *out);
+
 #endif

@@ -378,73 +378,48 @@ fail:
 }
 
 /* ---- why a chart blocks a plan -------------------------------------------------------- */
-static int in_ring(const skerry_point *p, const skerry_ring *r, double n, double e)
-{
-    int i, j, c = 0;
-    for (i = 0, j = r->count - 1; i < r->count; j = i++) {
-        const skerry_point *a = &p[r->first + i], *b = &p[r->first + j];
-        if ((a->north_m > n) != (b->north_m > n) &&
-            e < (b->east_m - a->east_m) * (n - a->north_m) / (b->north_m - a->north_m) +
-                a->east_m)
-            c = !c;
-    }
-    return c;
-}
-
-/* DRVAL1 of the depth area holding (n, e); 1 if found */
-static int depth_at(const chart_map *cm, double n, double e, double *d, int *dredged)
-{
-    int i, j;
-    for (i = 0; i < cm->nareas; i++) {
-        const chart_area *a = &cm->areas[i];
-        int in;
-        if (a->nrings < 1) continue;
-        in = in_ring(cm->shade_pts, &cm->shade_rings[a->first_ring], n, e);
-        for (j = 1; in && j < a->nrings; j++)
-            if (in_ring(cm->shade_pts, &cm->shade_rings[a->first_ring + j], n, e)) in = 0;
-        if (in) {
-            *d = a->drval1_m;
-            *dredged = a->dredged;
-            return 1;
-        }
-    }
-    return 0;
-}
-
 void cx_explain_chart(const chart_map *cm, const char *what, const skerry_pose *start,
                       const skerry_pose *goal)
 {
-    double d;
-    int dr, k, crossed = 0;
-    double deepest = -1e300, shallowest = 1e300;
+    skerry_point a, b;
+    chart_passage pg;
+    double d, lat, lon;
+    int dr;
     if (!cm || !cm->is_chart) return;
+    a.north_m = start->north_m; a.east_m = start->east_m;
+    b.north_m = goal->north_m; b.east_m = goal->east_m;
     if (strcmp(what, "route") != 0) {
-        const skerry_pose *q = strcmp(what, "start") == 0 ? start : goal;
-        if (depth_at(cm, q->north_m, q->east_m, &d, &dr) && d < cm->safety_depth_m)
+        if (chart_depth_at(cm, strcmp(what, "start") == 0 ? a : b, &d, &dr) &&
+            d < cm->safety_depth_m)
             cx_fail("on the chart the %s lies in a %s area of %.1f m (DRVAL1), shallower "
                     "than the no-go depth %.2f m (draft + under-keel clearance)", what,
                     dr ? "dredged" : "depth", d, cm->safety_depth_m);
         return;
     }
-    /* along the straight line: the shallow depth areas it crosses */
-    for (k = 0; k <= 400; k++) {
-        double n = start->north_m + (goal->north_m - start->north_m) * k / 400.0;
-        double e = start->east_m + (goal->east_m - start->east_m) * k / 400.0;
-        if (depth_at(cm, n, e, &d, &dr) && d < cm->safety_depth_m) {
-            crossed++;
-            if (d > deepest) deepest = d;
-            if (d < shallowest) shallowest = d;
-        }
+    /* the deepest way through the depth areas: does depth block, and where */
+    if (chart_find_passage(cm, a, b, &pg) != 0) return;
+    if (!pg.ends_charted) return;   /* the ends' own checks speak for them */
+    if (!pg.found) {
+        cx_fail("on the chart no charted water joins start and goal at any depth: land, "
+                "unsurveyed areas or the edge of the coverage separate them");
+        return;
     }
-    if (crossed)
-        cx_fail("on the chart the straight line crosses water of %.1f to %.1f m (DRVAL1), "
-                "shallower than the no-go depth %.2f m (draft + under-keel clearance); a "
-                "route around it may not exist at this clearance: try a smaller "
-                "--under-keel, --clearance or --dd", shallowest, deepest, cm->safety_depth_m);
-    else
-        cx_fail("on the chart the straight line crosses no depth area shallower than "
-                "%.2f m: land, a hazard or the coverage boundary blocks the route",
-                cm->safety_depth_m);
+    if (pg.depth_m >= cm->safety_depth_m) {
+        cx_fail("on the chart water at least %.1f m deep (DRVAL1) joins start and goal, "
+                "not shallower than the no-go depth %.2f m: depth does not block the "
+                "route; a hazard (wreck, obstruction, rock), a shoreline construction or a "
+                "passage narrower than the clearance does: try a smaller --clearance, "
+                "--hazard-radius or --dd", pg.depth_m, cm->safety_depth_m);
+        return;
+    }
+    if (!chart_depth_at(cm, pg.at, &d, &dr)) dr = 0;
+    skerry_geo_from_ned(cm->desc.lat0_deg, cm->desc.lon0_deg, pg.at, &lat, &lon);
+    cx_fail("on the chart the deepest way from start to goal crosses a %s area of only "
+            "%.1f m (DRVAL1), for %.1f km about %.5f,%.5f (%.0f N, %.0f E), shallower "
+            "than the no-go depth %.2f m (draft + under-keel clearance): depth blocks the "
+            "route; it opens for a draft + under-keel clearance of at most %.1f m",
+            dr ? "dredged" : "depth", pg.depth_m, pg.stretch_m / 1000.0, lat, lon,
+            pg.at.north_m, pg.at.east_m, cm->safety_depth_m, pg.depth_m);
 }
 
 static int in_box(const skerry_map_desc *d, double lat, double lon)

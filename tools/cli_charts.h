@@ -73,7 +73,8 @@ int cx_write_outputs(const cx_opts *c, const skerry_map_desc *md, const chart_ma
                      double lat0_deg, double lon0_deg);
 /* After a failed plan on a chart: one line naming the depth that blocks it. what is
    "start" or "goal" (the end lies in water shallower than the no-go depth) or "route"
-   (the shallow depths the straight line crosses). Nothing for other maps. */
+   (the deepest way through the depth areas, chart_find_passage: the depth that blocks
+   it and where, or that depth does not). Nothing for other maps. */
 void cx_explain_chart(const chart_map *cm, const char *what, const skerry_pose *start,
                       const skerry_pose *goal);
 /* --start-ll / --goal-ll outside the map whose swap lies inside: -1 after saying so. */
