@@ -412,6 +412,42 @@ run --map "$MAP" --scenario paper --steps 2 --quiet --svg "$T/o/gr.svg" --gratic
 [ "$rc" -eq 0 ] && grep -q "59.0500°N" "$T/o/gr.svg" && ok "--graticule yes: plan SVG with lat/lon lines" ||
   bad "--graticule" "exit $rc: $err"
 
+
+# ---- ports/baremetal/map2c on text maps: the generated C compiled with the host's
+# compiler against the library (tests/map2c_check.c checks the compiled-in map against
+# the text map, the pool against skerry_memsize, and plans the firmware's scenario in
+# that pool). The compile line comes from make (tools/chart.mk); by hand:
+#   SKERRY_FW_CC="cc -std=c99 -Iinclude -Isrc -Itools" SKERRY_FW_LIBS="build/libskerry.a ..."
+MAP2C="$(dirname "$CLI")/map2c"
+map2c_case() {   # NAME MAP(for map2c) TEXT(that map as skerry text) SCENARIOS SCENARIO
+  local name=$1 src=$2 txt=$3 scen=$4 sc=$5 d="$T/fw_$1" m2 cc
+  mkdir -p "$d"
+  m2=$("$MAP2C" "$src" "$scen" "$sc" "$d/firmware_map" 2>&1)
+  if [ $? -ne 0 ] || [ ! -s "$d/firmware_map.c" ]; then bad "map2c $name" "$m2"; return; fi
+  # the counts map2c printed are the text map's own (its boundary/land/hole lines)
+  local nv nr pool
+  nv=$(printf '%s' "$m2" | sed -n 's/^map2c: \([0-9]*\) vertices.*/\1/p')
+  nr=$(printf '%s' "$m2" | sed -n 's/^map2c: [0-9]* vertices, \([0-9]*\) rings.*/\1/p')
+  pool=$(printf '%s' "$m2" | sed -n 's/.*pool \([0-9]*\) bytes.*/\1/p')
+  local tv tr
+  tv=$(awk '$1=="boundary"||$1=="land"||$1=="hole"{n+=$2} END{print n+0}' "$txt")
+  tr=$(awk '$1=="boundary"||$1=="land"||$1=="hole"{n++} END{print n+0}' "$txt")
+  if [ "$nv" != "$tv" ] || [ "$nr" != "$tr" ] || ! grep -q "#define FW_POOL_BYTES ${pool}u" "$d/firmware_map.h"; then
+    bad "map2c $name" "counts $nv/$nr (text map $tv/$tr), pool $pool: $m2"; return
+  fi
+  if [ -z "${SKERRY_FW_CC:-}" ]; then
+    echo "skip map2c $name compile: SKERRY_FW_CC not set (make test sets it)"; ok "map2c $name: $m2"; return
+  fi
+  # shellcheck disable=SC2086
+  cc=$($SKERRY_FW_CC -I"$d" -o "$d/check" tests/map2c_check.c "$d/firmware_map.c" $SKERRY_FW_LIBS 2>&1) ||
+    { bad "map2c $name: compile" "$(printf '%s' "$cc" | head -c 400)"; return; }
+  local chk
+  chk=$("$d/check" "$txt" 2>&1)
+  if [ $? -eq 0 ]; then ok "map2c $name: $chk"; else bad "map2c $name: check" "$chk"; fi
+}
+run --map "$MAP" --export-map "$T/stavanger_north.txt" --quiet
+map2c_case bundled "$T/stavanger_north.txt" "$T/stavanger_north.txt" maps/scenarios.json paper
+
 CHART=
 for d in "${SKERRY_CHARTS_DIR:-}" ../shared/charts ../../shared/charts; do
   [ -n "$d" ] && [ -r "$d/US4MD81M/US4MD81M.000" ] && { CHART="$d/US4MD81M/US4MD81M.000"; break; }
@@ -420,6 +456,20 @@ if [ -n "$CHART" ]; then
   run --map "$CHART" --draft 15 --start-ll 38.68288,-76.400192,91.8 --goal-ll 38.835572,-76.319448 --steps 1
   [ "$rc" -eq 4 ] && printf '%s' "$err" | grep -q 'depth area of 10.9 m' && printf '%s' "$err" | grep -q 'no-go depth 15.50 m' &&
     ok "chart, draft 15 m: exit 4 naming the depth that blocks the start" || bad "chart blocking depth" "exit $rc: $err"
+  # a route blocked by depth while both ends lie in water deep enough (18.2 m areas):
+  # the message names the depth that blocks it and where
+  run --map "$CHART" --draft 17 --start-ll 38.7004083,-76.4304083,0 --goal-ll 38.819978,-76.358239 --steps 1 --quiet
+  if [ "$rc" -eq 1 ] && printf '%s' "$err" | grep -q 'deepest way from start to goal crosses a depth area of only 10.9 m' &&
+     printf '%s' "$err" | grep -Eq 'about 38\.[0-9]{5},-76\.[0-9]{5}' && printf '%s' "$err" | grep -q 'depth blocks the route' &&
+     ! printf '%s' "$err" | grep -q 'the \(start\|goal\) lies'; then
+    ok "chart, draft 17 m: exit 1 naming the depth (10.9 m) and the place that block the route"
+  else
+    bad "chart route blocked by depth" "exit $rc: $err"
+  fi
+  # map2c on an exported chart (draft 2.0 m + 0.5 m), scenario s16 of the chart's file
+  run --map "$CHART" --draft 2.0 --under-keel 0.5 --export-map "$T/chart.txt" --quiet
+  if [ "$rc" -eq 0 ]; then map2c_case chart "$T/chart.txt" "$T/chart.txt" "$(dirname "$(dirname "$CHART")")/scenarios.json" s16
+  else bad "chart --export-map" "exit $rc: $err"; fi
 else
   echo "skip chart CLI test: US4MD81M not found in \$SKERRY_CHARTS_DIR, ../shared/charts or ../../shared/charts"
 fi

@@ -134,7 +134,7 @@ int main(int argc, char **argv)
     geojson_map gm;
     skerry_error err;
     scen_t sc;
-    char msg[256], path[1024];
+    char msg[256], path[1024], name[64];
     const char *credit = "Map data (c) OpenStreetMap contributors, ODbL 1.0.";
     skerry_limits lim, tight;
     skerry_info info;
@@ -202,6 +202,15 @@ int main(int argc, char **argv)
         return 1;
     }
 
+    {   /* the map's name in the firmware: its file name, C-string safe */
+        const char *b = strrchr(argv[1], '/') ? strrchr(argv[1], '/') + 1 : argv[1];
+        size_t k = 0;
+        for (; *b && *b != '.' && k + 1 < sizeof name; b++)
+            if ((*b >= '0' && *b <= '9') || (*b >= 'A' && *b <= 'Z') ||
+                (*b >= 'a' && *b <= 'z') || *b == '_' || *b == '-')
+                name[k++] = *b;
+        name[k] = '\0';
+    }
     snprintf(path, sizeof path, "%s.h", argv[4]);
     fh = fopen(path, "w");
     snprintf(path, sizeof path, "%s.c", argv[4]);
@@ -244,7 +253,7 @@ int main(int argc, char **argv)
                 "    d->pts = pts; d->npts = %d; d->rings = rings; d->nrings = %d;\n"
                 "    d->has_origin = 1; d->lat0_deg = %.17g; d->lon0_deg = %.17g;\n"
                 "    d->source = \"%s\";\n}\n",
-            gm.desc.npts, gm.desc.nrings, gm.desc.lat0_deg, gm.desc.lon0_deg, "stavanger");
+            gm.desc.npts, gm.desc.nrings, gm.desc.lat0_deg, gm.desc.lon0_deg, name);
     fclose(fc);
     fclose(fh);
     printf("map2c: %d vertices, %d rings; pool %lu bytes\n", gm.desc.npts, gm.desc.nrings,
