@@ -378,6 +378,14 @@ typedef struct skerry_info {
                              skerry_plan; t_s for skerry_replan) */
     double previous_tail_energy_J;  /* skerry_replan: the previous solution's energy
                              from t_s to its end (-1: no previous plan) */
+    double start_clearance_m;  /* a warm replan from a start inside settings.clearance_m
+                             of land (in water, with at least 1 m to spare: a vessel
+                             pushed into the band): the start's own clearance, m, which
+                             replaces clearance_m until relaxed_until_s (verified then
+                             means: never closer to land than the start until then, the
+                             full clearance after it); -1: the start keeps the full
+                             clearance (the normal case) */
+    double relaxed_until_s;  /* clock time the relaxed start clearance ends (0: none) */
     /* the budget (settings.budget_s) covers the whole call: steps 1-2, the corridors,
        the NLP set-up, the projection, the solve, the verification and the fallback.
        It is checked between them, inside their long loops, and before each against

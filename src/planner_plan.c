@@ -9,6 +9,7 @@
    call; the results stay in the pool until the next call. */
 #include "planner_steps.h"
 #include "common.h"
+#include "numparse.h"
 #include <string.h>
 
 
@@ -87,6 +88,42 @@ static skerry_status check_request(sk_plan_ctx *c)
     return SKERRY_OK;
 }
 
+/* A start inside the clearance band. A warm replan plans from it with the clearance
+   relaxed near the start (sk_plan_ctx.start_clear_m) when it is in water and its
+   reference point keeps at least r_hull + SK_START_MIN_CLEAR_M from land: a vessel
+   that a disturbance pushed into the band needs a plan out of it. Else (and for a
+   full plan, whose roadmap and warm start need the full clearance at the start)
+   SKERRY_E_START, with the distances in info.detail. */
+#define SK_START_MIN_CLEAR_M 1.0
+static skerry_status start_in_band(sk_plan_ctx *c)
+{
+    char *b = c->info->detail;
+    const size_t cap = sizeof c->info->detail;
+    int wet = sk_edge_index_point_in_water(&c->p->ix, c->start);
+    double d = sk_edge_index_point_dist(&c->p->ix, c->start, c->c_eff);
+    b[0] = '\0';
+    if (wet && c->warm && d - c->r_hull >= SK_START_MIN_CLEAR_M) {
+        c->start_clear_m = d - c->r_hull;
+        c->info->start_clearance_m = c->start_clear_m;
+        return SKERRY_OK;
+    }
+    if (!wet) {
+        sk_text_add(b, cap, "the start is on land or outside the map boundary");
+        return SKERRY_E_START;
+    }
+    sk_text_add(b, cap, "the start is ");
+    sk_text_num(b, cap, d - c->r_hull);
+    sk_text_add(b, cap, " m from land (reference point ");
+    sk_text_num(b, cap, d);
+    sk_text_add(b, cap, " m, hull radius ");
+    sk_text_num(b, cap, c->r_hull);
+    sk_text_add(b, cap, " m), inside the clearance of ");
+    sk_text_num(b, cap, c->s->clearance_m);
+    sk_text_add(b, cap, c->warm ? " m and too close to plan out of it"
+                                : " m (only a warm replan plans out of the band)");
+    return SKERRY_E_START;
+}
+
 /* The vessel, its clearance radius, and start and goal clear of land by it. */
 static skerry_status prepare(sk_plan_ctx *c)
 {
@@ -96,7 +133,10 @@ static skerry_status prepare(sk_plan_ctx *c)
     c->c_eff = c->s->clearance_m + c->r_hull;
     c->start = sk_v2(c->start_pose->north_m, c->start_pose->east_m);
     c->goal = sk_v2(c->goal_pose->north_m, c->goal_pose->east_m);
-    if (!sk_edge_index_point_free(&c->p->ix, c->start, c->c_eff)) return SKERRY_E_START;
+    if (!sk_edge_index_point_free(&c->p->ix, c->start, c->c_eff)) {
+        st = start_in_band(c);
+        if (st != SKERRY_OK) return st;
+    }
     if (!sk_edge_index_point_free(&c->p->ix, c->goal, c->c_eff)) return SKERRY_E_GOAL;
     return sk_plan_check_states(c);
 }
@@ -151,6 +191,7 @@ static skerry_status run_steps(sk_plan_ctx *c, int warm)
     if (st != SKERRY_OK) return st;
     sk_budget_init(&c->budget, p->has_port ? &p->port : NULL, c->t0, c->s->budget_s);
     c->p->arena.budget = &c->budget;
+    c->warm = warm;
     st = prepare(c);
     if (st != SKERRY_OK) return st;
     if (sk_budget_check(&c->budget, "the request checks")) return sk_plan_budget_status(c);
@@ -232,6 +273,7 @@ skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
     info->fallback_text = "";
     info->min_clearance_m = -1.0;
     info->goal_error_m = -1.0;
+    info->start_clearance_m = -1.0;
     if (!sk_planner_valid(p)) {
         st = SKERRY_E_ARG;
     } else {

@@ -220,6 +220,12 @@ skerry_status sk_plan_tail(sk_plan_ctx *c)
     c->tail_u = ug;
     c->tail_N = N2;
     c->tail_t_max_s = t_end - t_s;
+    if (c->start_clear_m > 0.0) {
+        /* the start inside the clearance band: relaxed over the guess's merge window */
+        c->relax_until_s = SK_PREV_MERGE_S < 0.5 * c->tail_t_max_s ? SK_PREV_MERGE_S
+                                                                   : 0.5 * c->tail_t_max_s;
+        c->info->relaxed_until_s = t_s + c->relax_until_s;
+    }
     c->info->intervals = N2;
     c->info->t_max_s = t_end - t_s;
     return SKERRY_OK;

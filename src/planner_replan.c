@@ -88,6 +88,7 @@ static void clear_out(skerry_result *res, skerry_info *info)
     info->min_clearance_m = -1.0;
     info->goal_error_m = -1.0;
     info->previous_tail_energy_J = -1.0;
+    info->start_clearance_m = -1.0;
 }
 
 skerry_status skerry_replan(skerry_planner *p, double t_s, const skerry_pose *current,

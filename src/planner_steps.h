@@ -47,6 +47,12 @@ typedef struct sk_plan_ctx {
     double tail_t_max_s;
     int kept;                  /* 1: step 3 stored its solution in the slot that is not
                                   current (made current if the call succeeds) */
+    int warm;                  /* 1: a warm replan (step 3 alone on the tail) */
+    double start_clear_m;      /* > 0: the start lies inside the clearance band; the
+                                  verification asks this clearance (the start's own)
+                                  until relax_until_s after the start, the full one
+                                  after it (planner_plan.c, planner_verify.c) */
+    double relax_until_s;      /* relative to the start of this call, s */
     /* the call's budget and cancel hook (budget.h): every step and phase checks it */
     sk_budget budget;
 } sk_plan_ctx;

@@ -2,6 +2,7 @@
 /* Verification of step 3's answers through the verification stage (verifier.h):
    the job is the plan's vessel, map, start state, goal and clearance. */
 #include "planner_steps.h"
+#include <math.h>
 #include <string.h>
 
 static void make_job(sk_plan_ctx *c, const skerry_vessel_params *v, sk_verify_job *j)
@@ -20,13 +21,43 @@ static void make_job(sk_plan_ctx *c, const skerry_vessel_params *v, sk_verify_jo
     j->budget = &c->budget;
 }
 
+/* A start inside the clearance band (c->start_clear_m > 0, a warm replan): the whole
+   trajectory is verified with the start's own clearance (never closer to land than
+   the start), and the part from the first node at or after relax_until_s once more,
+   flown from that node, with the full clearance. Both verdicts must pass. */
 skerry_status sk_plan_verify_solution(sk_plan_ctx *c, const skerry_vessel_params *v,
                                       const double *w, int N, double t_max,
                                       sk_verify_out *vo)
 {
     sk_verify_job j;
+    sk_verify_out v2;
+    skerry_status st;
+    int k, i;
     make_job(c, v, &j);
-    return sk_plan_verifier()->solution(&j, w, N, t_max, &c->p->arena, vo);
+    if (!(c->start_clear_m > 0.0))
+        return sk_plan_verifier()->solution(&j, w, N, t_max, &c->p->arena, vo);
+    if (c->start_clear_m < j.clearance_m) j.clearance_m = c->start_clear_m;
+    st = sk_plan_verifier()->solution(&j, w, N, t_max, &c->p->arena, vo);
+    if (st == SKERRY_E_NOMEM || !vo->ok) return st;
+    k = (int)ceil(c->relax_until_s / (t_max / N) - 1e-9);
+    if (k < 1) k = 1;
+    if (k >= N) {   /* never back to the full clearance: not a way out of the band */
+        vo->ok = 0;
+        vo->why = "the relaxed start clearance would last the whole plan";
+        return SKERRY_OK;
+    }
+    j.clearance_m = c->s->clearance_m;
+    for (i = 0; i < 6; i++) j.x0[i] = w[SK_NLP_XI(k) + i];
+    memset(&v2, 0, sizeof v2);
+    v2.why = "";
+    st = sk_plan_verifier()->solution(&j, w + SK_NLP_XI(k), N - k, t_max * (N - k) / N,
+                                      &c->p->arena, &v2);
+    if (st == SKERRY_E_NOMEM) return st;
+    if (!v2.ok) {
+        vo->ok = 0;
+        vo->why = v2.why && v2.why[0] ? v2.why : "the full clearance after the start";
+    }
+    return SKERRY_OK;
 }
 
 skerry_status sk_plan_verify_samples(sk_plan_ctx *c, const skerry_vessel_params *v,

@@ -127,11 +127,10 @@ void sk_prev_tail(const sk_prev_plan *pp, const skerry_vessel_params *v, double 
         double tk = k == N2 ? t_end : t_s + k * D;
         if (k == 0) memcpy(xg, x_start, 6 * sizeof(double));
         else {
+            double s = (tk - t_s) / T_m;
             sk_prev_state(pp, v, tk, xg + 6 * k, NULL);
-            if (tk - t_s < T_m && k < N2) {
-                double s = (tk - t_s) / T_m, wgt = 1.0 - s * s * (3.0 - 2.0 * s);
-                for (i = 0; i < 6; i++) xg[6 * k + i] += wgt * off[i];
-            }
+            for (i = 0; i < 6 && k < N2 && s < 1.0; i++)
+                xg[6 * k + i] += (1.0 - s * s * (3.0 - 2.0 * s)) * off[i];
         }
         if (k < N2) {
             /* time average of the piecewise-constant previous input over

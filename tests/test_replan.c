@@ -302,6 +302,83 @@ static void warm_replan_from_the_exact_state(void **st)
     free(t.buf);
 }
 
+/* distance from p to the test map's island [800, 1200]^2 and its boundary [0, 2000]^2
+   (an independent oracle of the planner's edge index) */
+static double island_dist(double n, double e)
+{
+    double dx = n < 800 ? 800 - n : n > 1200 ? n - 1200 : 0.0;
+    double dy = e < 800 ? 800 - e : e > 1200 ? e - 1200 : 0.0;
+    double d = hypot(dx, dy), db = n;
+    if (e < db) db = e;
+    if (2000 - n < db) db = 2000 - n;
+    if (2000 - e < db) db = 2000 - e;
+    return d < db ? d : db;
+}
+
+/* A vessel pushed inside the clearance band (in water): the warm replan plans out of
+   it, with the start's own clearance until relaxed_until_s and the full one after,
+   and says so; pushed to within a metre of touching land it is SKERRY_E_START with
+   the distances in the detail, and the previous plan stays as it was. */
+static void replan_from_inside_the_clearance_band(void **st)
+{
+    tplanner t;
+    skerry_settings s;
+    skerry_info in, ri;
+    skerry_result r;
+    skerry_pose cur, g = pz(1700, 1400, 0.0), kept, again;
+    double T_end, ts, best = 1e300, t_best = 0.0, d, dn, de, want, r_hull, tt;
+    int i;
+    (void)st;
+    r_hull = 0.5 * hypot(VP.length_m, VP.beam_m);
+    tp_open(&t);
+    first_plan(&t, &s, &in);
+    T_end = in.t_max_s;
+    /* the previous plan's closest approach to the island */
+    for (tt = 30.0; tt < T_end - 120.0; tt += 5.0) {
+        assert_int_equal(skerry_plan_state_at(t.p, tt, &cur, NULL, NULL), SKERRY_OK);
+        d = island_dist(cur.north_m, cur.east_m);
+        if (d < best) { best = d; t_best = tt; }
+    }
+    ts = t_best;
+    assert_int_equal(skerry_plan_state_at(t.p, ts, &cur, NULL, NULL), SKERRY_OK);
+    assert_true(best >= s.clearance_m + r_hull - 0.5);
+    /* push it towards the island until its reference point is 6 m inside the band */
+    dn = cur.north_m < 800 ? 800 - cur.north_m : cur.north_m > 1200 ? 1200 - cur.north_m : 0.0;
+    de = cur.east_m < 800 ? 800 - cur.east_m : cur.east_m > 1200 ? 1200 - cur.east_m : 0.0;
+    want = s.clearance_m + r_hull - 6.0;
+    cur.north_m += dn / best * (best - want);
+    cur.east_m += de / best * (best - want);
+    assert_true(fabs(island_dist(cur.north_m, cur.east_m) - want) < 1e-6);
+    assert_int_equal(skerry_replan(t.p, ts, &cur, &g, &s, &r, &ri), SKERRY_OK);
+    fprintf(stderr, "replan from %.1f m inside the band at %.0f s: %s, %d iterations, start "
+            "clearance %.2f m until %.0f s\n", 6.0, ts, ri.replan == SKERRY_REPLAN_WARM ? "warm"
+            : "full", ri.iterations, ri.start_clearance_m, ri.relaxed_until_s);
+    assert_int_equal(ri.replan, SKERRY_REPLAN_WARM);
+    assert_int_equal(ri.verified, 1);
+    assert_true(fabs(ri.start_clearance_m - (want - r_hull)) < 1e-6);
+    assert_true(ri.relaxed_until_s > ts && ri.relaxed_until_s < T_end);
+    assert_true(r.trajectory[0].north_m == cur.north_m && r.trajectory[0].east_m == cur.east_m);
+    assert_true(r.trajectory[0].psi_rad == cur.psi_rad && r.trajectory[0].u_mps == cur.u_mps);
+    /* never closer than the start's own clearance; the full one after the window (the
+       verification's 0.5 m tolerance; the footprint lies within r_hull of the point) */
+    for (i = 0; i < r.n_trajectory; i++) {
+        const skerry_sample *q = &r.trajectory[i];
+        double need = q->t_s < ri.relaxed_until_s + 5.0 ? want : s.clearance_m;
+        assert_true(island_dist(q->north_m, q->east_m) >= need - r_hull - 0.5);
+        if (q->t_s >= ri.relaxed_until_s + 5.0)
+            assert_true(island_dist(q->north_m, q->east_m) >= s.clearance_m - 0.5);
+    }
+    /* now pushed to 0.5 m from touching land: no way out that the planner accepts */
+    assert_int_equal(skerry_plan_state_at(t.p, ts + 60.0, &kept, NULL, NULL), SKERRY_OK);
+    cur.north_m += dn / best * (want - r_hull - 0.5);
+    cur.east_m += de / best * (want - r_hull - 0.5);
+    assert_int_equal(skerry_replan(t.p, ts, &cur, &g, &s, &r, &ri), SKERRY_E_START);
+    assert_true(strstr(ri.detail, "m from land") != NULL);
+    assert_int_equal(skerry_plan_state_at(t.p, ts + 60.0, &again, NULL, NULL), SKERRY_OK);
+    same_pose(&kept, &again);
+    free(t.buf);
+}
+
 static void replans_that_must_fall_back_do(void **st)
 {
     tplanner t;
@@ -406,6 +483,7 @@ int main(void)
         cmocka_unit_test(storage_limits_and_vessel_identity),
         cmocka_unit_test(warm_replan_from_the_exact_state),
         cmocka_unit_test(replans_that_must_fall_back_do),
+        cmocka_unit_test(replan_from_inside_the_clearance_band),
         cmocka_unit_test(bad_input_and_failures_leave_the_previous_plan),
     };
     skerry_vessel_telemetron(&VP);

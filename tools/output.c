@@ -545,6 +545,7 @@ int out_write_summary(FILE *f, const out_summary *s)
         jw_bool(&w, "warm", ri->replan == 1);
         jw_str(&w, "path", ri->replan == 1 ? "warm" : ri->replan == 2 ? "full" : "none");
         jw_str(&w, "reason", ri->replan_reason);
+        jw_str(&w, "detail", ri->detail);
         jw_num(&w, "time_ms", ri->total_ms);
         jw_num(&w, "ocp_ms", ri->ocp_ms);
         jw_int(&w, "iterations", ri->iterations);
@@ -554,6 +555,8 @@ int out_write_summary(FILE *f, const out_summary *s)
         jw_num(&w, "t_end_s", ri->replan_t_s + ri->t_max_s);
         jw_int(&w, "intervals", ri->intervals);
         jw_num(&w, "min_clearance_m", r->n_trajectory > 0 ? ri->min_clearance_m : NAN);
+        jw_num(&w, "start_clearance_m", ri->start_clearance_m >= 0 ? ri->start_clearance_m : NAN);
+        jw_num(&w, "relaxed_until_s", ri->start_clearance_m >= 0 ? ri->relaxed_until_s : NAN);
         jw_int(&w, "trajectory_points", r->n_trajectory);
         jw_end(&w);
     } else {
