@@ -107,10 +107,7 @@ static skerry_status start_in_band(sk_plan_ctx *c)
         c->info->start_clearance_m = c->start_clear_m;
         return SKERRY_OK;
     }
-    if (!wet) {
-        sk_text_add(b, cap, "the start is on land or outside the map boundary");
-        return SKERRY_E_START;
-    }
+    if (!wet) return SKERRY_E_START;   /* on land or outside: the status says it all */
     sk_text_add(b, cap, "the start is ");
     sk_text_num(b, cap, d - c->r_hull);
     sk_text_add(b, cap, " m from land (reference point ");
