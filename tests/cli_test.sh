@@ -409,7 +409,7 @@ else
 fi
 
 run --map "$MAP" --scenario paper --steps 2 --quiet --svg "$T/o/gr.svg" --graticule yes
-[ "$rc" -eq 0 ] && grep -q "59.0500°N" "$T/o/gr.svg" && ok "--graticule yes: plan SVG with lat/lon lines" ||
+[ "$rc" -eq 0 ] && grep -q "59.0500°N" "$T/o/gr.svg" && ! grep -q "NOAA" "$T/o/gr.svg" && ok "--graticule yes: plan SVG with lat/lon lines, no chart note" ||
   bad "--graticule" "exit $rc: $err"
 
 
@@ -466,9 +466,22 @@ if [ -n "$CHART" ]; then
   else
     bad "chart route blocked by depth" "exit $rc: $err"
   fi
-  # map2c on an exported chart (draft 2.0 m + 0.5 m), scenario s16 of the chart's file
-  run --map "$CHART" --draft 2.0 --under-keel 0.5 --export-map "$T/chart.txt" --quiet
-  if [ "$rc" -eq 0 ]; then map2c_case chart "$T/chart.txt" "$T/chart.txt" "$(dirname "$(dirname "$CHART")")/scenarios.json" s16
+  # a plan on the chart (s16, step 1): its SVG shades the depth areas under the no-go
+  # set, with the depth legend and the NOAA note; the same run's --export-map (with the
+  # note) goes to map2c
+  SCEN="$(dirname "$(dirname "$CHART")")/scenarios.json"
+  NOAA='Source: NOAA ENC data; not an official NOAA ENC. Not for navigation.'
+  run --map "$CHART" --draft 2.0 --under-keel 0.5 --scenarios "$SCEN" --scenario s16 --steps 1 --quiet \
+    --svg "$T/p16.svg" --export-map "$T/chart.txt"
+  nd=$(grep -c 'fill-rule="evenodd" stroke="#7aa6cf" stroke-width="0.3"' "$T/p16.svg" 2>/dev/null)
+  if [ "$rc" -eq 0 ] && grep -q '</svg>' "$T/p16.svg" && grep -qF "$NOAA" "$T/p16.svg" &&
+     grep -q '>no-go (&lt; 2.50 m)<' "$T/p16.svg" && grep -q '>10-20 m<' "$T/p16.svg" && [ "${nd:-0}" -ge 2 ] &&
+     grep -qF "# $NOAA" "$T/chart.txt"; then
+    ok "chart plan SVG: $nd depth areas shaded under the no-go set, depth legend, NOAA note"
+  else
+    bad "chart plan SVG" "exit $rc, $nd depth areas: $(printf '%s' "$err" | tail -c 300)"
+  fi
+  if [ "$rc" -eq 0 ]; then map2c_case chart "$T/chart.txt" "$T/chart.txt" "$SCEN" s16
   else bad "chart --export-map" "exit $rc: $err"; fi
 else
   echo "skip chart CLI test: US4MD81M not found in \$SKERRY_CHARTS_DIR, ../shared/charts or ../../shared/charts"

@@ -86,40 +86,14 @@ static int raster_area(grid *g, const chart_map *cm, const chart_area *a, xing *
     return 0;
 }
 
-/* 8-connected flood from s through cells >= level; 1 if t is reached. With par, the
-   predecessor of every reached cell is kept (par[s] = s). */
-static int flood(const grid *g, float level, int s, int t, int *queue, int *par,
-                 unsigned char *seen)
-{
-    size_t head = 0, tail = 0, ncell = (size_t)g->nx * (size_t)g->ny;
-    memset(seen, 0, ncell);
-    queue[tail++] = s;
-    seen[s] = 1;
-    if (par) par[s] = s;
-    while (head < tail) {
-        int c = queue[head++], cx = c % g->nx, cy = c / g->nx, dx, dy;
-        if (c == t) return 1;
-        for (dy = -1; dy <= 1; dy++)
-            for (dx = -1; dx <= 1; dx++) {
-                int x = cx + dx, y = cy + dy, q;
-                if ((!dx && !dy) || x < 0 || y < 0 || x >= g->nx || y >= g->ny) continue;
-                q = y * g->nx + x;
-                if (seen[q] || g->d[q] < level) continue;
-                seen[q] = 1;
-                if (par) par[q] = c;
-                queue[tail++] = q;
-            }
-    }
-    return 0;
-}
-
-/* Among the ways from s to t through cells >= level, one that crosses the fewest cells
-   only level deep (0-1 breadth-first search in layers: deeper cells cost nothing,
-   cells at the level cost one), so that the stretch reported is where the deeper
-   water is really cut, not wherever a shortest path happens to run. par as in
-   flood(); next is a second work array of the grid's size. 1 if t is reached. */
-static int fewest_shallow(const grid *g, float level, int s, int t, int *queue, int *next,
-                          int *par, unsigned char *seen)
+/* 8-connected search from s through cells >= level; 1 if t is reached, par[] then
+   holds the way back (par[s] = s). layered 0: a plain flood fill. layered 1: a way that
+   crosses the fewest cells only level deep (0-1 breadth-first search in layers: deeper
+   cells cost nothing, cells at the level cost one), so that the stretch reported is
+   where the deeper water is really cut, not wherever a shortest path happens to run;
+   next is then a second work array of the grid's size. */
+static int search(const grid *g, float level, int s, int t, int layered, int *queue,
+                  int *next, int *par, unsigned char *seen)
 {
     size_t ncell = (size_t)g->nx * (size_t)g->ny, nq = 0, nn = 0, head;
     memset(seen, 0, ncell);
@@ -138,8 +112,8 @@ static int fewest_shallow(const grid *g, float level, int s, int t, int *queue, 
                     if (seen[q] || g->d[q] < level) continue;
                     seen[q] = 1;
                     par[q] = c;
-                    if (g->d[q] > level) queue[nq++] = q;   /* free: same layer */
-                    else next[nn++] = q;                    /* one more shallow cell */
+                    if (!layered || g->d[q] > level) queue[nq++] = q;   /* same layer */
+                    else next[nn++] = q;                 /* one more cell only level deep */
                 }
         }
         memcpy(queue, next, nn * sizeof *queue);
@@ -217,12 +191,12 @@ int chart_find_passage(const chart_map *cm, skerry_point a, skerry_point b,
                 levels[m++] = levels[i];
         nlev = m;
     }
-    if (nlev == 0 || !flood(&g, levels[0], s, t, queue, NULL, seen)) goto done;
+    if (nlev == 0 || !search(&g, levels[0], s, t, 0, queue, next, par, seen)) goto done;
     lo = 0;
     hi = nlev - 1;
     while (lo < hi) {   /* largest index whose level still joins s and t */
         int mid = (lo + hi + 1) / 2;
-        if (flood(&g, levels[mid], s, t, queue, NULL, seen)) lo = mid;
+        if (search(&g, levels[mid], s, t, 0, queue, next, par, seen)) lo = mid;
         else hi = mid - 1;
     }
     out->found = 1;
@@ -234,7 +208,7 @@ int chart_find_passage(const chart_map *cm, skerry_point a, skerry_point b,
         }
     /* the way at that depth with the fewest cells only that deep (t back to s), and
        on it the longest stretch of such cells: where the deeper water is cut */
-    fewest_shallow(&g, levels[lo], s, t, queue, next, par, seen);
+    search(&g, levels[lo], s, t, 1, queue, next, par, seen);
     {
         int np = 0, c = t, k, best0 = 0, best1 = -1;
         double len = 0.0, best = -1.0;

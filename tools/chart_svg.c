@@ -1,35 +1,26 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
 /* plan_cli --map M without a start and goal: the map drawn on its own (depth areas of a
  * chart shaded by depth, the no-go set over them, a lat/lon graticule), its extent
- * printed, and --export-map written. See cli_charts.h. */
+ * printed, and --export-map written. The depth areas and their legend are also the
+ * layer plan SVGs of a chart draw under the land (cx_svg_underlay). See cli_charts.h. */
 #define _POSIX_C_SOURCE 200809L
 #include "cli_charts.h"
 #include "output.h"
+#include "svg.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static void out_xml_text(FILE *f, const char *s)
-{
-    for (; s && *s; s++) {
-        switch (*s) {
-        case '&': fputs("&amp;", f); break;
-        case '<': fputs("&lt;", f); break;
-        case '>': fputs("&gt;", f); break;
-        case '"': fputs("&quot;", f); break;
-        default: fputc(*s, f);
-        }
-    }
-}
+/* what every picture of chart data carries (the NOAA ENC User Agreement) */
+static const char noaa_note[] =
+    "Source: NOAA ENC data; not an official NOAA ENC. Not for navigation.";
 
-typedef struct cv { double nmin, nmax, emin, emax, s, x0, y0; } cv;
+static double cx_x(const svg_frame *v, double e) { return v->x0 + (e - v->emin) * v->s; }
+static double cx_y(const svg_frame *v, double n) { return v->y0 + (v->nmax - n) * v->s; }
 
-static double cx_x(const cv *v, double e) { return v->x0 + (e - v->emin) * v->s; }
-static double cx_y(const cv *v, double n) { return v->y0 + (v->nmax - n) * v->s; }
-
-static void ring_path(FILE *f, const cv *v, const skerry_point *p, int first, int count)
+static void ring_path(FILE *f, const svg_frame *v, const skerry_point *p, int first, int count)
 {
     int i;
     for (i = 0; i < count; i++)
@@ -48,6 +39,66 @@ static const char *depth_fill(double d)
     if (d < 10.0) return "#c4dcf2";
     if (d < 20.0) return "#e3eef9";
     return "#ffffff";
+}
+
+/* The depth areas of a chart (ctx), shaded by DRVAL1; areas wholly outside the frame
+   are left out (a plan picture zoomed to its route shows a few of the 500). */
+static void depth_areas(FILE *f, const svg_frame *v, const void *ctx)
+{
+    const chart_map *cm = ctx;
+    int i, j, k;
+    for (i = 0; i < cm->nareas; i++) {
+        const chart_area *a = &cm->areas[i];
+        const skerry_ring *outer;
+        double b[4] = { 1e300, -1e300, 1e300, -1e300 };
+        if (a->nrings < 1) continue;
+        outer = &cm->shade_rings[a->first_ring];
+        for (k = 0; k < outer->count; k++) {
+            const skerry_point *p = &cm->shade_pts[outer->first + k];
+            b[0] = fmin(b[0], p->north_m); b[1] = fmax(b[1], p->north_m);
+            b[2] = fmin(b[2], p->east_m); b[3] = fmax(b[3], p->east_m);
+        }
+        if (b[1] < v->nmin || b[0] > v->nmax || b[3] < v->emin || b[2] > v->emax) continue;
+        fprintf(f, "<path fill=\"%s\" fill-rule=\"evenodd\" stroke=\"#7aa6cf\" "
+                "stroke-width=\"0.3\" d=\"", depth_fill(a->drval1_m));
+        for (j = 0; j < a->nrings; j++) {
+            const skerry_ring *r = &cm->shade_rings[a->first_ring + j];
+            ring_path(f, v, cm->shade_pts, r->first, r->count);
+        }
+        fprintf(f, "\"/>\n");
+    }
+}
+
+/* Their legend (one row of swatches from (x, y)) and the NOAA note under it. */
+#define DEPTH_LEGEND_H 44.0
+static void depth_legend(FILE *f, double x, double y, double w, const void *ctx)
+{
+    static const double ds[] = { -1, 1, 3, 7, 15, 30 };
+    static const char *const labs[] = { "drying", "0-2 m", "2-5 m", "5-10 m", "10-20 m",
+                                        "20 m +" };
+    double step = fmin(95.0, w / 6.0);
+    int i;
+    (void)ctx;
+    for (i = 0; i < 6; i++)
+        fprintf(f, "<rect x=\"%.0f\" y=\"%.0f\" width=\"14\" height=\"10\" fill=\"%s\" "
+                "stroke=\"#7aa6cf\"/><text x=\"%.0f\" y=\"%.0f\" font-size=\"11\">%s</text>\n",
+                x + step * i, y, depth_fill(ds[i]), x + step * i + 18, y + 9, labs[i]);
+    fprintf(f, "<text x=\"%.0f\" y=\"%.0f\" font-size=\"10\">", x, y + 26);
+    svg_xml_text(f, noaa_note);
+    fprintf(f, "</text>\n");
+}
+
+int cx_svg_underlay(const chart_map *cm, svg_layer *ul)
+{
+    memset(ul, 0, sizeof *ul);
+    if (!cm || !cm->is_chart || cm->nareas < 1) return 0;
+    snprintf(ul->land_label, sizeof ul->land_label, "no-go (< %.2f m)", cm->safety_depth_m);
+    ul->draw = depth_areas;
+    ul->legend = depth_legend;
+    ul->ctx = cm;
+    ul->legend_h = DEPTH_LEGEND_H;
+    ul->land_opacity = 0.8;
+    return 1;
 }
 
 static double nice_step(double span_deg)
@@ -131,7 +182,7 @@ static int write_svg(FILE *f, const skerry_map_desc *d, const chart_map *cm,
     double b[4] = { 1e300, -1e300, 1e300, -1e300 }, W = 1000.0, lat0 = d->lat0_deg,
            lon0 = d->lon0_deg;
     double top = 50.0, bottom = 70.0 + 20.0 * ntr, left = 84.0, right = 20.0, H;
-    cv v;
+    svg_frame v;
     int i, j, bnd = 0;
     for (i = 0; i < d->nrings; i++)
         if (d->rings[i].kind == SKERRY_RING_BOUNDARY) bnd = i;
@@ -163,15 +214,14 @@ static int write_svg(FILE *f, const skerry_map_desc *d, const chart_map *cm,
     v.x0 = left;
     v.y0 = top;
     H = (b[1] - b[0]) * v.s;
-    fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/"
-            "2000/svg\" width=\"%.0f\" height=\"%.0f\" font-family=\"DejaVu Sans, Helvetica, "
-            "Arial, sans-serif\">\n", left + (b[3] - b[2]) * v.s + right, top + H + bottom);
+    v.w = (b[3] - b[2]) * v.s;
+    v.h = H;
+    svg_begin(f, left + v.w + right, top + H + bottom, "#f4f1ea");
     fprintf(f, "<clipPath id=\"mapclip\"><rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
             "height=\"%.1f\"/></clipPath>\n", left, top, (b[3] - b[2]) * v.s, H);
-    fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"#f4f1ea\"/>\n");
     fprintf(f, "<text x=\"%.0f\" y=\"22\" font-size=\"16\" font-weight=\"bold\">skerry map: ",
             left);
-    out_xml_text(f, name);
+    svg_xml_text(f, name);
     fprintf(f, "</text>\n<text x=\"%.0f\" y=\"40\" font-size=\"12\">", left);
     if (cm && cm->is_chart)
         fprintf(f, "S-57, updates applied; no-go under %.2f m: land, shallows, hazards, "
@@ -185,19 +235,7 @@ static int write_svg(FILE *f, const skerry_map_desc *d, const chart_map *cm,
     fprintf(f, "<path fill=\"#ffffff\" stroke=\"#333\" stroke-width=\"1\" d=\"");
     ring_path(f, &v, d->pts, d->rings[bnd].first, d->rings[bnd].count);
     fprintf(f, "\"/>\n");
-    /* depth areas */
-    if (cm) {
-        for (i = 0; i < cm->nareas; i++) {
-            const chart_area *a = &cm->areas[i];
-            fprintf(f, "<path fill=\"%s\" fill-rule=\"evenodd\" stroke=\"#7aa6cf\" "
-                    "stroke-width=\"0.3\" d=\"", depth_fill(a->drval1_m));
-            for (j = 0; j < a->nrings; j++) {
-                const skerry_ring *r = &cm->shade_rings[a->first_ring + j];
-                ring_path(f, &v, cm->shade_pts, r->first, r->count);
-            }
-            fprintf(f, "\"/>\n");
-        }
-    }
+    if (cm) depth_areas(f, &v, cm);   /* shaded by DRVAL1 */
     /* the no-go set (land polygons with their holes) */
     fprintf(f, "<path fill=\"#d9c38f\" fill-opacity=\"%s\" fill-rule=\"evenodd\" "
             "stroke=\"#8a6d2f\" stroke-width=\"0.5\" d=\"", cm && cm->is_chart ? "0.8" : "1");
@@ -256,24 +294,14 @@ static int write_svg(FILE *f, const skerry_map_desc *d, const chart_map *cm,
     }
     /* legend */
     if (cm && cm->is_chart) {
-        static const double ds[] = { -1, 1, 3, 7, 15, 30 };
-        static const char *const labs[] = { "drying", "0-2 m", "2-5 m", "5-10 m", "10-20 m",
-                                            "20 m +" };
         double y = top + H + 30;
-        for (i = 0; i < 6; i++) {
-            fprintf(f, "<rect x=\"%.0f\" y=\"%.0f\" width=\"14\" height=\"10\" fill=\"%s\" "
-                    "stroke=\"#7aa6cf\"/><text x=\"%.0f\" y=\"%.0f\" font-size=\"11\">%s</text>\n",
-                    left + 95.0 * i, y, depth_fill(ds[i]), left + 95.0 * i + 18, y + 9, labs[i]);
-        }
+        depth_legend(f, left, y, 570.0, cm);
         fprintf(f, "<rect x=\"%.0f\" y=\"%.0f\" width=\"14\" height=\"10\" fill=\"#d9c38f\" "
                 "stroke=\"#8a6d2f\"/><text x=\"%.0f\" y=\"%.0f\" font-size=\"11\">no-go "
                 "(&lt; %.1f m)</text>\n", left + 570, y, left + 588, y + 9, cm->safety_depth_m);
-        fprintf(f, "<text x=\"%.0f\" y=\"%.0f\" font-size=\"10\">Source: NOAA ENC data "
-                "(not an official NOAA ENC; NOAA ENC User Agreement); not for navigation"
-                "</text>\n", left, y + 26);
     } else if (credit) {
         fprintf(f, "<text x=\"%.0f\" y=\"%.0f\" font-size=\"11\">", left, top + H + 40);
-        out_xml_text(f, credit);
+        svg_xml_text(f, credit);
         fprintf(f, "</text>\n");
     }
     {   /* track legend */
@@ -283,7 +311,7 @@ static int write_svg(FILE *f, const skerry_map_desc *d, const chart_map *cm,
                     "stroke-width=\"2.2\"%s/><text x=\"%.0f\" y=\"%.0f\" font-size=\"11\">",
                     left, top + H + 68 + 20.0 * i, left + 24, top + H + 68 + 20.0 * i, col[i],
                     i ? " stroke-dasharray=\"7 4\"" : "", left + 30, top + H + 72 + 20.0 * i);
-            out_xml_text(f, tr[i].label);
+            svg_xml_text(f, tr[i].label);
             fprintf(f, "</text>\n");
         }
     }
@@ -365,11 +393,11 @@ int cx_export_map(const cx_opts *c, const skerry_map_desc *d, const chart_map *c
         snprintf(note, sizeof note, "%s: S-57 chart %s, updates applied, read through GDAL\n"
                  "no-go: LNDARE, DEPARE/DRGARE with DRVAL1 < %.2f m, UNSARE, OBSTRN/WRECKS/"
                  "UWTROC with VALSOU unknown or < %.2f m, SLCONS\n"
-                 "Source: NOAA ENC data; not an official NOAA ENC (NOAA ENC User Agreement)."
-                 " Not for navigation.", name, cm->source, cm->safety_depth_m,
-                 cm->safety_depth_m);
+                 "%s\nRedistributed under the NOAA ENC User Agreement.", name, cm->source,
+                 cm->safety_depth_m, cm->safety_depth_m, noaa_note);
     else
-        snprintf(note, sizeof note, "%s: map exported by plan_cli", name);
+        snprintf(note, sizeof note, "%s: map exported by plan_cli%s%s", name,
+                 c->map_credit ? "\n" : "", c->map_credit ? c->map_credit : "");
     if (out_open(&of, c->export_map, err, sizeof err) != 0) {
         fprintf(stderr, "plan_cli: --export-map: %s\n", err);
         return -1;

@@ -20,6 +20,7 @@
 #include "skerry.h"
 #include "chart.h"
 #include "output.h"
+#include "svg.h"
 
 typedef struct cx_opts {
     int has_draft, has_under_keel, has_radius, has_margin, has_origin;
@@ -32,6 +33,8 @@ typedef struct cx_opts {
     const char *overlay[4];     /* --overlay CSV[=LABEL]: tracks drawn on a map-only SVG */
     int n_overlay;
     int graticule;              /* --graticule yes: on the plan SVG too */
+    const char *map_credit;     /* set by plan_cli, not an option: the map's attribution
+                                   (OSM maps), written into --export-map */
 } cx_opts;
 
 extern const char *const cx_usage_text;   /* appended to plan_cli --help */
@@ -65,6 +68,11 @@ void cx_write_json(json_w *w, const void *cx_summary_ptr);
    graticule) and --export-map. Returns a plan_cli exit code (0, 3 or 6). */
 int cx_map_only(const cx_opts *c, const skerry_map_desc *d, const chart_map *cm,
                 const char *name, const char *svg_path, const char *credit);
+/* The layer a plan SVG of a chart draws under the land (tools/chart_svg.c): the depth
+   areas shaded by DRVAL1 as on the map-only picture, their legend and the NOAA note;
+   the no-go set over them at 0.8 opacity. 1 if cm is a chart with depth areas, else 0
+   (ul cleared). ul points into cm. */
+int cx_svg_underlay(const chart_map *cm, svg_layer *ul);
 /* After planning: --export-map (md: the map as the planner checked it) and, for a
    usable plan, --mission and --gpx of the trajectory (or the warm start with steps
    2). All or nothing: on an error the files already written are removed. 0 or -1. */

@@ -1178,6 +1178,8 @@ int main(int argc, char **argv)
         return EXIT_INPUT;
     }
     if (chart.desc.npts > 0 && !o.quiet) cx_print_layers(&chart);
+    o.cx.map_credit = map.osm_credit ? "Map data (c) OpenStreetMap contributors, ODbL 1.0."
+                                     : NULL;   /* into --export-map (cli_charts.c) */
     if (!o.scenario && !o.has_start && !o.has_goal) {   /* map only (cli_charts.c) */
         code = cx_map_only(&o.cx, &map.desc, &chart, map.name, o.svg,
                            map.osm_credit ? "\xc2\xa9 OpenStreetMap contributors" : NULL);
@@ -1603,6 +1605,7 @@ int main(int argc, char **argv)
                 wr = out_write_geojson(j->f.f, &gi);
             } else if (k == 2) {
                 svg_scene sc;
+                svg_layer ul;   /* a chart's depth areas under the land (cli_charts.h) */
                 memset(&sc, 0, sizeof sc);
                 sc.map = &md;
                 sc.rm_nodes = rn; sc.rm_n = rnn; sc.rm_edges = re; sc.rm_ne = rne;
@@ -1617,6 +1620,7 @@ int main(int argc, char **argv)
                 sc.credit = map.osm_credit ? "\xc2\xa9 OpenStreetMap contributors" : NULL;
                 sc.traj_label = traj_label;
                 sc.graticule = o.cx.graticule;   /* --graticule yes */
+                if (cx_svg_underlay(map.chart, &ul)) sc.underlay = &ul;
                 wr = svg_write_map(j->f.f, &sc);
             } else if (k == 3) {
                 wr = svg_write_plot(j->f.f, &res, title, sub, traj_label);

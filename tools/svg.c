@@ -67,6 +67,29 @@ typedef struct view {
 static double vx(const view *v, double e) { return v->x0 + (e - v->emin) * v->s; }
 static double vy(const view *v, double n) { return v->y0 + (v->nmax - n) * v->s; }
 
+void svg_xml_text(FILE *f, const char *s)
+{
+    xml_text(f, s);
+}
+
+void svg_begin(FILE *f, double w, double h, const char *bg)
+{
+    fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+               "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
+               "viewBox=\"0 0 %.0f %.0f\" font-family=\"DejaVu Sans, Helvetica, Arial, "
+               "sans-serif\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"%s\"/>\n",
+            w, h, w, h, bg);
+}
+
+/* A caller's layer (svg_scene.underlay) in the map area: the frame it draws in. */
+static void underlay_draw(FILE *f, const svg_layer *ul, const view *v)
+{
+    svg_frame fr;
+    fr.nmin = v->nmin; fr.nmax = v->nmax; fr.emin = v->emin; fr.emax = v->emax;
+    fr.s = v->s; fr.x0 = v->x0; fr.y0 = v->y0; fr.w = v->w; fr.h = v->h;
+    if (ul && ul->draw) ul->draw(f, &fr, ul->ctx);
+}
+
 /* lat/lon graticule over the map area (sc->graticule and a map with an origin):
    meridians and parallels are straight in the local frame; labels inside the edges. */
 static void graticule(FILE *f, const view *v, double lat0, double lon0)
@@ -253,13 +276,9 @@ int svg_write_map(FILE *f, const svg_scene *sc)
     v.x0 = pad;
     v.y0 = top;
     totw = (v.w > W ? v.w : W) + 2 * pad;
-    toth = top + v.h + legend_h;
+    toth = top + v.h + legend_h + (sc->underlay ? sc->underlay->legend_h : 0.0);
 
-    fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-               "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
-               "viewBox=\"0 0 %.0f %.0f\" font-family=\"DejaVu Sans, Helvetica, Arial, "
-               "sans-serif\">\n", totw, toth, totw, toth);
-    fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n");
+    svg_begin(f, totw, toth, "white");
     if (sc->title) {
         fprintf(f, "<text x=\"%.1f\" y=\"22\" font-size=\"17\" font-weight=\"bold\">", pad);
         xml_text(f, sc->title);
@@ -280,9 +299,12 @@ int svg_write_map(FILE *f, const svg_scene *sc)
         ring_path(f, &v, m, bnd);
         fputs("\"/>\n", f);
     }
+    underlay_draw(f, sc->underlay, &v);   /* e.g. a chart's depth areas */
     /* land: each land ring with the holes that follow it, even-odd fill */
-    fprintf(f, "<g fill=\"%s\" stroke=\"%s\" stroke-width=\"0.7\" fill-rule=\"evenodd\">\n",
-            COL_LAND, COL_SHORE);
+    fprintf(f, "<g fill=\"%s\" fill-opacity=\"%.2f\" stroke=\"%s\" stroke-width=\"0.7\" "
+               "fill-rule=\"evenodd\">\n", COL_LAND,
+            sc->underlay && sc->underlay->land_opacity > 0 ? sc->underlay->land_opacity : 1.0,
+            COL_SHORE);
     for (i = 0; i < m->nrings; i++) {
         int j;
         if (m->rings[i].kind != SKERRY_RING_LAND) continue;
@@ -368,8 +390,9 @@ int svg_write_map(FILE *f, const svg_scene *sc)
         char buf[64];
         fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"22\" height=\"12\" fill=\"%s\" "
                    "stroke=\"%s\"/>\n", lx + 4, ly - 6, COL_LAND, COL_SHORE);
-        fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"13\">land</text>\n", lx + 36,
-                ly + 4.5);
+        fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"13\">", lx + 36, ly + 4.5);
+        xml_text(f, sc->underlay && sc->underlay->land_label[0] ? sc->underlay->land_label : "land");
+        fputs("</text>\n", f);
         col = 1;
 #define LEGEND_NEXT() do { col++; if (col == 4) { col = 0; ly += 24; } } while (0)
 #define LEGEND_X() (lx + col * 240.0)
@@ -412,6 +435,9 @@ int svg_write_map(FILE *f, const svg_scene *sc)
 #undef LEGEND_NEXT
 #undef LEGEND_X
     }
+    if (sc->underlay && sc->underlay->legend)   /* the layer's own legend below */
+        sc->underlay->legend(f, pad + 4, v.y0 + v.h + legend_h, totw - 2 * pad - 4,
+                             sc->underlay->ctx);
     fputs("</svg>\n", f);
     return ferror(f) ? -1 : 0;
 }
@@ -478,11 +504,7 @@ int svg_write_plot(FILE *f, const skerry_result *res, const char *title, const c
     }
     if (!(t1 > t0)) t1 = t0 + 1.0;
 
-    fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-               "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
-               "viewBox=\"0 0 %.0f %.0f\" font-family=\"DejaVu Sans, Helvetica, Arial, "
-               "sans-serif\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
-            totw, toth, totw, toth);
+    svg_begin(f, totw, toth, "white");
     if (title) {
         fputs("<text x=\"14\" y=\"24\" font-size=\"17\" font-weight=\"bold\">", f);
         xml_text(f, title);
