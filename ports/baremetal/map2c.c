@@ -92,6 +92,27 @@ static int load_text(const char *path, geojson_map *gm, char *msg, size_t cap)
     return rc;
 }
 
+/* The leading '#' comment lines of a skerry text map (its source and terms, e.g. the
+   NOAA note of a chart exported by plan_cli) as one line for the generated files'
+   comment ("*" dropped, so no comment can end early); "" if there are none. */
+static void text_note(const char *path, char *buf, size_t cap)
+{
+    FILE *f = fopen(path, "rb");
+    char line[512];
+    size_t n = 0;
+    buf[0] = '\0';
+    if (!f) return;
+    while (fgets(line, sizeof line, f) && line[0] == '#') {
+        const char *s = line + 1;
+        while (*s == ' ') s++;
+        if (n > 0 && n + 1 < cap) buf[n++] = ' ';
+        for (; *s && *s != '\n' && *s != '\r' && n + 1 < cap; s++)
+            if (*s != '*') buf[n++] = *s;
+    }
+    buf[n] = '\0';
+    fclose(f);
+}
+
 static int headroom(int used, int floor_)
 {
     long v = (long)used + (long)used / 4 + 16;
@@ -134,7 +155,7 @@ int main(int argc, char **argv)
     geojson_map gm;
     skerry_error err;
     scen_t sc;
-    char msg[256], path[1024], name[64];
+    char msg[256], path[1024], name[64], note[1024];
     const char *credit = "Map data (c) OpenStreetMap contributors, ODbL 1.0.";
     skerry_limits lim, tight;
     skerry_info info;
@@ -159,9 +180,10 @@ int main(int argc, char **argv)
         geojson_free(&gm);
         return 3;
     }
-    if (!gm.osm_credit && !(ends_with(argv[1], ".geojson") || ends_with(argv[1], ".json")))
-        credit = "Map data: as stated in the comment lines of that map file (e.g. NOAA ENC "
-                 "data, not an official NOAA ENC; not for navigation).";
+    if (!gm.osm_credit && !(ends_with(argv[1], ".geojson") || ends_with(argv[1], ".json"))) {
+        text_note(argv[1], note, sizeof note);   /* e.g. a chart's NOAA note */
+        credit = note[0] ? note : "Map data: as stated in the map file it was made from.";
+    }
     if (sc.ll) {   /* lat/lon ends about the map's origin */
         skerry_point q;
         if (!gm.desc.has_origin ||
