@@ -57,10 +57,17 @@ static void g_eval(const skerry_vessel_params *p, const double nu[3], double g[3
         phi[3 + k] = nu[k] * nu[k];
         dphi[3 + k] = 2.0 * nu[k];
     }
-    for (i = 0; i < 9; i++) {
-        double d = p->D_lin[i];
-        for (k = 0; k < 3; k++) d += phi[k] * p->D_abs[k][i] + phi[3 + k] * p->D_sq[k][i];
-        Dm[i] = d;
+    /* Dm = D_lin + sum_k (phi_k D_abs[k] + phi_{3+k} D_sq[k]), in that order per entry. A
+       zero matrix adds exactly +0 (phi >= 0) and is skipped: the built-in profiles have
+       one nonzero matrix per k, so this halves the work and keeps every bit. */
+    for (i = 0; i < 9; i++) Dm[i] = p->D_lin[i];
+    for (k = 0; k < 3; k++) {
+        const double *A = p->D_abs[k], *B = p->D_sq[k];
+        int za = mat_zero(A), zb = mat_zero(B);
+        if (za && zb) continue;
+        if (zb) for (i = 0; i < 9; i++) Dm[i] += phi[k] * A[i];
+        else if (za) for (i = 0; i < 9; i++) Dm[i] += phi[3 + k] * B[i];
+        else for (i = 0; i < 9; i++) Dm[i] += phi[k] * A[i] + phi[3 + k] * B[i];
     }
     for (i = 0; i < 3; i++) {
         g[i] += Dm[i * 3 + 0] * u + Dm[i * 3 + 1] * v + Dm[i * 3 + 2] * r;
