@@ -176,7 +176,7 @@ static void region_clip(region *r, const sk_corridor *c, int h0, cor_poly *t0, c
 /* Keeps the land halfspaces that are facets (in their order) and appends the facet
    sides. A bounded convex polygon is the intersection of its facet halfplanes, so the
    corridor stays the same polygon. */
-static void region_emit(const region *r, sk_corridor *c, int h0)
+static void region_emit(const region *r, sk_corridor *c, int h0, int sides_implied)
 {
     int i, keep = h0, nl = c->nhs - h0;
     for (i = 0; i < nl; i++) {
@@ -184,6 +184,7 @@ static void region_emit(const region *r, sk_corridor *c, int h0)
         c->a[2 * keep] = c->a[2 * (h0 + i)];
         c->a[2 * keep + 1] = c->a[2 * (h0 + i) + 1];
         c->b[keep] = c->b[h0 + i];
+        c->implied[keep] = 0;
         keep++;
     }
     c->nhs = keep;
@@ -192,6 +193,7 @@ static void region_emit(const region *r, sk_corridor *c, int h0)
         c->a[2 * c->nhs] = r->sa[i].x;
         c->a[2 * c->nhs + 1] = r->sa[i].y;
         c->b[c->nhs] = r->sb[i];
+        c->implied[c->nhs] = (unsigned char)sides_implied;
         c->nhs++;
     }
 }
@@ -218,145 +220,225 @@ skerry_status sk_corridor_build_ex(sk_corridor *c, sk_edge_index *ix, const sk_v
                                    int npts, double clearance_m, double trust_m,
                                    int max_hs_per_pt, int node_stride, sk_arena *a)
 {
+    return sk_corridor_build_reach(c, ix, pts, npts, clearance_m, trust_m, max_hs_per_pt,
+                                   node_stride, 0.0, a);
+}
+
+/* What one build shares between its points: the map, the candidate list and the
+   marks that keep an edge from being listed twice (stamped per pass). */
+typedef struct cor_work {
     const sk_map *m;
-    int *mark, *cand, k, cap_per;
+    const sk_edge_index *ix;
+    int *mark, *cand, stamp;
+    double clearance_m;
+    int max_hs;
+} cor_work;
+
+/* One point's halfspaces, appended to c from c->nhs: the land halfspaces of the edges
+   near the box |x - ctr|_inf <= T, nearest to p first (steps 1-3 of corridor.h), then
+   the region (step 4). shape 0: the box (ctr = p); 1: the box or a triangle about p,
+   whichever needs fewer rows (ctr = p); 2: the box about ctr, its sides implied (see
+   sk_corridor_build_reach), never shrunk. Returns the rows (halfspaces that are not
+   implied), or -1 when shape 2 does not apply: the box would have to shrink, a
+   halfspace had to be relaxed to contain p, or the polygon came out empty. *fl gets
+   the point's SK_CORRIDOR_SHIFTED / SK_CORRIDOR_SHRUNK bits, *Tout the half side. */
+static int point_build(sk_corridor *c, cor_work *w, sk_vec2 p, sk_vec2 ctr, double T,
+                       int shape, unsigned char *fl, double *Tout)
+{
+    const sk_map *m = w->m;
+    const sk_edge_index *ix = w->ix;
+    const double clearance_m = w->clearance_m;
+    const int stamp = w->stamp++;
+    int *mark = w->mark, *cand = w->cand;
+    double reach = T + clearance_m;
+    int ncand = 0, nland = 0, i, cx0, cx1, cy0, cy1, cx, cy, h0 = c->nhs;
+    sk_vec2 lo = sk_v2(ctr.x - T, ctr.y - T), hi = sk_v2(ctr.x + T, ctr.y + T), slo, shi;
+    cor_poly P0, P1;
+
+    *fl = 0;
+    /* 1. candidates from the bucket grid cells overlapping the reach box */
+    if (ix->ne > 0 && ix->gx > 0 && ix->gy > 0 && ix->cell > 0.0) {
+        slo = sk_v2(ctr.x - reach, ctr.y - reach);
+        shi = sk_v2(ctr.x + reach, ctr.y + reach);
+        cx0 = clamp_cell(slo.x, ix->origin.x, ix->cell, ix->gx);
+        cx1 = clamp_cell(shi.x, ix->origin.x, ix->cell, ix->gx);
+        cy0 = clamp_cell(slo.y, ix->origin.y, ix->cell, ix->gy);
+        cy1 = clamp_cell(shi.y, ix->origin.y, ix->cell, ix->gy);
+        for (cy = cy0; cy <= cy1; cy++) {
+            for (cx = cx0; cx <= cx1; cx++) {
+                int cell = cy * ix->gx + cx, s;
+                for (s = ix->cell_start[cell]; s < ix->cell_start[cell + 1]; s++) {
+                    int e = ix->cell_edges[s];
+                    sk_vec2 e0, e1;
+                    double d2;
+                    if (mark[e] == stamp) continue;
+                    mark[e] = stamp;
+                    e0 = m->v[ix->edge_a[e]];
+                    e1 = m->v[ix->edge_b[e]];
+                    d2 = seg_box_dist2(e0, e1, lo, hi);
+                    if (d2 < clearance_m * clearance_m || d2 == 0.0) cand[ncand++] = e;
+                }
+            }
+        }
+    }
+    /* 2. greedy separating lines, nearest candidate first */
+    while (ncand > 0 && nland < w->max_hs) {
+        int best = 0, keep = 0;
+        double bd2 = 1e300, d, aq, b;
+        sk_vec2 q = p, av;
+        for (i = 0; i < ncand; i++) {
+            sk_vec2 e0 = m->v[ix->edge_a[cand[i]]], e1 = m->v[ix->edge_b[cand[i]]];
+            sk_vec2 qi = seg_nearest(e0, e1, p);
+            double d2 = sk_v2_dot(sk_v2_sub(qi, p), sk_v2_sub(qi, p));
+            if (d2 < bd2) { bd2 = d2; best = i; q = qi; }
+        }
+        d = sqrt(bd2);
+        if (d > 0.0) {
+            av = sk_v2_scale(sk_v2_sub(q, p), 1.0 / d);
+        } else {
+            /* p on the edge: take the edge normal (either side; p is flagged) */
+            sk_vec2 e0 = m->v[ix->edge_a[cand[best]]], e1 = m->v[ix->edge_b[cand[best]]];
+            sk_vec2 t = sk_v2_sub(e1, e0);
+            double L = sk_v2_norm(t);
+            av = L > 0.0 ? sk_v2(-t.y / L, t.x / L) : sk_v2(1.0, 0.0);
+        }
+        aq = sk_v2_dot(av, q);
+        b = aq - clearance_m;
+        if (b < sk_v2_dot(av, p)) { b = sk_v2_dot(av, p); *fl |= SK_CORRIDOR_SHIFTED; }
+        c->a[2 * c->nhs] = av.x;
+        c->a[2 * c->nhs + 1] = av.y;
+        c->b[c->nhs] = b;
+        c->nhs++;
+        nland++;
+        /* drop candidates lying entirely beyond the line through q */
+        for (i = 0; i < ncand; i++) {
+            sk_vec2 e0 = m->v[ix->edge_a[cand[i]]], e1 = m->v[ix->edge_b[cand[i]]];
+            double s0 = sk_v2_dot(av, e0), s1 = sk_v2_dot(av, e1);
+            double smin = s0 < s1 ? s0 : s1;
+            if (i == best || smin >= aq - SK_CORRIDOR_EPS_M) continue;
+            cand[keep++] = cand[i];
+        }
+        ncand = keep;
+    }
+    if (shape == 2 && (ncand > 0 || (*fl & SK_CORRIDOR_SHIFTED))) return -1;
+    /* 3. leftovers: shrink the trust box out of their reach */
+    if (ncand > 0) {
+        double dmin = 1e300, Tn;
+        for (i = 0; i < ncand; i++) {
+            sk_vec2 e0 = m->v[ix->edge_a[cand[i]]], e1 = m->v[ix->edge_b[cand[i]]];
+            double d2 = sk_seg_point_dist2(e0, e1, p);
+            if (d2 < dmin) dmin = d2;
+        }
+        Tn = (sqrt(dmin) - clearance_m) / sqrt(2.0);
+        /* a little inside, against round-off of the box corners */
+        Tn -= SK_CORRIDOR_EPS_M * 10.0;
+        if (Tn < 0.0) { Tn = 0.0; *fl |= SK_CORRIDOR_SHIFTED; }
+        if (Tn < T) T = Tn;
+        *fl |= SK_CORRIDOR_SHRUNK;
+    }
+    *Tout = T;
+    /* 4. the region clipped by the land halfspaces; only facets are kept */
+    {
+        region best, alt;
+        int o, no = nland < 2 ? nland : 2;
+        region_box(&best, ctr, T);
+        region_clip(&best, c, h0, &P0, &P1);
+        if (shape == 2) {
+            int s;
+            if (best.P.n == 0) return -1;
+            region_emit(&best, c, h0, 1);
+            for (s = 0; s < best.nside; s++) best.rows -= best.side_on[s];
+            return best.rows;
+        }
+        if (shape == 1) {
+            for (o = 0; o < (no > 0 ? no : 1); o++) {
+                sk_vec2 n0 = no > 0 ? sk_v2(c->a[2 * (h0 + o)], c->a[2 * (h0 + o) + 1])
+                                    : sk_v2(1.0, 0.0);
+                region_triangle(&alt, p, T, n0);
+                region_clip(&alt, c, h0, &P0, &P1);
+                if (alt.rows < best.rows) best = alt;
+            }
+        }
+        region_emit(&best, c, h0, 0);
+        return best.rows;
+    }
+}
+
+skerry_status sk_corridor_build_reach(sk_corridor *c, sk_edge_index *ix, const sk_vec2 *pts,
+                                      int npts, double clearance_m, double trust_m,
+                                      int max_hs_per_pt, int node_stride, double reach_m,
+                                      sk_arena *a)
+{
+    cor_work w;
+    int k, cap_per;
     long cap;
     if (!c || !ix || !pts || !a || !ix->map) return SKERRY_E_ARG;
     memset(c, 0, sizeof *c);
     if (npts < 1 || !(clearance_m >= 0.0) || !isfinite(clearance_m) || !(trust_m > 0.0) ||
         !isfinite(trust_m) || max_hs_per_pt < 1 || max_hs_per_pt > SK_CORRIDOR_MAX_HS
-        || node_stride < 0)
+        || node_stride < 0 || !(reach_m >= 0.0) || !isfinite(reach_m))
         return SKERRY_E_ARG;
     for (k = 0; k < npts; k++)
         if (!isfinite(pts[k].x) || !isfinite(pts[k].y)) return SKERRY_E_ARG;
-    m = ix->map;
     cap_per = max_hs_per_pt + 4;
-    cap = (long)npts * cap_per;
+    cap = ((long)npts + 1) * cap_per;   /* + one point: two tries at the last point */
     c->npts = npts;
     c->hs_start = SK_NEW(a, int, npts + 1);
     c->a = SK_NEW(a, double, 2 * cap);
     c->b = SK_NEW(a, double, cap);
+    c->implied = SK_NEWZ(a, unsigned char, cap);
     c->flag = SK_NEWZ(a, unsigned char, npts);
     c->trust = SK_NEW(a, double, npts);
-    mark = SK_NEW(a, int, ix->ne > 0 ? ix->ne : 1);
-    cand = SK_NEW(a, int, ix->ne > 0 ? ix->ne : 1);
-    if (!c->hs_start || !c->a || !c->b || !c->flag || !c->trust || !mark || !cand)
+    w.m = ix->map;
+    w.ix = ix;
+    w.mark = SK_NEW(a, int, ix->ne > 0 ? ix->ne : 1);
+    w.cand = SK_NEW(a, int, ix->ne > 0 ? ix->ne : 1);
+    w.stamp = 0;
+    w.clearance_m = clearance_m;
+    w.max_hs = max_hs_per_pt;
+    if (!c->hs_start || !c->a || !c->b || !c->implied || !c->flag || !c->trust || !w.mark
+        || !w.cand)
         return SKERRY_E_NOMEM;
-    for (k = 0; k < ix->ne; k++) mark[k] = -1;
+    for (k = 0; k < ix->ne; k++) w.mark[k] = -1;
 
     c->nhs = 0;
     for (k = 0; k < npts; k++) {
-        sk_vec2 p = pts[k], lo, hi, slo, shi;
-        double T = trust_m, reach = trust_m + clearance_m;
-        int ncand = 0, nland = 0, i, cx0, cx1, cy0, cy1, cx, cy, h0 = c->nhs;
-        cor_poly P0, P1, *cur = &P0, *nxt = &P1;
+        sk_vec2 p = pts[k];
+        int h0 = c->nhs, done = 0, node = node_stride > 0 && k % node_stride == 0;
+        unsigned char fl = 0;
+        double T = trust_m;
 
-        c->hs_start[k] = c->nhs;
+        c->hs_start[k] = h0;
         if (!sk_edge_index_point_in_water(ix, p)) c->flag[k] |= SK_CORRIDOR_LAND;
-        lo = sk_v2(p.x - T, p.y - T);
-        hi = sk_v2(p.x + T, p.y + T);
-        /* 1. candidates from the bucket grid cells overlapping the reach box */
-        if (ix->ne > 0 && ix->gx > 0 && ix->gy > 0 && ix->cell > 0.0) {
-            slo = sk_v2(p.x - reach, p.y - reach);
-            shi = sk_v2(p.x + reach, p.y + reach);
-            cx0 = clamp_cell(slo.x, ix->origin.x, ix->cell, ix->gx);
-            cx1 = clamp_cell(shi.x, ix->origin.x, ix->cell, ix->gx);
-            cy0 = clamp_cell(slo.y, ix->origin.y, ix->cell, ix->gy);
-            cy1 = clamp_cell(shi.y, ix->origin.y, ix->cell, ix->gy);
-            for (cy = cy0; cy <= cy1; cy++) {
-                for (cx = cx0; cx <= cx1; cx++) {
-                    int cell = cy * ix->gx + cx, s;
-                    for (s = ix->cell_start[cell]; s < ix->cell_start[cell + 1]; s++) {
-                        int e = ix->cell_edges[s];
-                        sk_vec2 e0, e1;
-                        if (mark[e] == k) continue;
-                        mark[e] = k;
-                        e0 = m->v[ix->edge_a[e]];
-                        e1 = m->v[ix->edge_b[e]];
-                        {
-                            double d2 = seg_box_dist2(e0, e1, lo, hi);
-                            if (d2 < clearance_m * clearance_m || d2 == 0.0) cand[ncand++] = e;
-                        }
+        if (!node && node_stride > 0 && reach_m > 0.0) {
+            /* the implied box about the node's point, when it holds p; kept if it
+               needs no more rows than the usual region (built after it, then moved) */
+            int kn = k - k % node_stride;
+            double Tb = c->trust[kn] + (double)(k % node_stride) * reach_m, TI, TS;
+            sk_vec2 ctr = pts[kn];
+            if (fabs(p.x - ctr.x) <= Tb && fabs(p.y - ctr.y) <= Tb) {
+                unsigned char fI, fS;
+                int rI = point_build(c, &w, p, ctr, Tb, 2, &fI, &TI), hI = c->nhs;
+                if (rI >= 0) {
+                    int rS = point_build(c, &w, p, p, trust_m, 1, &fS, &TS), hS = c->nhs;
+                    if (rI <= rS) {
+                        c->nhs = hI; fl = fI; T = TI;
+                    } else {
+                        memmove(c->a + 2 * h0, c->a + 2 * hI, 2 * sizeof(double) * (size_t)(hS - hI));
+                        memmove(c->b + h0, c->b + hI, sizeof(double) * (size_t)(hS - hI));
+                        memmove(c->implied + h0, c->implied + hI, (size_t)(hS - hI));
+                        c->nhs = h0 + (hS - hI); fl = fS; T = TS;
                     }
+                    done = 1;
+                } else {
+                    c->nhs = h0;
                 }
             }
         }
-        /* 2. greedy separating lines, nearest candidate first */
-        while (ncand > 0 && nland < max_hs_per_pt) {
-            int best = 0, keep = 0;
-            double bd2 = 1e300, d, aq, b;
-            sk_vec2 q = p, av;
-            for (i = 0; i < ncand; i++) {
-                sk_vec2 e0 = m->v[ix->edge_a[cand[i]]], e1 = m->v[ix->edge_b[cand[i]]];
-                sk_vec2 qi = seg_nearest(e0, e1, p);
-                double d2 = sk_v2_dot(sk_v2_sub(qi, p), sk_v2_sub(qi, p));
-                if (d2 < bd2) { bd2 = d2; best = i; q = qi; }
-            }
-            d = sqrt(bd2);
-            if (d > 0.0) {
-                av = sk_v2_scale(sk_v2_sub(q, p), 1.0 / d);
-            } else {
-                /* p on the edge: take the edge normal (either side; p is flagged) */
-                sk_vec2 e0 = m->v[ix->edge_a[cand[best]]], e1 = m->v[ix->edge_b[cand[best]]];
-                sk_vec2 t = sk_v2_sub(e1, e0);
-                double L = sk_v2_norm(t);
-                av = L > 0.0 ? sk_v2(-t.y / L, t.x / L) : sk_v2(1.0, 0.0);
-            }
-            aq = sk_v2_dot(av, q);
-            b = aq - clearance_m;
-            if (b < sk_v2_dot(av, p)) { b = sk_v2_dot(av, p); c->flag[k] |= SK_CORRIDOR_SHIFTED; }
-            c->a[2 * c->nhs] = av.x;
-            c->a[2 * c->nhs + 1] = av.y;
-            c->b[c->nhs] = b;
-            c->nhs++;
-            nland++;
-            /* drop candidates lying entirely beyond the line through q */
-            for (i = 0; i < ncand; i++) {
-                sk_vec2 e0 = m->v[ix->edge_a[cand[i]]], e1 = m->v[ix->edge_b[cand[i]]];
-                double s0 = sk_v2_dot(av, e0), s1 = sk_v2_dot(av, e1);
-                double smin = s0 < s1 ? s0 : s1;
-                if (i == best || smin >= aq - SK_CORRIDOR_EPS_M) continue;
-                cand[keep++] = cand[i];
-            }
-            ncand = keep;
-        }
-        /* 3. leftovers: shrink the trust box out of their reach */
-        if (ncand > 0) {
-            double dmin = 1e300, Tn;
-            for (i = 0; i < ncand; i++) {
-                sk_vec2 e0 = m->v[ix->edge_a[cand[i]]], e1 = m->v[ix->edge_b[cand[i]]];
-                double d2 = sk_seg_point_dist2(e0, e1, p);
-                if (d2 < dmin) dmin = d2;
-            }
-            Tn = (sqrt(dmin) - clearance_m) / sqrt(2.0);
-            /* a little inside, against round-off of the box corners */
-            Tn -= SK_CORRIDOR_EPS_M * 10.0;
-            if (Tn < 0.0) { Tn = 0.0; c->flag[k] |= SK_CORRIDOR_SHIFTED; }
-            if (Tn < T) T = Tn;
-            c->flag[k] |= SK_CORRIDOR_SHRUNK;
-            c->n_shrunk++;
-            lo = sk_v2(p.x - T, p.y - T);
-            hi = sk_v2(p.x + T, p.y + T);
-        }
+        if (!done) (void)point_build(c, &w, p, p, trust_m, node ? 0 : 1, &fl, &T);
+        c->flag[k] |= fl;
+        if (fl & SK_CORRIDOR_SHRUNK) c->n_shrunk++;
         c->trust[k] = T;
-        /* 4. the region (trust box, or at a substep point the inscribed triangle when
-           that needs fewer rows) clipped by the land halfspaces; only facets are kept */
-        {
-            region best, cand;
-            int o, no = nland < 2 ? nland : 2, node = node_stride > 0 && k % node_stride == 0;
-            region_box(&best, p, T);
-            region_clip(&best, c, h0, cur, nxt);
-            if (!node) {
-                for (o = 0; o < (no > 0 ? no : 1); o++) {
-                    sk_vec2 n0 = no > 0 ? sk_v2(c->a[2 * (h0 + o)], c->a[2 * (h0 + o) + 1])
-                                        : sk_v2(1.0, 0.0);
-                    region_triangle(&cand, p, T, n0);
-                    region_clip(&cand, c, h0, cur, nxt);
-                    if (cand.rows < best.rows) best = cand;
-                }
-            }
-            region_emit(&best, c, h0);
-        }
         if (c->flag[k] & (SK_CORRIDOR_SHIFTED | SK_CORRIDOR_LAND)) c->n_shifted++;
     }
     c->hs_start[npts] = c->nhs;

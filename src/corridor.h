@@ -52,6 +52,8 @@ typedef struct sk_corridor {
     int *hs_start;       /* npts+1: halfspaces of point k are hs_start[k] .. hs_start[k+1]-1 */
     double *a;           /* 2 per halfspace (north, east components, unit normal) */
     double *b;           /* 1 per halfspace */
+    unsigned char *implied;   /* 1 per halfspace: 1 if the NLP need not impose it (see
+                                 sk_corridor_build_reach), or NULL: none */
     int nhs;
     /* diagnostics of the construction */
     unsigned char *flag; /* npts: SK_CORRIDOR_* bits per point */
@@ -76,6 +78,21 @@ skerry_status sk_corridor_build(sk_corridor *c, sk_edge_index *ix, const sk_vec2
 skerry_status sk_corridor_build_ex(sk_corridor *c, sk_edge_index *ix, const sk_vec2 *pts,
                                    int npts, double clearance_m, double trust_m,
                                    int max_hs_per_pt, int node_stride, sk_arena *a);
+
+/* The same, and with reach_m > 0 the substep points may take an implied region: the
+   box about the warm-start point of their node kn (the last node before them) with
+   half side trust[kn] + j reach_m, j = k - kn, its sides marked implied. The NLP
+   keeps a node inside its box by bounds, and a substep point lies within j reach_m
+   of its node when reach_m bounds the distance one RK4 substep moves (the speed
+   bound times the substep length), so those sides hold at any solution and need no
+   rows: the NLP leaves them out. The corridor is the same bounded polygon as ever
+   (every point of it keeps the clearance). Taken where it applies (the point inside
+   that box, no shrink, no relaxed halfspace) and needs no more rows than the usual
+   region. reach_m 0: sk_corridor_build_ex. */
+skerry_status sk_corridor_build_reach(sk_corridor *c, sk_edge_index *ix, const sk_vec2 *pts,
+                                      int npts, double clearance_m, double trust_m,
+                                      int max_hs_per_pt, int node_stride, double reach_m,
+                                      sk_arena *a);
 
 /* Max over the halfspaces of point k of a.p - b (<= 0: p satisfies the corridor). */
 double sk_corridor_violation(const sk_corridor *c, int k, sk_vec2 p);

@@ -427,13 +427,21 @@ static int hs_is_bound(const sk_corridor *cor, int pt, int j, int hh)
     return j == 0 && hs_axis(cor, hh) && axis_box_nonempty(cor, pt);
 }
 
+/* 1 if halfspace hh of point pt = k S + j is no row: a bound of a node, or implied
+   (sk_corridor_build_reach: a side of a substep point's box that the node's bounds and
+   the speed bound imply) */
+static int hs_no_row(const sk_corridor *cor, int pt, int j, int hh)
+{
+    return (cor->implied && cor->implied[hh]) || hs_is_bound(cor, pt, j, hh);
+}
+
 /* rows of corridor point pt = k S + j */
 static int cor_nh(const sk_nlp *nlp, int pt, int j)
 {
     int hh, n = 0;
     if (!nlp->cor) return 0;
     for (hh = nlp->cor->hs_start[pt]; hh < nlp->cor->hs_start[pt + 1]; hh++)
-        n += !hs_is_bound(nlp->cor, pt, j, hh);
+        n += !hs_no_row(nlp->cor, pt, j, hh);
     return n;
 }
 
@@ -528,7 +536,7 @@ static int cb_g(void *ctx, const double *w, double *gv)
                     pe = nlp->pos[2 * (S - 1) * k + 2 * (j - 1) + 1];
                 }
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++)
-                    if (!hs_is_bound(cor, pt, j, hh))
+                    if (!hs_no_row(cor, pt, j, hh))
                         gv[r++] = cor->a[2 * hh] * pn + cor->a[2 * hh + 1] * pe;
             }
         }
@@ -575,7 +583,7 @@ static int cb_jac_values(void *ctx, const double *w, double *v)
                 const double *Jp = nlp->Jpos + 12 * (S - 1) * k + 12 * (j - 1);
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++) {
                     double an = cor->a[2 * hh], ae = cor->a[2 * hh + 1];
-                    if (hs_is_bound(cor, pt, j, hh)) continue;
+                    if (hs_no_row(cor, pt, j, hh)) continue;
                     v[t++] = an;
                     v[t++] = ae;
                     if (j > 0)
@@ -621,7 +629,7 @@ static int cb_hess_values(void *ctx, const double *w, double obj_factor,
             for (j = (k == 0 ? 1 : 0); j < S; j++) {
                 int pt = k * S + j;
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++) {
-                    if (hs_is_bound(cor, pt, j, hh)) continue;
+                    if (hs_no_row(cor, pt, j, hh)) continue;
                     if (j > 0) {
                         nlp->seed[2 * (j - 1)] += lambda[r] * cor->a[2 * hh];
                         nlp->seed[2 * (j - 1) + 1] += lambda[r] * cor->a[2 * hh + 1];
@@ -855,6 +863,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
                     else if (-bh > nlp->w_l[v]) nlp->w_l[v] = -bh;
                     continue;
                 }
+                if (hs_no_row(nlp->cor, pt, j, hh)) continue;   /* implied */
                 nlp->g_l[r] = -SK_NLP_INF;
                 nlp->g_u[r] = bh;
                 r++;

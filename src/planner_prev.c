@@ -142,7 +142,9 @@ skerry_status sk_plan_tail_corridor(const sk_plan_ctx *c, sk_corridor *cor, cons
     m.hs_start = SK_NEW(a, int, (size_t)npts + 1);
     m.a = SK_NEW(a, double, 2 * (size_t)(nhs > 0 ? nhs : 1));
     m.b = SK_NEW(a, double, (size_t)(nhs > 0 ? nhs : 1));
-    if (!m.hs_start || !m.a || !m.b) return SKERRY_E_NOMEM;
+    /* implied sides (sk_corridor_build_reach) stay implied; kept ones become rows */
+    m.implied = cor->implied ? SK_NEWZ(a, unsigned char, (size_t)(nhs > 0 ? nhs : 1)) : NULL;
+    if (!m.hs_start || !m.a || !m.b || (cor->implied && !m.implied)) return SKERRY_E_NOMEM;
     m.hs_start[0] = 0;
     for (q = 0; q < npts; q++) {
         int k = m.hs_start[q];
@@ -156,6 +158,7 @@ skerry_status sk_plan_tail_corridor(const sk_plan_ctx *c, sk_corridor *cor, cons
             for (h = cor->hs_start[q]; h < cor->hs_start[q + 1]; h++, k++) {
                 m.a[2 * k] = cor->a[2 * h]; m.a[2 * k + 1] = cor->a[2 * h + 1];
                 m.b[k] = cor->b[h];
+                if (m.implied) m.implied[k] = cor->implied[h];
             }
         }
         m.hs_start[q + 1] = k;

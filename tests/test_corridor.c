@@ -579,6 +579,87 @@ static void consecutive_corridors_overlap(void **state)
     sup_map_free(&sm);
 }
 
+
+/* Implied regions (sk_corridor_build_reach): on Stavanger, nodes near the coast and
+   three substep points after each within j * reach of it (S = 4). Every corridor keeps
+   the clearance as ever; a point's implied halfspaces are the sides of the box about
+   its node's point with half side trust[node] + j * reach, so every position within
+   j * reach of a point of the node's box satisfies them (what lets the NLP leave them
+   out); only substep points have implied halfspaces, and fewer rows remain than with
+   reach 0. */
+static void implied_substep_regions_keep_clearance_and_save_rows(void **state)
+{
+    static sup_map sm;
+    static sk_vec2 pts[4 * 120 + 1];
+    skerry_error err;
+    sk_corridor c0, c1;
+    check_stats st;
+    const int S = 4;
+    const double reach = 17.5;
+    unsigned s = 4242;
+    long rows0 = 0, rows1 = 0;
+    int n = 0, k, tries = 0, implied_pts = 0;
+    (void)state;
+    assert_int_equal(sup_map_load(&sm, "../maps/stavanger_north_osm_clean.geojson", &err), 0);
+    while (n < 120 && tries < 200000) {
+        sk_vec2 p = sk_v2(sm.map.bmin.x + (sm.map.bmax.x - sm.map.bmin.x) * urand(&s),
+                          sm.map.bmin.y + (sm.map.bmax.y - sm.map.bmin.y) * urand(&s));
+        double d = sk_edge_index_point_dist(&sm.ix, p, 400.0), ang = 6.283185307179586 * urand(&s);
+        int j;
+        tries++;
+        if (d < 21.0 || d > 300.0 || !sk_edge_index_point_in_water(&sm.ix, p)) continue;
+        pts[S * n] = p;
+        for (j = 1; j < S; j++) {
+            sk_vec2 q = sk_v2(p.x + 0.9 * j * reach * cos(ang), p.y + 0.9 * j * reach * sin(ang));
+            if (!sk_edge_index_segment_clear(&sm.ix, p, q, 20.5)) break;
+            pts[S * n + j] = q;
+        }
+        if (j < S) continue;
+        n++;
+    }
+    assert_int_equal(n, 120);
+    pts[S * n] = pts[S * (n - 1)];   /* a last node */
+    n = S * n + 1;
+    assert_int_equal(sk_corridor_build_reach(&c0, &sm.ix, pts, n, 20.0, 300.0, 6, S, 0.0, &sm.arena), SKERRY_OK);
+    assert_int_equal(sk_corridor_build_reach(&c1, &sm.ix, pts, n, 20.0, 300.0, 6, S, reach, &sm.arena), SKERRY_OK);
+    memset(&st, 0, sizeof st);
+    st.min_margin = 1e300;
+    check_corridors(&sm.map, &c0, pts, n, 20.0, 300.0, 6, 0, &st);
+    /* an implied region lies within trust + j reach of the node's point, so within
+       trust + 2 j reach of the point itself */
+    check_corridors(&sm.map, &c1, pts, n, 20.0, 300.0 + 2.0 * (S - 1) * reach, 6, 4, &st);
+    assert_int_equal(st.flagged, 0);
+    for (k = 0; k < n; k++) {
+        int h, any = 0, kn = k - k % S, j = k % S, t;
+        for (h = c0.hs_start[k]; h < c0.hs_start[k + 1]; h++) assert_int_equal(c0.implied[h], 0);
+        for (h = c1.hs_start[k]; h < c1.hs_start[k + 1]; h++) {
+            any |= c1.implied[h];
+            rows1 += !c1.implied[h];
+        }
+        rows0 += c0.hs_start[k + 1] - c0.hs_start[k];
+        if (!any) continue;
+        implied_pts++;
+        assert_true(j > 0);
+        assert_true(fabs(c1.trust[k] - (c1.trust[kn] + j * reach)) < 1e-9);
+        /* positions within j reach (inf norm) of the node's box satisfy the implied sides */
+        for (t = 0; t < 200; t++) {
+            double T = c1.trust[kn] + j * reach;
+            sk_vec2 q = sk_v2(pts[kn].x + T * (2.0 * urand(&s) - 1.0),
+                              pts[kn].y + T * (2.0 * urand(&s) - 1.0));
+            for (h = c1.hs_start[k]; h < c1.hs_start[k + 1]; h++)
+                if (c1.implied[h])
+                    assert_true(c1.a[2 * h] * q.x + c1.a[2 * h + 1] * q.y <= c1.b[h] + 1e-9);
+        }
+    }
+    print_message("rows per point: %.2f without implied regions, %.2f with (%d of %d points)\n",
+                  (double)rows0 / n, (double)rows1 / n, implied_pts, n);
+    assert_true(implied_pts > n / 2);
+    assert_true(rows1 < rows0);
+    assert_int_equal(sk_corridor_build_reach(&c1, &sm.ix, pts, n, 20.0, 300.0, 6, S, -1.0, &sm.arena),
+                     SKERRY_E_ARG);
+    sup_map_free(&sm);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -589,6 +670,7 @@ int main(void)
         cmocka_unit_test(stavanger_corridors_keep_clearance),
         cmocka_unit_test(consecutive_corridors_overlap),
         cmocka_unit_test(regions_are_facets_and_nodes_keep_the_box),
+        cmocka_unit_test(implied_substep_regions_keep_clearance_and_save_rows),
     };
     int rc;
     pool = malloc(POOL_BYTES);

@@ -610,6 +610,68 @@ static void straight_guess_is_consistent(void **state)
     assert_true(ug[0] > 0);
 }
 
+
+/* Implied halfspaces (sk_corridor_build_reach) are neither rows nor bounds: with the
+   substep points' box sides and every third other halfspace marked implied, the rows
+   are the rest in order, node bounds stay those of the unmarked axis sides, and the
+   Jacobian's structure matches the row count. */
+static void implied_halfspaces_are_no_rows(void **state)
+{
+    static fixture fx;
+    static unsigned char implied[1024];
+    sk_arena ar;
+    sk_nlp *nlp;
+    skerry_nlp_problem pr;
+    double *g;
+    int *ir, *jc;
+    int N = 4, S = 3, k, r, expect_m = 6 * N, p, hh;
+    (void)state;
+    make_fixture(&fx, 0, N, S, 4, 0);
+    memset(implied, 0, sizeof implied);
+    for (p = 1; p < N * S; p++)
+        for (hh = fx.hs_start[p]; hh < fx.hs_start[p + 1]; hh++) {
+            int axis = fx.a[2 * hh] == 0.0 || fx.a[2 * hh + 1] == 0.0;
+            if (p % S == 0) {
+                if (!axis) expect_m++;
+                continue;
+            }
+            implied[hh] = (unsigned char)(axis || hh % 3 == 0);
+            expect_m += !implied[hh];
+        }
+    fx.cor.implied = implied;
+    sk_arena_init(&ar, pool, sizeof pool);
+    assert_int_equal(sk_nlp_build(&fx.st, &ar, &nlp, &pr), SKERRY_OK);
+    assert_int_equal(pr.m, expect_m);
+    for (k = 1; k < N; k++) {
+        double d = 40.0 + k * S;
+        assert_true(fabs(pr.w_u[8 * k] - (fx.pts[k * S].x + d)) < 1e-9);
+        assert_true(fabs(pr.w_l[8 * k + 1] - (fx.pts[k * S].y - d)) < 1e-9);
+    }
+    g = malloc(sizeof(double) * pr.m);
+    ir = malloc(sizeof(int) * pr.nnz_jac);
+    jc = malloc(sizeof(int) * pr.nnz_jac);
+    assert_non_null(g); assert_non_null(ir); assert_non_null(jc);
+    assert_int_equal(pr.g(pr.ctx, pr.w0, g), 0);
+    r = 0;
+    for (k = 0; k < N; k++) {
+        int j;
+        for (j = (k == 0 ? 1 : 0); j < S; j++)
+            for (hh = fx.hs_start[k * S + j]; hh < fx.hs_start[k * S + j + 1]; hh++) {
+                if (j == 0 && (fx.a[2 * hh] == 0.0 || fx.a[2 * hh + 1] == 0.0)) continue;
+                if (implied[hh]) continue;
+                assert_true(fabs(g[r] - (fx.a[2 * hh] * fx.pts[k * S + j].x
+                                         + fx.a[2 * hh + 1] * fx.pts[k * S + j].y)) < 1e-9);
+                assert_true(pr.g_u[r] == fx.b[hh]);
+                r++;
+            }
+        r += 6;
+    }
+    assert_int_equal(r, pr.m);
+    assert_int_equal(pr.jac_structure(pr.ctx, ir, jc), 0);
+    for (k = 0; k < pr.nnz_jac; k++) assert_true(ir[k] >= 0 && ir[k] < pr.m);
+    free(g); free(ir); free(jc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -617,6 +679,7 @@ int main(void)
         cmocka_unit_test(derivatives_telemetron_corridor_at_substeps),
         cmocka_unit_test(derivatives_ferry_corridor),
         cmocka_unit_test(node_axis_halfspaces_are_bounds),
+        cmocka_unit_test(implied_halfspaces_are_no_rows),
         cmocka_unit_test(derivatives_single_substep),
         cmocka_unit_test(stage_cache_gives_identical_hessians),
         cmocka_unit_test(layout_bounds_and_rows),
