@@ -21,7 +21,15 @@
 #include <string.h>
 
 #define SK_CORRIDOR_MARGIN_M 1.0    /* extra corridor shrink, m */
-#define SK_CORRIDOR_TRUST_M 300.0   /* trust box half side around each warm-start point */
+/* Trust box half side around each warm-start point. Land edges within this plus the
+   clearance of a point give its rows, so a smaller box means fewer rows that never
+   bind; 150 m (was 300 m) halves the corridor rows over the bench scenarios with the
+   same successes and energy within 2e-4 (docs/benchmarks.md, "Step 3 on Ipopt"). */
+#define SK_CORRIDOR_TRUST_M 150.0
+/* Substep points take the implied region of sk_corridor_build_reach (no rows for its
+   sides) with reach = this factor x the top speed (node bounds on u, v) x the substep
+   length: the factor covers RK4 stage speeds above the node bounds. */
+#define SK_CORRIDOR_REACH_FACTOR 1.25
 /* Ipopt options for a solve from the step-2 warm start (measured over the bench
    scenarios: docs/benchmarks.md, "Step 3 on Ipopt"): the warm start is close to the
    optimum, so the barrier starts at 1e-3 instead of 0.1 (headline: 14 iterations
@@ -30,6 +38,12 @@
    settings.ipopt_options come after them and override them. Not used with
    settings.initial_guess = 1 (Ipopt's defaults from the naive guess). */
 #define SK_IPOPT_WARM_OPTIONS "mu_init 1e-3\nmin_refinement_steps 0\n"
+/* Ipopt options for every step-3 solve (before the ones above and the caller's):
+   MUMPS orders the KKT matrix by AMD (mumps_pivot_order 0) instead of its automatic
+   choice. The shooting NLP's KKT matrix is block-banded with small blocks, which AMD
+   orders well; the automatic choice costs about a quarter more per factorisation
+   (docs/benchmarks.md, "Step 3 on Ipopt"). */
+#define SK_IPOPT_LINEAR_OPTIONS "mumps_pivot_order 0\n"
 #define SK_VERIFY_DEFECT 1e-3       /* max NLP defect accepted (any component) */
 #define SK_NLP_TOL 1e-6             /* back end tolerance */
 
@@ -134,12 +148,17 @@ static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
             }
     pts[N * S] = c->goal;
     memset(&o->cor, 0, sizeof o->cor);
-    /* the nodes (every S-th point) keep the trust box: the NLP makes its sides bounds */
+    /* the nodes (every S-th point) keep the trust box: the NLP makes its sides bounds;
+       substep points take the implied box about their node where it saves rows */
     {
-        skerry_status st = sk_corridor_build_ex(&o->cor, &p->ix, pts, o->npts,
-                                                c->c_eff + SK_CORRIDOR_MARGIN_M,
-                                                SK_CORRIDOR_TRUST_M, SK_CORRIDOR_MAX_HS, S,
-                                                &p->arena);
+        const skerry_vessel_params *v = o->v;
+        double umax = v->u_max_mps > -v->u_min_mps ? v->u_max_mps : -v->u_min_mps;
+        double reach = SK_CORRIDOR_REACH_FACTOR * o->h
+                     * sqrt(umax * umax + v->v_max_mps * v->v_max_mps);
+        skerry_status st = sk_corridor_build_reach(&o->cor, &p->ix, pts, o->npts,
+                                                   c->c_eff + SK_CORRIDOR_MARGIN_M,
+                                                   SK_CORRIDOR_TRUST_M, SK_CORRIDOR_MAX_HS, S,
+                                                   reach, &p->arena);
         int kept = 0;
         /* a warm replan keeps the previous plan's corridors where they still hold */
         if (st == SKERRY_OK && !ws) st = sk_plan_tail_corridor(c, &o->cor, pts, N, S, &kept);
@@ -405,13 +424,15 @@ static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
     {
         const char *def = c->tail_x ? SK_WARM_REPLAN_OPTIONS
                         : s->initial_guess == 0 ? SK_IPOPT_WARM_OPTIONS : "";
-        size_t l0 = strlen(def), l1 = s->ipopt_options ? strlen(s->ipopt_options) : 0;
-        char *lines = SK_NEW(&p->arena, char, l0 + l1 + 2);
+        size_t lp = strlen(SK_IPOPT_LINEAR_OPTIONS), l0 = strlen(def);
+        size_t l1 = s->ipopt_options ? strlen(s->ipopt_options) : 0;
+        char *lines = SK_NEW(&p->arena, char, lp + l0 + l1 + 2);
         if (!lines) return SKERRY_E_NOMEM;
-        memcpy(lines, def, l0);
-        lines[l0] = '\n';
-        if (l1) memcpy(lines + l0 + 1, s->ipopt_options, l1);
-        lines[l0 + 1 + l1] = '\0';
+        memcpy(lines, SK_IPOPT_LINEAR_OPTIONS, lp);
+        memcpy(lines + lp, def, l0);
+        lines[lp + l0] = '\n';
+        if (l1) memcpy(lines + lp + l0 + 1, s->ipopt_options, l1);
+        lines[lp + l0 + 1 + l1] = '\0';
         opt.extra_options = lines;
     }
     /* back ends that take caller memory (the native one) get the pool's free part;
