@@ -130,6 +130,10 @@ static void settings_defaults_match_the_header(void **state)
     assert_null(s.backend);
     assert_int_equal(s.initial_guess, 0);
     assert_null(s.ipopt_options);
+    assert_int_equal(s.backend_options.max_iter, 0);     /* 0: the 0.1 fields apply */
+    assert_int_equal(s.backend_options.print_level, 0);
+    assert_int_equal(s.backend_options.lbfgs, 0);
+    assert_null(s.backend_options.extra_options);
 }
 
 static const skerry_status all_status[] = {
@@ -860,6 +864,66 @@ static skerry_status capture_solve(void *ctx, skerry_nlp_problem *prob,
     return ip->solve(ip->ctx, prob, opt, res);
 }
 
+/* settings.backend_options reach the back end; each field left 0 takes its 0.1
+   field (ipopt_max_iter, verbose, lbfgs, ipopt_options), a non-zero one wins. */
+typedef struct bo_capture { skerry_nlp_options opt; int calls; } bo_capture;
+static skerry_status bo_capture_solve(void *ctx, skerry_nlp_problem *prob,
+                                      const skerry_nlp_options *opt, skerry_nlp_result *res)
+{
+    bo_capture *bc = (bo_capture *)ctx;
+    (void)prob; (void)res;
+    bc->opt = *opt;
+    bc->calls++;
+    return SKERRY_E_BACKEND;   /* no solve: only the options matter here */
+}
+
+static void backend_options_struct_and_old_fields(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_pose a = pose(200, 200, 45), g = pose(1800, 1800, 0);
+    struct skerry_nlp_backend be;
+    bo_capture bc;
+    (void)state;
+    small_limits(&lim);
+    tp_open_map(&t, &lim, island_map);
+    memset(&bc, 0, sizeof bc);
+    be.solve = bo_capture_solve;
+    be.ctx = &bc;
+    skerry_settings_default(&s);
+    s.backend = &be;
+    s.ipopt_max_iter = 17; s.verbose = 3; s.lbfgs = 1; s.ipopt_options = "tol 1e-7\n";
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_BACKEND);
+    assert_int_equal(bc.calls, 1);
+    assert_int_equal(bc.opt.max_iter, 17);
+    assert_int_equal(bc.opt.print_level, 3);
+    assert_int_equal(bc.opt.lbfgs, 1);
+    assert_non_null(strstr(bc.opt.extra_options, "tol 1e-7"));
+    s.ipopt_max_iter = 300; s.verbose = 0; s.lbfgs = 0; s.ipopt_options = "tol 1e-7\n";
+    s.backend_options.max_iter = 9;
+    s.backend_options.print_level = 5;
+    s.backend_options.lbfgs = 1;
+    s.backend_options.extra_options = "mu_init 0.2\n";
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_BACKEND);
+    assert_int_equal(bc.calls, 2);
+    assert_int_equal(bc.opt.max_iter, 9);
+    assert_int_equal(bc.opt.print_level, 5);
+    assert_int_equal(bc.opt.lbfgs, 1);
+    assert_non_null(strstr(bc.opt.extra_options, "mu_init 0.2"));
+    assert_null(strstr(bc.opt.extra_options, "tol 1e-7"));
+    /* out of range: rejected before any work */
+    s.backend_options.max_iter = -1;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    s.backend_options.max_iter = 0;
+    s.backend_options.lbfgs = 2;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    assert_int_equal(bc.calls, 2);
+    tp_close(&t);
+}
+
 static void ipopt_options_setting_reaches_ipopt(void **state)
 {
     skerry_limits lim;
@@ -1256,6 +1320,53 @@ static void initial_guess_setting_is_honoured(void **state)
     tp_close(&t);
 }
 
+/* The default grid takes at most max_intervals intervals even when the warm start's
+   t_max comes out longer than the estimate L / u_nom the grid was sized from (the
+   ferry: ramps and a raised t_max): longer intervals, never SKERRY_E_CAPACITY; the
+   grid still spans [0, t_max] and ends at the goal. */
+static void default_grid_longer_than_estimate_takes_the_cap(void **state)
+{
+    static const char open_water[] =
+        "skerry-map 1\n"
+        "boundary 4\n0 0\n20000 0\n20000 20000\n0 20000\n"
+        "land 4\n15000 15000\n16000 15000\n16000 16000\n15000 16000\n";
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_vessel_params vp;
+    skerry_vessel vessel;
+    skerry_pose a = pose(2000, 2000, 0), g = pose(2600, 2000, 0);
+    int free_N;
+    (void)state;
+    small_limits(&lim);
+    tp_open_map(&t, &lim, open_water);
+    skerry_vessel_ferry(&vp);
+    vessel.params = &vp;
+    skerry_settings_default(&s);
+    s.steps = 2;
+    s.vessel = &vessel;
+    /* the grid this route gets without a cap: more than L / u_nom / 5 s */
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    free_N = info.intervals;
+    assert_true(info.t_max_s > 1.05 * info.refined_length_m / (0.8 * vp.u_max_mps));
+    assert_true(free_N > (int)(info.refined_length_m / (0.8 * vp.u_max_mps) / 5.0) + 1);
+    tp_close(&t);
+    /* a cap between the estimate and that grid */
+    lim.max_intervals = free_N - 1;
+    assert_true(lim.max_intervals >= info.refined_length_m / (0.8 * vp.u_max_mps) / 5.0);
+    tp_open_map(&t, &lim, open_water);
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_int_equal(info.intervals, lim.max_intervals);
+    assert_int_equal(res.n_warmstart, lim.max_intervals + 1);
+    assert_true(fabs(res.warmstart[lim.max_intervals].t_s - info.t_max_s) < 1e-9 * info.t_max_s);
+    assert_true(hypot(res.warmstart[lim.max_intervals].north_m - g.north_m,
+                      res.warmstart[lim.max_intervals].east_m - g.east_m) < 1.0);
+    assert_true(info.t_max_s / info.intervals > 5.0);
+    tp_close(&t);
+}
+
 /* ---- the step-2 grid under steps 1-2 limits (fuzz finding 3) -------------------- */
 /* With max_intervals = 0 the warm-start grid is capped at max_path intervals: a long
    route gets longer intervals (never SKERRY_E_NOMEM), an explicit interval count
@@ -1343,11 +1454,13 @@ int main(void)
         cmocka_unit_test(full_plan_on_a_synthetic_map_is_verified),
         cmocka_unit_test(fallback_rules_follow_the_verification),
         cmocka_unit_test(ipopt_options_setting_reaches_ipopt),
+        cmocka_unit_test(backend_options_struct_and_old_fields),
         cmocka_unit_test(two_planners_do_not_interfere_steps3),
         cmocka_unit_test(oom_loop_steps3),
         cmocka_unit_test(stavanger_headline_scenario_is_optimised_and_verified),
         cmocka_unit_test(tight_arc_scenario_converges_and_verifies),
         cmocka_unit_test(initial_guess_setting_is_honoured),
+        cmocka_unit_test(default_grid_longer_than_estimate_takes_the_cap),
         cmocka_unit_test(steps2_grid_is_capped_by_max_path),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
