@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 #include "corridor.h"
+#include "budget.h"
 
 /* Edges count as "fully beyond" a separating line when their nearest vertex is at
    most this far on the near side of the line through q (round-off of a.q). */
@@ -408,6 +409,7 @@ skerry_status sk_corridor_build_reach(sk_corridor *c, sk_edge_index *ix, const s
         unsigned char fl = 0;
         double T = trust_m;
 
+        if (sk_budget_poll(a->budget, "the corridors")) return SKERRY_E_BUDGET;
         c->hs_start[k] = h0;
         if (!sk_edge_index_point_in_water(ix, p)) c->flag[k] |= SK_CORRIDOR_LAND;
         if (!node && node_stride > 0 && reach_m > 0.0) {
