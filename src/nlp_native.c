@@ -102,6 +102,8 @@ typedef struct nat {
     double soft;                          /* > 0: restoration steps, dynamics rows soft with
                                              penalty weight soft (see soft_next) */
     long resto_iter;                      /* iterations in the restoration phase */
+    double th_acc, ph_acc, mu_acc;        /* theta, phi (for barrier mu_acc) of the point the
+                                             last line search accepted */
     double delta_w, delta_last;
     double mu_init, bpush, bfrac, sbpush, sbfrac;   /* opt->extra_options or defaults */
     /* filter */
@@ -1657,7 +1659,6 @@ static int restore(nat *S, double mu, double tau, int *iter, int max_iter, doubl
         if (th <= RESTO_KAPPA * th_r && filter_ok(S, th, phi_of(S, S->f, S->w, S->s, mu))) {
             /* restored: multipliers for the objective again */
             if (init_mult(S) != 0) return SK_NATIVE_BAD_PROBLEM;
-            if (eval_hess(S, 1.0, S->y) != 0) return SK_NATIVE_NAN;
             update_jty(S);
             return 0;
         }
@@ -1683,10 +1684,10 @@ static int run(nat *S, skerry_nlp_result *res)
     double *csoc = S->csoc;
 
     S->nfil = 0;
+    S->mu_acc = -1.0;
     rc = init_point(S);
     if (rc == -1) return SK_NATIVE_NAN;
     if (rc == -2) return SK_NATIVE_BAD_PROBLEM;
-    if (eval_hess(S, 1.0, S->y) != 0) return SK_NATIVE_NAN;
     update_jty(S);
     tau = fmax(TAU_MIN, 1.0 - mu);
     th = theta_of(S, S->g, S->s);
@@ -1696,6 +1697,7 @@ static int run(nat *S, skerry_nlp_result *res)
 
     for (;;) {
         double amax, az, a, gd, amin, th0, ph0;
+        double tht_acc = 0.0, pht_acc = 0.0;
         int accepted = 0, ftype = 0, nsoc;
         ep = opt_parts(S);
         ipr = ep.pr; idu = ep.du;
@@ -1718,13 +1720,16 @@ static int run(nat *S, skerry_nlp_result *res)
             tau = fmax(TAU_MIN, 1.0 - mu);
             S->nfil = 0;
         }
+        /* the Hessian at the current point and multipliers: only now that a
+           direction is needed (not at the point that passes the convergence test) */
+        if (eval_hess(S, 1.0, S->y) != 0) return SK_NATIVE_NAN;
         rc = direction(S, mu);
         if (rc == -2) return SK_NATIVE_BAD_PROBLEM;
         if (rc != 0) return SK_NATIVE_STEP_FAILED;
         amax = frac_primal(S, tau);
         az = frac_dual(S, tau);
-        th = theta_of(S, S->g, S->s);
-        ph = phi_of(S, S->f, S->w, S->s, mu);
+        if (S->mu_acc == mu) { th = S->th_acc; ph = S->ph_acc; }
+        else { th = theta_of(S, S->g, S->s); ph = phi_of(S, S->f, S->w, S->s, mu); }
         gd = dphi(S, mu);
         if (gd < 0.0) {
             amin = fmin(GAMMA_TH, GAMMA_PHI * th / -gd);
@@ -1799,12 +1804,13 @@ static int run(nat *S, skerry_nlp_result *res)
                     }
                 }
             }
-            if (ok) { accepted = 1; break; }
+            if (ok) { accepted = 1; tht_acc = tht; pht_acc = pht; break; }
             a *= 0.5;
             if (a < amin) break;
         }
         if (!accepted) {
             rc = restore(S, mu, tau, &iter, max_iter, tol, res);
+            S->mu_acc = -1.0;
             if (rc != 0) return rc;
             continue;
         }
@@ -1818,8 +1824,10 @@ static int run(nat *S, skerry_nlp_result *res)
         } else if (eval_grad_jac(S) != 0) {
             return SK_NATIVE_NAN;
         }
-        if (eval_hess(S, 1.0, S->y) != 0) return SK_NATIVE_NAN;
         update_jty(S);
+        /* the barrier objective and infeasibility of the new point, for the next
+           iteration if mu stays */
+        S->th_acc = tht_acc; S->ph_acc = pht_acc; S->mu_acc = mu;
     }
 }
 
