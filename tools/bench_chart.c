@@ -5,7 +5,8 @@
  * 1. US4MD81M (NOAA ENC, ../shared/charts or $SKERRY_CHARTS_DIR; skipped when absent)
  *    for a 2.0 m draft and 0.5 m under-keel clearance: OGR read + reprojection, the
  *    GEOS build (grow, merge, clip), skerry_set_map on the result, vertex counts before
- *    and after; median of 3 runs, wall and CPU.
+ *    and after; median of 3 runs, wall and CPU. Then chart_find_passage (the deepest
+ *    way through the depth areas, tools/chart_passage.c) between scenario s00's ends.
  * 2. Reading the bundled GeoJSON maps: our reader (tools/geojson.c, cJSON) against
  *    GDAL's (chart_load), interleaved A, B, A, B (7 pairs), median wall time of each and
  *    the ratio; the two descs compared (same vertex and ring counts).
@@ -109,6 +110,22 @@ int main(void)
                "%d holes < %.0f m^2 filled, %d land polygons < %.0f m^2\n",
                m.boundary_vertices, m.npolygons, m.nholes, m.nland_vertices, m.slivers[0],
                CHART_MIN_HOLE_M2, m.slivers[1], CHART_MIN_HOLE_M2);
+        {   /* the deepest way (why a route is blocked): scenario s00's ends */
+            skerry_point a, b;
+            chart_passage pg;
+            double pw[3], pc[3];
+            skerry_geo_to_ned(m.desc.lat0_deg, m.desc.lon0_deg, 38.68288, -76.400192, &a);
+            skerry_geo_to_ned(m.desc.lat0_deg, m.desc.lon0_deg, 38.835572, -76.319448, &b);
+            for (k = 0; k < 3; k++) {
+                double w0 = bench_now_ms(), c0 = bench_cpu_ms();
+                if (chart_find_passage(&m, a, b, &pg) != 0) rc = 1;
+                pw[k] = bench_now_ms() - w0;
+                pc[k] = bench_cpu_ms() - c0;
+            }
+            printf("  chart_find_passage (s00)  %8.1f ms wall, %8.1f ms CPU; grid %.0f m, "
+                   "deepest way %.1f m\n", bench_median(pw, 3), bench_median(pc, 3),
+                   pg.cell_m, pg.depth_m);
+        }
         chart_free(&m);
     }
 

@@ -17,7 +17,7 @@
 #include <string.h>
 
 #define CLOSED (-INFINITY)
-#define MAX_CELLS 2500000.0   /* grid size bound: about 25 MB of work arrays */
+#define MAX_CELLS 2500000.0   /* grid size bound: 17 bytes a cell, about 45 MB of work */
 #define MIN_CELL_M 20.0
 
 typedef struct xing { int row; double x; } xing;
