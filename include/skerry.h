@@ -365,7 +365,8 @@ typedef struct skerry_info {
                              vessel's limits (0: not computed) */
     int t_max_raised;     /* 1: t_max = L / u_nom was too short for the vessel and was
                              raised to 1.1 t_min_s */
-    char detail[256];     /* for SKERRY_E_START, SKERRY_E_GOAL and a too short t_max
+    char detail[256];     /* for SKERRY_E_START, SKERRY_E_GOAL, a too short t_max and a
+                             vessel whose full-thrust surge acceleration exceeds 2 g
                              (SKERRY_E_ARG): the reason in words and numbers; "" else */
     int replan;           /* skerry_replan_path of the call (0 for skerry_plan) */
     char replan_reason[96];  /* SKERRY_REPLAN_FULL: why the previous plan did not apply */

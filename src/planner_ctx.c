@@ -22,6 +22,13 @@ skerry_status sk_plan_vessel(sk_plan_ctx *c, skerry_vessel_params **out)
     if (!(v->length_m >= 0.0) || !(v->beam_m >= 0.0) || !(v->u_max_mps > 0.0) ||
         !(v->r_max_radps > 0.0) || !(v->X_max_N > 0.0))
         return SKERRY_E_ARG;
+    if (!sk_vessel_accel_sane(v)) {
+        /* not a surface vessel, and beyond what the NLP handles (vessel.h) */
+        sk_plan_set_detail(c->info, "vessel: the full-thrust surge acceleration "
+                           "max(X_max_N, -X_min_N) / M[0] exceeds 20 m/s^2 (2 g), the "
+                           "limit SK_VESSEL_MAX_ACCEL_MPS2");
+        return SKERRY_E_ARG;
+    }
     *out = v;
     return SKERRY_OK;
 }

@@ -630,3 +630,9 @@ skerry_status skerry_vessel_parse(skerry_vessel_params *p, const char *text, siz
     *p = q;
     return SKERRY_OK;
 }
+
+int sk_vessel_accel_sane(const skerry_vessel_params *p)
+{
+    double f = p->X_max_N > -p->X_min_N ? p->X_max_N : -p->X_min_N;
+    return p->M[0] > 0.0 && f <= SK_VESSEL_MAX_ACCEL_MPS2 * p->M[0];
+}

@@ -50,4 +50,19 @@ int sk_vessel_steady_inputs(const skerry_vessel_params *p, double u, double r,
 /* Recomputes p->Minv from p->M. Returns 0, or -1 if M is not symmetric positive
    definite (then Minv is left zero). The built-in profiles and the parser call it. */
 int sk_vessel_prepare(skerry_vessel_params *p);
+
+/* The largest surge acceleration at full thrust, max(X_max_N, -X_min_N) / m11, that a
+   plan accepts (2 g; the Telemetron class has 3.3 m/s^2, the ferry 0.67). Above it
+   the vessel is not a surface vessel, and the plan breaks down: the warm start's
+   speed ramps (at half the full-thrust acceleration) last a small fraction of a
+   shooting interval, and the ramp's thrust, sampled at a node and held over the
+   whole interval, makes the NLP's RK4 run away. Measured on a straight 566 m route
+   from rest (Telemetron, 5 s intervals): X_max 2e5 N (50 m/s^2) 8 Ipopt
+   iterations; 3e5 N 278; 4e5 N the 300-iteration cap; 1e6 N and above NaN at
+   iteration 0. */
+#define SK_VESSEL_MAX_ACCEL_MPS2 20.0
+
+/* 1 if the full-thrust surge acceleration of p is at most SK_VESSEL_MAX_ACCEL_MPS2
+   (and m11 is positive). */
+int sk_vessel_accel_sane(const skerry_vessel_params *p);
 #endif

@@ -134,6 +134,9 @@ expect_fail "start equals goal" 2 "start .* and goal .* are 0 m apart; they must
 printf 'base telemetron\nX_max_N 1e300\n' >"$T/thrust.vessel"
 expect_fail "absurd thrust limit" 2 "thrust.vessel: thrust limits X -6550..1e\\+300 N.* beyond what plan_cli accepts" \
   --map "$MAP" --start "$START" --goal "$GOAL" --vessel "$T/thrust.vessel" --json "$T/o/j.json"
+printf 'base telemetron\nX_max_N 2e6\n' >"$T/accel.vessel"
+expect_fail "surge acceleration beyond 2 g" 2 "accel.vessel: full thrust 2e\\+06 N over the surge mass M\\[0\\] = 3980 kg is 502.5.* m/s\\^2, beyond the 20 m/s\\^2 \\(2 g\\)" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --vessel "$T/accel.vessel" --json "$T/o/j.json"
 # input bytes in messages: escaped, quoted excerpts cut short
 long=$(head -c 3000 /dev/zero | tr '\0' 'C')
 expect_fail "a 3000-byte argument is cut in the message" 2 "^plan_cli: --dd: 'C{40}\\.\\.\\.' is not a number$" \
@@ -325,7 +328,8 @@ else
 fi
 
 rm -rf "$T/o"; mkdir -p "$T/o"
-run --map "$MAP" --scenario paper --json "$T/o/s3.json" --svg "$T/o/s3.svg"
+# --budget 0: the outcome (verified) must not depend on the machine's load
+run --map "$MAP" --scenario paper --budget 0 --json "$T/o/s3.json" --svg "$T/o/s3.svg"
 if [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; then
   ok "--scenario paper (steps 3): exit $rc"
   check_json "--steps 3" "$T/o/s3.json" $TOP kind nodes time_ms length_m iterations solver_status callback_ms
@@ -338,7 +342,7 @@ fi
 
 # the native NLP back end: same scenario, verified, the JSON names it; a bad value fails
 rm -rf "$T/o"; mkdir -p "$T/o"
-run --map "$MAP" --scenario paper --backend native --json "$T/o/n3.json"
+run --map "$MAP" --scenario paper --backend native --budget 0 --json "$T/o/n3.json"
 if [ "$rc" -eq 0 ] && grep -q '"verified": true' "$T/o/n3.json" &&
    grep -q '"backend": "native"' "$T/o/n3.json" &&
    printf '%s' "$err" | grep -q 'native iterations (native: optimal solution found)'; then
@@ -350,7 +354,7 @@ expect_fail "bad --backend" 2 "--backend: 'mumps' is not ipopt or native" \
   --map "$MAP" --scenario paper --backend mumps
 
 rm -rf "$T/o"; mkdir -p "$T/o"
-run --map "$T/square.map" --start -800,-800,45 --goal 800,800 --quiet --json "$T/o/sq.json" \
+run --map "$T/square.map" --start -800,-800,45 --goal 800,800 --quiet --budget 0 --json "$T/o/sq.json" \
   --svg "$T/o/sq.svg" --csv "$T/o/sq.csv"
 if { [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; } && grep -q '"verified": true' "$T/o/sq.json" &&
    ! grep -q 'OpenStreetMap' "$T/o/sq.svg"; then

@@ -75,9 +75,10 @@ static int within(double x, double lo, double hi)
     return x >= lo - tl && x <= hi + th;
 }
 
-/* The request-side check of a result (see the file comment). */
-static void check_honest(skerry_status st, const skerry_result *r, const skerry_info *in,
-                         const skerry_pose *a)
+/* The request-side check of a result (see the file comment), against the bounds of
+   the vessel vp the plan was asked for (NULL: the built-in Telemetron class). */
+static void check_honest_v(skerry_status st, const skerry_result *r, const skerry_info *in,
+                           const skerry_pose *a, const skerry_vessel_params *vp)
 {
     skerry_vessel_params v;
     double E = 0.0, d;
@@ -92,7 +93,8 @@ static void check_honest(skerry_status st, const skerry_result *r, const skerry_
     assert_true(r->n_trajectory >= 2);
     if (st == SKERRY_OK || st == SKERRY_W_BUDGET) assert_int_equal(in->verified, 1);
     if (st == SKERRY_W_WARMSTART_ONLY) assert_int_equal(in->verified, 0);
-    skerry_vessel_telemetron(&v);
+    if (vp) v = *vp;
+    else skerry_vessel_telemetron(&v);
     d = r->trajectory[0].psi_rad - a->psi_rad;
     d -= 6.283185307179586 * floor(d / 6.283185307179586 + 0.5);
     assert_true(hypot(r->trajectory[0].north_m - a->north_m,
@@ -117,6 +119,12 @@ static void check_honest(skerry_status st, const skerry_result *r, const skerry_
     }
     assert_true(E - E == 0.0);
     assert_true(in->energy_J - in->energy_J == 0.0);
+}
+
+static void check_honest(skerry_status st, const skerry_result *r, const skerry_info *in,
+                         const skerry_pose *a)
+{
+    check_honest_v(st, r, in, a, NULL);
 }
 
 /* ---- the cancel hook -------------------------------------------------------------- */
@@ -439,6 +447,62 @@ static void work_that_cannot_finish_is_not_started(void **state)
     tp_close(&t);
 }
 
+/* Thrust limits: up to 2 g of full-thrust surge acceleration a limit far above what
+   the vessel needs changes nothing (the optimum does not touch it: Ipopt converges,
+   the plan verifies, the energy is the real limit's to 1 %), also on a straight
+   route from rest, where the warm start's first node is inside its speed ramp.
+   Beyond 2 g (SK_VESSEL_MAX_ACCEL_MPS2: not a surface vessel; from about 1e6 N on
+   this hull the NLP's first interval ran away, NaN at Ipopt iteration 0) the plan is
+   SKERRY_E_ARG before any work, info.detail naming the limit, nothing returned. */
+static void thrust_limit_up_to_2g_plans_beyond_is_rejected(void **state)
+{
+    static const double xmax[] = { 5e4, 7.9e4, 8.0e4, 1e6, 1e12 };
+    tp t;
+    skerry_settings s;
+    skerry_result r;
+    skerry_info in;
+    skerry_pose a = pose(200, 200, 45), g = pose(600, 600, 0);   /* straight, from rest */
+    skerry_vessel_params vp;
+    skerry_vessel ves;
+    skerry_status st;
+    double E0;
+    int k;
+    (void)state;
+    tp_open(&t, 512);
+    skerry_settings_default(&s);
+    s.budget_s = 0.0;                  /* not about the wall clock */
+    st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+    assert_int_equal(st, SKERRY_OK);
+    E0 = in.energy_J;
+    for (k = 0; k < (int)(sizeof xmax / sizeof xmax[0]); k++) {
+        int sane;
+        skerry_vessel_telemetron(&vp);
+        vp.X_max_N = xmax[k];
+        sane = vp.X_max_N <= 20.0 * vp.M[0];
+        ves.params = &vp;
+        s.vessel = &ves;
+        st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+        if (sane) {
+            assert_int_equal(st, SKERRY_OK);
+            assert_int_equal(in.solver_status, 0);
+            assert_int_equal(in.verified, 1);
+            assert_true(fabs(in.energy_J - E0) <= 0.01 * E0);
+        } else {
+            assert_int_equal(st, SKERRY_E_ARG);
+            assert_non_null(strstr(in.detail, "SK_VESSEL_MAX_ACCEL_MPS2"));
+            assert_int_equal(in.iterations, 0);
+        }
+        check_honest_v(st, &r, &in, &a, &vp);
+    }
+    /* the braking side too */
+    skerry_vessel_telemetron(&vp);
+    vp.X_min_N = -1e6;
+    st = skerry_plan(t.p, &a, &g, &s, &r, &in);
+    assert_int_equal(st, SKERRY_E_ARG);
+    assert_non_null(strstr(in.detail, "2 g"));
+    tp_close(&t);
+}
+
 /* ---- solver faults ------------------------------------------------------------------ */
 enum { FAULT_NAN_F, FAULT_NAN_GRAD, FAULT_FAIL_AFTER, FAULT_NONE };
 typedef struct fault_be {
@@ -563,6 +627,7 @@ int main(void)
         cmocka_unit_test(supervisor_thread_cancels_a_long_plan),
         cmocka_unit_test(budget_cut_anywhere_gives_an_honest_status),
         cmocka_unit_test(work_that_cannot_finish_is_not_started),
+        cmocka_unit_test(thrust_limit_up_to_2g_plans_beyond_is_rejected),
         cmocka_unit_test(solver_faults_map_to_documented_statuses),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

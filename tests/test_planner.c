@@ -708,6 +708,7 @@ static void two_planners_do_not_interfere(int steps)
     int round;
     small_limits(&lim);
     skerry_settings_default(&s);
+    s.budget_s = 0.0;          /* no wall clock: the answer must not depend on the load */
     s.steps = steps;
     /* alone */
     tp_open_map(&t1, &lim, island_map);
@@ -755,6 +756,7 @@ static void oom_loop(int steps, const char *map, int stride)
     small_limits(&lim);
     tp_open_map(&t, &lim, map);
     skerry_settings_default(&s);
+    s.budget_s = 0.0;          /* no wall clock: the answer must not depend on the load */
     s.steps = steps;
     for (k = 1; k < 1000000; k += stride) {
         t.p->arena.fail_at = k;
@@ -833,6 +835,7 @@ static void full_plan_on_a_synthetic_map_is_verified(void **state)
     small_limits(&lim);
     tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
+    s.budget_s = 0.0;          /* no wall clock: the answer must not depend on the load */
     assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
     assert_int_equal(info.verified, 1);
     assert_true(info.iterations > 0);
@@ -894,6 +897,7 @@ static void backend_options_struct_and_old_fields(void **state)
     be.solve = bo_capture_solve;
     be.ctx = &bc;
     skerry_settings_default(&s);
+    s.budget_s = 0.0;          /* no wall clock: the answer must not depend on the load */
     s.backend = &be;
     s.ipopt_max_iter = 17; s.verbose = 3; s.lbfgs = 1; s.ipopt_options = "tol 1e-7\n";
     assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_BACKEND);
@@ -940,6 +944,7 @@ static void ipopt_options_setting_reaches_ipopt(void **state)
     small_limits(&lim);
     tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
+    s.budget_s = 0.0;          /* no wall clock: the answer must not depend on the load */
     s.ipopt_options = "max_iter 2\n";
     (void)skerry_plan(t.p, &a, &g, &s, &res, &info);
     assert_int_equal(info.iterations, 2);
@@ -1046,6 +1051,7 @@ static void fallback_rules_follow_the_verification(void **state)
     small_limits(&lim);
     tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
+    s.budget_s = 0.0;          /* no wall clock: the answer must not depend on the load */
     be.solve = fake_solve; be.ctx = &fb;
     s.backend = &be;
     fb.mode = FAKE_SETUP_FAIL;
@@ -1112,6 +1118,7 @@ static void oom_loop_steps3(void **state)
     small_limits(&lim);
     tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
+    s.budget_s = 0.0;          /* no wall clock: the answer must not depend on the load */
     for (k = 1; k < 100000; k++) {
         t.p->arena.fail_at = k;
         st = skerry_plan(t.p, &a, &g, &s, &res, &info);
@@ -1144,7 +1151,8 @@ static void stavanger_headline_scenario_is_optimised_and_verified(void **state)
     assert_int_equal(geojson_load_file("../maps/stavanger_north_osm_clean.geojson", NULL, &gm, &err), SKERRY_OK);
     assert_int_equal(skerry_set_map(t.p, &gm.desc, &err), SKERRY_OK);
     skerry_settings_default(&s);
-    s.budget_s = 60;     /* sanitizer builds are slow; the speed target lives in make bench */
+    s.budget_s = 0.0;    /* no wall clock: sanitizer builds and loaded machines are slow;
+                            the speed target lives in make bench */
     assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
     assert_int_equal(info.verified, 1);
     assert_true(info.energy_J >= 1e7 && info.energy_J <= 1e8);
@@ -1213,7 +1221,7 @@ static void tight_arc_scenario_converges_and_verifies(void **state)
     assert_int_equal(skerry_set_map(t.p, &gm.desc, &err), SKERRY_OK);
     skerry_settings_default(&s);
     s.clearance_m = sc.clearance_m;
-    s.budget_s = 60;     /* sanitizer builds are slow */
+    s.budget_s = 0.0;    /* no wall clock: sanitizer builds and loaded machines are slow */
     assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
     assert_int_equal(info.verified, 1);
     assert_true(info.iterations > 1 && info.iterations < 100);
@@ -1267,6 +1275,7 @@ static void initial_guess_setting_is_honoured(void **state)
     tp_open_map(&t, &lim, island_map);
     skerry_settings_default(&s);
     assert_int_equal(s.initial_guess, 0);
+    s.budget_s = 0.0;          /* no wall clock: the answer must not depend on the load */
     be.solve = rec_solve; be.ctx = &rb;
     s.backend = &be;
     s.project_warmstart = 0;   /* the back end sees the guess itself */

@@ -6,11 +6,14 @@
    planned node (src/host/verify.c, SK_VERIFY_PER_INTERVAL); an open-loop
    re-simulation of the whole plan drifts kilometres for this vessel. Prints per map:
    verified / planned, statuses, time; target >= 18 of 20 random scenarios per map
-   and the headline verified. Usage: bench_ferry [BUDGET_S [MAP_KEY]] (project root). */
+   and the headline verified. Every returned trajectory is checked against the
+   ferry's state and input bounds and the requested start state (exit 1 if one
+   fails). Usage: bench_ferry [BUDGET_S [MAP_KEY]] (project root). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
 #include "skerry.h"
 #include "skerry_port.h"
 #include "skerry_stage.h"
@@ -20,12 +23,37 @@
 
 #define MAX_SCEN 64
 
+/* 1 if every sample of a returned trajectory keeps the vessel's state and input bounds
+   (0.1 % slack for the verification's tolerance) and the first one is the requested
+   start pose (0.5 m, 0.01 rad) at rest; no trajectory passes. */
+static int in_bounds(const skerry_result *r, const skerry_pose *a, const skerry_vessel_params *v)
+{
+    double d;
+    int k;
+    if (r->n_trajectory == 0) return 1;
+    d = r->trajectory[0].psi_rad - a->psi_rad;
+    d -= 6.283185307179586 * floor(d / 6.283185307179586 + 0.5);
+    if (hypot(r->trajectory[0].north_m - a->north_m, r->trajectory[0].east_m - a->east_m) > 0.5 ||
+        fabs(d) > 0.01 || fabs(r->trajectory[0].u_mps) > 0.05 || fabs(r->trajectory[0].v_mps) > 0.05 ||
+        fabs(r->trajectory[0].r_radps) > 0.005)
+        return 0;
+    for (k = 0; k < r->n_trajectory; k++) {
+        const skerry_sample *q = &r->trajectory[k];
+        if (q->u_mps < v->u_min_mps - 1e-2 || q->u_mps > v->u_max_mps * 1.001 ||
+            fabs(q->v_mps) > v->v_max_mps * 1.001 || fabs(q->r_radps) > v->r_max_radps * 1.001 ||
+            q->X_N < v->X_min_N * 1.001 || q->X_N > v->X_max_N * 1.001 ||
+            q->N_Nm < v->N_min_Nm * 1.001 || q->N_Nm > v->N_max_Nm * 1.001)
+            return 0;
+    }
+    return 1;
+}
+
 int main(int argc, char **argv)
 {
     static const char *const maps[3] = { "stavanger_north", "stockholm_vaxholm", "froya_skerries" };
     double budget = argc > 1 ? atof(argv[1]) : 10.0;
     const char *only = argc > 2 ? argv[2] : NULL;
-    int m, bad = 0;
+    int m, bad = 0, outside = 0;
     for (m = 0; m < 3; m++) {
         char path[256], names[MAX_SCEN][64], err[256];
         geojson_map g;
@@ -86,6 +114,11 @@ int main(int argc, char **argv)
             }
             if (sc.clearance_m >= 0) s.clearance_m = sc.clearance_m;
             st = skerry_plan(p, &a, &b, &s, &r, &in);
+            if (!in_bounds(&r, &a, &vp)) {
+                printf("  %s %s: returned trajectory outside the ferry's bounds or not at the start\n",
+                       maps[m], names[i]);
+                outside++;
+            }
             if (is_rand) { nrand++; vrand += in.verified; }
             else if (strcmp(names[i], "paper") == 0) head = in.verified;
             printf("  %-18s %-8s status %4d, verified %d, %3d it, %5.0f ms, t_max %5.0f s, N %4d%s%s\n",
@@ -102,5 +135,7 @@ int main(int argc, char **argv)
         free(buf);
         geojson_free(&g);
     }
-    return bad;
+    printf("bench_ferry: %d returned trajectories outside the vessel's bounds or not at the start\n",
+           outside);
+    return bad || outside;
 }

@@ -32,6 +32,8 @@
 #define CLI_MAX_THRUST_N 1.0e7    /* |X_min_N|, X_max_N of a vessel file (the largest
                                      ships' propulsion is a few MN) */
 #define CLI_MAX_MOMENT_NM 1.0e9   /* |N_min_Nm|, N_max_Nm of a vessel file */
+#define CLI_MAX_ACCEL_MPS2 20.0   /* full-thrust surge acceleration max(X_max_N, -X_min_N)
+                                     / M[0] (the planner's SK_VESSEL_MAX_ACCEL_MPS2) */
 
 /* Exit codes (documented in --help and README). */
 enum {
@@ -1297,6 +1299,17 @@ int main(int argc, char **argv)
                       CLI_MAX_MOMENT_NM);
             cli_map_free(&map);
             return EXIT_USAGE;
+        }
+        {   /* the planner's surge-acceleration limit (src/vessel.h), before any work */
+            double f = vp.X_max_N > -vp.X_min_N ? vp.X_max_N : -vp.X_min_N;
+            if (!(f <= CLI_MAX_ACCEL_MPS2 * vp.M[0])) {
+                fail_line("--vessel %s: full thrust %g N over the surge mass M[0] = %g kg is "
+                          "%g m/s^2, beyond the %g m/s^2 (2 g) a surface vessel reaches "
+                          "(the planner's limit)", o.vessel, f, vp.M[0], f / vp.M[0],
+                          CLI_MAX_ACCEL_MPS2);
+                cli_map_free(&map);
+                return EXIT_USAGE;
+            }
         }
         vessel.params = &vp;
         st.vessel = &vessel;
