@@ -1108,6 +1108,22 @@ static int factor(nat *S)
     return -1;
 }
 
+/* The primal-dual steps of the bound multipliers (zl, zu) of one quantity x in
+   [lo, hi] with flags fl, for its step dx. */
+static void mult_step(unsigned fl, double x, double dx, double lo, double hi, double zl,
+                      double zu, double mu, double *dzl, double *dzu)
+{
+    *dzl = *dzu = 0.0;
+    if (fl & F_LO) {
+        double d = x - lo;
+        *dzl = mu / d - zl - zl / d * dx;
+    }
+    if (fl & F_UP) {
+        double d = hi - x;
+        *dzu = mu / d - zu + zu / d * dx;
+    }
+}
+
 /* Recover ds, dy (inequality rows) and the bound multiplier steps from dw. */
 static void recover(nat *S, double mu)
 {
@@ -1122,30 +1138,12 @@ static void recover(nat *S, double mu)
         S->dy[r] = S->ss[r] * S->ds[r] + S->rs[r];
     }
     for (i = 0; i < S->m; i++) if (S->rf[i] & F_DYN) S->ds[i] = 0.0;
-    for (i = 0; i < S->n; i++) {
-        unsigned f = S->vf[i];
-        S->dzl[i] = S->dzu[i] = 0.0;
-        if (f & F_LO) {
-            double d = S->w[i] - p->w_l[i];
-            S->dzl[i] = mu / d - S->zl[i] - S->zl[i] / d * S->dw[i];
-        }
-        if (f & F_UP) {
-            double d = p->w_u[i] - S->w[i];
-            S->dzu[i] = mu / d - S->zu[i] + S->zu[i] / d * S->dw[i];
-        }
-    }
-    for (i = 0; i < S->m; i++) {
-        unsigned f = S->rf[i];
-        S->dvl[i] = S->dvu[i] = 0.0;
-        if (f & F_LO) {
-            double d = S->s[i] - p->g_l[i];
-            S->dvl[i] = mu / d - S->vl[i] - S->vl[i] / d * S->ds[i];
-        }
-        if (f & F_UP) {
-            double d = p->g_u[i] - S->s[i];
-            S->dvu[i] = mu / d - S->vu[i] + S->vu[i] / d * S->ds[i];
-        }
-    }
+    for (i = 0; i < S->n; i++)
+        mult_step(S->vf[i], S->w[i], S->dw[i], p->w_l[i], p->w_u[i], S->zl[i], S->zu[i], mu,
+                  &S->dzl[i], &S->dzu[i]);
+    for (i = 0; i < S->m; i++)
+        mult_step(S->rf[i], S->s[i], S->ds[i], p->g_l[i], p->g_u[i], S->vl[i], S->vu[i], mu,
+                  &S->dvl[i], &S->dvu[i]);
 }
 
 /* ---- merit quantities ---------------------------------------------------------------- */
@@ -1223,34 +1221,32 @@ static double dphi(const nat *S, double mu)
     return d;
 }
 
+/* fraction to the boundary of one quantity x in [lo, hi] (flags fl) along dx, given
+   the smallest step a so far */
+static double frac_one(unsigned fl, double x, double dx, double lo, double hi, double tau,
+                       double a)
+{
+    if ((fl & F_LO) && dx < 0.0) {
+        double t = -tau * (x - lo) / dx;
+        if (t < a) a = t;
+    }
+    if ((fl & F_UP) && dx > 0.0) {
+        double t = tau * (hi - x) / dx;
+        if (t < a) a = t;
+    }
+    return a;
+}
+
 /* largest alpha in (0, 1] with x + alpha dx >= (1 - tau)(x - bound) for every bound */
 static double frac_primal(const nat *S, double tau)
 {
     const skerry_nlp_problem *p = S->p;
     double a = 1.0;
     int i;
-    for (i = 0; i < S->n; i++) {
-        unsigned fl = S->vf[i];
-        if ((fl & F_LO) && S->dw[i] < 0.0) {
-            double t = -tau * (S->w[i] - p->w_l[i]) / S->dw[i];
-            if (t < a) a = t;
-        }
-        if ((fl & F_UP) && S->dw[i] > 0.0) {
-            double t = tau * (p->w_u[i] - S->w[i]) / S->dw[i];
-            if (t < a) a = t;
-        }
-    }
-    for (i = 0; i < S->m; i++) {
-        unsigned fl = S->rf[i];
-        if ((fl & F_LO) && S->ds[i] < 0.0) {
-            double t = -tau * (S->s[i] - p->g_l[i]) / S->ds[i];
-            if (t < a) a = t;
-        }
-        if ((fl & F_UP) && S->ds[i] > 0.0) {
-            double t = tau * (p->g_u[i] - S->s[i]) / S->ds[i];
-            if (t < a) a = t;
-        }
-    }
+    for (i = 0; i < S->n; i++)
+        a = frac_one(S->vf[i], S->w[i], S->dw[i], p->w_l[i], p->w_u[i], tau, a);
+    for (i = 0; i < S->m; i++)
+        a = frac_one(S->rf[i], S->s[i], S->ds[i], p->g_l[i], p->g_u[i], tau, a);
     return a;
 }
 
@@ -1322,22 +1318,25 @@ static err_parts opt_parts(const nat *S)
     return e;
 }
 
+/* the largest complementarity error |gap z - mu| of one quantity x in [lo, hi] and co */
+static double compl_max(unsigned fl, double x, double lo, double hi, double zl, double zu,
+                        double mu, double co)
+{
+    if (fl & F_LO) { double c = fabs((x - lo) * zl - mu); if (c > co) co = c; }
+    if (fl & F_UP) { double c = fabs((hi - x) * zu - mu); if (c > co) co = c; }
+    return co;
+}
+
 /* Ipopt's scaled optimality error for barrier mu from its mu-free parts. */
 static double opt_error(const nat *S, const err_parts *e, double mu)
 {
     const skerry_nlp_problem *p = S->p;
     double co = 0.0;
     int i;
-    for (i = 0; i < S->n; i++) {
-        unsigned fl = S->vf[i];
-        if (fl & F_LO) { double c = fabs((S->w[i] - p->w_l[i]) * S->zl[i] - mu); if (c > co) co = c; }
-        if (fl & F_UP) { double c = fabs((p->w_u[i] - S->w[i]) * S->zu[i] - mu); if (c > co) co = c; }
-    }
-    for (i = 0; i < S->m; i++) {
-        unsigned fl = S->rf[i];
-        if (fl & F_LO) { double c = fabs((S->s[i] - p->g_l[i]) * S->vl[i] - mu); if (c > co) co = c; }
-        if (fl & F_UP) { double c = fabs((p->g_u[i] - S->s[i]) * S->vu[i] - mu); if (c > co) co = c; }
-    }
+    for (i = 0; i < S->n; i++)
+        co = compl_max(S->vf[i], S->w[i], p->w_l[i], p->w_u[i], S->zl[i], S->zu[i], mu, co);
+    for (i = 0; i < S->m; i++)
+        co = compl_max(S->rf[i], S->s[i], p->g_l[i], p->g_u[i], S->vl[i], S->vu[i], mu, co);
     return fmax(e->du / e->sd, fmax(e->pr, co / e->sc));
 }
 
@@ -1516,6 +1515,21 @@ static void trial_point(nat *S, double a)
     for (i = 0; i < S->n; i++) if (S->vf[i] & F_FIX) S->wt[i] = S->p->w_l[i];
 }
 
+/* keep the bound multipliers of one quantity x in [lo, hi] within a factor
+   kappa_sigma of mu / gap */
+static void clip_mult(unsigned fl, double x, double lo, double hi, double mu, double *zl,
+                      double *zu)
+{
+    if (fl & F_LO) {
+        double d = x - lo;
+        *zl = fmax(fmin(*zl, KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
+    }
+    if (fl & F_UP) {
+        double d = hi - x;
+        *zu = fmax(fmin(*zu, KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
+    }
+}
+
 /* Take the trial point (wt, stt, gt, ft) with multiplier steps ay (constraints) and az
    (bounds), the bound multipliers then kept within a factor kappa_sigma of mu / gap. */
 static void accept_step(nat *S, double a, double ay, double az, double mu)
@@ -1530,28 +1544,10 @@ static void accept_step(nat *S, double a, double ay, double az, double mu)
     if (ay != 0.0) for (i = 0; i < S->m; i++) S->y[i] += ay * S->dy[i];
     for (i = 0; i < S->n; i++) { S->zl[i] += az * S->dzl[i]; S->zu[i] += az * S->dzu[i]; }
     for (i = 0; i < S->m; i++) { S->vl[i] += az * S->dvl[i]; S->vu[i] += az * S->dvu[i]; }
-    for (i = 0; i < S->n; i++) {
-        unsigned fl = S->vf[i];
-        if (fl & F_LO) {
-            double d = S->w[i] - p->w_l[i];
-            S->zl[i] = fmax(fmin(S->zl[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
-        }
-        if (fl & F_UP) {
-            double d = p->w_u[i] - S->w[i];
-            S->zu[i] = fmax(fmin(S->zu[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
-        }
-    }
-    for (i = 0; i < S->m; i++) {
-        unsigned fl = S->rf[i];
-        if (fl & F_LO) {
-            double d = S->s[i] - p->g_l[i];
-            S->vl[i] = fmax(fmin(S->vl[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
-        }
-        if (fl & F_UP) {
-            double d = p->g_u[i] - S->s[i];
-            S->vu[i] = fmax(fmin(S->vu[i], KAPPA_SIGMA * mu / d), mu / (KAPPA_SIGMA * d));
-        }
-    }
+    for (i = 0; i < S->n; i++)
+        clip_mult(S->vf[i], S->w[i], p->w_l[i], p->w_u[i], mu, &S->zl[i], &S->zu[i]);
+    for (i = 0; i < S->m; i++)
+        clip_mult(S->rf[i], S->s[i], p->g_l[i], p->g_u[i], mu, &S->vl[i], &S->vu[i]);
 }
 
 /* ---- feasibility restoration ------------------------------------------------------------
