@@ -21,7 +21,7 @@
 #define KAPPA_MU 0.2
 #endif
 #ifndef THETA_MU
-#define THETA_MU 1.5
+#define THETA_MU 3.0           /* Ipopt: 1.5; see nlp_native.h */
 #endif
 #define TAU_MIN 0.99
 #define S_MAX 100.0

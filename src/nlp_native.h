@@ -19,14 +19,21 @@
  *   the free block of P_0 are positive definite, which makes the reduced Hessian
  *   positive definite on the null space of the dynamics.
  *
- * Barrier update: monotone (Fiacco-McCormick) with Ipopt's defaults, mu_0 = 0.1,
- * chosen by measurement (bench_native, 61 scenarios): with them the native iterates
- * are Ipopt's own (the headline's 20 iterations agree to 9 digits), so both reach the
- * same local optimum (largest objective difference 4.4e-4 relative, 61/61 converged
- * and verified). mu_0 = 0.01 saved 5 % of the iterations (1252 vs 1323) and lowered
- * the median CPU ratio per map by 0.001-0.015, but left Ipopt's path: on one of the
- * unit OCPs (ferry) the objective then ended more than 1e-6 from Ipopt's. An adaptive
- * (Mehrotra) rule was not tried. The warm-start options of a replan (mu_init, bound_push, bound_frac,
+ * Barrier update: monotone (Fiacco-McCormick), mu_0 = 0.1 (the planner passes 1e-3
+ * for a solve from its warm start, as it does to Ipopt), each decrease to
+ * max(tol / 10, min(kappa_mu mu, mu^theta_mu)) with kappa_mu = 0.2 as Ipopt, but
+ * theta_mu = 3 instead of Ipopt's 1.5: from mu = 1e-3 the barrier goes straight to
+ * its last value (1e-7 at the planner's tol 1e-6) instead of through 3.2e-5 and
+ * 1.8e-7. Chosen by measurement (bench_native sweep, the native back end alone on all
+ * 61 scenarios, main at 5937076): 1182 -> 1138 iterations (-3.7 %), 61/61 converged
+ * and verified either way, objectives within 4.8e-9 relative of the theta_mu = 1.5
+ * ones (an earlier sweep: 1.5 / 2 / 3 took 1194 / 1172 / 1144 iterations). With 1.5
+ * the native iterates were Ipopt's own (headline to 9 digits); with 3 they leave
+ * Ipopt's path after the first decrease and still end at the same optimum. mu_0 = 0.01
+ * instead of 0.1 saved 5 % of the iterations from Ipopt's defaults but moved the ferry
+ * unit OCP's objective more than 1e-6 from Ipopt's; an adaptive (Mehrotra) rule was not
+ * tried: with the warm start's mu_0 = 1e-3 only two or three barrier values are left
+ * to save. The warm-start options of a replan (mu_init, bound_push, bound_frac,
  * slack_bound_push, slack_bound_frac in opt->extra_options) are honoured.
  *
  * Feasibility restoration: when the filter line search finds no acceptable step, a

@@ -707,6 +707,7 @@ static void test_native_ctx_uses_its_buffer_and_clock(void **state)
 static void test_extra_options(void **state)
 {
     fixture *fx = malloc(sizeof *fx);
+    double *w1;
     skerry_nlp_options o;
     skerry_nlp_result r1, r2;
     (void)state;
@@ -716,11 +717,15 @@ static void test_extra_options(void **state)
     opts(&o);
     o.extra_options = "print_level 5\nlinear_solver ma27\n";
     assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r1), SKERRY_OK);
+    w1 = malloc(sizeof(double) * (size_t)fx->prob.n);
+    assert_non_null(w1);
+    memcpy(w1, fx->prob.w0, sizeof(double) * (size_t)fx->prob.n);
     make_fixture(fx, 0, 12, 2, 2, 0);
     build(fx);
     o.extra_options = "mu_init 1e-3\nbound_push 1e-4 # comment\nbound_frac 1e-4\n";
     assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r2), SKERRY_OK);
-    assert_true(r1.iterations != r2.iterations);
+    /* the options were taken: another path (other bits), the same optimum */
+    assert_true(memcmp(w1, fx->prob.w0, sizeof(double) * (size_t)fx->prob.n) != 0);
     assert_true(fabs(r1.objective - r2.objective) <= 1e-6 * fabs(r1.objective));
     o.extra_options = "mu_init -1\n";
     assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r2), SKERRY_E_ARG);
@@ -728,6 +733,7 @@ static void test_extra_options(void **state)
     assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r2), SKERRY_E_ARG);
     o.extra_options = "mu_init abc\n";
     assert_int_equal(skerry_nlp_backend_native()->solve(NULL, &fx->prob, &o, &r2), SKERRY_E_ARG);
+    free(w1);
     free(fx);
 }
 

@@ -298,6 +298,20 @@ static int all_scenarios(bench_t *b, int native_only)
     return 0;
 }
 
+/* the 1, 5 and 15 minute load averages (Linux /proc/loadavg), to print beside the
+   times; "unknown" elsewhere */
+static void print_load(const char *when)
+{
+    char buf[128] = "unknown";
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (f) {
+        if (!fgets(buf, sizeof buf, f)) strcpy(buf, "unknown");
+        fclose(f);
+    }
+    buf[strcspn(buf, "\n")] = '\0';
+    printf("load average %s: %s\n", when, buf);
+}
+
 int main(int argc, char **argv)
 {
     bench_t b;
@@ -314,6 +328,7 @@ int main(int argc, char **argv)
     b.ri.be.solve = rec_solve; b.ri.be.ctx = &b.ri; b.ri.inner = skerry_nlp_backend_ipopt();
     b.rn.be.solve = rec_solve; b.rn.be.ctx = &b.rn; b.rn.inner = &b.nat.backend;
     printf("# bench_native: native interior-point back end vs Ipopt, interleaved\n\n");
+    print_load("at the start");
     if (argc == 2 && strcmp(argv[1], "sweep") == 0) {
         rc = all_scenarios(&b, 1);
     } else if (argc >= 3) {
@@ -324,6 +339,7 @@ int main(int argc, char **argv)
         rc = one(&b, "maps/stavanger_north_osm_clean.geojson", "paper", quick ? 3 : HEAD_RUNS, 0);
         if (!quick && rc == 0) rc = all_scenarios(&b, 0);
     }
+    print_load("at the end");
     if (b.loaded) geojson_free(&b.gm);
     free(b.buf);
     free(b.work);
