@@ -134,6 +134,9 @@ expect_fail "start equals goal" 2 "start .* and goal .* are 0 m apart; they must
 printf 'base telemetron\nX_max_N 1e300\n' >"$T/thrust.vessel"
 expect_fail "absurd thrust limit" 2 "thrust.vessel: thrust limits X -6550..1e\\+300 N.* beyond what plan_cli accepts" \
   --map "$MAP" --start "$START" --goal "$GOAL" --vessel "$T/thrust.vessel" --json "$T/o/j.json"
+printf 'base telemetron\nX_max_N 2e6\n' >"$T/accel.vessel"
+expect_fail "surge acceleration beyond 2 g" 2 "accel.vessel: full thrust 2e\\+06 N over the surge mass M\\[0\\] = 3980 kg is 502.5.* m/s\\^2, beyond the 20 m/s\\^2 \\(2 g\\)" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --vessel "$T/accel.vessel" --json "$T/o/j.json"
 # input bytes in messages: escaped, quoted excerpts cut short
 long=$(head -c 3000 /dev/zero | tr '\0' 'C')
 expect_fail "a 3000-byte argument is cut in the message" 2 "^plan_cli: --dd: 'C{40}\\.\\.\\.' is not a number$" \
@@ -325,7 +328,8 @@ else
 fi
 
 rm -rf "$T/o"; mkdir -p "$T/o"
-run --map "$MAP" --scenario paper --json "$T/o/s3.json" --svg "$T/o/s3.svg"
+# --budget 0: the outcome (verified) must not depend on the machine's load
+run --map "$MAP" --scenario paper --budget 0 --json "$T/o/s3.json" --svg "$T/o/s3.svg"
 if [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; then
   ok "--scenario paper (steps 3): exit $rc"
   check_json "--steps 3" "$T/o/s3.json" $TOP kind nodes time_ms length_m iterations solver_status callback_ms
@@ -338,7 +342,7 @@ fi
 
 # the native NLP back end: same scenario, verified, the JSON names it; a bad value fails
 rm -rf "$T/o"; mkdir -p "$T/o"
-run --map "$MAP" --scenario paper --backend native --json "$T/o/n3.json"
+run --map "$MAP" --scenario paper --backend native --budget 0 --json "$T/o/n3.json"
 if [ "$rc" -eq 0 ] && grep -q '"verified": true' "$T/o/n3.json" &&
    grep -q '"backend": "native"' "$T/o/n3.json" &&
    printf '%s' "$err" | grep -q 'native iterations (native: optimal solution found)'; then
@@ -350,7 +354,7 @@ expect_fail "bad --backend" 2 "--backend: 'mumps' is not ipopt or native" \
   --map "$MAP" --scenario paper --backend mumps
 
 rm -rf "$T/o"; mkdir -p "$T/o"
-run --map "$T/square.map" --start -800,-800,45 --goal 800,800 --quiet --json "$T/o/sq.json" \
+run --map "$T/square.map" --start -800,-800,45 --goal 800,800 --quiet --budget 0 --json "$T/o/sq.json" \
   --svg "$T/o/sq.svg" --csv "$T/o/sq.csv"
 if { [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; } && grep -q '"verified": true' "$T/o/sq.json" &&
    ! grep -q 'OpenStreetMap' "$T/o/sq.svg"; then
@@ -409,7 +413,7 @@ else
 fi
 
 run --map "$MAP" --scenario paper --steps 2 --quiet --svg "$T/o/gr.svg" --graticule yes
-[ "$rc" -eq 0 ] && grep -q "59.0500°N" "$T/o/gr.svg" && ok "--graticule yes: plan SVG with lat/lon lines" ||
+[ "$rc" -eq 0 ] && grep -q "59.0500°N" "$T/o/gr.svg" && ! grep -q "NOAA" "$T/o/gr.svg" && ok "--graticule yes: plan SVG with lat/lon lines, no chart note" ||
   bad "--graticule" "exit $rc: $err"
 
 
@@ -466,9 +470,22 @@ if [ -n "$CHART" ]; then
   else
     bad "chart route blocked by depth" "exit $rc: $err"
   fi
-  # map2c on an exported chart (draft 2.0 m + 0.5 m), scenario s16 of the chart's file
-  run --map "$CHART" --draft 2.0 --under-keel 0.5 --export-map "$T/chart.txt" --quiet
-  if [ "$rc" -eq 0 ]; then map2c_case chart "$T/chart.txt" "$T/chart.txt" "$(dirname "$(dirname "$CHART")")/scenarios.json" s16
+  # a plan on the chart (s16, step 1): its SVG shades the depth areas under the no-go
+  # set, with the depth legend and the NOAA note; the same run's --export-map (with the
+  # note) goes to map2c
+  SCEN="$(dirname "$(dirname "$CHART")")/scenarios.json"
+  NOAA='Source: NOAA ENC data; not an official NOAA ENC. Not for navigation.'
+  run --map "$CHART" --draft 2.0 --under-keel 0.5 --scenarios "$SCEN" --scenario s16 --steps 1 --quiet \
+    --svg "$T/p16.svg" --export-map "$T/chart.txt"
+  nd=$(grep -c 'fill-rule="evenodd" stroke="#7aa6cf" stroke-width="0.3"' "$T/p16.svg" 2>/dev/null)
+  if [ "$rc" -eq 0 ] && grep -q '</svg>' "$T/p16.svg" && grep -qF "$NOAA" "$T/p16.svg" &&
+     grep -q '>no-go (&lt; 2.50 m)<' "$T/p16.svg" && grep -q '>10-20 m<' "$T/p16.svg" && [ "${nd:-0}" -ge 2 ] &&
+     grep -qF "# $NOAA" "$T/chart.txt"; then
+    ok "chart plan SVG: $nd depth areas shaded under the no-go set, depth legend, NOAA note"
+  else
+    bad "chart plan SVG" "exit $rc, $nd depth areas: $(printf '%s' "$err" | tail -c 300)"
+  fi
+  if [ "$rc" -eq 0 ]; then map2c_case chart "$T/chart.txt" "$T/chart.txt" "$SCEN" s16
   else bad "chart --export-map" "exit $rc: $err"; fi
 else
   echo "skip chart CLI test: US4MD81M not found in \$SKERRY_CHARTS_DIR, ../shared/charts or ../../shared/charts"

@@ -32,6 +32,8 @@
 #define CLI_MAX_THRUST_N 1.0e7    /* |X_min_N|, X_max_N of a vessel file (the largest
                                      ships' propulsion is a few MN) */
 #define CLI_MAX_MOMENT_NM 1.0e9   /* |N_min_Nm|, N_max_Nm of a vessel file */
+#define CLI_MAX_ACCEL_MPS2 20.0   /* full-thrust surge acceleration max(X_max_N, -X_min_N)
+                                     / M[0] (the planner's SK_VESSEL_MAX_ACCEL_MPS2) */
 
 /* Exit codes (documented in --help and README). */
 enum {
@@ -1178,6 +1180,8 @@ int main(int argc, char **argv)
         return EXIT_INPUT;
     }
     if (chart.desc.npts > 0 && !o.quiet) cx_print_layers(&chart);
+    o.cx.map_credit = map.osm_credit ? "Map data (c) OpenStreetMap contributors, ODbL 1.0."
+                                     : NULL;   /* into --export-map (cli_charts.c) */
     if (!o.scenario && !o.has_start && !o.has_goal) {   /* map only (cli_charts.c) */
         code = cx_map_only(&o.cx, &map.desc, &chart, map.name, o.svg,
                            map.osm_credit ? "\xc2\xa9 OpenStreetMap contributors" : NULL);
@@ -1297,6 +1301,17 @@ int main(int argc, char **argv)
                       CLI_MAX_MOMENT_NM);
             cli_map_free(&map);
             return EXIT_USAGE;
+        }
+        {   /* the planner's surge-acceleration limit (src/vessel.h), before any work */
+            double f = vp.X_max_N > -vp.X_min_N ? vp.X_max_N : -vp.X_min_N;
+            if (!(f <= CLI_MAX_ACCEL_MPS2 * vp.M[0])) {
+                fail_line("--vessel %s: full thrust %g N over the surge mass M[0] = %g kg is "
+                          "%g m/s^2, beyond the %g m/s^2 (2 g) a surface vessel reaches "
+                          "(the planner's limit)", o.vessel, f, vp.M[0], f / vp.M[0],
+                          CLI_MAX_ACCEL_MPS2);
+                cli_map_free(&map);
+                return EXIT_USAGE;
+            }
         }
         vessel.params = &vp;
         st.vessel = &vessel;
@@ -1603,6 +1618,7 @@ int main(int argc, char **argv)
                 wr = out_write_geojson(j->f.f, &gi);
             } else if (k == 2) {
                 svg_scene sc;
+                svg_layer ul;   /* a chart's depth areas under the land (cli_charts.h) */
                 memset(&sc, 0, sizeof sc);
                 sc.map = &md;
                 sc.rm_nodes = rn; sc.rm_n = rnn; sc.rm_edges = re; sc.rm_ne = rne;
@@ -1617,6 +1633,7 @@ int main(int argc, char **argv)
                 sc.credit = map.osm_credit ? "\xc2\xa9 OpenStreetMap contributors" : NULL;
                 sc.traj_label = traj_label;
                 sc.graticule = o.cx.graticule;   /* --graticule yes */
+                if (cx_svg_underlay(map.chart, &ul)) sc.underlay = &ul;
                 wr = svg_write_map(j->f.f, &sc);
             } else if (k == 3) {
                 wr = svg_write_plot(j->f.f, &res, title, sub, traj_label);
