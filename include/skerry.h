@@ -118,6 +118,15 @@ typedef struct skerry_limits {
                                (about 14 KB more per interval); default 0 on hosts
                                (Ipopt), 1 in bare-metal builds (SKERRY_NO_HOST). Without
                                it the native back end gets what the pool has left. */
+    /* Set by skerry_memsize_for only (leave them as skerry_limits_default sets them,
+       0): the pool bytes of the map region of one map and of steps 1-2 of one
+       request, measured, and a seal over all the fields above. With a valid seal
+       skerry_memsize counts them instead of the per-item allowances of the limits
+       (the promise of no SKERRY_E_NOMEM then holds for that map and request);
+       otherwise they are ignored, so limits filled field by field keep the
+       allowances. */
+    size_t map_bytes, steps12_bytes;
+    unsigned long steps12_seal;
 } skerry_limits;
 
 /* Which limit ran out (skerry_info.limit, with SKERRY_E_CAPACITY or SKERRY_E_NOMEM). */
@@ -136,7 +145,11 @@ typedef enum skerry_limit {
 const char *skerry_limit_name(skerry_limit l);
 
 void skerry_limits_default(skerry_limits *lim);
-/* Bytes skerry_create() needs for these limits; 0 if the limits are invalid. */
+/* Bytes skerry_create() needs for these limits; 0 if the limits are invalid. A plan
+   within the limits never runs out of a pool of that size (SKERRY_E_NOMEM): the
+   sizes of the previous-plan slots, of step 3 and of the native back end's work are
+   derived from the modules' layouts for the largest case the limits allow; the map
+   region and steps 1-2 are per-item allowances (README, "Memory"). */
 size_t skerry_memsize(const skerry_limits *lim);
 
 /* ---- port layer (see skerry_port.h) ----------------------------------- */
@@ -229,6 +242,10 @@ typedef enum skerry_roadmap_kind {
 /* The step-3 back end's options in one struct (skerry_settings.backend_options).
    A field left 0 (NULL) takes the 0.1 field of skerry_settings named beside it, so
    code written for 0.1 keeps working; a non-zero field here wins. */
+/* Longest text of back-end option lines (ipopt_options, backend_options.
+   extra_options) a plan accepts, bytes without the terminating 0; longer is
+   SKERRY_E_ARG (the pool holds a copy: skerry_memsize counts this much). */
+#define SKERRY_OPTIONS_MAX 4096
 typedef struct skerry_backend_options {
     int max_iter;               /* iteration cap, 1 .. 1000000; 0: ipopt_max_iter */
     int print_level;            /* back-end print level, 0 .. 12; 0: verbose */
@@ -402,6 +419,19 @@ typedef struct skerry_info {
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
                           const skerry_pose *goal, const skerry_settings *s,
                           skerry_result *res, skerry_info *info);
+
+/* Limits and pool fitted to one request: runs steps 1-2 of (start, goal, s) on the
+   map loaded in p (as a plan call with steps <= 2: the last call's results are gone,
+   the previous plan for skerry_replan stays) and lowers each limit of p to what this
+   plan needs: map vertices and rings to the map's, generators and roadmap nodes to
+   those the roadmap needs (built-in roadmaps), max_intervals to the warm-start grid's
+   and step 3's need (max_path stays: the refinement's buffers follow it). *fitted
+   gets those limits and *bytes = skerry_memsize(fitted): a planner created with them
+   in a buffer of *bytes plans this request as p does, with the same result. The
+   plan's status when steps 1-2 do not succeed (*bytes = 0). */
+skerry_status skerry_memsize_for(skerry_planner *p, const skerry_pose *start,
+                                 const skerry_pose *goal, const skerry_settings *s,
+                                 skerry_limits *fitted, size_t *bytes);
 
 /* ---- replanning --------------------------------------------------------------
    An autopilot asks again while underway: skerry_replan plans from the vessel's

@@ -25,6 +25,12 @@ void *sk_arena_calloc(sk_arena *a, size_t count, size_t size);
 size_t sk_arena_mark(const sk_arena *a);
 void sk_arena_reset(sk_arena *a, size_t mark);
 size_t sk_arena_free_bytes(const sk_arena *a);
+/* What one allocation of n bytes takes from the pool (alignment included): the unit
+   of every memory bound (skerry_memsize and the modules' *_bytes functions). */
+static inline size_t sk_arena_block(size_t n)
+{
+    return n == 0 ? SK_ALIGN : (n + (SK_ALIGN - 1)) & ~(size_t)(SK_ALIGN - 1);
+}
 
 /* typed helpers: count elements of type T; NULL on overflow or exhaustion */
 #define SK_NEW(a, T, count) ((T *)sk_arena_alloc((a), sk_arena_bytes(sizeof(T), (size_t)(count))))

@@ -362,3 +362,11 @@ skerry_status sk_corridor_build_ex(sk_corridor *c, sk_edge_index *ix, const sk_v
     c->hs_start[npts] = c->nhs;
     return SKERRY_OK;
 }
+
+size_t sk_corridor_bytes(size_t npts, int max_hs_per_pt, size_t map_edges)
+{
+    size_t cap = npts * (size_t)(max_hs_per_pt + 4), e = map_edges > 0 ? map_edges : 1;
+    return sk_arena_block(sizeof(int) * (npts + 1)) + sk_arena_block(sizeof(double) * 2 * cap) +
+           sk_arena_block(sizeof(double) * cap) + sk_arena_block(npts) +
+           sk_arena_block(sizeof(double) * npts) + 2 * sk_arena_block(sizeof(int) * e);
+}

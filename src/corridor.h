@@ -77,6 +77,10 @@ skerry_status sk_corridor_build_ex(sk_corridor *c, sk_edge_index *ix, const sk_v
                                    int npts, double clearance_m, double trust_m,
                                    int max_hs_per_pt, int node_stride, sk_arena *a);
 
+/* Arena bytes sk_corridor_build_ex takes at most for npts points, max_hs_per_pt and
+   a map of map_edges edges (the same arrays, alignment included). */
+size_t sk_corridor_bytes(size_t npts, int max_hs_per_pt, size_t map_edges);
+
 /* Max over the halfspaces of point k of a.p - b (<= 0: p satisfies the corridor). */
 double sk_corridor_violation(const sk_corridor *c, int k, sk_vec2 p);
 #endif

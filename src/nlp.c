@@ -1022,3 +1022,23 @@ int sk_nlp_evaluate(sk_nlp *nlp, const double *w, sk_nlp_report *rep)
     rep->final_speed_mps = sqrt(xN[3] * xN[3] + xN[4] * xN[4] + xN[5] * xN[5]);
     return 0;
 }
+
+size_t sk_nlp_bytes(size_t N, size_t NS, size_t S_max, size_t m)
+{
+    size_t n = 8 * N + 6, D = sizeof(double), I = sizeof(int), nS = S_max > 0 ? S_max - 1 : 0;
+    size_t b = sk_arena_block(sizeof(sk_nlp));
+    b += 2 * sk_arena_block(I * (N + 1));                      /* row_start, jac_start */
+    b += 3 * sk_arena_block(D * n);                            /* w_l, w_u, w0 */
+    b += 2 * sk_arena_block(D * 8 * N) + 2 * sk_arena_block(N); /* z_val, z_tan; flags */
+    b += 2 * sk_arena_block(D * m);                            /* g_l, g_u */
+    b += sk_arena_block(D * 6 * N) + 2 * sk_arena_block(D * N);  /* xend; q, en */
+    b += sk_arena_block(D * (2 * NS + 1));                     /* pos: 2 (S-1) N + 1 */
+    b += sk_arena_block(D * 36 * N) + sk_arena_block(D * 6 * N); /* Jx, Jq */
+    b += sk_arena_block(D * (12 * NS + 1));                    /* Jpos */
+    b += sk_arena_block(D * SK_ST * 4 * S_max);                /* st */
+    b += 2 * sk_arena_block(D * (2 * nS + 1)) + sk_arena_block(D * (12 * nS + 1));
+    b += sk_arena_block(D * 4 * NS * SK_ST);                   /* the stage cache */
+    b += sk_arena_block(D * 6 * (N + 1)) + sk_arena_block(D * 2 * N);  /* guess scratch */
+    b += sk_arena_block(I * (N + 1)) + sk_arena_block(I * N);  /* stage_x, stage_dyn */
+    return b;
+}

@@ -122,6 +122,10 @@ skerry_status sk_nlp_build(const sk_nlp_setup *setup, sk_arena *a, sk_nlp **out,
 int sk_nlp_substeps(const sk_nlp *nlp);
 int sk_nlp_has_stage_cache(const sk_nlp *nlp);
 size_t sk_nlp_stage_cache_bytes(int N, int S);
+/* Arena bytes sk_nlp_build takes at most (stage cache and the guess scratch included)
+   for at most N intervals, N*S <= NS substep points, S <= S_max substeps and m rows:
+   the same arrays, alignment included. */
+size_t sk_nlp_bytes(size_t N, size_t NS, size_t S_max, size_t m);
 int sk_nlp_N(const sk_nlp *nlp);
 /* Rows of g for corridor point pt = k S + j (those of its halfspaces that are not
    turned into variable bounds); 0 for the unconstrained points 0 and N S. */

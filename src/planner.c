@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
-/* The planner's lifecycle: status strings, limits and memory sizing, creation in the
-   caller's buffer, the port clock and log, default settings.
+/* The planner's lifecycle: status strings, creation in the caller's buffer, the port
+   clock and log, default settings (limits and memory sizing: planner_mem.c).
 
    The rest of the planner, by concern (each object links only what it uses, and
    no two need each other):
+     planner_mem.c    limits, skerry_memsize
+     planner_fit.c    skerry_memsize_for
      planner_map.c    loading a map, map queries, the last roadmap
      planner_plan.c   skerry_plan: request checks, the step sequence, final status
      planner_ctx.c    the plan context: vessel, limit names, samples
@@ -13,8 +15,6 @@
      planner_verify.c verification of step 3's answers (host or portable) */
 #include "planner_int.h"
 #include "common.h"
-#include "nlp.h"
-#include "nlp_native.h"
 #include <stdint.h>
 #include <string.h>
 
@@ -83,99 +83,6 @@ void skerry_error_clear(skerry_error *e)
     e->feature = -1;
     e->ring = -1;
     e->vertex = -1;
-}
-
-/* ---- limits and memory ---------------------------------------------------------
-
-   Memory formula (all sizes in bytes; each constant is a per-item allowance of one
-   limit that covers every module's arrays plus their scratch):
-
-     memsize = sizeof(planner) + SK_ALIGN                    (struct + alignment slack)
-             + SK_MEM_FIXED                                  (small fixed allocations)
-             + V * SK_MEM_PER_VERTEX + R * SK_MEM_PER_RING   (map region)
-             + G * SK_MEM_PER_GENERATOR + N * SK_MEM_PER_NODE
-             + P * SK_MEM_PER_WAYPOINT + I * SK_MEM_PER_INTERVAL   (plan work)
-
-   with V = max_map_vertices, R = max_map_rings, G = max_generators, N = max_nodes,
-   P = max_path, I = max_intervals. Each allowance covers the measured high-water
-   per item with a margin (the measurements: docs/benchmarks.md, "Memory").
-   The planner enforces what the formula assumes: a grid has at most max_nodes
-   cells, and step 3 at most 4 * max_intervals constrained substep points
-   (SK_SUBSTEPS_PER_INTERVAL_BUDGET): beyond them SKERRY_E_CAPACITY names the limit. */
-#define SK_MEM_FIXED          ((size_t)256 * 1024)
-#define SK_MEM_PER_VERTEX     ((size_t)160)
-#define SK_MEM_PER_RING       ((size_t)160)
-#define SK_MEM_PER_GENERATOR  ((size_t)224)
-#define SK_MEM_PER_NODE       ((size_t)288)
-#define SK_MEM_PER_WAYPOINT   ((size_t)320)
-#define SK_MEM_PER_INTERVAL   ((size_t)12 * 1024)
-
-/* Upper bound of any single limit: keeps every count*size product far from int and
-   size_t overflow inside the modules. */
-#define SK_LIMIT_MAX (1 << 24)
-
-void skerry_limits_default(skerry_limits *lim)
-{
-    if (!lim) return;
-    /* Fits the biggest bundled map (froya_skerries raw: 21.4k vertices, 3.8k
-       polygons) and a 50 m grid over Stavanger north (17.2 x 16.7 km: 115k cells). */
-    lim->max_map_vertices = 65536;
-    lim->max_map_rings = 8192;
-    lim->max_generators = 65536;
-    lim->max_nodes = 131072;
-    lim->max_path = 4096;
-    lim->max_intervals = 2048;
-#ifdef SKERRY_NO_HOST
-    lim->native_nlp = 1;
-#else
-    lim->native_nlp = 0;
-#endif
-}
-
-static int limits_valid(const skerry_limits *lim)
-{
-    if (!lim) return 0;
-    if (lim->max_map_vertices < 4 || lim->max_map_vertices > SK_LIMIT_MAX) return 0;
-    if (lim->max_map_rings < 1 || lim->max_map_rings > SK_LIMIT_MAX) return 0;
-    if (lim->max_generators < 3 || lim->max_generators > SK_LIMIT_MAX) return 0;
-    if (lim->max_nodes < 2 || lim->max_nodes > SK_LIMIT_MAX) return 0;
-    if (lim->max_path < 2 || lim->max_path > SK_LIMIT_MAX) return 0;
-    if (lim->max_intervals < 0 || lim->max_intervals > SK_LIMIT_MAX) return 0;
-    return 1;
-}
-
-/* a += n * per, 0 on overflow */
-static int add_mul(size_t *a, size_t n, size_t per)
-{
-    if (per != 0 && n > ((size_t)-1 - *a) / per) return 0;
-    *a += n * per;
-    return 1;
-}
-
-size_t skerry_memsize(const skerry_limits *lim)
-{
-    size_t s = sizeof(skerry_planner) + SK_ALIGN + SK_MEM_FIXED;
-    if (!limits_valid(lim)) return 0;
-    if (!add_mul(&s, (size_t)lim->max_map_vertices, SK_MEM_PER_VERTEX)) return 0;
-    if (!add_mul(&s, (size_t)lim->max_map_rings, SK_MEM_PER_RING)) return 0;
-    if (!add_mul(&s, (size_t)lim->max_generators, SK_MEM_PER_GENERATOR)) return 0;
-    if (!add_mul(&s, (size_t)lim->max_nodes, SK_MEM_PER_NODE)) return 0;
-    if (!add_mul(&s, (size_t)lim->max_path, SK_MEM_PER_WAYPOINT)) return 0;
-    if (!add_mul(&s, (size_t)lim->max_intervals, SK_MEM_PER_INTERVAL)) return 0;
-    if (lim->native_nlp && lim->max_intervals > 0) {
-        /* the native back end's work memory for the largest NLP step 3 builds:
-           derived from its own layout (sk_native_work_bound) */
-        const int rows = SK_SUBSTEPS_PER_INTERVAL_BUDGET * (SK_CORRIDOR_MAX_HS + 4);
-        size_t w = sk_native_work_bound(lim->max_intervals, SK_NLP_NX, SK_NLP_NU,
-                                        rows + SK_NLP_NX, rows * (SK_NLP_NX + SK_NLP_NU)
-                                        + SK_NLP_NX * (SK_NLP_NX + SK_NLP_NU + 1));
-        if (w == 0 || w > (size_t)-1 - s) return 0;
-        s += w;
-    }
-    /* the previous plan's two slots (replanning; src/replan.h), exact */
-    if (lim->max_intervals > 0 &&
-        !add_mul(&s, 2, sk_prev_slot_bytes(lim->max_intervals) + 2 * SK_ALIGN)) return 0;
-    return s;
 }
 
 skerry_status skerry_create(const skerry_limits *lim, void *buf, size_t size,

@@ -55,6 +55,12 @@ struct skerry_planner {
     int prev_cur;           /* the slot holding the previous plan (if its valid) */
     unsigned map_gen;       /* counts map loads: a plan on another map does not apply */
     size_t work_mark;       /* end of the map region and the slots */
+    /* the loaded map's description (skerry_memsize_for fits the limits to it) */
+    int map_desc_npts, map_desc_nrings;
+    /* what the last plan call needed of the limits (skerry_memsize_for): generators,
+       roadmap nodes (built-in roadmaps), and the warm-start grid's interval cap that
+       leaves the grid as it is */
+    struct { int generators, nodes, intervals; } need;
 };
 
 /* Time from the port clock, 0 without a clock. */

@@ -93,6 +93,8 @@ static skerry_status build_from_desc(skerry_planner *p, const skerry_map_desc *d
         unload(p);
         return SKERRY_E_CAPACITY;
     }
+    p->map_desc_npts = d->npts;
+    p->map_desc_nrings = d->nrings;
     st = sk_map_build(&p->map, &p->arena, d, err);
     if (st != SKERRY_OK) { unload(p); return st; }
     st = sk_edge_index_build(&p->ix, &p->map, &p->arena);

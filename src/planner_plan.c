@@ -18,6 +18,16 @@ static int pose_finite(const skerry_pose *q)
            sk_finite(q->u_mps) && sk_finite(q->v_mps) && sk_finite(q->r_radps);
 }
 
+/* 1 if text is NULL or at most max bytes long */
+static int text_fits(const char *text, size_t max)
+{
+    size_t k;
+    if (!text) return 1;
+    for (k = 0; k <= max; k++)
+        if (text[k] == '\0') return 1;
+    return 0;
+}
+
 static int settings_valid(const skerry_settings *s)
 {
     if (s->roadmap != SKERRY_ROADMAP_VORONOI && s->roadmap != SKERRY_ROADMAP_GRID &&
@@ -44,6 +54,9 @@ static int settings_valid(const skerry_settings *s)
     if (s->backend_options.max_iter < 0 || s->backend_options.max_iter > 1000000) return 0;
     if (s->backend_options.print_level < 0 || s->backend_options.print_level > 12) return 0;
     if (s->backend_options.lbfgs != 0 && s->backend_options.lbfgs != 1) return 0;
+    if (!text_fits(s->ipopt_options, SKERRY_OPTIONS_MAX) ||
+        !text_fits(s->backend_options.extra_options, SKERRY_OPTIONS_MAX))
+        return 0;
     if (s->roadmap_builder && !s->roadmap_builder->build) return 0;
     if (s->backend && !s->backend->solve) return 0;
     if (s->vessel && !s->vessel->params) return 0;
@@ -57,6 +70,7 @@ static void reset_work(skerry_planner *p)
     p->rm_valid = 0;
     if (p->has_map) sk_arena_reset(&p->arena, p->work_mark);
     p->arena.high = p->arena.used;
+    memset(&p->need, 0, sizeof p->need);
     p->arena.allocs = 0;
     p->arena.failed = 0;
 }

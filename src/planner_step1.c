@@ -155,6 +155,18 @@ static skerry_status build_roadmap(sk_plan_ctx *c, sk_roadmap *rm)
     if (st == SKERRY_E_CAPACITY && info->limit == SKERRY_LIMIT_NONE) {
         sk_plan_set_limit(info, rm->capacity_limit != SKERRY_LIMIT_NONE ? rm->capacity_limit : SKERRY_LIMIT_NODES);
     }
+    if (st == SKERRY_OK && !s->roadmap_builder) {
+        /* what this roadmap needed of the limits (skerry_memsize_for) */
+        int nodes = rm->nn + 2;
+        if (s->roadmap == SKERRY_ROADMAP_GRID) {
+            double cells = ceil((p->map.bmax.x - p->map.bmin.x) / s->dd_m) *
+                           ceil((p->map.bmax.y - p->map.bmin.y) / s->dd_m);
+            if (cells > (double)nodes) nodes = (int)cells;
+        } else if (rm->generators > p->need.generators) {
+            p->need.generators = rm->generators;
+        }
+        if (nodes > p->need.nodes) p->need.nodes = nodes;
+    }
     return st;
 }
 

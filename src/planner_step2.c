@@ -8,6 +8,7 @@
    in every geometric step (start/goal check, roadmap, refinement, warm-start arcs). */
 #include "planner_steps.h"
 #include "refine.h"
+#include <math.h>
 #include <string.h>
 
 #define SK_DT_NOM_S 5.0             /* default shooting interval, s */
@@ -98,6 +99,9 @@ static skerry_status warmstart_params(const sk_plan_ctx *c, sk_ws_params *wp,
         t_est = s->t_max_s > 0.0 ? s->t_max_s : c->info->refined_length_m / u_nom;
         wp->N = 0;
         if (t_est / SK_DT_NOM_S > (double)*cap) wp->dt_nom_s = t_est / (double)*cap;
+        else if (ceil(t_est / SK_DT_NOM_S) > (double)c->p->need.intervals)
+            /* the smallest cap that leaves this grid as it is (skerry_memsize_for) */
+            c->p->need.intervals = (int)ceil(t_est / SK_DT_NOM_S);
     }
     return SKERRY_OK;
 }
@@ -128,6 +132,7 @@ static skerry_status build_warmstart(sk_plan_ctx *c)
         return SKERRY_E_ARG;
     }
     if (ws->N > cap) { sk_plan_set_limit(info, lim_name); return SKERRY_E_CAPACITY; }
+    if (ws->N > p->need.intervals) p->need.intervals = ws->N;
     info->warmstart_cost = ws->cost;
     info->t_max_s = ws->t_max_s;
     info->intervals = ws->N;

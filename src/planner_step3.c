@@ -278,6 +278,9 @@ static skerry_status ocp_project(sk_plan_ctx *c, sk_ocp *o, const sk_projector *
     pb.c = proj_c; pb.jac = proj_jac; pb.w_l = prob->w_l; pb.w_u = prob->w_u;
     pb.weight = wt;
     sk_project_options_default(&po);
+    /* the caps skerry_memsize counts for (beyond them: no projection) */
+    po.max_annz_per_row = SK_PROJECT_NNZ_PER_ROW;
+    po.max_lnz_per_row = SK_PROJECT_NNZ_PER_ROW;
     if (p->has_port && p->port.now_s) { po.now_s = p->port.now_s; po.now_ctx = p->port.ctx; }
     memcpy(wsave, prob->w0, (size_t)prob->n * sizeof *wsave);
     memset(&pr, 0, sizeof pr);
@@ -375,6 +378,11 @@ static void budget_problem(sk_budget_nlp *bn, skerry_nlp_problem *q)
     q->hess_values = o->hess_values ? bn_hess_values : NULL;
     q->on_iteration = bn_iterate;
 }
+
+/* skerry's default option lines fit the room skerry_memsize counts for them */
+typedef char sk_option_defaults_fit[(sizeof SK_WARM_REPLAN_OPTIONS < SK_OPTION_LINES_DEFAULTS_MAX &&
+                                     sizeof SK_IPOPT_WARM_OPTIONS < SK_OPTION_LINES_DEFAULTS_MAX)
+                                    ? 1 : -1];
 
 static skerry_status ocp_solve(sk_plan_ctx *c, sk_ocp *o,
                                const struct skerry_nlp_backend *be, double reserve_s)

@@ -98,6 +98,15 @@ skerry_status sk_plan_tail(sk_plan_ctx *c);
    SKERRY_E_START / SKERRY_E_GOAL with info->detail otherwise. */
 skerry_status sk_plan_check_states(sk_plan_ctx *c);
 
+/* The pool's room for the back end's option lines: skerry's defaults (under 1024
+   bytes, checked in planner_step3.c) and the caller's (at most SKERRY_OPTIONS_MAX). */
+#define SK_OPTION_LINES_DEFAULTS_MAX 1024
+#define SK_OPTION_LINES_MAX (SK_OPTION_LINES_DEFAULTS_MAX + SKERRY_OPTIONS_MAX + 2)
+
+/* The seal skerry_memsize_for puts on fitted limits (planner_mem.c): a hash of
+   every field but the seal, never 0. */
+unsigned long sk_limits_seal(const skerry_limits *lim);
+
 /* ---- context helpers (planner_ctx.c) ---- */
 /* The vessel of the settings (or the built-in Telemetron), copied into the arena and
    prepared; SKERRY_E_ARG if its parameters are unusable. */

@@ -44,7 +44,16 @@ typedef struct sk_project_options {
     double reg_rel;      /* rho = reg_rel * max diag(J D J^T) (default 1e-12) */
     double (*now_s)(void *ctx);   /* optional monotonic clock for the report */
     void *now_ctx;
+    /* caps of the normal matrix J D J^T and its LDL factor, in entries per
+       constraint row (0: none): beyond them the run is SKERRY_E_CAPACITY before it
+       allocates them, so that sk_project_bytes() bounds its memory */
+    int max_annz_per_row, max_lnz_per_row;
 } sk_project_options;
+
+/* The caps the planner sets (both): the built-in NLP's normal matrix has at most 18
+   entries in a row (a defect row meets the rows of its own interval and the two next
+   to it), the headline's AMD factor 6.5 on average (docs/benchmarks.md, "Memory"). */
+#define SK_PROJECT_NNZ_PER_ROW 24
 
 typedef struct sk_project_report {
     int iterations;      /* Gauss-Newton steps taken */
@@ -65,6 +74,28 @@ static inline void sk_project_options_default(sk_project_options *o)
     o->reg_rel = 1e-12;
     o->now_s = NULL;
     o->now_ctx = NULL;
+    o->max_annz_per_row = 0;
+    o->max_lnz_per_row = 0;
+}
+
+/* Arena bytes a run takes at most for n variables, m rows, nnz Jacobian triplets
+   and the caps of opt (both > 0), alignment included: the same arrays as
+   src/host/project.c allocates. Inline for the memory sizing of bare-metal builds
+   (which run no projection but size the same way). */
+static inline size_t sk_project_bytes(size_t n, size_t m, size_t nnz, int annz_per_row,
+                                      int lnz_per_row)
+{
+    size_t annz = (size_t)annz_per_row * m, lnz = (size_t)lnz_per_row * m;
+    size_t nzoff = annz > m ? annz - m : 0, iwlen = nzoff + nzoff / 5 + 2 * m + 1;
+    size_t b = 0, I = sizeof(int), D = sizeof(double);
+    b += 6 * sk_arena_block(I * nnz) + sk_arena_block(D * nnz);     /* triplets, CSR, CSC */
+    b += 3 * sk_arena_block(I * (m + 1)) + sk_arena_block(I * (n + 1)); /* rp, Lp, Ap; cp */
+    b += 6 * sk_arena_block(I * m) + 7 * sk_arena_block(D * m);      /* P .. Pattern; Dl .. lam */
+    b += 5 * sk_arena_block(D * n) + sk_arena_block(n);              /* D .. best; frozen */
+    b += sk_arena_block(I * annz) + sk_arena_block(D * annz);       /* Ai, Ax */
+    b += 7 * sk_arena_block(I * m) + sk_arena_block(I * iwlen);     /* AMD workspace */
+    b += sk_arena_block(I * (lnz > 0 ? lnz : 1)) + sk_arena_block(D * (lnz > 0 ? lnz : 1));
+    return b;
 }
 
 /* Projects w (n values: the guess in, the projection out) onto c(w) = 0.

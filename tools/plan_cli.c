@@ -1374,6 +1374,29 @@ int main(int argc, char **argv)
             progress("map checked: %d land polygons, %d holes, %d vertices, %d duplicate "
                      "vertices repaired", mi.land_polygons, mi.holes, mi.vertices,
                      mi.repaired_duplicates);
+        if (attempt == 0 && !o.has_replan) {
+            /* fit the limits and the pool to this map and request (public API): a
+               planner in a pool of exactly skerry_memsize_for plans it the same way.
+               A replan may need more than the first plan (another route): sized from
+               the map's limits as before. */
+            skerry_limits fl;
+            size_t fbytes = 0;
+            if (skerry_memsize_for(pl, &start, &goal, &st, &fl, &fbytes) == SKERRY_OK &&
+                fbytes > 0 && fbytes < pool_size) {
+                void *fpool = malloc(fbytes);
+                skerry_planner *fp = NULL;
+                if (fpool && skerry_create(&fl, fpool, fbytes, &port, &fp) == SKERRY_OK &&
+                    skerry_set_map(fp, &map.desc, &merr) == SKERRY_OK) {
+                    free(pool);
+                    pool = fpool;
+                    pool_size = fbytes;
+                    pl = fp;
+                    lim = fl;
+                } else {
+                    free(fpool);
+                }
+            }
+        }
         if (attempt == 0) {
             progress("planning: %s roadmap, dd %g m, clearance %g m, steps 1-%d, pool %.1f MB",
                      st.roadmap == SKERRY_ROADMAP_GRID ? "grid" : "voronoi", st.dd_m,

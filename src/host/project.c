@@ -279,6 +279,7 @@ static skerry_status run(const sk_project_problem *pb, const sk_project_options 
     compress(n, nnz, w->cols, w->cp, w->cs);
     annz = pattern_pass(w, NULL, NULL, w->Flag);
     if (annz > 2147483647L) return SKERRY_E_CAPACITY;
+    if (o->max_annz_per_row > 0 && annz > (long)o->max_annz_per_row * m) return SKERRY_E_CAPACITY;
     w->Ap = SK_NEW(a, int, m + 1); w->Ai = SK_NEW(a, int, annz);
     w->Ax = SK_NEW(a, double, annz);
     if (!w->Ap || !w->Ai || !w->Ax) return SKERRY_E_NOMEM;
@@ -287,6 +288,8 @@ static skerry_status run(const sk_project_problem *pb, const sk_project_options 
     if (st != SKERRY_OK) return st;
     ldl_symbolic(m, w->Ap, w->Ai, w->Lp, w->Parent, w->Lnz, w->Flag, w->P, w->Pinv);
     rep->nnz_L = w->Lp[m];
+    if (o->max_lnz_per_row > 0 && (long)w->Lp[m] > (long)o->max_lnz_per_row * m)
+        return SKERRY_E_CAPACITY;
     w->Li = SK_NEW(a, int, w->Lp[m] > 0 ? w->Lp[m] : 1);
     w->Lx = SK_NEW(a, double, w->Lp[m] > 0 ? w->Lp[m] : 1);
     if (!w->Li || !w->Lx) return SKERRY_E_NOMEM;

@@ -25,6 +25,7 @@
    that needs more gets SKERRY_E_CAPACITY, which is one of the paths under test. */
 FZ_UNUSED static void fz_limits(skerry_limits *lim)
 {
+    memset(lim, 0, sizeof *lim);
     lim->max_map_vertices = 1024;
     lim->max_map_rings = 128;
     lim->max_generators = 2048;
@@ -144,6 +145,31 @@ FZ_UNUSED static skerry_status fz_plan(skerry_planner *p, uint64_t seed,
         if (skerry_get_roadmap(p, &nodes, &nn, &edges, &ne) != SKERRY_OK) abort();
         for (i = 0; i < 2 * ne; i++) if (edges[i] < 0 || edges[i] >= nn) abort();
     }
+#ifdef FZ_STRICT
+    if (st == SKERRY_OK) {
+        /* the same request in a pool of exactly skerry_memsize_for, by a planner of
+           the fitted limits: no SKERRY_E_NOMEM, the same answer */
+        double L = info.refined_length_m;
+        skerry_limits fl;
+        size_t bytes = 0;
+        skerry_map_desc md;
+        skerry_planner *fp = NULL;
+        unsigned char *fb;
+        skerry_error err;
+        skerry_status fs;
+        if (skerry_memsize_for(p, &a, &g, &s, &fl, &bytes) != SKERRY_OK || bytes == 0) abort();
+        fb = (unsigned char *)malloc(bytes);
+        if (!fb || skerry_create(&fl, fb, bytes, NULL, &fp) != SKERRY_OK) abort();
+        if (skerry_get_map(p, &md) != SKERRY_OK) abort();
+        fs = skerry_set_map(fp, &md, &err);
+        if (fs == SKERRY_E_NOMEM) abort();
+        if (fs == SKERRY_OK) {
+            fs = skerry_plan(fp, &a, &g, &s, &res, &info);
+            if (fs != SKERRY_OK || info.refined_length_m != L) abort();
+        }
+        free(fb);
+    }
+#endif
     return st;
 }
 
