@@ -14,12 +14,8 @@
 #define SK_DT_NOM_S 5.0             /* default shooting interval, s */
 
 /* Interval cap of the warm-start grid (and so of step 3): max_intervals when it is
-   > 0; with max_intervals = 0 (steps 1-2 only) max_path. The memory formula gives
-   each waypoint SK_MEM_PER_WAYPOINT = 320 B, and the refinement needs far less per
-   point than that; a warm-start interval costs about 80 B of grid (t, x, XN, J) plus
-   72 B of public sample, so max_path intervals fit the waypoint allowance (checked
-   in tests/test_planner.c: a route of exactly max_path intervals plans in a pool of
-   skerry_memsize()). *name gets the limit to report. */
+   > 0; with max_intervals = 0 (steps 1-2 only) max_path. skerry_memsize counts the
+   grid for that many intervals (planner_mem.c). *name gets the limit to report. */
 static int ws_cap(const skerry_limits *lim, skerry_limit *name)
 {
     if (lim->max_intervals > 0) { *name = SKERRY_LIMIT_INTERVALS; return lim->max_intervals; }
