@@ -12,67 +12,23 @@
  * goal), then smaller node index.
  */
 #include <math.h>
+#include "heap.h"
 #include "roadmap.h"
 
 typedef struct astar_ws {
     double *g, *f, *h;
     int *parent;
-    int *heap;       /* node ids, heap order */
-    int *pos;        /* position of a node in heap, -1 if not in it */
+    sk_iheap q;      /* the open set: node ids (src/heap.h) */
     unsigned char *closed;
-    int n;
 } astar_ws;
 
 /* 1 if node a should come before node b */
-static int before(const astar_ws *w, int a, int b)
+static int before(const void *ctx, int a, int b)
 {
+    const astar_ws *w = (const astar_ws *)ctx;
     if (w->f[a] != w->f[b]) return w->f[a] < w->f[b];
     if (w->h[a] != w->h[b]) return w->h[a] < w->h[b];
     return a < b;
-}
-
-static void sift_up(astar_ws *w, int i)
-{
-    int node = w->heap[i];
-    while (i > 0) {                      /* at most log2(n) steps */
-        int p = (i - 1) / 2;
-        if (!before(w, node, w->heap[p])) break;
-        w->heap[i] = w->heap[p];
-        w->pos[w->heap[i]] = i;
-        i = p;
-    }
-    w->heap[i] = node;
-    w->pos[node] = i;
-}
-
-static void sift_down(astar_ws *w, int i)
-{
-    int node = w->heap[i];
-    for (;;) {                           /* at most log2(n) steps */
-        int c = 2 * i + 1, best;
-        if (c >= w->n) break;
-        best = c;
-        if (c + 1 < w->n && before(w, w->heap[c + 1], w->heap[c])) best = c + 1;
-        if (!before(w, w->heap[best], node)) break;
-        w->heap[i] = w->heap[best];
-        w->pos[w->heap[i]] = i;
-        i = best;
-    }
-    w->heap[i] = node;
-    w->pos[node] = i;
-}
-
-static int pop_min(astar_ws *w)
-{
-    int top = w->heap[0];
-    w->pos[top] = -1;
-    w->n--;
-    if (w->n > 0) {
-        w->heap[0] = w->heap[w->n];
-        w->pos[w->heap[0]] = 0;
-        sift_down(w, 0);
-    }
-    return top;
 }
 
 /* Straight-line distance with sqrt, not hypot: sqrt is correctly rounded on every
@@ -122,42 +78,30 @@ static skerry_status check_graph(const sk_roadmap *rm, int from, int to, double 
 static skerry_status ws_init(astar_ws *w, const sk_roadmap *rm, int from, int to, double s,
                              sk_arena *a)
 {
-    int nn = rm->nn, i;
+    int nn = rm->nn, i, *heap, *pos;
     size_t mark = sk_arena_mark(a);
     w->parent = SK_NEW(a, int, nn);
-    w->heap = SK_NEW(a, int, nn);
-    w->pos = SK_NEW(a, int, nn);
+    heap = SK_NEW(a, int, nn);
+    pos = SK_NEW(a, int, nn);
     w->g = SK_NEW(a, double, nn);
     w->f = SK_NEW(a, double, nn);
     w->h = SK_NEW(a, double, nn);
     w->closed = SK_NEWZ(a, unsigned char, nn);
-    if (!w->parent || !w->heap || !w->pos || !w->g || !w->f || !w->h || !w->closed) {
+    if (!w->parent || !heap || !pos || !w->g || !w->f || !w->h || !w->closed) {
         sk_arena_reset(a, mark);
         return SKERRY_E_NOMEM;
     }
+    sk_iheap_init(&w->q, heap, pos, nn, before, w);
     for (i = 0; i < nn; i++) {
-        w->pos[i] = -1;
         w->parent[i] = -1;
         w->g[i] = HUGE_VAL;
         w->h[i] = -1.0;        /* computed lazily */
     }
-    w->n = 0;
     w->g[from] = 0.0;
     w->h[from] = s * euclid(rm->node[from], rm->node[to]);
     w->f[from] = w->h[from];
-    w->heap[0] = from; w->pos[from] = 0; w->n = 1;
+    sk_iheap_update(&w->q, from);
     return SKERRY_OK;
-}
-
-/* v's key went down (or v is new): insert it or move it up */
-static void push_or_decrease(astar_ws *w, int v)
-{
-    if (w->pos[v] < 0) {
-        w->heap[w->n] = v;
-        w->pos[v] = w->n;
-        w->n++;
-    }
-    sift_up(w, w->pos[v]);
 }
 
 /* The parent chain to -> from as the path from -> to, allocated at mark (the scratch
@@ -171,7 +115,7 @@ static void relax(astar_ws *w, int v, int par, double gv, double s, sk_vec2 pv, 
     w->g[v] = gv;
     w->f[v] = gv + w->h[v];
     w->parent[v] = par;
-    push_or_decrease(w, v);
+    sk_iheap_update(&w->q, v);   /* inserted, or moved up: its key went down */
 }
 
 static skerry_status take_path(astar_ws *w, int to, sk_arena *a, size_t mark, int nn,
@@ -181,15 +125,15 @@ static skerry_status take_path(astar_ws *w, int to, sk_arena *a, size_t mark, in
     /* the chain goal -> start, written reversed into the (now unused) heap array */
     for (i = to; i >= 0; i = w->parent[i]) {
         if (k >= nn) { sk_arena_reset(a, mark); return SKERRY_E_INTERNAL; }
-        w->heap[k++] = i;
+        w->q.heap[k++] = i;
     }
     *length_m = w->g[to];
     /* Release the scratch and allocate the path at the mark: the path (k ints) ends
-       before w->heap starts (parent[nn] lies in between), so copying is safe. */
+       before the heap array starts (parent[nn] lies in between), so copying is safe. */
     sk_arena_reset(a, mark);
     out = SK_NEW(a, int, k);
     if (!out) { *length_m = 0.0; return SKERRY_E_NOMEM; }
-    for (i = 0; i < k; i++) out[i] = w->heap[k - 1 - i];
+    for (i = 0; i < k; i++) out[i] = w->q.heap[k - 1 - i];
     *path = out;
     *npath = k;
     return SKERRY_OK;
@@ -216,8 +160,8 @@ skerry_status sk_astar(const sk_roadmap *rm, int from, int to, sk_arena *a,
     goal = rm->node[to];
 
     pops = 0;
-    while (w.n > 0) {
-        int u = pop_min(&w), e;
+    while (w.q.n > 0) {
+        int u = sk_iheap_pop(&w.q), e;
         if (++pops > nn) { sk_arena_reset(a, mark); return SKERRY_E_INTERNAL; }
         w.closed[u] = 1;
         if (u == to) break;
@@ -267,8 +211,8 @@ skerry_status sk_theta(const sk_roadmap *rm, int from, int to, sk_edge_index *ix
     w.parent[from] = from;
 
     pops = 0;
-    while (w.n > 0) {
-        int u = pop_min(&w), e, pu;
+    while (w.q.n > 0) {
+        int u = sk_iheap_pop(&w.q), e, pu;
         if (++pops > nn) { sk_arena_reset(a, mark); return SKERRY_E_INTERNAL; }
         w.closed[u] = 1;
         pu = w.parent[u];

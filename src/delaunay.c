@@ -32,6 +32,7 @@
  * All memory comes from the arena; output first, then scratch that is given back.
  */
 #include "delaunay.h"
+#include "heap.h"
 #include "predicates.h"
 #include <stdint.h>
 #include <string.h>
@@ -453,34 +454,21 @@ static void make_first(dt_work *w, int r0, int r1, int r2)
 
 /* ---- the all-collinear / all-equal case: duplicates by lexicographic heap sort ---- */
 
-static int lex_less(const sk_vec2 *pts, int i, int j)
+/* index order by the points' lexicographic order, ties by index */
+static int lex_less(const void *ctx, const void *pa, const void *pb)
 {
+    const sk_vec2 *pts = (const sk_vec2 *)ctx;
+    int i = *(const int *)pa, j = *(const int *)pb;
     if (pts[i].x != pts[j].x) return pts[i].x < pts[j].x;
     if (pts[i].y != pts[j].y) return pts[i].y < pts[j].y;
     return i < j;
-}
-
-static void heap_sift(const sk_vec2 *pts, int *h, int root, int n)
-{
-    int it;
-    for (it = 0; it < 64 && 2 * root + 1 < n; it++) {   /* depth <= log2(n) < 64 */
-        int c = 2 * root + 1, tmp;
-        if (c + 1 < n && lex_less(pts, h[c], h[c + 1])) c++;
-        if (!lex_less(pts, h[root], h[c])) return;
-        tmp = h[root]; h[root] = h[c]; h[c] = tmp;
-        root = c;
-    }
 }
 
 static void collinear_duplicates(const sk_vec2 *pts, int n, int *idx, int *dup_of)
 {
     int i, first = 0;
     for (i = 0; i < n; i++) idx[i] = i;
-    for (i = n / 2 - 1; i >= 0; i--) heap_sift(pts, idx, i, n);
-    for (i = n - 1; i > 0; i--) {
-        int tmp = idx[0]; idx[0] = idx[i]; idx[i] = tmp;
-        heap_sift(pts, idx, 0, i);
-    }
+    sk_heapsort(idx, n, sizeof *idx, lex_less, pts);
     for (i = 0; i < n; i++) {
         if (i > 0 && (pts[idx[i]].x != pts[idx[first]].x || pts[idx[i]].y != pts[idx[first]].y))
             first = i;

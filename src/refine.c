@@ -3,6 +3,7 @@
    (Bhattacharya & Gavrilova 2008). See refine.h. */
 #include "refine.h"
 #include "common.h"
+#include "heap.h"
 #include "predicates.h"
 #include <math.h>
 #include <string.h>
@@ -487,18 +488,11 @@ static double cross3(sk_vec2 o, sk_vec2 a, sk_vec2 b)
     return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
-static int pt_less(sk_vec2 a, sk_vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
-
-static void sift_down(sk_vec2 *pt, int root, int n)
+static int pt_less(const void *ctx, const void *pa, const void *pb)
 {
-    while (2 * root + 1 < n) {          /* the depth is below log2(n) + 1 */
-        int ch = 2 * root + 1;
-        sk_vec2 t;
-        if (ch + 1 < n && pt_less(pt[ch], pt[ch + 1])) ch++;
-        if (!pt_less(pt[root], pt[ch])) break;
-        t = pt[root]; pt[root] = pt[ch]; pt[ch] = t;
-        root = ch;
-    }
+    const sk_vec2 *a = (const sk_vec2 *)pa, *b = (const sk_vec2 *)pb;
+    (void)ctx;
+    return a->x < b->x || (a->x == b->x && a->y < b->y);
 }
 
 /* Convex hull (Andrew's monotone chain), counter-clockwise, collinear points dropped.
@@ -507,11 +501,7 @@ static void sift_down(sk_vec2 *pt, int root, int n)
 static int convex_hull(sk_vec2 *pt, int n, sk_vec2 *out)
 {
     int i, k = 0, lo, u;
-    for (i = n / 2 - 1; i >= 0; i--) sift_down(pt, i, n);
-    for (i = n - 1; i > 0; i--) {
-        sk_vec2 t = pt[0]; pt[0] = pt[i]; pt[i] = t;
-        sift_down(pt, 0, i);
-    }
+    sk_heapsort(pt, n, sizeof *pt, pt_less, NULL);
     for (i = u = 0; i < n; i++)
         if (u == 0 || pt[i].x != pt[u - 1].x || pt[i].y != pt[u - 1].y) pt[u++] = pt[i];
     n = u;
@@ -575,8 +565,9 @@ typedef struct flipctx {
                                     (through_hull, fast mode), 0 at the start */
     double *dist, *h;
     int *pred;
-    double *key;                 /* open set: key[i] = dist + h of the entry at place i */
-    int *heap, *hpos, nheap;     /* binary heap of node indices, a node's place or -1 */
+    double *key;                 /* open set: key[v] = dist + h of node v in it */
+    int *heap, *hpos;            /* the open set's arrays (node indices, their places) */
+    sk_iheap open;               /* the open set over them (src/heap.h) */
     int *closed, nclosed;        /* the nodes closed in this run, in closing order */
     int *cand_w;                 /* relaxation candidates (SK_FLIP_NODES) */
     unsigned char *done, *edge;  /* edge state: 0 unknown, 1 clear, 2 blocked, 3 not
@@ -696,46 +687,11 @@ static unsigned char edge_taut(flipctx *f, int u, int w)
 /* The open set of a flip search: a binary heap of the nodes whose key dist + h is
    below 1e300, ordered by (key, node index). That order is strict and total, so the
    top is exactly the node a linear scan for the smallest key (the lowest index among
-   equal keys) would take. At most SK_FLIP_NODES entries, one per node; key[i] is
-   the key of the entry at place i (kept with it: no indirection in the sifts). */
-static int open_less(double ka, int a, double kb, int b)
+   equal keys) would take. At most SK_FLIP_NODES entries, one per node. */
+static int open_less(const void *ctx, int a, int b)
 {
-    return ka < kb || (ka == kb && a < b);
-}
-
-/* moves the entry at place i up or down to its place (depth < log2(nheap) + 1),
-   moving the entries it passes by one place each */
-static void open_fix(flipctx *f, int i)
-{
-    int *heap = f->heap, *hpos = f->hpos, n = f->nheap, v = heap[i];
-    double *key = f->key, k = key[i];
-    while (i > 0 && open_less(k, v, key[(i - 1) / 2], heap[(i - 1) / 2])) {
-        int p = (i - 1) / 2;
-        heap[i] = heap[p]; key[i] = key[p]; hpos[heap[i]] = i;
-        i = p;
-    }
-    while (2 * i + 1 < n) {
-        int c = 2 * i + 1;
-        if (c + 1 < n && open_less(key[c + 1], heap[c + 1], key[c], heap[c])) c++;
-        if (!open_less(key[c], heap[c], k, v)) break;
-        heap[i] = heap[c]; key[i] = key[c]; hpos[heap[i]] = i;
-        i = c;
-    }
-    heap[i] = v; key[i] = k; hpos[v] = i;
-}
-
-static void open_remove(flipctx *f, int v)
-{
-    int i = f->hpos[v];
-    if (i < 0) return;
-    f->hpos[v] = -1;
-    f->nheap--;
-    if (i < f->nheap) {
-        f->heap[i] = f->heap[f->nheap];
-        f->key[i] = f->key[f->nheap];
-        f->hpos[f->heap[i]] = i;
-        open_fix(f, i);
-    }
+    const double *key = ((const flipctx *)ctx)->key;
+    return key[a] < key[b] || (key[a] == key[b] && a < b);
 }
 
 /* v's dist changed: its key becomes dist + h (inserted, moved, or removed when it is
@@ -743,15 +699,9 @@ static void open_remove(flipctx *f, int v)
 static void open_set(flipctx *f, int v)
 {
     double k = f->dist[v] + f->h[v];
-    int i;
-    if (!(k < 1e300)) { open_remove(f, v); return; }
-    i = f->hpos[v];
-    if (i < 0) {
-        i = f->nheap++;
-        f->heap[i] = v;
-    }
-    f->key[i] = k;
-    open_fix(f, i);
+    if (!(k < 1e300)) { sk_iheap_remove(&f->open, v); return; }
+    f->key[v] = k;
+    sk_iheap_update(&f->open, v);
 }
 
 /* Shortest path from node 0 (A) to node 1 (C) over straight segments between the
@@ -769,9 +719,9 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
         int added = 0, found = 0;
         for (; hn < nn; hn++) f->h[hn] = sk_v2_dist(f->node[hn], f->node[1]);
         for (v = 0; v < nn; v++) {
-            f->dist[v] = 1e300; f->pred[v] = -1; f->done[v] = 0; f->hpos[v] = -1;
+            f->dist[v] = 1e300; f->pred[v] = -1; f->done[v] = 0;
         }
-        f->nheap = 0;
+        sk_iheap_init(&f->open, f->heap, f->hpos, nn, open_less, f);
         f->nclosed = 0;
         f->dist[0] = 0.0;
         open_set(f, 0);
@@ -781,8 +731,8 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
             /* the open node with the smallest dist + h (the lowest index among equal
                ones); the heap holds exactly the open nodes below 1e300 */
             if (f->r->fast) {
-                if (f->nheap == 0) break;
-                u = f->heap[0];
+                if (f->open.n == 0) break;
+                u = f->open.heap[0];
             } else {                    /* reference: the linear scan itself */
                 double bk = 1e300;
                 for (u = -1, v = 0; v < nn_run; v++)
@@ -856,7 +806,7 @@ static int flip_search(flipctx *f, int *rings, int nr, int nn, sk_vec2 *out, int
             }
             f->done[u] = 1;
             f->closed[f->nclosed++] = u;    /* each node closes once a run */
-            open_remove(f, u);
+            sk_iheap_remove(&f->open, u);
             if (u == 1) { found = 1; break; }
             bd = f->dist[u];
             {
