@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
 /* The plan call's budget and cancel hook (see budget.h). */
 #include "budget.h"
+#include "text.h"
 #include <string.h>
 
 void sk_budget_init(sk_budget *b, const skerry_port *port, double t0_s, double limit_s)
@@ -16,42 +17,31 @@ void sk_budget_init(sk_budget *b, const skerry_port *port, double t0_s, double l
     b->limit_s = b->now_s ? limit_s : 0.0;
 }
 
-/* the note: "<what>" + optional " (<number> s)"; no printf in the core */
-static void put_text(char *o, size_t cap, size_t *n, const char *t)
+/* the note: "<what>" + optional " (<number> ms ...)"; no printf in the core */
+static void put_ms(sk_strbuf *sb, double s)
 {
-    while (t && *t && *n + 1 < cap) o[(*n)++] = *t++;
-    o[*n] = '\0';
-}
-
-static void put_ms(char *o, size_t cap, size_t *n, double s)
-{
-    char d[24];
-    int k = 0;
-    long ms;
     if (!(s >= 0.0)) s = 0.0;
     if (s > 1e9) s = 1e9;
-    ms = (long)(s * 1e3 + 0.5);
-    do { d[k++] = (char)('0' + ms % 10); ms /= 10; } while (ms > 0 && k < 20);
-    while (k > 0 && *n + 1 < cap) o[(*n)++] = d[--k];
-    o[*n] = '\0';
-    put_text(o, cap, n, " ms");
+    sk_sb_int(sb, (long)(s * 1e3 + 0.5));
+    sk_sb_str(sb, " ms");
 }
 
 static void write_note(sk_budget *b, const char *head, const char *what, double predicted_s)
 {
-    size_t n = 0;
+    sk_strbuf sb;
     double used = b->now_s ? b->now_s(b->ctx) - b->t0_s : 0.0;
-    put_text(b->note, sizeof b->note, &n, head);
-    put_text(b->note, sizeof b->note, &n, what);
+    sk_sb_init(&sb, b->note, sizeof b->note);
+    if (head) sk_sb_str(&sb, head);
+    if (what) sk_sb_str(&sb, what);
     if (predicted_s >= 0.0) {
-        put_text(b->note, sizeof b->note, &n, " (predicted ");
-        put_ms(b->note, sizeof b->note, &n, predicted_s);
-        put_text(b->note, sizeof b->note, &n, ", left ");
-        put_ms(b->note, sizeof b->note, &n, b->limit_s - used);
-        put_text(b->note, sizeof b->note, &n, ")");
+        sk_sb_str(&sb, " (predicted ");
+        put_ms(&sb, predicted_s);
+        sk_sb_str(&sb, ", left ");
+        put_ms(&sb, b->limit_s - used);
+        sk_sb_str(&sb, ")");
     } else {
-        put_text(b->note, sizeof b->note, &n, " after ");
-        put_ms(b->note, sizeof b->note, &n, used);
+        sk_sb_str(&sb, " after ");
+        put_ms(&sb, used);
     }
 }
 

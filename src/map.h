@@ -3,6 +3,7 @@
 #ifndef SK_MAP_H
 #define SK_MAP_H
 #include "skerry.h"
+#include "text.h"
 #include "geom.h"
 #include "arena.h"
 
@@ -42,18 +43,6 @@ skerry_status sk_map_parse_text(sk_arena *a, const char *text, size_t len,
 void sk_error_set(skerry_error *e, skerry_status st, const char *source, int line,
                   int feature, int ring, int vertex, const char *reason);
 
-
-/* a tiny string builder for messages (no printf in the core) */
-typedef struct sk_strbuf { char *buf; size_t cap, len; } sk_strbuf;
-/* buf[0..cap-1] receives a NUL-terminated string; text beyond cap-1 is cut. */
-void sk_sb_init(sk_strbuf *sb, char *buf, size_t cap);
-void sk_sb_str(sk_strbuf *sb, const char *s);
-/* at most n bytes of s (stops early at a NUL) */
-void sk_sb_strn(sk_strbuf *sb, const char *s, size_t n);
-void sk_sb_int(sk_strbuf *sb, long v);
-/* fixed point with `decimals` digits (0..9) after the point; |v| >= 1e15 is written
-   as d.ddde+NN; NaN and infinities as "nan", "inf", "-inf". */
-void sk_sb_fixed(sk_strbuf *sb, double v, int decimals);
 
 /* Largest |coordinate| sk_map_build accepts, m. */
 #define SK_MAP_COORD_MAX 1e7

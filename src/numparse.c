@@ -74,36 +74,3 @@ int sk_parse_double(const char *s, size_t n, double *out)
     *out = neg ? -v : v;
     return 0;
 }
-
-void sk_text_add(char *b, size_t cap, const char *t)
-{
-    size_t n = 0;
-    if (!b || cap == 0) return;
-    while (n < cap && b[n]) n++;
-    if (n >= cap) { b[cap - 1] = '\0'; return; }
-    while (*t && n + 1 < cap) b[n++] = *t++;
-    b[n] = '\0';
-}
-
-void sk_text_num(char *b, size_t cap, double x)
-{
-    char t[24];
-    int n = 0, i, fr;
-    double ip;
-    if (!((x - x) == 0.0)) { sk_text_add(b, cap, "inf"); return; }
-    if (x < 0.0) { sk_text_add(b, cap, "-"); x = -x; }
-    if (x >= 1e12) { sk_text_add(b, cap, ">1e12"); return; }
-    x = floor(x * 10.0 + 0.5);
-    ip = floor(x / 10.0);
-    fr = (int)(x - 10.0 * ip);
-    do {
-        double q = floor(ip / 10.0);
-        t[n++] = (char)('0' + (int)(ip - 10.0 * q));
-        ip = q;
-    } while (ip > 0.0 && n < 14);
-    for (i = 0; i < n / 2; i++) { char c = t[i]; t[i] = t[n - 1 - i]; t[n - 1 - i] = c; }
-    t[n++] = '.';
-    t[n++] = (char)('0' + fr);
-    t[n] = '\0';
-    sk_text_add(b, cap, t);
-}

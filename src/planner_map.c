@@ -4,47 +4,28 @@
 #include "planner_int.h"
 #include <string.h>
 
-/* ---- small text helpers (no printf in the core) ------------------------------ */
-static size_t str_append(char *dst, size_t cap, size_t at, const char *s)
-{
-    while (at + 1 < cap && *s) dst[at++] = *s++;
-    if (cap) dst[at < cap ? at : cap - 1] = '\0';
-    return at;
-}
-
-static size_t int_append(char *dst, size_t cap, size_t at, long v)
-{
-    char tmp[24];
-    int n = 0;
-    unsigned long u = v < 0 ? 0UL - (unsigned long)v : (unsigned long)v;
-    do { tmp[n++] = (char)('0' + (int)(u % 10UL)); u /= 10UL; } while (u && n < 22);
-    if (v < 0) tmp[n++] = '-';
-    while (n > 0 && at + 1 < cap) dst[at++] = tmp[--n];
-    if (cap) dst[at < cap ? at : cap - 1] = '\0';
-    return at;
-}
-
 static void capacity_error(skerry_error *err, const char *source, const char *what,
                            long have, const char *limit, long max)
 {
     char reason[160];
-    size_t k = 0;
-    k = str_append(reason, sizeof reason, k, "the map has ");
-    k = int_append(reason, sizeof reason, k, have);
-    k = str_append(reason, sizeof reason, k, " ");
-    k = str_append(reason, sizeof reason, k, what);
-    k = str_append(reason, sizeof reason, k, ", more than skerry_limits.");
-    k = str_append(reason, sizeof reason, k, limit);
-    k = str_append(reason, sizeof reason, k, " = ");
-    (void)int_append(reason, sizeof reason, k, max);
+    sk_strbuf sb;
+    sk_sb_init(&sb, reason, sizeof reason);
+    sk_sb_str(&sb, "the map has ");
+    sk_sb_int(&sb, have);
+    sk_sb_str(&sb, " ");
+    sk_sb_str(&sb, what);
+    sk_sb_str(&sb, ", more than skerry_limits.");
+    sk_sb_str(&sb, limit);
+    sk_sb_str(&sb, " = ");
+    sk_sb_int(&sb, max);
     sk_error_set(err, SKERRY_E_CAPACITY, source, 0, -1, -1, -1, reason);
 }
 
 static void copy_source(char *dst, size_t cap, const char *src)
 {
-    size_t k = 0;
-    dst[0] = '\0';
-    if (src) (void)str_append(dst, cap, k, src);
+    sk_strbuf sb;
+    sk_sb_init(&sb, dst, cap);
+    if (src) sk_sb_str(&sb, src);
 }
 
 /* Forget the map (and with it every plan result): the arena is empty again. */

@@ -4,6 +4,7 @@
 #include "vessel.h"
 #include "common.h"
 #include "numparse.h"
+#include "text.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -378,53 +379,24 @@ void skerry_vessel_ferry(skerry_vessel_params *p)
 /* ---- parser ---------------------------------------------------------------------- */
 
 /* bounded string builder for messages (no printf in the core) */
-typedef struct sbuf { char *s; size_t cap, len; } sbuf;
-
-static void sb_str(sbuf *b, const char *t)
-{
-    while (t && *t && b->len + 1 < b->cap) b->s[b->len++] = *t++;
-    b->s[b->len] = '\0';
-}
-
-static void sb_strn(sbuf *b, const char *t, size_t n)
-{
-    size_t i;
-    for (i = 0; i < n && t[i] && b->len + 1 < b->cap; i++) b->s[b->len++] = t[i];
-    b->s[b->len] = '\0';
-}
-
-static void sb_int(sbuf *b, long v)
-{
-    char tmp[24];
-    int n = 0;
-    unsigned long u;
-    if (v < 0) { sb_str(b, "-"); u = (unsigned long)(-(v + 1)) + 1u; }
-    else u = (unsigned long)v;
-    do { tmp[n++] = (char)('0' + (int)(u % 10u)); u /= 10u; } while (u && n < 23);
-    while (n > 0 && b->len + 1 < b->cap) b->s[b->len++] = tmp[--n];
-    b->s[b->len] = '\0';
-}
-
 static skerry_status vfail(skerry_error *err, skerry_status st, const char *source,
                            int line, const char *key, size_t keylen, const char *reason)
 {
-    sbuf b;
+    sk_strbuf b;
     if (!err) return st;
     err->status = st;
     err->line = line;
     err->feature = -1;
     err->ring = -1;
     err->vertex = -1;
-    b.s = err->source; b.cap = sizeof err->source; b.len = 0;
-    b.s[0] = '\0';
-    sb_str(&b, source ? source : "<vessel>");
-    b.s = err->msg; b.cap = sizeof err->msg; b.len = 0;
-    b.s[0] = '\0';
-    sb_str(&b, source ? source : "<vessel>");
-    if (line > 0) { sb_str(&b, ":"); sb_int(&b, line); }
-    sb_str(&b, ": ");
-    if (key && keylen) { sb_str(&b, "key '"); sb_strn(&b, key, keylen); sb_str(&b, "': "); }
-    sb_str(&b, reason);
+    sk_sb_init(&b, err->source, sizeof err->source);
+    sk_sb_str(&b, source ? source : "<vessel>");
+    sk_sb_init(&b, err->msg, sizeof err->msg);
+    sk_sb_str(&b, source ? source : "<vessel>");
+    if (line > 0) { sk_sb_str(&b, ":"); sk_sb_int(&b, line); }
+    sk_sb_str(&b, ": ");
+    if (key && keylen) { sk_sb_str(&b, "key '"); sk_sb_strn(&b, key, keylen); sk_sb_str(&b, "': "); }
+    if (reason) sk_sb_str(&b, reason);
     return st;
 }
 
