@@ -5,11 +5,21 @@
 #include "nlp.h"
 #include "common.h"
 #include "vessel.h"
+#include "budget.h"
 #include <math.h>
 #include <string.h>
 
 #define NZ 6          /* reduced stage variables z' = (psi, u, v, r, X, N) */
 #define NF 7          /* augmented rhs: 6 states + running cost */
+
+/* per stored RK4 stage: xi (6), the rows 0..3 of G = dxi/dz' (24; rows 4, 5 of G are the
+   unit rows of X and N), the columns 0..3 (psi, u, v, r) of A = df/dxi (7 x 4, the part
+   the Hessian's adjoint needs) and faug's (cos psi, sin psi, exp term): with them the
+   Hessian pass evaluates no f, no df/dxi and no transcendental function again */
+#define SK_ST 61
+#define SK_ST_G 6
+#define SK_ST_A 30
+#define SK_ST_AUX 58
 
 struct sk_nlp {
     sk_nlp_setup set;
@@ -30,13 +40,18 @@ struct sk_nlp {
     double *Jx;          /* N*36 dPhi/dz' */
     double *Jq;          /* N*6  dq/dz' */
     double *Jpos;        /* N*12(S-1) dpos/dz' */
+    double *nu;          /* N*3(S-1) (u, v, r) after substeps 1..S-1 */
+    double *Jnu;         /* N*18(S-1) dnu/dz' */
+    int nst;             /* state rows per substep point (0 or 3: u, v, r) */
+    double u_lo;         /* lower bound of u at interior nodes and substep points */
     double *z_val, *z_tan;   /* N*8: the z_k each interval's cache was computed at */
     unsigned char *val_k, *tan_k;
     /* Hessian workspace: S*4 stages */
     double *st;          /* Hessian scratch: 4S stages of (xi, G rows 0..3) */
     double *store;       /* N * 4S * 30 stage cache filled by tangent passes, or NULL */
-    double *seed;        /* 2(S-1) */
+    double *seed;        /* 6(S-1): adjoint seeds of the states after substeps 1..S-1 */
     double *spos, *sJpos;   /* 2(S-1), 12(S-1) Hessian scratch */
+    double *snu, *sJnu;     /* 3(S-1), 18(S-1) Hessian scratch */
     /* timing */
     double cb_s; long cb_calls;
     /* stage structure for back ends that use it (prob->stages) */
@@ -76,7 +91,7 @@ int sk_nlp_has_stage_cache(const sk_nlp *nlp) { return nlp->store != NULL; }
 
 size_t sk_nlp_stage_cache_bytes(int N, int S)
 {
-    return sizeof(double) * (size_t)N * 4u * (size_t)S * 30u + SK_ALIGN;
+    return sizeof(double) * (size_t)N * 4u * (size_t)S * (size_t)SK_ST + SK_ALIGN;
 }
 int sk_nlp_N(const sk_nlp *nlp) { return nlp->N; }
 double sk_nlp_callback_s(const sk_nlp *nlp) { return nlp->cb_s; }
@@ -96,7 +111,7 @@ static double sp(double a, double e, double *d1, double *d2)
 /* f(xi), xi = (psi, u, v, r, X, N): out[7] = (north', east', psi', u', v', r', L);
    A (7x6 row-major) = df/dxi if not NULL; *energy = |X u| + |N r| if not NULL. */
 static void faug(const sk_nlp *nlp, const double xi[6], double out[7], double *A,
-                 double *energy)
+                 double *energy, double aux[3])
 {
     const sk_nlp_weights *W = &nlp->set.weights;
     double c = cos(xi[0]), s = sin(xi[0]);
@@ -106,6 +121,7 @@ static void faug(const sk_nlp *nlp, const double xi[6], double out[7], double *A
     double sb = sp(Nm * r, W->eps_power_W, &d1b, NULL);
     e2s2 = 1.0 / (W->sigma_r_rad * W->sigma_r_rad);
     ex = exp(-0.5 * r * r * e2s2);
+    if (aux) { aux[0] = c; aux[1] = s; aux[2] = ex; }
     out[0] = u * c - v * s;
     out[1] = u * s + v * c;
     out[2] = r;
@@ -130,12 +146,13 @@ static void faug(const sk_nlp *nlp, const double xi[6], double out[7], double *A
     }
 }
 
-/* Wh (6x6, symmetric) = sum_c lam_c d2 f_c / dxi2 */
-static void faug_hess(const sk_nlp *nlp, const double xi[6], const double lam[7],
-                      double Wh[36])
+/* Wh (6x6, symmetric) = sum_c lam_c d2 f_c / dxi2; aux: faug's (cos psi, sin psi, exp
+   term) at the same xi, or NULL to compute them */
+static void faug_hess(const sk_nlp *nlp, const double xi[6], const double *aux,
+                      const double lam[7], double Wh[36])
 {
     const sk_nlp_weights *W = &nlp->set.weights;
-    double c = cos(xi[0]), s = sin(xi[0]);
+    double c = aux ? aux[0] : cos(xi[0]), s = aux ? aux[1] : sin(xi[0]);
     double u = xi[1], v = xi[2], r = xi[3], X = xi[4], Nm = xi[5];
     double Hn[9], d1a, d2a, d1b, d2b, e2s2, ex, l6 = lam[6];
     int i, j;
@@ -150,7 +167,7 @@ static void faug_hess(const sk_nlp *nlp, const double xi[6], const double lam[7]
         (void)sp(X * u, W->eps_power_W, &d1a, &d2a);
         (void)sp(Nm * r, W->eps_power_W, &d1b, &d2b);
         e2s2 = 1.0 / (W->sigma_r_rad * W->sigma_r_rad);
-        ex = exp(-0.5 * r * r * e2s2);
+        ex = aux ? aux[2] : exp(-0.5 * r * r * e2s2);
         l6 *= W->K_e;
         /* |X u|_p: d2/du2 = s'' X^2, d2/dudX = s'' X u + s', d2/dX2 = s'' u^2 */
         Wh[1 * 6 + 1] += l6 * d2a * X * X;
@@ -176,12 +193,11 @@ typedef struct ivl_out {
     double *Jx;      /* 36 or NULL (no tangents) */
     double *Jq;      /* 6 */
     double *Jpos;    /* 12(S-1) */
+    double *nu;      /* 3(S-1) */
+    double *Jnu;     /* 18(S-1) */
     double *st;      /* stage storage for the Hessian (4S x SK_ST doubles), or NULL */
 } ivl_out;
 
-/* per stored RK4 stage: xi (6) and the rows 0..3 of G = dxi/dz' (24); rows 4, 5 of G
-   are the unit rows of X and N */
-#define SK_ST 30
 
 static const double rk_c[4] = { 0.0, 0.5, 0.5, 1.0 };
 static const double rk_b[4] = { 1.0, 2.0, 2.0, 1.0 };
@@ -212,7 +228,12 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
             xi[4] = z[6]; xi[5] = z[7];
             if (tan) A = Abuf;
             if (o->st) memcpy(o->st + (j * 4 + i) * SK_ST, xi, sizeof xi);
-            faug(nlp, xi, k[i], A, &ei);
+            faug(nlp, xi, k[i], A, &ei, o->st ? o->st + (j * 4 + i) * SK_ST + SK_ST_AUX : NULL);
+            if (o->st) {   /* o->st implies tangents */
+                double *As = o->st + (j * 4 + i) * SK_ST + SK_ST_A;
+                for (a = 0; a < NF; a++)
+                    for (b = 0; b < 4; b++) As[a * 4 + b] = A[a * 6 + b];
+            }
             en += h / 6.0 * rk_b[i] * ei;
             if (tan) {
                 /* TY = TX + c h Tk[i-1] (rows 2..5 are all f needs) */
@@ -225,7 +246,7 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
                 for (b = 0; b < NZ; b++) { G[4 * 6 + b] = 0.0; G[5 * 6 + b] = 0.0; }
                 G[4 * 6 + 4] = 1.0;
                 G[5 * 6 + 5] = 1.0;
-                if (o->st) memcpy(o->st + (j * 4 + i) * SK_ST + 6, G, 24 * sizeof(double));
+                if (o->st) memcpy(o->st + (j * 4 + i) * SK_ST + SK_ST_G, G, 24 * sizeof(double));
                 /* Tk = A G (7x6), with G rows 4, 5 the unit rows of X and N and the
                    structural zeros of A: north', east' depend on (psi, u, v), psi' on
                    r, nu' on (u, v, r, X, N), L on (u, r, X, N) */
@@ -258,10 +279,12 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
         if (j < S - 1) {
             o->pos[2 * j] = X[0];
             o->pos[2 * j + 1] = X[1];
+            for (a = 0; a < 3; a++) o->nu[3 * j + a] = X[3 + a];
             if (tan)
                 for (b = 0; b < NZ; b++) {
                     o->Jpos[j * 12 + b] = TX[0 * 6 + b];
                     o->Jpos[j * 12 + 6 + b] = TX[1 * 6 + b];
+                    for (a = 0; a < 3; a++) o->Jnu[j * 18 + 6 * a + b] = TX[(3 + a) * 6 + b];
                 }
         }
     }
@@ -275,7 +298,9 @@ static void ivl_forward(const sk_nlp *nlp, const double *z, ivl_out *o)
 }
 
 /* Hessian (6x6 on z', full symmetric) of
-     sigma * q + lamX . Phi + sum_j seed_j . pos_j     (pos_j after j+1 substeps)
+     sigma * q + lamX . Phi + sum_j seed_j . X_j     (X_j the state after j+1 substeps;
+   seed 6 per substep: the corridor rows' weights on north, east, the state rows' on
+   u, v, r)
    for interval input z: a forward pass with tangents stores every RK4 stage (xi, A,
    G = dxi/dz'), a backward pass gives the adjoint kb of every stage value k_i, and
    H = sum_stages G^T (sum_c kb_c d2f_c/dxi2) G (all other operations are linear). */
@@ -284,7 +309,7 @@ static void ivl_hessian(sk_nlp *nlp, int k, const double *z, const double lamX[6
 {
     const int S = nlp->S;
     const double h = nlp->h;
-    double Xb[6], kb[7], Wh[36], WG[36], A[42], fo[7];
+    double Xb[6], kb[7], Wh[36], WG[36];
     const double *stage;
     int j, i, a, b, c;
 
@@ -297,6 +322,7 @@ static void ivl_hessian(sk_nlp *nlp, int k, const double *z, const double lamX[6
         o.xend = xend; o.q = &qv; o.en = NULL;
         o.pos = nlp->spos;
         o.Jx = Jx; o.Jq = Jq; o.Jpos = nlp->sJpos;
+        o.nu = nlp->snu; o.Jnu = nlp->sJnu;
         o.st = nlp->st;
         ivl_forward(nlp, z, &o);
         stage = nlp->st;
@@ -306,11 +332,12 @@ static void ivl_hessian(sk_nlp *nlp, int k, const double *z, const double lamX[6
     for (a = 0; a < 6; a++) Xb[a] = lamX[a];
     for (j = S - 1; j >= 0; j--) {
         double Xacc[6], yb[4] = { 0, 0, 0, 0 };
-        if (j < S - 1 && seed) { Xb[0] += seed[2 * j]; Xb[1] += seed[2 * j + 1]; }
+        if (j < S - 1 && seed)
+            for (a = 0; a < 6; a++) Xb[a] += seed[6 * j + a];
         for (a = 0; a < 6; a++) Xacc[a] = Xb[a];
         for (i = 3; i >= 0; i--) {
             const double *xi = stage + (j * 4 + i) * SK_ST;
-            const double *G = xi + 6;
+            const double *G = xi + SK_ST_G, *As = xi + SK_ST_A;
             const double wt = h / 6.0 * rk_b[i];
             /* adjoint of k_i: its direct weight in X_{j+1} and q, plus its feed into
                the next stage point Y_{i+1} = X + c_{i+1} h k_i */
@@ -319,15 +346,14 @@ static void ivl_hessian(sk_nlp *nlp, int k, const double *z, const double lamX[6
             if (i < 3)
                 for (a = 0; a < 4; a++) kb[2 + a] += rk_c[i + 1] * h * yb[a];
             /* yb = A^T kb restricted to the state part of xi (psi, u, v, r) */
-            faug(nlp, xi, fo, A, NULL);
             for (c = 0; c < 4; c++) {
                 double sacc = 0.0;
-                for (a = 0; a < NF; a++) sacc += A[a * 6 + c] * kb[a];
+                for (a = 0; a < NF; a++) sacc += As[a * 4 + c] * kb[a];
                 yb[c] = sacc;
             }
             for (a = 0; a < 4; a++) Xacc[2 + a] += yb[a];
             /* H += G^T Wh G */
-            faug_hess(nlp, xi, kb, Wh);
+            faug_hess(nlp, xi, xi + SK_ST_AUX, kb, Wh);
             /* G rows 4, 5 are the unit rows of X and N */
             for (a = 0; a < 6; a++)
                 for (b = 0; b < NZ; b++) {
@@ -377,6 +403,8 @@ static void ensure(sk_nlp *nlp, const double *w, int tangents)
         o.Jx = tangents ? nlp->Jx + 36 * k : NULL;
         o.Jq = nlp->Jq + 6 * k;
         o.Jpos = nlp->Jpos + 12 * (S - 1) * k;
+        o.nu = nlp->nu + 3 * (S - 1) * k;
+        o.Jnu = nlp->Jnu + 18 * (S - 1) * k;
         o.st = (tangents && nlp->store) ? nlp->store + (size_t)k * 4 * S * SK_ST : NULL;
         ivl_forward(nlp, z, &o);
         memcpy(nlp->z_val + 8 * k, z, zb);
@@ -427,14 +455,27 @@ static int hs_is_bound(const sk_corridor *cor, int pt, int j, int hh)
     return j == 0 && hs_axis(cor, hh) && axis_box_nonempty(cor, pt);
 }
 
+/* 1 if halfspace hh of point pt = k S + j is no row: a bound of a node, or implied
+   (sk_corridor_build_reach: a side of a substep point's box that the node's bounds and
+   the speed bound imply) */
+static int hs_no_row(const sk_corridor *cor, int pt, int j, int hh)
+{
+    return (cor->implied && cor->implied[hh]) || hs_is_bound(cor, pt, j, hh);
+}
+
 /* rows of corridor point pt = k S + j */
 static int cor_nh(const sk_nlp *nlp, int pt, int j)
 {
     int hh, n = 0;
     if (!nlp->cor) return 0;
     for (hh = nlp->cor->hs_start[pt]; hh < nlp->cor->hs_start[pt + 1]; hh++)
-        n += !hs_is_bound(nlp->cor, pt, j, hh);
+        n += !hs_no_row(nlp->cor, pt, j, hh);
     return n;
+}
+
+int sk_nlp_state_rows(const sk_nlp *nlp)
+{
+    return nlp ? nlp->nst * (nlp->S - 1) : 0;
 }
 
 int sk_nlp_point_rows(const sk_nlp *nlp, int pt)
@@ -528,10 +569,12 @@ static int cb_g(void *ctx, const double *w, double *gv)
                     pe = nlp->pos[2 * (S - 1) * k + 2 * (j - 1) + 1];
                 }
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++)
-                    if (!hs_is_bound(cor, pt, j, hh))
+                    if (!hs_no_row(cor, pt, j, hh))
                         gv[r++] = cor->a[2 * hh] * pn + cor->a[2 * hh + 1] * pe;
             }
         }
+        for (j = 1; j < S && nlp->nst; j++)
+            for (a = 0; a < 3; a++) gv[r++] = nlp->nu[3 * (S - 1) * k + 3 * (j - 1) + a];
         for (a = 0; a < 6; a++) gv[r++] = xn[a] - nlp->xend[6 * k + a];
     }
     toc(nlp, t0);
@@ -555,6 +598,10 @@ static int cb_jac_structure(void *ctx, int *ir, int *jc)
                     for (b = 0; b < NZ; b++) { ir[t] = r; jc[t] = xk + 2 + b; t++; }
             }
         }
+        /* state rows: u, v, r after a substep depend on (u, v, r, X, N) of stage k */
+        for (j = 1; j < S && nlp->nst; j++)
+            for (hh = 0; hh < 3; hh++, r++)
+                for (b = 1; b < NZ; b++) { ir[t] = r; jc[t] = xk + 2 + b; t++; }
         t += defect_structure(k, r, ir + t, jc + t);
     }
     return t == nlp->nnz_jac ? 0 : -1;
@@ -575,13 +622,18 @@ static int cb_jac_values(void *ctx, const double *w, double *v)
                 const double *Jp = nlp->Jpos + 12 * (S - 1) * k + 12 * (j - 1);
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++) {
                     double an = cor->a[2 * hh], ae = cor->a[2 * hh + 1];
-                    if (hs_is_bound(cor, pt, j, hh)) continue;
+                    if (hs_no_row(cor, pt, j, hh)) continue;
                     v[t++] = an;
                     v[t++] = ae;
                     if (j > 0)
                         for (b = 0; b < NZ; b++) v[t++] = an * Jp[b] + ae * Jp[6 + b];
                 }
             }
+        }
+        for (j = 1; j < S && nlp->nst; j++) {
+            const double *Jn = nlp->Jnu + 18 * (S - 1) * k + 18 * (j - 1);
+            for (hh = 0; hh < 3; hh++)
+                for (b = 1; b < NZ; b++) v[t++] = Jn[6 * hh + b];
         }
         t += defect_values(nlp->Jx + 36 * k, v + t);
     }
@@ -616,20 +668,22 @@ static int cb_hess_values(void *ctx, const double *w, double obj_factor,
     for (k = 0; k < nlp->N; k++) {
         double lamX[6], H[36];
         r = nlp->row_start[k];
-        for (a = 0; a < 2 * (S - 1); a++) nlp->seed[a] = 0.0;
+        for (a = 0; a < 6 * (S - 1); a++) nlp->seed[a] = 0.0;
         if (cor) {
             for (j = (k == 0 ? 1 : 0); j < S; j++) {
                 int pt = k * S + j;
                 for (hh = cor->hs_start[pt]; hh < cor->hs_start[pt + 1]; hh++) {
-                    if (hs_is_bound(cor, pt, j, hh)) continue;
+                    if (hs_no_row(cor, pt, j, hh)) continue;
                     if (j > 0) {
-                        nlp->seed[2 * (j - 1)] += lambda[r] * cor->a[2 * hh];
-                        nlp->seed[2 * (j - 1) + 1] += lambda[r] * cor->a[2 * hh + 1];
+                        nlp->seed[6 * (j - 1)] += lambda[r] * cor->a[2 * hh];
+                        nlp->seed[6 * (j - 1) + 1] += lambda[r] * cor->a[2 * hh + 1];
                     }
                     r++;
                 }
             }
         }
+        for (j = 1; j < S && nlp->nst; j++)
+            for (a = 0; a < 3; a++) nlp->seed[6 * (j - 1) + 3 + a] = lambda[r++];
         /* defect rows x_{k+1} - Phi: the Lagrangian sees -lambda . Phi */
         for (a = 0; a < 6; a++) lamX[a] = -lambda[r + a];
         ivl_hessian(nlp, k, w + SK_NLP_XI(k), lamX, sigma, nlp->seed, H);
@@ -698,7 +752,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     sk_nlp *nlp;
     const skerry_vessel_params *vp;
     int N, S, k, j, i, r, t, nS;
-    double *xg = NULL, *ug = NULL;
+    double *xg = NULL, *ug = NULL, u_lo;
 
     if (out) *out = NULL;
     if (!st || !ar || !out || !prob || !st->vessel) return SKERRY_E_ARG;
@@ -756,7 +810,9 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     nlp->h = nlp->dt / S;
     nlp->n = 8 * N + 6;
     nS = S - 1 > 0 ? S - 1 : 0;
+    nlp->nst = st->substep_state_rows > 0 && nS > 0 ? 3 : 0;
 
+    /* (sk_nlp_bytes at the end of this file mirrors these allocations: change both) */
     nlp->row_start = SK_NEW(ar, int, N + 1);
     nlp->jac_start = SK_NEW(ar, int, N + 1);
     if (!nlp->row_start || !nlp->jac_start) return SKERRY_E_NOMEM;
@@ -769,6 +825,8 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
             r += nh;
             t += nh * (j == 0 ? 2 : 8);
         }
+        r += nlp->nst * nS;
+        t += nlp->nst * nS * 5;
         r += 6;
         t += DEFECT_NNZ;
     }
@@ -796,15 +854,19 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     nlp->Jx = SK_NEW(ar, double, 36 * N);
     nlp->Jq = SK_NEW(ar, double, 6 * N);
     nlp->Jpos = SK_NEW(ar, double, 12 * nS * N + 1);
+    nlp->nu = SK_NEW(ar, double, 3 * nS * N + 1);
+    nlp->Jnu = SK_NEW(ar, double, 18 * nS * N + 1);
     nlp->st = SK_NEW(ar, double, SK_ST * 4 * S);
-    nlp->seed = SK_NEW(ar, double, 2 * nS + 1);
+    nlp->seed = SK_NEW(ar, double, 6 * nS + 1);
     nlp->spos = SK_NEW(ar, double, 2 * nS + 1);
     nlp->sJpos = SK_NEW(ar, double, 12 * nS + 1);
+    nlp->snu = SK_NEW(ar, double, 3 * nS + 1);
+    nlp->sJnu = SK_NEW(ar, double, 18 * nS + 1);
     if (!nlp->w_l || !nlp->w_u || !nlp->w0 || !nlp->z_val || !nlp->z_tan
         || !nlp->val_k || !nlp->tan_k || !nlp->g_l
         || !nlp->g_u || !nlp->xend || !nlp->q || !nlp->en || !nlp->pos || !nlp->Jx
         || !nlp->Jq || !nlp->Jpos || !nlp->st || !nlp->seed
-        || !nlp->spos || !nlp->sJpos)
+        || !nlp->spos || !nlp->sJpos || !nlp->nu || !nlp->Jnu || !nlp->snu || !nlp->sJnu)
         return SKERRY_E_NOMEM;
     /* optional stage cache for the Hessian (see nlp.h: stage_cache) */
     if (st->stage_cache >= 0) {
@@ -816,6 +878,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     }
     memset(nlp->Jq, 0, sizeof(double) * 6 * (size_t)N);
     memset(nlp->Jpos, 0, sizeof(double) * (12 * (size_t)nS * (size_t)N + 1));
+    memset(nlp->Jnu, 0, sizeof(double) * (18 * (size_t)nS * (size_t)N + 1));
 
     /* variable bounds */
     for (k = 0; k <= N; k++) {
@@ -829,6 +892,14 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
             l[7] = vp->N_min_Nm; u[7] = vp->N_max_Nm;
         }
     }
+    /* with the state rows, u >= u_min + SK_NLP_U_BACKOFF at the interior nodes and
+       the substep points (nlp.h) */
+    u_lo = vp->u_min_mps;
+    if (nlp->nst && u_lo + SK_NLP_U_BACKOFF_MPS < vp->u_max_mps) {
+        u_lo += SK_NLP_U_BACKOFF_MPS;
+        for (k = 1; k < N; k++) nlp->w_l[SK_NLP_XI(k) + 3] = u_lo;
+    }
+    nlp->u_lo = u_lo;
     for (i = 0; i < 6; i++) nlp->w_l[i] = nlp->w_u[i] = st->x_start[i];
     {
         double *l = nlp->w_l + SK_NLP_XI(N), *u = nlp->w_u + SK_NLP_XI(N);
@@ -840,6 +911,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     }
     /* constraint bounds */
     for (k = 0; k < N; k++) {
+        if (sk_budget_poll(ar->budget, "the NLP set-up")) return SKERRY_E_BUDGET;
         r = nlp->row_start[k];
         for (j = (k == 0 ? 1 : 0); j < S; j++) {
             int pt = k * S + j, hh;
@@ -855,10 +927,16 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
                     else if (-bh > nlp->w_l[v]) nlp->w_l[v] = -bh;
                     continue;
                 }
+                if (hs_no_row(nlp->cor, pt, j, hh)) continue;   /* implied */
                 nlp->g_l[r] = -SK_NLP_INF;
                 nlp->g_u[r] = bh;
                 r++;
             }
+        }
+        for (j = 1; j < S && nlp->nst; j++, r += 3) {
+            nlp->g_l[r] = u_lo;                 nlp->g_u[r] = vp->u_max_mps;
+            nlp->g_l[r + 1] = -vp->v_max_mps;   nlp->g_u[r + 1] = vp->v_max_mps;
+            nlp->g_l[r + 2] = -vp->r_max_radps; nlp->g_u[r + 2] = vp->r_max_radps;
         }
         for (i = 0; i < 6; i++, r++) nlp->g_l[r] = nlp->g_u[r] = 0.0;
     }
@@ -1010,6 +1088,16 @@ int sk_nlp_evaluate(sk_nlp *nlp, const double *w, sk_nlp_report *rep)
         if (vl > mb) mb = vl;
         if (vu > mb) mb = vu;
     }
+    for (k = 0; k < N && nlp->nst; k++)
+        for (j = 1; j < S; j++) {
+            const double *nu = nlp->nu + 3 * (S - 1) * k + 3 * (j - 1);
+            const double lo[3] = { nlp->u_lo, -nlp->vp->v_max_mps, -nlp->vp->r_max_radps };
+            const double hi[3] = { nlp->vp->u_max_mps, nlp->vp->v_max_mps, nlp->vp->r_max_radps };
+            for (i = 0; i < 3; i++) {
+                if (lo[i] - nu[i] > mb) mb = lo[i] - nu[i];
+                if (nu[i] - hi[i] > mb) mb = nu[i] - hi[i];
+            }
+        }
     dn = xN[0] - nlp->set.goal_north_m;
     de = xN[1] - nlp->set.goal_east_m;
     rep->cost = cost;
@@ -1035,8 +1123,11 @@ size_t sk_nlp_bytes(size_t N, size_t NS, size_t S_max, size_t m)
     b += sk_arena_block(D * (2 * NS + 1));                     /* pos: 2 (S-1) N + 1 */
     b += sk_arena_block(D * 36 * N) + sk_arena_block(D * 6 * N); /* Jx, Jq */
     b += sk_arena_block(D * (12 * NS + 1));                    /* Jpos */
+    b += sk_arena_block(D * (3 * NS + 1)) + sk_arena_block(D * (18 * NS + 1)); /* nu, Jnu */
     b += sk_arena_block(D * SK_ST * 4 * S_max);                /* st */
-    b += 2 * sk_arena_block(D * (2 * nS + 1)) + sk_arena_block(D * (12 * nS + 1));
+    b += sk_arena_block(D * (6 * nS + 1)) + sk_arena_block(D * (2 * nS + 1)) +
+         sk_arena_block(D * (12 * nS + 1));                    /* seed, spos, sJpos */
+    b += sk_arena_block(D * (3 * nS + 1)) + sk_arena_block(D * (18 * nS + 1)); /* snu, sJnu */
     b += sk_arena_block(D * 4 * NS * SK_ST);                   /* the stage cache */
     b += sk_arena_block(D * 6 * (N + 1)) + sk_arena_block(D * 2 * N);  /* guess scratch */
     b += sk_arena_block(I * (N + 1)) + sk_arena_block(I * N);  /* stage_x, stage_dyn */

@@ -107,7 +107,7 @@ static size_t ws_grid_bytes(size_t N)
    and the verification's scratch are released before later phases). The grid has
    N <= I intervals of S <= SK_NLP_MAX_SUBSTEPS substeps with N S <= 4 I (enforced);
    a point has at most SK_CORRIDOR_MAX_HS + 4 halfspaces (corridor.h), so the NLP has
-   m <= (N S + 1)(SK_CORRIDOR_MAX_HS + 4) + 6 N rows; the projection's normal matrix
+   m <= (N S + 2)(SK_CORRIDOR_MAX_HS + 4) + 6 N rows (the corridor's capacity); the projection's normal matrix
    and factor are capped at SK_PROJECT_NNZ_PER_ROW entries per row (beyond that
    the projection is skipped, never the plan). */
 static size_t step3_bytes(size_t I, size_t E)
@@ -115,7 +115,7 @@ static size_t step3_bytes(size_t I, size_t E)
     const size_t D = sizeof(double), In = sizeof(int);
     size_t N = I, NS = (size_t)SK_SUBSTEPS_PER_INTERVAL_BUDGET * I, npts = NS + 1;
     size_t hs = (size_t)SK_CORRIDOR_MAX_HS + 4;
-    size_t n = 8 * N + 6, m = npts * hs + 6 * N, md = 6 * N + 12, nnzd = 41 * N + 12;
+    size_t n = 8 * N + 6, m = (npts + 1) * hs + 6 * N, md = 6 * N + 12, nnzd = 41 * N + 12;
     size_t e = E > 0 ? E : 1, b = 0;
     b += BLK(sizeof(sk_vec2) * npts);                              /* the points */
     b += BLK(D * 6 * (N + 1)) + BLK(D * 2 * N);                    /* straight guess */

@@ -237,6 +237,7 @@ static skerry_status run(const sk_project_problem *pb, const sk_project_options 
 
     memset(w, 0, sizeof *w);
     w->n = n; w->m = m; w->nnz = nnz;
+    /* (sk_project_bytes in project.h mirrors these allocations: change both) */
     w->rows = SK_NEW(a, int, nnz); w->cols = SK_NEW(a, int, nnz);
     w->rows2 = SK_NEW(a, int, nnz); w->cols2 = SK_NEW(a, int, nnz);
     w->vals = SK_NEW(a, double, nnz);
