@@ -6,10 +6,9 @@
  *   2^-(r+1), from a hash of its index; rounds of >= 128 points), each in Hilbert-curve
  *   order (14 bits per axis, a 4-state automaton read two levels at a time), one LSD
  *   radix sort on (round, cell); crowded cells are re-keyed within their own bounding
- *   box. The rounds cost longer walks but save flips (2.6 against 4.4 a point on the
- *   headline generators with one Hilbert pass), a net gain at every size measured
- *   (1k .. 1M points). Points are copied in insertion order so the walk touches
- *   nearby memory.
+ *   box. The rounds cost longer walks but save more in flips (docs/benchmarks.md,
+ *   "Code notes"). Points are copied in insertion order so the walk touches nearby
+ *   memory.
  * - The triangulation of the convex hull is closed by ghost triangles that share a
  *   vertex at infinity (INF); a point outside the hull lands in the ghost triangle of
  *   a hull edge it sees, and hull repairs are ordinary flips between ghost triangles.

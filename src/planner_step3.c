@@ -23,7 +23,7 @@
 #define SK_CORRIDOR_MARGIN_M 1.0    /* extra corridor shrink, m */
 /* Trust box half side around each warm-start point. Land edges within this plus the
    clearance of a point give its rows, so a smaller box means fewer rows that never
-   bind; 150 m (was 300 m) halves the corridor rows over the bench scenarios with the
+   bind; 150 m has half the corridor rows of 300 m over the bench scenarios with the
    same successes and energy within 2e-4 (docs/benchmarks.md, "Step 3 on Ipopt"). */
 #define SK_CORRIDOR_TRUST_M 150.0
 /* Substep points take the implied region of sk_corridor_build_reach (no rows for its
@@ -32,8 +32,8 @@
 #define SK_CORRIDOR_REACH_FACTOR 1.25
 /* Ipopt options for a solve from the step-2 warm start (measured over the bench
    scenarios: docs/benchmarks.md, "Step 3 on Ipopt"): the warm start is close to the
-   optimum, so the barrier starts at 1e-3 instead of 0.1 (headline: 14 iterations
-   instead of 20, same objective), and a linear solve is refined only when its
+   optimum, so the barrier starts at 1e-3 instead of 0.1 (fewer iterations, the same
+   objective), and a linear solve is refined only when its
    residual asks for it (one MUMPS back solve less per iteration).
    settings.ipopt_options come after them and override them. Not used with
    settings.initial_guess = 1 (Ipopt's defaults from the naive guess). */
@@ -142,7 +142,7 @@ static skerry_status ocp_corridors(sk_plan_ctx *c, sk_ocp *o)
     else
         for (k = 0; k < N; k++)
             for (j = 0; j < S; j++) {
-                double x[6], XN[2];
+                double x[SK_NLP_NX], XN[SK_NLP_NU];
                 (void)sk_warmstart_sample(ws, ((double)k * S + j) * o->h, x, XN);
                 pts[k * S + j] = sk_v2(x[0], x[1]);
             }
@@ -204,12 +204,12 @@ static skerry_status ocp_straight_guess(sk_plan_ctx *c, sk_ocp *o)
     skerry_nlp_problem *prob = &o->prob;
     size_t mk = sk_arena_mark(&p->arena);
     int k, N = o->N;
-    double *xg = SK_NEW(&p->arena, double, 6 * ((size_t)N + 1));
-    double *ug = SK_NEW(&p->arena, double, 2 * (size_t)N);
+    double *xg = SK_NEW(&p->arena, double, SK_NLP_NX * ((size_t)N + 1));
+    double *ug = SK_NEW(&p->arena, double, SK_NLP_NU * (size_t)N);
     if (!xg || !ug) return SKERRY_E_NOMEM;
     sk_nlp_straight_guess(&o->su, xg, ug);
     for (k = 0; k <= N; k++) {
-        memcpy(prob->w0 + SK_NLP_XI(k), xg + 6 * k, 6 * sizeof *xg);
+        memcpy(prob->w0 + SK_NLP_XI(k), xg + SK_NLP_NX * k, SK_NLP_NX * sizeof *xg);
         if (k < N) { prob->w0[SK_NLP_UI(k)] = ug[2 * k]; prob->w0[SK_NLP_UI(k) + 1] = ug[2 * k + 1]; }
     }
     for (k = 0; k < prob->n; k++)   /* fixed variables keep their fixed values */
@@ -491,7 +491,8 @@ static skerry_status fill_trajectory(sk_plan_ctx *c, const sk_ocp *o, const doub
 {
     skerry_sample *out;
     int N = o->N, S = o->S;
-    double t_max = o->t_max, h = t_max / ((double)N * (double)S), x[6], t0 = c->clock0_s;
+    double t_max = o->t_max, h = t_max / ((double)N * (double)S), x[SK_NLP_NX];
+    double t0 = c->clock0_s;
     int k, j, n = 0;
     out = SK_NEW(&c->p->arena, skerry_sample, (size_t)N * (size_t)S + 1);
     if (!out) return SKERRY_E_NOMEM;
@@ -610,7 +611,7 @@ static skerry_status ocp_fallback(sk_plan_ctx *c, sk_ocp *o, const sk_verify_out
     wsmp = SK_NEW(&c->p->arena, skerry_sample, o->npts);
     if (!wsmp) return SKERRY_E_NOMEM;
     for (k = 0; k < o->npts; k++) {
-        double x[6], XN[2], t = (double)k * o->h;
+        double x[SK_NLP_NX], XN[SK_NLP_NU], t = (double)k * o->h;
         if (k == o->npts - 1) t = o->ws->t_max_s;
         (void)sk_warmstart_sample(o->ws, t, x, XN);
         if (k == 0) memcpy(x, o->ws->x, sizeof x);   /* node 0: the start state as given */

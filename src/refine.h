@@ -30,8 +30,8 @@
  * exact/adaptive predicates behind the edge index decide anything here; no libm
  * transcendental is called. GCC in ISO C mode (-std=c99) does not contract a*b+c into
  * fused multiply-adds (checked: no fmadd/fmsub in the aarch64 objects), so the output
- * is bit-identical on IEEE-754 double targets for the same input path; measured
- * identical on x86-64 and aarch64 (qemu) for 18 Stavanger scenarios.
+ * is bit-identical on IEEE-754 double targets for the same input path (x86-64 against
+ * aarch64: docs/benchmarks.md, "Code notes").
  * Cost: a flip search costs O(nodes^2) per lazy A* run plus its segment checks
  * (timings: bench_step2, docs/benchmarks.md). */
 #ifndef SK_REFINE_H

@@ -24,8 +24,8 @@
  * Water or land is decided once per connected component: vertices joined by a clear
  * segment lie on the same side of every map edge, so one point-in-water query per
  * component (sk_edge_index_point_in_water) classifies all of its vertices (a
- * per-vertex water test before the distance query cost more than it saved: Frøya
- * 21 -> 19 ms without it). Only the O(1) side test of the edge index is made per
+ * per-vertex water test before the distance query costs more than it saves:
+ * docs/benchmarks.md, "Code notes"). Only the O(1) side test of the edge index is made per
  * vertex: a centre in a sub-cell of its side raster that no map edge comes near has
  * that sub-cell's side; one on land is dropped at once (it could only join a land
  * component: on the headline map that drops the island interiors, a third of the

@@ -80,8 +80,7 @@
  * some of it decides things: acos gives the chord count of an arc, sin/cos its chord
  * ends, and the clearance check of those chords decides whether a radius is halved.
  * Bit-identical results therefore need the same libm: glibc 2.36 on x86-64 and on
- * aarch64 agree (measured: the warm starts of 18 Stavanger scenarios, and 10^6
- * random arguments of each function), but C does not require correctly rounded
+ * aarch64 agree (docs/benchmarks.md, "Code notes"), but C does not require correctly rounded
  * transcendentals, and other libms (newlib on a Cortex-M, musl) or glibc's FMA and
  * non-FMA variants may differ in the last bit, which can flip a borderline arc
  * clearance check. */
