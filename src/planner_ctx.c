@@ -38,7 +38,7 @@ void sk_plan_set_limit(skerry_info *info, skerry_limit l)
     info->capacity_limit[k] = '\0';
 }
 
-void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const double XN[2])
+void sk_plan_fill_sample(skerry_sample *o, double t, const double x[SK_NLP_NX], const double XN[SK_NLP_NU])
 {
     o->t_s = t;
     o->north_m = x[0]; o->east_m = x[1]; o->psi_rad = x[2];

@@ -98,8 +98,8 @@ static int add_mul(size_t *a, size_t n, size_t per)
    (src/warmstart.c, planner_step2.c). */
 static size_t ws_grid_bytes(size_t N)
 {
-    return 2 * BLK(sizeof(double) * (N + 1)) + BLK(sizeof(double) * 6 * (N + 1)) +
-           BLK(sizeof(double) * 2 * (N + 1)) + BLK(sizeof(skerry_sample) * (N + 1));
+    return 2 * BLK(sizeof(double) * (N + 1)) + BLK(sizeof(double) * SK_NLP_NX * (N + 1)) +
+           BLK(sizeof(double) * SK_NLP_NU * (N + 1)) + BLK(sizeof(skerry_sample) * (N + 1));
 }
 
 /* Step 3 at most, for at most I intervals and a map of E edges: every allocation of
@@ -118,7 +118,7 @@ static size_t step3_bytes(size_t I, size_t E)
     size_t n = 8 * N + 6, m = (npts + 1) * hs + 6 * N, md = 6 * N + 12, nnzd = 41 * N + 12;
     size_t e = E > 0 ? E : 1, b = 0;
     b += BLK(sizeof(sk_vec2) * npts);                              /* the points */
-    b += BLK(D * 6 * (N + 1)) + BLK(D * 2 * N);                    /* straight guess */
+    b += BLK(D * SK_NLP_NX * (N + 1)) + BLK(D * SK_NLP_NU * N);    /* straight guess */
     b += sk_corridor_bytes(npts, SK_CORRIDOR_MAX_HS, E);
     b += sk_nlp_bytes(N, NS, SK_NLP_MAX_SUBSTEPS, m);
     b += 3 * BLK(D * n) + BLK(D * m);                              /* w_ws, multipliers */
@@ -127,7 +127,7 @@ static size_t step3_bytes(size_t I, size_t E)
     b += sk_project_bytes(n, md, nnzd, SK_PROJECT_NNZ_PER_ROW, SK_PROJECT_NNZ_PER_ROW);
     b += BLK(SK_OPTION_LINES_MAX);                                 /* back-end option lines */
     /* verification of the solution and of the warm start (footprint nodes, edge marks) */
-    b += 2 * (BLK(D * 2 * N) + BLK(D * 6 * (N + 1)) + 2 * BLK(In * e));
+    b += 2 * (BLK(D * SK_NLP_NU * N) + BLK(D * SK_NLP_NX * (N + 1)) + 2 * BLK(In * e));
     b += 2 * BLK(sizeof(skerry_sample) * npts);                    /* trajectory, fallback */
     return b;
 }
@@ -138,7 +138,7 @@ static size_t tail_bytes(size_t I)
 {
     const size_t D = sizeof(double), In = sizeof(int);
     size_t N = I, npts = (size_t)SK_SUBSTEPS_PER_INTERVAL_BUDGET * I + 1;
-    return BLK(D * 6 * (N + 1)) + BLK(D * 2 * (N + 1)) + BLK(In * npts) + BLK(In * (npts + 1)) +
+    return BLK(D * SK_NLP_NX * (N + 1)) + BLK(D * SK_NLP_NU * (N + 1)) + BLK(In * npts) + BLK(In * (npts + 1)) +
            BLK(D * 2 * SK_PREV_HS_MAX * npts) + BLK(D * SK_PREV_HS_MAX * npts);
 }
 

@@ -52,7 +52,7 @@ static void keep_mult(sk_prev_plan *pp, const skerry_nlp_problem *prob, const sk
             r += nh;
         }
         r += sk_nlp_state_rows(nlp);   /* not kept: rarely active, zero on a replan */
-        for (i = 0; i < 6; i++) pp->lam_dyn[6 * k + i] = prob->mult_g[r + i];
+        for (i = 0; i < SK_NLP_NX; i++) pp->lam_dyn[SK_NLP_NX * k + i] = prob->mult_g[r + i];
         r += 6;
     }
     if (r != prob->m) return;
@@ -91,7 +91,7 @@ void sk_plan_tail_mult(const sk_plan_ctx *c, skerry_nlp_problem *prob, const sk_
         }
         r += sk_nlp_state_rows(nlp);   /* their multipliers start at 0 */
         if (ko < pp->N)
-            for (i = 0; i < 6; i++) prob->mult_g[r + i] = pp->lam_dyn[6 * ko + i];
+            for (i = 0; i < SK_NLP_NX; i++) prob->mult_g[r + i] = pp->lam_dyn[SK_NLP_NX * ko + i];
         r += 6;
     }
     prob->warm_start = any && r == prob->m;
@@ -206,13 +206,13 @@ skerry_status sk_plan_tail(sk_plan_ctx *c)
     const sk_prev_plan *pp = &p->prev[p->prev_cur];
     const skerry_pose *a = c->start_pose;
     double t_s = c->clock0_s, t_end = pp->t0_s + pp->t_max_s, dt = pp->t_max_s / pp->N;
-    double x0[6], *xg, *ug;
+    double x0[SK_NLP_NX], *xg, *ug;
     int N2;
     if (!pp->valid) return SKERRY_E_INTERNAL;
     N2 = (int)floor((t_end - t_s) / dt + 0.5);
     if (N2 < 1) N2 = 1;
     if (N2 > p->lim.max_intervals) { sk_plan_set_limit(c->info, SKERRY_LIMIT_INTERVALS); return SKERRY_E_CAPACITY; }
-    xg = SK_NEW(&p->arena, double, 6 * ((size_t)N2 + 1));
+    xg = SK_NEW(&p->arena, double, SK_NLP_NX * ((size_t)N2 + 1));
     ug = SK_NEW(&p->arena, double, 2 * ((size_t)N2 + 1));
     if (!xg || !ug) return SKERRY_E_NOMEM;
     x0[0] = a->north_m; x0[1] = a->east_m; x0[2] = a->psi_rad;
@@ -232,7 +232,7 @@ skerry_status skerry_plan_state_at(const skerry_planner *p, double t_s, skerry_p
                                    double *X_N, double *N_Nm)
 {
     const sk_prev_plan *pp;
-    double x[6], XN[2];
+    double x[SK_NLP_NX], XN[SK_NLP_NU];
     if (!sk_planner_valid(p) || !out || !sk_finite(t_s)) return SKERRY_E_ARG;
     pp = &p->prev[p->prev_cur];
     if (!pp->valid) return SKERRY_E_ARG;

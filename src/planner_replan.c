@@ -36,7 +36,7 @@ static const char *not_applicable(const skerry_planner *p, double t_s, const ske
 {
     const sk_prev_plan *pp = &p->prev[p->prev_cur];
     skerry_vessel_params v;
-    double x[6], dt, t_end, d;
+    double x[SK_NLP_NX], dt, t_end, d;
     if (!pp->valid) return "no previous plan";
     if (pp->map_gen != p->map_gen || !p->has_map) return "the map changed";
     if (goal->north_m != pp->goal_north_m || goal->east_m != pp->goal_east_m ||

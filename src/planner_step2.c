@@ -149,7 +149,8 @@ static skerry_status build_warmstart(sk_plan_ctx *c)
     smp = SK_NEW(&p->arena, skerry_sample, (size_t)ws->N + 1);
     if (!smp) return SKERRY_E_NOMEM;
     for (i = 0; i <= ws->N; i++)
-        sk_plan_fill_sample(&smp[i], c->clock0_s + ws->t[i], ws->x + 6 * i, ws->XN + 2 * i);
+        sk_plan_fill_sample(&smp[i], c->clock0_s + ws->t[i], ws->x + SK_NLP_NX * i,
+                            ws->XN + SK_NLP_NU * i);
     c->res->warmstart = smp;
     c->res->n_warmstart = ws->N + 1;
     return SKERRY_OK;

@@ -122,7 +122,8 @@ void sk_plan_set_detail(skerry_info *info, const char *text);
 /* info->detail for a t_max set shorter than the shortest feasible one. */
 void sk_plan_detail_tmax(skerry_info *info, double t_max_s, double t_min_s);
 /* One public sample from a state x = (north, east, psi, u, v, r) and inputs (X, N). */
-void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const double XN[2]);
+void sk_plan_fill_sample(skerry_sample *o, double t, const double x[SK_NLP_NX],
+                         const double XN[SK_NLP_NU]);
 
 /* ---- the built-in stages (planner_stages.c: host or bare metal) ---- */
 /* The settings' back end, else the built-in (Ipopt on hosts, the native one on bare metal). */
