@@ -8,17 +8,14 @@
    in every geometric step (start/goal check, roadmap, refinement, warm-start arcs). */
 #include "planner_steps.h"
 #include "refine.h"
+#include <math.h>
 #include <string.h>
 
 #define SK_DT_NOM_S 5.0             /* default shooting interval, s */
 
 /* Interval cap of the warm-start grid (and so of step 3): max_intervals when it is
-   > 0; with max_intervals = 0 (steps 1-2 only) max_path. The memory formula gives
-   each waypoint SK_MEM_PER_WAYPOINT = 320 B, and the refinement needs far less per
-   point than that; a warm-start interval costs about 80 B of grid (t, x, XN, J) plus
-   72 B of public sample, so max_path intervals fit the waypoint allowance (checked
-   in tests/test_planner.c: a route of exactly max_path intervals plans in a pool of
-   skerry_memsize()). *name gets the limit to report. */
+   > 0; with max_intervals = 0 (steps 1-2 only) max_path. skerry_memsize counts the
+   grid for that many intervals (planner_mem.c). *name gets the limit to report. */
 static int ws_cap(const skerry_limits *lim, skerry_limit *name)
 {
     if (lim->max_intervals > 0) { *name = SKERRY_LIMIT_INTERVALS; return lim->max_intervals; }
@@ -98,6 +95,9 @@ static skerry_status warmstart_params(const sk_plan_ctx *c, sk_ws_params *wp,
         t_est = s->t_max_s > 0.0 ? s->t_max_s : c->info->refined_length_m / u_nom;
         wp->N = 0;
         if (t_est / SK_DT_NOM_S > (double)*cap) wp->dt_nom_s = t_est / (double)*cap;
+        else if (ceil(t_est / SK_DT_NOM_S) > (double)c->p->need.intervals)
+            /* the smallest cap that leaves this grid as it is (skerry_memsize_for) */
+            c->p->need.intervals = (int)ceil(t_est / SK_DT_NOM_S);
     }
     return SKERRY_OK;
 }
@@ -142,13 +142,15 @@ static skerry_status build_warmstart(sk_plan_ctx *c)
         return SKERRY_E_ARG;
     }
     if (ws->N > cap) { sk_plan_set_limit(info, lim_name); return SKERRY_E_CAPACITY; }
+    if (ws->N > p->need.intervals) p->need.intervals = ws->N;
     info->warmstart_cost = ws->cost;
     info->t_max_s = ws->t_max_s;
     info->intervals = ws->N;
     smp = SK_NEW(&p->arena, skerry_sample, (size_t)ws->N + 1);
     if (!smp) return SKERRY_E_NOMEM;
     for (i = 0; i <= ws->N; i++)
-        sk_plan_fill_sample(&smp[i], c->clock0_s + ws->t[i], ws->x + 6 * i, ws->XN + 2 * i);
+        sk_plan_fill_sample(&smp[i], c->clock0_s + ws->t[i], ws->x + SK_NLP_NX * i,
+                            ws->XN + SK_NLP_NU * i);
     c->res->warmstart = smp;
     c->res->n_warmstart = ws->N + 1;
     return SKERRY_OK;
