@@ -220,6 +220,148 @@ static void goal_marker(FILE *f, const view *v, const skerry_pose *p)
                "stroke=\"white\" stroke-width=\"1.5\"/>\n", x - 6, y - 6);
 }
 
+/* The map area's content in view v, clipped to it (clip: the clipPath's id): water,
+   boundary, underlay, land, roadmap, paths, trajectory, start and goal markers. */
+static void draw_content(FILE *f, const svg_scene *sc, const view *v, int bnd,
+                         const char *clip)
+{
+    const skerry_map_desc *m = sc->map;
+    const skerry_result *res = sc->res;
+    int i;
+    fprintf(f, "<defs><clipPath id=\"%s\"><rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
+               "height=\"%.1f\"/></clipPath></defs>\n", clip, v->x0, v->y0, v->w, v->h);
+    fprintf(f, "<g clip-path=\"url(#%s)\">\n", clip);
+    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\"/>\n",
+            v->x0, v->y0, v->w, v->h, bnd >= 0 ? COL_OUT : COL_WATER);
+    if (bnd >= 0) {
+        fprintf(f, "<path fill=\"%s\" stroke=\"#555\" stroke-width=\"1\" d=\"", COL_WATER);
+        ring_path(f, v, m, bnd);
+        fputs("\"/>\n", f);
+    }
+    underlay_draw(f, sc->underlay, v);   /* e.g. a chart's depth areas */
+    /* land: each land ring with the holes that follow it, even-odd fill */
+    fprintf(f, "<g fill=\"%s\" fill-opacity=\"%.2f\" stroke=\"%s\" stroke-width=\"0.7\" "
+               "fill-rule=\"evenodd\">\n", COL_LAND,
+            sc->underlay && sc->underlay->land_opacity > 0 ? sc->underlay->land_opacity : 1.0,
+            COL_SHORE);
+    for (i = 0; i < m->nrings; i++) {
+        int j;
+        if (m->rings[i].kind != SKERRY_RING_LAND) continue;
+        fputs("<path d=\"", f);
+        ring_path(f, v, m, i);
+        for (j = i + 1; j < m->nrings && m->rings[j].kind == SKERRY_RING_HOLE; j++)
+            ring_path(f, v, m, j);
+        fputs("\"/>\n", f);
+    }
+    fputs("</g>\n", f);
+
+    /* roadmap */
+    if (sc->rm_nodes && sc->rm_edges && sc->rm_ne > 0) {
+        int k = 0;
+        fprintf(f, "<path %s d=\"", ST_ROADMAP);
+        for (i = 0; i < sc->rm_ne; i++) {
+            int a = sc->rm_edges[2 * i], c = sc->rm_edges[2 * i + 1];
+            if (a < 0 || c < 0 || a >= sc->rm_n || c >= sc->rm_n) continue;
+            if (seg_outside(v, sc->rm_nodes[a], sc->rm_nodes[c])) continue;
+            fprintf(f, "M%.1f %.1fL%.1f %.1f", vx(v, sc->rm_nodes[a].east_m),
+                    vy(v, sc->rm_nodes[a].north_m), vx(v, sc->rm_nodes[c].east_m),
+                    vy(v, sc->rm_nodes[c].north_m));
+            if (++k % 8 == 0) fputc('\n', f);
+        }
+        fputs("\"/>\n", f);
+    }
+    if (res) {
+        /* the wide trajectory first, the thinner paths on top of it, so that all of
+           them stay visible where they coincide */
+        polyline_pts(f, v, res->roadmap_path, res->n_roadmap_path, ST_ASTAR);
+        polyline_samples(f, v, res->trajectory, res->n_trajectory, ST_TRAJ);
+        polyline_pts(f, v, res->refined_path, res->n_refined_path, ST_REFINED);
+        polyline_samples(f, v, res->warmstart, res->n_warmstart, ST_WARM);
+    }
+    if (sc->has_start) start_marker(f, v, &sc->start);
+    if (sc->has_goal) goal_marker(f, v, &sc->goal);
+    fputs("</g>\n", f);
+}
+
+/* The inset around the start: the trajectory (else the warm start) until it is
+   SVG_INSET_REACH_M from the start, plus a margin, in a square of a third of the map
+   area's smaller side at its top-left corner; drawn only when it magnifies at least
+   4 times (a start turn of about 15 m radius is a few pixels in a full-route view). */
+#define SVG_INSET_REACH_M 80.0
+#define SVG_INSET_MARGIN_M 25.0
+#define SVG_INSET_MIN_HALF_M 40.0
+static int inset_view(const svg_scene *sc, const view *mv, view *in)
+{
+    const skerry_result *res = sc->res;
+    const skerry_sample *t = NULL;
+    double b[4] = { 1e300, -1e300, 1e300, -1e300 }, half, size, cn, ce;
+    int n = 0, i;
+    if (!sc->has_start || !res) return 0;
+    if (res->n_trajectory >= 2) { t = res->trajectory; n = res->n_trajectory; }
+    else if (res->n_warmstart >= 2) { t = res->warmstart; n = res->n_warmstart; }
+    if (!t) return 0;
+    grow(b, sc->start.north_m, sc->start.east_m);
+    for (i = 0; i < n; i++) {
+        if (hypot(t[i].north_m - sc->start.north_m, t[i].east_m - sc->start.east_m)
+            > SVG_INSET_REACH_M)
+            break;
+        grow(b, t[i].north_m, t[i].east_m);
+    }
+    half = 0.5 * ((b[1] - b[0]) > (b[3] - b[2]) ? b[1] - b[0] : b[3] - b[2]) + SVG_INSET_MARGIN_M;
+    if (half < SVG_INSET_MIN_HALF_M) half = SVG_INSET_MIN_HALF_M;
+    size = (mv->w < mv->h ? mv->w : mv->h) / 3.0;
+    if (size < 120.0 || size / (2.0 * half) < 4.0 * mv->s) return 0;
+    cn = 0.5 * (b[0] + b[1]); ce = 0.5 * (b[2] + b[3]);
+    in->nmin = cn - half; in->nmax = cn + half; in->emin = ce - half; in->emax = ce + half;
+    in->s = size / (2.0 * half);
+    in->w = in->h = size;
+    in->x0 = mv->x0 + 10.0; in->y0 = mv->y0 + 10.0;
+    /* the map area's corner farthest from the start (clear of the north arrow, the
+       scale bar and the credit), so that the start itself stays visible */
+    {
+        double sx = vx(mv, sc->start.east_m), sy = vy(mv, sc->start.north_m), best = -1e300;
+        int c;
+        for (c = 0; c < 4; c++) {
+            double x = c & 1 ? mv->x0 + mv->w - size - 10.0 : mv->x0 + 10.0;
+            double y = c & 2 ? mv->y0 + mv->h - size - (c & 1 ? 34.0 : 52.0)
+                             : mv->y0 + (c & 1 ? 54.0 : 10.0);
+            double dx = sx - (x + 0.5 * size), dy = sy - (y + 0.5 * size), d = dx * dx + dy * dy;
+            if (sc->has_goal) {   /* a corner that would hide the goal comes last */
+                double gx = vx(mv, sc->goal.east_m), gy = vy(mv, sc->goal.north_m);
+                if (gx > x - 8 && gx < x + size + 8 && gy > y - 8 && gy < y + size + 8) d -= 1e12;
+            }
+            if (d > best) { best = d; in->x0 = x; in->y0 = y; }
+        }
+    }
+    return 1;
+}
+
+static void draw_inset(FILE *f, const svg_scene *sc, const view *mv, const view *in, int bnd)
+{
+    double len = nice_floor(0.3 * in->w / in->s), px = len * in->s;
+    double sx = in->x0 + 10, sy = in->y0 + in->h - 12;
+    /* where it is on the map */
+    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+               "stroke=\"#333\" stroke-width=\"1.2\"/>\n", vx(mv, in->emin), vy(mv, in->nmax),
+            (in->emax - in->emin) * mv->s, (in->nmax - in->nmin) * mv->s);
+    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"white\" "
+               "stroke=\"#333\" stroke-width=\"3\"/>\n", in->x0 - 1.5, in->y0 - 1.5, in->w + 3,
+            in->h + 3);
+    draw_content(f, sc, in, bnd, "insetclip");
+    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+               "stroke=\"#333\" stroke-width=\"1\"/>\n", in->x0, in->y0, in->w, in->h);
+    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"17\" fill=\"white\" "
+               "fill-opacity=\"0.85\"/>\n", in->x0 + 4, in->y0 + 4, 150.0);
+    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"12\" fill=\"#222\">start, "
+               "zoom x%.0f</text>\n", in->x0 + 8, in->y0 + 17, in->s / mv->s);
+    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"26\" fill=\"white\" "
+               "fill-opacity=\"0.85\"/>\n", sx - 5, sy - 18, px + 10);
+    fprintf(f, "<path d=\"M%.1f %.1fv5h%.1fv-5\" fill=\"none\" stroke=\"#222\" "
+               "stroke-width=\"2\"/>\n", sx, sy, px);
+    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" text-anchor=\"middle\">%g m"
+               "</text>\n", sx + px / 2, sy - 5, len);
+}
+
 int svg_write_map(FILE *f, const svg_scene *sc)
 {
     const skerry_map_desc *m = sc->map;
@@ -289,62 +431,14 @@ int svg_write_map(FILE *f, const svg_scene *sc)
         xml_text(f, sc->subtitle);
         fputs("</text>\n", f);
     }
-    fprintf(f, "<defs><clipPath id=\"mapclip\"><rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
-               "height=\"%.1f\"/></clipPath></defs>\n", v.x0, v.y0, v.w, v.h);
-    fprintf(f, "<g clip-path=\"url(#mapclip)\">\n");
-    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\"/>\n",
-            v.x0, v.y0, v.w, v.h, bnd >= 0 ? COL_OUT : COL_WATER);
-    if (bnd >= 0) {
-        fprintf(f, "<path fill=\"%s\" stroke=\"#555\" stroke-width=\"1\" d=\"", COL_WATER);
-        ring_path(f, &v, m, bnd);
-        fputs("\"/>\n", f);
-    }
-    underlay_draw(f, sc->underlay, &v);   /* e.g. a chart's depth areas */
-    /* land: each land ring with the holes that follow it, even-odd fill */
-    fprintf(f, "<g fill=\"%s\" fill-opacity=\"%.2f\" stroke=\"%s\" stroke-width=\"0.7\" "
-               "fill-rule=\"evenodd\">\n", COL_LAND,
-            sc->underlay && sc->underlay->land_opacity > 0 ? sc->underlay->land_opacity : 1.0,
-            COL_SHORE);
-    for (i = 0; i < m->nrings; i++) {
-        int j;
-        if (m->rings[i].kind != SKERRY_RING_LAND) continue;
-        fputs("<path d=\"", f);
-        ring_path(f, &v, m, i);
-        for (j = i + 1; j < m->nrings && m->rings[j].kind == SKERRY_RING_HOLE; j++)
-            ring_path(f, &v, m, j);
-        fputs("\"/>\n", f);
-    }
-    fputs("</g>\n", f);
-
-    /* roadmap */
-    if (sc->rm_nodes && sc->rm_edges && sc->rm_ne > 0) {
-        int k = 0;
-        fprintf(f, "<path %s d=\"", ST_ROADMAP);
-        for (i = 0; i < sc->rm_ne; i++) {
-            int a = sc->rm_edges[2 * i], c = sc->rm_edges[2 * i + 1];
-            if (a < 0 || c < 0 || a >= sc->rm_n || c >= sc->rm_n) continue;
-            if (seg_outside(&v, sc->rm_nodes[a], sc->rm_nodes[c])) continue;
-            fprintf(f, "M%.1f %.1fL%.1f %.1f", vx(&v, sc->rm_nodes[a].east_m),
-                    vy(&v, sc->rm_nodes[a].north_m), vx(&v, sc->rm_nodes[c].east_m),
-                    vy(&v, sc->rm_nodes[c].north_m));
-            if (++k % 8 == 0) fputc('\n', f);
-        }
-        fputs("\"/>\n", f);
-    }
-    if (res) {
-        /* the wide trajectory first, the thinner paths on top of it, so that all of
-           them stay visible where they coincide */
-        polyline_pts(f, &v, res->roadmap_path, res->n_roadmap_path, ST_ASTAR);
-        polyline_samples(f, &v, res->trajectory, res->n_trajectory, ST_TRAJ);
-        polyline_pts(f, &v, res->refined_path, res->n_refined_path, ST_REFINED);
-        polyline_samples(f, &v, res->warmstart, res->n_warmstart, ST_WARM);
-    }
-    if (sc->has_start) start_marker(f, &v, &sc->start);
-    if (sc->has_goal) goal_marker(f, &v, &sc->goal);
-    fputs("</g>\n", f);
+    draw_content(f, sc, &v, bnd, "mapclip");
     fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
                "stroke=\"#333\" stroke-width=\"1\"/>\n", v.x0, v.y0, v.w, v.h);
     if (sc->graticule && m->has_origin) graticule(f, &v, m->lat0_deg, m->lon0_deg);
+    {
+        view in;
+        if (inset_view(sc, &v, &in)) draw_inset(f, sc, &v, &in, bnd);
+    }
 
     /* north arrow (north is up) */
     {
