@@ -462,11 +462,13 @@ if [ -n "$CHART" ]; then
     ok "chart, draft 15 m: exit 4 naming the depth that blocks the start" || bad "chart blocking depth" "exit $rc: $err"
   # a route blocked by depth while both ends lie in water deep enough (18.2 m areas):
   # the message names the depth that blocks it and where
-  run --map "$CHART" --draft 17 --start-ll 38.7004083,-76.4304083,0 --goal-ll 38.819978,-76.358239 --steps 1 --quiet
+  run --map "$CHART" --draft 17 --start-ll 38.7004083,-76.4304083,0 --goal-ll 38.819978,-76.358239 --steps 1 --quiet \
+    --json "$T/blk.json"
   if [ "$rc" -eq 1 ] && printf '%s' "$err" | grep -q 'deepest way from start to goal crosses a depth area of only 10.9 m' &&
      printf '%s' "$err" | grep -Eq 'about 38\.[0-9]{5},-76\.[0-9]{5}' && printf '%s' "$err" | grep -q 'depth blocks the route' &&
-     ! printf '%s' "$err" | grep -q 'the \(start\|goal\) lies'; then
-    ok "chart, draft 17 m: exit 1 naming the depth (10.9 m) and the place that block the route"
+     ! printf '%s' "$err" | grep -q 'the \(start\|goal\) lies' &&
+     grep -q '"deepest_way_m": 10.9,' "$T/blk.json" && grep -A1 '"deepest_way_m"' "$T/blk.json" | grep -q '"blocks": true'; then
+    ok "chart, draft 17 m: exit 1 naming the depth (10.9 m) and the place that block the route, also in the JSON"
   else
     bad "chart route blocked by depth" "exit $rc: $err"
   fi
@@ -476,11 +478,11 @@ if [ -n "$CHART" ]; then
   SCEN="$(dirname "$(dirname "$CHART")")/scenarios.json"
   NOAA='Source: NOAA ENC data; not an official NOAA ENC. Not for navigation.'
   run --map "$CHART" --draft 2.0 --under-keel 0.5 --scenarios "$SCEN" --scenario s16 --steps 1 --quiet \
-    --svg "$T/p16.svg" --export-map "$T/chart.txt"
+    --svg "$T/p16.svg" --export-map "$T/chart.txt" --json "$T/p16.json"
   nd=$(grep -c 'fill-rule="evenodd" stroke="#7aa6cf" stroke-width="0.3"' "$T/p16.svg" 2>/dev/null)
   if [ "$rc" -eq 0 ] && grep -q '</svg>' "$T/p16.svg" && grep -qF "$NOAA" "$T/p16.svg" &&
      grep -q '>no-go (&lt; 2.50 m)<' "$T/p16.svg" && grep -q '>10-20 m<' "$T/p16.svg" && [ "${nd:-0}" -ge 2 ] &&
-     grep -qF "# $NOAA" "$T/chart.txt"; then
+     grep -qF "# $NOAA" "$T/chart.txt" && grep -q '"route_depth": null' "$T/p16.json"; then
     ok "chart plan SVG: $nd depth areas shaded under the no-go set, depth legend, NOAA note"
   else
     bad "chart plan SVG" "exit $rc, $nd depth areas: $(printf '%s' "$err" | tail -c 300)"

@@ -274,6 +274,33 @@ static void cx_ll(json_w *w, const char *key, double lat0, double lon0, double n
     jw_end(w);
 }
 
+/* "route_depth" of the chart summary (cli_charts.h): null unless the plan found no
+   route; then the deepest way through the depth areas (chart_find_passage). */
+static void route_depth_json(json_w *w, const chart_map *c, const cx_summary *s)
+{
+    skerry_point a, b;
+    chart_passage pg;
+    double lat, lon;
+    a.north_m = s->start.north_m; a.east_m = s->start.east_m;
+    b.north_m = s->goal.north_m; b.east_m = s->goal.east_m;
+    if (!s->route_blocked || !s->has_ends || chart_find_passage(c, a, b, &pg) != 0 ||
+        !pg.found) {
+        jw_null(w, "route_depth");
+        return;
+    }
+    skerry_geo_from_ned(c->desc.lat0_deg, c->desc.lon0_deg, pg.at, &lat, &lon);
+    jw_obj(w, "route_depth");
+    jw_num(w, "deepest_way_m", pg.depth_m);
+    jw_bool(w, "blocks", pg.depth_m < c->safety_depth_m);
+    jw_num(w, "lat_deg", lat);
+    jw_num(w, "lon_deg", lon);
+    jw_num(w, "north_m", pg.at.north_m);
+    jw_num(w, "east_m", pg.at.east_m);
+    jw_num(w, "stretch_m", pg.stretch_m);
+    jw_num(w, "grid_m", pg.cell_m);
+    jw_end(w);
+}
+
 void cx_write_json(json_w *w, const void *ctx)
 {
     const cx_summary *s = (const cx_summary *)ctx;
@@ -321,6 +348,7 @@ void cx_write_json(json_w *w, const void *ctx)
             jw_end(w);
         }
         jw_end(w);
+        if (c->is_chart) route_depth_json(w, c, s);
         jw_end(w);
     }
 }

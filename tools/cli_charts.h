@@ -54,12 +54,16 @@ int cx_load(const cx_opts *c, const char *path, const char *vessel_path, chart_m
 void cx_print_layers(const chart_map *cm);
 
 /* The extra members of the JSON summary: "origin", "start_ll", "goal_ll" and, for
-   maps read through GDAL, "chart" (driver, safety depth, per-layer counts). */
+   maps read through GDAL, "chart" (driver, safety depth, per-layer counts; for an S-57
+   chart "route_depth": null, or when route_blocked the deepest way between the ends,
+   chart_find_passage: deepest_way_m, blocks (below the no-go depth), where it is only
+   that deep: lat_deg, lon_deg, north_m, east_m, stretch_m, and grid_m). */
 typedef struct cx_summary {
     const chart_map *chart;      /* NULL: not read through GDAL */
     int has_origin; double lat0_deg, lon0_deg;
     skerry_pose start, goal;
     int has_ends;
+    int route_blocked;           /* 1: the plan found no route: chart.route_depth is filled */
 } cx_summary;
 void cx_write_json(json_w *w, const void *cx_summary_ptr);
 

@@ -1677,6 +1677,7 @@ int main(int argc, char **argv)
                 cxs.start = start;
                 cxs.goal = goal;
                 cxs.has_ends = 1;
+                cxs.route_blocked = s == SKERRY_E_NOPATH;   /* chart.route_depth */
                 sm.extra = cx_write_json;
                 sm.extra_ctx = &cxs;
                 wr = out_write_summary(j->f.f, &sm);
