@@ -24,10 +24,13 @@
    Prints whether each target of 1-4 is met; exits 1 only when a map or scenario cannot
    be loaded. Run from the project root.
 
-   Usage: bench_replan [--native] [--node-bounds-only] [headline] [replan] [loop] [random]
+   Usage: bench_replan [--native] [--node-bounds-only] [--loop-detail] [headline] [replan]
+          [loop] [random]
    (no section: all of them; --native: step 3 on the native back end;
-   --node-bounds-only: settings.node_bounds_only = 1, for comparison). Times are CPU
-   times of this process (the machine is shared) unless named wall. */
+   --node-bounds-only: settings.node_bounds_only = 1, for comparison; --loop-detail: a
+   line per closed-loop replan). The headline rows give the CPU time of each call (the
+   machine is shared) beside the wall time; ocp_ms / step 3 are the planner's own
+   (port clock, wall) times, compared within one interleaved round. */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <stdio.h>
@@ -47,6 +50,7 @@
 
 static const struct skerry_nlp_backend *backend;   /* NULL: the default (Ipopt) */
 static int node_bounds_only;                        /* --node-bounds-only */
+static int loop_detail;                             /* --loop-detail: one line a replan */
 
 typedef struct planner_box {
     void *buf;
@@ -359,6 +363,11 @@ static void closed_loop(planner_box *b, int warm)
             if (st == SKERRY_OK || st == SKERRY_W_BUDGET) base = t;
         }
         nrep++;
+        if (loop_detail)
+            printf("  t %6.0f %-5s %-10s %s it %3d ver %d start_clear %.1f %s %s\n", t,
+                   warm ? "warm" : "cold", st == SKERRY_OK ? "ok" : skerry_status_str(st),
+                   in.replan == SKERRY_REPLAN_WARM ? "warm" : in.replan ? "full" : "-",
+                   in.iterations, in.verified, in.start_clearance_m, in.replan_reason, in.detail);
         if ((st == SKERRY_OK || st == SKERRY_W_BUDGET) && in.verified) nver++;
         it += in.iterations;
         ocp += in.ocp_ms;
@@ -390,10 +399,11 @@ int main(int argc, char **argv)
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--native") == 0) backend = skerry_nlp_backend_native();
         else if (strcmp(argv[i], "--node-bounds-only") == 0) node_bounds_only = 1;
+        else if (strcmp(argv[i], "--loop-detail") == 0) loop_detail = 1;
         else if (strcmp(argv[i], "headline") && strcmp(argv[i], "replan") &&
                  strcmp(argv[i], "loop") && strcmp(argv[i], "random")) {
-            fprintf(stderr, "usage: bench_replan [--native] [--node-bounds-only] [headline] "
-                    "[replan] [loop] [random]\n");
+            fprintf(stderr, "usage: bench_replan [--native] [--node-bounds-only] [--loop-detail] "
+                    "[headline] [replan] [loop] [random]\n");
             return 2;
         }
     }

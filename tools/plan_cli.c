@@ -77,6 +77,8 @@ static const char *const usage_text =
 "                        any-angle Lazy Theta*, or best: both, also on the bridged\n"
 "                        roadmap, the path with the shortest refined route (default)\n"
 "  --bridges on|off      bridges over breaks of the Voronoi roadmap (default on)\n"
+"  --state-bounds substeps|nodes  step 3 holds u, |v|, |r| at every RK4 substep point\n"
+"                        (default) or at the shooting nodes only (for comparison)\n"
 "  --dd METRES           generator spacing / grid cell size (default 100)\n"
 "  --clearance METRES    safety clearance from land (default 20, or the scenario's)\n"
 "  --tmax S              fixed final time (default: refined length / --speed)\n"
@@ -397,6 +399,7 @@ typedef struct cli_opts {
     int start_nf, goal_nf;          /* fields given: 2 or 3 */
     int roadmap;                    /* -1 unset */
     int search, bridges;            /* -1 unset */
+    int node_bounds_only;           /* --state-bounds nodes */
     double dd, clearance, tmax, budget;
     int has_dd, has_clearance, has_tmax, has_budget;
     char ipopt_opts[4096];   /* --ipopt-option NAME=VALUE, as "NAME VALUE" lines */
@@ -669,7 +672,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
               IS("--svg-view") || IS("--start-velocity") || IS("--goal-speed") ||
               IS("--speed") || IS("--replan-at") || IS("--replan-offset") ||
               IS("--backend") || IS("--ipopt-option") || IS("--search") ||
-              IS("--bridges"))) {
+              IS("--bridges") || IS("--state-bounds"))) {
             fail_line("unknown option '%s' (see --help)", name);
             return -1;
         }
@@ -726,6 +729,13 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             else if (strcmp(val, "best") == 0) o->search = SKERRY_SEARCH_BEST;
             else {
                 fail_line("--search: '%s' is not astar, theta or best", val);
+                return -1;
+            }
+        } else if (IS("--state-bounds")) {
+            if (strcmp(val, "substeps") == 0) o->node_bounds_only = 0;
+            else if (strcmp(val, "nodes") == 0) o->node_bounds_only = 1;
+            else {
+                fail_line("--state-bounds: '%s' is not substeps or nodes", val);
                 return -1;
             }
         } else if (IS("--bridges")) {
@@ -1263,6 +1273,7 @@ int main(int argc, char **argv)
     if (o.roadmap >= 0) st.roadmap = (skerry_roadmap_kind)o.roadmap;
     if (o.search >= 0) st.search = o.search;
     if (o.bridges >= 0) st.roadmap_bridges = o.bridges;
+    st.node_bounds_only = o.node_bounds_only;
     if (o.has_dd) st.dd_m = o.dd;
     if (o.has_clearance) st.clearance_m = o.clearance;
     if (o.has_tmax) st.t_max_s = o.tmax;
