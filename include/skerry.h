@@ -287,18 +287,23 @@ typedef struct skerry_settings {
                                      default), 0 the roadmap as built (the seed's) */
     skerry_backend_options backend_options;  /* the step-3 back end's options (default
                                      all 0: the 0.1 fields above apply) */
+    int roadmap_straits;          /* Voronoi roadmap: 1 strait nodes where a strait
+                                     narrower than dd drops every Voronoi vertex in it
+                                     (at the widest point of each Delaunay edge across
+                                     the strait, on its medial axis; default),
+                                     0 the seed's roadmap */
 } skerry_settings;
 
 /* Step-1 search on the roadmap. ASTAR: shortest walk along roadmap edges (the
    seed's). THETA: any-angle (Lazy Theta*: a node may take its parent's parent as
-   parent when the straight segment keeps the clearance). BEST: A* and Theta* on the
-   roadmap, and with roadmap_bridges also on the bridged roadmap; of candidates that
-   pass every island on the same side only the first is kept; with one homotopy
-   class left its first candidate is the path (A* on the plain roadmap when it is in
-   it: the seed's path), else the first candidate of each class is refined as step 2
-   does and the one with the shortest refined route is kept (step 1 then costs up
-   to four refinements more). Grid and plug-in roadmaps: as on Voronoi, without
-   bridges. */
+   parent when the straight segment keeps the clearance). BEST: A* on the roadmap
+   without its strait nodes (the seed's path, when roadmap_straits added any), A* and
+   Theta* on the roadmap, and with roadmap_bridges also on the bridged roadmap; of
+   candidates that pass every island on the same side only the first is kept; with
+   one homotopy class left its first candidate is the path (the seed's A* path), else
+   the first candidate of each class is refined as step 2 does and the one with the
+   shortest refined route is kept (step 1 then costs up to five refinements more).
+   Grid and plug-in roadmaps: as on Voronoi, without bridges. */
 typedef enum skerry_search_kind {
     SKERRY_SEARCH_ASTAR = 0, SKERRY_SEARCH_THETA = 1, SKERRY_SEARCH_BEST = 2
 } skerry_search_kind;
@@ -397,6 +402,8 @@ typedef struct skerry_info {
     int search_bridged;   /* 1: that path uses the bridged roadmap */
     int search_candidates;  /* BEST: candidate paths refined in step 1 (one per
                                homotopy class; 0 when all were in one class) */
+    int roadmap_strait_nodes;  /* strait nodes in the Voronoi roadmap (settings
+                                  roadmap_straits), 0 when none */
 } skerry_info;
 
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,

@@ -253,4 +253,5 @@ void skerry_settings_default(skerry_settings *s)
     s->backend = NULL;
     s->search = SKERRY_SEARCH_BEST;
     s->roadmap_bridges = 1;
+    s->roadmap_straits = 1;
 }

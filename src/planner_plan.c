@@ -36,6 +36,7 @@ static int settings_valid(const skerry_settings *s)
         s->search != SKERRY_SEARCH_BEST)
         return 0;
     if (s->roadmap_bridges != 0 && s->roadmap_bridges != 1) return 0;
+    if (s->roadmap_straits != 0 && s->roadmap_straits != 1) return 0;
     if (!sk_finite(s->K_e) || s->K_e < 0.0) return 0;
     if (!sk_finite(s->K_t_W) || s->K_t_W < 0.0) return 0;
     if (!sk_finite(s->sigma_r_rad) || s->sigma_r_rad <= 0.0) return 0;

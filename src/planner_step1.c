@@ -149,8 +149,12 @@ static skerry_status build_roadmap(sk_plan_ctx *c, sk_roadmap *rm)
         }
         st = sk_roadmap_grid(rm, &p->ix, &prm, &p->arena);
     } else {
+        sk_voronoi_opts vo;
+        sk_voronoi_opts_default(&vo);
+        vo.straits = s->roadmap_straits;
         info->roadmap_kind = SKERRY_ROADMAP_VORONOI;
-        st = sk_roadmap_voronoi(rm, &p->ix, &prm, &p->arena);
+        st = sk_roadmap_voronoi_ex(rm, &p->ix, &prm, &vo, &p->arena);
+        info->roadmap_strait_nodes = rm->strait_nodes;
     }
     if (st == SKERRY_E_CAPACITY && info->limit == SKERRY_LIMIT_NONE) {
         sk_plan_set_limit(info, rm->capacity_limit != SKERRY_LIMIT_NONE ? rm->capacity_limit : SKERRY_LIMIT_NODES);
@@ -195,23 +199,29 @@ static double refined_length(sk_plan_ctx *c, const sk_roadmap *rm, const int *id
 
 /* Phase 1b: the search of the settings on the roadmap (plain) and, when bridged is
    not NULL, on the bridged roadmap; *best_rm = the graph of the kept path. BEST: the
-   candidates A* and Theta* on the plain, then on the bridged roadmap; candidates that
+   candidates A* on the plain roadmap without its strait nodes (seed, when not NULL:
+   the seed's path), A* and Theta* on the plain, then on the bridged roadmap; a strait
+   can make the shortest Voronoi walk, and every search with it, take another side
+   of an island than the exact route (stockholm_vaxholm rand02 at 15.56 m: 0.8 %
+   longer after refinement), so the seed's own path stays a candidate; candidates that
    pass every island on the same side as an earlier one (sk_route_same_homotopy) are
    dropped, since the refinement takes paths of one homotopy class to about the same
    route; when one class is left, its first candidate is kept without refinement,
    else the first candidate of each class is refined as step 2 does and the shortest
    refined route wins (ties: the earlier candidate). */
+#define SK_BEST_MAX 5
 static skerry_status search_best(sk_plan_ctx *c, const sk_roadmap *plain,
-                                 const sk_roadmap *bridged, int **idx, int *n, double *len,
-                                 const sk_roadmap **best_rm)
+                                 const sk_roadmap *seed, const sk_roadmap *bridged, int **idx,
+                                 int *n, double *len, const sk_roadmap **best_rm)
 {
     skerry_planner *p = c->p;
     const skerry_settings *s = c->s;
     skerry_info *info = c->info;
-    const sk_roadmap *g[4];
-    int kind[4], nc = 0, k, *ci[4], cn[4], best = -1, keep[4], nkeep = 0;
-    double cl[4], best_L = HUGE_VAL;
-    sk_vec2 *cp[4];
+    const sk_roadmap *g[SK_BEST_MAX];
+    int kind[SK_BEST_MAX], nc = 0, k, *ci[SK_BEST_MAX], cn[SK_BEST_MAX], best = -1;
+    int keep[SK_BEST_MAX], nkeep = 0;
+    double cl[SK_BEST_MAX], best_L = HUGE_VAL;
+    sk_vec2 *cp[SK_BEST_MAX];
     skerry_status st, first_err = SKERRY_OK;
 
     if (s->search != SKERRY_SEARCH_BEST) {
@@ -222,6 +232,7 @@ static skerry_status search_best(sk_plan_ctx *c, const sk_roadmap *plain,
         *best_rm = rm;
         return st;
     }
+    if (seed) { g[nc] = seed; kind[nc++] = SKERRY_SEARCH_ASTAR; }
     g[nc] = plain; kind[nc++] = SKERRY_SEARCH_ASTAR;
     g[nc] = plain; kind[nc++] = SKERRY_SEARCH_THETA;
     if (bridged) {
@@ -262,10 +273,11 @@ static skerry_status search_best(sk_plan_ctx *c, const sk_roadmap *plain,
     info->search_bridged = g[best] == bridged;
     return SKERRY_OK;
 }
+#undef SK_BEST_MAX
 
 /* Phase 1c: the kept path into c->path and res->roadmap_path. */
 static skerry_status search_path(sk_plan_ctx *c, const sk_roadmap *plain,
-                                 const sk_roadmap *bridged, double t0)
+                                 const sk_roadmap *seed, const sk_roadmap *bridged, double t0)
 {
     skerry_planner *p = c->p;
     skerry_info *info = c->info;
@@ -275,7 +287,7 @@ static skerry_status search_path(sk_plan_ctx *c, const sk_roadmap *plain,
     skerry_point *rp;
     const sk_roadmap *rm = plain;
 
-    st = search_best(c, plain, bridged, &idx, &n, &len, &rm);
+    st = search_best(c, plain, seed, bridged, &idx, &n, &len, &rm);
     info->roadmap_ms = sk_planner_ms_since(p, t0);
     if (st != SKERRY_OK) return st;
     if (n < 1 || !idx) return SKERRY_E_INTERNAL;
@@ -300,8 +312,9 @@ skerry_status sk_plan_step1(sk_plan_ctx *c)
 {
     skerry_planner *p = c->p;
     skerry_info *info = c->info;
-    sk_roadmap rm, bridged;
+    sk_roadmap rm, bridged, seed;
     skerry_status st;
+    int with_seed;
     double t0 = sk_planner_now(p);
 
     memset(&rm, 0, sizeof rm);
@@ -320,5 +333,12 @@ skerry_status sk_plan_step1(sk_plan_ctx *c)
     }
     st = keep_roadmap(p, &bridged);
     if (st != SKERRY_OK) return st;
-    return search_path(c, &rm, info->roadmap_bridges > 0 ? &bridged : NULL, t0);
+    /* BEST: the seed's roadmap (without the strait nodes) for its own A* candidate */
+    with_seed = rm.strait_nodes > 0 && c->s->search == SKERRY_SEARCH_BEST;
+    if (with_seed) {
+        st = sk_roadmap_without_straits(&rm, &seed, &p->arena);
+        if (st != SKERRY_OK) { info->roadmap_ms = sk_planner_ms_since(p, t0); return st; }
+    }
+    return search_path(c, &rm, with_seed ? &seed : NULL,
+                       info->roadmap_bridges > 0 ? &bridged : NULL, t0);
 }

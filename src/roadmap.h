@@ -16,6 +16,9 @@ typedef struct sk_roadmap {
     /* added by the roadmap module (additive): */
     skerry_limit capacity_limit; /* on SKERRY_E_CAPACITY: SKERRY_LIMIT_NODES or _GENERATORS */
     int candidates;      /* Voronoi: Delaunay triangles; grid: cells */
+    int strait_nodes;    /* Voronoi with sk_voronoi_opts.straits: strait nodes added,
+                            node indices strait_first .. strait_first + strait_nodes - 1 */
+    int strait_first;
 } sk_roadmap;
 
 typedef struct sk_roadmap_params {
@@ -55,6 +58,9 @@ typedef struct sk_voronoi_opts {
     int placement;         /* SK_GEN_ARC or SK_GEN_VERTEX */
     double convex_deg;     /* SK_GEN_ARC: headland corners, degrees of turn */
     double reflex_deg;     /* SK_GEN_ARC: bay corners, degrees of turn */
+    int straits;           /* 1: strait nodes where the Voronoi vertices of a narrow
+                              strait are all dropped (voronoi.c, "strait nodes");
+                              0 (default): the seed's roadmap */
 } sk_voronoi_opts;
 
 /* What the placement guarantees, used by the pruning bounds: every piece of ring
@@ -76,6 +82,10 @@ long sk_voronoi_generators(const sk_map *m, double dd, const sk_voronoi_opts *o,
 skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
                                     const sk_roadmap_params *prm,
                                     const sk_voronoi_opts *o, sk_arena *a);
+/* The roadmap rm without its strait nodes (their edges dropped; every node keeps its
+   index, the strait nodes become isolated): new CSR arrays in the arena, the node
+   array shared with rm. SKERRY_E_NOMEM, SKERRY_E_ARG on NULL pointers. */
+skerry_status sk_roadmap_without_straits(const sk_roadmap *rm, sk_roadmap *out, sk_arena *a);
 /* Grid roadmap (the original method): dd x dd cells, 8-connected. */
 skerry_status sk_roadmap_grid(sk_roadmap *rm, sk_edge_index *ix,
                               const sk_roadmap_params *prm, sk_arena *a);

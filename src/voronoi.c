@@ -57,6 +57,7 @@ void sk_voronoi_opts_default(sk_voronoi_opts *o)
     o->placement = SK_GEN_ARC;
     o->convex_deg = SK_GEN_CONVEX_DEG;
     o->reflex_deg = SK_GEN_REFLEX_DEG;
+    o->straits = 0;
 }
 
 /* k mod n for 0 <= k < 2n: ring indices one lap ahead at most (an integer division
@@ -401,6 +402,284 @@ static int coast_near(const gen_coast *gc, int ga, int gb, sk_vec2 p, const sk_v
     return 0;
 }
 
+/* ---- strait nodes ---------------------------------------------------------------
+   Where a strait is narrower than the generator spacing, the Delaunay triangles span
+   it and their circumcentres lie off its medial axis, on or near land: every vertex
+   there is dropped and the roadmap has no way through, although the strait keeps
+   the clearance (e.g. a 45 m strait with 100 m spacing: the centres of the zig-zag of
+   triangles lie about 10 m inside the land on either side). The Voronoi edges dual to
+   the Delaunay edges across the strait still cross it, and each crosses its medial
+   axis; the point of largest clearance on such an edge becomes a node ("strait
+   node"), and the dropped Voronoi vertices are replaced by links: for every dropped
+   vertex (triangle u), its strait nodes are joined to each other and to the kept
+   vertices of u's neighbours, when the segment keeps the clearance. So a strait
+   that the medial axis of the true coast crosses with clearance keeps a chain of
+   nodes along it.
+   Candidates: a dual edge whose two vertices are both dropped (an edge with a kept
+   vertex has its largest clearance there or is reached through it), whose Delaunay
+   edge joins generators that are not neighbours on their ring (the coast piece
+   between neighbours is crossed by their Voronoi edge, not a strait), whose
+   Delaunay midpoint M is not certainly on land, and whose ends' radii allow the
+   clearance (every point p of the edge has d(p) <= |p - ga|, largest at an end).
+   The search: golden section for the largest distance to the map edges on the part
+   of the Voronoi edge within |ga gb| / 2 of M (the crossing of the strait's medial
+   axis is near M where the coasts are roughly parallel), STRAIT_ITERS steps (the
+   distance is 1-Lipschitz, so the bracket's width bounds what is lost); kept when
+   that distance is >= the clearance and the point is in water. */
+#define STRAIT_ITERS 16
+#define GOLD 0.3819660112501051    /* 1 - 1 / golden ratio */
+
+typedef struct strait_ctx {
+    sk_edge_index *ix;
+    const sk_map *m;
+    const sk_delaunay *dt;
+    const sk_vec2 *cc;
+    const int *nodeof;
+    const gen_coast *gco;
+    double cl, eps;
+} strait_ctx;
+
+/* distance from p to the map edges, searched out to r (r is >= the true distance
+   when r = |p - g| for a generator g) */
+static double strait_f(const strait_ctx *s, sk_vec2 p, double r)
+{
+    return sk_edge_index_point_dist(s->ix, p, r + s->eps);
+}
+
+/* The strait node of the Delaunay edge opposite vertex j of triangle t (its "gate"),
+   in *out; 1 if there is one. */
+static int strait_point(const strait_ctx *s, int t, int j, sk_vec2 *out)
+{
+    static const int NEXT[3] = {1, 2, 0};
+    const sk_delaunay *dt = s->dt;
+    int ia = dt->tri[3 * t + NEXT[j]], ib = dt->tri[3 * t + NEXT[NEXT[j]]], i, c0, c1;
+    sk_vec2 ga = dt->pts[ia], gb = dt->pts[ib], d;
+    double h, lo = 0.0, hi = 1.0, x1, x2, f1, f2;
+    d = sk_v2_sub(gb, ga);
+    h = sqrt(d.x * d.x + d.y * d.y);
+    /* every point of the gate is within h / 2 of one of its ends, which lie on the
+       coast */
+    if (!(0.5 * h >= s->cl)) return 0;
+    if (coast_piece(s->gco, ia, ib, &c0, &c1)) return 0;
+    if (sk_edge_index_quick_side(s->ix, sk_v2(ga.x + 0.5 * d.x, ga.y + 0.5 * d.y)) == 0)
+        return 0;
+#define GATE_AT(q) sk_v2(ga.x + (q) * d.x, ga.y + (q) * d.y)
+#define GATE_R(q) (h * ((q) < 0.5 ? (q) : 1.0 - (q)))
+    x1 = lo + GOLD * (hi - lo);
+    x2 = hi - GOLD * (hi - lo);
+    f1 = strait_f(s, GATE_AT(x1), GATE_R(x1));
+    f2 = strait_f(s, GATE_AT(x2), GATE_R(x2));
+    for (i = 0; i < STRAIT_ITERS; i++) {
+        /* f is 1-Lipschitz and at most h / 2: the larger value plus the bracket's
+           length bounds every value in the bracket */
+        if ((f1 > f2 ? f1 : f2) + h * (hi - lo) < s->cl) return 0;
+        if (f1 < f2) {
+            lo = x1; x1 = x2; f1 = f2;
+            x2 = hi - GOLD * (hi - lo);
+            f2 = strait_f(s, GATE_AT(x2), GATE_R(x2));
+        } else {
+            hi = x2; x2 = x1; f2 = f1;
+            x1 = lo + GOLD * (hi - lo);
+            f1 = strait_f(s, GATE_AT(x1), GATE_R(x1));
+        }
+    }
+    if (f1 < f2) { f1 = f2; x1 = x2; }
+    *out = GATE_AT(x1);
+#undef GATE_AT
+#undef GATE_R
+    if (!(f1 >= s->cl)) return 0;
+    return sk_edge_index_point_in_water(s->ix, *out);
+}
+
+/* Room for one more item in an arena array arr of *cap items of size sz (n in use):
+   arr itself, or when full a copy of twice the size (the old one stays until the
+   roadmap's scratch is released); NULL when the arena runs out. */
+static void *grow(sk_arena *a, void *arr, int n, int *cap, size_t sz)
+{
+    void *q;
+    if (n < *cap) return arr;
+    q = sk_arena_alloc(a, sk_arena_bytes(sz, 2 * (size_t)*cap + 1));
+    if (!q) return NULL;
+    memcpy(q, arr, (size_t)n * sz);
+    *cap = 2 * *cap + 1;
+    return q;
+}
+
+/* appends the link u-v to eu, ev (*ne in use, capacity *ecap) when its segment keeps
+   the clearance */
+static skerry_status strait_link(const strait_ctx *s, sk_arena *a, const sk_vec2 *nodes,
+                                 int u, int v, int **eu, int **ev, int *ne, int *ecap)
+{
+    int c2 = *ecap;
+    if (u == v || !sk_edge_index_segment_clear(s->ix, nodes[u], nodes[v], s->cl))
+        return SKERRY_OK;
+    if (!(*eu = grow(a, *eu, *ne, &c2, sizeof **eu)) ||
+        !(*ev = grow(a, *ev, *ne, ecap, sizeof **ev)))
+        return SKERRY_E_NOMEM;
+    (*eu)[*ne] = u;
+    (*ev)[*ne] = v;
+    (*ne)++;
+    return SKERRY_OK;
+}
+
+/* 1 if p lies in the closed triangle a, b, c (counter-clockwise; floating point) */
+static int in_tri(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 p)
+{
+    return sk_v2_cross(sk_v2_sub(b, a), sk_v2_sub(p, a)) >= 0.0 &&
+           sk_v2_cross(sk_v2_sub(c, b), sk_v2_sub(p, b)) >= 0.0 &&
+           sk_v2_cross(sk_v2_sub(a, c), sk_v2_sub(p, c)) >= 0.0;
+}
+
+/* The point of largest clearance in Delaunay triangle t (a dropped vertex whose
+   strait nodes cannot see each other, e.g. round the corner of a strait's mouth):
+   compass search from the centroid over 8 directions, the step halved when no move
+   gains, from a quarter of the longest side down to STRAIT_PUSH_STEP_M, at most
+   STRAIT_PUSH_ITERS evaluations rounds, staying in the triangle. 1 with *out when it
+   keeps the clearance and is in water. */
+#define STRAIT_PUSH_ITERS 40
+#define STRAIT_PUSH_STEP_M 0.25
+static int strait_push(const strait_ctx *s, int t, sk_vec2 *out)
+{
+    static const double DX[8] = { 1, 0.70710678118654752, 0, -0.70710678118654752, -1,
+                                  -0.70710678118654752, 0, 0.70710678118654752 };
+    static const double DY[8] = { 0, 0.70710678118654752, 1, 0.70710678118654752, 0,
+                                  -0.70710678118654752, -1, -0.70710678118654752 };
+    const sk_delaunay *dt = s->dt;
+    sk_vec2 a = dt->pts[dt->tri[3 * t]], b = dt->pts[dt->tri[3 * t + 1]],
+            c = dt->pts[dt->tri[3 * t + 2]], p;
+    double step, f, lab = sk_v2_dist(a, b), lbc = sk_v2_dist(b, c), lca = sk_v2_dist(c, a);
+    double r = lab > lbc ? lab : lbc;
+    int it, k;
+    if (lca > r) r = lca;
+    p = sk_v2((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
+    f = strait_f(s, p, r);
+    step = 0.25 * r;
+    for (it = 0; it < STRAIT_PUSH_ITERS && step >= STRAIT_PUSH_STEP_M; it++) {
+        int best = -1;
+        double fb = f;
+        for (k = 0; k < 8; k++) {
+            sk_vec2 q = sk_v2(p.x + step * DX[k], p.y + step * DY[k]);
+            double fq;
+            if (!in_tri(a, b, c, q)) continue;
+            fq = strait_f(s, q, r);
+            if (fq > fb) { fb = fq; best = k; }
+        }
+        if (best < 0) { step *= 0.5; continue; }
+        p = sk_v2(p.x + step * DX[best], p.y + step * DY[best]);
+        f = fb;
+    }
+    if (!(f >= s->cl)) return 0;
+    if (p.x < s->m->bmin.x || p.x > s->m->bmax.x || p.y < s->m->bmin.y || p.y > s->m->bmax.y)
+        return 0;
+    *out = p;
+    return sk_edge_index_point_in_water(s->ix, p);
+}
+
+/* Adds the strait nodes (nodes from index *nn, capacity *cap) and their links (eu, ev
+   from *ne, capacity *ecap) as node indices, growing the arrays when full; *added =
+   strait nodes. */
+static skerry_status add_straits(const strait_ctx *s, sk_arena *a, sk_vec2 **nodes, int *nn,
+                                 int *cap, int **eu, int **ev, int *ne, int *ecap, int *added)
+{
+    const sk_delaunay *dt = s->dt;
+    const int *nodeof = s->nodeof;
+    int ntri = dt->ntri, t, j, *sp;
+    skerry_status st;
+    *added = 0;
+    sp = SK_NEW(a, int, 3 * (size_t)(ntri > 0 ? ntri : 1));
+    if (!sp) return SKERRY_E_NOMEM;
+    for (t = 0; t < 3 * ntri; t++) sp[t] = -1;
+    /* the strait nodes, each on both of its edge's sides, linked to the edge's kept
+       vertex (the rest of the Voronoi edge) */
+    for (t = 0; t < ntri; t++) {
+        for (j = 0; j < 3; j++) {
+            int u = dt->adj[3 * t + j], k, q = *nn;
+            sk_vec2 p;
+            if (u <= t || (nodeof[t] >= 0 && nodeof[u] >= 0)) continue;
+            if (!strait_point(s, t, j, &p)) continue;
+            if (!(*nodes = grow(a, *nodes, *nn, cap, sizeof **nodes))) return SKERRY_E_NOMEM;
+            (*nodes)[q] = p;
+            sp[3 * t + j] = q;
+            for (k = 0; k < 3; k++)
+                if (dt->adj[3 * u + k] == t) sp[3 * u + k] = q;
+            (*nn)++;
+            (*added)++;
+            if (nodeof[t] >= 0 &&
+                (st = strait_link(s, a, *nodes, q, nodeof[t], eu, ev, ne, ecap)) != SKERRY_OK)
+                return st;
+            if (nodeof[u] >= 0 &&
+                (st = strait_link(s, a, *nodes, q, nodeof[u], eu, ev, ne, ecap)) != SKERRY_OK)
+                return st;
+        }
+    }
+    if (*added == 0) return SKERRY_OK;
+    /* links around every dropped vertex: its strait nodes to each other and to its
+       kept neighbours */
+    for (t = 0; t < ntri; t++) {
+        int port[3], np = 0, isp[3], x, y;
+        if (nodeof[t] >= 0) continue;
+        for (j = 0; j < 3; j++) {
+            int u = dt->adj[3 * t + j];
+            if (sp[3 * t + j] >= 0) { port[np] = sp[3 * t + j]; isp[np++] = 1; }
+            else if (u >= 0 && nodeof[u] >= 0) { port[np] = nodeof[u]; isp[np++] = 0; }
+        }
+        int before = *ne, failed = 0;
+        for (x = 0; x < np; x++)
+            for (y = x + 1; y < np; y++) {
+                if (!isp[x] && !isp[y]) continue;
+                st = strait_link(s, a, *nodes, port[x], port[y], eu, ev, ne, ecap);
+                if (st != SKERRY_OK) return st;
+                failed |= *ne == before;
+                before = *ne;
+            }
+        /* two ports that do not see each other: a node pushed to t's largest
+           clearance, linked to every port */
+        if (failed) {
+            sk_vec2 pr;
+            int q = *nn;
+            if (!strait_push(s, t, &pr)) continue;
+            if (!(*nodes = grow(a, *nodes, *nn, cap, sizeof **nodes))) return SKERRY_E_NOMEM;
+            (*nodes)[q] = pr;
+            (*nn)++;
+            (*added)++;
+            for (x = 0; x < np; x++) {
+                st = strait_link(s, a, *nodes, q, port[x], eu, ev, ne, ecap);
+                if (st != SKERRY_OK) return st;
+            }
+        }
+    }
+    return SKERRY_OK;
+}
+
+skerry_status sk_roadmap_without_straits(const sk_roadmap *rm, sk_roadmap *out, sk_arena *a)
+{
+    int i, k, n = 0, lo, hi;
+    if (!rm || !out || !a) return SKERRY_E_ARG;
+    *out = *rm;
+    out->strait_nodes = 0;
+    out->strait_first = 0;
+    if (rm->strait_nodes <= 0) return SKERRY_OK;
+    lo = rm->strait_first;
+    hi = lo + rm->strait_nodes;
+    out->adj_start = SK_NEW(a, int, (size_t)rm->nn + 1);
+    out->adj = SK_NEW(a, int, rm->nhalf > 0 ? rm->nhalf : 1);
+    out->w = SK_NEW(a, double, rm->nhalf > 0 ? rm->nhalf : 1);
+    if (!out->adj_start || !out->adj || !out->w) return SKERRY_E_NOMEM;
+    for (i = 0; i < rm->nn; i++) {
+        out->adj_start[i] = n;
+        if (i >= lo && i < hi) continue;
+        for (k = rm->adj_start[i]; k < rm->adj_start[i + 1]; k++) {
+            int v = rm->adj[k];
+            if (v >= lo && v < hi) continue;
+            out->adj[n] = v;
+            out->w[n++] = rm->w[k];
+        }
+    }
+    out->adj_start[rm->nn] = n;
+    out->nhalf = n;
+    return SKERRY_OK;
+}
+
 skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
                                  const sk_roadmap_params *prm, sk_arena *a)
 {
@@ -417,7 +696,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     sk_delaunay dt;
     double dd, cl, tol, eps;
     long ngen_l = 0;
-    int ngen, t, ntri, nn, ne, k, side;
+    int ngen, t, ntri, nn, ne, k, side, nstrait = 0;
     sk_gen_stats gs;
     sk_vec2 *gen, *cc, *nodes;
     double *dlb, cl2q;
@@ -621,7 +900,6 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         if (ufm[t] == t) { nodes[nn] = cc[t]; nodeof[t] = nn++; }
         else nodeof[t] = nodeof[ufm[t]];
     }
-    if (nn > prm->max_nodes - 2) { rm->capacity_limit = SKERRY_LIMIT_NODES; st = SKERRY_E_CAPACITY; goto fail; }
     {
         int kept = 0;
         for (k = 0; k < ne; k++) {
@@ -631,10 +909,21 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         }
         ne = kept;
     }
+    if (o && o->straits && cl > 0.0 && ntri > 0) {
+        strait_ctx sc;
+        int ncap = ntri, ecap = (3 * ntri) / 2 + 1;
+        sc.ix = ix; sc.m = m; sc.dt = &dt; sc.cc = cc; sc.nodeof = nodeof; sc.gco = &gco;
+        sc.cl = cl; sc.eps = eps;
+        st = add_straits(&sc, a, &nodes, &nn, &ncap, &eu, &ev, &ne, &ecap, &nstrait);
+        if (st != SKERRY_OK) goto fail;
+    }
+    if (nn > prm->max_nodes - 2) { rm->capacity_limit = SKERRY_LIMIT_NODES; st = SKERRY_E_CAPACITY; goto fail; }
     st = sk_roadmap_assemble(rm, ix, prm, a, mark, nodes, nn, eu, ev, ne);
     if (st != SKERRY_OK) goto fail;
     rm->generators = ngen;
     rm->candidates = ntri;
+    rm->strait_nodes = nstrait;
+    rm->strait_first = nstrait > 0 ? nn - nstrait : 0;
     return SKERRY_OK;
 fail:
     sk_arena_reset(a, mark);

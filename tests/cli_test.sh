@@ -110,6 +110,8 @@ expect_fail "unknown search" 2 "^plan_cli: --search: 'dijkstra' is not astar, th
   --map "$MAP" --start "$START" --goal "$GOAL" --search dijkstra
 expect_fail "bad bridges value" 2 "^plan_cli: --bridges: 'yes' is not on or off$" \
   --map "$MAP" --start "$START" --goal "$GOAL" --bridges yes
+expect_fail "bad straits value" 2 "^plan_cli: --straits: '1' is not on or off$" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --straits 1
 expect_fail "unknown Ipopt option" 2 "^plan_cli: --ipopt-option: Ipopt rejected the option 'no_such_option 1'" \
   --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option no_such_option=1
 expect_fail "Ipopt option out of range" 2 "Ipopt rejected the option 'mu_init -1'" \

@@ -17,6 +17,7 @@
 #include <math.h>
 #include <cmocka.h>
 #include "roadmap.h"
+#include "refine.h"
 #include "delaunay.h"
 #include "roadmap_oracle.h"
 #include "support/oracle.h"
@@ -42,6 +43,7 @@ static void setup_synth(void)
 static sk_voronoi_opts opts(int placement, double convex_deg, double reflex_deg)
 {
     sk_voronoi_opts o;
+    sk_voronoi_opts_default(&o);
     o.placement = placement;
     o.convex_deg = convex_deg;
     o.reflex_deg = reflex_deg;
@@ -541,6 +543,151 @@ static sk_vec2 *astar_points(const sk_roadmap *rm, int *np)
     return pts;
 }
 
+/* ---- strait nodes -------------------------------------------------------------------
+   A wall of land across the map with a 45 m strait through it, 800 m long; its two
+   sides get generators 100 m and 95 m apart (the lower block is shorter), so the
+   Delaunay triangles zig-zag across the strait and their circumcentres fall outside
+   it; 200 m gaps at the map edge leave a long way round. At clearance 20 m (the
+   strait's half width is 22.5 m) the exact shortest path goes through the strait. */
+static const skerry_point strait_pts[] = {
+    { 0, 0 }, { 3000, 0 }, { 3000, 3000 }, { 0, 3000 },
+    { 1000, 200 }, { 1800, 200 }, { 1800, 1480 }, { 1000, 1480 },
+    { 1030, 1525 }, { 1790, 1525 }, { 1790, 2800 }, { 1030, 2800 },
+};
+static const skerry_ring strait_rings[] = {
+    { SKERRY_RING_BOUNDARY, 0, 4, 0, -1 },
+    { SKERRY_RING_LAND, 4, 4, 0, -1 },
+    { SKERRY_RING_LAND, 8, 4, 0, -1 },
+};
+
+static void setup_strait(void)
+{
+    skerry_map_desc d;
+    memset(&d, 0, sizeof d);
+    d.pts = strait_pts;
+    d.npts = (int)(sizeof strait_pts / sizeof strait_pts[0]);
+    d.rings = strait_rings;
+    d.nrings = (int)(sizeof strait_rings / sizeof strait_rings[0]);
+    d.source = "strait";
+    setup_desc(&d);
+}
+
+static skerry_status voronoi_straits(sk_roadmap *rm, sk_edge_index *ix,
+                                     const sk_roadmap_params *prm, sk_arena *a)
+{
+    sk_voronoi_opts o;
+    sk_voronoi_opts_default(&o);
+    o.straits = 1;
+    return sk_roadmap_voronoi_ex(rm, ix, prm, &o, a);
+}
+
+/* nodes of rm strictly inside the strait (between the blocks' ends) */
+static int nodes_in_strait(const sk_roadmap *rm)
+{
+    int i, n = 0;
+    for (i = 0; i < rm->nn - 2; i++)
+        n += rm->node[i].x > 1030.0 && rm->node[i].x < 1790.0 && rm->node[i].y > 1480.0 &&
+             rm->node[i].y < 1525.0;
+    return n;
+}
+
+static void strait_nodes_keep_a_narrow_strait(void **state)
+{
+    sk_roadmap plain, rm, ref;
+    sk_roadmap_params p = or_params(100.0, 20.0, 500.0, 1100.0, 2500.0, 1900.0);
+    sk_oracle *o;
+    double opt, len_plain, len;
+    size_t mark;
+    (void)state;
+    setup_strait();
+    o = sk_oracle_new(&F.m, 20.0);
+    assert_non_null(o);
+    opt = sk_oracle_shortest(o, p.start, p.goal, NULL, NULL);
+    sk_oracle_free(o);
+    assert_true(opt > 0.0 && opt < 2300.0);          /* through the strait */
+    /* the seed's roadmap has no node in the strait and goes round */
+    assert_int_equal(sk_roadmap_voronoi(&plain, &F.ix, &p, &F.a), SKERRY_OK);
+    assert_int_equal(plain.strait_nodes, 0);
+    assert_int_equal(nodes_in_strait(&plain), 0);
+    len_plain = or_check_path(&F.d, &plain, &F.a, 20.0);
+    assert_true(len_plain > 1.5 * opt);
+    /* with strait nodes: a chain along the strait, every node and edge free (brute
+       force), and the path through it */
+    mark = sk_arena_mark(&F.a);
+    assert_int_equal(voronoi_straits(&rm, &F.ix, &p, &F.a), SKERRY_OK);
+    or_check_roadmap(&F.d, &rm, 20.0);
+    assert_true(rm.strait_nodes >= 8);                /* one per crossing, 95-100 m apart */
+    assert_true(nodes_in_strait(&rm) >= 8);
+    len = or_check_path(&F.d, &rm, &F.a, 20.0);
+    assert_true(len >= opt * (1.0 - 1e-9) && len < 1.3 * opt);
+    /* the refinement of that A* path is the exact route, within 1 % */
+    {
+        int *path = NULL, np = 0, i;
+        double l2;
+        sk_vec2 *pts;
+        sk_refine_params rp;
+        sk_refine_result rr;
+        assert_int_equal(sk_astar(&rm, rm.start_node, rm.goal_node, &F.a, &path, &np, &l2),
+                         SKERRY_OK);
+        pts = SK_NEW(&F.a, sk_vec2, np);
+        assert_non_null(pts);
+        for (i = 0; i < np; i++) pts[i] = rm.node[path[i]];
+        sk_refine_params_default(&rp, 20.0);
+        assert_int_equal(sk_refine(pts, np, &F.ix, &rp, &F.a, &rr), SKERRY_OK);
+        print_message("strait: exact %.1f m, seed roadmap %.1f m, with %d strait nodes "
+                      "%.1f m, refined %.1f m\n", opt, len_plain, rm.strait_nodes, len,
+                      rr.length_m);
+        assert_true(rr.length_m >= opt * (1.0 - 1e-9) && rr.length_m < 1.01 * opt);
+        assert_true(sk_oracle_polyline_clearance(&F.m, rr.pt, rr.n) >= 20.0 * (1.0 - 1e-9));
+    }
+    /* the nodes sit on the medial axis: within 1 m of the strait's middle line */
+    {
+        int i;
+        for (i = 0; i < rm.nn - 2; i++)
+            if (rm.node[i].x > 1100.0 && rm.node[i].x < 1700.0 && rm.node[i].y > 1480.0 &&
+                rm.node[i].y < 1525.0)
+                assert_true(fabs(rm.node[i].y - 1502.5) < 1.0);
+    }
+    /* deterministic, and every failed allocation is SKERRY_E_NOMEM with the arena as
+       it was */
+    ref = rm;
+    {
+        sk_roadmap again;
+        assert_int_equal(voronoi_straits(&again, &F.ix, &p, &F.a), SKERRY_OK);
+        assert_int_equal(again.nn, ref.nn);
+        assert_int_equal(again.nhalf, ref.nhalf);
+        assert_memory_equal(again.node, ref.node, (size_t)ref.nn * sizeof *ref.node);
+        assert_memory_equal(again.adj, ref.adj, (size_t)ref.nhalf * sizeof *ref.adj);
+        assert_true(or_fail_each_allocation(&F, voronoi_straits, &p, &ref, &again, 200) < 200);
+    }
+    sk_arena_reset(&F.a, mark);
+}
+
+/* On a map without such straits (the synthetic one: its 60 m channel keeps Voronoi
+   vertices at clearance 17.3 m) the strait nodes change nothing at 17.3 m; at 25 m
+   the channel is too narrow (half width 30 m, but the generators' 100 m spacing still
+   leaves centres in it), and whatever strait nodes appear keep the clearance. */
+static void strait_nodes_change_nothing_without_straits(void **state)
+{
+    sk_roadmap a0, a1;
+    sk_roadmap_params p = or_params(100.0, 17.3, 700.0, 200.0, 700.0, 1200.0);
+    (void)state;
+    setup_synth();
+    assert_int_equal(sk_roadmap_voronoi(&a0, &F.ix, &p, &F.a), SKERRY_OK);
+    assert_int_equal(voronoi_straits(&a1, &F.ix, &p, &F.a), SKERRY_OK);
+    or_check_roadmap(&F.d, &a1, 17.3);
+    print_message("synthetic: %d strait nodes at 17.3 m\n", a1.strait_nodes);
+    if (a1.strait_nodes == 0) {
+        assert_int_equal(a1.nn, a0.nn);
+        assert_int_equal(a1.nhalf, a0.nhalf);
+        assert_memory_equal(a1.node, a0.node, (size_t)a0.nn * sizeof *a0.node);
+    }
+    p.clearance_m = 25.0;
+    assert_int_equal(voronoi_straits(&a1, &F.ix, &p, &F.a), SKERRY_OK);
+    or_check_roadmap(&F.d, &a1, 25.0);
+    or_check_path(&F.d, &a1, &F.a, 25.0);
+}
+
 static void stavanger_paper_voronoi(void **state)
 {
     sk_roadmap rm;
@@ -789,6 +936,8 @@ int main(void)
         cmocka_unit_test(direct_edge_and_determinism),
         cmocka_unit_test(errors_and_capacities),
         cmocka_unit_test(out_of_memory_at_every_allocation),
+        cmocka_unit_test(strait_nodes_keep_a_narrow_strait),
+        cmocka_unit_test(strait_nodes_change_nothing_without_straits),
         cmocka_unit_test(stavanger_paper_voronoi),
         cmocka_unit_test(placement_properties_on_real_maps),
         cmocka_unit_test(pruning_bounds_hold),

@@ -257,10 +257,12 @@ static void conf_settings(int k, const scen_t *sc, double t_max, skerry_settings
         s->dd_m = 100.0;
     }
     s->project_warmstart = k == 3 ? 0 : 1;
-    /* the seed's step 1: plain A* on the roadmap as built (the default search refines
-       several candidates; bench_route measures it against the exact route) */
+    /* the seed's step 1: plain A* on the roadmap as built, without strait nodes (the
+       default search refines several candidates; bench_route measures it against
+       the exact route) */
     s->search = SKERRY_SEARCH_ASTAR;
     s->roadmap_bridges = 0;
+    s->roadmap_straits = 0;
 }
 
 #define COL(field) do { for (i = 0; i < NRUN; i++) v[i] = R[k][i].info.field; } while (0)

@@ -15,22 +15,31 @@
  *   theta+br      Lazy Theta* on the bridged roadmap
  *   planner       skerry_plan steps 1-2 with the default settings (SKERRY_SEARCH_BEST
  *                 with bridges: the four candidates above, one refined per
- *                 homotopy class), its refined route (info refined_length_m)
+ *                 homotopy class, on the roadmap with strait nodes), its refined
+ *                 route (info refined_length_m)
+ * The four configurations run on the seed's roadmap (no strait nodes), with --straits
+ * on the roadmap with strait nodes (sk_voronoi_opts.straits) as the planner's.
  * Per route: search length / exact and refined / exact for each; per configuration
  * the max and median of refined / exact (targets: <= 1.01 on every route, <= 1.003
  * median). Every refined route's clearance is measured by brute force.
  *
  * Times: skerry_plan steps 1-2 through the public API (info roadmap_ms = step 1,
- * refine_ms = step 2), the seed's step 1 (plain A*, no bridges) and the default
- * settings interleaved, medians of TIME_RUNS, on the headline (stavanger_north
+ * refine_ms = step 2), the seed's step 1 (plain A*, no bridges, no strait nodes), the
+ * default settings and the default settings without strait nodes interleaved, medians of TIME_RUNS, on the headline (stavanger_north
  * "paper") and Frøya rand00, at the default clearance (or the one given). Targets:
  * headline step 1 <= 5 ms, step 2 <= 2 ms, Frøya step 1 <= 50 ms.
  *
  *   bench_route [--quick] [--map SUBSTRING] [--clearance M] [--bridge RADIUS_M]
+ *               [--exact-cache FILE] [--straits]
  *     --quick      no timing
  *     --map        only the maps whose file name contains SUBSTRING
  *     --clearance  only this hull clearance (m) instead of 15.56 and 20
  *     --bridge     bridge radius (default SK_BRIDGE_RADIUS_DD * dd)
+ *     --straits    the four configurations on the roadmap with strait nodes
+ *     --exact-cache  exact lengths read from FILE (lines "map clearance scenario
+ *                  length", %.17g) and the missing ones appended: the oracle is
+ *                  built only for a map and clearance with a route not in FILE
+ *                  (for repeated runs while the map and the oracle stay the same)
  *
  * Run from the project root. Exit status 1 on errors (a step failing, a clearance
  * violated); a missed target is printed as MISSED. The oracle is quadratic in the
@@ -67,6 +76,50 @@ static const char *conf_name[NCONF + 1] = { "astar", "theta", "astar+br", "theta
 static const int conf_theta[NCONF] = { 0, 1, 0, 1 };
 static const int conf_bridge[NCONF] = { 0, 0, 1, 1 };
 static double bridge_radius = SK_BRIDGE_RADIUS_DD * DD_M;
+
+/* ---- exact lengths cached in a file (--exact-cache) ---------------------------- */
+#define MAXCACHE 1024
+typedef struct cached { char map[128], scen[64]; double c, len; } cached;
+static cached cache[MAXCACHE];
+static int ncache;
+static const char *cache_file;
+static int conf_straits;
+
+static void cache_load(void)
+{
+    FILE *f = fopen(cache_file, "r");
+    if (!f) return;
+    while (ncache < MAXCACHE &&
+           fscanf(f, "%127s %lf %63s %lf", cache[ncache].map, &cache[ncache].c,
+                  cache[ncache].scen, &cache[ncache].len) == 4)
+        ncache++;
+    fclose(f);
+}
+
+/* the cached length, or -1 */
+static double cache_get(const char *map, double c, const char *scen)
+{
+    int i;
+    for (i = 0; i < ncache; i++)
+        if (!strcmp(cache[i].map, map) && !strcmp(cache[i].scen, scen) && cache[i].c == c)
+            return cache[i].len;
+    return -1.0;
+}
+
+static void cache_put(const char *map, double c, const char *scen, double len)
+{
+    FILE *f;
+    if (!cache_file || ncache >= MAXCACHE) return;
+    f = fopen(cache_file, "a");
+    if (!f) return;
+    fprintf(f, "%s %.17g %s %.17g\n", map, c, scen, len);
+    fclose(f);
+    snprintf(cache[ncache].map, sizeof cache[ncache].map, "%s", map);
+    snprintf(cache[ncache].scen, sizeof cache[ncache].scen, "%s", scen);
+    cache[ncache].c = c;
+    cache[ncache].len = len;
+    ncache++;
+}
 
 typedef struct loaded {
     geojson_map gj;
@@ -117,7 +170,12 @@ static skerry_status step1(loaded *L, sk_vec2 s, sk_vec2 g, double c, int k, sk_
     memset(&prm, 0, sizeof prm);
     prm.dd_m = DD_M; prm.clearance_m = c; prm.start = s; prm.goal = g;
     prm.max_nodes = 400000; prm.max_generators = 400000;
-    st = sk_roadmap_voronoi(&rm, &L->ix, &prm, &L->a);
+    {
+        sk_voronoi_opts vo;
+        sk_voronoi_opts_default(&vo);
+        vo.straits = conf_straits;
+        st = sk_roadmap_voronoi_ex(&rm, &L->ix, &prm, &vo, &L->a);
+    }
     if (st != SKERRY_OK) return st;
     if (conf_bridge[k]) {
         st = sk_roadmap_bridge(&rm, &L->ix, c, bridge_radius, SK_BRIDGE_PER_NODE, &L->a, NULL);
@@ -146,8 +204,9 @@ static skerry_status refine(loaded *L, const sk_vec2 *pts, int n, double c,
    Steps 1-2 of skerry_plan (info->roadmap_ms, info->refine_ms) with the seed's step 1
    (plain A*, no bridges) and with the default settings (SKERRY_SEARCH_BEST, bridges),
    interleaved seed, default, seed, ... TIME_RUNS times; medians. */
-#define NTIME 2
-static const char *time_name[NTIME] = { "seed (astar, no bridges)", "default (best, bridges)" };
+#define NTIME 3
+static const char *time_name[NTIME] = { "seed (astar, no bridges)", "default (best, bridges)",
+                                        "default without straits" };
 
 static int time_api(const char *file, const char *scen, double hull_cl, double *t1,
                     double *t2, double *t3, int *cand)
@@ -190,7 +249,12 @@ static int time_api(const char *file, const char *scen, double hull_cl, double *
             skerry_settings_default(&s);
             s.clearance_m = hull_cl;
             s.steps = 2;
-            if (k == 0) { s.search = SKERRY_SEARCH_ASTAR; s.roadmap_bridges = 0; }
+            if (k == 0) {
+                s.search = SKERRY_SEARCH_ASTAR;
+                s.roadmap_bridges = 0;
+                s.roadmap_straits = 0;
+            }
+            if (k == 2) s.roadmap_straits = 0;
             memset(&a, 0, sizeof a);
             memset(&g, 0, sizeof g);
             a.north_m = sc.start_north_m; a.east_m = sc.start_east_m;
@@ -297,7 +361,7 @@ int main(int argc, char **argv)
     int quick = 0, ncl = 2, ci, mi, k, fails = 0, nroute[2] = { 0, 0 }, ai;
     double head_t1[NTIME], head_t2[NTIME], froya_t1[NTIME], froya_t2[NTIME];
     double head_t3[NTIME], froya_t3[NTIME];
-    int head_c[NTIME] = { 0, 0 }, froya_c[NTIME] = { 0, 0 };
+    int head_c[NTIME] = { 0, 0, 0 }, froya_c[NTIME] = { 0, 0, 0 };
 
     for (k = 0; k < NTIME; k++)
         head_t1[k] = head_t2[k] = head_t3[k] = froya_t1[k] = froya_t2[k] = froya_t3[k] = -1.0;
@@ -308,21 +372,27 @@ int main(int argc, char **argv)
             hull_cl[0] = atof(argv[++ai]);
             ncl = 1;
             if (!(hull_cl[0] >= 0.0)) { fprintf(stderr, "bench_route: bad --clearance\n"); return 2; }
+        } else if (!strcmp(argv[ai], "--straits")) {
+            conf_straits = 1;
+        } else if (!strcmp(argv[ai], "--exact-cache") && ai + 1 < argc) {
+            cache_file = argv[++ai];
         } else if (!strcmp(argv[ai], "--bridge") && ai + 1 < argc) {
             bridge_radius = atof(argv[++ai]);
             if (!(bridge_radius > 0.0)) { fprintf(stderr, "bench_route: bad --bridge\n"); return 2; }
         } else {
             fprintf(stderr, "usage: bench_route [--quick] [--map SUBSTRING] [--clearance M] "
-                    "[--bridge RADIUS_M]\n");
+                    "[--bridge RADIUS_M] [--exact-cache FILE] [--straits]\n");
             return 2;
         }
     }
     pool = malloc(POOL_BYTES);
     if (!pool) return 1;
+    if (cache_file) cache_load();
     skerry_vessel_telemetron(&vp);
     r_hull = 0.5 * sqrt(vp.length_m * vp.length_m + vp.beam_m * vp.beam_m);
-    printf("bench_route: r_hull %.3f m; Voronoi dd %.0f m; bridge radius %.0f m, %d a chain "
-           "end; configurations:", r_hull, DD_M, bridge_radius, SK_BRIDGE_PER_NODE);
+    printf("bench_route: r_hull %.3f m; Voronoi dd %.0f m%s; bridge radius %.0f m, %d a chain "
+           "end; configurations:", r_hull, DD_M, conf_straits ? " with strait nodes" : "",
+           bridge_radius, SK_BRIDGE_PER_NODE);
     for (k = 0; k < NCONF; k++) printf(" %s", conf_name[k]);
     printf("\n");
     for (mi = 0; mi < (int)(sizeof map_files / sizeof *map_files); mi++) {
@@ -343,11 +413,20 @@ int main(int argc, char **argv)
         if (count > MAXSCEN) count = MAXSCEN;
         for (ci = 0; ci < ncl; ci++) {
             double c = hull_cl[ci] + r_hull, t = bench_now_ms();
-            sk_oracle *o = sk_oracle_new(&L.m, c);
-            if (!o) { fprintf(stderr, "bench_route: oracle: out of memory\n"); return 1; }
-            printf("\n%s, clearance %.2f m (reference point %.2f m): %d vertices; oracle %d "
-                   "circles, %d tangents, %.0f ms\n", map_files[mi], hull_cl[ci], c, L.m.nv,
-                   sk_oracle_circles(o), sk_oracle_tangents(o), bench_now_ms() - t);
+            sk_oracle *o = NULL;
+            int need = !cache_file;
+            for (i = 0; i < count && !need; i++)
+                need = cache_get(map_files[mi], c, names[i]) < 0.0;
+            if (need) {
+                o = sk_oracle_new(&L.m, c);
+                if (!o) { fprintf(stderr, "bench_route: oracle: out of memory\n"); return 1; }
+                printf("\n%s, clearance %.2f m (reference point %.2f m): %d vertices; oracle %d "
+                       "circles, %d tangents, %.0f ms\n", map_files[mi], hull_cl[ci], c, L.m.nv,
+                       sk_oracle_circles(o), sk_oracle_tangents(o), bench_now_ms() - t);
+            } else {
+                printf("\n%s, clearance %.2f m (reference point %.2f m): %d vertices; exact "
+                       "lengths from %s\n", map_files[mi], hull_cl[ci], c, L.m.nv, cache_file);
+            }
             printf("%-8s %9s", "scen", "exact_m");
             for (k = 0; k < NCONF; k++) printf(" %9s/ex ref/ex ", conf_name[k]);
             printf("  plan/ex refined\n");
@@ -361,7 +440,11 @@ int main(int argc, char **argv)
                 }
                 s = sk_v2(sc.start_north_m, sc.start_east_m);
                 g = sk_v2(sc.goal_north_m, sc.goal_east_m);
-                Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
+                Lo = cache_file ? cache_get(map_files[mi], c, names[i]) : -1.0;
+                if (Lo < 0.0) {
+                    Lo = sk_oracle_shortest(o, s, g, NULL, NULL);
+                    cache_put(map_files[mi], c, names[i], Lo);
+                }
                 printf("%-8s %9.1f", names[i], Lo);
                 for (k = 0; k < NCONF; k++) {
                     sk_vec2 *pts;
@@ -404,7 +487,7 @@ int main(int argc, char **argv)
                 }
                 if (nroute[ci] < MAXROUTES - 1) nroute[ci]++;
             }
-            sk_oracle_free(o);
+            if (o) sk_oracle_free(o);
             /* the default clearance (or the only one given) times the headline and Frøya */
             if (!quick && ci == ncl - 1 && mi == 0 &&
                 !time_api(map_files[mi], "paper", hull_cl[ci], head_t1, head_t2, head_t3, head_c))

@@ -461,6 +461,7 @@ int out_write_summary(FILE *f, const out_summary *s)
     jw_int(&w, "search_bridged", in->search_bridged);
     jw_int(&w, "search_candidates", in->search_candidates);
     jw_int(&w, "bridges", in->roadmap_bridges);
+    jw_int(&w, "strait_nodes", in->roadmap_strait_nodes);
     jw_end(&w);
 
     if (ran2) {

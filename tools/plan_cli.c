@@ -75,6 +75,8 @@ static const char *const usage_text =
 "                        any-angle Lazy Theta*, or best: both, also on the bridged\n"
 "                        roadmap, the path with the shortest refined route (default)\n"
 "  --bridges on|off      bridges over breaks of the Voronoi roadmap (default on)\n"
+"  --straits on|off      strait nodes in the Voronoi roadmap where a narrow strait\n"
+"                        drops its Voronoi vertices (default on; off: the seed's)\n"
 "  --dd METRES           generator spacing / grid cell size (default 100)\n"
 "  --clearance METRES    safety clearance from land (default 20, or the scenario's)\n"
 "  --tmax S              fixed final time (default: refined length / --speed)\n"
@@ -394,7 +396,7 @@ typedef struct cli_opts {
     double start[3], goal[3];
     int start_nf, goal_nf;          /* fields given: 2 or 3 */
     int roadmap;                    /* -1 unset */
-    int search, bridges;            /* -1 unset */
+    int search, bridges, straits;   /* -1 unset */
     double dd, clearance, tmax, budget;
     int has_dd, has_clearance, has_tmax, has_budget;
     char ipopt_opts[4096];   /* --ipopt-option NAME=VALUE, as "NAME VALUE" lines */
@@ -615,6 +617,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
     o->roadmap = -1;
     o->search = -1;
     o->bridges = -1;
+    o->straits = -1;
     o->steps = 3;
     o->view_route = 1;
     cx_init(&o->cx);
@@ -667,7 +670,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
               IS("--svg-view") || IS("--start-velocity") || IS("--goal-speed") ||
               IS("--speed") || IS("--replan-at") || IS("--replan-offset") ||
               IS("--backend") || IS("--ipopt-option") || IS("--search") ||
-              IS("--bridges"))) {
+              IS("--bridges") || IS("--straits"))) {
             fail_line("unknown option '%s' (see --help)", name);
             return -1;
         }
@@ -731,6 +734,13 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             else if (strcmp(val, "off") == 0) o->bridges = 0;
             else {
                 fail_line("--bridges: '%s' is not on or off", val);
+                return -1;
+            }
+        } else if (IS("--straits")) {
+            if (strcmp(val, "on") == 0) o->straits = 1;
+            else if (strcmp(val, "off") == 0) o->straits = 0;
+            else {
+                fail_line("--straits: '%s' is not on or off", val);
                 return -1;
             }
         } else if (IS("--backend")) {
@@ -1259,6 +1269,7 @@ int main(int argc, char **argv)
     if (o.roadmap >= 0) st.roadmap = (skerry_roadmap_kind)o.roadmap;
     if (o.search >= 0) st.search = o.search;
     if (o.bridges >= 0) st.roadmap_bridges = o.bridges;
+    if (o.straits >= 0) st.roadmap_straits = o.straits;
     if (o.has_dd) st.dd_m = o.dd;
     if (o.has_clearance) st.clearance_m = o.clearance;
     if (o.has_tmax) st.t_max_s = o.tmax;
@@ -1416,10 +1427,11 @@ int main(int argc, char **argv)
                  info.generators, info.roadmap_nodes, info.roadmap_edges,
                  info.roadmap_length_m, res.n_roadmap_path, info.roadmap_ms);
     if (info.roadmap_nodes > 0 && res.n_roadmap_path > 0)
-        progress("step 1: path of %s%s (%d candidates refined), %d roadmap bridges",
+        progress("step 1: path of %s%s (%d candidates refined), %d roadmap bridges, "
+                 "%d strait nodes",
                  info.search_used == SKERRY_SEARCH_THETA ? "Theta*" : "A*",
                  info.search_bridged ? " on the bridged roadmap" : "",
-                 info.search_candidates, info.roadmap_bridges);
+                 info.search_candidates, info.roadmap_bridges, info.roadmap_strait_nodes);
     else if (info.roadmap_nodes > 0)
         progress("step 1: %s roadmap, %d generators, %d nodes, %d edges; no A* path; %.1f ms",
                  info.roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
