@@ -426,7 +426,9 @@ static int coast_near(const gen_coast *gc, int ga, int gb, sk_vec2 p, const sk_v
    axis is near M where the coasts are roughly parallel), STRAIT_ITERS steps (the
    distance is 1-Lipschitz, so the bracket's width bounds what is lost); kept when
    that distance is >= the clearance and the point is in water. */
-#define STRAIT_ITERS 16
+#define STRAIT_ITERS 12
+#define STRAIT_CAP 2.0
+#define STRAIT_TOL_M 2.0
 #define GOLD 0.3819660112501051    /* 1 - 1 / golden ratio */
 
 typedef struct strait_ctx {
@@ -435,14 +437,25 @@ typedef struct strait_ctx {
     const sk_delaunay *dt;
     const sk_vec2 *cc;
     const int *nodeof;
+    const unsigned char *keep;    /* see mark_dual */
     const gen_coast *gco;
     double cl, eps;
 } strait_ctx;
 
 /* distance from p to the map edges, searched out to r (r is >= the true distance
    when r = |p - g| for a generator g) */
+#ifdef SK_STRAIT_STATS
+#include <stdio.h>
+#include <time.h>
+static double ss_cpu(void) { return (double)clock() * 1000.0 / CLOCKS_PER_SEC; }
+long sk_ss_kept, sk_ss_fp, sk_ss_f, sk_ss_gate, sk_ss_gate_ok, sk_ss_push, sk_ss_link, sk_ss_link_ok;
+#define SS(x) (x)++
+#else
+#define SS(x) ((void)0)
+#endif
 static double strait_f(const strait_ctx *s, sk_vec2 p, double r)
 {
+    SS(sk_ss_f);
     return sk_edge_index_point_dist(s->ix, p, r + s->eps);
 }
 
@@ -454,7 +467,7 @@ static int strait_point(const strait_ctx *s, int t, int j, sk_vec2 *out)
     const sk_delaunay *dt = s->dt;
     int ia = dt->tri[3 * t + NEXT[j]], ib = dt->tri[3 * t + NEXT[NEXT[j]]], i, c0, c1;
     sk_vec2 ga = dt->pts[ia], gb = dt->pts[ib], d;
-    double h, lo = 0.0, hi = 1.0, x1, x2, f1, f2;
+    double h, lo = 0.0, hi = 1.0, x1, x2, f1, f2, flo = 0.0, fhi = 0.0, cap;
     d = sk_v2_sub(gb, ga);
     h = sqrt(d.x * d.x + d.y * d.y);
     /* every point of the gate is within h / 2 of one of its ends, which lie on the
@@ -463,22 +476,30 @@ static int strait_point(const strait_ctx *s, int t, int j, sk_vec2 *out)
     if (coast_piece(s->gco, ia, ib, &c0, &c1)) return 0;
     if (sk_edge_index_quick_side(s->ix, sk_v2(ga.x + 0.5 * d.x, ga.y + 0.5 * d.y)) == 0)
         return 0;
+    SS(sk_ss_gate);
+    /* distances are searched out to STRAIT_CAP x the clearance at most: a point that
+       far from land is a good enough node (ties then keep the bracket's left part) */
+    cap = STRAIT_CAP * s->cl;
 #define GATE_AT(q) sk_v2(ga.x + (q) * d.x, ga.y + (q) * d.y)
-#define GATE_R(q) (h * ((q) < 0.5 ? (q) : 1.0 - (q)))
+#define GATE_R(q) (h * ((q) < 0.5 ? (q) : 1.0 - (q)) < cap ? h * ((q) < 0.5 ? (q) : 1.0 - (q)) : cap)
     x1 = lo + GOLD * (hi - lo);
     x2 = hi - GOLD * (hi - lo);
     f1 = strait_f(s, GATE_AT(x1), GATE_R(x1));
     f2 = strait_f(s, GATE_AT(x2), GATE_R(x2));
     for (i = 0; i < STRAIT_ITERS; i++) {
-        /* f is 1-Lipschitz and at most h / 2: the larger value plus the bracket's
-           length bounds every value in the bracket */
-        if ((f1 > f2 ? f1 : f2) + h * (hi - lo) < s->cl) return 0;
+        /* f is 1-Lipschitz along the gate (slope <= h per unit of the parameter),
+           and known at lo, x1, x2, hi (f = 0 at the gate's ends): between two known
+           points a, b it is at most (f(a) + f(b) + h (b - a)) / 2 */
+        double u1 = 0.5 * (flo + f1 + h * (x1 - lo)), u2 = 0.5 * (f1 + f2 + h * (x2 - x1));
+        double u3 = 0.5 * (f2 + fhi + h * (hi - x2));
+        if (u1 < s->cl && u2 < s->cl && u3 < s->cl) return 0;
+        if (f1 >= cap || f2 >= cap || h * (hi - lo) < STRAIT_TOL_M) break;
         if (f1 < f2) {
-            lo = x1; x1 = x2; f1 = f2;
+            lo = x1; flo = f1; x1 = x2; f1 = f2;
             x2 = hi - GOLD * (hi - lo);
             f2 = strait_f(s, GATE_AT(x2), GATE_R(x2));
         } else {
-            hi = x2; x2 = x1; f2 = f1;
+            hi = x2; fhi = f2; x2 = x1; f2 = f1;
             x1 = lo + GOLD * (hi - lo);
             f1 = strait_f(s, GATE_AT(x1), GATE_R(x1));
         }
@@ -489,6 +510,24 @@ static int strait_point(const strait_ctx *s, int t, int j, sk_vec2 *out)
 #undef GATE_R
     if (!(f1 >= s->cl)) return 0;
     return sk_edge_index_point_in_water(s->ix, *out);
+}
+
+/* 1 if the Delaunay edge opposite vertex j of triangle t can be a gate: an inner
+   edge, its generators not neighbours on a ring, at least twice the clearance long */
+static int is_gate(const strait_ctx *s, int t, int j)
+{
+    static const int NEXT[3] = {1, 2, 0};
+    const sk_delaunay *dt = s->dt;
+    int ia = dt->tri[3 * t + NEXT[j]], ib = dt->tri[3 * t + NEXT[NEXT[j]]], c0, c1;
+    sk_vec2 d = sk_v2_sub(dt->pts[ib], dt->pts[ia]);
+    if (dt->adj[3 * t + j] < 0) return 0;
+    if (!(d.x * d.x + d.y * d.y >= 4.0 * s->cl * s->cl)) return 0;
+    return !coast_piece(s->gco, ia, ib, &c0, &c1);
+}
+
+static int gates_of(const strait_ctx *s, int t)
+{
+    return is_gate(s, t, 0) + is_gate(s, t, 1) + is_gate(s, t, 2);
 }
 
 /* Room for one more item in an arena array arr of *cap items of size sz (n in use):
@@ -511,8 +550,10 @@ static skerry_status strait_link(const strait_ctx *s, sk_arena *a, const sk_vec2
                                  int u, int v, int **eu, int **ev, int *ne, int *ecap)
 {
     int c2 = *ecap;
+    SS(sk_ss_link);
     if (u == v || !sk_edge_index_segment_clear(s->ix, nodes[u], nodes[v], s->cl))
         return SKERRY_OK;
+    SS(sk_ss_link_ok);
     if (!(*eu = grow(a, *eu, *ne, &c2, sizeof **eu)) ||
         !(*ev = grow(a, *ev, *ne, ecap, sizeof **ev)))
         return SKERRY_E_NOMEM;
@@ -537,7 +578,7 @@ static int in_tri(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 p)
    STRAIT_PUSH_ITERS evaluations rounds, staying in the triangle. 1 with *out when it
    keeps the clearance and is in water. */
 #define STRAIT_PUSH_ITERS 40
-#define STRAIT_PUSH_STEP_M 0.25
+#define STRAIT_PUSH_STEP_M 1.0
 static int strait_push(const strait_ctx *s, int t, sk_vec2 *out)
 {
     static const double DX[8] = { 1, 0.70710678118654752, 0, -0.70710678118654752, -1,
@@ -552,6 +593,7 @@ static int strait_push(const strait_ctx *s, int t, sk_vec2 *out)
     int it, k;
     if (lca > r) r = lca;
     p = sk_v2((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
+    if (r > STRAIT_CAP * s->cl) r = STRAIT_CAP * s->cl;
     f = strait_f(s, p, r);
     step = 0.25 * r;
     for (it = 0; it < STRAIT_PUSH_ITERS && step >= STRAIT_PUSH_STEP_M; it++) {
@@ -562,6 +604,7 @@ static int strait_push(const strait_ctx *s, int t, sk_vec2 *out)
             double fq;
             if (!in_tri(a, b, c, q)) continue;
             fq = strait_f(s, q, r);
+            SS(sk_ss_fp);
             if (fq > fb) { fb = fq; best = k; }
         }
         if (best < 0) { step *= 0.5; continue; }
@@ -595,8 +638,18 @@ static skerry_status add_straits(const strait_ctx *s, sk_arena *a, sk_vec2 **nod
         for (j = 0; j < 3; j++) {
             int u = dt->adj[3 * t + j], k, q = *nn;
             sk_vec2 p;
-            if (u <= t || (nodeof[t] >= 0 && nodeof[u] >= 0)) continue;
+            if (u <= t || (s->keep[t] & (2 << j))) continue;   /* a roadmap edge */
+            if (nodeof[t] >= 0 && nodeof[t] == nodeof[u]) continue;
+            /* a gate next to a kept vertex only leads somewhere through a dropped
+               triangle with another gate (one with two coast pieces is a bay's end) */
+            if ((nodeof[t] >= 0 && nodeof[u] < 0 && gates_of(s, u) < 2) ||
+                (nodeof[u] >= 0 && nodeof[t] < 0 && gates_of(s, t) < 2))
+                continue;
             if (!strait_point(s, t, j, &p)) continue;
+            SS(sk_ss_gate_ok);
+#ifdef SK_STRAIT_STATS
+            if (nodeof[t] >= 0 || nodeof[u] >= 0) sk_ss_kept++;
+#endif
             if (!(*nodes = grow(a, *nodes, *nn, cap, sizeof **nodes))) return SKERRY_E_NOMEM;
             (*nodes)[q] = p;
             sp[3 * t + j] = q;
@@ -637,6 +690,7 @@ static skerry_status add_straits(const strait_ctx *s, sk_arena *a, sk_vec2 **nod
         if (failed) {
             sk_vec2 pr;
             int q = *nn;
+            SS(sk_ss_push);
             if (!strait_push(s, t, &pr)) continue;
             if (!(*nodes = grow(a, *nodes, *nn, cap, sizeof **nodes))) return SKERRY_E_NOMEM;
             (*nodes)[q] = pr;
@@ -649,6 +703,16 @@ static skerry_status add_straits(const strait_ctx *s, sk_arena *a, sk_vec2 **nod
         }
     }
     return SKERRY_OK;
+}
+
+/* keep[t] (nonzero: t's centre is kept) also marks t's dual edges that became
+   roadmap edges or merged: bit 2 << j for the edge opposite vertex j, on both sides */
+static void mark_dual(const sk_delaunay *dt, unsigned char *keep, int t, int j)
+{
+    int u = dt->adj[3 * t + j], k;
+    keep[t] |= (unsigned char)(2 << j);
+    for (k = 0; k < 3; k++)
+        if (dt->adj[3 * u + k] == t) keep[u] |= (unsigned char)(2 << k);
 }
 
 skerry_status sk_roadmap_without_straits(const sk_roadmap *rm, sk_roadmap *out, sk_arena *a)
@@ -863,12 +927,14 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
             if (L2 <= tol * tol && dlb[t] > tol && dlb[u] > tol) {
                 sk_uf_union(ufm, t, u);
                 sk_uf_union(ufc, t, u);
+                mark_dual(&dt, keep, t, j);
             } else if (edge_far(&dt, t, j, cc, dlb, &gs, L2, cl + eps, eps) ||
                        (!coast_near(&gco, dt.tri[3 * t + (j + 1) % 3],
                                     dt.tri[3 * t + (j + 2) % 3], cc[t], &cc[u], cl2q) &&
                         sk_edge_index_segment_clear(ix, cc[t], cc[u], cl))) {
                 eu[ne] = t; ev[ne] = u; ne++;
                 sk_uf_union(ufc, t, u);
+                mark_dual(&dt, keep, t, j);
             }
         }
     }
@@ -913,8 +979,27 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         strait_ctx sc;
         int ncap = ntri, ecap = (3 * ntri) / 2 + 1;
         sc.ix = ix; sc.m = m; sc.dt = &dt; sc.cc = cc; sc.nodeof = nodeof; sc.gco = &gco;
+        sc.keep = keep;
         sc.cl = cl; sc.eps = eps;
+#ifdef SK_STRAIT_STATS
+        double t0s = ss_cpu();
+        int rep;
+        for (rep = 0; rep < 20; rep++) {
+            int nn0 = nn, ne0 = ne;
+            size_t mk = sk_arena_mark(a);
+            st = add_straits(&sc, a, &nodes, &nn, &ncap, &eu, &ev, &ne, &ecap, &nstrait);
+            if (rep < 19) { nn = nn0; ne = ne0; sk_arena_reset(a, mk); ncap = ntri; ecap = (3 * ntri) / 2 + 1; }
+        }
+        fprintf(stderr, "straits: %.3f ms cpu per call\n", (ss_cpu() - t0s) / 20);
+        sk_ss_f /= 20; sk_ss_gate /= 20; sk_ss_gate_ok /= 20; sk_ss_push /= 20; sk_ss_link /= 20; sk_ss_link_ok /= 20;
+#else
         st = add_straits(&sc, a, &nodes, &nn, &ncap, &eu, &ev, &ne, &ecap, &nstrait);
+#endif
+#ifdef SK_STRAIT_STATS
+        fprintf(stderr, "straits: kept-end ok %ld push f %ld ntri %d f %ld gates %ld ok %ld push %ld links %ld ok %ld nodes %d\n",
+                sk_ss_kept / 20, sk_ss_fp / 20, ntri, sk_ss_f, sk_ss_gate, sk_ss_gate_ok, sk_ss_push, sk_ss_link, sk_ss_link_ok, nstrait);
+        sk_ss_kept = sk_ss_fp = sk_ss_f = sk_ss_gate = sk_ss_gate_ok = sk_ss_push = sk_ss_link = sk_ss_link_ok = 0;
+#endif
         if (st != SKERRY_OK) goto fail;
     }
     if (nn > prm->max_nodes - 2) { rm->capacity_limit = SKERRY_LIMIT_NODES; st = SKERRY_E_CAPACITY; goto fail; }

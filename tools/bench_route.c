@@ -527,10 +527,10 @@ int main(int argc, char **argv)
                    head_t2[k], head_t2[k] >= 0 && head_t2[k] <= 2.0 ? "met" : "MISSED",
                    froya_t1[k], froya_t1[k] >= 0 && froya_t1[k] <= 50.0 ? "met" : "MISSED",
                    head_c[k], froya_c[k]);
-        printf("  CPU of the whole steps-1-2 call (medians): headline seed %.3f / default %.3f ms "
-               "(%+.1f %%), Frøya seed %.3f / default %.3f ms\n", head_t3[0], head_t3[1],
-               head_t3[0] > 0 ? 100.0 * (head_t3[1] / head_t3[0] - 1.0) : 0.0, froya_t3[0],
-               froya_t3[1]);
+        printf("  CPU of the whole steps-1-2 call (medians): headline seed %.3f / default %.3f / "
+               "without straits %.3f ms, Frøya seed %.3f / default %.3f / without straits "
+               "%.3f ms\n", head_t3[0], head_t3[1], head_t3[2], froya_t3[0], froya_t3[1],
+               froya_t3[2]);
     }
     free(pool);
     return fails ? 1 : 0;
