@@ -406,26 +406,26 @@ static int coast_near(const gen_coast *gc, int ga, int gb, sk_vec2 p, const sk_v
    Where a strait is narrower than the generator spacing, the Delaunay triangles span
    it and their circumcentres lie off its medial axis, on or near land: every vertex
    there is dropped and the roadmap has no way through, although the strait keeps
-   the clearance (e.g. a 45 m strait with 100 m spacing: the centres of the zig-zag of
-   triangles lie about 10 m inside the land on either side). The Voronoi edges dual to
-   the Delaunay edges across the strait still cross it, and each crosses its medial
-   axis; the point of largest clearance on such an edge becomes a node ("strait
-   node"), and the dropped Voronoi vertices are replaced by links: for every dropped
-   vertex (triangle u), its strait nodes are joined to each other and to the kept
-   vertices of u's neighbours, when the segment keeps the clearance. So a strait
-   that the medial axis of the true coast crosses with clearance keeps a chain of
-   nodes along it.
-   Candidates: a dual edge whose two vertices are both dropped (an edge with a kept
-   vertex has its largest clearance there or is reached through it), whose Delaunay
-   edge joins generators that are not neighbours on their ring (the coast piece
-   between neighbours is crossed by their Voronoi edge, not a strait), whose
-   Delaunay midpoint M is not certainly on land, and whose ends' radii allow the
-   clearance (every point p of the edge has d(p) <= |p - ga|, largest at an end).
-   The search: golden section for the largest distance to the map edges on the part
-   of the Voronoi edge within |ga gb| / 2 of M (the crossing of the strait's medial
-   axis is near M where the coasts are roughly parallel), STRAIT_ITERS steps (the
-   distance is 1-Lipschitz, so the bracket's width bounds what is lost); kept when
-   that distance is >= the clearance and the point is in water. */
+   the clearance (tests/test_voronoi.c: a 45 m strait with generators 95-100 m apart
+   keeps no vertex at 20 m; Stockholm rand19 at 20 m: about 750 m of a strait
+   without a node). The same gap appears where a Voronoi edge between two kept
+   vertices is rejected because it cuts a corner (Froya rand13 at 20 m).
+   Gates: a Delaunay edge whose generators lie on the coast but are not neighbours on
+   their ring spans water between two coasts, and every route through that water
+   crosses it. Its point farthest from the map edges (golden section on the distance,
+   which is 1-Lipschitz and 0 at both ends) is where a route crosses with the most
+   room; when it keeps the clearance and is in water it becomes a node ("strait
+   node"). Gates tried: those whose dual Voronoi edge is not a roadmap edge, at least
+   twice the clearance long, midpoint not certainly on land, and, when just one of
+   the dual edge's vertices is kept, whose dropped triangle has another gate (one
+   with two coast pieces is a bay's end). Links (each when its segment keeps the
+   clearance, sk_edge_index_segment_clear): a strait node to the kept vertices of its
+   dual edge, and around every dropped vertex (triangle) its strait nodes to each
+   other and to its kept neighbours. So a strait whose true medial axis keeps the
+   clearance gets a chain of nodes along it, one a gate, at about the generator
+   spacing. The search stops at a bracket of STRAIT_TOL_M or at a distance of
+   STRAIT_CAP x the clearance (room enough), and gives up as soon as the Lipschitz
+   bound between its known points stays below the clearance. */
 #define STRAIT_ITERS 12
 #define STRAIT_CAP 2.0
 #define STRAIT_TOL_M 2.0
@@ -444,19 +444,17 @@ typedef struct strait_ctx {
 
 /* distance from p to the map edges, searched out to r (r is >= the true distance
    when r = |p - g| for a generator g) */
-#ifdef SK_STRAIT_STATS
-#include <stdio.h>
-#include <time.h>
-static double ss_cpu(void) { return (double)clock() * 1000.0 / CLOCKS_PER_SEC; }
-long sk_ss_kept, sk_ss_fp, sk_ss_f, sk_ss_gate, sk_ss_gate_ok, sk_ss_push, sk_ss_link, sk_ss_link_ok;
-#define SS(x) (x)++
-#else
-#define SS(x) ((void)0)
-#endif
 static double strait_f(const strait_ctx *s, sk_vec2 p, double r)
 {
-    SS(sk_ss_f);
     return sk_edge_index_point_dist(s->ix, p, r + s->eps);
+}
+
+/* search radius at parameter q of a gate of length h: the distance to its nearer end
+   (which lies on the coast), at most cap */
+static double gate_r(double h, double q, double cap)
+{
+    double r = h * (q < 0.5 ? q : 1.0 - q);
+    return r < cap ? r : cap;
 }
 
 /* The strait node of the Delaunay edge opposite vertex j of triangle t (its "gate"),
@@ -476,12 +474,11 @@ static int strait_point(const strait_ctx *s, int t, int j, sk_vec2 *out)
     if (coast_piece(s->gco, ia, ib, &c0, &c1)) return 0;
     if (sk_edge_index_quick_side(s->ix, sk_v2(ga.x + 0.5 * d.x, ga.y + 0.5 * d.y)) == 0)
         return 0;
-    SS(sk_ss_gate);
     /* distances are searched out to STRAIT_CAP x the clearance at most: a point that
        far from land is a good enough node (ties then keep the bracket's left part) */
     cap = STRAIT_CAP * s->cl;
 #define GATE_AT(q) sk_v2(ga.x + (q) * d.x, ga.y + (q) * d.y)
-#define GATE_R(q) (h * ((q) < 0.5 ? (q) : 1.0 - (q)) < cap ? h * ((q) < 0.5 ? (q) : 1.0 - (q)) : cap)
+#define GATE_R(q) gate_r(h, q, cap)
     x1 = lo + GOLD * (hi - lo);
     x2 = hi - GOLD * (hi - lo);
     f1 = strait_f(s, GATE_AT(x1), GATE_R(x1));
@@ -550,10 +547,8 @@ static skerry_status strait_link(const strait_ctx *s, sk_arena *a, const sk_vec2
                                  int u, int v, int **eu, int **ev, int *ne, int *ecap)
 {
     int c2 = *ecap;
-    SS(sk_ss_link);
     if (u == v || !sk_edge_index_segment_clear(s->ix, nodes[u], nodes[v], s->cl))
         return SKERRY_OK;
-    SS(sk_ss_link_ok);
     if (!(*eu = grow(a, *eu, *ne, &c2, sizeof **eu)) ||
         !(*ev = grow(a, *ev, *ne, ecap, sizeof **ev)))
         return SKERRY_E_NOMEM;
@@ -561,61 +556,6 @@ static skerry_status strait_link(const strait_ctx *s, sk_arena *a, const sk_vec2
     (*ev)[*ne] = v;
     (*ne)++;
     return SKERRY_OK;
-}
-
-/* 1 if p lies in the closed triangle a, b, c (counter-clockwise; floating point) */
-static int in_tri(sk_vec2 a, sk_vec2 b, sk_vec2 c, sk_vec2 p)
-{
-    return sk_v2_cross(sk_v2_sub(b, a), sk_v2_sub(p, a)) >= 0.0 &&
-           sk_v2_cross(sk_v2_sub(c, b), sk_v2_sub(p, b)) >= 0.0 &&
-           sk_v2_cross(sk_v2_sub(a, c), sk_v2_sub(p, c)) >= 0.0;
-}
-
-/* The point of largest clearance in Delaunay triangle t (a dropped vertex whose
-   strait nodes cannot see each other, e.g. round the corner of a strait's mouth):
-   compass search from the centroid over 8 directions, the step halved when no move
-   gains, from a quarter of the longest side down to STRAIT_PUSH_STEP_M, at most
-   STRAIT_PUSH_ITERS evaluations rounds, staying in the triangle. 1 with *out when it
-   keeps the clearance and is in water. */
-#define STRAIT_PUSH_ITERS 40
-#define STRAIT_PUSH_STEP_M 1.0
-static int strait_push(const strait_ctx *s, int t, sk_vec2 *out)
-{
-    static const double DX[8] = { 1, 0.70710678118654752, 0, -0.70710678118654752, -1,
-                                  -0.70710678118654752, 0, 0.70710678118654752 };
-    static const double DY[8] = { 0, 0.70710678118654752, 1, 0.70710678118654752, 0,
-                                  -0.70710678118654752, -1, -0.70710678118654752 };
-    const sk_delaunay *dt = s->dt;
-    sk_vec2 a = dt->pts[dt->tri[3 * t]], b = dt->pts[dt->tri[3 * t + 1]],
-            c = dt->pts[dt->tri[3 * t + 2]], p;
-    double step, f, lab = sk_v2_dist(a, b), lbc = sk_v2_dist(b, c), lca = sk_v2_dist(c, a);
-    double r = lab > lbc ? lab : lbc;
-    int it, k;
-    if (lca > r) r = lca;
-    p = sk_v2((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
-    if (r > STRAIT_CAP * s->cl) r = STRAIT_CAP * s->cl;
-    f = strait_f(s, p, r);
-    step = 0.25 * r;
-    for (it = 0; it < STRAIT_PUSH_ITERS && step >= STRAIT_PUSH_STEP_M; it++) {
-        int best = -1;
-        double fb = f;
-        for (k = 0; k < 8; k++) {
-            sk_vec2 q = sk_v2(p.x + step * DX[k], p.y + step * DY[k]);
-            double fq;
-            if (!in_tri(a, b, c, q)) continue;
-            fq = strait_f(s, q, r);
-            SS(sk_ss_fp);
-            if (fq > fb) { fb = fq; best = k; }
-        }
-        if (best < 0) { step *= 0.5; continue; }
-        p = sk_v2(p.x + step * DX[best], p.y + step * DY[best]);
-        f = fb;
-    }
-    if (!(f >= s->cl)) return 0;
-    if (p.x < s->m->bmin.x || p.x > s->m->bmax.x || p.y < s->m->bmin.y || p.y > s->m->bmax.y)
-        return 0;
-    *out = p;
-    return sk_edge_index_point_in_water(s->ix, p);
 }
 
 /* Adds the strait nodes (nodes from index *nn, capacity *cap) and their links (eu, ev
@@ -646,10 +586,6 @@ static skerry_status add_straits(const strait_ctx *s, sk_arena *a, sk_vec2 **nod
                 (nodeof[u] >= 0 && nodeof[t] < 0 && gates_of(s, t) < 2))
                 continue;
             if (!strait_point(s, t, j, &p)) continue;
-            SS(sk_ss_gate_ok);
-#ifdef SK_STRAIT_STATS
-            if (nodeof[t] >= 0 || nodeof[u] >= 0) sk_ss_kept++;
-#endif
             if (!(*nodes = grow(a, *nodes, *nn, cap, sizeof **nodes))) return SKERRY_E_NOMEM;
             (*nodes)[q] = p;
             sp[3 * t + j] = q;
@@ -676,31 +612,12 @@ static skerry_status add_straits(const strait_ctx *s, sk_arena *a, sk_vec2 **nod
             if (sp[3 * t + j] >= 0) { port[np] = sp[3 * t + j]; isp[np++] = 1; }
             else if (u >= 0 && nodeof[u] >= 0) { port[np] = nodeof[u]; isp[np++] = 0; }
         }
-        int before = *ne, failed = 0;
         for (x = 0; x < np; x++)
             for (y = x + 1; y < np; y++) {
                 if (!isp[x] && !isp[y]) continue;
                 st = strait_link(s, a, *nodes, port[x], port[y], eu, ev, ne, ecap);
                 if (st != SKERRY_OK) return st;
-                failed |= *ne == before;
-                before = *ne;
             }
-        /* two ports that do not see each other: a node pushed to t's largest
-           clearance, linked to every port */
-        if (failed) {
-            sk_vec2 pr;
-            int q = *nn;
-            SS(sk_ss_push);
-            if (!strait_push(s, t, &pr)) continue;
-            if (!(*nodes = grow(a, *nodes, *nn, cap, sizeof **nodes))) return SKERRY_E_NOMEM;
-            (*nodes)[q] = pr;
-            (*nn)++;
-            (*added)++;
-            for (x = 0; x < np; x++) {
-                st = strait_link(s, a, *nodes, q, port[x], eu, ev, ne, ecap);
-                if (st != SKERRY_OK) return st;
-            }
-        }
     }
     return SKERRY_OK;
 }
@@ -981,25 +898,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         sc.ix = ix; sc.m = m; sc.dt = &dt; sc.cc = cc; sc.nodeof = nodeof; sc.gco = &gco;
         sc.keep = keep;
         sc.cl = cl; sc.eps = eps;
-#ifdef SK_STRAIT_STATS
-        double t0s = ss_cpu();
-        int rep;
-        for (rep = 0; rep < 20; rep++) {
-            int nn0 = nn, ne0 = ne;
-            size_t mk = sk_arena_mark(a);
-            st = add_straits(&sc, a, &nodes, &nn, &ncap, &eu, &ev, &ne, &ecap, &nstrait);
-            if (rep < 19) { nn = nn0; ne = ne0; sk_arena_reset(a, mk); ncap = ntri; ecap = (3 * ntri) / 2 + 1; }
-        }
-        fprintf(stderr, "straits: %.3f ms cpu per call\n", (ss_cpu() - t0s) / 20);
-        sk_ss_f /= 20; sk_ss_gate /= 20; sk_ss_gate_ok /= 20; sk_ss_push /= 20; sk_ss_link /= 20; sk_ss_link_ok /= 20;
-#else
         st = add_straits(&sc, a, &nodes, &nn, &ncap, &eu, &ev, &ne, &ecap, &nstrait);
-#endif
-#ifdef SK_STRAIT_STATS
-        fprintf(stderr, "straits: kept-end ok %ld push f %ld ntri %d f %ld gates %ld ok %ld push %ld links %ld ok %ld nodes %d\n",
-                sk_ss_kept / 20, sk_ss_fp / 20, ntri, sk_ss_f, sk_ss_gate, sk_ss_gate_ok, sk_ss_push, sk_ss_link, sk_ss_link_ok, nstrait);
-        sk_ss_kept = sk_ss_fp = sk_ss_f = sk_ss_gate = sk_ss_gate_ok = sk_ss_push = sk_ss_link = sk_ss_link_ok = 0;
-#endif
         if (st != SKERRY_OK) goto fail;
     }
     if (nn > prm->max_nodes - 2) { rm->capacity_limit = SKERRY_LIMIT_NODES; st = SKERRY_E_CAPACITY; goto fail; }
