@@ -272,6 +272,11 @@ typedef struct skerry_settings {
                                      warm start, so the NLP is the same; the
                                      projection follows project_warmstart; a failed
                                      solve still falls back to the warm start) */
+    int node_bounds_only;         /* 1: the state bounds u in [u_min, u_max], |v| <= v_max,
+                                     |r| <= r_max imposed at the shooting nodes only
+                                     (for comparison); 0 (default): also at every RK4
+                                     substep point inside the intervals, so that an
+                                     optimum does not leave them between the nodes */
     const char *ipopt_options;    /* extra options of the built-in Ipopt back end in step
                                      3: "name value" lines ('#' starts a comment), set
                                      after skerry's own warm-start defaults
@@ -370,7 +375,8 @@ typedef struct skerry_info {
                              vessel's limits (0: not computed) */
     int t_max_raised;     /* 1: t_max = L / u_nom was too short for the vessel and was
                              raised to 1.1 t_min_s */
-    char detail[256];     /* for SKERRY_E_START, SKERRY_E_GOAL and a too short t_max
+    char detail[256];     /* for SKERRY_E_START, SKERRY_E_GOAL, a too short t_max and a
+                             vessel whose full-thrust surge acceleration exceeds 2 g
                              (SKERRY_E_ARG): the reason in words and numbers; "" else */
     int replan;           /* skerry_replan_path of the call (0 for skerry_plan) */
     char replan_reason[96];  /* SKERRY_REPLAN_FULL: why the previous plan did not apply */
