@@ -5,6 +5,10 @@
      - budget 0.05 s, RUNS times: total_ms of each (target <= 100 ms), status and
        budget_note;
      - budget 10 s with 100000 intervals: total (target <= 11 s), status, note;
+     - a host 5 times slower (port clock x5), spacing 2 m, budget 1 s: step 1 is
+       predicted to fit but does not; the loops' polls must end the call within
+       the budget, up to the stretches between two polls (generator placement and
+       the Delaunay presort are not polled): target <= 1.2 s of that clock;
      - the default budget: the measured verification and fallback-check times
        against the cost models of src/planner_step3.c (SK_COST_VERIFY_S per fine
        step, SK_COST_FALLBACK_S per metre and sample; both times SK_COST_SAFETY = 2).
@@ -22,6 +26,17 @@
 #include "bench_util.h"
 
 #define RUNS 10
+#define SLOW 5.0      /* the slow host: its port clock runs SLOW times faster */
+
+/* A host SLOW times slower than this one, as the budget sees it: the port clock
+   advances SLOW seconds per real second, so the phase predictions (calibrated
+   here) are SLOW times too optimistic and only the polls inside the loops keep
+   the call within its budget. */
+static double slow_now(void *ctx)
+{
+    (void)ctx;
+    return SLOW * bench_now_ms() / 1e3;
+}
 
 static int in_bounds(const skerry_result *r, const skerry_pose *a)
 {
@@ -120,6 +135,41 @@ int main(void)
                skerry_status_str(st), in.iterations, in.total_ms, in.verify_ms,
                1e3 * in.verify_ms / steps);
         if (!in_bounds(&r, &a)) bad++;
+    }
+    /* the slow host, spacing 2 m: step 1 is predicted to fit in the budget, but takes
+       SLOW times longer; the loops' polls stop it */
+    {
+        skerry_limits l2;
+        skerry_port sp;
+        skerry_planner *q = NULL;
+        void *b2;
+        size_t z2;
+        double t0, used;
+        skerry_limits_default(&l2);
+        l2.max_generators = 400000;
+        l2.max_nodes = 400000;
+        l2.max_path = 20000;
+        z2 = skerry_memsize(&l2);
+        b2 = malloc(z2);
+        skerry_port_posix(&sp, SKERRY_LOG_ERROR);
+        sp.now_s = slow_now;
+        sp.ctx = NULL;
+        if (!b2 || skerry_create(&l2, b2, z2, &sp, &q) != SKERRY_OK ||
+            skerry_set_map(q, &g.desc, &e) != SKERRY_OK) {
+            fprintf(stderr, "bench_budget: cannot set up a %.0f MB planner\n", z2 / 1048576.0);
+            return 1;
+        }
+        skerry_settings_default(&s);
+        s.dd_m = 2.0;
+        s.budget_s = 1.0;
+        t0 = slow_now(NULL);
+        st = skerry_plan(q, &a, &b, &s, &r, &in);
+        used = slow_now(NULL) - t0;
+        printf("bench_budget: slow host (port clock x%.0f), dd 2 m, budget 1 s: %s after %.0f ms "
+               "of its clock (target <= 1200); note \"%s\"\n", SLOW, skerry_status_str(st),
+               1e3 * used, in.budget_note);
+        if (used > 1.2 || !in_bounds(&r, &a)) bad++;
+        free(b2);
     }
     printf("bench_budget: %s\n", bad ? "FAILED" : "targets met, every trajectory within bounds");
     free(buf);
