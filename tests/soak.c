@@ -10,7 +10,9 @@
        value after the warm-up (Ipopt's heap is freed after every solve);
    and reports process RSS (/proc/self/statm) every 10 % and at the end, before and
    after malloc_trim(0) (glibc keeps freed pages mapped; trimming returns them).
-   Exit 1 on any failed check. Run from the project root. */
+   Every returned trajectory is also checked against the vessel's bounds and the
+   requested start state (trajcheck.h). Exit 1 on any failed check. Run from the
+   project root. */
 #define _GNU_SOURCE
 #include <malloc.h>
 #include <stdio.h>
@@ -22,6 +24,7 @@
 #include "skerry_port.h"
 #include "geojson.h"
 #include "mtplan.h"
+#include "trajcheck.h"
 
 #define NCASES 4
 #define HEAP_SLACK 65536.0
@@ -52,7 +55,7 @@ static double now_s(void)
 int main(int argc, char **argv)
 {
     long plans = argc > 1 ? atol(argv[1]) : 10000, k, bad_bits = 0, bad_pool = 0,
-         bad_heap = 0, ok = 0;
+         bad_heap = 0, bad_bounds = 0, ok = 0;
     geojson_map g;
     skerry_error e;
     skerry_settings s;
@@ -93,6 +96,12 @@ int main(int argc, char **argv)
         mt_result fp;
         skerry_status st = skerry_plan(p, &cases[c].start, &cases[c].goal, &s, &r, &in);
         mt_fingerprint(st, &r, &in, &fp);
+        if (trajcheck(&r, &cases[c].start, NULL, NULL, 0)) {
+            if (bad_bounds < 5)
+                fprintf(stderr, "soak: plan %ld (route %d): trajectory outside the vessel's "
+                        "bounds or not from the start\n", k, c);
+            bad_bounds++;
+        }
         ok += st == SKERRY_OK;
         if (k < NCASES) {
             first[c] = fp;
@@ -125,15 +134,17 @@ int main(int argc, char **argv)
                "pool high-water changes %ld, heap above warm-up + %.0f B: %ld (max %+.0f B)\n",
                plans, now_s() - t0, 1e3 * (now_s() - t0) / plans, ok, bad_bits, bad_pool,
                HEAP_SLACK, bad_heap, heap_max - heap0);
+        printf("soak: trajectories outside the vessel's bounds or not from the start: %ld\n",
+               bad_bounds);
         printf("soak: RSS %.1f MB after warm-up, %.1f MB at the end, %.1f MB after "
                "malloc_trim(0)\n", rss0 / 1048576.0, rss_end / 1048576.0, rss_trim / 1048576.0);
     }
     free(buf);
     geojson_free(&g);
-    if (bad_bits || bad_pool || bad_heap || ok < plans / 2) {
+    if (bad_bits || bad_pool || bad_heap || bad_bounds || ok < plans / 2) {
         printf("soak: FAILED\n");
         return 1;
     }
-    printf("soak: passed (same bits, flat pool, flat heap)\n");
+    printf("soak: passed (same bits, flat pool, flat heap, every trajectory within bounds)\n");
     return 0;
 }

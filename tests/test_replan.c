@@ -20,6 +20,14 @@
 #include "skerry_port.h"
 #include "planner_int.h"
 #include "support/tplanner.h"
+#include "trajcheck.h"
+
+/* every returned trajectory: within the vessel's bounds, from the requested start */
+static void traj_ok(const skerry_result *r, const skerry_pose *start)
+{
+    char why[200];
+    if (trajcheck(r, start, NULL, why, sizeof why)) fail_msg("%s", why);
+}
 
 static skerry_vessel_params VP;
 static unsigned char pool[1 << 20];
@@ -256,6 +264,7 @@ static void first_plan(tplanner *t, skerry_settings *s, skerry_info *in)
     skerry_settings_default(s);
     s->budget_s = 0.0;
     assert_int_equal(skerry_plan(t->p, &a, &g, s, &r, in), SKERRY_OK);
+    traj_ok(&r, &a);
     assert_int_equal(in->verified, 1);
 }
 
@@ -274,6 +283,7 @@ static void warm_replan_from_the_exact_state(void **st)
     assert_int_equal(skerry_plan_state_at(t.p, ts, &cur, NULL, NULL), SKERRY_OK);
     assert_int_equal(skerry_plan_state_at(t.p, ts + 60.0, &before, NULL, NULL), SKERRY_OK);
     assert_int_equal(skerry_replan(t.p, ts, &cur, &g, &s, &r, &ri), SKERRY_OK);
+    traj_ok(&r, &cur);
     fprintf(stderr, "warm replan at %.0f s: %d iterations (first plan %d), step 3 %.1f ms (%.1f), "
             "energy %.6g J vs previous tail %.6g J\n", ts, ri.iterations, in.iterations,
             ri.ocp_ms, in.ocp_ms, ri.energy_J, ri.previous_tail_energy_J);
@@ -296,6 +306,7 @@ static void warm_replan_from_the_exact_state(void **st)
     /* and a replan of the replan, on the same clock */
     assert_int_equal(skerry_plan_state_at(t.p, ts + 60.0, &cur, NULL, NULL), SKERRY_OK);
     assert_int_equal(skerry_replan(t.p, ts + 60.0, &cur, &g, &s, &r, &ri), SKERRY_OK);
+    traj_ok(&r, &cur);
     assert_int_equal(ri.replan, SKERRY_REPLAN_WARM);
     assert_true(fabs(r.trajectory[0].t_s - (ts + 60.0)) < 1e-9);
     assert_true(fabs(r.trajectory[r.n_trajectory - 1].t_s - T_end) < 1e-6);
@@ -315,6 +326,7 @@ static void replans_that_must_fall_back_do(void **st)
     /* a new goal */
     assert_int_equal(skerry_plan_state_at(t.p, 100.0, &cur, NULL, NULL), SKERRY_OK);
     assert_int_equal(skerry_replan(t.p, 100.0, &cur, &g2, &s, &r, &ri), SKERRY_OK);
+    traj_ok(&r, &cur);
     assert_int_equal(ri.replan, SKERRY_REPLAN_FULL);
     assert_string_equal(ri.replan_reason, "a new goal");
     assert_int_equal(ri.verified, 1);
@@ -325,17 +337,20 @@ static void replans_that_must_fall_back_do(void **st)
     if (!skerry_point_is_free(t.p, (skerry_point){ cur.north_m, cur.east_m }, 40.0))
         cur.north_m = 300.0;
     assert_int_equal(skerry_replan(t.p, 150.0, &cur, &g2, &s, &r, &ri), SKERRY_OK);
+    traj_ok(&r, &cur);
     assert_int_equal(ri.replan, SKERRY_REPLAN_FULL);
     assert_non_null(strstr(ri.replan_reason, "far off the previous plan"));
     /* outside the previous plan's time */
     assert_int_equal(skerry_plan_state_at(t.p, 160.0, &cur, NULL, NULL), SKERRY_OK);
     assert_int_equal(skerry_replan(t.p, 1e5, &cur, &g2, &s, &r, &ri), SKERRY_OK);
+    traj_ok(&r, &cur);
     assert_int_equal(ri.replan, SKERRY_REPLAN_FULL);
     assert_non_null(strstr(ri.replan_reason, "outside the previous plan"));
     /* another clearance */
     assert_int_equal(skerry_plan_state_at(t.p, 1e5 + 10.0, &cur, NULL, NULL), SKERRY_OK);
     s.clearance_m = 25.0;
     assert_int_equal(skerry_replan(t.p, 1e5 + 10.0, &cur, &g2, &s, &r, &ri), SKERRY_OK);
+    traj_ok(&r, &cur);
     assert_int_equal(ri.replan, SKERRY_REPLAN_FULL);
     (void)g;
     /* a new map: no previous plan */
@@ -346,6 +361,7 @@ static void replans_that_must_fall_back_do(void **st)
         assert_int_equal(skerry_plan_state_at(t.p, 0.0, &cur, NULL, NULL), SKERRY_E_ARG);
         cur = pz(200, 200, 0.0);
         assert_int_equal(skerry_replan(t.p, 0.0, &cur, &g2, &s, &r, &ri), SKERRY_OK);
+        traj_ok(&r, &cur);
         assert_int_equal(ri.replan, SKERRY_REPLAN_FULL);
         assert_string_equal(ri.replan_reason, "no previous plan");
     }

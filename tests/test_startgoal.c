@@ -21,6 +21,14 @@
 #include "planner_int.h"
 #include "support/oracle.h"
 #include "support/tplanner.h"
+#include "trajcheck.h"
+
+/* every returned trajectory: within the vessel's bounds, from the requested start */
+static void traj_ok(const skerry_result *r, const skerry_pose *start)
+{
+    char why[200];
+    if (trajcheck(r, start, NULL, why, sizeof why)) fail_msg("%s", why);
+}
 
 #define PI 3.14159265358979323846
 
@@ -47,6 +55,7 @@ static void check_from_request(tplanner *t, const skerry_result *res, const sker
     int n = res->n_trajectory, i, j;
     double x[6], worst = 1e300;
     assert_true(n > 2);
+    traj_ok(res, a);
     assert_true(fabs(tr[0].north_m - a->north_m) <= 1e-9);
     assert_true(fabs(tr[0].east_m - a->east_m) <= 1e-9);
     assert_true(fabs(wrap(tr[0].psi_rad - a->psi_rad)) <= 1e-9);
@@ -118,6 +127,7 @@ static void random_start_states_are_the_first_sample(void **state)
         } else {
             const skerry_sample *t0 = res.trajectory;
             assert_true(res.n_trajectory > 2);
+            traj_ok(&res, &a);
             assert_true(t0->north_m == a.north_m && t0->east_m == a.east_m);
             assert_true(fabs(wrap(t0->psi_rad - a.psi_rad)) <= 1e-9);
             assert_true(t0->u_mps == a.u_mps && t0->v_mps == a.v_mps && t0->r_radps == a.r_radps);

@@ -88,6 +88,8 @@ static void same_bits_in_threads(int nthreads)
                     out[i].status, ref[i].status, out[i].iterations, ref[i].iterations,
                     out[i].energy_J, ref[i].energy_J);
         assert_true(mt_same(&out[i], &ref[i]));
+        assert_int_equal(out[i].outside, 0);   /* within bounds, from the start */
+        assert_int_equal(ref[i].outside, 0);
     }
 }
 

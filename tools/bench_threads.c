@@ -81,6 +81,11 @@ int main(int argc, char **argv)
                 bad++;
             }
             notraj += out[i].n_trajectory == 0;
+            if (out[i].outside) {
+                fprintf(stderr, "plan %d (case %d): trajectory outside the vessel's bounds or "
+                        "not from the start\n", i, c);
+                bad++;
+            }
         }
         printf("%-8d %-8d %-11d %-9d %-10.0f %-12.1f\n", nt, tot, bad, notraj, ms, ms / tot);
         bad_total += bad;

@@ -2,6 +2,7 @@
 /* Planners in threads (see mtplan.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "mtplan.h"
+#include "trajcheck.h"
 #include "skerry_port.h"
 #include <pthread.h>
 #include <stdio.h>
@@ -174,6 +175,8 @@ static void *thread_main(void *arg)
         skerry_info in;
         skerry_status st = skerry_plan(p, &c->start, &c->goal, th->s, &r, &in);
         mt_fingerprint(st, &r, &in, &th->out[th->t * th->per_thread + j]);
+        th->out[th->t * th->per_thread + j].outside =
+            trajcheck(&r, &c->start, th->s->vessel ? th->s->vessel->params : NULL, NULL, 0);
     }
     free(buf);
     return NULL;
@@ -241,6 +244,8 @@ int mt_serial(const skerry_map_desc *map, const skerry_limits *lim,
         skerry_info in;
         skerry_status st = skerry_plan(p, &cases[i].start, &cases[i].goal, s, &r, &in);
         mt_fingerprint(st, &r, &in, &out[i]);
+        out[i].outside = trajcheck(&r, &cases[i].start, s->vessel ? s->vessel->params : NULL,
+                                   NULL, 0);
     }
     free(buf);
     return 0;

@@ -19,6 +19,8 @@ typedef struct mt_result {
     double energy_J;
     unsigned long long traj_hash, warm_hash, info_hash;
     double total_ms;
+    int outside;       /* 1: the trajectory leaves the vessel's bounds or does not start
+                          at the requested start state (trajcheck.h) */
 } mt_result;
 
 /* The fingerprint of one plan's outputs. */
