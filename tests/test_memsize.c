@@ -174,14 +174,27 @@ static void full_plans_fit_their_pools(void **state)
     }
 }
 
+/* The headline request (stavanger_north paper, steps 1-3) and a planner of the
+   default limits in a pool of skerry_memsize with its map. */
+static void open_headline(geojson_map *gm, skerry_settings *s, skerry_pose *a, skerry_pose *g,
+                          mplan *big)
+{
+    char file[128], msg[256];
+    scen_t sc;
+    skerry_limits lim;
+    load("stavanger_north", gm, file, sizeof file);
+    assert_int_equal(scen_find("../maps/scenarios.json", file, "paper", &sc, msg, sizeof msg), 0);
+    request(&sc, s, a, g, 3);
+    skerry_limits_default(&lim);
+    mp_open(big, &lim, skerry_memsize(&lim), gm);
+}
+
 /* A plan in a pool of exactly skerry_memsize(lim), lim fitted to the map and route
    but with the per-item allowances for steps 1-2 (steps12_bytes = 0). */
 static void allowances_pool_fits_the_headline(void **state)
 {
-    char file[128], msg[256];
     geojson_map gm;
-    scen_t sc;
-    skerry_limits lim, fl;
+    skerry_limits fl;
     skerry_settings s;
     skerry_pose a, g;
     skerry_result r;
@@ -189,11 +202,7 @@ static void allowances_pool_fits_the_headline(void **state)
     mplan big, fit;
     size_t bytes;
     (void)state;
-    load("stavanger_north", &gm, file, sizeof file);
-    assert_int_equal(scen_find("../maps/scenarios.json", file, "paper", &sc, msg, sizeof msg), 0);
-    request(&sc, &s, &a, &g, 3);
-    skerry_limits_default(&lim);
-    mp_open(&big, &lim, skerry_memsize(&lim), &gm);
+    open_headline(&gm, &s, &a, &g, &big);
     assert_int_equal(skerry_memsize_for(big.p, &a, &g, &s, &fl, &bytes), SKERRY_OK);
     mp_close(&big);
     fl.steps12_bytes = 0;
@@ -207,20 +216,14 @@ static void allowances_pool_fits_the_headline(void **state)
 /* Bad arguments; a request whose steps 1-2 fail gives their status and no size. */
 static void memsize_for_arguments(void **state)
 {
-    char file[128], msg[256];
     geojson_map gm;
-    scen_t sc;
-    skerry_limits lim, fl;
+    skerry_limits fl;
     skerry_settings s;
     skerry_pose a, g;
     mplan big;
     size_t bytes = 1;
     (void)state;
-    load("stavanger_north", &gm, file, sizeof file);
-    assert_int_equal(scen_find("../maps/scenarios.json", file, "paper", &sc, msg, sizeof msg), 0);
-    request(&sc, &s, &a, &g, 3);
-    skerry_limits_default(&lim);
-    mp_open(&big, &lim, skerry_memsize(&lim), &gm);
+    open_headline(&gm, &s, &a, &g, &big);
     assert_int_equal(skerry_memsize_for(NULL, &a, &g, &s, &fl, &bytes), SKERRY_E_ARG);
     assert_true(bytes == 0);
     assert_int_equal(skerry_memsize_for(big.p, &a, &g, &s, NULL, &bytes), SKERRY_E_ARG);
