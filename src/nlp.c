@@ -396,12 +396,12 @@ static void ensure(sk_nlp *nlp, const double *w, int tangents)
         } else {
             if (nlp->val_k[k] && memcmp(nlp->z_val + 8 * k, z, zb) == 0) continue;
         }
-        o.xend = nlp->xend + 6 * k;
+        o.xend = nlp->xend + SK_NLP_NX * k;
         o.q = nlp->q + k;
         o.en = nlp->en + k;
         o.pos = nlp->pos + 2 * (S - 1) * k;
-        o.Jx = tangents ? nlp->Jx + 36 * k : NULL;
-        o.Jq = nlp->Jq + 6 * k;
+        o.Jx = tangents ? nlp->Jx + SK_NLP_NX * SK_NLP_NX * k : NULL;
+        o.Jq = nlp->Jq + SK_NLP_NX * k;
         o.Jpos = nlp->Jpos + 12 * (S - 1) * k;
         o.nu = nlp->nu + 3 * (S - 1) * k;
         o.Jnu = nlp->Jnu + 18 * (S - 1) * k;
@@ -543,7 +543,7 @@ static int cb_grad(void *ctx, const double *w, double *g)
     ensure(nlp, w, 1);
     for (i = 0; i < nlp->n; i++) g[i] = 0.0;
     for (k = 0; k < nlp->N; k++)
-        for (b = 0; b < NZ; b++) g[SK_NLP_XI(k) + 2 + b] = sc * nlp->Jq[6 * k + b];
+        for (b = 0; b < NZ; b++) g[SK_NLP_XI(k) + 2 + b] = sc * nlp->Jq[SK_NLP_NX * k + b];
     toc(nlp, t0);
     return all_finite(g, nlp->n) ? 0 : -1;
 }
@@ -575,7 +575,7 @@ static int cb_g(void *ctx, const double *w, double *gv)
         }
         for (j = 1; j < S && nlp->nst; j++)
             for (a = 0; a < 3; a++) gv[r++] = nlp->nu[3 * (S - 1) * k + 3 * (j - 1) + a];
-        for (a = 0; a < 6; a++) gv[r++] = xn[a] - nlp->xend[6 * k + a];
+        for (a = 0; a < SK_NLP_NX; a++) gv[r++] = xn[a] - nlp->xend[SK_NLP_NX * k + a];
     }
     toc(nlp, t0);
     return all_finite(gv, nlp->m) ? 0 : -1;
@@ -635,7 +635,7 @@ static int cb_jac_values(void *ctx, const double *w, double *v)
             for (hh = 0; hh < 3; hh++)
                 for (b = 1; b < NZ; b++) v[t++] = Jn[6 * hh + b];
         }
-        t += defect_values(nlp->Jx + 36 * k, v + t);
+        t += defect_values(nlp->Jx + SK_NLP_NX * SK_NLP_NX * k, v + t);
     }
     toc(nlp, t0);
     return all_finite(v, nlp->nnz_jac) ? 0 : -1;
@@ -716,16 +716,16 @@ void sk_nlp_straight_guess(const sk_nlp_setup *st, double *xg, double *ug)
     }
     for (k = 0; k <= N; k++) {
         double s = (double)k / N;
-        double *x = xg + 6 * k;
+        double *x = xg + SK_NLP_NX * k;
         x[0] = st->x_start[0] + s * dn;
         x[1] = st->x_start[1] + s * de;
         x[2] = psi;
         x[3] = U; x[4] = v; x[5] = 0.0;
-        if (k < N) { ug[2 * k] = XN[0]; ug[2 * k + 1] = XN[1]; }
+        if (k < N) { ug[SK_NLP_NU * k] = XN[0]; ug[SK_NLP_NU * k + 1] = XN[1]; }
     }
-    for (i = 0; i < 6; i++) xg[i] = st->x_start[i];
-    xg[6 * N + 3] = xg[6 * N + 4] = xg[6 * N + 5] = 0.0;
-    if (st->goal_heading_set) xg[6 * N + 2] = st->goal_psi_rad;
+    for (i = 0; i < SK_NLP_NX; i++) xg[i] = st->x_start[i];
+    xg[SK_NLP_NX * N + 3] = xg[SK_NLP_NX * N + 4] = xg[SK_NLP_NX * N + 5] = 0.0;
+    if (st->goal_heading_set) xg[SK_NLP_NX * N + 2] = st->goal_psi_rad;
 }
 
 void sk_nlp_guess_points(const skerry_vessel_params *p, const double *xg, const double *ug,
@@ -736,14 +736,14 @@ void sk_nlp_guess_points(const skerry_vessel_params *p, const double *xg, const 
     for (k = 0; k < N; k++) {
         double X[6];
         int i;
-        for (i = 0; i < 6; i++) X[i] = xg[6 * k + i];
+        for (i = 0; i < SK_NLP_NX; i++) X[i] = xg[SK_NLP_NX * k + i];
         pts[k * S] = sk_v2(X[0], X[1]);
         for (j = 1; j < S; j++) {
-            sk_vessel_rk4(p, X, ug + 2 * k, h, 1, X);
+            sk_vessel_rk4(p, X, ug + SK_NLP_NU * k, h, 1, X);
             pts[k * S + j] = sk_v2(X[0], X[1]);
         }
     }
-    pts[N * S] = sk_v2(xg[6 * N], xg[6 * N + 1]);
+    pts[N * S] = sk_v2(xg[SK_NLP_NX * N], xg[SK_NLP_NX * N + 1]);
 }
 
 skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
@@ -778,8 +778,8 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
             if (c->hs_start[i + 1] < c->hs_start[i]) return SKERRY_E_ARG;
         if (!all_finite(c->a, 2 * c->nhs) || !all_finite(c->b, c->nhs)) return SKERRY_E_ARG;
     }
-    if ((st->x_guess && !all_finite(st->x_guess, 6 * (N + 1)))
-        || (st->u_guess && !all_finite(st->u_guess, 2 * N)))
+    if ((st->x_guess && !all_finite(st->x_guess, SK_NLP_NX * (N + 1)))
+        || (st->u_guess && !all_finite(st->u_guess, SK_NLP_NU * N)))
         return SKERRY_E_ARG;
 
     if (!isfinite(st->goal_u_mps) || (st->goal_u_mps != 0.0
@@ -793,7 +793,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
        and 90 deg ask for the same turn and never an extra revolution */
     if (st->goal_heading_set) {
         double ref;
-        if (st->x_guess) ref = st->x_guess[6 * N + 2];
+        if (st->x_guess) ref = st->x_guess[SK_NLP_NX * N + 2];
         else {
             double dn = st->goal_north_m - st->x_start[0], de = st->goal_east_m - st->x_start[1];
             ref = (dn != 0.0 || de != 0.0) ? wrap_near(atan2(de, dn), st->x_start[2])
@@ -847,12 +847,12 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     nlp->tan_k = SK_NEWZ(ar, unsigned char, N);
     nlp->g_l = SK_NEW(ar, double, nlp->m);
     nlp->g_u = SK_NEW(ar, double, nlp->m);
-    nlp->xend = SK_NEW(ar, double, 6 * N);
+    nlp->xend = SK_NEW(ar, double, SK_NLP_NX * N);
     nlp->q = SK_NEW(ar, double, N);
     nlp->en = SK_NEW(ar, double, N);
     nlp->pos = SK_NEW(ar, double, 2 * nS * N + 1);
-    nlp->Jx = SK_NEW(ar, double, 36 * N);
-    nlp->Jq = SK_NEW(ar, double, 6 * N);
+    nlp->Jx = SK_NEW(ar, double, SK_NLP_NX * SK_NLP_NX * N);
+    nlp->Jq = SK_NEW(ar, double, SK_NLP_NX * N);
     nlp->Jpos = SK_NEW(ar, double, 12 * nS * N + 1);
     nlp->nu = SK_NEW(ar, double, 3 * nS * N + 1);
     nlp->Jnu = SK_NEW(ar, double, 18 * nS * N + 1);
@@ -876,7 +876,7 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
             if (!nlp->store) return SKERRY_E_NOMEM;
         }
     }
-    memset(nlp->Jq, 0, sizeof(double) * 6 * (size_t)N);
+    memset(nlp->Jq, 0, sizeof(double) * SK_NLP_NX * (size_t)N);
     memset(nlp->Jpos, 0, sizeof(double) * (12 * (size_t)nS * (size_t)N + 1));
     memset(nlp->Jnu, 0, sizeof(double) * (18 * (size_t)nS * (size_t)N + 1));
 
@@ -943,23 +943,24 @@ skerry_status sk_nlp_build(const sk_nlp_setup *st, sk_arena *ar, sk_nlp **out,
     /* initial guess */
     if (st->x_guess && st->u_guess) {
         for (k = 0; k <= N; k++) {
-            for (i = 0; i < 6; i++) nlp->w0[SK_NLP_XI(k) + i] = st->x_guess[6 * k + i];
+            for (i = 0; i < SK_NLP_NX; i++)
+                nlp->w0[SK_NLP_XI(k) + i] = st->x_guess[SK_NLP_NX * k + i];
             if (k < N) {
-                nlp->w0[SK_NLP_UI(k)] = st->u_guess[2 * k];
-                nlp->w0[SK_NLP_UI(k) + 1] = st->u_guess[2 * k + 1];
+                nlp->w0[SK_NLP_UI(k)] = st->u_guess[SK_NLP_NU * k];
+                nlp->w0[SK_NLP_UI(k) + 1] = st->u_guess[SK_NLP_NU * k + 1];
             }
         }
     } else {
         size_t mk = sk_arena_mark(ar);
-        xg = SK_NEW(ar, double, 6 * (N + 1));
-        ug = SK_NEW(ar, double, 2 * N);
+        xg = SK_NEW(ar, double, SK_NLP_NX * (N + 1));
+        ug = SK_NEW(ar, double, SK_NLP_NU * N);
         if (!xg || !ug) return SKERRY_E_NOMEM;
         sk_nlp_straight_guess(st, xg, ug);
         for (k = 0; k <= N; k++) {
-            for (i = 0; i < 6; i++) nlp->w0[SK_NLP_XI(k) + i] = xg[6 * k + i];
+            for (i = 0; i < SK_NLP_NX; i++) nlp->w0[SK_NLP_XI(k) + i] = xg[SK_NLP_NX * k + i];
             if (k < N) {
-                nlp->w0[SK_NLP_UI(k)] = ug[2 * k];
-                nlp->w0[SK_NLP_UI(k) + 1] = ug[2 * k + 1];
+                nlp->w0[SK_NLP_UI(k)] = ug[SK_NLP_NU * k];
+                nlp->w0[SK_NLP_UI(k) + 1] = ug[SK_NLP_NU * k + 1];
             }
         }
         sk_arena_reset(ar, mk);
@@ -1029,7 +1030,7 @@ int sk_nlp_eval_dynamics(sk_nlp *nlp, const double *w, double *c, double *jv)
         for (i = 0; i < 6; i++) c[i] = w[i] - st->x_start[i];
         for (k = 0; k < N; k++)
             for (i = 0; i < 6; i++)
-                c[6 + 6 * k + i] = w[SK_NLP_XI(k + 1) + i] - nlp->xend[6 * k + i];
+                c[6 + 6 * k + i] = w[SK_NLP_XI(k + 1) + i] - nlp->xend[SK_NLP_NX * k + i];
         c[6 + 6 * N] = xN[0] - st->goal_north_m;
         c[6 + 6 * N + 1] = xN[1] - st->goal_east_m;
         for (i = 0; i < 3; i++) c[6 + 6 * N + 2 + i] = xN[3 + i];
@@ -1039,7 +1040,7 @@ int sk_nlp_eval_dynamics(sk_nlp *nlp, const double *w, double *c, double *jv)
     }
     if (jv) {
         for (i = 0; i < 6; i++) jv[t++] = 1.0;
-        for (k = 0; k < N; k++) t += defect_values(nlp->Jx + 36 * k, jv + t);
+        for (k = 0; k < N; k++) t += defect_values(nlp->Jx + SK_NLP_NX * SK_NLP_NX * k, jv + t);
         for (i = 0; i < 5; i++) jv[t++] = 1.0;
         if (st->goal_heading_set) jv[t++] = 1.0;
         if (!all_finite(jv, nlp->nnz_dyn)) return -1;
@@ -1064,7 +1065,7 @@ int sk_nlp_evaluate(sk_nlp *nlp, const double *w, sk_nlp_report *rep)
         cost += nlp->q[k];
         en += nlp->en[k];
         for (i = 0; i < 6; i++) {
-            double d = fabs(w[SK_NLP_XI(k + 1) + i] - nlp->xend[6 * k + i]);
+            double d = fabs(w[SK_NLP_XI(k + 1) + i] - nlp->xend[SK_NLP_NX * k + i]);
             if (d > md) md = d;
         }
         if (cor) {
@@ -1119,9 +1120,10 @@ size_t sk_nlp_bytes(size_t N, size_t NS, size_t S_max, size_t m)
     b += 3 * sk_arena_block(D * n);                            /* w_l, w_u, w0 */
     b += 2 * sk_arena_block(D * 8 * N) + 2 * sk_arena_block(N); /* z_val, z_tan; flags */
     b += 2 * sk_arena_block(D * m);                            /* g_l, g_u */
-    b += sk_arena_block(D * 6 * N) + 2 * sk_arena_block(D * N);  /* xend; q, en */
+    b += sk_arena_block(D * SK_NLP_NX * N) + 2 * sk_arena_block(D * N); /* xend; q, en */
     b += sk_arena_block(D * (2 * NS + 1));                     /* pos: 2 (S-1) N + 1 */
-    b += sk_arena_block(D * 36 * N) + sk_arena_block(D * 6 * N); /* Jx, Jq */
+    b += sk_arena_block(D * SK_NLP_NX * SK_NLP_NX * N) +
+         sk_arena_block(D * SK_NLP_NX * N);                    /* Jx, Jq */
     b += sk_arena_block(D * (12 * NS + 1));                    /* Jpos */
     b += sk_arena_block(D * (3 * NS + 1)) + sk_arena_block(D * (18 * NS + 1)); /* nu, Jnu */
     b += sk_arena_block(D * SK_ST * 4 * S_max);                /* st */
@@ -1129,7 +1131,8 @@ size_t sk_nlp_bytes(size_t N, size_t NS, size_t S_max, size_t m)
          sk_arena_block(D * (12 * nS + 1));                    /* seed, spos, sJpos */
     b += sk_arena_block(D * (3 * nS + 1)) + sk_arena_block(D * (18 * nS + 1)); /* snu, sJnu */
     b += sk_arena_block(D * 4 * NS * SK_ST);                   /* the stage cache */
-    b += sk_arena_block(D * 6 * (N + 1)) + sk_arena_block(D * 2 * N);  /* guess scratch */
+    b += sk_arena_block(D * SK_NLP_NX * (N + 1)) +
+         sk_arena_block(D * SK_NLP_NU * N);                    /* guess */
     b += sk_arena_block(I * (N + 1)) + sk_arena_block(I * N);  /* stage_x, stage_dyn */
     return b;
 }
