@@ -36,7 +36,7 @@ static const char *not_applicable(const skerry_planner *p, double t_s, const ske
 {
     const sk_prev_plan *pp = &p->prev[p->prev_cur];
     skerry_vessel_params v;
-    double x[6], dt, t_end, d;
+    double x[SK_NLP_NX], dt, t_end, d;
     if (!pp->valid) return "no previous plan";
     if (pp->map_gen != p->map_gen || !p->has_map) return "the map changed";
     if (goal->north_m != pp->goal_north_m || goal->east_m != pp->goal_east_m ||
@@ -88,6 +88,7 @@ static void clear_out(skerry_result *res, skerry_info *info)
     info->min_clearance_m = -1.0;
     info->goal_error_m = -1.0;
     info->previous_tail_energy_J = -1.0;
+    info->start_clearance_m = -1.0;
 }
 
 skerry_status skerry_replan(skerry_planner *p, double t_s, const skerry_pose *current,

@@ -47,6 +47,12 @@ typedef struct sk_plan_ctx {
     double tail_t_max_s;
     int kept;                  /* 1: step 3 stored its solution in the slot that is not
                                   current (made current if the call succeeds) */
+    int warm;                  /* 1: a warm replan (step 3 alone on the tail) */
+    double start_clear_m;      /* > 0: the start lies inside the clearance band; the
+                                  verification asks this clearance (the start's own)
+                                  until relax_until_s after the start, the full one
+                                  after it (planner_plan.c, planner_verify.c) */
+    double relax_until_s;      /* relative to the start of this call, s */
     /* the call's budget and cancel hook (budget.h): every step and phase checks it */
     sk_budget budget;
 } sk_plan_ctx;
@@ -98,6 +104,15 @@ skerry_status sk_plan_tail(sk_plan_ctx *c);
    SKERRY_E_START / SKERRY_E_GOAL with info->detail otherwise. */
 skerry_status sk_plan_check_states(sk_plan_ctx *c);
 
+/* The pool's room for the back end's option lines: skerry's defaults (under 1024
+   bytes, checked in planner_step3.c) and the caller's (at most SKERRY_OPTIONS_MAX). */
+#define SK_OPTION_LINES_DEFAULTS_MAX 1024
+#define SK_OPTION_LINES_MAX (SK_OPTION_LINES_DEFAULTS_MAX + SKERRY_OPTIONS_MAX + 2)
+
+/* The seal skerry_memsize_for puts on fitted limits (planner_mem.c): a hash of
+   every field but the seal, never 0. */
+unsigned long sk_limits_seal(const skerry_limits *lim);
+
 /* ---- context helpers (planner_ctx.c) ---- */
 /* The vessel of the settings (or the built-in Telemetron), copied into the arena and
    prepared; SKERRY_E_ARG if its parameters are unusable. */
@@ -113,7 +128,8 @@ void sk_plan_set_detail(skerry_info *info, const char *text);
 /* info->detail for a t_max set shorter than the shortest feasible one. */
 void sk_plan_detail_tmax(skerry_info *info, double t_max_s, double t_min_s);
 /* One public sample from a state x = (north, east, psi, u, v, r) and inputs (X, N). */
-void sk_plan_fill_sample(skerry_sample *o, double t, const double x[6], const double XN[2]);
+void sk_plan_fill_sample(skerry_sample *o, double t, const double x[SK_NLP_NX],
+                         const double XN[SK_NLP_NU]);
 
 /* ---- the built-in stages (planner_stages.c: host or bare metal) ---- */
 /* The settings' back end, else the built-in (Ipopt on hosts, the native one on bare metal). */
