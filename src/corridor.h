@@ -79,6 +79,10 @@ skerry_status sk_corridor_build_ex(sk_corridor *c, sk_edge_index *ix, const sk_v
                                    int npts, double clearance_m, double trust_m,
                                    int max_hs_per_pt, int node_stride, sk_arena *a);
 
+/* Arena bytes sk_corridor_build_ex takes at most for npts points, max_hs_per_pt and
+   a map of map_edges edges (the same arrays, alignment included). */
+size_t sk_corridor_bytes(size_t npts, int max_hs_per_pt, size_t map_edges);
+
 /* The same, and with reach_m > 0 the substep points may take an implied region: the
    box about the warm-start point of their node kn (the last node before them) with
    half side trust[kn] + j reach_m, j = k - kn, its sides marked implied. The NLP
