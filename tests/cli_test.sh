@@ -279,6 +279,13 @@ for sb in "astar off" "theta off" "theta on" "best on"; do
   fi
 done
 
+run --map "$MAP" --start "$START" --goal "$GOAL" --steps 1 --quiet --straits off --json -
+if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -q '"strait_nodes": 0'; then
+  ok "--straits off: the JSON counts no strait nodes"
+else
+  bad "--straits off" "exit $rc; $(printf '%s' "$out" | grep -E '"strait')"
+fi
+
 # ---- good runs ----------------------------------------------------------------------------------
 check_json() {  # NAME FILE FIELDS...
   local name=$1 f=$2 miss=""

@@ -383,6 +383,65 @@ static void set_map_from_memory_and_point_queries_match_brute_force(void **state
 /* ---- plan: input errors ------------------------------------------------------------ */
 static double hull_r(void) { return 0.5 * sqrt(8.45 * 8.45 + 2.71 * 2.71); }
 
+/* Strait nodes through the public API: a 55 m strait through a wall of land (the
+   generators on its two sides about 99 m apart, so no Voronoi vertex survives in it
+   at the default clearance: 20 m for the hull, 24.4 m for the reference point). With
+   the defaults the refined route goes through it, within 1 % of the exact shortest
+   route with that clearance. The seed's step 1 (A*, no bridges) walks through the
+   strait on the roadmap with strait nodes and round the wall without them (there the
+   refinement's side flips still find the strait on this simple map); values other
+   than 0 and 1 are refused. */
+static const char strait_map[] =
+    "skerry-map 1\n"
+    "boundary 4\n0 0\n3000 0\n3000 3000\n0 3000\n"
+    "land 4\n1000 200\n1800 200\n1800 1480\n1000 1480\n"
+    "land 4\n1030 1535\n1790 1535\n1790 2800\n1030 2800\n";
+
+static void strait_nodes_through_the_planner(void **state)
+{
+    skerry_limits lim;
+    tplanner t;
+    skerry_settings s;
+    skerry_result res;
+    skerry_info info;
+    skerry_vessel_params vp;
+    skerry_pose a = pose(500, 1100, 0), g = pose(2500, 1900, 0);
+    sk_oracle *o;
+    double exact, r_hull;
+    (void)state;
+    small_limits(&lim);
+    tp_open_map(&t, &lim, strait_map);
+    skerry_vessel_telemetron(&vp);
+    r_hull = 0.5 * sqrt(vp.length_m * vp.length_m + vp.beam_m * vp.beam_m);
+    skerry_settings_default(&s);
+    assert_int_equal(s.roadmap_straits, 1);
+    s.steps = 2;
+    o = sk_oracle_new(&t.p->map, s.clearance_m + r_hull);
+    assert_non_null(o);
+    exact = sk_oracle_shortest(o, sk_v2(a.north_m, a.east_m), sk_v2(g.north_m, g.east_m),
+                               NULL, NULL);
+    sk_oracle_free(o);
+    assert_true(exact > 0.0 && exact < 2400.0);      /* through the strait */
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    assert_true(info.roadmap_strait_nodes > 0);
+    print_message("strait: exact %.1f m, refined %.1f m with %d strait nodes\n", exact,
+                  info.refined_length_m, info.roadmap_strait_nodes);
+    assert_true(info.refined_length_m >= exact * (1.0 - 1e-9) &&
+                info.refined_length_m < 1.01 * exact);
+    s.search = SKERRY_SEARCH_ASTAR;
+    s.roadmap_bridges = 0;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    print_message("strait: A* walk %.1f m with strait nodes\n", info.roadmap_length_m);
+    assert_true(info.roadmap_strait_nodes > 0 && info.roadmap_length_m < 1.3 * exact);
+    s.roadmap_straits = 0;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_OK);
+    print_message("strait: A* walk %.1f m without\n", info.roadmap_length_m);
+    assert_true(info.roadmap_strait_nodes == 0 && info.roadmap_length_m > 1.5 * exact);
+    s.roadmap_straits = 2;
+    assert_int_equal(skerry_plan(t.p, &a, &g, &s, &res, &info), SKERRY_E_ARG);
+    tp_close(&t);
+}
+
 static void plan_rejects_bad_input_with_the_right_status(void **state)
 {
     skerry_limits lim;
@@ -1455,6 +1514,7 @@ int main(void)
         cmocka_unit_test(too_big_map_names_the_limit),
         cmocka_unit_test(set_map_from_memory_and_point_queries_match_brute_force),
         cmocka_unit_test(plan_rejects_bad_input_with_the_right_status),
+        cmocka_unit_test(strait_nodes_through_the_planner),
         cmocka_unit_test(unreachable_goal_gives_nopath),
         cmocka_unit_test(steps_1_and_2_find_the_shortest_route),
         cmocka_unit_test(plugin_roadmap_builder_is_used),
