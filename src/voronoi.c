@@ -58,6 +58,7 @@ void sk_voronoi_opts_default(sk_voronoi_opts *o)
     o->placement = SK_GEN_ARC;
     o->convex_deg = SK_GEN_CONVEX_DEG;
     o->reflex_deg = SK_GEN_REFLEX_DEG;
+    o->straits = 0;
 }
 
 /* k mod n for 0 <= k < 2n: ring indices one lap ahead at most (an integer division
@@ -402,6 +403,265 @@ static int coast_near(const gen_coast *gc, int ga, int gb, sk_vec2 p, const sk_v
     return 0;
 }
 
+/* ---- strait nodes ---------------------------------------------------------------
+   Where a strait is narrower than the generator spacing, the Delaunay triangles span
+   it and their circumcentres lie off its medial axis, on or near land: every vertex
+   there is dropped and the roadmap has no way through, although the strait keeps
+   the clearance (tests/test_voronoi.c: a 45 m strait with generators 95-100 m apart
+   keeps no vertex at 20 m; Stockholm rand19 at 20 m: about 750 m of a strait
+   without a node). The same gap appears where a Voronoi edge between two kept
+   vertices is rejected because it cuts a corner (Froya rand13 at 20 m).
+   Gates: a Delaunay edge whose generators lie on the coast but are not neighbours on
+   their ring spans water between two coasts, and every route through that water
+   crosses it. Its point farthest from the map edges (golden section on the distance,
+   which is 1-Lipschitz and 0 at both ends) is where a route crosses with the most
+   room; when it keeps the clearance and is in water it becomes a node ("strait
+   node"). Gates tried: those whose dual Voronoi edge is not a roadmap edge, at least
+   twice the clearance long, midpoint not certainly on land, and, when just one of
+   the dual edge's vertices is kept, whose dropped triangle has another gate (one
+   with two coast pieces is a bay's end). Links (each when its segment keeps the
+   clearance, sk_edge_index_segment_clear): a strait node to the kept vertices of its
+   dual edge, and around every dropped vertex (triangle) its strait nodes to each
+   other and to its kept neighbours. So a strait whose true medial axis keeps the
+   clearance gets a chain of nodes along it, one a gate, at about the generator
+   spacing. The search stops at a bracket of STRAIT_TOL_M or at a distance of
+   STRAIT_CAP x the clearance (room enough), and gives up as soon as the Lipschitz
+   bound between its known points stays below the clearance. */
+#define STRAIT_ITERS 12
+#define STRAIT_CAP 2.0
+#define STRAIT_TOL_M 2.0
+#define GOLD 0.3819660112501051    /* 1 - 1 / golden ratio */
+
+typedef struct strait_ctx {
+    sk_edge_index *ix;
+    const sk_map *m;
+    const sk_delaunay *dt;
+    const sk_vec2 *cc;
+    const int *nodeof;
+    const unsigned char *keep;    /* see mark_dual */
+    const gen_coast *gco;
+    double cl, eps;
+} strait_ctx;
+
+/* distance from p to the map edges, searched out to r (r is >= the true distance
+   when r = |p - g| for a generator g) */
+static double strait_f(const strait_ctx *s, sk_vec2 p, double r)
+{
+    return sk_edge_index_point_dist(s->ix, p, r + s->eps);
+}
+
+/* search radius at parameter q of a gate of length h: the distance to its nearer end
+   (which lies on the coast), at most cap */
+static double gate_r(double h, double q, double cap)
+{
+    double r = h * (q < 0.5 ? q : 1.0 - q);
+    return r < cap ? r : cap;
+}
+
+/* The strait node of the Delaunay edge opposite vertex j of triangle t (its "gate"),
+   in *out; 1 if there is one. */
+static int strait_point(const strait_ctx *s, int t, int j, sk_vec2 *out)
+{
+    static const int NEXT[3] = {1, 2, 0};
+    const sk_delaunay *dt = s->dt;
+    int ia = dt->tri[3 * t + NEXT[j]], ib = dt->tri[3 * t + NEXT[NEXT[j]]], i, c0, c1;
+    sk_vec2 ga = dt->pts[ia], gb = dt->pts[ib], d;
+    double h, lo = 0.0, hi = 1.0, x1, x2, f1, f2, flo = 0.0, fhi = 0.0, cap;
+    d = sk_v2_sub(gb, ga);
+    h = sqrt(d.x * d.x + d.y * d.y);
+    /* every point of the gate is within h / 2 of one of its ends, which lie on the
+       coast */
+    if (!(0.5 * h >= s->cl)) return 0;
+    if (coast_piece(s->gco, ia, ib, &c0, &c1)) return 0;
+    if (sk_edge_index_quick_side(s->ix, sk_v2(ga.x + 0.5 * d.x, ga.y + 0.5 * d.y)) == 0)
+        return 0;
+    /* distances are searched out to STRAIT_CAP x the clearance at most: a point that
+       far from land is a good enough node (ties then keep the bracket's left part) */
+    cap = STRAIT_CAP * s->cl;
+#define GATE_AT(q) sk_v2(ga.x + (q) * d.x, ga.y + (q) * d.y)
+#define GATE_R(q) gate_r(h, q, cap)
+    x1 = lo + GOLD * (hi - lo);
+    x2 = hi - GOLD * (hi - lo);
+    f1 = strait_f(s, GATE_AT(x1), GATE_R(x1));
+    f2 = strait_f(s, GATE_AT(x2), GATE_R(x2));
+    for (i = 0; i < STRAIT_ITERS; i++) {
+        /* f is 1-Lipschitz along the gate (slope <= h per unit of the parameter),
+           and known at lo, x1, x2, hi (f = 0 at the gate's ends): between two known
+           points a, b it is at most (f(a) + f(b) + h (b - a)) / 2 */
+        double u1 = 0.5 * (flo + f1 + h * (x1 - lo)), u2 = 0.5 * (f1 + f2 + h * (x2 - x1));
+        double u3 = 0.5 * (f2 + fhi + h * (hi - x2));
+        if (u1 < s->cl && u2 < s->cl && u3 < s->cl) return 0;
+        if (f1 >= cap || f2 >= cap || h * (hi - lo) < STRAIT_TOL_M) break;
+        if (f1 < f2) {
+            lo = x1; flo = f1; x1 = x2; f1 = f2;
+            x2 = hi - GOLD * (hi - lo);
+            f2 = strait_f(s, GATE_AT(x2), GATE_R(x2));
+        } else {
+            hi = x2; fhi = f2; x2 = x1; f2 = f1;
+            x1 = lo + GOLD * (hi - lo);
+            f1 = strait_f(s, GATE_AT(x1), GATE_R(x1));
+        }
+    }
+    if (f1 < f2) { f1 = f2; x1 = x2; }
+    *out = GATE_AT(x1);
+#undef GATE_AT
+#undef GATE_R
+    if (!(f1 >= s->cl)) return 0;
+    return sk_edge_index_point_in_water(s->ix, *out);
+}
+
+/* 1 if the Delaunay edge opposite vertex j of triangle t can be a gate: an inner
+   edge, its generators not neighbours on a ring, at least twice the clearance long */
+static int is_gate(const strait_ctx *s, int t, int j)
+{
+    static const int NEXT[3] = {1, 2, 0};
+    const sk_delaunay *dt = s->dt;
+    int ia = dt->tri[3 * t + NEXT[j]], ib = dt->tri[3 * t + NEXT[NEXT[j]]], c0, c1;
+    sk_vec2 d = sk_v2_sub(dt->pts[ib], dt->pts[ia]);
+    if (dt->adj[3 * t + j] < 0) return 0;
+    if (!(d.x * d.x + d.y * d.y >= 4.0 * s->cl * s->cl)) return 0;
+    return !coast_piece(s->gco, ia, ib, &c0, &c1);
+}
+
+static int gates_of(const strait_ctx *s, int t)
+{
+    return is_gate(s, t, 0) + is_gate(s, t, 1) + is_gate(s, t, 2);
+}
+
+/* Room for one more item in an arena array arr of *cap items of size sz (n in use):
+   arr itself, or when full a copy of twice the size (the old one stays until the
+   roadmap's scratch is released); NULL when the arena runs out. */
+static void *grow(sk_arena *a, void *arr, int n, int *cap, size_t sz)
+{
+    void *q;
+    if (n < *cap) return arr;
+    q = sk_arena_alloc(a, sk_arena_bytes(sz, 2 * (size_t)*cap + 1));
+    if (!q) return NULL;
+    memcpy(q, arr, (size_t)n * sz);
+    *cap = 2 * *cap + 1;
+    return q;
+}
+
+/* appends the link u-v to eu, ev (*ne in use, capacity *ecap) when its segment keeps
+   the clearance */
+static skerry_status strait_link(const strait_ctx *s, sk_arena *a, const sk_vec2 *nodes,
+                                 int u, int v, int **eu, int **ev, int *ne, int *ecap)
+{
+    int c2 = *ecap;
+    if (u == v || !sk_edge_index_segment_clear(s->ix, nodes[u], nodes[v], s->cl))
+        return SKERRY_OK;
+    if (!(*eu = grow(a, *eu, *ne, &c2, sizeof **eu)) ||
+        !(*ev = grow(a, *ev, *ne, ecap, sizeof **ev)))
+        return SKERRY_E_NOMEM;
+    (*eu)[*ne] = u;
+    (*ev)[*ne] = v;
+    (*ne)++;
+    return SKERRY_OK;
+}
+
+/* Adds the strait nodes (nodes from index *nn, capacity *cap) and their links (eu, ev
+   from *ne, capacity *ecap) as node indices, growing the arrays when full; *added =
+   strait nodes. */
+static skerry_status add_straits(const strait_ctx *s, sk_arena *a, sk_vec2 **nodes, int *nn,
+                                 int *cap, int **eu, int **ev, int *ne, int *ecap, int *added)
+{
+    const sk_delaunay *dt = s->dt;
+    const int *nodeof = s->nodeof;
+    int ntri = dt->ntri, t, j, *sp;
+    skerry_status st;
+    *added = 0;
+    sp = SK_NEW(a, int, 3 * (size_t)(ntri > 0 ? ntri : 1));
+    if (!sp) return SKERRY_E_NOMEM;
+    for (t = 0; t < 3 * ntri; t++) sp[t] = -1;
+    /* the strait nodes, each on both of its edge's sides, linked to the edge's kept
+       vertex (the rest of the Voronoi edge) */
+    for (t = 0; t < ntri; t++) {
+        for (j = 0; j < 3; j++) {
+            int u = dt->adj[3 * t + j], k, q = *nn;
+            sk_vec2 p;
+            if (u <= t || (s->keep[t] & (2 << j))) continue;   /* a roadmap edge */
+            if (nodeof[t] >= 0 && nodeof[t] == nodeof[u]) continue;
+            /* a gate next to a kept vertex only leads somewhere through a dropped
+               triangle with another gate (one with two coast pieces is a bay's end) */
+            if ((nodeof[t] >= 0 && nodeof[u] < 0 && gates_of(s, u) < 2) ||
+                (nodeof[u] >= 0 && nodeof[t] < 0 && gates_of(s, t) < 2))
+                continue;
+            if (!strait_point(s, t, j, &p)) continue;
+            if (!(*nodes = grow(a, *nodes, *nn, cap, sizeof **nodes))) return SKERRY_E_NOMEM;
+            (*nodes)[q] = p;
+            sp[3 * t + j] = q;
+            for (k = 0; k < 3; k++)
+                if (dt->adj[3 * u + k] == t) sp[3 * u + k] = q;
+            (*nn)++;
+            (*added)++;
+            if (nodeof[t] >= 0 &&
+                (st = strait_link(s, a, *nodes, q, nodeof[t], eu, ev, ne, ecap)) != SKERRY_OK)
+                return st;
+            if (nodeof[u] >= 0 &&
+                (st = strait_link(s, a, *nodes, q, nodeof[u], eu, ev, ne, ecap)) != SKERRY_OK)
+                return st;
+        }
+    }
+    if (*added == 0) return SKERRY_OK;
+    /* links around every dropped vertex: its strait nodes to each other and to its
+       kept neighbours */
+    for (t = 0; t < ntri; t++) {
+        int port[3], np = 0, isp[3], x, y;
+        if (nodeof[t] >= 0) continue;
+        for (j = 0; j < 3; j++) {
+            int u = dt->adj[3 * t + j];
+            if (sp[3 * t + j] >= 0) { port[np] = sp[3 * t + j]; isp[np++] = 1; }
+            else if (u >= 0 && nodeof[u] >= 0) { port[np] = nodeof[u]; isp[np++] = 0; }
+        }
+        for (x = 0; x < np; x++)
+            for (y = x + 1; y < np; y++) {
+                if (!isp[x] && !isp[y]) continue;
+                st = strait_link(s, a, *nodes, port[x], port[y], eu, ev, ne, ecap);
+                if (st != SKERRY_OK) return st;
+            }
+    }
+    return SKERRY_OK;
+}
+
+/* keep[t] (nonzero: t's centre is kept) also marks t's dual edges that became
+   roadmap edges or merged: bit 2 << j for the edge opposite vertex j, on both sides */
+static void mark_dual(const sk_delaunay *dt, unsigned char *keep, int t, int j)
+{
+    int u = dt->adj[3 * t + j], k;
+    keep[t] |= (unsigned char)(2 << j);
+    for (k = 0; k < 3; k++)
+        if (dt->adj[3 * u + k] == t) keep[u] |= (unsigned char)(2 << k);
+}
+
+skerry_status sk_roadmap_without_straits(const sk_roadmap *rm, sk_roadmap *out, sk_arena *a)
+{
+    int i, k, n = 0, lo, hi;
+    if (!rm || !out || !a) return SKERRY_E_ARG;
+    *out = *rm;
+    out->strait_nodes = 0;
+    out->strait_first = 0;
+    if (rm->strait_nodes <= 0) return SKERRY_OK;
+    lo = rm->strait_first;
+    hi = lo + rm->strait_nodes;
+    out->adj_start = SK_NEW(a, int, (size_t)rm->nn + 1);
+    out->adj = SK_NEW(a, int, rm->nhalf > 0 ? rm->nhalf : 1);
+    out->w = SK_NEW(a, double, rm->nhalf > 0 ? rm->nhalf : 1);
+    if (!out->adj_start || !out->adj || !out->w) return SKERRY_E_NOMEM;
+    for (i = 0; i < rm->nn; i++) {
+        out->adj_start[i] = n;
+        if (i >= lo && i < hi) continue;
+        for (k = rm->adj_start[i]; k < rm->adj_start[i + 1]; k++) {
+            int v = rm->adj[k];
+            if (v >= lo && v < hi) continue;
+            out->adj[n] = v;
+            out->w[n++] = rm->w[k];
+        }
+    }
+    out->adj_start[rm->nn] = n;
+    out->nhalf = n;
+    return SKERRY_OK;
+}
+
 skerry_status sk_roadmap_voronoi(sk_roadmap *rm, sk_edge_index *ix,
                                  const sk_roadmap_params *prm, sk_arena *a)
 {
@@ -418,7 +678,7 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
     sk_delaunay dt;
     double dd, cl, tol, eps;
     long ngen_l = 0;
-    int ngen, t, ntri, nn, ne, k, side;
+    int ngen, t, ntri, nn, ne, k, side, nstrait = 0;
     sk_gen_stats gs;
     sk_vec2 *gen, *cc, *nodes;
     double *dlb, cl2q;
@@ -587,12 +847,14 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
             if (L2 <= tol * tol && dlb[t] > tol && dlb[u] > tol) {
                 sk_uf_union(ufm, t, u);
                 sk_uf_union(ufc, t, u);
+                mark_dual(&dt, keep, t, j);
             } else if (edge_far(&dt, t, j, cc, dlb, &gs, L2, cl + eps, eps) ||
                        (!coast_near(&gco, dt.tri[3 * t + (j + 1) % 3],
                                     dt.tri[3 * t + (j + 2) % 3], cc[t], &cc[u], cl2q) &&
                         sk_edge_index_segment_clear(ix, cc[t], cc[u], cl))) {
                 eu[ne] = t; ev[ne] = u; ne++;
                 sk_uf_union(ufc, t, u);
+                mark_dual(&dt, keep, t, j);
             }
         }
     }
@@ -624,7 +886,6 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         if (ufm[t] == t) { nodes[nn] = cc[t]; nodeof[t] = nn++; }
         else nodeof[t] = nodeof[ufm[t]];
     }
-    if (nn > prm->max_nodes - 2) { rm->capacity_limit = SKERRY_LIMIT_NODES; st = SKERRY_E_CAPACITY; goto fail; }
     {
         int kept = 0;
         for (k = 0; k < ne; k++) {
@@ -634,10 +895,22 @@ skerry_status sk_roadmap_voronoi_ex(sk_roadmap *rm, sk_edge_index *ix,
         }
         ne = kept;
     }
+    if (o && o->straits && cl > 0.0 && ntri > 0) {
+        strait_ctx sc;
+        int ncap = ntri, ecap = (3 * ntri) / 2 + 1;
+        sc.ix = ix; sc.m = m; sc.dt = &dt; sc.cc = cc; sc.nodeof = nodeof; sc.gco = &gco;
+        sc.keep = keep;
+        sc.cl = cl; sc.eps = eps;
+        st = add_straits(&sc, a, &nodes, &nn, &ncap, &eu, &ev, &ne, &ecap, &nstrait);
+        if (st != SKERRY_OK) goto fail;
+    }
+    if (nn > prm->max_nodes - 2) { rm->capacity_limit = SKERRY_LIMIT_NODES; st = SKERRY_E_CAPACITY; goto fail; }
     st = sk_roadmap_assemble(rm, ix, prm, a, mark, nodes, nn, eu, ev, ne);
     if (st != SKERRY_OK) goto fail;
     rm->generators = ngen;
     rm->candidates = ntri;
+    rm->strait_nodes = nstrait;
+    rm->strait_first = nstrait > 0 ? nn - nstrait : 0;
     return SKERRY_OK;
 fail:
     sk_arena_reset(a, mark);
