@@ -648,6 +648,26 @@ static void strait_nodes_keep_a_narrow_strait(void **state)
                 rm.node[i].y < 1525.0)
                 assert_true(fabs(rm.node[i].y - 1502.5) < 1.0);
     }
+    /* the roadmap without its strait nodes: exactly the edges not touching one */
+    {
+        sk_roadmap wo;
+        int i, k, lo = rm.strait_first, hi = rm.strait_first + rm.strait_nodes, n = 0;
+        assert_true(lo > 0 && hi == rm.nn - 2);          /* before start and goal */
+        assert_int_equal(sk_roadmap_without_straits(&rm, &wo, &F.a), SKERRY_OK);
+        assert_int_equal(wo.nn, rm.nn);
+        assert_int_equal(wo.strait_nodes, 0);
+        for (i = 0; i < rm.nn; i++)
+            for (k = rm.adj_start[i]; k < rm.adj_start[i + 1]; k++) {
+                int v = rm.adj[k], q, found = 0;
+                int strait = (i >= lo && i < hi) || (v >= lo && v < hi);
+                for (q = wo.adj_start[i]; q < wo.adj_start[i + 1]; q++)
+                    if (wo.adj[q] == v) { found = 1; assert_true(wo.w[q] == rm.w[k]); }
+                assert_int_equal(found, !strait);
+                n += !strait;
+            }
+        assert_int_equal(wo.nhalf, n);
+        assert_int_equal(wo.adj_start[wo.nn], n);
+    }
     /* deterministic, and every failed allocation is SKERRY_E_NOMEM with the arena as
        it was */
     ref = rm;
