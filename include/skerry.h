@@ -6,7 +6,8 @@
  * y (east_m) east, heading psi from north, clockwise positive, in radians.
  *
  * Memory: the caller owns it. Fill a skerry_limits, ask skerry_memsize() how many
- * bytes it needs, hand a buffer of that size to skerry_create(). The core never
+ * bytes it needs (or skerry_memsize_for() for the limits and bytes of one map and
+ * request), hand a buffer of that size to skerry_create(). The core never
  * calls malloc; everything lives in that buffer (Ipopt's own heap, inside the
  * Ipopt back end, is the one documented exception).
  *
@@ -115,7 +116,7 @@ typedef struct skerry_limits {
                                above the cap is SKERRY_E_CAPACITY naming "max_path" */
     int native_nlp;         /* 1: the pool also holds the work memory of the native NLP
                                back end (skerry_nlp_backend_native) for max_intervals
-                               (about 14 KB more per interval); default 0 on hosts
+                               (about 24 KB more per interval); default 0 on hosts
                                (Ipopt), 1 in bare-metal builds (SKERRY_NO_HOST). Without
                                it the native back end gets what the pool has left. */
     /* Set by skerry_memsize_for only (leave them as skerry_limits_default sets them,
