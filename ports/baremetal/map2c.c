@@ -119,6 +119,45 @@ static int headroom(int used, int floor_)
     return v < floor_ ? floor_ : (int)v;
 }
 
+/* The host settings of the firmware's plan (see plan_on_host). */
+static void fw_settings(const scen_t *sc, skerry_settings *set, skerry_pose *start,
+                        skerry_pose *goal)
+{
+    memset(start, 0, sizeof *start);
+    memset(goal, 0, sizeof *goal);
+    skerry_settings_default(set);
+    set->backend = skerry_nlp_backend_native();
+    set->project_warmstart = 0;
+    set->budget_s = 0.0;
+    set->clearance_m = sc->clearance_m > 0 ? sc->clearance_m : 20.0;
+    start->north_m = sc->start_north_m; start->east_m = sc->start_east_m;
+    start->psi_rad = sc->start_heading_deg * PI / 180.0;
+    goal->north_m = sc->goal_north_m; goal->east_m = sc->goal_east_m;
+}
+
+/* The limits and pool fitted to the firmware's plan (skerry_memsize_for: the map
+   region and steps 1-2 measured on the host, which on a 32-bit target take no more,
+   step 3 and the native work derived). 0 on success. */
+static int fit_on_host(const geojson_map *gm, const scen_t *sc, const skerry_limits *lim,
+                       skerry_limits *fitted, size_t *bytes)
+{
+    size_t need = skerry_memsize(lim);
+    void *buf = need ? malloc(need) : NULL;
+    skerry_planner *pl;
+    skerry_error err;
+    skerry_settings set;
+    skerry_pose start, goal;
+    int st = -1;
+    if (!buf) return -1;
+    if (skerry_create(lim, buf, need, NULL, &pl) == SKERRY_OK &&
+        skerry_set_map(pl, &gm->desc, &err) == SKERRY_OK) {
+        fw_settings(sc, &set, &start, &goal);
+        st = skerry_memsize_for(pl, &start, &goal, &set, fitted, bytes) == SKERRY_OK ? 0 : -1;
+    }
+    free(buf);
+    return st;
+}
+
 static int plan_on_host(const geojson_map *gm, const scen_t *sc, const skerry_limits *lim,
                         skerry_info *info)
 {
@@ -131,20 +170,9 @@ static int plan_on_host(const geojson_map *gm, const scen_t *sc, const skerry_li
     skerry_result res;
     int st;
     if (!buf) return -1;
-    memset(&start, 0, sizeof start);
-    memset(&goal, 0, sizeof goal);
     if (skerry_create(lim, buf, need, NULL, &pl) != SKERRY_OK ||
         skerry_set_map(pl, &gm->desc, &err) != SKERRY_OK) { free(buf); return -1; }
-    skerry_settings_default(&set);
-    /* as the firmware plans: steps 1-3, the native back end, no projection (the
-       Gauss-Newton projection needs SuiteSparse, a host library), no budget */
-    set.backend = skerry_nlp_backend_native();
-    set.project_warmstart = 0;
-    set.budget_s = 0.0;
-    set.clearance_m = sc->clearance_m > 0 ? sc->clearance_m : 20.0;
-    start.north_m = sc->start_north_m; start.east_m = sc->start_east_m;
-    start.psi_rad = sc->start_heading_deg * PI / 180.0;
-    goal.north_m = sc->goal_north_m; goal.east_m = sc->goal_east_m;
+    fw_settings(sc, &set, &start, &goal);
     st = (int)skerry_plan(pl, &start, &goal, &set, &res, info);
     free(buf);
     return st == SKERRY_OK ? 0 : -1;
@@ -157,7 +185,8 @@ int main(int argc, char **argv)
     scen_t sc;
     char msg[256], path[1024], name[64], note[1024];
     const char *credit = "Map data (c) OpenStreetMap contributors, ODbL 1.0.";
-    skerry_limits lim, tight;
+    skerry_limits lim, tight, fitted;
+    size_t fit_bytes = 0;
     skerry_info info;
     FILE *fc, *fh;
     int i;
@@ -223,6 +252,13 @@ int main(int argc, char **argv)
                 info.status_text ? info.status_text : "?");
         return 1;
     }
+    /* the pool: fitted to this plan by skerry_memsize_for, then planned in it */
+    if (fit_on_host(&gm, &sc, &tight, &fitted, &fit_bytes) != 0 ||
+        plan_on_host(&gm, &sc, &fitted, &info) != 0) {
+        fprintf(stderr, "map2c: the fitted limits do not fit the scenario\n");
+        return 1;
+    }
+    tight = fitted;
 
     {   /* the map's name in the firmware: its file name, C-string safe */
         const char *b = strrchr(argv[1], '/') ? strrchr(argv[1], '/') + 1 : argv[1];
@@ -266,11 +302,16 @@ int main(int argc, char **argv)
                 gm.desc.rings[i].first, gm.desc.rings[i].count,
                 gm.desc.rings[i].source_line, gm.desc.rings[i].source_feature);
     fprintf(fc, "};\nvoid fw_map_limits(skerry_limits *lim)\n{\n"
+                "    skerry_limits_default(lim);\n"
                 "    lim->max_map_vertices = %d; lim->max_map_rings = %d;\n"
                 "    lim->max_generators = %d; lim->max_nodes = %d;\n"
-                "    lim->max_path = %d; lim->max_intervals = %d; lim->native_nlp = 1;\n}\n",
+                "    lim->max_path = %d; lim->max_intervals = %d; lim->native_nlp = 1;\n"
+                "    /* from skerry_memsize_for on the host */\n"
+                "    lim->map_bytes = %luu; lim->steps12_bytes = %luu; lim->steps12_seal = %luul;\n}\n",
             tight.max_map_vertices, tight.max_map_rings, tight.max_generators,
-            tight.max_nodes, tight.max_path, tight.max_intervals);
+            tight.max_nodes, tight.max_path, tight.max_intervals,
+            (unsigned long)tight.map_bytes, (unsigned long)tight.steps12_bytes,
+            tight.steps12_seal);
     fprintf(fc, "void fw_map_desc(skerry_map_desc *d)\n{\n"
                 "    d->pts = pts; d->npts = %d; d->rings = rings; d->nrings = %d;\n"
                 "    d->has_origin = 1; d->lat0_deg = %.17g; d->lon0_deg = %.17g;\n"
