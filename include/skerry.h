@@ -118,6 +118,15 @@ typedef struct skerry_limits {
                                (about 14 KB more per interval); default 0 on hosts
                                (Ipopt), 1 in bare-metal builds (SKERRY_NO_HOST). Without
                                it the native back end gets what the pool has left. */
+    /* Set by skerry_memsize_for only (leave them as skerry_limits_default sets them,
+       0): the pool bytes of the map region of one map and of steps 1-2 of one
+       request, measured, and a seal over all the fields above. With a valid seal
+       skerry_memsize counts them instead of the per-item allowances of the limits
+       (the promise of no SKERRY_E_NOMEM then holds for that map and request);
+       otherwise they are ignored, so limits filled field by field keep the
+       allowances. */
+    size_t map_bytes, steps12_bytes;
+    unsigned long steps12_seal;
 } skerry_limits;
 
 /* Which limit ran out (skerry_info.limit, with SKERRY_E_CAPACITY or SKERRY_E_NOMEM). */
@@ -136,7 +145,11 @@ typedef enum skerry_limit {
 const char *skerry_limit_name(skerry_limit l);
 
 void skerry_limits_default(skerry_limits *lim);
-/* Bytes skerry_create() needs for these limits; 0 if the limits are invalid. */
+/* Bytes skerry_create() needs for these limits; 0 if the limits are invalid. A plan
+   within the limits never runs out of a pool of that size (SKERRY_E_NOMEM): the
+   sizes of the previous-plan slots, of step 3 and of the native back end's work are
+   derived from the modules' layouts for the largest case the limits allow; the map
+   region and steps 1-2 are per-item allowances (README, "Memory"). */
 size_t skerry_memsize(const skerry_limits *lim);
 
 /* ---- port layer (see skerry_port.h) ----------------------------------- */
@@ -229,6 +242,10 @@ typedef enum skerry_roadmap_kind {
 /* The step-3 back end's options in one struct (skerry_settings.backend_options).
    A field left 0 (NULL) takes the 0.1 field of skerry_settings named beside it, so
    code written for 0.1 keeps working; a non-zero field here wins. */
+/* Longest text of back-end option lines (ipopt_options, backend_options.
+   extra_options) a plan accepts, bytes without the terminating 0; longer is
+   SKERRY_E_ARG (the pool holds a copy: skerry_memsize counts this much). */
+#define SKERRY_OPTIONS_MAX 4096
 typedef struct skerry_backend_options {
     int max_iter;               /* iteration cap, 1 .. 1000000; 0: ipopt_max_iter */
     int print_level;            /* back-end print level, 0 .. 12; 0: verbose */
@@ -292,18 +309,23 @@ typedef struct skerry_settings {
                                      default), 0 the roadmap as built (the seed's) */
     skerry_backend_options backend_options;  /* the step-3 back end's options (default
                                      all 0: the 0.1 fields above apply) */
+    int roadmap_straits;          /* Voronoi roadmap: 1 strait nodes where a strait
+                                     narrower than dd drops every Voronoi vertex in it
+                                     (at the widest point of each Delaunay edge across
+                                     the strait, on its medial axis; default),
+                                     0 the seed's roadmap */
 } skerry_settings;
 
 /* Step-1 search on the roadmap. ASTAR: shortest walk along roadmap edges (the
    seed's). THETA: any-angle (Lazy Theta*: a node may take its parent's parent as
-   parent when the straight segment keeps the clearance). BEST: A* and Theta* on the
-   roadmap, and with roadmap_bridges also on the bridged roadmap; of candidates that
-   pass every island on the same side only the first is kept; with one homotopy
-   class left its first candidate is the path (A* on the plain roadmap when it is in
-   it: the seed's path), else the first candidate of each class is refined as step 2
-   does and the one with the shortest refined route is kept (step 1 then costs up
-   to four refinements more). Grid and plug-in roadmaps: as on Voronoi, without
-   bridges. */
+   parent when the straight segment keeps the clearance). BEST: A* on the roadmap
+   without its strait nodes (the seed's path, when roadmap_straits added any), A* and
+   Theta* on the roadmap, and with roadmap_bridges also on the bridged roadmap; of
+   candidates that pass every island on the same side only the first is kept; with
+   one homotopy class left its first candidate is the path (the seed's A* path), else
+   the first candidate of each class is refined as step 2 does and the one with the
+   shortest refined route is kept (step 1 then costs up to five refinements more).
+   Grid and plug-in roadmaps: as on Voronoi, without bridges. */
 typedef enum skerry_search_kind {
     SKERRY_SEARCH_ASTAR = 0, SKERRY_SEARCH_THETA = 1, SKERRY_SEARCH_BEST = 2
 } skerry_search_kind;
@@ -370,7 +392,8 @@ typedef struct skerry_info {
                              vessel's limits (0: not computed) */
     int t_max_raised;     /* 1: t_max = L / u_nom was too short for the vessel and was
                              raised to 1.1 t_min_s */
-    char detail[256];     /* for SKERRY_E_START, SKERRY_E_GOAL and a too short t_max
+    char detail[256];     /* for SKERRY_E_START, SKERRY_E_GOAL, a too short t_max and a
+                             vessel whose full-thrust surge acceleration exceeds 2 g
                              (SKERRY_E_ARG): the reason in words and numbers; "" else */
     int replan;           /* skerry_replan_path of the call (0 for skerry_plan) */
     char replan_reason[96];  /* SKERRY_REPLAN_FULL: why the previous plan did not apply */
@@ -378,6 +401,14 @@ typedef struct skerry_info {
                              skerry_plan; t_s for skerry_replan) */
     double previous_tail_energy_J;  /* skerry_replan: the previous solution's energy
                              from t_s to its end (-1: no previous plan) */
+    double start_clearance_m;  /* a warm replan from a start inside settings.clearance_m
+                             of land (in water, with at least 1 m to spare: a vessel
+                             pushed into the band): the start's own clearance, m, which
+                             replaces clearance_m until relaxed_until_s (verified then
+                             means: never closer to land than the start until then, the
+                             full clearance after it); -1: the start keeps the full
+                             clearance (the normal case) */
+    double relaxed_until_s;  /* clock time the relaxed start clearance ends (0: none) */
     /* the budget (settings.budget_s) covers the whole call: steps 1-2, the corridors,
        the NLP set-up, the projection, the solve, the verification and the fallback.
        It is checked between them, inside their long loops, and before each against
@@ -402,11 +433,26 @@ typedef struct skerry_info {
     int search_bridged;   /* 1: that path uses the bridged roadmap */
     int search_candidates;  /* BEST: candidate paths refined in step 1 (one per
                                homotopy class; 0 when all were in one class) */
+    int roadmap_strait_nodes;  /* strait nodes in the Voronoi roadmap (settings
+                                  roadmap_straits), 0 when none */
 } skerry_info;
 
 skerry_status skerry_plan(skerry_planner *p, const skerry_pose *start,
                           const skerry_pose *goal, const skerry_settings *s,
                           skerry_result *res, skerry_info *info);
+
+/* Limits and pool fitted to one request: runs steps 1-2 of (start, goal, s) on the
+   map loaded in p (as a plan call with steps <= 2: the last call's results are gone,
+   the previous plan for skerry_replan stays) and lowers each limit of p to what this
+   plan needs: map vertices and rings to the map's, generators and roadmap nodes to
+   those the roadmap needs (built-in roadmaps), max_intervals to the warm-start grid's
+   and step 3's need (max_path stays: the refinement's buffers follow it). *fitted
+   gets those limits and *bytes = skerry_memsize(fitted): a planner created with them
+   in a buffer of *bytes plans this request as p does, with the same result. The
+   plan's status when steps 1-2 do not succeed (*bytes = 0). */
+skerry_status skerry_memsize_for(skerry_planner *p, const skerry_pose *start,
+                                 const skerry_pose *goal, const skerry_settings *s,
+                                 skerry_limits *fitted, size_t *bytes);
 
 /* ---- replanning --------------------------------------------------------------
    An autopilot asks again while underway: skerry_replan plans from the vessel's

@@ -383,6 +383,7 @@ skerry_status sk_corridor_build_reach(sk_corridor *c, sk_edge_index *ix, const s
         if (!isfinite(pts[k].x) || !isfinite(pts[k].y)) return SKERRY_E_ARG;
     cap_per = max_hs_per_pt + 4;
     cap = ((long)npts + 1) * cap_per;   /* + one point: two tries at the last point */
+    /* (sk_corridor_bytes below mirrors these allocations: change both together) */
     c->npts = npts;
     c->hs_start = SK_NEW(a, int, npts + 1);
     c->a = SK_NEW(a, double, 2 * cap);
@@ -445,4 +446,13 @@ skerry_status sk_corridor_build_reach(sk_corridor *c, sk_edge_index *ix, const s
     }
     c->hs_start[npts] = c->nhs;
     return SKERRY_OK;
+}
+
+size_t sk_corridor_bytes(size_t npts, int max_hs_per_pt, size_t map_edges)
+{
+    /* the same capacity as sk_corridor_build_reach (keep the two together) */
+    size_t cap = (npts + 1) * (size_t)(max_hs_per_pt + 4), e = map_edges > 0 ? map_edges : 1;
+    return sk_arena_block(sizeof(int) * (npts + 1)) + sk_arena_block(sizeof(double) * 2 * cap) +
+           sk_arena_block(sizeof(double) * cap) + sk_arena_block(cap) + sk_arena_block(npts) +
+           sk_arena_block(sizeof(double) * npts) + 2 * sk_arena_block(sizeof(int) * e);
 }

@@ -110,6 +110,8 @@ expect_fail "unknown search" 2 "^plan_cli: --search: 'dijkstra' is not astar, th
   --map "$MAP" --start "$START" --goal "$GOAL" --search dijkstra
 expect_fail "bad bridges value" 2 "^plan_cli: --bridges: 'yes' is not on or off$" \
   --map "$MAP" --start "$START" --goal "$GOAL" --bridges yes
+expect_fail "bad straits value" 2 "^plan_cli: --straits: '1' is not on or off$" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --straits 1
 expect_fail "unknown Ipopt option" 2 "^plan_cli: --ipopt-option: Ipopt rejected the option 'no_such_option 1'" \
   --map "$MAP" --start "$START" --goal "$GOAL" --ipopt-option no_such_option=1
 expect_fail "Ipopt option out of range" 2 "Ipopt rejected the option 'mu_init -1'" \
@@ -134,6 +136,9 @@ expect_fail "start equals goal" 2 "start .* and goal .* are 0 m apart; they must
 printf 'base telemetron\nX_max_N 1e300\n' >"$T/thrust.vessel"
 expect_fail "absurd thrust limit" 2 "thrust.vessel: thrust limits X -6550..1e\\+300 N.* beyond what plan_cli accepts" \
   --map "$MAP" --start "$START" --goal "$GOAL" --vessel "$T/thrust.vessel" --json "$T/o/j.json"
+printf 'base telemetron\nX_max_N 2e6\n' >"$T/accel.vessel"
+expect_fail "surge acceleration beyond 2 g" 2 "accel.vessel: full thrust 2e\\+06 N over the surge mass M\\[0\\] = 3980 kg is 502.5.* m/s\\^2, beyond the 20 m/s\\^2 \\(2 g\\)" \
+  --map "$MAP" --start "$START" --goal "$GOAL" --vessel "$T/accel.vessel" --json "$T/o/j.json"
 # input bytes in messages: escaped, quoted excerpts cut short
 long=$(head -c 3000 /dev/zero | tr '\0' 'C')
 expect_fail "a 3000-byte argument is cut in the message" 2 "^plan_cli: --dd: 'C{40}\\.\\.\\.' is not a number$" \
@@ -274,6 +279,13 @@ for sb in "astar off" "theta off" "theta on" "best on"; do
   fi
 done
 
+run --map "$MAP" --start "$START" --goal "$GOAL" --steps 1 --quiet --straits off --json -
+if [ "$rc" -eq 0 ] && printf '%s' "$out" | grep -q '"strait_nodes": 0'; then
+  ok "--straits off: the JSON counts no strait nodes"
+else
+  bad "--straits off" "exit $rc; $(printf '%s' "$out" | grep -E '"strait')"
+fi
+
 # ---- good runs ----------------------------------------------------------------------------------
 check_json() {  # NAME FILE FIELDS...
   local name=$1 f=$2 miss=""
@@ -325,7 +337,8 @@ else
 fi
 
 rm -rf "$T/o"; mkdir -p "$T/o"
-run --map "$MAP" --scenario paper --json "$T/o/s3.json" --svg "$T/o/s3.svg"
+# --budget 0: the outcome (verified) must not depend on the machine's load
+run --map "$MAP" --scenario paper --budget 0 --json "$T/o/s3.json" --svg "$T/o/s3.svg"
 if [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; then
   ok "--scenario paper (steps 3): exit $rc"
   check_json "--steps 3" "$T/o/s3.json" $TOP kind nodes time_ms length_m iterations solver_status callback_ms
@@ -338,7 +351,7 @@ fi
 
 # the native NLP back end: same scenario, verified, the JSON names it; a bad value fails
 rm -rf "$T/o"; mkdir -p "$T/o"
-run --map "$MAP" --scenario paper --backend native --json "$T/o/n3.json"
+run --map "$MAP" --scenario paper --backend native --budget 0 --json "$T/o/n3.json"
 if [ "$rc" -eq 0 ] && grep -q '"verified": true' "$T/o/n3.json" &&
    grep -q '"backend": "native"' "$T/o/n3.json" &&
    printf '%s' "$err" | grep -q 'native iterations (native: optimal solution found)'; then
@@ -350,7 +363,7 @@ expect_fail "bad --backend" 2 "--backend: 'mumps' is not ipopt or native" \
   --map "$MAP" --scenario paper --backend mumps
 
 rm -rf "$T/o"; mkdir -p "$T/o"
-run --map "$T/square.map" --start -800,-800,45 --goal 800,800 --quiet --json "$T/o/sq.json" \
+run --map "$T/square.map" --start -800,-800,45 --goal 800,800 --quiet --budget 0 --json "$T/o/sq.json" \
   --svg "$T/o/sq.svg" --csv "$T/o/sq.csv"
 if { [ "$rc" -eq 0 ] || [ "$rc" -eq 5 ]; } && grep -q '"verified": true' "$T/o/sq.json" &&
    ! grep -q 'OpenStreetMap' "$T/o/sq.svg"; then
@@ -458,11 +471,13 @@ if [ -n "$CHART" ]; then
     ok "chart, draft 15 m: exit 4 naming the depth that blocks the start" || bad "chart blocking depth" "exit $rc: $err"
   # a route blocked by depth while both ends lie in water deep enough (18.2 m areas):
   # the message names the depth that blocks it and where
-  run --map "$CHART" --draft 17 --start-ll 38.7004083,-76.4304083,0 --goal-ll 38.819978,-76.358239 --steps 1 --quiet
+  run --map "$CHART" --draft 17 --start-ll 38.7004083,-76.4304083,0 --goal-ll 38.819978,-76.358239 --steps 1 --quiet \
+    --json "$T/blk.json"
   if [ "$rc" -eq 1 ] && printf '%s' "$err" | grep -q 'deepest way from start to goal crosses a depth area of only 10.9 m' &&
      printf '%s' "$err" | grep -Eq 'about 38\.[0-9]{5},-76\.[0-9]{5}' && printf '%s' "$err" | grep -q 'depth blocks the route' &&
-     ! printf '%s' "$err" | grep -q 'the \(start\|goal\) lies'; then
-    ok "chart, draft 17 m: exit 1 naming the depth (10.9 m) and the place that block the route"
+     ! printf '%s' "$err" | grep -q 'the \(start\|goal\) lies' &&
+     grep -q '"deepest_way_m": 10.9,' "$T/blk.json" && grep -A1 '"deepest_way_m"' "$T/blk.json" | grep -q '"blocks": true'; then
+    ok "chart, draft 17 m: exit 1 naming the depth (10.9 m) and the place that block the route, also in the JSON"
   else
     bad "chart route blocked by depth" "exit $rc: $err"
   fi
@@ -472,11 +487,11 @@ if [ -n "$CHART" ]; then
   SCEN="$(dirname "$(dirname "$CHART")")/scenarios.json"
   NOAA='Source: NOAA ENC data; not an official NOAA ENC. Not for navigation.'
   run --map "$CHART" --draft 2.0 --under-keel 0.5 --scenarios "$SCEN" --scenario s16 --steps 1 --quiet \
-    --svg "$T/p16.svg" --export-map "$T/chart.txt"
+    --svg "$T/p16.svg" --export-map "$T/chart.txt" --json "$T/p16.json"
   nd=$(grep -c 'fill-rule="evenodd" stroke="#7aa6cf" stroke-width="0.3"' "$T/p16.svg" 2>/dev/null)
   if [ "$rc" -eq 0 ] && grep -q '</svg>' "$T/p16.svg" && grep -qF "$NOAA" "$T/p16.svg" &&
      grep -q '>no-go (&lt; 2.50 m)<' "$T/p16.svg" && grep -q '>10-20 m<' "$T/p16.svg" && [ "${nd:-0}" -ge 2 ] &&
-     grep -qF "# $NOAA" "$T/chart.txt"; then
+     grep -qF "# $NOAA" "$T/chart.txt" && grep -q '"route_depth": null' "$T/p16.json"; then
     ok "chart plan SVG: $nd depth areas shaded under the no-go set, depth legend, NOAA note"
   else
     bad "chart plan SVG" "exit $rc, $nd depth areas: $(printf '%s' "$err" | tail -c 300)"

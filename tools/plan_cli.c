@@ -32,6 +32,8 @@
 #define CLI_MAX_THRUST_N 1.0e7    /* |X_min_N|, X_max_N of a vessel file (the largest
                                      ships' propulsion is a few MN) */
 #define CLI_MAX_MOMENT_NM 1.0e9   /* |N_min_Nm|, N_max_Nm of a vessel file */
+#define CLI_MAX_ACCEL_MPS2 20.0   /* full-thrust surge acceleration max(X_max_N, -X_min_N)
+                                     / M[0] (the planner's SK_VESSEL_MAX_ACCEL_MPS2) */
 
 /* Exit codes (documented in --help and README). */
 enum {
@@ -75,6 +77,8 @@ static const char *const usage_text =
 "                        any-angle Lazy Theta*, or best: both, also on the bridged\n"
 "                        roadmap, the path with the shortest refined route (default)\n"
 "  --bridges on|off      bridges over breaks of the Voronoi roadmap (default on)\n"
+"  --straits on|off      strait nodes in the Voronoi roadmap where a narrow strait\n"
+"                        drops its Voronoi vertices (default on; off: the seed's)\n"
 "  --dd METRES           generator spacing / grid cell size (default 100)\n"
 "  --clearance METRES    safety clearance from land (default 20, or the scenario's)\n"
 "  --tmax S              fixed final time (default: refined length / --speed)\n"
@@ -394,7 +398,7 @@ typedef struct cli_opts {
     double start[3], goal[3];
     int start_nf, goal_nf;          /* fields given: 2 or 3 */
     int roadmap;                    /* -1 unset */
-    int search, bridges;            /* -1 unset */
+    int search, bridges, straits;   /* -1 unset */
     double dd, clearance, tmax, budget;
     int has_dd, has_clearance, has_tmax, has_budget;
     char ipopt_opts[4096];   /* --ipopt-option NAME=VALUE, as "NAME VALUE" lines */
@@ -615,6 +619,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
     o->roadmap = -1;
     o->search = -1;
     o->bridges = -1;
+    o->straits = -1;
     o->steps = 3;
     o->view_route = 1;
     cx_init(&o->cx);
@@ -667,7 +672,7 @@ static int parse_args(int argc, char **argv, cli_opts *o)
               IS("--svg-view") || IS("--start-velocity") || IS("--goal-speed") ||
               IS("--speed") || IS("--replan-at") || IS("--replan-offset") ||
               IS("--backend") || IS("--ipopt-option") || IS("--search") ||
-              IS("--bridges"))) {
+              IS("--bridges") || IS("--straits"))) {
             fail_line("unknown option '%s' (see --help)", name);
             return -1;
         }
@@ -731,6 +736,13 @@ static int parse_args(int argc, char **argv, cli_opts *o)
             else if (strcmp(val, "off") == 0) o->bridges = 0;
             else {
                 fail_line("--bridges: '%s' is not on or off", val);
+                return -1;
+            }
+        } else if (IS("--straits")) {
+            if (strcmp(val, "on") == 0) o->straits = 1;
+            else if (strcmp(val, "off") == 0) o->straits = 0;
+            else {
+                fail_line("--straits: '%s' is not on or off", val);
                 return -1;
             }
         } else if (IS("--backend")) {
@@ -1261,6 +1273,7 @@ int main(int argc, char **argv)
     if (o.roadmap >= 0) st.roadmap = (skerry_roadmap_kind)o.roadmap;
     if (o.search >= 0) st.search = o.search;
     if (o.bridges >= 0) st.roadmap_bridges = o.bridges;
+    if (o.straits >= 0) st.roadmap_straits = o.straits;
     if (o.has_dd) st.dd_m = o.dd;
     if (o.has_clearance) st.clearance_m = o.clearance;
     if (o.has_tmax) st.t_max_s = o.tmax;
@@ -1299,6 +1312,17 @@ int main(int argc, char **argv)
                       CLI_MAX_MOMENT_NM);
             cli_map_free(&map);
             return EXIT_USAGE;
+        }
+        {   /* the planner's surge-acceleration limit (src/vessel.h), before any work */
+            double f = vp.X_max_N > -vp.X_min_N ? vp.X_max_N : -vp.X_min_N;
+            if (!(f <= CLI_MAX_ACCEL_MPS2 * vp.M[0])) {
+                fail_line("--vessel %s: full thrust %g N over the surge mass M[0] = %g kg is "
+                          "%g m/s^2, beyond the %g m/s^2 (2 g) a surface vessel reaches "
+                          "(the planner's limit)", o.vessel, f, vp.M[0], f / vp.M[0],
+                          CLI_MAX_ACCEL_MPS2);
+                cli_map_free(&map);
+                return EXIT_USAGE;
+            }
         }
         vessel.params = &vp;
         st.vessel = &vessel;
@@ -1376,6 +1400,29 @@ int main(int argc, char **argv)
             progress("map checked: %d land polygons, %d holes, %d vertices, %d duplicate "
                      "vertices repaired", mi.land_polygons, mi.holes, mi.vertices,
                      mi.repaired_duplicates);
+        if (attempt == 0 && !o.has_replan) {
+            /* fit the limits and the pool to this map and request (public API): a
+               planner in a pool of exactly skerry_memsize_for plans it the same way.
+               A replan may need more than the first plan (another route): sized from
+               the map's limits as before. */
+            skerry_limits fl;
+            size_t fbytes = 0;
+            if (skerry_memsize_for(pl, &start, &goal, &st, &fl, &fbytes) == SKERRY_OK &&
+                fbytes > 0 && fbytes < pool_size) {
+                void *fpool = malloc(fbytes);
+                skerry_planner *fp = NULL;
+                if (fpool && skerry_create(&fl, fpool, fbytes, &port, &fp) == SKERRY_OK &&
+                    skerry_set_map(fp, &map.desc, &merr) == SKERRY_OK) {
+                    free(pool);
+                    pool = fpool;
+                    pool_size = fbytes;
+                    pl = fp;
+                    lim = fl;
+                } else {
+                    free(fpool);
+                }
+            }
+        }
         if (attempt == 0) {
             progress("planning: %s roadmap, dd %g m, clearance %g m, steps 1-%d, pool %.1f MB",
                      st.roadmap == SKERRY_ROADMAP_GRID ? "grid" : "voronoi", st.dd_m,
@@ -1418,10 +1465,11 @@ int main(int argc, char **argv)
                  info.generators, info.roadmap_nodes, info.roadmap_edges,
                  info.roadmap_length_m, res.n_roadmap_path, info.roadmap_ms);
     if (info.roadmap_nodes > 0 && res.n_roadmap_path > 0)
-        progress("step 1: path of %s%s (%d candidates refined), %d roadmap bridges",
+        progress("step 1: path of %s%s (%d candidates refined), %d roadmap bridges, "
+                 "%d strait nodes",
                  info.search_used == SKERRY_SEARCH_THETA ? "Theta*" : "A*",
                  info.search_bridged ? " on the bridged roadmap" : "",
-                 info.search_candidates, info.roadmap_bridges);
+                 info.search_candidates, info.roadmap_bridges, info.roadmap_strait_nodes);
     else if (info.roadmap_nodes > 0)
         progress("step 1: %s roadmap, %d generators, %d nodes, %d edges; no A* path; %.1f ms",
                  info.roadmap_kind == SKERRY_ROADMAP_GRID ? "grid" : "voronoi",
@@ -1664,6 +1712,7 @@ int main(int argc, char **argv)
                 cxs.start = start;
                 cxs.goal = goal;
                 cxs.has_ends = 1;
+                cxs.route_blocked = s == SKERRY_E_NOPATH;   /* chart.route_depth */
                 sm.extra = cx_write_json;
                 sm.extra_ctx = &cxs;
                 wr = out_write_summary(j->f.f, &sm);
