@@ -1552,7 +1552,9 @@ static void accept_step(nat *S, double a, double ay, double az, double mu)
 
 /* ---- feasibility restoration ------------------------------------------------------------
  *
- * Entered when the filter line search finds no acceptable step. The phase minimises
+ * Entered when the filter line search finds no acceptable step, or when no regularisation
+ * gives a Newton step (fixed-state rows the inputs cannot meet: a rank-deficient
+ * linearisation; the soft dynamics have no such rows). The phase minimises
  * the infeasibility, not the objective: from the current point it takes damped
  * Gauss-Newton steps on
  *     1/2 |c(w, s)|^2 + barrier(w, s; mu)        (c: every row, c_I = g_I - s)
@@ -1617,8 +1619,10 @@ static int restore(nat *S, double mu, double tau, int *iter, int max_iter, doubl
         }
         if (build_qp(S) != 0) return SK_NATIVE_BAD_PROBLEM;
         S->soft = 1.0;
-        S->dreg = zeta;
-        rc = ric_factor(S, zeta);
+        /* more damping while a factorisation fails (a tiny mu leaves zeta small
+           beside barrier terms of 1e10: pivots below chol's relative threshold) */
+        for (S->dreg = zeta, t = 0; t < 12; t++, S->dreg *= 10.0)
+            if ((rc = ric_factor(S, S->dreg)) == 0) break;
         if (rc == 0) {
             ric_solve(S, S->h, S->e, S->dw, S->dy);
             recover(S, mu);
@@ -1721,7 +1725,15 @@ static int run(nat *S, skerry_nlp_result *res)
         if (eval_hess(S, 1.0, S->y) != 0) return SK_NATIVE_NAN;
         rc = direction(S, mu);
         if (rc == -2) return SK_NATIVE_BAD_PROBLEM;
-        if (rc != 0) return SK_NATIVE_STEP_FAILED;
+        if (rc != 0) {
+            /* no regularisation gives a step: rows of the fixed states that the inputs
+               cannot meet from here (a rank-deficient linearisation). The restoration
+               phase's soft dynamics have no such rows: restore feasibility first. */
+            S->mu_acc = -1.0;
+            rc = restore(S, mu, tau, &iter, max_iter, tol, res);
+            if (rc != 0) return rc;
+            continue;
+        }
         amax = frac_primal(S, tau);
         az = frac_dual(S, tau);
         if (S->mu_acc == mu) { th = S->th_acc; ph = S->ph_acc; }

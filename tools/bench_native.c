@@ -12,9 +12,12 @@
  *   2. every scenario of maps/scenarios.json, one pair each: converged + verified per
  *      back end, objective difference, and the median step-3 ratio per map.
  *
- * usage: bench_native [quick | sweep | MAP SCENARIO [v|n]]   (run from the repository root)
+ * usage: bench_native [quick | sweep [naive] | naive | MAP SCENARIO [v|n]]   (run from the repository root)
  *   quick: the headline only, 3 pairs. sweep: the native back end alone on every scenario
- *   (status, iterations, objective, CPU ms; for comparing solver settings).
+ *   (status, iterations, objective, CPU ms, restoration iterations; for comparing
+ *   solver settings); "sweep naive": the same from the naive straight-line guess
+ *   (settings.initial_guess = 1) instead of the step-2 warm start; naive: every
+ *   scenario with both back ends from that guess.
  *   MAP SCENARIO: one scenario, v: per-iteration log, n: the native back end only, its
  *   solve repeated 20 times (for profiling).
  */
@@ -69,6 +72,7 @@ typedef struct rec_be {
     skerry_nlp_result last;
     double cpu_ms;           /* process CPU time of the last solve */
     int calls, verbose, repeat;   /* repeat > 1: solve that many times (profiling) */
+    int naive;                    /* settings.initial_guess = 1 (the naive guess) */
     skerry_nlp_problem *prob;
     int (*user_iter)(void *, int, double, double, double, const double *);
 } rec_be;
@@ -166,6 +170,7 @@ static run_t plan_with(bench_t *b, const scen_t *sc, rec_be *r)
     s.goal_heading_set = sc->goal_heading_set;
     s.budget_s = 0.0;          /* measure the solvers, not the budget */
     s.backend = &r->be;
+    s.initial_guess = r->naive;
     a.north_m = sc->start_north_m; a.east_m = sc->start_east_m;
     a.psi_rad = sc->start_heading_deg * PI / 180.0;
     g.north_m = sc->goal_north_m; g.east_m = sc->goal_east_m;
@@ -264,8 +269,9 @@ static int all_scenarios(bench_t *b, int native_only)
             b->ri.verbose = b->rn.verbose = 0;
             if (native_only) {
                 rn = plan_with(b, &sc, &b->rn);
-                printf("%s %s %d %d %.12e %.1f\n", maps[mi], names[i], rn.ok, rn.nr.iterations,
-                       rn.info.objective, rn.cpu_ms);
+                printf("%s %s %d %d %.12e %.1f %d %s\n", maps[mi], names[i], rn.ok,
+                       rn.nr.iterations, rn.info.objective, rn.cpu_ms,
+                       rn.nr.restoration_iterations, rn.nr.text ? rn.nr.text : "");
                 if (rn.ok) okn++;
                 tot_s++; tot_it += rn.nr.iterations; tot_ms += rn.cpu_ms;
                 continue;
@@ -329,8 +335,12 @@ int main(int argc, char **argv)
     b.rn.be.solve = rec_solve; b.rn.be.ctx = &b.rn; b.rn.inner = &b.nat.backend;
     printf("# bench_native: native interior-point back end vs Ipopt, interleaved\n\n");
     print_load("at the start");
-    if (argc == 2 && strcmp(argv[1], "sweep") == 0) {
+    if ((argc == 2 || argc == 3) && strcmp(argv[1], "sweep") == 0) {
+        b.rn.naive = argc == 3 && strcmp(argv[2], "naive") == 0;
         rc = all_scenarios(&b, 1);
+    } else if (argc == 2 && strcmp(argv[1], "naive") == 0) {
+        b.ri.naive = b.rn.naive = 1;
+        rc = all_scenarios(&b, 0);
     } else if (argc >= 3) {
         rc = one(&b, argv[1], argv[2], 1, argc >= 4 ? (strcmp(argv[3], "n") == 0 ? 2 : 1) : 0);
     } else {
