@@ -200,6 +200,37 @@ void sk_plan_keep_commit(skerry_planner *p, const sk_plan_ctx *c, skerry_status 
     if (c->kept && (st == SKERRY_OK || st == SKERRY_W_BUDGET)) p->prev_cur = 1 - p->prev_cur;
 }
 
+/* The faded offset (sk_prev_tail) must not carry guess nodes into the clearance band
+   where the previous solution was clear of it: the corridors built around such a node
+   are relaxed to contain it (corridor.h: SHIFTED) and let the solution come as close
+   (closed loop with a current towards the shore: 5 of 22 warm replans converged inside
+   the band and fell back). A node that the offset brings closer to land than both
+   c_eff + 1 m and the previous solution's node has its offset halved until it is not
+   (at most 8 times, then the previous solution's state). The start node keeps the
+   requested state; a start inside the band (start_clear_m) keeps the whole fade, which
+   is its way out. */
+static void pull_out_of_band(sk_plan_ctx *c, const sk_prev_plan *pp, double t_s, int N2,
+                             double *xg)
+{
+    double t_end = pp->t0_s + pp->t_max_s, D = (t_end - t_s) / N2, x[6];
+    double need = c->c_eff + 1.0;   /* as the corridors: c_eff + their margin */
+    int k, i, h;
+    for (k = 1; k < N2; k++) {
+        double dq = sk_edge_index_point_dist(&c->p->ix, sk_v2(xg[6 * k], xg[6 * k + 1]), need);
+        double dp;
+        if (dq >= need) continue;
+        sk_prev_state(pp, &pp->vessel, t_s + k * D, x, NULL);
+        dp = sk_edge_index_point_dist(&c->p->ix, sk_v2(x[0], x[1]), need);
+        if (dq >= dp) continue;            /* no closer than the previous solution */
+        for (h = 0; h < 8; h++) {
+            for (i = 0; i < 6; i++) xg[6 * k + i] = x[i] + 0.5 * (xg[6 * k + i] - x[i]);
+            dq = sk_edge_index_point_dist(&c->p->ix, sk_v2(xg[6 * k], xg[6 * k + 1]), need);
+            if (dq >= need || dq >= dp) break;
+        }
+        if (h == 8) memcpy(xg + 6 * k, x, sizeof x);
+    }
+}
+
 skerry_status sk_plan_tail(sk_plan_ctx *c)
 {
     skerry_planner *p = c->p;
@@ -218,6 +249,7 @@ skerry_status sk_plan_tail(sk_plan_ctx *c)
     x0[0] = a->north_m; x0[1] = a->east_m; x0[2] = a->psi_rad;
     x0[3] = a->u_mps; x0[4] = a->v_mps; x0[5] = a->r_radps;
     sk_prev_tail(pp, &pp->vessel, t_s, N2, x0, xg, ug);
+    if (!(c->start_clear_m > 0.0)) pull_out_of_band(c, pp, t_s, N2, xg);
     ug[2 * N2] = ug[2 * N2 - 2]; ug[2 * N2 + 1] = ug[2 * N2 - 1];
     c->tail_x = xg;
     c->tail_u = ug;
