@@ -187,6 +187,7 @@ static void ocp_setup(const sk_plan_ctx *c, sk_ocp *o)
     su->N = o->N;
     su->substeps = o->S;
     su->substep_state_rows = !s->node_bounds_only;
+    su->stage_cache = 1;             /* counted in skerry_memsize: taken in every pool */
     su->corridor = &o->cor;
     su->x_guess = o->xg;
     su->u_guess = o->ug;             /* rows 0..N-1 are the interval inputs */

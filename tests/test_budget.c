@@ -38,25 +38,39 @@ static const char island_map[] =
 
 typedef struct tp { unsigned char *buf; skerry_planner *p; skerry_port port; } tp;
 
-static void tp_open(tp *t, int max_intervals)
+/* Lays the planner out in t->buf again with t->port as it is now (skerry_create
+   copies the port, so a test that changes the clock or the cancel hook reopens) and
+   loads the island map. */
+static void tp_reopen(tp *t, int max_intervals)
 {
     skerry_limits lim;
     skerry_error e;
-    size_t n;
     lim.max_map_vertices = 256;
     lim.max_map_rings = 16;
     lim.max_generators = 2048;
     lim.max_nodes = 8192;
     lim.max_path = 512;
     lim.max_intervals = max_intervals;
-    n = skerry_memsize(&lim);
-    t->buf = malloc(n);
-    assert_non_null(t->buf);
-    skerry_port_posix(&t->port, SKERRY_LOG_ERROR);
-    assert_int_equal(skerry_create(&lim, t->buf, n, &t->port, &t->p), SKERRY_OK);
+    assert_int_equal(skerry_create(&lim, t->buf, skerry_memsize(&lim), &t->port, &t->p),
+                     SKERRY_OK);
     skerry_error_clear(&e);
     assert_int_equal(skerry_load_map_text(t->p, island_map, sizeof island_map - 1, "island", &e),
                      SKERRY_OK);
+}
+
+static void tp_open(tp *t, int max_intervals)
+{
+    skerry_limits lim;
+    lim.max_map_vertices = 256;
+    lim.max_map_rings = 16;
+    lim.max_generators = 2048;
+    lim.max_nodes = 8192;
+    lim.max_path = 512;
+    lim.max_intervals = max_intervals;
+    t->buf = malloc(skerry_memsize(&lim));
+    assert_non_null(t->buf);
+    skerry_port_posix(&t->port, SKERRY_LOG_ERROR);
+    tp_reopen(t, max_intervals);
 }
 
 static void tp_close(tp *t) { free(t->buf); }
@@ -153,16 +167,7 @@ static void cancel_hook_stops_the_plan_at_once_and_later(void **state)
     ca.calls = 0; ca.after = 1 << 30;
     t.p = NULL;
     t.port.cancel = cancel_after_fn; t.port.cancel_ctx = &ca;
-    {
-        skerry_limits lim; size_t n; skerry_error e;
-        lim.max_map_vertices = 256; lim.max_map_rings = 16; lim.max_generators = 2048;
-        lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 512;
-        n = skerry_memsize(&lim);
-        assert_int_equal(skerry_create(&lim, t.buf, n, &t.port, &t.p), SKERRY_OK);
-        skerry_error_clear(&e);
-        assert_int_equal(skerry_load_map_text(t.p, island_map, sizeof island_map - 1, "island", &e),
-                         SKERRY_OK);
-    }
+    tp_reopen(&t, 512);
     st = skerry_plan(t.p, &a, &g, &s, &r, &in);
     assert_int_equal(st, SKERRY_OK);
     polls = ca.calls;
@@ -204,16 +209,7 @@ static void cancel_lands_inside_the_long_loops(void **state)
     (void)state;
     tp_open(&t, 512);
     t.port.cancel = cancel_after_fn; t.port.cancel_ctx = &ca;
-    {
-        skerry_limits lim; size_t n; skerry_error e;
-        lim.max_map_vertices = 256; lim.max_map_rings = 16; lim.max_generators = 2048;
-        lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 512;
-        n = skerry_memsize(&lim);
-        assert_int_equal(skerry_create(&lim, t.buf, n, &t.port, &t.p), SKERRY_OK);
-        skerry_error_clear(&e);
-        assert_int_equal(skerry_load_map_text(t.p, island_map, sizeof island_map - 1, "island", &e),
-                         SKERRY_OK);
-    }
+    tp_reopen(&t, 512);
     for (kind = 0; kind < 2; kind++) {
         skerry_settings_default(&s);
         s.budget_s = 0.0;
@@ -314,16 +310,7 @@ static void supervisor_thread_cancels_a_long_plan(void **state)
     be.solve = sup_solve; be.ctx = &f;
     s.backend = &be;
     t.port.cancel = flag_read; t.port.cancel_ctx = &f;
-    {
-        skerry_limits lim; size_t n; skerry_error e;
-        lim.max_map_vertices = 256; lim.max_map_rings = 16; lim.max_generators = 2048;
-        lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 4096;
-        n = skerry_memsize(&lim);
-        assert_int_equal(skerry_create(&lim, t.buf, n, &t.port, &t.p), SKERRY_OK);
-        skerry_error_clear(&e);
-        assert_int_equal(skerry_load_map_text(t.p, island_map, sizeof island_map - 1, "island", &e),
-                         SKERRY_OK);
-    }
+    tp_reopen(&t, 4096);
     assert_int_equal(pthread_create(&th, NULL, supervisor, &f), 0);
     st = skerry_plan(t.p, &a, &g, &s, &r, &in);
     pthread_mutex_lock(&f.mu);
@@ -365,16 +352,7 @@ static void budget_cut_anywhere_gives_an_honest_status(void **state)
        same on every machine */
     t.port.now_s = fake_now;
     t.port.ctx = &fc;
-    {
-        skerry_limits lim; size_t n; skerry_error e;
-        lim.max_map_vertices = 256; lim.max_map_rings = 16; lim.max_generators = 2048;
-        lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 512;
-        n = skerry_memsize(&lim);
-        assert_int_equal(skerry_create(&lim, t.buf, n, &t.port, &t.p), SKERRY_OK);
-        skerry_error_clear(&e);
-        assert_int_equal(skerry_load_map_text(t.p, island_map, sizeof island_map - 1, "island", &e),
-                         SKERRY_OK);
-    }
+    tp_reopen(&t, 512);
     skerry_settings_default(&s);
     s.budget_s = 0.0;
     fc.t = 0.0; fc.dt = 1e-3;
@@ -424,16 +402,7 @@ static void work_that_cannot_finish_is_not_started(void **state)
     fc.t = 0.0; fc.dt = 1e-6;
     t.port.now_s = fake_now;
     t.port.ctx = &fc;
-    {
-        skerry_limits lim; size_t n; skerry_error e;
-        lim.max_map_vertices = 256; lim.max_map_rings = 16; lim.max_generators = 2048;
-        lim.max_nodes = 8192; lim.max_path = 512; lim.max_intervals = 5000;
-        n = skerry_memsize(&lim);
-        assert_int_equal(skerry_create(&lim, t.buf, n, &t.port, &t.p), SKERRY_OK);
-        skerry_error_clear(&e);
-        assert_int_equal(skerry_load_map_text(t.p, island_map, sizeof island_map - 1, "island", &e),
-                         SKERRY_OK);
-    }
+    tp_reopen(&t, 5000);
     skerry_settings_default(&s);
     s.intervals = 5000;    /* a KKT system of about 80 000 rows and columns */
     s.budget_s = 1.0;
