@@ -43,6 +43,7 @@
 #include "skerry_stage.h"
 #include "chart.h"
 #include "mission.h"
+#include "trajcheck.h"
 
 #define T_DRAFT 2.0
 #define T_UKC 0.5
@@ -454,6 +455,7 @@ static void scenarios_keep_clear_of_raw_nogo(void **state)
         skerry_result res;
         skerry_info info;
         skerry_status s;
+        char why[200];
         int feat = -1, bad;
         ends_of(&sc[i], &g_chart.desc, &st, &gl);
         const skerry_sample *smp;
@@ -465,6 +467,7 @@ static void scenarios_keep_clear_of_raw_nogo(void **state)
         s = skerry_plan(t.p, &st, &gl, &set, &res, &info);
         if (s != SKERRY_OK) fprintf(stderr, "scenario %s: %s\n", sc[i].name, skerry_status_str(s));
         assert_int_equal(s, SKERRY_OK);
+        if (trajcheck(&res, &st, NULL, why, sizeof why)) fail_msg("scenario %s: %s", sc[i].name, why);
         assert_true(res.n_warmstart > 2);
         if (full) {
             assert_true(info.verified);
@@ -538,6 +541,7 @@ static void headline_step3_verifies_clear_and_exports(void **state)
     skerry_result res;
     skerry_info info;
     skerry_status s;
+    char why[200];
     int feat = -1, i, nwp = 0, nspeed = 0;
     double (*wp)[2];
     double lat0 = g_chart.desc.lat0_deg, lon0 = g_chart.desc.lon0_deg, tol = 2.0, vmax = 0;
@@ -554,6 +558,7 @@ static void headline_step3_verifies_clear_and_exports(void **state)
     s = skerry_plan(t.p, &st, &gl, &set, &res, &info);
     assert_int_equal(s, SKERRY_OK);
     assert_true(info.verified);
+    if (trajcheck(&res, &st, NULL, why, sizeof why)) fail_msg("%s", why);
     assert_true(info.min_clearance_m >= T_CLEAR - 1e-6);
     assert_true(hypot(res.trajectory[0].north_m - st.north_m,
                       res.trajectory[0].east_m - st.east_m) < 1e-6);

@@ -37,6 +37,7 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#include "trajcheck.h"
 #include "skerry.h"
 #include "skerry_stage.h"
 #include "skerry_port.h"
@@ -236,6 +237,7 @@ static int worker(int argc, char **argv)
         g.psi_rad = sc.goal_heading_deg * 3.14159265358979323846 / 180.0;
     }
     st = skerry_plan(p, &a, &g, &s, &r, &info);
+    trajcheck_or_exit("bench_ipopt", &r, &a, s.vessel ? s.vessel->params : NULL);
     printf("RESULT %d %d %.3f %.3f %.3f %.10g %.10g %d %d %d %d %d %d %d %.6f",
            (int)st, info.iterations, info.ocp_ms, info.callback_ms, info.project_ms,
            info.objective, info.energy_J, info.verified, info.intervals, wc.n, wc.m, wc.ncor,

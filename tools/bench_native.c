@@ -27,6 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include "trajcheck.h"
 #include "skerry.h"
 #include "skerry_stage.h"
 #include "skerry_port.h"
@@ -178,6 +179,7 @@ static run_t plan_with(bench_t *b, const scen_t *sc, rec_be *r)
     r->calls = 0;
     memset(&r->last, 0, sizeof r->last);
     o.st = skerry_plan(b->p, &a, &g, &s, &res, &o.info);
+    trajcheck_or_exit("bench_native", &res, &a, s.vessel ? s.vessel->params : NULL);
     o.nr = r->last;
     o.cpu_ms = r->cpu_ms;
     o.ok = o.st == SKERRY_OK && o.info.verified && r->calls == 1;

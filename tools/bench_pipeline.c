@@ -34,6 +34,7 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#include "trajcheck.h"
 #include "skerry.h"
 #include "skerry_port.h"
 #include "geojson.h"
@@ -219,6 +220,7 @@ static run_t plan_one(bench_t *b, const scen_t *sc, const skerry_settings *s)
     g.psi_rad = sc->goal_heading_set ? sc->goal_heading_deg * PI / 180.0 : 0.0;
     c0 = cpu_s();
     o.st = skerry_plan(b->p, &a, &g, s, &r, &o.info);
+    trajcheck_or_exit("bench_pipeline", &r, &a, s->vessel ? s->vessel->params : NULL);
     o.cpu12_ms = (cpu_s() - c0) * 1e3;
     o.done = 1;
     return o;

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "trajcheck.h"
 #include "skerry.h"
 #include "skerry_port.h"
 #include "planner_int.h"
@@ -33,6 +34,7 @@ static run_t plan_one(skerry_planner *p, const scen_t *sc, const skerry_settings
     a.psi_rad = sc->start_heading_deg * 3.14159265358979323846 / 180.0;
     g.north_m = sc->goal_north_m; g.east_m = sc->goal_east_m;
     o.st = skerry_plan(p, &a, &g, s, &r, &o.info);
+    trajcheck_or_exit("bench_planner", &r, &a, s->vessel ? s->vessel->params : NULL);
     o.n_rm = r.n_roadmap_path;
     o.n_ref = r.n_refined_path;
     return o;

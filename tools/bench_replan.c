@@ -36,6 +36,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "trajcheck.h"
 #include "skerry.h"
 #include "skerry_stage.h"
 #include "skerry_port.h"
@@ -157,6 +158,7 @@ static int headline_headings(planner_box *b)
             a.u_mps = k ? 4.0 : 0.0;
             c0 = bench_cpu_ms(); w0 = bench_now_ms();
             st = skerry_plan(b->p, &a, &g, &s, &r, &in);
+            trajcheck_or_exit("bench_replan", &r, &a, s.vessel ? s.vessel->params : NULL);
             c0 = bench_cpu_ms() - c0; w0 = bench_now_ms() - w0;
             e0 = start_error(&r, &a);
             ok = st == SKERRY_OK && in.verified && e0 <= 1e-9;
@@ -200,6 +202,7 @@ static int random_scenarios(void)
             if (scen_find(SCEN, maps[mi], names[i], &sc, emsg, sizeof emsg) != 0) continue;
             pose_of(&sc, &a, &g, &s);
             st = skerry_plan(b.p, &a, &g, &s, &r, &in);
+            trajcheck_or_exit("bench_replan", &r, &a, s.vessel ? s.vessel->params : NULL);
             nrand++;
             if (st == SKERRY_OK && in.verified) ver++;
             if (r.n_trajectory > 0 && start_error(&r, &a) <= 1e-9) start_ok++;
@@ -212,6 +215,7 @@ static int random_scenarios(void)
                          r.refined_path[1].north_m - r.refined_path[0].north_m);
             a.psi_rad = lead;
             st2 = skerry_plan(b.p, &a, &g, &s, &r, &in2);
+            trajcheck_or_exit("bench_replan", &r, &a, s.vessel ? s.vessel->params : NULL);
             if (st2 == SKERRY_OK && in2.verified) {
                 both++;
                 e_own += in.energy_J;
@@ -252,6 +256,7 @@ static int replans(planner_box *b)
             double dtail;
             pose_of(&sc, &a, &g, &s);
             st = skerry_plan(b->p, &a, &g, &s, &r, &in);
+            trajcheck_or_exit("bench_replan", &r, &a, s.vessel ? s.vessel->params : NULL);
             if (st != SKERRY_OK) { printf("cold plan: %s\n", skerry_status_str(st)); return 1; }
             if (skerry_plan_state_at(b->p, 300.0, &cur, NULL, NULL) != SKERRY_OK) return 1;
             if (kind >= 1) {
@@ -260,6 +265,7 @@ static int replans(planner_box *b)
                 cur.psi_rad += 20.0 * PI / 180.0;
             }
             st = skerry_replan(b->p, 300.0, &cur, &g, &s, &r, &ri);
+            trajcheck_or_exit("bench_replan", &r, &cur, s.vessel ? s.vessel->params : NULL);
             dtail = ri.previous_tail_energy_J > 0
                         ? 100.0 * (ri.energy_J / ri.previous_tail_energy_J - 1.0) : NAN;
             printf("%-6d %-5s %-8s %3d %4d %8.1f %8.1f %11.5g %11.5g %8.3f %s\n", round,
@@ -337,6 +343,7 @@ static void closed_loop(planner_box *b, int warm)
     skerry_vessel_telemetron(&v);
     pose_of(&sc, &a, &g, &s);
     st = skerry_plan(b->p, &a, &g, &s, &r, &in);
+    trajcheck_or_exit("bench_replan", &r, &a, s.vessel ? s.vessel->params : NULL);
     if (st != SKERRY_OK) { printf("closed loop: first plan %s\n", skerry_status_str(st)); return; }
     T_end = in.t_max_s;
     x[0] = a.north_m; x[1] = a.east_m; x[2] = a.psi_rad; x[3] = x[4] = x[5] = 0.0;
@@ -355,11 +362,13 @@ static void closed_loop(planner_box *b, int warm)
         cur.u_mps = x[3] < 0.0 ? 0.0 : x[3]; cur.v_mps = x[4]; cur.r_radps = x[5];
         if (warm) {
             st = skerry_replan(b->p, t, &cur, &g, &s, &r, &in);
+            trajcheck_or_exit("bench_replan", &r, &cur, s.vessel ? s.vessel->params : NULL);
             if (in.replan == SKERRY_REPLAN_WARM) nwarm++;
         } else {
             skerry_settings sc2 = s;
             sc2.t_max_s = T_end - t;
             st = skerry_plan(b->p, &cur, &g, &sc2, &r, &in);
+            trajcheck_or_exit("bench_replan", &r, &cur, sc2.vessel ? sc2.vessel->params : NULL);
             if (st == SKERRY_OK || st == SKERRY_W_BUDGET) base = t;
         }
         nrep++;

@@ -3,6 +3,7 @@
 #include "trajcheck.h"
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 static int within(double x, double lo, double hi)
 {
@@ -47,4 +48,13 @@ int trajcheck(const skerry_result *r, const skerry_pose *start,
         }
     }
     return 0;
+}
+
+void trajcheck_or_exit(const char *who, const skerry_result *r, const skerry_pose *start,
+                       const skerry_vessel_params *vp)
+{
+    char why[256];
+    if (!trajcheck(r, start, vp, why, sizeof why)) return;
+    fprintf(stderr, "%s: returned trajectory breaks the request: %s\n", who, why);
+    exit(1);
 }

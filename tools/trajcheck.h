@@ -15,4 +15,9 @@
    start: the requested start pose (NULL: not checked). */
 int trajcheck(const skerry_result *r, const skerry_pose *start,
               const skerry_vessel_params *vp, char *why, size_t cap);
+
+/* For the bench programs: trajcheck(r, start, vp) or a line naming who (the program
+   and case) and the reason on stderr, then exit(1), so make bench fails. */
+void trajcheck_or_exit(const char *who, const skerry_result *r, const skerry_pose *start,
+                       const skerry_vessel_params *vp);
 #endif
