@@ -28,8 +28,8 @@
    clearance_m from every map edge: its four sides as segment queries. Used where the
    disc bound (radius r_hull) is too coarse: every point of a step's footprint lies
    within ds/2 + r_hull |dpsi|/2 of one end's footprint, which the caller adds. */
-static int footprint_clear(sk_edge_index *ix, const skerry_vessel_params *v, const double x[6],
-                           double clearance_m)
+static int footprint_clear(sk_edge_index *ix, const skerry_vessel_params *v,
+                           const double x[SK_NLP_NX], double clearance_m)
 {
     double c = cos(x[2]), s = sin(x[2]), a = 0.5 * v->length_m, b = 0.5 * v->beam_m;
     sk_vec2 q[4];
@@ -44,7 +44,7 @@ static int footprint_clear(sk_edge_index *ix, const skerry_vessel_params *v, con
 }
 
 /* 0 if the simulated end x of an interval (or the start) is too far from node */
-static int node_gap_ok(const double x[6], const double node[6])
+static int node_gap_ok(const double x[SK_NLP_NX], const double node[SK_NLP_NX])
 {
     double dp = hypot(x[0] - node[0], x[1] - node[1]);
     return dp <= SK_VERIFY_GAP_POS_M && fabs(x[2] - node[2]) <= SK_VERIFY_GAP_PSI_RAD &&
@@ -61,7 +61,8 @@ static skerry_status disc_solution(const sk_verify_job *j, const double *w, int 
                                    double t_max, sk_arena *a, sk_verify_out *vo)
 {
     const skerry_vessel_params *v = j->vessel;
-    double dt = t_max / (double)N, x[6], xp[6], dmin = 1e300, E = 0.0, h, clr, need;
+    double dt = t_max / (double)N, x[SK_NLP_NX], xp[SK_NLP_NX], dmin = 1e300, E = 0.0;
+    double h, clr, need;
     int k, i, m;
     sk_vec2 q, qp;
     (void)a;

@@ -5,6 +5,7 @@
 #include <string.h>
 #include <ccd/ccd.h>
 #include "verify.h"
+#include "nlp.h"
 #include "common.h"
 #include "vessel.h"
 
@@ -293,8 +294,8 @@ static void verdict(sk_verify_report *rep, double clearance_m, const sk_verify_o
 
 /* Per-interval mode: the gap between where interval k-1's simulation ends (or the
    requested start, for k = 0) and the node the next interval starts from. */
-static void node_gap(sk_verify_report *rep, const sk_verify_options *o, const double x[6],
-                     const double node[6])
+static void node_gap(sk_verify_report *rep, const sk_verify_options *o,
+                     const double x[SK_NLP_NX], const double node[SK_NLP_NX])
 {
     double dp = sqrt((x[0] - node[0]) * (x[0] - node[0]) + (x[1] - node[1]) * (x[1] - node[1]));
     double dpsi = fabs(x[2] - node[2]);
@@ -302,7 +303,7 @@ static void node_gap(sk_verify_report *rep, const sk_verify_options *o, const do
                                                              : fabs(x[4] - node[4]);
     double dr = fabs(x[5] - node[5]);
     int i;
-    for (i = 0; i < 6; i++) {
+    for (i = 0; i < SK_NLP_NX; i++) {
         double d = fabs(x[i] - node[i]);
         if (!(d <= rep->max_defect)) rep->max_defect = d;
     }
@@ -342,14 +343,15 @@ long sk_verify_sample_count(int N, double t_max_s, double dt_fine_s)
 }
 
 
-static void put_sample(skerry_sample *s, double t, const double x[6], const double XN[2])
+static void put_sample(skerry_sample *s, double t, const double x[SK_NLP_NX],
+                       const double XN[2])
 {
     s->t_s = t; s->north_m = x[0]; s->east_m = x[1]; s->psi_rad = x[2];
     s->u_mps = x[3]; s->v_mps = x[4]; s->r_radps = x[5]; s->X_N = XN[0]; s->N_Nm = XN[1];
 }
 
 skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
-                            const double x0[6], const double *inputs, int N,
+                            const double x0[SK_NLP_NX], const double *inputs, int N,
                             double t_max_s, const double *node_states,
                             const double goal[2], double clearance_m,
                             const sk_verify_options *opt, sk_arena *a,
@@ -359,7 +361,7 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
     vf_check K;
     size_t mark;
     long ns, M, k, j, idx = 0;
-    double x[6], h, dtk;
+    double x[SK_NLP_NX], h, dtk;
     int i, per_interval;
     skerry_status st;
     if (!rep) return SKERRY_E_ARG;
@@ -371,9 +373,9 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
     /* per interval needs the nodes; without them the one simulation is open loop */
     per_interval = opt->mode == SK_VERIFY_PER_INTERVAL && node_states != NULL;
     if (node_states)
-        for (i = 0; i < 6 * (N + 1); i++)
+        for (i = 0; i < SK_NLP_NX * (N + 1); i++)
             if (!isfinite(node_states[i])) return SKERRY_E_ARG;
-    for (i = 0; i < 6; i++) if (!isfinite(x0[i])) return SKERRY_E_ARG;
+    for (i = 0; i < SK_NLP_NX; i++) if (!isfinite(x0[i])) return SKERRY_E_ARG;
     for (i = 0; i < 2 * N; i++) if (!isfinite(inputs[i])) return SKERRY_E_ARG;
     ns = sk_verify_sample_count(N, t_max_s, opt->dt_fine_s);
     if (ns < 0) return (N < 1 || !(t_max_s > 0.0)) ? SKERRY_E_ARG : SKERRY_E_CAPACITY;
@@ -395,13 +397,13 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
                then the check before this interval's pose (the swept test covers the
                step from the previous simulation's end to the node) and its simulation
                from the node */
-            node_gap(rep, opt, x, node_states + 6 * k);
+            node_gap(rep, opt, x, node_states + SK_NLP_NX * k);
             if (k > 0) {
                 vf_pose q;
                 q.t = (double)k * dtk; q.n = x[0]; q.e = x[1]; q.psi = x[2];
                 check_pose(&K, &q);
             }
-            memcpy(x, node_states + 6 * k, sizeof x);
+            memcpy(x, node_states + SK_NLP_NX * k, sizeof x);
             if (k == 0) memcpy(x, x0, sizeof x);   /* the first interval flies from the start */
         }
         for (j = 0; j < M; j++) {
@@ -412,12 +414,13 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
                 return SKERRY_E_BUDGET;
             }
             if (j == 0 && node_states && !per_interval) {
-                for (i = 0; i < 6; i++) {
+                for (i = 0; i < SK_NLP_NX; i++) {
                     double d = fabs(x[i] - node_states[6 * k + i]);
                     if (!(d <= rep->max_defect)) rep->max_defect = d;
                 }
             }
-            for (i = 0; i < 6; i++) if (!isfinite(x[i])) { sk_arena_reset(a, mark); return SKERRY_E_ARG; }
+            for (i = 0; i < SK_NLP_NX; i++)
+                if (!isfinite(x[i])) { sk_arena_reset(a, mark); return SKERRY_E_ARG; }
             q.t = (double)k * dtk + (double)j * h; q.n = x[0]; q.e = x[1]; q.psi = x[2];
             if (out_samples) put_sample(&out_samples[idx], q.t, x, XN);
             idx++;
@@ -426,7 +429,8 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
             sk_vessel_rk4(p, x, XN, h, 1, x);
         }
     }
-    for (i = 0; i < 6; i++) if (!isfinite(x[i])) { sk_arena_reset(a, mark); return SKERRY_E_ARG; }
+    for (i = 0; i < SK_NLP_NX; i++)
+        if (!isfinite(x[i])) { sk_arena_reset(a, mark); return SKERRY_E_ARG; }
     {
         vf_pose q;
         q.t = t_max_s; q.n = x[0]; q.e = x[1]; q.psi = x[2];
@@ -434,9 +438,9 @@ skerry_status sk_verify_run(const skerry_vessel_params *p, sk_edge_index *ix,
         check_pose(&K, &q);
         state_bounds(&K, x[3], x[4], x[5]);
         if (per_interval)
-            node_gap(rep, opt, x, node_states + 6 * N);
+            node_gap(rep, opt, x, node_states + SK_NLP_NX * N);
         else if (node_states)
-            for (i = 0; i < 6; i++) {
+            for (i = 0; i < SK_NLP_NX; i++) {
                 double d = fabs(x[i] - node_states[6 * N + i]);
                 if (!(d <= rep->max_defect)) rep->max_defect = d;
             }

@@ -13,14 +13,14 @@ static skerry_status footprint_solution(const sk_verify_job *j, const double *w,
 {
     size_t mark = sk_arena_mark(a);
     double *u = SK_NEW(a, double, 2 * (size_t)N);
-    double *xn = SK_NEW(a, double, 6 * ((size_t)N + 1));
+    double *xn = SK_NEW(a, double, SK_NLP_NX * ((size_t)N + 1));
     sk_verify_report vr;
     sk_verify_options vopt;
     skerry_status st;
     int k;
     if (!u || !xn) { sk_arena_reset(a, mark); return SKERRY_E_NOMEM; }
     for (k = 0; k < N; k++) { u[2 * k] = w[SK_NLP_UI(k)]; u[2 * k + 1] = w[SK_NLP_UI(k) + 1]; }
-    for (k = 0; k <= N; k++) memcpy(xn + 6 * k, w + SK_NLP_XI(k), 6 * sizeof *xn);
+    for (k = 0; k <= N; k++) memcpy(xn + SK_NLP_NX * k, w + SK_NLP_XI(k), SK_NLP_NX * sizeof *xn);
     memset(&vr, 0, sizeof vr);
     sk_verify_options_default(&vopt);
     vopt.budget = j->budget;
