@@ -38,6 +38,19 @@ static const char island_map[] =
 
 typedef struct tp { unsigned char *buf; skerry_planner *p; skerry_port port; } tp;
 
+/* The limits of these tests (the island map, up to max_intervals intervals); the
+   fields not named keep skerry_limits_default's values. */
+static void island_limits(skerry_limits *lim, int max_intervals)
+{
+    skerry_limits_default(lim);
+    lim->max_map_vertices = 256;
+    lim->max_map_rings = 16;
+    lim->max_generators = 2048;
+    lim->max_nodes = 8192;
+    lim->max_path = 512;
+    lim->max_intervals = max_intervals;
+}
+
 /* Lays the planner out in t->buf again with t->port as it is now (skerry_create
    copies the port, so a test that changes the clock or the cancel hook reopens) and
    loads the island map. */
@@ -45,12 +58,7 @@ static void tp_reopen(tp *t, int max_intervals)
 {
     skerry_limits lim;
     skerry_error e;
-    lim.max_map_vertices = 256;
-    lim.max_map_rings = 16;
-    lim.max_generators = 2048;
-    lim.max_nodes = 8192;
-    lim.max_path = 512;
-    lim.max_intervals = max_intervals;
+    island_limits(&lim, max_intervals);
     assert_int_equal(skerry_create(&lim, t->buf, skerry_memsize(&lim), &t->port, &t->p),
                      SKERRY_OK);
     skerry_error_clear(&e);
@@ -61,12 +69,7 @@ static void tp_reopen(tp *t, int max_intervals)
 static void tp_open(tp *t, int max_intervals)
 {
     skerry_limits lim;
-    lim.max_map_vertices = 256;
-    lim.max_map_rings = 16;
-    lim.max_generators = 2048;
-    lim.max_nodes = 8192;
-    lim.max_path = 512;
-    lim.max_intervals = max_intervals;
+    island_limits(&lim, max_intervals);
     t->buf = malloc(skerry_memsize(&lim));
     assert_non_null(t->buf);
     skerry_port_posix(&t->port, SKERRY_LOG_ERROR);

@@ -20,9 +20,10 @@
 #include "geojson.h"
 #include "scenarios.h"
 
-/* small limits for synthetic maps */
+/* small limits for synthetic maps (the fields not named: skerry_limits_default's) */
 static void small_limits(skerry_limits *lim)
 {
+    skerry_limits_default(lim);
     lim->max_map_vertices = 256;
     lim->max_map_rings = 16;
     lim->max_generators = 2048;
