@@ -135,25 +135,37 @@ static void fw_settings(const scen_t *sc, skerry_settings *set, skerry_pose *sta
     goal->north_m = sc->goal_north_m; goal->east_m = sc->goal_east_m;
 }
 
+/* A host planner for lim in a fresh malloc'd pool (*buf) with gm's map set, or NULL
+   (nothing left allocated). */
+static skerry_planner *host_planner(const geojson_map *gm, const skerry_limits *lim, void **buf)
+{
+    size_t need = skerry_memsize(lim);
+    skerry_planner *pl;
+    skerry_error err;
+    *buf = need ? malloc(need) : NULL;
+    if (!*buf) return NULL;
+    if (skerry_create(lim, *buf, need, NULL, &pl) == SKERRY_OK &&
+        skerry_set_map(pl, &gm->desc, &err) == SKERRY_OK)
+        return pl;
+    free(*buf);
+    *buf = NULL;
+    return NULL;
+}
+
 /* The limits and pool fitted to the firmware's plan (skerry_memsize_for: the map
    region and steps 1-2 measured on the host, which on a 32-bit target take no more,
    step 3 and the native work derived). 0 on success. */
 static int fit_on_host(const geojson_map *gm, const scen_t *sc, const skerry_limits *lim,
                        skerry_limits *fitted, size_t *bytes)
 {
-    size_t need = skerry_memsize(lim);
-    void *buf = need ? malloc(need) : NULL;
-    skerry_planner *pl;
-    skerry_error err;
+    void *buf;
+    skerry_planner *pl = host_planner(gm, lim, &buf);
     skerry_settings set;
     skerry_pose start, goal;
-    int st = -1;
-    if (!buf) return -1;
-    if (skerry_create(lim, buf, need, NULL, &pl) == SKERRY_OK &&
-        skerry_set_map(pl, &gm->desc, &err) == SKERRY_OK) {
-        fw_settings(sc, &set, &start, &goal);
-        st = skerry_memsize_for(pl, &start, &goal, &set, fitted, bytes) == SKERRY_OK ? 0 : -1;
-    }
+    int st;
+    if (!pl) return -1;
+    fw_settings(sc, &set, &start, &goal);
+    st = skerry_memsize_for(pl, &start, &goal, &set, fitted, bytes) == SKERRY_OK ? 0 : -1;
     free(buf);
     return st;
 }
@@ -161,17 +173,13 @@ static int fit_on_host(const geojson_map *gm, const scen_t *sc, const skerry_lim
 static int plan_on_host(const geojson_map *gm, const scen_t *sc, const skerry_limits *lim,
                         skerry_info *info)
 {
-    size_t need = skerry_memsize(lim);
-    void *buf = need ? malloc(need) : NULL;
-    skerry_planner *pl;
-    skerry_error err;
+    void *buf;
+    skerry_planner *pl = host_planner(gm, lim, &buf);
     skerry_settings set;
     skerry_pose start, goal;
     skerry_result res;
     int st;
-    if (!buf) return -1;
-    if (skerry_create(lim, buf, need, NULL, &pl) != SKERRY_OK ||
-        skerry_set_map(pl, &gm->desc, &err) != SKERRY_OK) { free(buf); return -1; }
+    if (!pl) return -1;
     fw_settings(sc, &set, &start, &goal);
     st = (int)skerry_plan(pl, &start, &goal, &set, &res, info);
     free(buf);
