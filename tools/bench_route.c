@@ -129,21 +129,31 @@ typedef struct loaded {
     size_t mark;
 } loaded;
 
+/* The reader options of a map: the origin of its first scenario in SCEN_FILE (the
+   frame the scenarios are given in). 0 and a reason in err if it has none. */
+static int map_options(const char *path, geojson_options *go, char *err, size_t cap)
+{
+    scen_t sc;
+    char names[1][64];
+    int count = 0;
+    memset(go, 0, sizeof *go);
+    if (scen_list(SCEN_FILE, path, names, 1, &count, err, cap) != 0 || count < 1 ||
+        scen_find(SCEN_FILE, path, names[0], &sc, err, cap) != 0)
+        return 0;
+    go->has_origin = sc.has_origin; go->lat0_deg = sc.lat0_deg; go->lon0_deg = sc.lon0_deg;
+    return 1;
+}
+
 static int load(loaded *L, const char *path, unsigned char *pool)
 {
     skerry_error e;
-    scen_t sc;
-    char names[1][64], err[256];
-    int count = 0;
+    char err[256];
     geojson_options go;
     memset(L, 0, sizeof *L);
-    memset(&go, 0, sizeof go);
-    if (scen_list(SCEN_FILE, path, names, 1, &count, err, sizeof err) != 0 || count < 1 ||
-        scen_find(SCEN_FILE, path, names[0], &sc, err, sizeof err) != 0) {
+    if (!map_options(path, &go, err, sizeof err)) {
         fprintf(stderr, "bench_route: %s\n", err);
         return 0;
     }
-    go.has_origin = sc.has_origin; go.lat0_deg = sc.lat0_deg; go.lon0_deg = sc.lon0_deg;
     if (geojson_load_file(path, &go, &L->gj, &e) != SKERRY_OK) {
         fprintf(stderr, "bench_route: %s\n", e.msg);
         return 0;
@@ -296,16 +306,10 @@ static int api_open(api_t *A, const char *file)
     skerry_limits lim;
     skerry_error err;
     geojson_options go;
-    scen_t sc;
-    char names[1][64], emsg[256];
-    int count = 0;
+    char emsg[256];
     size_t size;
     memset(A, 0, sizeof *A);
-    memset(&go, 0, sizeof go);
-    if (scen_list(SCEN_FILE, file, names, 1, &count, emsg, sizeof emsg) != 0 || count < 1 ||
-        scen_find(SCEN_FILE, file, names[0], &sc, emsg, sizeof emsg) != 0)
-        return 0;
-    go.has_origin = sc.has_origin; go.lat0_deg = sc.lat0_deg; go.lon0_deg = sc.lon0_deg;
+    if (!map_options(file, &go, emsg, sizeof emsg)) return 0;
     skerry_limits_default(&lim);
     size = skerry_memsize(&lim);
     A->buf = malloc(size);
